@@ -1,0 +1,113 @@
+"""Curve generators on a control triangle P1 Q P2 (SPEC section 3, the paper's Figures 9-10).
+
+The paper's analog circuit responds with
+
+    B(t) = a(t)·P1 + b(t)·Q + c(t)·P2,   a = (1+t)e^{-t},  b = (t²/2 + t³/6)e^{-t},  c = 1-a-b
+
+for t in [0, ∞). Beyond the paper, the same Q feeds a quadratic Bézier (the parabola itself);
+cubic generators with tangent continuity live in :mod:`inbetweener.core.smooth`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "analog_curve",
+    "analog_tail_parameter",
+    "analog_weights",
+    "simulate_analog_circuit",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+def analog_weights(t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The weights a, b, c of P1, Q, P2 in the analog response (all ≥ 0, summing to 1)."""
+    tt = np.asarray(t, dtype=np.float64)
+    e = np.exp(-tt)
+    a = (1.0 + tt) * e
+    b = tt * tt * (0.5 + tt / 6.0) * e
+    c = 1.0 - a - b
+    # Round-off can push c a hair below zero for tiny t; the weights must stay convex.
+    np.maximum(c, 0.0, out=c)
+    return a, b, c
+
+
+def analog_curve(p1: ArrayLike, q: ArrayLike, p2: ArrayLike, t: ArrayLike) -> FloatArray:
+    """The closed-form response of the paper's circuit at parameters ``t``: (len(t), 2).
+
+    x(t) = x2 + [(x1 − x2)(1 + t) + (ξ − x2)(t²/2 + t³/6)] e^{−t}, and likewise y with η
+    (SPEC section 3). B(0) = P1 exactly; B(t) → P2 as t → ∞.
+    """
+    p1a, qa, p2a = (np.asarray(v, dtype=np.float64).reshape(2) for v in (p1, q, p2))
+    a, b, c = analog_weights(np.atleast_1d(np.asarray(t, dtype=np.float64)))
+    return a[:, None] * p1a + b[:, None] * qa + c[:, None] * p2a
+
+
+def _tail(t: FloatArray) -> FloatArray:
+    """a(t) + b(t) = e^{-t}(1 + t + t²/2 + t³/6): how far from P2 the response still is."""
+    return np.exp(-t) * (1.0 + t + t * t * (0.5 + t / 6.0))
+
+
+_TAIL_GRID = np.linspace(0.0, 800.0, 16001)
+_LOG_TAIL = np.log(np.maximum(_tail(_TAIL_GRID), 1e-320))
+
+
+def analog_tail_parameter(ratio: ArrayLike) -> FloatArray:
+    """The t at which the response is within ``ratio`` × (triangle size) of P2.
+
+    |B(t) − P2| ≤ (a + b)·max(|P1 − P2|, |Q − P2|), and a + b decreases monotonically, so
+    solving a(t) + b(t) = ratio bounds the remaining distance (SPEC section 3: "t never
+    reaches ∞: stop where the remaining distance is below the drawing tolerance").
+    """
+    r = np.clip(np.asarray(ratio, dtype=np.float64), 1e-300, 1.0)
+    # _LOG_TAIL decreases; np.interp needs increasing x, so interpolate on its negation.
+    t = np.interp(-np.log(r), -_LOG_TAIL, _TAIL_GRID)
+    # One Newton step on log(a + b) sharpens the table lookup;
+    # d/dt log(a + b) = -(t³/6) / (1 + t + t²/2 + t³/6).
+    poly = 1.0 + t + t * t * (0.5 + t / 6.0)
+    slope = -(t**3 / 6.0) / poly
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = np.where(slope < 0, (np.log(_tail(t)) - np.log(r)) / slope, 0.0)
+    return np.maximum(t - step, 0.0)
+
+
+def simulate_analog_circuit(
+    p1: ArrayLike, q: ArrayLike, p2: ArrayLike, t: ArrayLike, *, step: float = 1e-3
+) -> FloatArray:
+    """Integrate the paper's Figure 9 circuit numerically and sample it at ``t``: (len(t), 2).
+
+    Four cascaded unit lags 1/(s+1), per axis: s1' = u − s1, s2' = s1 − s2, s3' = s2 − s3,
+    s4' = s3 − s4, output s4. Steady state before the switch: the first two stages hold ξ
+    (the tangent intersection), the last two hold x1. At t = 0 the input steps to x2. The
+    integration is classical fourth-order Runge-Kutta with a fixed ``step``, independent of
+    the closed form it is checked against.
+    """
+    p1a, qa, p2a = (np.asarray(v, dtype=np.float64).reshape(2) for v in (p1, q, p2))
+    times = np.atleast_1d(np.asarray(t, dtype=np.float64))
+    if np.any(times < 0) or not np.all(np.isfinite(times)):
+        raise ValueError("t: the circuit runs forward from t = 0; give finite t ≥ 0")
+    state = np.stack([qa, qa, p1a, p1a])  # (4 stages, 2 axes)
+    drive = p2a
+
+    def deriv(s: FloatArray) -> FloatArray:
+        upstream = np.concatenate([drive[None, :], s[:-1]])
+        return upstream - s
+
+    order = np.argsort(times)
+    out = np.empty((len(times), 2))
+    now = 0.0
+    for k in order:
+        target = times[k]
+        while now < target:
+            h = min(step, target - now)
+            k1 = deriv(state)
+            k2 = deriv(state + 0.5 * h * k1)
+            k3 = deriv(state + 0.5 * h * k2)
+            k4 = deriv(state + h * k3)
+            state = state + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
+            now += h
+        out[k] = state[3]
+    return out

@@ -1,0 +1,238 @@
+"""Smooth polylines through a drawing's points (SPEC section 3), sampled adaptively.
+
+Every method draws each segment P1 -> P2 on the tangent control Q of SPEC section 2:
+
+- ``"analog"``: the paper's circuit response (:func:`inbetweener.core.curves.analog_curve`);
+- ``"quadratic"``: the parabola itself, a quadratic Bézier P1 Q P2;
+- ``"cubic"``: a cubic Hermite curve on the same Q whose tangent at each smooth point is the
+  mean of the two segments' tangents there, so the curve is tangent-continuous (G1);
+- ``"catmull_rom"``: a uniform Catmull-Rom spline through the points of each smooth run.
+
+Sampling is by flatness in output units: each segment's parameter range is cut into a few
+intervals, and each interval gets just enough uniform steps h that h²/8 · max|B''| (which
+bounds the distance between the curve and its chords) stays below the tolerance. Straight
+segments get no inner samples; segments land exactly on every point.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .curves import analog_tail_parameter
+from .drawing import Drawing
+from .tangents import Segments, drawn_segments
+
+__all__ = ["METHODS", "Method", "smooth", "smooth_segments"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+ComplexArray = NDArray[np.complex128]
+Method = Literal["analog", "quadratic", "cubic", "catmull_rom"]
+METHODS: tuple[Method, ...] = ("analog", "quadratic", "cubic", "catmull_rom")
+
+# Share of the tolerance for the chords; the rest is for stopping the analog response early.
+_CHORD_SHARE = 0.75
+# The chord bounds are local estimates (curvature at the step, not over it): keep a margin.
+_SAFETY = 1.0
+
+# Interval breaks for the analog parameter t, clipped to each segment's stopping time; the
+# response changes fast near t = 0 and slowly in its exponential tail.
+_ANALOG_BREAKS = np.array(
+    [0, 0.5, 1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10, 13, 17, 22, 30, 45, 70, 120, 800],
+    dtype=np.float64,
+)
+
+
+def _analog_bend(t: FloatArray) -> FloatArray:
+    """|γ' × γ''| / |γ'| of the canonical analog curve γ(t) = (a(t), b(t)).
+
+    The curve is P2 + M·γ(t) with M = [P1 − P2, Q − P2]. Since a'b'' − b'a'' = (t³/3)e^{-2t}
+    ≥ 0 the curve never inflects, and the sagitta of a chord over a step h is about
+    h²/8 · |B' × B''| / |B'| ≤ h²/8 · σ_max(M) · this function.
+    """
+    e = np.exp(-t)
+    speed = np.hypot(t * e, (t - t**3 / 6.0) * e)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(speed > 0, (t**3 / 3.0) * e * e / speed, 0.0)
+
+
+def _max_on_intervals(f: Callable[[FloatArray], FloatArray], breaks: FloatArray) -> FloatArray:
+    fine = [np.linspace(lo, hi, 513) for lo, hi in itertools.pairwise(breaks)]
+    # The 5% margin covers the maxima between the fine samples (f is smooth).
+    return np.array([np.abs(f(g)).max() * 1.05 for g in fine])
+
+
+# The analog sampling density's shape: sqrt of the bend bound on each interval, integrated.
+# (A floor keeps the table strictly increasing where the tail underflows.)
+_BEND_MAX = _max_on_intervals(_analog_bend, _ANALOG_BREAKS)
+_ANALOG_WARP = np.concatenate(
+    [[0.0], np.cumsum(np.maximum(np.sqrt(_BEND_MAX), 1e-12) * np.diff(_ANALOG_BREAKS))]
+)
+_UNIT = np.array([0.0, 1.0])
+
+
+def _dist_to_segment(p: ComplexArray, a: ComplexArray, b: ComplexArray) -> FloatArray:
+    """Distance of each p from the segment a-b."""
+    ab = b - a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.clip(((p - a) / ab).real, 0.0, 1.0)
+    u = np.where(ab != 0, u, 0.0)
+    return np.abs(p - a - u * ab)
+
+
+def _cubic_controls(method: Method, seg: Segments) -> tuple[ComplexArray, ComplexArray]:
+    """Inner Bézier controls (C1, C2) of each segment for the two cubic methods."""
+    p1, p2, q = seg.p1, seg.p2, seg.q
+    if method == "catmull_rom":
+        # Outside a smooth run the missing neighbour is mirrored, which ends the run gently.
+        p0 = np.where(seg.back_ok, seg.prev, 2 * p1 - p2)
+        p3 = np.where(seg.fwd_ok, seg.next, 2 * p2 - p1)
+        return p1 + (p2 - p0) / 6.0, p2 - (p3 - p1) / 6.0
+    # Cubic Hermite on Q: at each smooth joint the unit tangents of the segments arriving and
+    # leaving are averaged, so both segments share one tangent there (G1 continuity).
+    leave = _unit(q - p1)
+    arrive = _unit(p2 - q)
+    n = len(p1)
+    prev_seg = np.roll(np.arange(n), 1)
+    next_seg = np.roll(np.arange(n), -1)
+    # A smooth joint at P1 is shared with the segment before (the previous one in drawing
+    # order, or for a closed stroke's first segment its closing segment).
+    last = np.flatnonzero(seg.last_in_stroke)
+    first = np.concatenate([[0], last[:-1] + 1])
+    prev_seg[first] = last
+    next_seg[last] = first
+    d1 = np.where(seg.back_ok, _unit(leave + arrive[prev_seg]), leave)
+    d2 = np.where(seg.fwd_ok, _unit(arrive + leave[next_seg]), arrive)
+    # A joint whose two tangents cancel (a hairpin) keeps each segment's own direction.
+    d1 = np.where(d1 != 0, d1, leave)
+    d2 = np.where(d2 != 0, d2, arrive)
+    return p1 + d1 * (np.abs(q - p1) * (2.0 / 3.0)), p2 - d2 * (np.abs(p2 - q) * (2.0 / 3.0))
+
+
+def _unit(v: ComplexArray) -> ComplexArray:
+    norm = np.abs(v)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(norm > 0, v / norm, 0.0)
+
+
+def smooth_segments(
+    drawing: Drawing, *, method: Method = "analog", tolerance: float = 0.05
+) -> tuple[FloatArray, IntArray]:
+    """All strokes' samples as one (N, 2) array and the start offset of each stroke.
+
+    This is :func:`smooth` without the split into per-stroke arrays; renderers use it to
+    draw a whole frame from one buffer.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method: unknown method {method!r}; expected one of {', '.join(METHODS)}")
+    tol = float(tolerance)
+    if not (np.isfinite(tol) and tol > 0):
+        raise ValueError(f"tolerance: must be a positive number, got {tolerance!r}")
+    seg = drawn_segments(drawing)
+    p1, q, p2 = seg.p1, seg.q, seg.p2
+    chord_tol = _CHORD_SHARE * tol
+
+    # Each method is a weighted sum of per-segment control points: base + Σ w_k(t)·offset_k.
+    weights: Callable[[FloatArray], list[FloatArray]]
+    if method == "analog":
+        d1, d2 = np.abs(p1 - p2), np.abs(q - p2)
+        with np.errstate(divide="ignore"):
+            t_end = analog_tail_parameter((1.0 - _CHORD_SHARE) * tol / np.maximum(d1, d2))
+        e1, e2 = p1 - p2, q - p2
+        frob = d1 * d1 + d2 * d2
+        det = (e1.conjugate() * e2).imag
+        sigma = np.sqrt(0.5 * (frob + np.sqrt(np.maximum(frob * frob - 4 * det * det, 0.0))))
+        warp_t, warp_phi, bound = _ANALOG_BREAKS, _ANALOG_WARP, sigma
+        straight = _dist_to_segment(q, p1, p2) <= tol
+        base, offsets = p2, [e1, e2]
+
+        def weights(t: FloatArray) -> list[FloatArray]:
+            e = np.exp(-t)
+            return [(1.0 + t) * e, t * t * (0.5 + t * (1.0 / 6.0)) * e]
+
+    elif method == "quadratic":
+        warp_t, warp_phi, t_end = _UNIT, _UNIT, np.ones(len(p1))
+        bound = 2.0 * np.abs(p1 - 2.0 * q + p2)
+        straight = _dist_to_segment(q, p1, p2) <= tol
+        base, offsets = p1, [q - p1, p2 - p1]
+
+        def weights(t: FloatArray) -> list[FloatArray]:
+            return [2.0 * t * (1.0 - t), t * t]
+
+    else:
+        c1, c2 = _cubic_controls(method, seg)
+        warp_t, warp_phi, t_end = _UNIT, _UNIT, np.ones(len(p1))
+        bound = 6.0 * np.maximum(np.abs(p1 - 2 * c1 + c2), np.abs(c1 - 2 * c2 + p2))
+        straight = np.maximum(_dist_to_segment(c1, p1, p2), _dist_to_segment(c2, p1, p2)) <= tol
+        base, offsets = p1, [c1 - p1, c2 - p1, p2 - p1]
+
+        def weights(t: FloatArray) -> list[FloatArray]:
+            r = 1.0 - t
+            return [3.0 * r * r * t, 3.0 * r * t * t, t * t * t]
+
+    rate = np.sqrt(_SAFETY * bound / (8.0 * chord_tol))
+    rate[straight] = 0.0
+    t, seg_counts = _equidistribute(warp_t, warp_phi, t_end, rate, seg.last_in_stroke)
+
+    def per_sample(values: ComplexArray) -> FloatArray:
+        return np.repeat(_as_xy(values), seg_counts, axis=0)
+
+    samples = per_sample(base)
+    for w, off in zip(weights(t), offsets, strict=True):
+        samples += w[:, None] * per_sample(off)
+    seg_start = np.cumsum(seg_counts) - seg_counts
+    # Land exactly on every point: each segment's first sample is P1, a stroke's last is P2.
+    samples[seg_start] = _as_xy(p1)
+    ends = np.flatnonzero(seg.last_in_stroke)
+    samples[seg_start[ends] + seg_counts[ends] - 1] = _as_xy(p2[ends])
+    first_seg = np.flatnonzero(np.concatenate([[True], seg.last_in_stroke[:-1]]))
+    return samples, seg_start[first_seg]
+
+
+def _as_xy(values: ComplexArray) -> FloatArray:
+    return np.ascontiguousarray(values).view(np.float64).reshape(-1, 2)
+
+
+def _equidistribute(
+    warp_t: FloatArray,
+    warp_phi: FloatArray,
+    t_end: FloatArray,
+    rate: FloatArray,
+    last_in_stroke: NDArray[np.bool_],
+) -> tuple[FloatArray, IntArray]:
+    """Parameters at which to sample every segment so that no chord strays from its curve.
+
+    A step h is safe where h²/8 · |curvature bound| ≤ tol, i.e. at a density of
+    sqrt(bound/(8·tol)) samples per unit parameter. For every method that density factors
+    into a per-segment ``rate`` times a shape φ'(t) common to all segments, whose integral
+    φ is tabulated piecewise linearly by (``warp_t``, ``warp_phi``). A segment needs
+    N = ceil(rate·φ(t_end)) steps, spread evenly in φ, so that every step is at most the
+    safe one: dense where the curve bends, sparse where it is straight.
+    Returns the parameters, segment by segment (each from its P1 at t = 0, plus one for P2
+    at a stroke's end), and the number of samples of each segment.
+    """
+    phi_end = np.interp(t_end, warp_t, warp_phi)
+    n_steps = np.maximum(np.ceil(rate * phi_end), 1.0)
+    seg_counts = n_steps.astype(np.int64) + last_in_stroke
+    seg_start = np.cumsum(seg_counts) - seg_counts
+    j = np.arange(int(seg_counts.sum())) - np.repeat(seg_start, seg_counts)
+    phi = j * np.repeat(phi_end / n_steps, seg_counts)
+    return np.interp(phi, warp_phi, warp_t), seg_counts
+
+
+def smooth(
+    drawing: Drawing, *, method: Method = "analog", tolerance: float = 0.05
+) -> list[FloatArray]:
+    """One polyline per stroke, through every point, within ``tolerance`` of the exact curve.
+
+    SPEC section 3. Each polyline is an (N, 2) array that starts on the stroke's first point,
+    passes exactly through every point and ends on its last point (closed strokes end on
+    their first point again). ``tolerance`` is in the drawing's own units.
+    """
+    samples, offsets = smooth_segments(drawing, method=method, tolerance=tolerance)
+    return np.split(samples, offsets[1:])
