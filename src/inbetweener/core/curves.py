@@ -29,9 +29,8 @@ def analog_weights(t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
     e = np.exp(-tt)
     a = (1.0 + tt) * e
     b = tt * tt * (0.5 + tt / 6.0) * e
-    c = 1.0 - a - b
     # Round-off can push c a hair below zero for tiny t; the weights must stay convex.
-    np.maximum(c, 0.0, out=c)
+    c = np.maximum(1.0 - a - b, 0.0)
     return a, b, c
 
 

@@ -178,7 +178,7 @@ class Drawing:
 
 
 def _kind_codes(kinds: ArrayLike | Sequence[PointKind | str], n: int) -> CodeArray:
-    seq = list(kinds) if not isinstance(kinds, np.ndarray) else kinds.tolist()
+    seq: list[Any] = kinds.tolist() if isinstance(kinds, np.ndarray) else list(kinds)  # type: ignore[arg-type]
     if len(seq) != n:
         raise DrawingError(f"kinds: {len(seq)} kinds given for {n} points")
     codes = np.empty(n, dtype=np.int8)

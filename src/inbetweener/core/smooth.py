@@ -51,14 +51,26 @@ _ANALOG_BREAKS = np.array(
 def _analog_bend(t: FloatArray) -> FloatArray:
     """|γ' × γ''| / |γ'| of the canonical analog curve γ(t) = (a(t), b(t)).
 
-    The curve is P2 + M·γ(t) with M = [P1 − P2, Q − P2]. Since a'b'' − b'a'' = (t³/3)e^{-2t}
-    ≥ 0 the curve never inflects, and the sagitta of a chord over a step h is about
-    h²/8 · |B' × B''| / |B'| ≤ h²/8 · σ_max(M) · this function.
+    The curve is B = P2 + M·γ(t) with M = [e1, e2] = [P1 − P2, Q − P2]. Since
+    a'b'' − b'a'' = (t³/3)e^{-2t} ≥ 0 the curve never inflects, B' × B'' = det(M)·(t³/3)e^{-2t},
+    and the sagitta of a chord over a step h is h²/8 · |B' × B''| / |B'|, which is at most
+    h²/8 · σ_max(M) · this function.
     """
     e = np.exp(-t)
     speed = np.hypot(t * e, (t - t**3 / 6.0) * e)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(speed > 0, (t**3 / 3.0) * e * e / speed, 0.0)
+
+
+def _analog_bend_flat(t: FloatArray) -> FloatArray:
+    """The second bound's shape, (t²/3)e^{-t}, good for flat control triangles.
+
+    B' = t·e^{-t}·(τ·e2 − e1) with τ = 1 − t²/6 ≤ 1, so |B'| ≥ t·e^{-t}·min_{τ≤1}|τ·e2 − e1| and
+    |B' × B''| / |B'| ≤ |det M| / min|τ·e2 − e1| · (t²/3)e^{-t}. The minimum is |Q − P1| when
+    Q projects inside the chord direction (e1·e2 > |e2|²), else |det M| / |e2|; for a nearly
+    straight segment this bound is proportional to the height of Q above the chord.
+    """
+    return (t * t / 3.0) * np.exp(-t)
 
 
 def _max_on_intervals(f: Callable[[FloatArray], FloatArray], breaks: FloatArray) -> FloatArray:
@@ -67,12 +79,16 @@ def _max_on_intervals(f: Callable[[FloatArray], FloatArray], breaks: FloatArray)
     return np.array([np.abs(f(g)).max() * 1.05 for g in fine])
 
 
-# The analog sampling density's shape: sqrt of the bend bound on each interval, integrated.
-# (A floor keeps the table strictly increasing where the tail underflows.)
-_BEND_MAX = _max_on_intervals(_analog_bend, _ANALOG_BREAKS)
-_ANALOG_WARP = np.concatenate(
-    [[0.0], np.cumsum(np.maximum(np.sqrt(_BEND_MAX), 1e-12) * np.diff(_ANALOG_BREAKS))]
-)
+def _warp(f: Callable[[FloatArray], FloatArray]) -> FloatArray:
+    """The integral of sqrt(max of f) over the intervals, tabulated at the breaks.
+
+    (A floor keeps the table strictly increasing where the tail underflows.)
+    """
+    density = np.maximum(np.sqrt(_max_on_intervals(f, _ANALOG_BREAKS)), 1e-12)
+    return np.concatenate([[0.0], np.cumsum(density * np.diff(_ANALOG_BREAKS))])
+
+
+_ANALOG_WARPS = np.stack([_warp(_analog_bend), _warp(_analog_bend_flat)])
 _UNIT = np.array([0.0, 1.0])
 
 
@@ -147,7 +163,17 @@ def smooth_segments(
         frob = d1 * d1 + d2 * d2
         det = (e1.conjugate() * e2).imag
         sigma = np.sqrt(0.5 * (frob + np.sqrt(np.maximum(frob * frob - 4 * det * det, 0.0))))
-        warp_t, warp_phi, bound = _ANALOG_BREAKS, _ANALOG_WARP, sigma
+        dot = (e1.conjugate() * e2).real
+        with np.errstate(divide="ignore", invalid="ignore"):
+            flat = np.where(dot > d2 * d2, np.abs(det) / np.abs(q - p1), d2)
+        flat = np.where(np.isfinite(flat), flat, sigma)
+        # Each segment takes whichever of the two valid bounds needs fewer samples.
+        need = np.sqrt(np.stack([sigma, flat])) * np.stack(
+            [np.interp(t_end, _ANALOG_BREAKS, w) for w in _ANALOG_WARPS]
+        )
+        choice = np.argmin(need, axis=0)
+        warp_t, warp_phi = _ANALOG_BREAKS, _ANALOG_WARPS
+        bound = np.where(choice == 0, sigma, flat)
         straight = _dist_to_segment(q, p1, p2) <= tol
         base, offsets = p2, [e1, e2]
 
@@ -156,7 +182,8 @@ def smooth_segments(
             return [(1.0 + t) * e, t * t * (0.5 + t * (1.0 / 6.0)) * e]
 
     elif method == "quadratic":
-        warp_t, warp_phi, t_end = _UNIT, _UNIT, np.ones(len(p1))
+        warp_t, warp_phi, t_end = _UNIT, _UNIT[None, :], np.ones(len(p1))
+        choice = np.zeros(len(p1), dtype=np.int64)
         bound = 2.0 * np.abs(p1 - 2.0 * q + p2)
         straight = _dist_to_segment(q, p1, p2) <= tol
         base, offsets = p1, [q - p1, p2 - p1]
@@ -166,7 +193,8 @@ def smooth_segments(
 
     else:
         c1, c2 = _cubic_controls(method, seg)
-        warp_t, warp_phi, t_end = _UNIT, _UNIT, np.ones(len(p1))
+        warp_t, warp_phi, t_end = _UNIT, _UNIT[None, :], np.ones(len(p1))
+        choice = np.zeros(len(p1), dtype=np.int64)
         bound = 6.0 * np.maximum(np.abs(p1 - 2 * c1 + c2), np.abs(c1 - 2 * c2 + p2))
         straight = np.maximum(_dist_to_segment(c1, p1, p2), _dist_to_segment(c2, p1, p2)) <= tol
         base, offsets = p1, [c1 - p1, c2 - p1, p2 - p1]
@@ -177,7 +205,7 @@ def smooth_segments(
 
     rate = np.sqrt(_SAFETY * bound / (8.0 * chord_tol))
     rate[straight] = 0.0
-    t, seg_counts = _equidistribute(warp_t, warp_phi, t_end, rate, seg.last_in_stroke)
+    t, seg_counts = _equidistribute(warp_t, warp_phi, choice, t_end, rate, seg.last_in_stroke)
 
     def per_sample(values: ComplexArray) -> FloatArray:
         return np.repeat(_as_xy(values), seg_counts, axis=0)
@@ -201,6 +229,7 @@ def _as_xy(values: ComplexArray) -> FloatArray:
 def _equidistribute(
     warp_t: FloatArray,
     warp_phi: FloatArray,
+    choice: IntArray,
     t_end: FloatArray,
     rate: FloatArray,
     last_in_stroke: NDArray[np.bool_],
@@ -209,20 +238,30 @@ def _equidistribute(
 
     A step h is safe where h²/8 · |curvature bound| ≤ tol, i.e. at a density of
     sqrt(bound/(8·tol)) samples per unit parameter. For every method that density factors
-    into a per-segment ``rate`` times a shape φ'(t) common to all segments, whose integral
-    φ is tabulated piecewise linearly by (``warp_t``, ``warp_phi``). A segment needs
-    N = ceil(rate·φ(t_end)) steps, spread evenly in φ, so that every step is at most the
-    safe one: dense where the curve bends, sparse where it is straight.
-    Returns the parameters, segment by segment (each from its P1 at t = 0, plus one for P2
-    at a stroke's end), and the number of samples of each segment.
+    into a per-segment ``rate`` times a shape φ'(t) common to all segments (one of a few,
+    picked per segment by ``choice``), whose integral φ is tabulated piecewise linearly by
+    ``warp_t`` and the rows of ``warp_phi``. A segment needs N = ceil(rate·φ(t_end)) steps,
+    spread evenly in φ, so every step is at most the safe one: dense where the curve bends,
+    sparse where it is straight. Returns the parameters, segment by segment (each from its P1
+    at t = 0, plus one for P2 at a stroke's end), and the number of samples of each segment.
     """
-    phi_end = np.interp(t_end, warp_t, warp_phi)
+    # Lay the warps end to end in one increasing table, each shifted past the one before.
+    shift = np.concatenate([[0.0], np.cumsum(warp_phi[:-1, -1] + 1.0)])
+    table_phi = (warp_phi + shift[:, None]).ravel()
+    table_t = np.tile(warp_t, len(warp_phi))
+    phi_end = (
+        np.interp(t_end, warp_t, warp_phi[0])
+        if len(warp_phi) == 1
+        else np.choose(choice, [np.interp(t_end, warp_t, w) for w in warp_phi])
+    )
     n_steps = np.maximum(np.ceil(rate * phi_end), 1.0)
     seg_counts = n_steps.astype(np.int64) + last_in_stroke
     seg_start = np.cumsum(seg_counts) - seg_counts
     j = np.arange(int(seg_counts.sum())) - np.repeat(seg_start, seg_counts)
     phi = j * np.repeat(phi_end / n_steps, seg_counts)
-    return np.interp(phi, warp_phi, warp_t), seg_counts
+    if len(warp_phi) > 1:
+        phi += np.repeat(shift[choice], seg_counts)
+    return np.interp(phi, table_phi, table_t), seg_counts
 
 
 def smooth(

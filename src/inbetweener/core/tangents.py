@@ -139,13 +139,13 @@ def tangent_controls(drawing: Drawing) -> FloatArray:
     z = as_complex(drawing.points)
     q_in, q_out, ok = _point_parabolas(drawing)
     q = _combine(z[:-1], z[1:], q_out[:-1], ok[:-1], q_in[1:], ok[1:])
-    q[drawing.codes[:-1] == END] = np.nan
+    q[drawing.codes[:-1] == END] = complex(np.nan, np.nan)
     return q.view(np.float64).reshape(-1, 2)
 
 
 def closing_controls(drawing: Drawing) -> FloatArray:
     """Q of the closing segment (end -> start) of each stroke; NaN rows for open strokes."""
-    out = np.full(len(drawing.stroke_bounds), np.nan, dtype=np.complex128)
+    out = np.full(len(drawing.stroke_bounds), complex(np.nan, np.nan))
     strokes = np.flatnonzero(drawing.closed)
     if len(strokes):
         z = as_complex(drawing.points)

@@ -1,0 +1,1 @@
+"""Core geometry (numpy only): drawings, tangents, curves, smoothing, transforms."""

@@ -1,0 +1,112 @@
+"""The drawing file format: JSON, versioned, exact round trip (SPEC section 1).
+
+.. code-block:: json
+
+    {"format": "inbetweener/drawing", "version": 1,
+     "points": [[0, 0, "start"], [10, 5, "smooth"], [20, 0, "end"]],
+     "closed": []}
+
+``points`` are (x, y, kind) rows with kinds ``start``, ``smooth``, ``corner``, ``end``;
+``closed`` lists the indices of closed strokes (optional). Coordinates are written with
+Python's shortest exact float repr, so save-then-load gives back the same bits.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any
+
+from ..core.drawing import Drawing, DrawingError, PointKind
+from .atomic import write_text_atomic
+from .jsonio import FormatError, finite_number, read_json, where
+
+__all__ = [
+    "DRAWING_FORMAT",
+    "DRAWING_VERSION",
+    "drawing_from_json",
+    "drawing_to_json",
+    "load_drawing",
+    "parse_point_rows",
+    "save_drawing",
+]
+
+DRAWING_FORMAT = "inbetweener/drawing"
+DRAWING_VERSION = 1
+
+
+def parse_point_rows(rows: Any, closed: Any, *, source: str, path: list[str | int]) -> Drawing:
+    """Validate (x, y, kind) rows at ``path`` of ``source`` into a Drawing, or FormatError."""
+    loc = f"{source}: {where(path)}"
+    if not isinstance(rows, list) or not rows:
+        raise FormatError(f"{loc}: expected a non-empty list of [x, y, kind] rows")
+    kinds = {k.value for k in PointKind}
+    for i, row in enumerate(rows):
+        here = f"{source}: {where([*path, i])}"
+        if not isinstance(row, list) or len(row) != 3:
+            raise FormatError(f"{here}: expected [x, y, kind], got {json.dumps(row)}")
+        for axis in (0, 1):
+            if not finite_number(row[axis]):
+                raise FormatError(
+                    f"{source}: {where([*path, i, axis])}: expected a finite number, "
+                    f"got {json.dumps(row[axis])}"
+                )
+        if row[2] not in kinds:
+            raise FormatError(
+                f"{source}: {where([*path, i, 2])}: unknown point kind {json.dumps(row[2])}; "
+                f"expected one of {', '.join(sorted(kinds))}"
+            )
+    if closed is None:
+        closed = []
+    cpath: list[str | int] = [*path[:-1], "closed"] if path else ["closed"]
+    if not isinstance(closed, list) or not all(
+        isinstance(c, int) and not isinstance(c, bool) for c in closed
+    ):
+        raise FormatError(f"{source}: {where(cpath)}: expected a list of stroke indices")
+    try:
+        return Drawing.from_rows(rows, closed=closed)
+    except DrawingError as exc:
+        raise FormatError(f"{loc}: {exc}") from None
+
+
+def drawing_from_json(obj: Any, *, source: str = "<data>") -> Drawing:
+    if not isinstance(obj, dict):
+        raise FormatError(f"{source}: expected a JSON object with 'points'")
+    fmt = obj.get("format", DRAWING_FORMAT)
+    if fmt != DRAWING_FORMAT:
+        raise FormatError(f"{source}: format: expected {DRAWING_FORMAT!r}, got {fmt!r}")
+    version = obj.get("version", DRAWING_VERSION)
+    if version != DRAWING_VERSION:
+        raise FormatError(
+            f"{source}: version: this inbetweener reads version {DRAWING_VERSION}, "
+            f"the file is version {version!r}"
+        )
+    unknown = sorted(set(obj) - {"format", "version", "points", "closed"})
+    if unknown:
+        raise FormatError(f"{source}: {unknown[0]}: unknown field; expected points, closed")
+    return parse_point_rows(obj.get("points"), obj.get("closed"), source=source, path=["points"])
+
+
+def drawing_to_json(drawing: Drawing) -> dict[str, Any]:
+    return {
+        "format": DRAWING_FORMAT,
+        "version": DRAWING_VERSION,
+        "points": [[x, y, kind] for x, y, kind in drawing.rows()],
+        "closed": [i for i, c in enumerate(drawing.closed) if c],
+    }
+
+
+def load_drawing(path: str | os.PathLike[str]) -> Drawing:
+    """Read a drawing file; errors name the file and the place inside it."""
+    return drawing_from_json(read_json(path), source=str(path))
+
+
+def save_drawing(drawing: Drawing, path: str | os.PathLike[str]) -> None:
+    """Write a drawing file atomically (never half-written)."""
+    obj = drawing_to_json(drawing)
+    lines = ",\n    ".join(json.dumps(row) for row in obj["points"])
+    text = (
+        f'{{"format": {json.dumps(obj["format"])}, "version": {obj["version"]},\n'
+        f' "points": [\n    {lines}\n ],\n "closed": {json.dumps(obj["closed"])}}}\n'
+    )
+    write_text_atomic(path, text)

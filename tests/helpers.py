@@ -1,0 +1,55 @@
+"""Shared test helpers: geometric distances and random drawings (hypothesis strategies)."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import strategies as st
+from numpy.typing import NDArray
+
+from inbetweener import Drawing
+
+FloatArray = NDArray[np.float64]
+
+
+def point_to_polyline(points: FloatArray, poly: FloatArray) -> FloatArray:
+    """Distance of each point to the polyline ``poly`` (chunked to keep memory small)."""
+    a, b = poly[:-1], poly[1:]
+    if len(a) == 0:
+        return np.asarray(np.hypot(*(points - poly[0]).T), dtype=np.float64)
+    ab = b - a
+    l2 = np.einsum("ij,ij->i", ab, ab)
+    out = np.empty(len(points))
+    for lo in range(0, len(points), 512):
+        p = points[lo : lo + 512, None, :]
+        u = np.clip(np.einsum("pij,ij->pi", p - a, ab) / np.where(l2 > 0, l2, 1.0), 0.0, 1.0)
+        c = a + u[..., None] * ab
+        out[lo : lo + 512] = np.sqrt(((p - c) ** 2).sum(axis=2)).min(axis=1)
+    return out
+
+
+def hausdorff(a: FloatArray, b: FloatArray) -> float:
+    return float(max(point_to_polyline(a, b).max(), point_to_polyline(b, a).max()))
+
+
+coords = st.floats(min_value=-100.0, max_value=100.0, allow_nan=False, allow_infinity=False)
+
+
+@st.composite
+def drawings(draw: st.DrawFn, *, max_strokes: int = 3, max_points: int = 8) -> Drawing:
+    """Random valid drawings: 1-3 strokes of 2-8 points, smooth and corner inner points."""
+    rows: list[tuple[float, float, str]] = []
+    closed: list[int] = []
+    for s in range(draw(st.integers(1, max_strokes))):
+        n = draw(st.integers(2, max_points))
+        for i in range(n):
+            kind = (
+                "start"
+                if i == 0
+                else "end"
+                if i == n - 1
+                else draw(st.sampled_from(["smooth", "smooth", "smooth", "corner"]))
+            )
+            rows.append((draw(coords), draw(coords), kind))
+        if n >= 3 and draw(st.booleans()):
+            closed.append(s)
+    return Drawing.from_rows(rows, closed=closed)

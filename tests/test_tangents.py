@@ -1,0 +1,145 @@
+"""Tangents by parabolic approximation (SPEC section 2)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from inbetweener import Drawing, closing_controls, tangent_controls
+
+from catalogue import CATALOGUE
+from helpers import drawings
+
+
+def circle_rows(n: int, step_deg: float = 45.0) -> list[tuple[float, float, str]]:
+    rows = []
+    for i in range(n):
+        a = math.radians(step_deg * i)
+        kind = "start" if i == 0 else "end" if i == n - 1 else "smooth"
+        rows.append((math.cos(a), math.sin(a), kind))
+    return rows
+
+
+def test_check_value_eight_points_on_the_unit_circle() -> None:
+    q = tangent_controls(Drawing.from_rows(circle_rows(8)))
+    r = np.hypot(q[:, 0], q[:, 1])
+    assert r[0] == pytest.approx(1.0607, abs=1e-4)
+    assert r[-1] == pytest.approx(1.0607, abs=1e-4)
+    np.testing.assert_allclose(r[1:-1], 1.0592, atol=1e-4)
+    # The exact circle tangents would meet at 1/cos(22.5°) = 1.0824: the paper's method sits inside.
+    assert np.all(r < 1.0824)
+    # Each interior Q lies on the bisector of its segment, by symmetry.
+    mid_angles = np.radians(45.0 * np.arange(1, 6) + 22.5)
+    turn = np.angle(np.exp(1j * (np.arctan2(q[1:-1, 1], q[1:-1, 0]) - mid_angles)))
+    np.testing.assert_allclose(turn, 0.0, atol=1e-12)
+
+
+def test_one_parabola_gives_its_own_intersection() -> None:
+    """A three-point stroke: each segment has only one usable parabola (the shared one)."""
+    d = Drawing.from_rows([(-1, 1, "start"), (0, 0, "smooth"), (1, 1, "end")])
+    q = tangent_controls(d)
+    # Parabola v = a u (u - 1) through (-1,1),(0,0),(1,1) is y = x²: tangents at -1 and 0
+    # meet at x = -1/2, y = 0; at 0 and 1 they meet at (1/2, 0).
+    np.testing.assert_allclose(q, [[-0.5, 0.0], [0.5, 0.0]], atol=1e-12)
+
+
+def test_two_point_run_is_straight() -> None:
+    q = tangent_controls(Drawing.from_rows([(0, 0, "start"), (4, 2, "end")]))
+    np.testing.assert_array_equal(q, [[2.0, 1.0]])
+
+
+def test_corners_cut_the_runs() -> None:
+    pts = [(0, 0, "start"), (1, 1, "smooth"), (2, 1, "corner"), (3, 0, "smooth"), (4, 1, "end")]
+    d = Drawing.from_rows(pts)
+    smooth_version = Drawing.from_rows(
+        [(x, y, "smooth" if k == "corner" else k) for x, y, k in pts]
+    )
+    q_corner, q_smooth = tangent_controls(d), tangent_controls(smooth_version)
+    # The segment 1 -> 2 uses only the parabola centred on point 1 when point 2 is a corner.
+    lone = Drawing.from_rows([(0, 0, "start"), (1, 1, "smooth"), (2, 1, "end")])
+    np.testing.assert_allclose(q_corner[1], tangent_controls(lone)[1])
+    assert not np.allclose(q_corner[1], q_smooth[1])
+
+
+def test_straight_between_two_corners() -> None:
+    d = Drawing.from_rows([(0, 0, "start"), (1, 3, "corner"), (4, 3, "corner"), (5, 0, "end")])
+    q = tangent_controls(d)
+    np.testing.assert_allclose(q, [[0.5, 1.5], [2.5, 3.0], [4.5, 1.5]])
+
+
+def test_pen_up_gaps_are_nan_and_only_there() -> None:
+    d = CATALOGUE["mixed_strokes"]
+    q = tangent_controls(d)
+    gaps = d.codes[:-1] == 3
+    assert np.isnan(q[gaps]).all()
+    assert np.isfinite(q[~gaps]).all()
+
+
+def test_closed_stroke_wraps_around() -> None:
+    d = Drawing.from_rows(circle_rows(8), closed=[0])
+    r = np.hypot(*tangent_controls(d).T)
+    # Every segment of a closed regular octagon (the closing one too) is interior.
+    np.testing.assert_allclose(r, 1.0592, atol=1e-4)
+    closing = closing_controls(d)
+    assert closing.shape == (1, 2)
+    assert np.hypot(*closing[0]) == pytest.approx(1.0592, abs=1e-4)
+    assert np.isnan(closing_controls(Drawing.from_rows(circle_rows(8)))).all()
+
+
+@pytest.mark.parametrize("name", sorted(CATALOGUE))
+def test_degenerate_catalogue_gives_no_nan_or_error(name: str) -> None:
+    d = CATALOGUE[name]
+    q = tangent_controls(d)
+    assert q.shape == (len(d) - 1, 2)
+    gaps = d.codes[:-1] == 3
+    assert np.isfinite(q[~gaps]).all(), name
+    closing = closing_controls(d)
+    assert np.isfinite(closing[np.array(d.closed)]).all()
+
+
+@pytest.mark.parametrize(
+    "name", ["collinear", "collinear_backtrack", "hairpin", "projects_onto_chord_end"]
+)
+def test_degenerate_parabolas_fall_back_to_straight_or_the_other(name: str) -> None:
+    d = CATALOGUE[name]
+    q = tangent_controls(d)
+    p = d.points
+    scale = np.abs(p).max() + 1
+    # The control never flies off to infinity: it stays near its segment.
+    assert np.all(np.hypot(*(q - 0.5 * (p[:-1] + p[1:])).T) < 10 * scale)
+
+
+def test_collinear_points_give_controls_on_the_line() -> None:
+    q = tangent_controls(CATALOGUE["collinear"])
+    np.testing.assert_allclose(q[:, 1], 0.0, atol=1e-15)
+    np.testing.assert_allclose(q[:, 0], [0.5, 1.5, 2.5, 3.5])
+
+
+def test_repeated_point_segment_has_its_point_as_control() -> None:
+    d = CATALOGUE["repeated_points"]
+    q = tangent_controls(d)
+    np.testing.assert_array_equal(q[1], [1.0, 1.0])
+    np.testing.assert_array_equal(q[3], [2.0, 0.0])
+
+
+angles = st.floats(min_value=-math.pi, max_value=math.pi)
+scales = st.floats(min_value=1e-3, max_value=1e3)
+shifts = st.floats(min_value=-1e3, max_value=1e3)
+
+
+@given(drawings(), angles, scales, shifts, shifts)
+def test_tangents_commute_with_similarities(
+    d: Drawing, angle: float, k: float, dx: float, dy: float
+) -> None:
+    rot = k * np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+    moved = Drawing.from_arrays(d.points @ rot.T + [dx, dy], d.kinds, closed=d.closed)
+    q, q_moved = tangent_controls(d), tangent_controls(moved)
+    ok = np.isfinite(q).all(axis=1)
+    expected = q[ok] @ rot.T + [dx, dy]
+    # Round-off grows with the size of the picture and of the controls themselves.
+    scale = (np.abs(d.points).max() + np.abs(q[ok]).max() + 1) * k + abs(dx) + abs(dy)
+    assert np.all(np.hypot(*(q_moved[ok] - expected).T) <= 1e-7 * scale)
