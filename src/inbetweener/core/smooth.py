@@ -205,21 +205,19 @@ def smooth_segments(
 
     rate = np.sqrt(_SAFETY * bound / (8.0 * chord_tol))
     rate[straight] = 0.0
-    t, seg_counts = _equidistribute(warp_t, warp_phi, choice, t_end, rate, seg.last_in_stroke)
-
-    def per_sample(values: ComplexArray) -> FloatArray:
-        return np.repeat(_as_xy(values), seg_counts, axis=0)
-
-    samples = per_sample(base)
+    t, seg_of, seg_counts = _equidistribute(
+        warp_t, warp_phi, choice, t_end, rate, seg.last_in_stroke
+    )
+    samples = base.take(seg_of)
     for w, off in zip(weights(t), offsets, strict=True):
-        samples += w[:, None] * per_sample(off)
+        samples += w * off.take(seg_of)
     seg_start = np.cumsum(seg_counts) - seg_counts
     # Land exactly on every point: each segment's first sample is P1, a stroke's last is P2.
-    samples[seg_start] = _as_xy(p1)
+    samples[seg_start] = p1
     ends = np.flatnonzero(seg.last_in_stroke)
-    samples[seg_start[ends] + seg_counts[ends] - 1] = _as_xy(p2[ends])
+    samples[seg_start[ends] + seg_counts[ends] - 1] = p2[ends]
     first_seg = np.flatnonzero(np.concatenate([[True], seg.last_in_stroke[:-1]]))
-    return samples, seg_start[first_seg]
+    return _as_xy(samples), seg_start[first_seg]
 
 
 def _as_xy(values: ComplexArray) -> FloatArray:
@@ -233,7 +231,7 @@ def _equidistribute(
     t_end: FloatArray,
     rate: FloatArray,
     last_in_stroke: NDArray[np.bool_],
-) -> tuple[FloatArray, IntArray]:
+) -> tuple[FloatArray, IntArray, IntArray]:
     """Parameters at which to sample every segment so that no chord strays from its curve.
 
     A step h is safe where h²/8 · |curvature bound| ≤ tol, i.e. at a density of
@@ -243,7 +241,8 @@ def _equidistribute(
     ``warp_t`` and the rows of ``warp_phi``. A segment needs N = ceil(rate·φ(t_end)) steps,
     spread evenly in φ, so every step is at most the safe one: dense where the curve bends,
     sparse where it is straight. Returns the parameters, segment by segment (each from its P1
-    at t = 0, plus one for P2 at a stroke's end), and the number of samples of each segment.
+    at t = 0, plus one for P2 at a stroke's end), the segment of each sample, and the number
+    of samples of each segment.
     """
     # Lay the warps end to end in one increasing table, each shifted past the one before.
     shift = np.concatenate([[0.0], np.cumsum(warp_phi[:-1, -1] + 1.0)])
@@ -257,11 +256,13 @@ def _equidistribute(
     n_steps = np.maximum(np.ceil(rate * phi_end), 1.0)
     seg_counts = n_steps.astype(np.int64) + last_in_stroke
     seg_start = np.cumsum(seg_counts) - seg_counts
-    j = np.arange(int(seg_counts.sum())) - np.repeat(seg_start, seg_counts)
-    phi = j * np.repeat(phi_end / n_steps, seg_counts)
+    seg_of = np.repeat(np.arange(len(seg_counts)), seg_counts)
+    phi = np.arange(int(seg_counts.sum()), dtype=np.float64)
+    phi -= seg_start.take(seg_of)
+    phi *= (phi_end / n_steps).take(seg_of)
     if len(warp_phi) > 1:
-        phi += np.repeat(shift[choice], seg_counts)
-    return np.interp(phi, table_phi, table_t), seg_counts
+        phi += shift[choice].take(seg_of)
+    return np.interp(phi, table_phi, table_t), seg_of, seg_counts
 
 
 def smooth(

@@ -33,7 +33,12 @@ def as_complex(points: FloatArray) -> ComplexArray:
 
 
 def _parabolas(
-    z_l: ComplexArray, z_m: ComplexArray, z_r: ComplexArray, usable: BoolArray
+    z_l: ComplexArray,
+    z_m: ComplexArray,
+    z_r: ComplexArray,
+    usable: BoolArray,
+    *,
+    out: tuple[ComplexArray, ComplexArray, BoolArray] | None = None,
 ) -> tuple[ComplexArray, ComplexArray, BoolArray]:
     """The parabola through L, M, R (axis perpendicular to LR) for each middle point M.
 
@@ -42,40 +47,60 @@ def _parabolas(
     w = (M − L)/(R − L) = s + ih and the parabola is v = a·u·(u − 1), a = h/(s(s − 1)).
     Its tangents at u1 and u2 meet at u = (u1 + u2)/2, v = a(u1·u2 − (u1 + u2)/2); hence
 
-    - tangents at L and M (``q_in``, for L -> M):  s/2 + i·h/(2(1 − s)),
-    - tangents at M and R (``q_out``, for M -> R): (s + 1)/2 + i·h/(2s).
+    - tangents at L and M (for L -> M):  u + iv = s/2 + i·h/(2(1 − s)),
+    - tangents at M and R (for M -> R):  u + iv = (s + 1)/2 + i·h/(2s).
 
-    ``ok`` is False where the parabola may not be used or is degenerate (L = R, or M
-    projecting onto or beyond a chord end, which puts the tangent intersection at infinity).
+    Since M = L + (R − L)(s + ih), these points are the segments' midpoints plus
+    k·ρ and k/ρ, with k = i·h·(R − L)/2 and ρ = s/(1 − s). The two offsets are returned
+    (``off_in`` for L -> M, ``off_out`` for M -> R), with ``ok`` False where the parabola may
+    not be used or is degenerate (L = R, or M projecting onto or beyond a chord end, which
+    puts a tangent intersection at infinity). Results go into ``out`` when given.
     """
+    if out is None:
+        n = len(z_m)
+        out = (np.empty(n, np.complex128), np.empty(n, np.complex128), np.empty(n, bool))
+    off_in, off_out, ok = out
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        d = z_r - z_l
-        w = (z_m - z_l) / d
+        chord = z_r - z_l
+        w = (z_m - z_l) / chord
         s, h = w.real, w.imag
-        q_in = z_l + d * (0.5 * s + 1j * (h / (2.0 * (1.0 - s))))
-        q_out = z_l + d * (0.5 * (s + 1.0) + 1j * (h / (2.0 * s)))
-        ok = usable & (s > _EDGE) & (s < 1.0 - _EDGE)
-        ok &= np.isfinite(q_in) & np.isfinite(q_out)
-    return q_in, q_out, ok
+        rho = s / (1.0 - s)
+        k = chord * (0.5j * h)
+        np.multiply(k, rho, out=off_in)
+        np.divide(k, rho, out=off_out)
+        np.logical_and(usable, s > _EDGE, out=ok)
+        ok &= s < 1.0 - _EDGE
+        ok &= np.isfinite(off_in)
+        ok &= np.isfinite(off_out)
+    return off_in, off_out, ok
 
 
 def _combine(
     z_a: ComplexArray,
     z_b: ComplexArray,
-    q_back: ComplexArray,
+    off_back: ComplexArray,
     ok_back: BoolArray,
-    q_fwd: ComplexArray,
+    off_fwd: ComplexArray,
     ok_fwd: BoolArray,
 ) -> ComplexArray:
-    """Q_i: the mean of the two parabolas' points, the one usable point, or the midpoint."""
+    """Q_i: the mean of the two parabolas' points, the one usable point, or the midpoint.
+
+    The parabolas' points are given as offsets from the segment's midpoint. A zero-length
+    segment (a repeated point) is a point; its control is that point.
+    """
     with np.errstate(invalid="ignore", over="ignore"):
-        q = 0.5 * (q_back + q_fwd)
-        np.copyto(q, q_back, where=ok_back & ~ok_fwd)
-        np.copyto(q, q_fwd, where=ok_fwd & ~ok_back)
-        neither = ~(ok_back | ok_fwd)
-        np.copyto(q, 0.5 * (z_a + z_b), where=neither)
-    # A zero-length segment (a repeated point) is a point; its control is that point.
-    np.copyto(q, z_a, where=z_a == z_b)
+        q = off_back + off_fwd
+        q *= 0.5
+        q += 0.5 * (z_a + z_b)
+    # Most segments have both parabolas; mend the others one by one.
+    odd = np.flatnonzero(~(ok_back & ok_fwd) | (z_a == z_b))
+    if len(odd):
+        ob, of = ok_back[odd], ok_fwd[odd]
+        za, zb = z_a[odd], z_b[odd]
+        mid = 0.5 * (za + zb)
+        fix = np.where(ob & of, q[odd], np.where(ob, mid + off_back[odd], mid))
+        fix = np.where(of & ~ob, mid + off_fwd[odd], fix)
+        q[odd] = np.where(za == zb, za, fix)
     return q
 
 
@@ -100,7 +125,7 @@ class Segments:
 
 
 def _point_parabolas(drawing: Drawing) -> tuple[ComplexArray, ComplexArray, BoolArray]:
-    """q_in, q_out and ok of the parabola centred on each point (n entries each).
+    """off_in, off_out and ok of the parabola centred on each point (n entries each).
 
     A parabola is used only where its middle point is a smooth joint: a ``smooth`` point, or
     the ``start``/``end`` of a closed stroke, whose neighbours wrap around the loop.
@@ -108,23 +133,24 @@ def _point_parabolas(drawing: Drawing) -> tuple[ComplexArray, ComplexArray, Bool
     z = as_complex(drawing.points)
     codes = drawing.codes
     n = len(z)
-    q_in = np.zeros(n, dtype=np.complex128)
-    q_out = np.zeros(n, dtype=np.complex128)
-    ok = np.zeros(n, dtype=bool)
+    off_in = np.empty(n, dtype=np.complex128)
+    off_out = np.empty(n, dtype=np.complex128)
+    ok = np.empty(n, dtype=bool)
+    off_in[[0, -1]] = off_out[[0, -1]] = 0.0
+    ok[[0, -1]] = False
     if n >= 3:
-        q_in[1:-1], q_out[1:-1], ok[1:-1] = _parabolas(
-            z[:-2], z[1:-1], z[2:], codes[1:-1] == SMOOTH
-        )
+        inner = (off_in[1:-1], off_out[1:-1], ok[1:-1])
+        _parabolas(z[:-2], z[1:-1], z[2:], codes[1:-1] == SMOOTH, out=inner)
     if any(drawing.closed):
         bounds = drawing.stroke_bounds[np.array(drawing.closed)]
         first, last = bounds[:, 0], bounds[:, 1]
         mids = np.concatenate([first, last])
         left = np.concatenate([last, last - 1])
         right = np.concatenate([first + 1, first])
-        q_in[mids], q_out[mids], ok[mids] = _parabolas(
+        off_in[mids], off_out[mids], ok[mids] = _parabolas(
             z[left], z[mids], z[right], np.ones(len(mids), dtype=bool)
         )
-    return q_in, q_out, ok
+    return off_in, off_out, ok
 
 
 def tangent_controls(drawing: Drawing) -> FloatArray:
@@ -137,8 +163,8 @@ def tangent_controls(drawing: Drawing) -> FloatArray:
     a straight line. The closing segments of closed strokes are in :func:`closing_controls`.
     """
     z = as_complex(drawing.points)
-    q_in, q_out, ok = _point_parabolas(drawing)
-    q = _combine(z[:-1], z[1:], q_out[:-1], ok[:-1], q_in[1:], ok[1:])
+    off_in, off_out, ok = _point_parabolas(drawing)
+    q = _combine(z[:-1], z[1:], off_out[:-1], ok[:-1], off_in[1:], ok[1:])
     q[drawing.codes[:-1] == END] = complex(np.nan, np.nan)
     return q.view(np.float64).reshape(-1, 2)
 
@@ -149,9 +175,11 @@ def closing_controls(drawing: Drawing) -> FloatArray:
     strokes = np.flatnonzero(drawing.closed)
     if len(strokes):
         z = as_complex(drawing.points)
-        q_in, q_out, ok = _point_parabolas(drawing)
+        off_in, off_out, ok = _point_parabolas(drawing)
         first, last = drawing.stroke_bounds[strokes, 0], drawing.stroke_bounds[strokes, 1]
-        out[strokes] = _combine(z[last], z[first], q_out[last], ok[last], q_in[first], ok[first])
+        out[strokes] = _combine(
+            z[last], z[first], off_out[last], ok[last], off_in[first], ok[first]
+        )
     return out.view(np.float64).reshape(-1, 2)
 
 
@@ -159,7 +187,7 @@ def drawn_segments(drawing: Drawing) -> Segments:
     """Every drawn segment with its control Q, in drawing order (SPEC sections 2-3)."""
     z = as_complex(drawing.points)
     codes = drawing.codes
-    q_in, q_out, ok = _point_parabolas(drawing)
+    off_in, off_out, ok = _point_parabolas(drawing)
     a = np.flatnonzero(codes[:-1] != END)
     closed = np.flatnonzero(drawing.closed)
     last_in_stroke = codes[a + 1] == END
@@ -174,7 +202,7 @@ def drawn_segments(drawing: Drawing) -> Segments:
         b[at + np.arange(len(at))] = first
     else:
         b = a + 1
-    # The neighbours along the loop: the point before a is the one whose q_out serves a -> b.
+    # The neighbours along the loop (used by the cubic generators).
     n = len(z)
     before = np.arange(-1, n - 1)
     after = np.arange(1, n + 1)
@@ -184,7 +212,7 @@ def drawn_segments(drawing: Drawing) -> Segments:
         after[last] = first
         joint[first] = joint[last] = True
     z_a, z_b = z[a], z[b]
-    q = _combine(z_a, z_b, q_out[a], ok[a], q_in[b], ok[b])
+    q = _combine(z_a, z_b, off_out[a], ok[a], off_in[b], ok[b])
     return Segments(
         p1=z_a,
         q=q,

@@ -1,0 +1,46 @@
+"""Shared benchmark helpers: one core, best-of-N timing, and a plain report."""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from inbetweener import Drawing
+
+
+def best_time(fn: Callable[[], object], *, repeat: int = 7, min_time: float = 0.0) -> float:
+    """The best wall time of ``repeat`` runs (the least disturbed by a shared machine)."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return max(best, min_time)
+
+
+def wiggly_drawing(n: int, *, seed: int = 1, stroke_len: int = 1000) -> Drawing:
+    """n points of a hand-like scribble (spacing 4 units), strokes of ``stroke_len`` points
+    with about 2% corners: the kind of input a tablet gives."""
+    rng = np.random.default_rng(seed)
+    angle = np.cumsum(rng.normal(0.0, 0.35, n))
+    pts = np.cumsum(np.c_[np.cos(angle), np.sin(angle)] * 4.0, axis=0)
+    codes = np.ones(n, dtype=np.int8)
+    codes[rng.integers(0, n, n // 50)] = 2
+    codes[0::stroke_len] = 0
+    codes[stroke_len - 1 :: stroke_len] = 3
+    codes[-1] = 3
+    return Drawing.from_arrays(pts, codes)
+
+
+def report(title: str, rows: list[tuple[str, float, str]]) -> None:
+    print(f"\n## {title}")
+    width = max(len(name) for name, _, _ in rows)
+    for name, value, unit in rows:
+        print(f"  {name:<{width}}  {value:>14,.3f}  {unit}")
