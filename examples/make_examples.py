@@ -1,0 +1,262 @@
+"""Writes the bundled example scenes (run: python examples/make_examples.py).
+
+The scenes are plain JSON files in this folder; this script is how their points were
+laid out (a drawing tablet would give the same kind of data). Coordinates are pixels,
+y pointing down.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+HERE = Path(__file__).parent
+Row = list[Any]
+
+
+def ring(cx: float, cy: float, rx: float, ry: float, n: int, *, start: float = -90.0) -> list[Row]:
+    """A closed stroke of n points on an ellipse, starting at angle ``start`` (degrees)."""
+    rows: list[Row] = []
+    for i in range(n):
+        a = math.radians(start + 360.0 * i / n)
+        kind = "start" if i == 0 else "end" if i == n - 1 else "smooth"
+        rows.append([round(cx + rx * math.cos(a), 2), round(cy + ry * math.sin(a), 2), kind])
+    return rows
+
+
+def stroke(points: list[tuple[float, float]], kinds: str = "") -> list[Row]:
+    """An open stroke; ``kinds`` gives c for corner at inner points (s for smooth)."""
+    rows: list[Row] = []
+    for i, (x, y) in enumerate(points):
+        if i == 0:
+            kind = "start"
+        elif i == len(points) - 1:
+            kind = "end"
+        else:
+            kind = "corner" if i - 1 < len(kinds) and kinds[i - 1] == "c" else "smooth"
+        rows.append([round(x, 2), round(y, 2), kind])
+    return rows
+
+
+def arm(shoulder: tuple[float, float], upper: float, fore: float) -> list[Row]:
+    """A bent arm (5 points) ending at the wrist, then a mitten hand (6 points, closed)."""
+    sx, sy = shoulder
+    a1, a2 = math.radians(upper), math.radians(fore)
+    ex, ey = sx + 34 * math.cos(a1), sy + 34 * math.sin(a1)
+    wx, wy = ex + 30 * math.cos(a2), ey + 30 * math.sin(a2)
+    pts = [
+        (sx, sy),
+        (sx + 17 * math.cos(a1) - 2 * math.sin(a1), sy + 17 * math.sin(a1) + 2 * math.cos(a1)),
+        (ex, ey),
+        (ex + 15 * math.cos(a2), ey + 15 * math.sin(a2)),
+        (wx, wy),
+    ]
+    hx, hy = wx + 9 * math.cos(a2), wy + 9 * math.sin(a2)
+    return stroke(pts) + ring(hx, hy, 10, 10, 6, start=math.degrees(a2) + 180)
+
+
+def character(x0: float, pose: tuple[float, float]) -> tuple[list[Row], dict[str, str], dict]:
+    """Pip: head, eyes, mouth, body, legs, a still arm, and the waving arm last."""
+    rows: list[Row] = []
+    strokes: dict[str, str] = {}
+    marks: dict[str, int] = {}
+
+    def add(name: str, part: list[Row], style: str | None = None) -> None:
+        marks[name] = len(rows)
+        if style:
+            strokes[str(sum(1 for r in rows if r[2] == "start"))] = style
+        rows.extend(part)
+
+    add("head", ring(x0, 196, 52, 48, 12), "skin")
+    add("eye_l", ring(x0 - 18, 188, 6, 9, 6), "pupil")
+    add("eye_r", ring(x0 + 18, 188, 6, 9, 6), "pupil")
+    add("mouth", stroke([(x0 - 20, 214), (x0 - 8, 225), (x0 + 8, 225), (x0 + 20, 214)]))
+    body = [(x0, 246), (x0 + 24, 258), (x0 + 36, 296), (x0 + 30, 332), (x0, 342),
+            (x0 - 30, 332), (x0 - 36, 296), (x0 - 24, 258)]  # fmt: skip
+    add("body", [[round(x, 2), round(y, 2), "start" if i == 0 else
+                  "end" if i == len(body) - 1 else "smooth"] for i, (x, y) in enumerate(body)],
+        "shirt")
+    add("leg_l", stroke([(x0 - 14, 338), (x0 - 17, 370), (x0 - 19, 400), (x0 - 44, 402)], "sc"))
+    add("leg_r", stroke([(x0 + 14, 338), (x0 + 17, 370), (x0 + 19, 400), (x0 + 44, 402)], "sc"))
+    add("arm_l", stroke([(x0 - 30, 268), (x0 - 52, 296), (x0 - 60, 326)]))
+    add("arm_r", arm((x0 + 30, 268), *pose))
+    return rows, strokes, marks
+
+
+def closed_indices(rows: list[Row]) -> list[int]:
+    """Which strokes are loops: the rings (they have 6+ points and no corner)."""
+    out, s, first = [], -1, 0
+    for i, (_, _, kind) in enumerate(rows):
+        if kind == "start":
+            s, first = s + 1, i
+        if kind == "end":
+            n = i - first + 1
+            xs = rows[first][:2], rows[i][:2]
+            span = math.dist(*xs)
+            if n >= 6 and span < 40 and all(r[2] != "corner" for r in rows[first : i + 1]):
+                out.append(s)
+    return out
+
+
+def hop(a: tuple[float, float], b: tuple[float, float], height: float) -> list[Row]:
+    mx, my = (a[0] + b[0]) / 2, min(a[1], b[1]) - height
+    return stroke([a, (mx, my), b])
+
+
+def wave_scene() -> dict[str, Any]:
+    poses = {"down": (80.0, 95.0), "up_left": (-60.0, -120.0), "up_right": (-40.0, -60.0)}
+    xs = {"down": 150.0, "up_left": 310.0, "up_right": 470.0}
+    drawings: dict[str, Any] = {}
+    marks: dict[str, dict[str, int]] = {}
+    rows_of: dict[str, list[Row]] = {}
+    for name in ("down", "up_left", "up_right"):
+        rows, stroke_styles, mk = character(xs[name], poses[name])
+        rows_of[name], marks[name] = rows, mk
+        drawings[name] = {"points": rows, "closed": closed_indices(rows), "style": "ink",
+                          "stroke_styles": stroke_styles}
+    order = ["down", "up_left", "up_right"]
+    n = len(rows_of["down"])
+    top, foot = 0, marks["down"]["leg_l"] + 3
+    shoulder, wrist = marks["down"]["arm_r"], marks["down"]["arm_r"] + 4
+    paths: dict[str, Any] = {}
+    for t in range(2):
+        a, b = rows_of[order[t]], rows_of[order[t + 1]]
+        paths[f"head_{t}"] = {"points": hop(tuple(a[top][:2]), tuple(b[top][:2]), 60)}
+        paths[f"feet_{t}"] = {"points": hop(tuple(a[foot][:2]), tuple(b[foot][:2]), 60)}
+        # The arm's paths are drawn relative to the body, where it stands in the first key.
+        dx = b[top][0] - a[top][0]
+        sx, sy = a[shoulder][:2]
+        w0 = (a[wrist][0] - sx, a[wrist][1] - sy)
+        w1 = (b[wrist][0] - dx - sx, b[wrist][1] - sy)
+        r0, r1 = math.hypot(*w0), math.hypot(*w1)
+        t0, t1 = math.atan2(w0[1], w0[0]), math.atan2(w1[1], w1[0])
+        if t1 - t0 > math.pi:
+            t1 -= 2 * math.pi
+        arc = [(sx + (r0 + (r1 - r0) * k / 4) * math.cos(t0 + (t1 - t0) * k / 4),
+                sy + (r0 + (r1 - r0) * k / 4) * math.sin(t0 + (t1 - t0) * k / 4))
+               for k in range(5)]  # fmt: skip
+        paths[f"wrist_{t}"] = {"points": stroke(arc)}
+        paths[f"shoulder_{t}"] = {"points": stroke([(sx, sy), (sx, sy)])}
+    return {
+        "format": "inbetweener/scene",
+        "version": 1,
+        "canvas": {"width": 640, "height": 480, "fps": 12, "background": "#fdf6e3"},
+        "styles": {
+            "ink": {"width": 4, "color": "#2b2118"},
+            "skin": {"width": 4, "color": "#2b2118", "fill": "#ffe0bd"},
+            "shirt": {"width": 4, "color": "#2b2118", "fill": "#e4572e"},
+            "pupil": {"width": 2, "color": "#2b2118", "fill": "#2b2118"},
+        },
+        "drawings": drawings,
+        "paths": paths,
+        "shots": [
+            {"kind": "hold", "drawing": "down", "frames": 4},
+            {
+                "kind": "type1",
+                "keys": order,
+                "frames": 13,
+                "timing": {"ease": "in_out", "family": "sine"},
+                "parts": [
+                    {"first": 0, "last": n - 1, "tip": top, "base": foot,
+                     "tip_path": ["head_0", "head_1"], "base_path": ["feet_0", "feet_1"]},
+                    {"first": shoulder, "last": n - 1, "tip": wrist, "base": shoulder,
+                     "tip_path": ["wrist_0", "wrist_1"],
+                     "base_path": ["shoulder_0", "shoulder_1"], "parent": 0},
+                ],
+            },
+            {"kind": "hold", "drawing": "up_right", "frames": 6},
+        ],
+    }
+
+
+def bird(cx: float, cy: float) -> tuple[list[Row], dict[str, str]]:
+    body = stroke([(cx - 40, cy), (cx - 20, cy - 16), (cx + 12, cy - 18), (cx + 34, cy - 6),
+                   (cx + 30, cy + 8), (cx + 4, cy + 16), (cx - 26, cy + 10)])
+    body[-1][2] = "end"
+    wing = stroke([(cx - 10, cy - 10), (cx - 2, cy - 40), (cx + 16, cy - 52), (cx + 10, cy - 22)],
+                  "sc")
+    eye = ring(cx + 20, cy - 6, 3.5, 3.5, 6)
+    beak = stroke([(cx + 33, cy - 8), (cx + 50, cy - 2), (cx + 31, cy + 4)], "c")
+    tail = stroke([(cx - 38, cy - 2), (cx - 60, cy - 16), (cx - 54, cy + 2), (cx - 62, cy + 16),
+                   (cx - 36, cy + 6)], "ccc")
+    rows = body + wing + eye + beak + tail
+    return rows, {"0": "feathers", "2": "pupil", "3": "beak"}
+
+
+def glide_scene() -> dict[str, Any]:
+    rows, stroke_styles = bird(0.0, 0.0)
+
+    def curve(u: float) -> tuple[float, float]:
+        return (-60 + 760 * u, 260 - 130 * math.sin(2 * math.pi * u) * (1 - 0.3 * u))
+
+    # Arc-length samples of the flight curve: the bird keeps its size along the way.
+    fine = [curve(k / 4000) for k in range(4001)]
+    arc = [0.0]
+    for p, q in zip(fine[:-1], fine[1:], strict=True):
+        arc.append(arc[-1] + math.dist(p, q))
+
+    def at(s: float) -> tuple[float, float]:
+        s = min(max(s, 0.0), arc[-1])
+        k = min(range(len(arc) - 1), key=lambda i: abs(arc[i] - s))
+        return fine[k]
+
+    frames, length = 48, 60.0
+    total = arc[-1] - length
+    base = [at(total * j / (frames - 1)) for j in range(frames)]
+    tip = [at(total * j / (frames - 1) + length) for j in range(frames)]
+    return {
+        "format": "inbetweener/scene",
+        "version": 1,
+        "canvas": {"width": 640, "height": 480, "fps": 24, "background": "#e8f4fa"},
+        "styles": {
+            "ink": {"width": 3, "color": "#1d3557"},
+            "feathers": {"width": 3, "color": "#1d3557", "fill": "#a8dadc"},
+            "pupil": {"width": 1.5, "color": "#1d3557", "fill": "#1d3557"},
+            "beak": {"width": 3, "color": "#1d3557", "fill": "#f4a261"},
+        },
+        "drawings": {"bird": {"points": rows, "closed": [0, 2], "style": "ink",
+                              "stroke_styles": stroke_styles}},
+        "paths": {"tail": {"points": stroke(base)}, "beak": {"points": stroke(tip)}},
+        "shots": [{
+            "kind": "type2", "drawing": "bird", "frames": frames, "timing": "read_points",
+            "parts": [{"first": 0, "last": len(rows) - 1, "tip": [length / 2, 0.0],
+                       "base": [-length / 2, 0.0], "tip_path": "beak", "base_path": "tail"}],
+        }],  # fmt: skip
+    }
+
+
+def figure10_scene() -> dict[str, Any]:
+    """The paper's Figure 10: the same read points through each curve generator."""
+    base = [(0, 60), (40, 0), (90, 40), (120, 100), (170, 60)]
+    kinds = "ssc"
+    rows: list[Row] = []
+    styles = {}
+    names = ["analog", "quadratic", "cubic", "catmull_rom"]
+    colours = ["#d62828", "#1d70b8", "#2a9d55", "#7b2cbf"]
+    for k, name in enumerate(names):
+        ox, oy = 40 + (k % 2) * 300, 60 + (k // 2) * 200
+        rows += stroke([(ox + x * 1.4, oy + y * 1.2) for x, y in base], kinds)
+        styles[name] = {"width": 3, "color": colours[k], "curve": name, "marks": True}
+    return {
+        "format": "inbetweener/scene",
+        "version": 1,
+        "canvas": {"width": 640, "height": 480, "fps": 12, "background": "#ffffff"},
+        "styles": styles,
+        "drawings": {"figure10": {"points": rows, "style": "analog",
+                                  "stroke_styles": {str(k): n for k, n in enumerate(names)}}},
+        "shots": [{"kind": "hold", "drawing": "figure10", "frames": 12}],
+    }
+
+
+def main() -> None:
+    for name, scene in (("wave", wave_scene()), ("glide", glide_scene()),
+                        ("figure10", figure10_scene())):
+        path = HERE / f"{name}.json"
+        path.write_text(json.dumps(scene, indent=1) + "\n")
+        print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

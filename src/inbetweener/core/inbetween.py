@@ -1,0 +1,472 @@
+"""Inbetween frames: Type I (two keys) and Type II (one drawing) along paths (SPEC section 4).
+
+Everything is vectorised over all points and all frames at once: each frame is one complex
+affine map of each key, so the frames are one broadcast.
+
+Type I, frame j of m (λ_j = j/m):
+
+    A^s_ij = m^s_j (S_i − S_base) + q_j,  m^s_j = (P_j − q_j)/(S_tip − S_base)
+    A^e_ij = m^e_j (e_i − e_base) + q_j,  m^e_j = (P_j − q_j)/(e_tip − e_base)
+    A_ij   = (1 − λ_j) A^s_ij + λ_j A^e_ij
+
+(the OCR's "+ S_i" is "+ q_j"). Type II: A_ij = W^j (S'_i − S'_base) + Q'_j.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import Literal, overload
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .drawing import Drawing, DrawingError
+from .paths import MotionPath, path_positions
+from .similarity import to_complex
+from .timing import Timing
+
+__all__ = ["Frames", "Part", "first_difference", "inbetween", "type1", "type2"]
+
+ComplexArray = NDArray[np.complex128]
+FloatArray = NDArray[np.float64]
+PathLike = MotionPath | ArrayLike
+BlendMethod = Literal["similarity", "linear"]
+
+
+class Frames(Sequence[Drawing]):
+    """m+1 frames backed by one (m+1, n) complex array; indexing builds a Drawing."""
+
+    def __init__(self, template: Drawing, z: ComplexArray) -> None:
+        self._template = template
+        self._z = z
+
+    @property
+    def points(self) -> FloatArray:
+        """All frames' coordinates as an (m+1, n, 2) array."""
+        return np.stack([self._z.real, self._z.imag], axis=-1)
+
+    @property
+    def complex(self) -> ComplexArray:
+        return self._z
+
+    @property
+    def template(self) -> Drawing:
+        return self._template
+
+    def __len__(self) -> int:
+        return len(self._z)
+
+    @overload
+    def __getitem__(self, j: int) -> Drawing: ...
+    @overload
+    def __getitem__(self, j: slice) -> list[Drawing]: ...
+    def __getitem__(self, j: int | slice) -> Drawing | list[Drawing]:
+        if isinstance(j, slice):
+            return [self[k] for k in range(*j.indices(len(self)))]
+        zj = self._z[j]
+        return self._template.with_points(np.stack([zj.real, zj.imag], axis=-1))
+
+    def __iter__(self) -> Iterator[Drawing]:
+        for j in range(len(self)):
+            yield self[j]
+
+
+@dataclass(frozen=True)
+class Part:
+    """A range of point indices (``first`` … ``last``) moving with its own representative
+    points and paths (SPEC section 4, "several moving parts").
+
+    ``tip`` and ``base`` are point indices for Type I; for Type II they may also be (x, y)
+    coordinates, the two ends of a reference vector. ``parent`` is the index of an enclosing
+    part (beyond the paper): this part's paths are then drawn relative to the parent, in the
+    parent's position in the first key, and the parent's motion is composed on top.
+    """
+
+    first: int
+    last: int
+    tip: int | tuple[float, float]
+    base: int | tuple[float, float]
+    tip_path: PathLike
+    base_path: PathLike
+    timing: Timing | None = None
+    parent: int | None = None
+
+
+def first_difference(a: Drawing, b: Drawing) -> str | None:
+    """Why two drawings do not correspond point by point, or None if they do."""
+    if a.same_structure(b):
+        return None
+    sa, sb = a.strokes, b.strokes
+    for s in range(min(len(sa), len(sb))):
+        ra, rb = sa[s], sb[s]
+        if len(ra) != len(rb) or ra.start != rb.start:
+            return f"stroke {s} has {len(ra)} points in one and {len(rb)} in the other"
+        if not np.array_equal(a.codes[list(ra)], b.codes[list(rb)]):
+            i = next(i for i in ra if a.codes[i] != b.codes[i])
+            return f"stroke {s} differs in kind at point {i} ({a.kinds[i]} vs {b.kinds[i]})"
+        if a.closed[s] != b.closed[s]:
+            return f"stroke {s} is closed in one and open in the other"
+    return f"one has {len(sa)} strokes and the other {len(sb)}"
+
+
+def _require_correspondence(start: Drawing, end: Drawing) -> None:
+    why = first_difference(start, end)
+    if why is not None:
+        raise DrawingError(
+            f"the keys do not correspond point by point: the first has {len(start)} points, "
+            f"the second {len(end)}; {why}. Use inbetweener.align(a, b) to resample them."
+        )
+
+
+def _index(point: int, n: int, *, what: str) -> int:
+    if isinstance(point, (bool, np.bool_)) or not isinstance(point, (int, np.integer)):
+        raise DrawingError(f"{what}: expected a point index, got {point!r}")
+    if not 0 <= int(point) < n:
+        raise DrawingError(f"{what}: point {point} does not exist; the drawing has {n} points")
+    return int(point)
+
+
+def _ref_point(z: ComplexArray, point: int | tuple[float, float], *, what: str) -> complex:
+    if isinstance(point, (int, np.integer)) and not isinstance(point, bool):
+        return complex(z[_index(point, len(z), what=what)])
+    xy = np.asarray(point, dtype=np.float64)
+    if xy.shape != (2,) or not np.isfinite(xy).all():
+        raise DrawingError(f"{what}: expected a point index or finite (x, y), got {point!r}")
+    return complex(xy[0], xy[1])
+
+
+def _reference_vector(
+    tip: complex, base: complex, *, key: str, part: str, tip_name: object, base_name: object
+) -> complex:
+    ref = tip - base
+    if ref == 0:
+        raise DrawingError(
+            f"{part}: tip {tip_name} and base {base_name} coincide in {key} "
+            f"(both at ({tip.real:g}, {tip.imag:g})): the reference vector needs a length"
+        )
+    return ref
+
+
+def _path_pair(part: Part, frames: int | None, *, label: str) -> tuple[ComplexArray, ComplexArray]:
+    tips = path_positions(part.tip_path, frames, part.timing, name=f"{label}: tip_path")
+    bases = path_positions(part.base_path, len(tips), part.timing, name=f"{label}: base_path")
+    if len(tips) != len(bases):
+        raise DrawingError(
+            f"{label}: tip_path has {len(tips)} frames but base_path has {len(bases)}"
+        )
+    pz, qz = to_complex(tips), to_complex(bases)
+    same = np.flatnonzero(pz == qz)
+    if len(same):
+        j = int(same[0])
+        raise DrawingError(
+            f"{label}: frame {j}: the tip and base paths meet at ({pz[j].real:g}, {pz[j].imag:g}); "
+            "the reference vector would vanish"
+        )
+    return pz, qz
+
+
+def _blend_weights(m: int) -> FloatArray:
+    return np.arange(m + 1) / m
+
+
+def _type1_z(
+    s: ComplexArray,
+    e: ComplexArray,
+    ends_s: tuple[complex, complex],
+    ends_e: tuple[complex, complex],
+    pz: ComplexArray,
+    qz: ComplexArray,
+    *,
+    method: BlendMethod,
+    label: str,
+    names: tuple[str, str],
+) -> ComplexArray:
+    """Frames (m+1, len(s)) of one Type I part; ``ends_*`` are each key's (tip, base)."""
+    m = len(pz) - 1
+    lam = _blend_weights(m)
+    if method == "linear":
+        out = np.multiply.outer(1.0 - lam, s)
+        out += np.multiply.outer(lam, e)
+        return out
+    (tip_s, base_s), (tip_e, base_e) = ends_s, ends_e
+    ref_s = _reference_vector(
+        tip_s, base_s, key="the first key", part=label, tip_name=names[0], base_name=names[1]
+    )
+    ref_e = _reference_vector(
+        tip_e, base_e, key="the second key", part=label, tip_name=names[0], base_name=names[1]
+    )
+    v = pz - qz
+    # A_j = (1 − λ_j)·v_j/ref_s·(S − S_base) + λ_j·v_j/ref_e·(e − e_base) + q_j
+    out = np.multiply.outer((1.0 - lam) * v / ref_s, s - base_s)
+    out += np.multiply.outer(lam * v / ref_e, e - base_e)
+    out += qz[:, None]
+    return out
+
+
+def type1(
+    start: Drawing,
+    end: Drawing,
+    *,
+    tip: int,
+    base: int,
+    tip_path: PathLike,
+    base_path: PathLike,
+    frames: int | None = None,
+    timing: Timing | None = None,
+    method: BlendMethod = "similarity",
+) -> Frames:
+    """Type I inbetweens of two corresponding keys (SPEC section 4): m+1 frames.
+
+    ``tip_path`` and ``base_path`` give the positions P_j and q_j of the representative
+    points ``tip`` and ``base``: (m+1, 2) arrays, or MotionPaths timed by ``timing`` over
+    ``frames`` frames. ``method="linear"`` is the plain point-by-point blend, for comparison.
+    """
+    return inbetween(
+        start,
+        end,
+        parts=[
+            Part(
+                0,
+                len(start) - 1,
+                tip=tip,
+                base=base,
+                tip_path=tip_path,
+                base_path=base_path,
+                timing=timing,
+            )
+        ],
+        frames=frames,
+        method=method,
+    )
+
+
+def type2(
+    drawing: Drawing,
+    *,
+    tip: int | tuple[float, float],
+    base: int | tuple[float, float],
+    tip_path: PathLike,
+    base_path: PathLike,
+    frames: int | None = None,
+    timing: Timing | None = None,
+) -> Frames:
+    """Type II: one drawing carried along the paths, its shape kept exactly (SPEC section 4).
+
+    The reference vector runs from ``base`` to ``tip`` (point indices or coordinates); frame
+    j carries it onto q_j -> P_j.
+    """
+    return inbetween(
+        drawing,
+        None,
+        parts=[
+            Part(
+                0,
+                len(drawing) - 1,
+                tip=tip,
+                base=base,
+                tip_path=tip_path,
+                base_path=base_path,
+                timing=timing,
+            )
+        ],
+        frames=frames,
+    )
+
+
+def inbetween(
+    start: Drawing,
+    end: Drawing | None,
+    *,
+    parts: Sequence[Part],
+    frames: int | None = None,
+    method: BlendMethod = "similarity",
+) -> Frames:
+    """Frames of any number of moving parts: Type I with two keys, Type II with ``end=None``.
+
+    Points in no part blend linearly (Type I) or are held (Type II). Parts may share only a
+    representative point, which then must follow the same path in both, so the picture stays
+    connected. A part with a ``parent`` moves relative to that part (composed transforms).
+    """
+    n = len(start)
+    if end is not None:
+        _require_correspondence(start, end)
+    s = to_complex(start.points)
+    e = to_complex(end.points) if end is not None else s
+    for zz, which in ((s, "first key"), (e, "second key")):
+        if not np.isfinite(zz).all():  # pragma: no cover - Drawing forbids it already
+            raise DrawingError(f"{which}: coordinates must be finite")
+    paths = [_path_pair(p, frames, label=f"part {k}") for k, p in enumerate(parts)]
+    counts = {len(pz) for pz, _ in paths}
+    if frames is None and not counts:
+        raise DrawingError("without parts, give the number of frames")
+    m1 = frames if frames is not None else counts.pop()
+    if len(counts) > 1 or any(len(pz) != m1 for pz, _ in paths):
+        sizes = ", ".join(f"part {k}: {len(pz)}" for k, (pz, _) in enumerate(paths))
+        raise DrawingError(f"the parts' paths have different frame counts ({sizes})")
+    if m1 < 2:
+        raise DrawingError(f"an inbetween needs at least 2 frames, got {m1}")
+    m = m1 - 1
+    lam = _blend_weights(m)
+    owner = _check_parts(parts, n)
+    out = np.empty((m1, n), dtype=np.complex128)
+    free = np.flatnonzero(owner < 0)
+    if len(free):
+        if end is None:
+            out[:, free] = s[free]
+        else:
+            out[:, free] = np.multiply.outer(1.0 - lam, s[free]) + np.multiply.outer(lam, e[free])
+    for k in _parent_first_order(parts):
+        part = parts[k]
+        label = f"part {k}"
+        pz, qz = paths[k]
+        lo, hi = part.first, part.last + 1
+        if end is None:
+            base_z = _ref_point(s, part.base, what=f"{label}: base")
+            tip_z = _ref_point(s, part.tip, what=f"{label}: tip")
+            ref = _reference_vector(
+                tip_z, base_z, key="the drawing", part=label, tip_name=part.tip, base_name=part.base
+            )
+            local = np.multiply.outer((pz - qz) / ref, s[lo:hi] - base_z)
+            local += qz[:, None]
+        else:
+            tip_i = _index(part.tip, n, what=f"{label}: tip")  # type: ignore[arg-type]
+            base_i = _index(part.base, n, what=f"{label}: base")  # type: ignore[arg-type]
+            e_loc = e
+            if part.parent is not None:
+                # Pull the second key back into the parent's first-key frame.
+                e_loc = _parent_inverse_end(parts[part.parent], s, e, n)
+            local = _type1_z(
+                s[lo:hi],
+                e_loc[lo:hi],
+                (s[tip_i], s[base_i]),
+                (e_loc[tip_i], e_loc[base_i]),
+                pz,
+                qz,
+                method=method,
+                label=label,
+                names=(f"point {tip_i}", f"point {base_i}"),
+            )
+        if part.parent is not None:
+            local = _apply_parent(
+                parts[part.parent], paths[part.parent], s, local, n, label=f"part {part.parent}"
+            )
+        out[:, lo:hi] = local
+    return Frames(start, out)
+
+
+def _parent_first_order(parts: Sequence[Part]) -> list[int]:
+    order: list[int] = []
+    state: dict[int, int] = {}
+
+    def visit(k: int, chain: tuple[int, ...]) -> None:
+        if state.get(k) == 2:
+            return
+        if k in chain:
+            raise DrawingError(f"part {k}: parents form a cycle ({' -> '.join(map(str, chain))})")
+        parent = parts[k].parent
+        if parent is not None:
+            if not 0 <= parent < len(parts):
+                raise DrawingError(f"part {k}: parent {parent} does not exist")
+            visit(parent, (*chain, k))
+        state[k] = 2
+        order.append(k)
+
+    for k in range(len(parts)):
+        visit(k, ())
+    return order
+
+
+def _check_parts(parts: Sequence[Part], n: int) -> NDArray[np.int64]:
+    """Ranges inside the drawing; siblings overlap only at a shared representative point."""
+    owner = np.full(n, -1, dtype=np.int64)
+    for k, part in enumerate(parts):
+        label = f"part {k}"
+        first = _index(part.first, n, what=f"{label}: first")
+        last = _index(part.last, n, what=f"{label}: last")
+        if last < first:
+            raise DrawingError(f"{label}: last point {last} comes before first point {first}")
+        if part.parent is not None:
+            if not (isinstance(part.parent, int) and 0 <= part.parent < len(parts)):
+                raise DrawingError(f"{label}: parent {part.parent} does not exist")
+            parent = parts[part.parent]
+            if first < parent.first or last > parent.last:
+                raise DrawingError(
+                    f"{label}: points {first}-{last} are not inside its parent "
+                    f"(part {part.parent}: points {parent.first}-{parent.last})"
+                )
+            continue
+        clash = np.flatnonzero(owner[first : last + 1] >= 0) + first
+        for i in clash.tolist():
+            other = parts[int(owner[i])]
+            reps_here = {part.tip, part.base}
+            reps_other = {other.tip, other.base}
+            if i not in reps_here or i not in reps_other:
+                raise DrawingError(
+                    f"{label} and part {owner[i]} overlap at point {i}; parts may share only "
+                    "a point that is a representative point (tip or base) of both"
+                )
+            if not _same_path(_path_for(part, i), _path_for(other, i)):
+                raise DrawingError(
+                    f"point {i} is a representative point of part {owner[i]} and {label} "
+                    "but follows a different path in each; the picture would tear apart"
+                )
+        owner[first : last + 1] = k
+    return owner
+
+
+def _path_for(part: Part, i: int) -> PathLike:
+    return part.tip_path if part.tip == i else part.base_path
+
+
+def _same_path(a: PathLike, b: PathLike) -> bool:
+    if a is b:
+        return True
+    if isinstance(a, MotionPath) or isinstance(b, MotionPath):
+        return False
+    aa, bb = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    return aa.shape == bb.shape and bool(np.array_equal(aa, bb))
+
+
+def _parent_similarity(
+    parent: Part,
+    parent_paths: tuple[ComplexArray, ComplexArray],
+    s: ComplexArray,
+    n: int,
+    *,
+    label: str,
+) -> tuple[ComplexArray, complex]:
+    """Per-frame multiplier and origin of the parent's motion from its first-key position."""
+    pz, qz = parent_paths
+    tip_z = _ref_point(s, parent.tip, what=f"{label}: tip")
+    base_z = _ref_point(s, parent.base, what=f"{label}: base")
+    ref = _reference_vector(
+        tip_z, base_z, key="the first key", part=label, tip_name=parent.tip, base_name=parent.base
+    )
+    return (pz - qz) / ref, base_z
+
+
+def _apply_parent(
+    parent: Part,
+    parent_paths: tuple[ComplexArray, ComplexArray],
+    s: ComplexArray,
+    local: ComplexArray,
+    n: int,
+    *,
+    label: str,
+) -> ComplexArray:
+    mult, origin = _parent_similarity(parent, parent_paths, s, n, label=label)
+    _, qz = parent_paths
+    return mult[:, None] * (local - origin) + qz[:, None]
+
+
+def _parent_inverse_end(parent: Part, s: ComplexArray, e: ComplexArray, n: int) -> ComplexArray:
+    """The second key seen from the parent's first-key position (undo the parent's move)."""
+    tip_i = _index(parent.tip, n, what="parent: tip")  # type: ignore[arg-type]
+    base_i = _index(parent.base, n, what="parent: base")  # type: ignore[arg-type]
+    ref_s = s[tip_i] - s[base_i]
+    ref_e = e[tip_i] - e[base_i]
+    if ref_s == 0 or ref_e == 0:
+        raise DrawingError(f"parent part: tip {tip_i} and base {base_i} coincide in a key")
+    pulled: ComplexArray = (e - e[base_i]) * (ref_s / ref_e) + s[base_i]
+    return pulled

@@ -1,0 +1,442 @@
+"""Scene files: load, check every reference, and compute the frames (SPEC section 4).
+
+A scene holds the canvas, named styles, drawings and motion paths, and a list of shots
+(``hold``, ``type1`` with chained keys, ``type2``). :func:`load_scene` validates the file and
+reports the first problem with the file name and the JSON path, e.g.
+``scene.json: shots[2].parts[0].tip: point 57 does not exist; drawing 'wave_b' has 41 points``.
+Frames are computed per shot, once, and looked up by index; rendering a frame range is a
+pure function of the scene and the range.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from pydantic import ValidationError
+
+from ..core.drawing import Drawing, DrawingError
+from ..core.inbetween import Frames, Part, first_difference, inbetween
+from ..core.paths import MotionPath
+from ..core.smooth import Method
+from ..core.timing import Ease, Linear, ReadPoints, SpacingChart, Timing, TimingError
+from .drawing_json import parse_point_rows
+from .jsonio import FormatError, read_json, where
+from .scene_model import (
+    DrawingModel,
+    HoldShot,
+    PartModel,
+    SceneModel,
+    StyleModel,
+    Type1Shot,
+    Type2Shot,
+)
+
+__all__ = [
+    "Frame",
+    "Layer",
+    "Scene",
+    "Style",
+    "load_scene",
+    "parse_colour",
+    "scene_from_json",
+]
+
+RGBA = tuple[float, float, float, float]
+Loc = list[str | int]
+
+
+def parse_colour(text: str) -> RGBA:
+    """'#rgb', '#rrggbb' or '#rrggbbaa' as (r, g, b, a) in 0..1."""
+    h = text.lstrip("#")
+    if len(h) == 3:
+        h = "".join(c * 2 for c in h)
+    if len(h) == 6:
+        h += "ff"
+    r, g, b, a = (int(h[i : i + 2], 16) / 255.0 for i in range(0, 8, 2))
+    return (r, g, b, a)
+
+
+@dataclass(frozen=True)
+class Style:
+    """Ink for one stroke: width in pixels, colour, and a fill for closed strokes."""
+
+    width: float = 2.0
+    color: RGBA = (0.1, 0.1, 0.1, 1.0)
+    fill: RGBA | None = None
+    curve: Method = "analog"
+    marks: bool = False
+
+    @classmethod
+    def from_model(cls, model: StyleModel) -> Style:
+        fill = parse_colour(model.fill) if model.fill else None
+        return cls(
+            width=model.width,
+            color=parse_colour(model.color),
+            fill=fill,
+            curve=model.curve,
+            marks=model.marks,
+        )
+
+
+DEFAULT_STYLE = Style()
+
+
+@dataclass(frozen=True)
+class Layer:
+    """One drawing of a frame with a style per stroke."""
+
+    drawing: Drawing
+    styles: tuple[Style, ...]
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Frame ``index`` of a scene: its layers, and whether it is a key drawing."""
+
+    index: int
+    layers: tuple[Layer, ...]
+    is_key: bool = False
+
+
+@dataclass(frozen=True)
+class _ShotFrames:
+    """The frames of one transition of a shot, with what the sheets need to show it."""
+
+    frames: Frames
+    styles: tuple[Style, ...]
+    key_frames: frozenset[int]
+    paths: tuple[NDArray[np.float64], ...] = ()
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene, ready to give frames."""
+
+    model: SceneModel
+    source: str
+    drawings: dict[str, Drawing]
+    paths: dict[str, MotionPath]
+    styles: dict[str, Style]
+    _pieces: tuple[_ShotFrames, ...] = field(repr=False)
+
+    @property
+    def width(self) -> int:
+        return self.model.canvas.width
+
+    @property
+    def height(self) -> int:
+        return self.model.canvas.height
+
+    @property
+    def fps(self) -> float:
+        return self.model.canvas.fps
+
+    @property
+    def background(self) -> RGBA:
+        return parse_colour(self.model.canvas.background)
+
+    @cached_property
+    def _offsets(self) -> NDArray[np.int64]:
+        return np.concatenate([[0], np.cumsum([len(p.frames) for p in self._pieces])])
+
+    @property
+    def frame_count(self) -> int:
+        return int(self._offsets[-1])
+
+    def frame(self, index: int) -> Frame:
+        if not 0 <= index < self.frame_count:
+            raise IndexError(f"frame {index} does not exist; the scene has {self.frame_count}")
+        k = int(np.searchsorted(self._offsets, index, side="right") - 1)
+        piece, j = self._pieces[k], index - int(self._offsets[k])
+        return Frame(index, (Layer(piece.frames[j], piece.styles),), j in piece.key_frames)
+
+    def frames(self, indices: Sequence[int] | range | None = None) -> Iterator[Frame]:
+        for j in indices if indices is not None else range(self.frame_count):
+            yield self.frame(j)
+
+    def motion_paths(self) -> list[NDArray[np.float64]]:
+        """Every motion path's smoothed line (for onion-skin sheets)."""
+        return [line for p in self._pieces for line in p.paths]
+
+
+def load_scene(path: str | os.PathLike[str]) -> Scene:
+    """Read and validate a scene file; errors name the file and the JSON path."""
+    return scene_from_json(read_json(path), source=str(path), base=Path(path).parent)
+
+
+def _pydantic_message(source: str, exc: ValidationError) -> str:
+    err = exc.errors()[0]
+    loc: Loc = [p for p in err["loc"] if p not in ("hold", "type1", "type2")]
+    # Union members add their type names to the location; keep the user's path only.
+    loc = [p for p in loc if not (isinstance(p, str) and ("[" in p or p in _TYPE_WORDS))]
+    msg = err["msg"]
+    if err["type"] == "union_tag_invalid":
+        msg = f"unknown shot kind {err['input'].get('kind')!r}; expected hold, type1 or type2"
+    elif err["type"] == "union_tag_not_found":
+        msg = "a shot needs a 'kind': hold, type1 or type2"
+    elif err["type"] == "extra_forbidden":
+        msg = "unknown field"
+    elif err["type"] == "missing":
+        msg = "required field is missing"
+    return f"{source}: {where(loc)}: {msg}"
+
+
+_TYPE_WORDS = {"int", "str", "float", "list", "tuple", "dict", "literal", "function-after"}
+
+
+def scene_from_json(obj: Any, *, source: str = "<scene>", base: Path | None = None) -> Scene:
+    if isinstance(obj, dict):
+        version = obj.get("version", 1)
+        if version != 1:
+            raise FormatError(
+                f"{source}: version: this inbetweener reads scene version 1, "
+                f"the file is version {version!r}"
+            )
+    try:
+        model = SceneModel.model_validate(obj)
+    except ValidationError as exc:
+        raise FormatError(_pydantic_message(source, exc)) from None
+    return _Compiler(model, source).compile()
+
+
+class _Compiler:
+    def __init__(self, model: SceneModel, source: str) -> None:
+        self.model = model
+        self.source = source
+
+    def fail(self, loc: Loc, message: str) -> FormatError:
+        return FormatError(f"{self.source}: {where(loc)}: {message}")
+
+    def compile(self) -> Scene:
+        m = self.model
+        styles = {name: Style.from_model(s) for name, s in m.styles.items()}
+        self.styles = styles
+        drawings: dict[str, Drawing] = {}
+        for name, dm in m.drawings.items():
+            drawings[name] = parse_point_rows(
+                [list(r) for r in dm.points],
+                dm.closed,
+                source=self.source,
+                path=["drawings", name, "points"],
+            )
+            self._stroke_styles(name, dm, drawings[name])
+        paths: dict[str, MotionPath] = {}
+        for name, pm in m.paths.items():
+            d = parse_point_rows(
+                [list(r) for r in pm.points], [], source=self.source, path=["paths", name, "points"]
+            )
+            if len(d.strokes) != 1:
+                raise self.fail(
+                    ["paths", name, "points"],
+                    f"a motion path is one stroke; this one has {len(d.strokes)}",
+                )
+            paths[name] = MotionPath(d)
+        self.drawings, self.paths = drawings, paths
+        pieces: list[_ShotFrames] = []
+        for k, shot in enumerate(m.shots):
+            loc: Loc = ["shots", k]
+            if isinstance(shot, HoldShot):
+                pieces.append(self._hold(shot, loc))
+            elif isinstance(shot, Type1Shot):
+                pieces.extend(self._type1(shot, loc))
+            elif isinstance(shot, Type2Shot):
+                pieces.append(self._type2(shot, loc))
+        return Scene(m, self.source, drawings, paths, styles, tuple(pieces))
+
+    # -- references ---------------------------------------------------------------------
+    def _style(self, name: str | None, loc: Loc) -> Style:
+        if name is None:
+            return DEFAULT_STYLE
+        if name not in self.styles:
+            known = ", ".join(sorted(self.styles)) or "none defined"
+            raise self.fail(loc, f"style {name!r} does not exist (styles: {known})")
+        return self.styles[name]
+
+    def _stroke_styles(self, name: str, dm: DrawingModel, d: Drawing) -> tuple[Style, ...]:
+        loc: Loc = ["drawings", name]
+        default = self._style(dm.style, [*loc, "style"])
+        out = [default] * len(d.strokes)
+        for key, style_name in dm.stroke_styles.items():
+            here: Loc = [*loc, "stroke_styles", key]
+            if not key.isdigit() or int(key) >= len(d.strokes):
+                raise self.fail(
+                    here,
+                    f"stroke {key} does not exist; drawing {name!r} has {len(d.strokes)} strokes",
+                )
+            out[int(key)] = self._style(style_name, here)
+        return tuple(out)
+
+    def _drawing(self, name: str, loc: Loc) -> Drawing:
+        if name not in self.drawings:
+            known = ", ".join(sorted(self.drawings))
+            raise self.fail(loc, f"drawing {name!r} does not exist (drawings: {known})")
+        return self.drawings[name]
+
+    def _path(self, ref: str | list[str], transition: int, count: int, loc: Loc) -> MotionPath:
+        if isinstance(ref, list):
+            if len(ref) != count:
+                raise self.fail(loc, f"{len(ref)} paths given for {count} transitions")
+            name, loc = ref[transition], [*loc, transition]
+        else:
+            name = ref
+        if name not in self.paths:
+            known = ", ".join(sorted(self.paths)) or "none defined"
+            raise self.fail(loc, f"path {name!r} does not exist (paths: {known})")
+        return self.paths[name]
+
+    def _timing(self, spec: Any, loc: Loc) -> Timing:
+        if spec is None or spec == "linear":
+            return Linear()
+        if spec == "read_points":
+            return ReadPoints()
+        try:
+            if isinstance(spec, dict) and "spacing" in spec and len(spec) == 1:
+                return SpacingChart.of(spec["spacing"])
+            if isinstance(spec, dict) and "ease" in spec and set(spec) <= {"ease", "family"}:
+                return Ease(spec["ease"], spec.get("family", "sine"))
+        except (TimingError, TypeError, ValueError) as exc:
+            raise self.fail(loc, str(exc)) from None
+        raise self.fail(
+            loc,
+            'expected "linear", "read_points", {"ease": …, "family": …} or {"spacing": [0, …, 1]}',
+        )
+
+    def _point(self, value: Any, d: Drawing, dname: str, loc: Loc, *, coords_ok: bool) -> Any:
+        if isinstance(value, int) and not isinstance(value, bool):
+            if not 0 <= value < len(d):
+                raise self.fail(
+                    loc, f"point {value} does not exist; drawing {dname!r} has {len(d)} points"
+                )
+            return value
+        if coords_ok:
+            return (float(value[0]), float(value[1]))
+        raise self.fail(
+            loc, "expected a point index (Type I representative points are points of the keys)"
+        )
+
+    def _parts(
+        self,
+        parts: list[PartModel],
+        d: Drawing,
+        dname: str,
+        loc: Loc,
+        *,
+        transition: int,
+        count: int,
+        shot_timing: Any,
+        coords_ok: bool,
+    ) -> list[Part]:
+        out = []
+        for k, pm in enumerate(parts):
+            here: Loc = [*loc, "parts", k]
+            first = self._point(pm.first, d, dname, [*here, "first"], coords_ok=False)
+            last = self._point(pm.last, d, dname, [*here, "last"], coords_ok=False)
+            if last < first:
+                raise self.fail([*here, "last"], f"last point {last} comes before first {first}")
+            if pm.parent is not None and not 0 <= pm.parent < len(parts):
+                raise self.fail(
+                    [*here, "parent"],
+                    f"part {pm.parent} does not exist; the shot has {len(parts)} parts",
+                )
+            timing_loc: Loc = [*here, "timing"] if pm.timing is not None else [*loc, "timing"]
+            out.append(Part(
+                first, last,
+                tip=self._point(pm.tip, d, dname, [*here, "tip"], coords_ok=coords_ok),
+                base=self._point(pm.base, d, dname, [*here, "base"], coords_ok=coords_ok),
+                tip_path=self._path(pm.tip_path, transition, count, [*here, "tip_path"]),
+                base_path=self._path(pm.base_path, transition, count, [*here, "base_path"]),
+                timing=self._timing(pm.timing if pm.timing is not None else shot_timing,
+                                    timing_loc),
+                parent=pm.parent,
+            ))  # fmt: skip
+        return out
+
+    def _styles_of(self, name: str) -> tuple[Style, ...]:
+        return self._stroke_styles(name, self.model.drawings[name], self.drawings[name])
+
+    # -- shots --------------------------------------------------------------------------
+    def _hold(self, shot: HoldShot, loc: Loc) -> _ShotFrames:
+        d = self._drawing(shot.drawing, [*loc, "drawing"])
+        z = np.broadcast_to(d.points[:, 0] + 1j * d.points[:, 1], (shot.frames, len(d)))
+        return _ShotFrames(Frames(d, z), self._styles_of(shot.drawing), frozenset({0}))
+
+    def _type1(self, shot: Type1Shot, loc: Loc) -> list[_ShotFrames]:
+        keys = [self._drawing(n, [*loc, "keys", i]) for i, n in enumerate(shot.keys)]
+        count = len(keys) - 1
+        frames = shot.frames if isinstance(shot.frames, list) else [shot.frames] * count
+        if len(frames) != count:
+            raise self.fail(
+                [*loc, "frames"], f"{len(frames)} frame counts given for {count} transitions"
+            )
+        for i, f in enumerate(frames):
+            if f < 2:
+                raise self.fail(
+                    [*loc, "frames"] + ([i] if isinstance(shot.frames, list) else []),
+                    f"a transition needs at least 2 frames (both keys), got {f}",
+                )
+        pieces = []
+        for t in range(count):
+            a, b = keys[t], keys[t + 1]
+            why = first_difference(a, b)
+            if why is not None:
+                raise self.fail(
+                    [*loc, "keys", t + 1],
+                    f"key {shot.keys[t + 1]!r} ({len(b)} points) does not correspond "
+                    f"to key {shot.keys[t]!r} ({len(a)} points): {why}; "
+                    "align them first (inbetweener align)",
+                )
+            parts = self._parts(
+                shot.parts,
+                a,
+                shot.keys[t],
+                loc,
+                transition=t,
+                count=count,
+                shot_timing=shot.timing,
+                coords_ok=False,
+            )
+            try:
+                fr = inbetween(a, b, parts=parts, frames=frames[t], method=shot.method)
+            except (DrawingError, TimingError) as exc:
+                raise self.fail(loc, str(exc)) from None
+            if t > 0:  # the shared key is the previous transition's last frame
+                fr = Frames(fr.template, fr.complex[1:])
+            last = len(fr) - 1
+            pieces.append(_ShotFrames(
+                fr, self._styles_of(shot.keys[t]),
+                frozenset({last} if t > 0 else {0, last}),
+                tuple(p.line for part in parts for p in (part.tip_path, part.base_path)
+                      if isinstance(p, MotionPath)),
+            ))  # fmt: skip
+        return pieces
+
+    def _type2(self, shot: Type2Shot, loc: Loc) -> _ShotFrames:
+        d = self._drawing(shot.drawing, [*loc, "drawing"])
+        parts = self._parts(
+            shot.parts,
+            d,
+            shot.drawing,
+            loc,
+            transition=0,
+            count=1,
+            shot_timing=shot.timing,
+            coords_ok=True,
+        )
+        try:
+            fr = inbetween(d, None, parts=parts, frames=shot.frames)
+        except (DrawingError, TimingError) as exc:
+            raise self.fail(loc, str(exc)) from None
+        lines = tuple(
+            p.line
+            for part in parts
+            for p in (part.tip_path, part.base_path)
+            if isinstance(p, MotionPath)
+        )
+        return _ShotFrames(fr, self._styles_of(shot.drawing), frozenset({0}), lines)
