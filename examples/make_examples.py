@@ -7,6 +7,7 @@ y pointing down.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -41,7 +42,7 @@ def stroke(points: list[tuple[float, float]], kinds: str = "") -> list[Row]:
 
 
 def arm(shoulder: tuple[float, float], upper: float, fore: float) -> list[Row]:
-    """A bent arm (5 points) ending at the wrist, then a mitten hand (6 points, closed)."""
+    """A bent arm (5 points) ending at the wrist, then a round hand (8 points, closed)."""
     sx, sy = shoulder
     a1, a2 = math.radians(upper), math.radians(fore)
     ex, ey = sx + 34 * math.cos(a1), sy + 34 * math.sin(a1)
@@ -54,7 +55,7 @@ def arm(shoulder: tuple[float, float], upper: float, fore: float) -> list[Row]:
         (wx, wy),
     ]
     hx, hy = wx + 9 * math.cos(a2), wy + 9 * math.sin(a2)
-    return stroke(pts) + ring(hx, hy, 10, 10, 6, start=math.degrees(a2) + 180)
+    return stroke(pts) + ring(hx, hy, 10, 10, 8, start=math.degrees(a2) + 180)
 
 
 def character(x0: float, pose: tuple[float, float]) -> tuple[list[Row], dict[str, str], dict]:
@@ -70,14 +71,23 @@ def character(x0: float, pose: tuple[float, float]) -> tuple[list[Row], dict[str
         rows.extend(part)
 
     add("head", ring(x0, 196, 52, 48, 12), "skin")
-    add("eye_l", ring(x0 - 18, 188, 6, 9, 6), "pupil")
-    add("eye_r", ring(x0 + 18, 188, 6, 9, 6), "pupil")
+    add("eye_l", ring(x0 - 18, 188, 6, 9, 8), "pupil")
+    add("eye_r", ring(x0 + 18, 188, 6, 9, 8), "pupil")
     add("mouth", stroke([(x0 - 20, 214), (x0 - 8, 225), (x0 + 8, 225), (x0 + 20, 214)]))
     body = [(x0, 246), (x0 + 24, 258), (x0 + 36, 296), (x0 + 30, 332), (x0, 342),
             (x0 - 30, 332), (x0 - 36, 296), (x0 - 24, 258)]  # fmt: skip
-    add("body", [[round(x, 2), round(y, 2), "start" if i == 0 else
-                  "end" if i == len(body) - 1 else "smooth"] for i, (x, y) in enumerate(body)],
-        "shirt")
+    add(
+        "body",
+        [
+            [
+                round(x, 2),
+                round(y, 2),
+                "start" if i == 0 else "end" if i == len(body) - 1 else "smooth",
+            ]
+            for i, (x, y) in enumerate(body)
+        ],
+        "shirt",
+    )
     add("leg_l", stroke([(x0 - 14, 338), (x0 - 17, 370), (x0 - 19, 400), (x0 - 44, 402)], "sc"))
     add("leg_r", stroke([(x0 + 14, 338), (x0 + 17, 370), (x0 + 19, 400), (x0 + 44, 402)], "sc"))
     add("arm_l", stroke([(x0 - 30, 268), (x0 - 52, 296), (x0 - 60, 326)]))
@@ -106,7 +116,7 @@ def hop(a: tuple[float, float], b: tuple[float, float], height: float) -> list[R
 
 
 def wave_scene() -> dict[str, Any]:
-    poses = {"down": (80.0, 95.0), "up_left": (-60.0, -120.0), "up_right": (-40.0, -60.0)}
+    poses = {"down": (50.0, 78.0), "up_left": (-15.0, -95.0), "up_right": (-15.0, -50.0)}
     xs = {"down": 150.0, "up_left": 310.0, "up_right": 470.0}
     drawings: dict[str, Any] = {}
     marks: dict[str, dict[str, int]] = {}
@@ -114,8 +124,12 @@ def wave_scene() -> dict[str, Any]:
     for name in ("down", "up_left", "up_right"):
         rows, stroke_styles, mk = character(xs[name], poses[name])
         rows_of[name], marks[name] = rows, mk
-        drawings[name] = {"points": rows, "closed": closed_indices(rows), "style": "ink",
-                          "stroke_styles": stroke_styles}
+        drawings[name] = {
+            "points": rows,
+            "closed": closed_indices(rows),
+            "style": "ink",
+            "stroke_styles": stroke_styles,
+        }
     order = ["down", "up_left", "up_right"]
     n = len(rows_of["down"])
     top, foot = 0, marks["down"]["leg_l"] + 3
@@ -159,11 +173,23 @@ def wave_scene() -> dict[str, Any]:
                 "frames": 13,
                 "timing": {"ease": "in_out", "family": "sine"},
                 "parts": [
-                    {"first": 0, "last": n - 1, "tip": top, "base": foot,
-                     "tip_path": ["head_0", "head_1"], "base_path": ["feet_0", "feet_1"]},
-                    {"first": shoulder, "last": n - 1, "tip": wrist, "base": shoulder,
-                     "tip_path": ["wrist_0", "wrist_1"],
-                     "base_path": ["shoulder_0", "shoulder_1"], "parent": 0},
+                    {
+                        "first": 0,
+                        "last": n - 1,
+                        "tip": top,
+                        "base": foot,
+                        "tip_path": ["head_0", "head_1"],
+                        "base_path": ["feet_0", "feet_1"],
+                    },
+                    {
+                        "first": shoulder,
+                        "last": n - 1,
+                        "tip": wrist,
+                        "base": shoulder,
+                        "tip_path": ["wrist_0", "wrist_1"],
+                        "base_path": ["shoulder_0", "shoulder_1"],
+                        "parent": 0,
+                    },
                 ],
             },
             {"kind": "hold", "drawing": "up_right", "frames": 6},
@@ -172,17 +198,42 @@ def wave_scene() -> dict[str, Any]:
 
 
 def bird(cx: float, cy: float) -> tuple[list[Row], dict[str, str]]:
-    body = stroke([(cx - 40, cy), (cx - 20, cy - 16), (cx + 12, cy - 18), (cx + 34, cy - 6),
-                   (cx + 30, cy + 8), (cx + 4, cy + 16), (cx - 26, cy + 10)])
+    body = stroke(
+        [
+            (cx - 40, cy),
+            (cx - 20, cy - 16),
+            (cx + 12, cy - 18),
+            (cx + 34, cy - 6),
+            (cx + 30, cy + 8),
+            (cx + 4, cy + 16),
+            (cx - 26, cy + 10),
+        ]
+    )
     body[-1][2] = "end"
-    wing = stroke([(cx - 10, cy - 10), (cx - 2, cy - 40), (cx + 16, cy - 52), (cx + 10, cy - 22)],
-                  "sc")
-    eye = ring(cx + 20, cy - 6, 3.5, 3.5, 6)
-    beak = stroke([(cx + 33, cy - 8), (cx + 50, cy - 2), (cx + 31, cy + 4)], "c")
-    tail = stroke([(cx - 38, cy - 2), (cx - 60, cy - 16), (cx - 54, cy + 2), (cx - 62, cy + 16),
-                   (cx - 36, cy + 6)], "ccc")
+    wing = stroke(
+        [
+            (cx - 12, cy - 12),
+            (cx - 16, cy - 34),
+            (cx - 4, cy - 50),
+            (cx + 8, cy - 40),
+            (cx + 12, cy - 16),
+        ],
+        "csss",
+    )
+    eye = ring(cx + 20, cy - 6, 3.5, 3.5, 8)
+    beak = stroke([(cx + 33, cy - 9), (cx + 50, cy - 1), (cx + 31, cy + 5)], "c")
+    tail = stroke(
+        [
+            (cx - 38, cy - 2),
+            (cx - 58, cy - 14),
+            (cx - 52, cy + 1),
+            (cx - 58, cy + 14),
+            (cx - 36, cy + 6),
+        ],
+        "ccc",
+    )
     rows = body + wing + eye + beak + tail
-    return rows, {"0": "feathers", "2": "pupil", "3": "beak"}
+    return rows, {"0": "feathers", "1": "wing", "2": "pupil", "3": "beak", "4": "feathers"}
 
 
 def glide_scene() -> dict[str, Any]:
@@ -194,7 +245,7 @@ def glide_scene() -> dict[str, Any]:
     # Arc-length samples of the flight curve: the bird keeps its size along the way.
     fine = [curve(k / 4000) for k in range(4001)]
     arc = [0.0]
-    for p, q in zip(fine[:-1], fine[1:], strict=True):
+    for p, q in itertools.pairwise(fine):
         arc.append(arc[-1] + math.dist(p, q))
 
     def at(s: float) -> tuple[float, float]:
@@ -213,17 +264,37 @@ def glide_scene() -> dict[str, Any]:
         "styles": {
             "ink": {"width": 3, "color": "#1d3557"},
             "feathers": {"width": 3, "color": "#1d3557", "fill": "#a8dadc"},
+            "wing": {"width": 3, "color": "#1d3557", "fill": "#457b9d"},
             "pupil": {"width": 1.5, "color": "#1d3557", "fill": "#1d3557"},
             "beak": {"width": 3, "color": "#1d3557", "fill": "#f4a261"},
         },
-        "drawings": {"bird": {"points": rows, "closed": [0, 2], "style": "ink",
-                              "stroke_styles": stroke_styles}},
+        "drawings": {
+            "bird": {
+                "points": rows,
+                "closed": [0, 1, 2, 4],
+                "style": "ink",
+                "stroke_styles": stroke_styles,
+            }
+        },
         "paths": {"tail": {"points": stroke(base)}, "beak": {"points": stroke(tip)}},
-        "shots": [{
-            "kind": "type2", "drawing": "bird", "frames": frames, "timing": "read_points",
-            "parts": [{"first": 0, "last": len(rows) - 1, "tip": [length / 2, 0.0],
-                       "base": [-length / 2, 0.0], "tip_path": "beak", "base_path": "tail"}],
-        }],  # fmt: skip
+        "shots": [
+            {
+                "kind": "type2",
+                "drawing": "bird",
+                "frames": frames,
+                "timing": "read_points",
+                "parts": [
+                    {
+                        "first": 0,
+                        "last": len(rows) - 1,
+                        "tip": [length / 2, 0.0],
+                        "base": [-length / 2, 0.0],
+                        "tip_path": "beak",
+                        "base_path": "tail",
+                    }
+                ],
+            }
+        ],
     }
 
 
@@ -244,18 +315,29 @@ def figure10_scene() -> dict[str, Any]:
         "version": 1,
         "canvas": {"width": 640, "height": 480, "fps": 12, "background": "#ffffff"},
         "styles": styles,
-        "drawings": {"figure10": {"points": rows, "style": "analog",
-                                  "stroke_styles": {str(k): n for k, n in enumerate(names)}}},
+        "drawings": {
+            "figure10": {
+                "points": rows,
+                "style": "analog",
+                "stroke_styles": {str(k): n for k, n in enumerate(names)},
+            }
+        },
         "shots": [{"kind": "hold", "drawing": "figure10", "frames": 12}],
     }
 
 
 def main() -> None:
-    for name, scene in (("wave", wave_scene()), ("glide", glide_scene()),
-                        ("figure10", figure10_scene())):
+    for name, scene in (
+        ("wave", wave_scene()),
+        ("glide", glide_scene()),
+        ("figure10", figure10_scene()),
+    ):
         path = HERE / f"{name}.json"
         path.write_text(json.dumps(scene, indent=1) + "\n")
         print(f"wrote {path}")
+    # The demo scene ships inside the package too (inbetweener demo renders it).
+    bundled = HERE.parent / "src" / "inbetweener" / "data" / "wave.json"
+    bundled.write_text((HERE / "wave.json").read_text())
 
 
 if __name__ == "__main__":

@@ -1,0 +1,144 @@
+"""Clean SVG frames: one <path> per stroke, styles as attributes, valid standalone files."""
+
+from __future__ import annotations
+
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..formats.scene import RGBA, Frame, Style
+from .pen import BasePen, Transform, draw_frame
+
+__all__ = ["SvgPen", "frame_svg", "svg_colour"]
+
+FloatArray = NDArray[np.float64]
+
+
+def svg_colour(rgba: RGBA) -> tuple[str, float]:
+    r, g, b, a = rgba
+    return f"#{round(r * 255):02x}{round(g * 255):02x}{round(b * 255):02x}", a
+
+
+def _num(v: float) -> str:
+    text = f"{v:.3f}".rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
+
+
+class SvgPen(BasePen):
+    """Collects SVG elements; ``elements`` is the list of their texts."""
+
+    def __init__(self, *, width_scale: float = 1.0, opacity: float = 1.0) -> None:
+        self.elements: list[str] = []
+        self.width_scale = width_scale
+        self.opacity = opacity
+        self.style = Style()
+        self._d: list[str] = []
+
+    def begin(self, style: Style) -> None:
+        self.style = style
+
+    def polyline(self, points: FloatArray, closed: bool) -> None:
+        coords = " ".join(f"{_num(x)},{_num(y)}" for x, y in points.tolist())
+        self._d = [f"M{coords.split(' ', 1)[0]}"]
+        if len(points) > 1:
+            self._d.append("L" + coords.split(" ", 1)[1])
+        self._emit(closed)
+
+    def move_to(self, x: float, y: float) -> None:
+        self._d = [f"M{_num(x)},{_num(y)}"]
+
+    def line_to(self, x: float, y: float) -> None:
+        self._d.append(f"L{_num(x)},{_num(y)}")
+
+    def curve_to(
+        self, c1: tuple[float, float], c2: tuple[float, float], p: tuple[float, float]
+    ) -> None:
+        self._d.append("C" + " ".join(f"{_num(a)},{_num(b)}" for a, b in (c1, c2, p)))
+
+    def close_path(self) -> None:
+        self._emit(True)
+
+    def end_path(self) -> None:
+        self._emit(False)
+
+    def _emit(self, closed: bool) -> None:
+        s = self.style
+        d = " ".join(self._d) + (" Z" if closed else "")
+        attrs = [f'd="{d}"']
+        if closed and s.fill is not None:
+            colour, alpha = svg_colour(s.fill)
+            attrs.append(f'fill="{colour}"')
+            if alpha * self.opacity < 1:
+                attrs.append(f'fill-opacity="{_num(alpha * self.opacity)}"')
+        else:
+            attrs.append('fill="none"')
+        if s.width > 0:
+            colour, alpha = svg_colour(s.color)
+            attrs += [
+                f'stroke="{colour}"',
+                f'stroke-width="{_num(s.width * self.width_scale)}"',
+                'stroke-linecap="round"',
+                'stroke-linejoin="round"',
+            ]
+            if alpha * self.opacity < 1:
+                attrs.append(f'stroke-opacity="{_num(alpha * self.opacity)}"')
+        self.elements.append(f"<path {' '.join(attrs)}/>")
+
+    def mark(self, x: float, y: float, kind: int, style: Style) -> None:
+        colour, _ = svg_colour(style.color)
+        r = _num(max(2.5, style.width * 1.2) * self.width_scale)
+        if kind == 2:
+            side = float(r) * 2
+            self.elements.append(
+                f'<rect x="{_num(x - float(r))}" y="{_num(y - float(r))}" width="{_num(side)}" '
+                f'height="{_num(side)}" fill="{colour}"/>'
+            )
+        else:
+            fill = "none" if kind == 1 else colour
+            self.elements.append(
+                f'<circle cx="{_num(x)}" cy="{_num(y)}" r="{r}" fill="{fill}" stroke="{colour}" '
+                f'stroke-width="{_num(1.5 * self.width_scale)}"/>'
+            )
+
+
+def svg_document(
+    width: float,
+    height: float,
+    body: list[str],
+    *,
+    background: RGBA | None,
+    title: str = "",
+    units: str = "",
+) -> str:
+    head = (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" '
+        f'width="{_num(width)}{units}" height="{_num(height)}{units}" '
+        f'viewBox="0 0 {_num(width)} {_num(height)}">\n'
+    )
+    parts = [head]
+    if title:
+        parts.append(f"<title>{quoteattr(title)[1:-1]}</title>\n")
+    if background is not None:
+        colour, _ = svg_colour(background)
+        parts.append(f'<rect width="100%" height="100%" fill="{colour}"/>\n')
+    parts.extend(line + "\n" for line in body)
+    parts.append("</svg>\n")
+    return "".join(parts)
+
+
+def frame_svg(
+    frame: Frame,
+    *,
+    size: tuple[float, float],
+    transform: Transform,
+    background: RGBA | None,
+    tolerance: float,
+) -> str:
+    """One frame as a standalone SVG document."""
+    pen = SvgPen(width_scale=transform.scale)
+    draw_frame(frame, pen, tolerance=tolerance, transform=transform)
+    return svg_document(
+        size[0], size[1], pen.elements, background=background, title=f"frame {frame.index + 1}"
+    )
