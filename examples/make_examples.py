@@ -116,7 +116,7 @@ def hop(a: tuple[float, float], b: tuple[float, float], height: float) -> list[R
 
 
 def wave_scene() -> dict[str, Any]:
-    poses = {"down": (50.0, 78.0), "up_left": (-15.0, -95.0), "up_right": (-15.0, -50.0)}
+    poses = {"down": (50.0, 78.0), "up_left": (0.0, -100.0), "up_right": (-10.0, -55.0)}
     xs = {"down": 150.0, "up_left": 310.0, "up_right": 470.0}
     drawings: dict[str, Any] = {}
     marks: dict[str, dict[str, int]] = {}

@@ -112,11 +112,10 @@ def draw_contact_sheet(
 
 def _thin(frame: Frame, scale: float) -> Frame:
     """Line widths shrink with the thumbnail, but not below a readable hairline."""
-    factor = max(scale, 0.5) / scale if scale < 0.5 else 1.0
     layers = tuple(
         Layer(
             layer.drawing,
-            tuple(dataclasses.replace(s, width=s.width * factor) for s in layer.styles),
+            tuple(dataclasses.replace(s, width=max(s.width * scale, 0.75)) for s in layer.styles),
         )
         for layer in frame.layers
     )
