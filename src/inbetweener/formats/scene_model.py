@@ -156,3 +156,11 @@ class SceneModel(_Strict):
 
 
 SHOT_KINDS = ("hold", "type1", "type2")
+
+
+def scene_json_schema() -> dict[str, Any]:
+    """The JSON Schema of scene files (shipped as ``data/scene.schema.json``)."""
+    schema = SceneModel.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "inbetweener scene, version 1"
+    return schema

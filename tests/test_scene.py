@@ -1,0 +1,195 @@
+"""Scene files: the examples, located errors, the shipped JSON Schema, the frames command."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import numpy as np
+import pytest
+
+from inbetweener.formats.jsonio import FormatError
+from inbetweener.formats.scene import load_scene, scene_from_json
+from inbetweener.formats.scene_model import scene_json_schema
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+SCHEMA = Path(__file__).parent.parent / "src" / "inbetweener" / "data" / "scene.schema.json"
+SCENES = sorted(EXAMPLES.glob("*.json"))
+
+
+def test_every_example_is_declared_here() -> None:
+    assert {p.name for p in SCENES} == {"wave.json", "glide.json", "figure10.json"}
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: p.stem)
+def test_examples_load_and_validate_against_the_schema(path: Path) -> None:
+    jsonschema.validate(json.loads(path.read_text()), json.loads(SCHEMA.read_text()))
+    scene = load_scene(path)
+    assert scene.frame_count > 0
+    for frame in scene.frames():
+        for layer in frame.layers:
+            assert np.isfinite(layer.drawing.points).all()
+            assert len(layer.styles) == len(layer.drawing.strokes)
+
+
+def test_shipped_schema_is_the_generated_one() -> None:
+    assert json.loads(SCHEMA.read_text()) == json.loads(json.dumps(scene_json_schema()))
+
+
+def test_bundled_demo_scene_is_the_example() -> None:
+    bundled = SCHEMA.parent / "wave.json"
+    assert bundled.read_text() == (EXAMPLES / "wave.json").read_text()
+
+
+def test_wave_scene_structure() -> None:
+    scene = load_scene(EXAMPLES / "wave.json")
+    assert scene.frame_count == 4 + 13 + 12 + 6
+    keys = [f.index for f in scene.frames() if f.is_key]
+    assert keys[:3] == [0, 4, 16]
+    # Chained keys: the shared key frame is not repeated, and frames 4 and 16 are the keys.
+    down = scene.drawings["down"].points
+    up_left = scene.drawings["up_left"].points
+    np.testing.assert_allclose(scene.frame(4).layers[0].drawing.points, down, atol=1e-9)
+    np.testing.assert_allclose(scene.frame(16).layers[0].drawing.points, up_left, atol=1e-9)
+
+
+def minimal(**changes: Any) -> dict[str, Any]:
+    scene: dict[str, Any] = {
+        "drawings": {
+            "a": {"points": [[0, 0, "start"], [10, 0, "smooth"], [20, 5, "end"]]},
+            "wave_b": {"points": [[0, 0, "start"], [10, 3, "smooth"], [20, 9, "end"]]},
+        },
+        "paths": {
+            "p": {"points": [[20, 5, "start"], [20, 9, "end"]]},
+            "q": {"points": [[0, 0, "start"], [0, 0, "end"]]},
+        },
+        "shots": [
+            {"kind": "hold", "drawing": "a", "frames": 2},
+            {
+                "kind": "type1",
+                "keys": ["a", "wave_b"],
+                "frames": 5,
+                "parts": [
+                    {"first": 0, "last": 2, "tip": 2, "base": 0, "tip_path": "p", "base_path": "q"}
+                ],
+            },
+        ],
+    }
+    for dotted, value in changes.items():
+        target: Any = scene
+        keys = dotted.split("__")
+        for k in keys[:-1]:
+            target = target[int(k)] if k.isdigit() else target[k]
+        last = keys[-1]
+        target[int(last) if last.isdigit() else last] = value
+    return scene
+
+
+def test_minimal_scene_compiles() -> None:
+    scene = scene_from_json(minimal(), source="s.json")
+    assert scene.frame_count == 7
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        (
+            {"shots__1__parts__0__tip": 57},
+            "s.json: shots[1].parts[0].tip: point 57 does not exist; drawing 'a' has 3 points",
+        ),
+        (
+            {"shots__1__keys": ["a", "nope"]},
+            "s.json: shots[1].keys[1]: drawing 'nope' does not exist (drawings: a, wave_b)",
+        ),
+        (
+            {"shots__1__parts__0__tip_path": "zz"},
+            "s.json: shots[1].parts[0].tip_path: path 'zz' does not exist (paths: p, q)",
+        ),
+        (
+            {"shots__0__kind": "dance"},
+            "s.json: shots[0]: unknown shot kind 'dance'; expected hold, type1 or type2",
+        ),
+        ({"shots__0__frames": 0}, "s.json: shots[0].frames: Input should be greater than"),
+        (
+            {"drawings__a__points__1__2": "smoth"},
+            's.json: drawings.a.points[1][2]: unknown point kind "smoth"',
+        ),
+        (
+            {"drawings__a__points__0__2": "smooth"},
+            "s.json: drawings.a.points: point 0: 'smooth' outside any stroke",
+        ),
+        ({"version": 2}, "s.json: version: this inbetweener reads scene version 1"),
+        ({"canvas": {"width": 0}}, "s.json: canvas.width: Input should be greater than or equal"),
+        ({"canvas": {"background": "blue"}}, "s.json: canvas.background: String should match"),
+        (
+            {"shots__1__timing": {"spacing": [0, 0.5, 0.9]}},
+            "s.json: shots[1].timing: spacing chart must start at 0 and end at 1",
+        ),
+        (
+            {"shots__1__timing": {"ease": "in_out", "family": "wobble"}},
+            "s.json: shots[1].timing: unknown easing family 'wobble'",
+        ),
+        (
+            {"drawings__a__style": "bold"},
+            "s.json: drawings.a.style: style 'bold' does not exist (styles: none defined)",
+        ),
+        ({"colour": 1}, "s.json: colour: unknown field"),
+    ],
+)
+def test_validation_errors_name_the_file_and_the_json_path(
+    changes: dict[str, Any], message: str
+) -> None:
+    with pytest.raises(FormatError) as info:
+        scene_from_json(minimal(**changes), source="s.json")
+    assert message in str(info.value)
+
+
+def test_keys_that_do_not_correspond_are_located() -> None:
+    scene = minimal()
+    scene["drawings"]["wave_b"]["points"].insert(1, [5, 1, "smooth"])
+    with pytest.raises(
+        FormatError,
+        match=r"shots\[1\]\.keys\[1\]: key 'wave_b' \(4 points\) "
+        r"does not correspond to key 'a' \(3 points\)",
+    ):
+        scene_from_json(scene, source="s.json")
+
+
+def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "inbetweener", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+
+
+def test_frames_command_writes_every_frame(tmp_path: Path) -> None:
+    out = tmp_path / "frames.json"
+    result = run_cli("frames", str(EXAMPLES / "wave.json"), "-o", str(out), "--smooth")
+    assert result.returncode == 0, result.stderr
+    doc = json.loads(out.read_text())
+    assert doc["frame_count"] == 35 == len(doc["frames"])
+    layer = doc["frames"][10]["layers"][0]
+    assert layer["points"][0][2] == "start"
+    assert len(layer["polylines"]) == sum(1 for p in layer["points"] if p[2] == "start")
+
+
+def test_frames_command_reports_bad_input_without_traceback(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(minimal(shots__1__parts__0__tip=57)))
+    out = tmp_path / "out.json"
+    result = run_cli("frames", str(bad), "-o", str(out))
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    assert "shots[1].parts[0].tip: point 57 does not exist" in result.stderr
+    assert not out.exists()
+    broken = tmp_path / "broken.json"
+    broken.write_text('{"shots": [}')
+    result = run_cli("frames", str(broken))
+    assert result.returncode == 2 and "broken.json:1:" in result.stderr
