@@ -26,13 +26,13 @@ from helpers import drawings
 
 def straight(a: np.ndarray, b: np.ndarray, frames: int) -> np.ndarray:
     u = np.linspace(0, 1, frames)[:, None]
-    return (1 - u) * a + u * b
+    return np.asarray((1 - u) * a + u * b, dtype=np.float64)
 
 
 def arc(center: complex, a: complex, b_angle: float, frames: int) -> np.ndarray:
     """Positions of point a turning about ``center`` by ``b_angle`` radians."""
     z = center + (a - center) * np.exp(1j * np.linspace(0, b_angle, frames))
-    return np.c_[z.real, z.imag]
+    return np.asarray(np.c_[z.real, z.imag], dtype=np.float64)
 
 
 def moved(d: Drawing, rot: float, k: float, shift: tuple[float, float]) -> Drawing:
@@ -161,7 +161,10 @@ def test_rotation_without_shrinking_and_linear_collapse() -> None:
     lin = type1(d, e, tip=tip, base=base, tip_path=tp, base_path=bp, method="linear")
     key_line = smooth(d, tolerance=0.01)[0]
     mid_line = smooth(sim[m1 // 2], tolerance=0.01)[0]
-    length = lambda p: float(np.hypot(*np.diff(p, axis=0).T).sum())  # noqa: E731
+
+    def length(p: np.ndarray) -> float:
+        return float(np.hypot(*np.diff(p, axis=0).T).sum())
+
     assert abs(length(mid_line) / length(key_line) - 1) < 0.01
     assert abs(polygon_area(mid_line) / polygon_area(key_line) - 1) < 0.01
     lin_mid = smooth(lin[m1 // 2], tolerance=0.01)[0]
@@ -313,7 +316,7 @@ def test_align_resamples_and_keeps_corners_ends_and_representative_points() -> N
     two_corners = Drawing.from_arrays(
         b.points, ["start", "smooth", "corner", "smooth", "corner", "end"]
     )
-    with pytest.raises(DrawingError, match="stroke 0: it has 3 anchors .* and 4 in the second"):
+    with pytest.raises(DrawingError, match=r"stroke 0: it has 3 anchors .* and 4 in the second"):
         align(a, two_corners)
 
 
@@ -331,7 +334,13 @@ def test_coincident_tip_and_base_is_an_error_naming_the_points() -> None:
     with pytest.raises(DrawingError, match=r"frame 2: the tip and base paths meet at \(4, 2\)"):
         type1(b, b, tip=2, base=0, tip_path=tp, base_path=bp)
     with pytest.raises(DrawingError, match="frame 1: position must be finite"):
-        type2(b, tip=2, base=0, tip_path=[[0, 0], [np.nan, 1]], base_path=[[1, 1], [2, 2]])
+        type2(
+            b,
+            tip=2,
+            base=0,
+            tip_path=np.array([[0, 0], [np.nan, 1]]),
+            base_path=np.array([[1, 1], [2, 2]]),
+        )
     with pytest.raises(
         DrawingError, match="base_path: has 4 positions but the motion has 3 frames"
     ):
