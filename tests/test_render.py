@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import re
 import subprocess
 import sys
@@ -51,8 +52,7 @@ def test_films_decode_with_the_right_frames(wave, tmp_path: Path, suffix: str) -
         if suffix == ".mp4":
             assert stream.codec_context.pix_fmt == "yuv420p"
     diff = [
-        float(np.abs(a.astype(int) - b.astype(int)).mean())
-        for a, b in zip(frames[:-1], frames[1:], strict=True)
+        float(np.abs(a.astype(int) - b.astype(int)).mean()) for a, b in itertools.pairwise(frames)
     ]
     # The held frames are still; the hop and the wave move.
     assert max(diff[:3]) < 0.5
@@ -68,13 +68,13 @@ def test_animations_reopen_with_pillow(wave, tmp_path: Path, suffix: str) -> Non
         # Pillow merges identical neighbours (the held frames) into one longer frame, so
         # count time: the whole film lasts frame_count frames.
         durations = []
-        for k in range(im.n_frames):
+        for k in range(getattr(im, "n_frames", 1)):
             im.seek(k)
             durations.append(im.info.get("duration", 0))
         if suffix == ".gif":  # GIF counts time in hundredths of a second
             expected = wave.frame_count * 1000 / wave.fps
-            assert sum(durations) == pytest.approx(expected, abs=10 * im.n_frames)
-        assert im.n_frames >= wave.frame_count - 10
+            assert sum(durations) == pytest.approx(expected, abs=10 * getattr(im, "n_frames", 1))
+        assert getattr(im, "n_frames", 1) >= wave.frame_count - 10
         im.seek(10)
         tenth = np.asarray(im.convert("RGB")).astype(int)
         im.seek(20)
@@ -208,8 +208,8 @@ def test_recording_pen_sees_every_stroke_begin_and_end(wave) -> None:  # type: i
 def test_sheets_png_and_svg(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     for sheet in ("contact", "onion"):
         png, svg = tmp_path / f"{sheet}.png", tmp_path / f"{sheet}.svg"
-        render(wave, png, options=RenderOptions(sheet=sheet))  # type: ignore[arg-type]
-        render(wave, svg, options=RenderOptions(sheet=sheet))  # type: ignore[arg-type]
+        render(wave, png, options=RenderOptions(sheet=sheet))
+        render(wave, svg, options=RenderOptions(sheet=sheet))
         assert Image.open(png).size[0] > 300
         ET.parse(svg)
     # The contact sheet has one label per frame: count the thumbnails' borders.
@@ -326,7 +326,7 @@ def test_demo_writes_a_playable_film_and_gif(tmp_path: Path) -> None:
     assert "demo.mp4" in result.stdout and "demo.gif" in result.stdout
     assert len(decode(tmp_path / "demo.mp4")) == 35
     with Image.open(tmp_path / "demo.gif") as im:
-        assert im.n_frames > 20
+        assert getattr(im, "n_frames", 1) > 20
 
 
 def test_render_help_names_every_output_type(tmp_path: Path) -> None:
