@@ -170,6 +170,27 @@ def _blend_weights(m: int) -> FloatArray:
     return np.arange(m + 1) / m
 
 
+def _affine_frames(
+    coefficients: Sequence[ArrayLike], keys: Sequence[ComplexArray | None]
+) -> ComplexArray:
+    """Σ_k c_k[j]·key_k[i] for every frame j and point i, as one (m+1, K) @ (K, n) product.
+
+    ``None`` stands for a key of ones (the translation). One matrix product writes the
+    output once, which is what makes all frames at once faster than a loop over frames.
+    """
+    n = next(len(k) for k in keys if k is not None)
+    coef = np.stack(
+        [
+            np.broadcast_to(np.asarray(c, dtype=np.complex128), np.shape(coefficients[0]))
+            for c in coefficients
+        ],
+        axis=1,
+    )
+    basis = np.stack([k if k is not None else np.ones(n, dtype=np.complex128) for k in keys])
+    out: ComplexArray = coef @ basis
+    return out
+
+
 def _type1_z(
     s: ComplexArray,
     e: ComplexArray,
@@ -186,9 +207,7 @@ def _type1_z(
     m = len(pz) - 1
     lam = _blend_weights(m)
     if method == "linear":
-        out = np.multiply.outer(1.0 - lam, s)
-        out += np.multiply.outer(lam, e)
-        return out
+        return _affine_frames([1.0 - lam, lam], [s, e])
     (tip_s, base_s), (tip_e, base_e) = ends_s, ends_e
     ref_s = _reference_vector(
         tip_s, base_s, key="the first key", part=label, tip_name=names[0], base_name=names[1]
@@ -197,11 +216,11 @@ def _type1_z(
         tip_e, base_e, key="the second key", part=label, tip_name=names[0], base_name=names[1]
     )
     v = pz - qz
-    # A_j = (1 − λ_j)·v_j/ref_s·(S − S_base) + λ_j·v_j/ref_e·(e − e_base) + q_j
-    out = np.multiply.outer((1.0 - lam) * v / ref_s, s - base_s)
-    out += np.multiply.outer(lam * v / ref_e, e - base_e)
-    out += qz[:, None]
-    return out
+    # A_j = α_j·(S − S_base) + β_j·(e − e_base) + q_j with α_j = (1 − λ_j)·v_j/ref_s and
+    # β_j = λ_j·v_j/ref_e: every frame is one complex affine map of the two keys.
+    alpha = (1.0 - lam) * v / ref_s
+    beta = lam * v / ref_e
+    return _affine_frames([alpha, beta, qz - alpha * base_s - beta * base_e], [s, e, None])
 
 
 def type1(
@@ -309,13 +328,15 @@ def inbetween(
     m = m1 - 1
     lam = _blend_weights(m)
     owner = _check_parts(parts, n)
-    out = np.empty((m1, n), dtype=np.complex128)
+    out: ComplexArray | None = None  # allocated on first need; a whole-picture part fills it
+    if np.any(owner < 0) or not any(p.first == 0 and p.last == n - 1 for p in parts):
+        out = np.empty((m1, n), dtype=np.complex128)
     free = np.flatnonzero(owner < 0)
-    if len(free):
+    if len(free) and out is not None:
         if end is None:
             out[:, free] = s[free]
         else:
-            out[:, free] = np.multiply.outer(1.0 - lam, s[free]) + np.multiply.outer(lam, e[free])
+            out[:, free] = _affine_frames([1.0 - lam, lam], [s[free], e[free]])
     for k in _parent_first_order(parts):
         part = parts[k]
         label = f"part {k}"
@@ -327,8 +348,8 @@ def inbetween(
             ref = _reference_vector(
                 tip_z, base_z, key="the drawing", part=label, tip_name=part.tip, base_name=part.base
             )
-            local = np.multiply.outer((pz - qz) / ref, s[lo:hi] - base_z)
-            local += qz[:, None]
+            w = (pz - qz) / ref
+            local = _affine_frames([w, qz - w * base_z], [s[lo:hi], None])
         else:
             tip_i = _index(part.tip, n, what=f"{label}: tip")  # type: ignore[arg-type]
             base_i = _index(part.base, n, what=f"{label}: base")  # type: ignore[arg-type]
@@ -351,7 +372,11 @@ def inbetween(
             local = _apply_parent(
                 parts[part.parent], paths[part.parent], s, local, n, label=f"part {part.parent}"
             )
-        out[:, lo:hi] = local
+        if out is None:
+            out = local  # the first part in parent order spans the whole picture
+        else:
+            out[:, lo:hi] = local
+    assert out is not None
     return Frames(start, out)
 
 
