@@ -14,8 +14,9 @@ from common import best_time, report, wiggly_drawing
 from inbetweener import Drawing, type1
 
 
-def per_frame_loop(s: Drawing, e: Drawing, tip: int, base: int, tp: np.ndarray,
-                   bp: np.ndarray) -> np.ndarray:
+def per_frame_loop(
+    s: Drawing, e: Drawing, tip: int, base: int, tp: np.ndarray, bp: np.ndarray
+) -> np.ndarray:
     """SPEC section 4 frame by frame: each frame is computed with numpy over the points."""
     zs = s.points[:, 0] + 1j * s.points[:, 1]
     ze = e.points[:, 0] + 1j * e.points[:, 1]
@@ -45,8 +46,9 @@ def main() -> None:
     slow = per_frame_loop(s, e, tip, base, tp, bp)
     np.testing.assert_allclose(fast.complex, slow, rtol=1e-9, atol=1e-6)
 
-    t_fast = best_time(lambda: type1(s, e, tip=tip, base=base, tip_path=tp, base_path=bp),
-                       repeat=15)
+    t_fast = best_time(
+        lambda: type1(s, e, tip=tip, base=base, tip_path=tp, base_path=bp), repeat=15
+    )
     t_loop = best_time(lambda: per_frame_loop(s, e, tip, base, tp, bp), repeat=5)
     pf = n * frames
     report(

@@ -165,13 +165,25 @@ class _FrameRenderer:
 
 
 def encode_png(pixels: NDArray[np.uint8], *, level: int = 1) -> bytes:
-    """PNG bytes of an opaque RGBA buffer (stored as RGB: a quarter smaller, faster)."""
+    """Lossless PNG bytes of an RGBA buffer.
+
+    fpng (where installed) writes a 1080p frame in about 8 ms, four times faster than zlib
+    at its fastest level (see the README's benchmarks); Pillow is the fallback, with zlib's
+    run-length strategy, which suits flat cartoon colours. The buffer is written as RGBA:
+    dropping the alpha channel first would cost a strided copy as long as the encoding.
+    """
+    try:
+        import fpng
+    except ImportError:
+        fpng = None
+    if fpng is not None:
+        data: bytes = fpng.from_ndarray(pixels)
+        return data
     from PIL import Image
 
     buf = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(pixels[:, :, :3])).save(
-        buf, format="PNG", compress_level=level
-    )
+    Image.fromarray(pixels, mode="RGBA").save(buf, format="PNG", compress_level=level,
+                                              compress_type=3)
     return buf.getvalue()
 
 

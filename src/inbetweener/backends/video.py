@@ -65,15 +65,16 @@ class VideoWriter:
 
     def write(self, pixels: NDArray[np.uint8]) -> None:
         """Encode one (h, w, 3 or 4) uint8 frame."""
-        h, w = pixels.shape[:2]
-        rgb = pixels[:, :, :3]
+        h, w, channels = pixels.shape
         if (w, h) != self.size:
-            padded = np.zeros((self.size[1], self.size[0], 3), dtype=np.uint8)
-            padded[:h, :w] = rgb
-            padded[h:, :w] = rgb[-1:]
+            padded = np.zeros((self.size[1], self.size[0], channels), dtype=np.uint8)
+            padded[:h, :w] = pixels
+            padded[h:, :w] = pixels[-1:]
             padded[:, w:] = padded[:, w - 1 : w]
-            rgb = padded
-        frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(rgb), format="rgb24")
+            pixels = padded
+        # RGBA goes in as it is: FFmpeg's converter drops alpha faster than a numpy copy.
+        fmt = "rgba" if channels == 4 else "rgb24"
+        frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(pixels), format=fmt)
         for packet in self.stream.encode(frame):
             self.container.mux(packet)
         self.frames += 1
