@@ -8,10 +8,10 @@ same run, so the ratio is meaningful on a shared, noisy machine.
 
 from __future__ import annotations
 
-import common  # noqa: F401  (sets one thread before numpy loads)
 import numpy as np
-from common import best_time, report, wiggly_drawing
 
+import common  # noqa: F401  (sets one thread before numpy loads)
+from common import best_time, report, wiggly_drawing
 from inbetweener import Drawing, smooth, tangent_controls
 from inbetweener.core.curves import analog_tail_parameter
 
@@ -23,16 +23,16 @@ def loop_tangent_controls(d: Drawing) -> np.ndarray:
     p, codes = d.points, d.codes
     out = np.full((len(p) - 1, 2), np.nan)
 
-    def parabola(l: np.ndarray, m: np.ndarray, r: np.ndarray, into: bool) -> np.ndarray | None:
-        d = complex(*(r - l))
+    def parabola(left: np.ndarray, m: np.ndarray, r: np.ndarray, into: bool) -> np.ndarray | None:
+        d = complex(*(r - left))
         if d == 0:
             return None
-        w = complex(*(m - l)) / d
+        w = complex(*(m - left)) / d
         s, h = w.real, w.imag
         if not 1e-9 < s < 1 - 1e-9:
             return None
         u = complex(0.5 * s, h / (2 * (1 - s))) if into else complex(0.5 * (s + 1), h / (2 * s))
-        z = complex(*l) + d * u
+        z = complex(*left) + d * u
         return np.array([z.real, z.imag])
 
     for i in range(len(p) - 1):

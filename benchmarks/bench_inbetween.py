@@ -7,10 +7,10 @@ Compared with a per-frame Python loop (one vectorised frame at a time) in the sa
 
 from __future__ import annotations
 
-import common  # noqa: F401  (one thread before numpy loads)
 import numpy as np
-from common import best_time, report, wiggly_drawing
 
+import common  # noqa: F401  (one thread before numpy loads)
+from common import best_time, report, wiggly_drawing
 from inbetweener import Drawing, type1
 
 

@@ -23,7 +23,6 @@ from typing import Any
 
 import common  # noqa: F401  (one thread before numpy loads)
 from common import report
-
 from inbetweener.formats.scene import Scene, scene_from_json
 from inbetweener.render import RenderOptions, render
 

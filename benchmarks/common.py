@@ -7,12 +7,12 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import time
-from collections.abc import Callable
+import time  # noqa: E402  (threads are set above, before numpy loads)
+from collections.abc import Callable  # noqa: E402
 
-import numpy as np
+import numpy as np  # noqa: E402
 
-from inbetweener import Drawing
+from inbetweener import Drawing  # noqa: E402
 
 
 def best_time(fn: Callable[[], object], *, repeat: int = 7, min_time: float = 0.0) -> float:

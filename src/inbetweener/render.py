@@ -182,8 +182,9 @@ def encode_png(pixels: NDArray[np.uint8], *, level: int = 1) -> bytes:
     from PIL import Image
 
     buf = io.BytesIO()
-    Image.fromarray(pixels, mode="RGBA").save(buf, format="PNG", compress_level=level,
-                                              compress_type=3)
+    Image.fromarray(pixels, mode="RGBA").save(
+        buf, format="PNG", compress_level=level, compress_type=3
+    )
     return buf.getvalue()
 
 

@@ -1,0 +1,82 @@
+"""Makes the README's pictures from real output (run: python docs/make_pictures.py)."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from inbetweener import Drawing, type1
+from inbetweener.backends.raster import RasterCanvas
+from inbetweener.formats.scene import Frame, Layer, Style
+
+ROOT = Path(__file__).parent.parent
+OUT = ROOT / "docs" / "images"
+
+
+def cli(*args: str) -> None:
+    subprocess.run([sys.executable, "-m", "inbetweener", *args, "-q"], check=True, cwd=ROOT)
+
+
+def rotation_strip() -> None:
+    """A key and its copy turned 180°: Type I along arcs (top) against the plain blend."""
+    rows = []
+    for i in range(12):
+        a = 2 * math.pi * i / 12
+        r = 40 * (1 + 0.35 * math.cos(2 * a))
+        rows.append(
+            (
+                r * math.cos(a) + 55,
+                r * math.sin(a) * 0.6,
+                "start" if i == 0 else "end" if i == 11 else "smooth",
+            )
+        )
+    key = Drawing.from_rows(rows, closed=[0])
+    turned = key.with_points(-key.points)
+    m1 = 7
+    arcs = [np.c_[np.cos(np.linspace(0, math.pi, m1)), np.sin(np.linspace(0, math.pi, m1))]]
+
+    def path(p: np.ndarray) -> np.ndarray:
+        z = complex(*p) * np.exp(1j * np.linspace(0, math.pi, m1))
+        return np.c_[z.real, z.imag]
+
+    del arcs
+    style = Style(width=3, color=(0.11, 0.2, 0.34, 1), fill=(0.66, 0.85, 0.86, 1))
+    strips = []
+    for method in ("similarity", "linear"):
+        frames = type1(
+            key,
+            turned,
+            tip=0,
+            base=6,
+            tip_path=path(key.points[0]),
+            base_path=path(key.points[6]),
+            method=method,
+        )  # type: ignore[arg-type]
+        canvas = RasterCanvas((220, 220), (200, 200), background=(1, 1, 1, 1))
+        tiles = []
+        for f in frames:
+            moved = f.with_points(f.points + 110)
+            tiles.append(canvas.render(Frame(0, (Layer(moved, (style,)),)))[:, :, :3].copy())
+        strips.append(np.concatenate(tiles, axis=1))
+    Image.fromarray(np.concatenate(strips, axis=0)).save(OUT / "rotation.png", optimize=True)
+
+
+def main() -> None:
+    OUT.mkdir(parents=True, exist_ok=True)
+    cli("render", "examples/wave.json", "-o", str(OUT / "wave.gif"), "--size", "320x240")
+    cli("render", "examples/glide.json", "-o", str(OUT / "glide.gif"), "--size", "320x240")
+    cli("render", "examples/wave.json", "-o", str(OUT / "wave-contact.png"), "--sheet", "contact")
+    cli("render", "examples/wave.json", "-o", str(OUT / "wave-onion.png"), "--sheet", "onion")
+    cli("render", "examples/figure10.json", "-o", str(OUT / "figure10.png"), "--frames", "1")
+    rotation_strip()
+    for p in sorted(OUT.iterdir()):
+        print(p.relative_to(ROOT), p.stat().st_size // 1024, "KB")
+
+
+if __name__ == "__main__":
+    main()
