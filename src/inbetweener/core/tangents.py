@@ -64,14 +64,15 @@ def _parabolas(
         chord = z_r - z_l
         w = (z_m - z_l) / chord
         s, h = w.real, w.imag
-        rho = s / (1.0 - s)
+        one_minus_s = 1.0 - s
         k = chord * (0.5j * h)
-        np.multiply(k, rho, out=off_in)
-        np.divide(k, rho, out=off_out)
+        np.multiply(k, s / one_minus_s, out=off_in)
+        np.multiply(k, one_minus_s / s, out=off_out)
         np.logical_and(usable, s > _EDGE, out=ok)
-        ok &= s < 1.0 - _EDGE
-        ok &= np.isfinite(off_in)
-        ok &= np.isfinite(off_out)
+        ok &= one_minus_s > _EDGE
+        # Finite inputs and s inside the chord give finite offsets; only overflow (points
+        # near the float range's end) is left to catch.
+        ok &= np.isfinite(off_in + off_out)
     return off_in, off_out, ok
 
 
@@ -86,21 +87,22 @@ def _combine(
     """Q_i: the mean of the two parabolas' points, the one usable point, or the midpoint.
 
     The parabolas' points are given as offsets from the segment's midpoint. A zero-length
-    segment (a repeated point) is a point; its control is that point.
+    segment (a repeated point) makes both its parabolas degenerate (s = 0 or 1), so its
+    control is its midpoint: the point itself.
     """
     with np.errstate(invalid="ignore", over="ignore"):
-        q = off_back + off_fwd
+        # Q = (P_a + P_b + off_back + off_fwd) / 2, in four passes without temporaries.
+        q = z_a + z_b
+        q += off_back
+        q += off_fwd
         q *= 0.5
-        q += 0.5 * (z_a + z_b)
     # Most segments have both parabolas; mend the others one by one.
-    odd = np.flatnonzero(~(ok_back & ok_fwd) | (z_a == z_b))
+    odd = np.flatnonzero(~(ok_back & ok_fwd))
     if len(odd):
         ob, of = ok_back[odd], ok_fwd[odd]
-        za, zb = z_a[odd], z_b[odd]
-        mid = 0.5 * (za + zb)
-        fix = np.where(ob & of, q[odd], np.where(ob, mid + off_back[odd], mid))
-        fix = np.where(of & ~ob, mid + off_fwd[odd], fix)
-        q[odd] = np.where(za == zb, za, fix)
+        mid = 0.5 * (z_a[odd] + z_b[odd])
+        fix = np.where(ob, mid + off_back[odd], mid)
+        q[odd] = np.where(of, mid + off_fwd[odd], fix)
     return q
 
 
