@@ -17,7 +17,8 @@ from numpy.typing import NDArray
 
 from ..core.drawing import Drawing
 from ..core.smooth import smooth
-from ..formats.scene import Frame, Layer, Style
+from ..formats.scene import Frame, Layer
+from ..style import Style
 
 __all__ = ["Pen", "RecordingPen", "Transform", "draw_frame", "draw_layer", "fit_transform"]
 

@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..formats.scene import Frame, Style
+from ..formats.scene import Frame
+from ..style import Style
 from .pen import BasePen, Transform, draw_frame, fit_transform
 from .svg import _num, svg_colour
 

@@ -8,7 +8,8 @@ import numpy as np
 import skia
 from numpy.typing import NDArray
 
-from ..formats.scene import Frame, Style
+from ..formats.scene import Frame
+from ..style import Style
 from .pen import BasePen, Transform, draw_frame, fit_transform
 
 __all__ = ["RasterCanvas", "SkiaPen"]

@@ -14,7 +14,8 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from ..formats.scene import Frame, Layer, Scene, Style
+from ..formats.scene import Frame, Layer, Scene
+from ..style import Style
 from .pen import Pen, Transform, draw_frame
 
 __all__ = ["contact_layout", "draw_contact_sheet", "draw_onion_skin", "label_strokes"]

@@ -7,7 +7,8 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 from numpy.typing import NDArray
 
-from ..formats.scene import RGBA, Frame, Style
+from ..formats.scene import Frame
+from ..style import RGBA, Style
 from .pen import BasePen, Transform, draw_frame
 
 __all__ = ["SvgPen", "frame_svg", "svg_colour"]

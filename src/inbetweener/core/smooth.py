@@ -122,18 +122,20 @@ def _cubic_controls(method: Method, seg: Segments) -> tuple[ComplexArray, Comple
     first = np.concatenate([[0], last[:-1] + 1])
     prev_seg[first] = last
     next_seg[last] = first
-    d1 = np.where(seg.back_ok, _unit(leave + arrive[prev_seg]), leave)
-    d2 = np.where(seg.fwd_ok, _unit(arrive + leave[next_seg]), arrive)
-    # A joint whose two tangents cancel (a hairpin) keeps each segment's own direction.
-    d1 = np.where(d1 != 0, d1, leave)
-    d2 = np.where(d2 != 0, d2, arrive)
+    # A joint whose two unit tangents (nearly) cancel is a hairpin: each segment keeps its
+    # own direction there. The threshold is on unit vectors, so it does not depend on scale.
+    sum1, sum2 = leave + arrive[prev_seg], arrive + leave[next_seg]
+    d1 = np.where(seg.back_ok & (np.abs(sum1) > 1e-6), _unit(sum1), leave)
+    d2 = np.where(seg.fwd_ok & (np.abs(sum2) > 1e-6), _unit(sum2), arrive)
     return p1 + d1 * (np.abs(q - p1) * (2.0 / 3.0)), p2 - d2 * (np.abs(p2 - q) * (2.0 / 3.0))
 
 
 def _unit(v: ComplexArray) -> ComplexArray:
+    """Unit vectors (0 for 0); real divisions, which stay exact for subnormal inputs."""
     norm = np.abs(v)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(norm > 0, v / norm, 0.0)
+    safe = np.where(norm > 0, norm, 1.0)
+    out = (v.real / safe) + 1j * (v.imag / safe)
+    return np.where(norm > 0, out, 0.0)
 
 
 def smooth_segments(

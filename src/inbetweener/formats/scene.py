@@ -24,8 +24,8 @@ from pydantic import ValidationError
 from ..core.drawing import Drawing, DrawingError
 from ..core.inbetween import Frames, Part, first_difference, inbetween
 from ..core.paths import MotionPath
-from ..core.smooth import Method
 from ..core.timing import Ease, Linear, ReadPoints, SpacingChart, Timing, TimingError
+from ..style import RGBA, Style, parse_colour
 from .drawing_json import parse_point_rows
 from .jsonio import FormatError, read_json, where
 from .scene_model import (
@@ -48,44 +48,21 @@ __all__ = [
     "scene_from_json",
 ]
 
-RGBA = tuple[float, float, float, float]
 Loc = list[str | int]
 
 
-def parse_colour(text: str) -> RGBA:
-    """'#rgb', '#rrggbb' or '#rrggbbaa' as (r, g, b, a) in 0..1."""
-    h = text.lstrip("#")
-    if len(h) == 3:
-        h = "".join(c * 2 for c in h)
-    if len(h) == 6:
-        h += "ff"
-    r, g, b, a = (int(h[i : i + 2], 16) / 255.0 for i in range(0, 8, 2))
-    return (r, g, b, a)
-
-
-@dataclass(frozen=True)
-class Style:
-    """Ink for one stroke: width in pixels, colour, and a fill for closed strokes."""
-
-    width: float = 2.0
-    color: RGBA = (0.1, 0.1, 0.1, 1.0)
-    fill: RGBA | None = None
-    curve: Method = "analog"
-    marks: bool = False
-
-    @classmethod
-    def from_model(cls, model: StyleModel) -> Style:
-        fill = parse_colour(model.fill) if model.fill else None
-        return cls(
-            width=model.width,
-            color=parse_colour(model.color),
-            fill=fill,
-            curve=model.curve,
-            marks=model.marks,
-        )
-
-
 DEFAULT_STYLE = Style()
+
+
+def style_from_model(model: StyleModel) -> Style:
+    fill = parse_colour(model.fill) if model.fill else None
+    return Style(
+        width=model.width,
+        color=parse_colour(model.color),
+        fill=fill,
+        curve=model.curve,
+        marks=model.marks,
+    )
 
 
 @dataclass(frozen=True)
@@ -216,7 +193,7 @@ class _Compiler:
 
     def compile(self) -> Scene:
         m = self.model
-        styles = {name: Style.from_model(s) for name, s in m.styles.items()}
+        styles = {name: style_from_model(s) for name, s in m.styles.items()}
         self.styles = styles
         drawings: dict[str, Drawing] = {}
         for name, dm in m.drawings.items():

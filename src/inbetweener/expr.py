@@ -1,0 +1,172 @@
+"""A small safe evaluator for the constants of figures: numbers, names, arithmetic, math.
+
+"Every constant is a number or an expression of potentiometers and time." Expressions are
+parsed with :mod:`ast` and only a whitelist of node types is accepted: numbers, names,
+``+ - * / // % **``, unary signs, and calls of whitelisted math functions. Nothing is ever
+passed to ``eval``. The result is a tree of closures that evaluates on numpy arrays, so one
+expression gives every frame of a track at once.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["CONSTANTS", "FUNCTIONS", "Expr", "ExprError", "compile_expr"]
+
+Value = float | NDArray[np.float64]
+Env = Mapping[str, Value]
+
+
+class ExprError(ValueError):
+    """An expression that is malformed, hostile, or refers to unknown names."""
+
+
+def _clamp(x: Value, lo: Value, hi: Value) -> Value:
+    return np.clip(x, lo, hi)  # type: ignore[no-any-return]
+
+
+FUNCTIONS: dict[str, tuple[Callable[..., Value], int]] = {
+    "sin": (np.sin, 1), "cos": (np.cos, 1), "tan": (np.tan, 1),
+    "asin": (np.arcsin, 1), "acos": (np.arccos, 1), "atan": (np.arctan, 1),
+    "atan2": (np.arctan2, 2), "sqrt": (np.sqrt, 1), "exp": (np.exp, 1), "log": (np.log, 1),
+    "abs": (np.abs, 1), "floor": (np.floor, 1), "ceil": (np.ceil, 1),
+    "min": (np.minimum, 2), "max": (np.maximum, 2), "clamp": (_clamp, 3),
+    "radians": (np.radians, 1), "degrees": (np.degrees, 1),
+}  # fmt: skip
+CONSTANTS = {"pi": math.pi, "tau": math.tau, "e": math.e}
+
+_BINARY: dict[type[ast.operator], Callable[[Any, Any], Any]] = {
+    ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+    ast.Div: operator.truediv, ast.FloorDiv: operator.floordiv, ast.Mod: operator.mod,
+    ast.Pow: operator.pow,
+}  # fmt: skip
+_MAX_LENGTH = 400
+_MAX_DEPTH = 40
+_MAX_EXPONENT = 64.0
+
+Node = Callable[[Env], Value]
+
+
+@dataclass(frozen=True)
+class Expr:
+    """A compiled expression: call it with a mapping of names to numbers or arrays."""
+
+    text: str
+    names: frozenset[str]
+    _fn: Node
+    constant: float | None = None
+
+    def __call__(self, env: Env | None = None) -> Value:
+        if self.constant is not None:
+            return self.constant
+        with np.errstate(all="ignore"):
+            value = self._fn(env or {})
+        if not np.all(np.isfinite(value)):
+            raise ExprError(f"{self.text!r} gives a value that is not finite")
+        return value
+
+
+def compile_expr(
+    source: str | float | int,
+    *,
+    names: frozenset[str] | set[str] = frozenset(),
+    where: str = "expression",
+) -> Expr:
+    """Compile ``source`` (a number or an expression text) allowing only ``names``.
+
+    Errors name ``where`` (e.g. "figure 'obaq', curve 'eye_l', cx") and the text.
+    """
+    if isinstance(source, bool):
+        raise ExprError(f"{where}: expected a number or an expression, got {source!r}")
+    if isinstance(source, (int, float)):
+        if not math.isfinite(source):
+            raise ExprError(f"{where}: {source!r} is not a finite number")
+        value = float(source)
+        return Expr(repr(value), frozenset(), lambda env: value, constant=value)
+    if not isinstance(source, str):
+        raise ExprError(f"{where}: expected a number or an expression, got {source!r}")
+    text = source.strip()
+    if not text:
+        raise ExprError(f"{where}: the expression is empty")
+    if len(text) > _MAX_LENGTH:
+        raise ExprError(f"{where}: the expression is longer than {_MAX_LENGTH} characters")
+    try:
+        tree = ast.parse(text, mode="eval")
+    except SyntaxError as exc:
+        raise ExprError(f"{where}: {text!r} is not a valid expression ({exc.msg})") from None
+    allowed = frozenset(names) | frozenset(CONSTANTS)
+    used: set[str] = set()
+
+    def fail(message: str) -> ExprError:
+        return ExprError(f"{where}: {message} in {text!r}")
+
+    def build(node: ast.AST, depth: int) -> Node:
+        if depth > _MAX_DEPTH:
+            raise fail("the expression is nested too deeply")
+        if isinstance(node, ast.Expression):
+            return build(node.body, depth + 1)
+        if isinstance(node, ast.Constant):
+            if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
+                raise fail(f"only numbers are allowed, not {node.value!r}")
+            v = float(node.value)
+            return lambda env: v
+        if isinstance(node, ast.Name):
+            if node.id not in allowed:
+                known = ", ".join(sorted(allowed - set(CONSTANTS))) or "none"
+                raise fail(f"unknown name {node.id!r} (known: {known})")
+            if node.id in CONSTANTS:
+                c = CONSTANTS[node.id]
+                return lambda env: c
+            used.add(node.id)
+            name = node.id
+            return lambda env: env[name]
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+            inner = build(node.operand, depth + 1)
+            if isinstance(node.op, ast.USub):
+                return lambda env: -inner(env)
+            return inner
+        if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+            op = _BINARY[type(node.op)]
+            left, right = build(node.left, depth + 1), build(node.right, depth + 1)
+            if isinstance(node.op, ast.Pow):
+                exponent = node.right
+                if isinstance(exponent, ast.UnaryOp) and isinstance(exponent.operand, ast.Constant):
+                    exponent = exponent.operand
+                if not isinstance(exponent, ast.Constant):
+                    raise fail("exponents must be numbers")
+                if abs(float(exponent.value)) > _MAX_EXPONENT:
+                    raise fail(
+                        f"the exponent {exponent.value} is too large (at most {_MAX_EXPONENT:g})"
+                    )
+            return lambda env: op(left(env), right(env))
+        if isinstance(node, ast.Call):
+            if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
+                what = node.func.id if isinstance(node.func, ast.Name) else ast.unparse(node.func)
+                raise fail(f"unknown function {what!r} (known: {', '.join(sorted(FUNCTIONS))})")
+            if node.keywords:
+                raise fail("functions take no keyword arguments")
+            fn, arity = FUNCTIONS[node.func.id]
+            if len(node.args) != arity:
+                raise fail(f"{node.func.id} takes {arity} argument(s), got {len(node.args)}")
+            args = [build(a, depth + 1) for a in node.args]
+            return lambda env: fn(*(a(env) for a in args))
+        kind = type(node).__name__
+        raise fail(f"{kind} is not allowed (only numbers, names, arithmetic and math functions)")
+
+    fn = build(tree, 0)
+    constant = None
+    if not used:
+        with np.errstate(all="ignore"):
+            value = fn({})
+        if not np.isfinite(value):
+            raise fail("the value is not finite")
+        constant = float(value)
+    return Expr(text, frozenset(used), fn, constant)
