@@ -142,10 +142,9 @@ def compile_expr(
                     exponent = exponent.operand
                 if not isinstance(exponent, ast.Constant):
                     raise fail("exponents must be numbers")
-                if abs(float(exponent.value)) > _MAX_EXPONENT:
-                    raise fail(
-                        f"the exponent {exponent.value} is too large (at most {_MAX_EXPONENT:g})"
-                    )
+                power = exponent.value
+                if not isinstance(power, (int, float)) or abs(float(power)) > _MAX_EXPONENT:
+                    raise fail(f"the exponent {power!r} is too large (at most {_MAX_EXPONENT:g})")
             return lambda env: op(left(env), right(env))
         if isinstance(node, ast.Call):
             if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
@@ -165,8 +164,8 @@ def compile_expr(
     constant = None
     if not used:
         with np.errstate(all="ignore"):
-            value = fn({})
-        if not np.isfinite(value):
+            folded = fn({})
+        if not np.all(np.isfinite(folded)):
             raise fail("the value is not finite")
-        constant = float(value)
+        constant = float(folded)
     return Expr(text, frozenset(used), fn, constant)
