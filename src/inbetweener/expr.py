@@ -30,7 +30,7 @@ class ExprError(ValueError):
 
 
 def _clamp(x: Value, lo: Value, hi: Value) -> Value:
-    return np.clip(x, lo, hi)  # type: ignore[no-any-return]
+    return np.clip(x, lo, hi)
 
 
 FUNCTIONS: dict[str, tuple[Callable[..., Value], int]] = {
