@@ -29,6 +29,8 @@ from ..style import RGBA, Style, parse_colour
 from .drawing_json import parse_point_rows
 from .jsonio import FormatError, read_json, where
 from .scene_model import (
+    SHOT_KINDS,
+    AnalogShot,
     DrawingModel,
     HoldShot,
     PartModel,
@@ -150,14 +152,14 @@ def load_scene(path: str | os.PathLike[str]) -> Scene:
 
 def _pydantic_message(source: str, exc: ValidationError) -> str:
     err = exc.errors()[0]
-    loc: Loc = [p for p in err["loc"] if p not in ("hold", "type1", "type2")]
+    loc: Loc = [p for p in err["loc"] if p not in SHOT_KINDS]
     # Union members add their type names to the location; keep the user's path only.
     loc = [p for p in loc if not (isinstance(p, str) and ("[" in p or p in _TYPE_WORDS))]
     msg = err["msg"]
     if err["type"] == "union_tag_invalid":
-        msg = f"unknown shot kind {err['input'].get('kind')!r}; expected hold, type1 or type2"
+        msg = f"unknown shot kind {err['input'].get('kind')!r}; expected {', '.join(SHOT_KINDS)}"
     elif err["type"] == "union_tag_not_found":
-        msg = "a shot needs a 'kind': hold, type1 or type2"
+        msg = f"a shot needs a 'kind': {', '.join(SHOT_KINDS)}"
     elif err["type"] == "extra_forbidden":
         msg = "unknown field"
     elif err["type"] == "missing":
@@ -225,6 +227,8 @@ class _Compiler:
                 pieces.extend(self._type1(shot, loc))
             elif isinstance(shot, Type2Shot):
                 pieces.append(self._type2(shot, loc))
+            elif isinstance(shot, AnalogShot):
+                pieces.append(self._analog(shot, loc))
         return Scene(m, self.source, drawings, paths, styles, tuple(pieces))
 
     # -- references ---------------------------------------------------------------------
@@ -417,3 +421,40 @@ class _Compiler:
             if isinstance(p, MotionPath)
         )
         return _ShotFrames(fr, self._styles_of(shot.drawing), frozenset({0}), lines)
+
+    def _analog(self, shot: AnalogShot, loc: Loc) -> _ShotFrames:
+        from dataclasses import replace
+
+        from ..analog import Track, builtin, figure_from_json
+        from ..analog.figure import FigureError
+
+        try:
+            if isinstance(shot.figure, str):
+                figure = builtin(shot.figure)
+            else:
+                figure = figure_from_json(shot.figure, where="figure")
+        except (FigureError, TimingError) as exc:
+            raise self.fail([*loc, "figure"], str(exc)) from None
+        if shot.place is not None:
+            figure = replace(figure, origin=(shot.place.x, shot.place.y), scale=shot.place.scale)
+        values = {}
+        for pot, tm in shot.tracks.items():
+            here: Loc = [*loc, "tracks", pot]
+            if pot not in figure.pot_names:
+                raise self.fail(
+                    here,
+                    f"figure {figure.name!r} has no pot {pot!r} (pots: "
+                    f"{', '.join(figure.pot_names)})",
+                )
+            timing = self._timing(tm.timing, [*here, "timing"])
+            try:
+                values[pot] = Track(pot, tuple(tm.keys), timing).values(shot.frames)
+            except TimingError as exc:
+                raise self.fail(here, str(exc)) from None
+        try:
+            curves = figure.evaluate(values, frames=shot.frames, fps=self.model.canvas.fps)
+            first = figure.draw({k: float(v[0]) for k, v in values.items()})
+        except (FigureError, TimingError) as exc:
+            raise self.fail(loc, str(exc)) from None
+        z = np.concatenate(curves, axis=1)
+        return _ShotFrames(Frames(first.drawing, z), first.styles, frozenset({0}))

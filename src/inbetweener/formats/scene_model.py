@@ -13,6 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field
 __all__ = [
     "SCENE_FORMAT",
     "SCENE_VERSION",
+    "AnalogShot",
     "CanvasModel",
     "DrawingModel",
     "HoldShot",
@@ -134,7 +135,32 @@ class Type2Shot(_Strict):
     timing: TimingSpec | None = None
 
 
-Shot = Annotated[HoldShot | Type1Shot | Type2Shot, Field(discriminator="kind")]
+class TrackModel(_Strict):
+    """Keyframed values of one potentiometer: [frame, value] keys (frames count from 0)."""
+
+    keys: list[tuple[int, float]] = Field(min_length=1)
+    timing: TimingSpec | None = None
+
+
+class PlaceModel(_Strict):
+    """Where a figure stands on the canvas: its origin in pixels and pixels per unit."""
+
+    x: float
+    y: float
+    scale: float = Field(gt=0)
+
+
+class AnalogShot(_Strict):
+    """The analog computer method: a figure of equations whose pots follow tracks."""
+
+    kind: Literal["analog"]
+    figure: str | dict[str, Any] = Field(description="a bundled figure's name or a figure")
+    frames: int = Field(ge=1, le=100000)
+    tracks: dict[str, TrackModel] = Field(default_factory=dict)
+    place: PlaceModel | None = None
+
+
+Shot = Annotated[HoldShot | Type1Shot | Type2Shot | AnalogShot, Field(discriminator="kind")]
 
 
 class SceneModel(_Strict):
@@ -155,7 +181,7 @@ class SceneModel(_Strict):
     shots: list[Shot] = Field(min_length=1)
 
 
-SHOT_KINDS = ("hold", "type1", "type2")
+SHOT_KINDS = ("hold", "type1", "type2", "analog")
 
 
 def scene_json_schema() -> dict[str, Any]:

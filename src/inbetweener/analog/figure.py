@@ -1,0 +1,324 @@
+"""Figures made of equations, their potentiometers, and keyframed tracks (SPEC section 5).
+
+A :class:`Figure` is a named set of curves; each curve is a primitive (circle, ellipse,
+spiral, parabola, hyperbola, line) with constants, followed by a chain of coordinate
+transformations. Every constant is a number or an expression of the potentiometers, of ``t``
+(seconds) and of ``f`` (the frame index). ``figure.draw(values)`` gives the Drawing for one
+setting of the pots (turned by hand); ``figure.evaluate`` gives many frames at once (turned by
+a program through :class:`Track` s).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..core.drawing import END, SMOOTH, START, Drawing
+from ..core.timing import Linear, Timing, TimingError
+from ..expr import Expr, ExprError, compile_expr
+from ..style import Style, parse_colour
+from .primitives import PRIMITIVES
+from .transforms import TRANSFORMS
+
+__all__ = ["Curve", "Figure", "FigureDrawing", "FigureError", "Pot", "Track", "figure_from_json"]
+
+Arr = NDArray[np.float64]
+ComplexArr = NDArray[np.complex128]
+TIME_NAMES = frozenset({"t", "f"})
+
+
+class FigureError(ExprError):
+    """A figure, a pot value or a track that cannot be used; the message says where."""
+
+
+@dataclass(frozen=True)
+class Pot:
+    """A potentiometer: a named parameter with a range and a default."""
+
+    name: str
+    low: float
+    high: float
+    default: float
+
+    def check(self, values: Arr, *, clamp: bool, figure: str) -> Arr:
+        if clamp:
+            return np.clip(values, self.low, self.high)
+        bad = (values < self.low) | (values > self.high)
+        if np.any(bad):
+            v = float(np.asarray(values)[bad].flat[0])
+            raise FigureError(
+                f"figure {figure!r}: pot {self.name!r} set to {v:g}, outside its "
+                f"range {self.low:g} … {self.high:g}"
+            )
+        return values
+
+
+@dataclass(frozen=True)
+class Track:
+    """Keyframed values of one pot: (frame, value) keys, eased by ``timing`` between keys.
+
+    The track passes exactly through every key; before the first key it holds the first
+    value, after the last key the last.
+    """
+
+    pot: str
+    keys: tuple[tuple[int, float], ...]
+    timing: Timing = field(default_factory=Linear)
+
+    def __post_init__(self) -> None:
+        frames = [k for k, _ in self.keys]
+        if not self.keys:
+            raise TimingError(f"track {self.pot!r}: needs at least one (frame, value) key")
+        if frames != sorted(frames) or len(set(frames)) != len(frames):
+            raise TimingError(f"track {self.pot!r}: key frames must increase, got {frames}")
+
+    def values(self, frames: int) -> Arr:
+        f = np.arange(frames, dtype=np.float64)
+        kf = np.array([k for k, _ in self.keys], dtype=np.float64)
+        kv = np.array([v for _, v in self.keys], dtype=np.float64)
+        if len(kf) == 1:
+            return np.full(frames, kv[0])
+        seg = np.clip(np.searchsorted(kf, f, side="right") - 1, 0, len(kf) - 2)
+        u = np.clip((f - kf[seg]) / (kf[seg + 1] - kf[seg]), 0.0, 1.0)
+        eased = self.timing.at(u)
+        out = kv[seg] + (kv[seg + 1] - kv[seg]) * eased
+        exact = np.isin(f, kf)
+        out[exact] = kv[np.searchsorted(kf, f[exact])]
+        return out
+
+
+@dataclass(frozen=True)
+class Curve:
+    """One curve of a figure: a primitive, its constants, its transformations, its style."""
+
+    name: str
+    kind: str
+    params: dict[str, Expr]
+    transforms: tuple[tuple[str, tuple[Expr, ...]], ...]
+    style: Style
+    samples: int
+    closed: bool
+
+
+class FigureDrawing(NamedTuple):
+    """What ``figure.draw`` returns: the Drawing and one style per stroke."""
+
+    drawing: Drawing
+    styles: tuple[Style, ...]
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A named set of curves driven by potentiometers (SPEC section 5)."""
+
+    name: str
+    pots: tuple[Pot, ...]
+    curves: tuple[Curve, ...]
+    clamp: bool = True
+    origin: tuple[float, float] = (0.0, 0.0)
+    scale: float = 1.0
+
+    @property
+    def pot_names(self) -> tuple[str, ...]:
+        return tuple(p.name for p in self.pots)
+
+    def _pot_values(self, values: Mapping[str, ArrayLike] | None, frames: int) -> dict[str, Arr]:
+        values = dict(values or {})
+        unknown = sorted(set(values) - set(self.pot_names))
+        if unknown:
+            raise FigureError(
+                f"figure {self.name!r}: unknown pot {unknown[0]!r} (pots: "
+                f"{', '.join(self.pot_names)})"
+            )
+        out: dict[str, Arr] = {}
+        for pot in self.pots:
+            raw = np.asarray(values.get(pot.name, pot.default), dtype=np.float64)
+            arr = np.broadcast_to(raw, (frames,)).astype(np.float64)
+            if not np.all(np.isfinite(arr)):
+                raise FigureError(f"figure {self.name!r}: pot {pot.name!r} must be finite")
+            out[pot.name] = pot.check(arr, clamp=self.clamp, figure=self.name)
+        return out
+
+    def evaluate(
+        self,
+        values: Mapping[str, ArrayLike] | None = None,
+        *,
+        frames: int = 1,
+        t: ArrayLike | None = None,
+        fps: float = 12.0,
+    ) -> list[ComplexArr]:
+        """Every curve for ``frames`` settings at once: one (frames, samples) complex array
+        per curve, in the figure's placed coordinates (y down, like the canvas)."""
+        env: dict[str, Any] = self._pot_values(values, frames)
+        f = np.arange(frames, dtype=np.float64)
+        env["f"] = f
+        env["t"] = (
+            np.broadcast_to(np.asarray(t, dtype=np.float64), (frames,))
+            if t is not None
+            else f / fps
+        )
+        out = []
+        for curve in self.curves:
+            fn, _, _ = PRIMITIVES[curve.kind]
+            u = np.linspace(0.0, 1.0, curve.samples, endpoint=not curve.closed)
+            params = {
+                k: _per_frame(e, env, frames, self.name, curve.name, k)
+                for k, e in curve.params.items()
+            }
+            z = fn(params, u)
+            for name, consts in curve.transforms:
+                tfn, _ = TRANSFORMS[name]
+                z = tfn(
+                    z, [_per_frame(c, env, frames, self.name, curve.name, name) for c in consts]
+                )
+            ox, oy = self.origin
+            # Figure units have y up; the canvas has y down.
+            out.append((ox + self.scale * z.real) + 1j * (oy - self.scale * z.imag))
+        return out
+
+    def draw(
+        self, values: Mapping[str, float] | None = None, *, t: float = 0.0, frame: int = 0
+    ) -> FigureDrawing:
+        """The figure for one setting of the pots (missing ones take their defaults)."""
+        curves = self.evaluate(values, frames=1, t=t)
+        return self._to_drawing([c[0] for c in curves])
+
+    def drawings(
+        self, values: Mapping[str, ArrayLike], *, frames: int, fps: float = 12.0
+    ) -> list[FigureDrawing]:
+        """One FigureDrawing per frame for per-frame pot values (arrays of ``frames``)."""
+        curves = self.evaluate(values, frames=frames, fps=fps)
+        return [self._to_drawing([c[j] for c in curves]) for j in range(frames)]
+
+    def _to_drawing(self, samples: Sequence[ComplexArr]) -> FigureDrawing:
+        pts = np.concatenate(samples)
+        codes = np.full(len(pts), SMOOTH, dtype=np.int8)
+        ends = np.cumsum([len(s) for s in samples])
+        codes[np.concatenate([[0], ends[:-1]])] = START
+        codes[ends - 1] = END
+        drawing = Drawing.from_arrays(
+            np.stack([pts.real, pts.imag], axis=1), codes, closed=[c.closed for c in self.curves]
+        )
+        return FigureDrawing(drawing, tuple(c.style for c in self.curves))
+
+
+def _per_frame(
+    e: Expr, env: Mapping[str, Any], frames: int, figure: str, curve: str, what: str
+) -> Arr:
+    try:
+        value = e(env)
+    except ExprError as exc:
+        raise FigureError(f"figure {figure!r}, curve {curve!r}, {what}: {exc}") from None
+    return np.broadcast_to(np.asarray(value, dtype=np.float64), (frames,))
+
+
+# -- from JSON ---------------------------------------------------------------------------------
+
+
+def _style(obj: Any, where: str) -> Style:
+    if obj is None:
+        return Style()
+    if not isinstance(obj, dict):
+        raise FigureError(f"{where}: expected a style object")
+    try:
+        fill = parse_colour(obj["fill"]) if obj.get("fill") else None
+        return Style(
+            width=float(obj.get("width", 2.0)),
+            color=parse_colour(obj.get("color", "#1a1a1a")),
+            fill=fill,
+            curve="quadratic",
+        )
+    except (ValueError, TypeError) as exc:
+        raise FigureError(f"{where}: {exc}") from None
+
+
+def figure_from_json(obj: Any, *, where: str = "figure") -> Figure:
+    """Build a Figure from its JSON description; errors name the figure, curve and text."""
+    if not isinstance(obj, dict):
+        raise FigureError(f"{where}: expected an object")
+    name = str(obj.get("name", "figure"))
+    here = f"figure {name!r}"
+    pots = []
+    for pname, spec in dict(obj.get("pots", {})).items():
+        try:
+            low, high = (float(v) for v in spec.get("range", (0.0, 1.0)))
+            default = float(spec.get("default", low))
+        except (TypeError, ValueError, AttributeError):
+            raise FigureError(
+                f"{here}, pot {pname!r}: expected range [low, high] and a default"
+            ) from None
+        if not (low <= default <= high):
+            raise FigureError(
+                f"{here}, pot {pname!r}: default {default:g} is outside {low:g} … {high:g}"
+            )
+        pots.append(Pot(pname, low, high, default))
+    names = frozenset(p.name for p in pots) | TIME_NAMES
+    styles = {k: _style(v, f"{here}, style {k!r}") for k, v in dict(obj.get("styles", {})).items()}
+    curves = []
+    for k, spec in enumerate(obj.get("curves", [])):
+        cname = str(spec.get("name", f"curve {k}"))
+        cw = f"{here}, curve {cname!r}"
+        kind = spec.get("kind")
+        if kind not in PRIMITIVES:
+            raise FigureError(
+                f"{cw}: unknown kind {kind!r}; expected one of {', '.join(PRIMITIVES)}"
+            )
+        _, defaults, closable = PRIMITIVES[kind]
+        raw = dict(defaults) | dict(spec.get("params", {}))
+        unknown = sorted(set(raw) - set(defaults))
+        if unknown:
+            raise FigureError(
+                f"{cw}: unknown parameter {unknown[0]!r} for a {kind}; expected "
+                f"{', '.join(defaults)}"
+            )
+        params = {p: compile_expr(v, names=names, where=f"{cw}, {p}") for p, v in raw.items()}
+        transforms = []
+        for step in spec.get("transforms", []):
+            if not isinstance(step, list) or not step or step[0] not in TRANSFORMS:
+                raise FigureError(
+                    f"{cw}: transformation {step!r}; expected [name, constants…] "
+                    f"with name one of {', '.join(TRANSFORMS)}"
+                )
+            tname, count = step[0], TRANSFORMS[step[0]][1]
+            if len(step) - 1 != count:
+                raise FigureError(f"{cw}: {tname} takes {count} constant(s), got {len(step) - 1}")
+            transforms.append(
+                (
+                    tname,
+                    tuple(compile_expr(c, names=names, where=f"{cw}, {tname}") for c in step[1:]),
+                )
+            )
+        style_name = spec.get("style")
+        if style_name is not None and style_name not in styles:
+            raise FigureError(f"{cw}: style {style_name!r} does not exist")
+        sweep = raw.get("sweep", 0)
+        closed = closable and isinstance(sweep, (int, float)) and abs(float(sweep)) >= 360
+        samples = int(spec.get("samples", 256))
+        if not 3 <= samples <= 100_000:
+            raise FigureError(f"{cw}: samples must be 3 … 100000, got {samples}")
+        curves.append(
+            Curve(
+                cname,
+                kind,
+                params,
+                tuple(transforms),
+                styles.get(style_name, Style()) if style_name else Style(),
+                samples,
+                closed,
+            )
+        )
+    if not curves:
+        raise FigureError(f"{here}: a figure needs at least one curve")
+    place = dict(obj.get("place", {}))
+    return Figure(
+        name,
+        tuple(pots),
+        tuple(curves),
+        clamp=obj.get("out_of_range", "clamp") == "clamp",
+        origin=(float(place.get("x", 0.0)), float(place.get("y", 0.0))),
+        scale=float(place.get("scale", 1.0)),
+    )

@@ -1,0 +1,64 @@
+"""Coordinate transformations of the paper's Figure 2, chained in order.
+
+(a) movement, (b) rotation, (c) expansion and contraction per axis, and the distortions of
+the axes of (d) and (e) (Figure 3: a grid bent and tapered): one coordinate shifted by a
+function of the other (bend: x += k·y²) or scaled by one (taper: x *= 1 + k·y), for either
+axis. Each works on complex points (frames, samples) with per-frame constants.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["TRANSFORMS", "apply_transform"]
+
+ComplexArr = NDArray[np.complex128]
+Arr = NDArray[np.float64]
+
+
+def _move(z: ComplexArr, a: list[Arr]) -> ComplexArr:
+    return z + (a[0] + 1j * a[1])[:, None]
+
+
+def _rotate(z: ComplexArr, a: list[Arr]) -> ComplexArr:
+    return z * np.exp(1j * np.radians(a[0]))[:, None]
+
+
+def _scale(z: ComplexArr, a: list[Arr]) -> ComplexArr:
+    return z.real * a[0][:, None] + 1j * (z.imag * a[1][:, None])
+
+
+def _bend_x(z: ComplexArr, a: list[Arr]) -> ComplexArr:
+    return z + a[0][:, None] * z.imag * z.imag
+
+
+def _bend_y(z: ComplexArr, a: list[Arr]) -> ComplexArr:
+    return z + 1j * (a[0][:, None] * z.real * z.real)
+
+
+def _taper_x(z: ComplexArr, a: list[Arr]) -> ComplexArr:
+    return z.real * (1.0 + a[0][:, None] * z.imag) + 1j * z.imag
+
+
+def _taper_y(z: ComplexArr, a: list[Arr]) -> ComplexArr:
+    return z.real + 1j * (z.imag * (1.0 + a[0][:, None] * z.real))
+
+
+# name -> (function, number of constants)
+TRANSFORMS: dict[str, tuple[Callable[[ComplexArr, list[Arr]], ComplexArr], int]] = {
+    "move": (_move, 2),
+    "rotate": (_rotate, 1),
+    "scale": (_scale, 2),
+    "bend_x": (_bend_x, 1),
+    "bend_y": (_bend_y, 1),
+    "taper_x": (_taper_x, 1),
+    "taper_y": (_taper_y, 1),
+}
+
+
+def apply_transform(name: str, z: ComplexArr, constants: list[Arr]) -> ComplexArr:
+    fn, _ = TRANSFORMS[name]
+    return fn(z, constants)
