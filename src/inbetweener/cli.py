@@ -229,6 +229,12 @@ def _render_to(
     is_flag=True,
     help="With .svg: millimetre SVG for plotters, one layer per frame.",
 )
+@click.option(
+    "--crt",
+    is_flag=True,
+    help="Raster and film: a glowing phosphor trace on a dark screen that fades over a few "
+    "frames, like the paper's cathode-ray tube.",
+)
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 @user_errors
 def render_command(
@@ -246,6 +252,7 @@ def render_command(
     margin: float,
     device: str,
     plotter_svg: bool,
+    crt: bool,
     quiet: bool,
 ) -> None:
     """Render SCENE to a film, images, a sheet or plotter files (picked from OUT's name)."""
@@ -273,6 +280,7 @@ def render_command(
         sequence_format=sequence_format,
         plotter=PlotterSetup(paper=paper, portrait=portrait, margin=margin, device=device),
         plotter_svg=plotter_svg,
+        crt=crt,
     )
     summary = _render_to(scene, loaded, output, options, quiet)
     if not quiet:

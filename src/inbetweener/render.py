@@ -60,6 +60,7 @@ class RenderOptions:
     plotter: PlotterSetup = field(default_factory=PlotterSetup)
     plotter_svg: bool = False
     png_level: int = 1
+    crt: bool = False
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -136,14 +137,24 @@ class _FrameRenderer:
         self.scene = scene
         self.options = options
         size = options.size or (scene.width, scene.height)
+        background = scene.background
+        self.crt: Any = None
+        if options.crt:
+            from .backends.crt import CRT_BACKGROUND, CrtLook, crt_frame
+
+            background = CRT_BACKGROUND
+            self.crt = CrtLook(lambda j: self.canvas.render(crt_frame(self.scene.frame(j))))
         self.canvas = RasterCanvas(
             (scene.width, scene.height),
             size,
-            background=scene.background,
+            background=background,
             tolerance_px=options.tolerance_px,
         )
 
     def pixels(self, index: int) -> NDArray[np.uint8]:
+        if self.crt is not None:
+            px: NDArray[np.uint8] = self.crt.pixels(index)
+            return px
         return self.canvas.render(self.scene.frame(index))
 
     def png(self, index: int) -> bytes:

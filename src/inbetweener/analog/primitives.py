@@ -32,8 +32,9 @@ def circle(p: Params, u: Arr) -> ComplexArr:
 def ellipse(p: Params, u: Arr) -> ComplexArr:
     """An ellipse arc (a circle with unequal axis gains): rx, ry, a0, sweep."""
     ang = np.radians(_col(p["a0"]) + _col(p["sweep"]) * u)
-    return np.asarray(_col(p["rx"]) * np.cos(ang) + 1j * _col(p["ry"]) * np.sin(ang),
-                      dtype=np.complex128)
+    return np.asarray(
+        _col(p["rx"]) * np.cos(ang) + 1j * _col(p["ry"]) * np.sin(ang), dtype=np.complex128
+    )
 
 
 def spiral(p: Params, u: Arr) -> ComplexArr:
@@ -57,8 +58,9 @@ def parabola(p: Params, u: Arr) -> ComplexArr:
 def hyperbola(p: Params, u: Arr) -> ComplexArr:
     """(a·cosh s, b·sinh s) for s from s0 to s1."""
     s = _col(p["s0"]) + (_col(p["s1"]) - _col(p["s0"])) * u
-    return np.asarray(_col(p["a"]) * np.cosh(s) + 1j * _col(p["b"]) * np.sinh(s),
-                      dtype=np.complex128)
+    return np.asarray(
+        _col(p["a"]) * np.cosh(s) + 1j * _col(p["b"]) * np.sinh(s), dtype=np.complex128
+    )
 
 
 def line(p: Params, u: Arr) -> ComplexArr:
