@@ -22,7 +22,13 @@ SCENES = sorted(EXAMPLES.glob("*.json"))
 
 
 def test_every_example_is_declared_here() -> None:
-    assert {p.name for p in SCENES} == {"wave.json", "glide.json", "figure10.json"}
+    assert {p.name for p in SCENES} == {
+        "wave.json",
+        "glide.json",
+        "figure10.json",
+        "obaq.json",
+        "rabbit_car.json",
+    }
 
 
 @pytest.mark.parametrize("path", SCENES, ids=lambda p: p.stem)
@@ -111,7 +117,7 @@ def test_minimal_scene_compiles() -> None:
         ),
         (
             {"shots__0__kind": "dance"},
-            "s.json: shots[0]: unknown shot kind 'dance'; expected hold, type1 or type2",
+            "s.json: shots[0]: unknown shot kind 'dance'; expected hold, type1, type2, analog",
         ),
         ({"shots__0__frames": 0}, "s.json: shots[0].frames: Input should be greater than"),
         (

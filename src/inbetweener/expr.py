@@ -67,8 +67,11 @@ class Expr:
     def __call__(self, env: Env | None = None) -> Value:
         if self.constant is not None:
             return self.constant
-        with np.errstate(all="ignore"):
-            value = self._fn(env or {})
+        try:
+            with np.errstate(all="ignore"):
+                value = self._fn(env or {})
+        except (ArithmeticError, ValueError) as exc:
+            raise ExprError(f"{self.text!r} cannot be evaluated ({exc})") from None
         if not np.all(np.isfinite(value)):
             raise ExprError(f"{self.text!r} gives a value that is not finite")
         return value
@@ -116,7 +119,7 @@ def compile_expr(
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise fail(f"only numbers are allowed, not {node.value!r}")
-            v = float(node.value)
+            v = np.float64(node.value)  # numpy floats: 1/0 is inf (refused), never an exception
             return lambda env: v
         if isinstance(node, ast.Name):
             if node.id not in allowed:
@@ -127,7 +130,7 @@ def compile_expr(
                 return lambda env: c
             used.add(node.id)
             name = node.id
-            return lambda env: env[name]
+            return lambda env: np.asarray(env[name], dtype=np.float64)
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
             inner = build(node.operand, depth + 1)
             if isinstance(node.op, ast.USub):
@@ -163,8 +166,11 @@ def compile_expr(
     fn = build(tree, 0)
     constant = None
     if not used:
-        with np.errstate(all="ignore"):
-            folded = fn({})
+        try:
+            with np.errstate(all="ignore"):
+                folded = fn({})
+        except (ArithmeticError, ValueError) as exc:
+            raise fail(f"cannot be evaluated ({exc})") from None
         if not np.all(np.isfinite(folded)):
             raise fail("the value is not finite")
         constant = float(folded)

@@ -22,7 +22,7 @@ from ..core.timing import Linear, Timing, TimingError
 from ..expr import Expr, ExprError, compile_expr
 from ..style import Style, parse_colour
 from .primitives import PRIMITIVES
-from .transforms import TRANSFORMS
+from .transforms import AFFINE, TRANSFORMS, Affine, affine_of, apply_affine, compose
 
 __all__ = ["Curve", "Figure", "FigureDrawing", "FigureError", "Pot", "Track", "figure_from_json"]
 
@@ -161,24 +161,49 @@ class Figure:
             if t is not None
             else f / fps
         )
-        out = []
-        for curve in self.curves:
-            fn, _, _ = PRIMITIVES[curve.kind]
-            u = np.linspace(0.0, 1.0, curve.samples, endpoint=not curve.closed)
-            params = {
-                k: _per_frame(e, env, frames, self.name, curve.name, k)
-                for k, e in curve.params.items()
-            }
-            z = fn(params, u)
-            for name, consts in curve.transforms:
-                tfn, _ = TRANSFORMS[name]
-                z = tfn(
-                    z, [_per_frame(c, env, frames, self.name, curve.name, name) for c in consts]
-                )
-            ox, oy = self.origin
-            # Figure units have y up; the canvas has y down.
-            out.append((ox + self.scale * z.real) + 1j * (oy - self.scale * z.imag))
-        return out
+        ox, oy = self.origin
+        # Figure units have y up, the canvas y down: x' = ox + s·x, y' = oy − s·y, i.e.
+        # z' = s·z̄ + (ox + i·oy), the last affine map of every curve.
+        place: Affine = (
+            np.zeros(frames, np.complex128),
+            np.full(frames, self.scale, np.complex128),
+            np.full(frames, ox + 1j * oy, np.complex128),
+        )
+        return [self._curve(curve, env, frames, place) for curve in self.curves]
+
+    def _curve(
+        self, curve: Curve, env: Mapping[str, Any], frames: int, place: Affine
+    ) -> ComplexArr:
+        """One curve for all frames (SPEC section 5, Figure 2).
+
+        Leading steps whose constants never change are applied to a single shape; the
+        movements, rotations and expansions after them compose into one per-frame affine
+        map z ↦ a·z + b·z̄ + c, applied with one matrix product.
+        """
+        fn, _, _ = PRIMITIVES[curve.kind]
+        u = np.linspace(0.0, 1.0, curve.samples, endpoint=not curve.closed)
+        rows = 1 if all(e.constant is not None for e in curve.params.values()) else frames
+        params = {
+            k: _per_frame(e, env, rows, self.name, curve.name, k) for k, e in curve.params.items()
+        }
+        z = fn(params, u)
+        steps = list(curve.transforms)
+        while steps and z.shape[0] == 1 and all(c.constant is not None for c in steps[0][1]):
+            name, consts = steps.pop(0)
+            z = TRANSFORMS[name][0](z, [np.array([c.constant]) for c in consts])
+        pending: Affine | None = None
+        for name, consts in steps:
+            values = [_per_frame(c, env, frames, self.name, curve.name, name) for c in consts]
+            if name in AFFINE:
+                m = affine_of(name, values)
+                pending = m if pending is None else compose(pending, m)
+                continue
+            if pending is not None:
+                z = apply_affine(pending, z)
+                pending = None
+            z = TRANSFORMS[name][0](np.broadcast_to(z, (frames, z.shape[1])), values)
+        total = place if pending is None else compose(pending, place)
+        return apply_affine(total, z)
 
     def draw(
         self, values: Mapping[str, float] | None = None, *, t: float = 0.0, frame: int = 0

@@ -13,7 +13,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["TRANSFORMS", "apply_transform"]
+__all__ = ["AFFINE", "TRANSFORMS", "affine_of", "apply_affine", "apply_transform", "compose"]
 
 ComplexArr = NDArray[np.complex128]
 Arr = NDArray[np.float64]
@@ -62,3 +62,42 @@ TRANSFORMS: dict[str, tuple[Callable[[ComplexArr, list[Arr]], ComplexArr], int]]
 def apply_transform(name: str, z: ComplexArr, constants: list[Arr]) -> ComplexArr:
     fn, _ = TRANSFORMS[name]
     return fn(z, constants)
+
+
+AFFINE = frozenset({"move", "rotate", "scale"})
+Affine = tuple[ComplexArr, ComplexArr, ComplexArr]
+
+
+def affine_of(name: str, constants: list[Arr]) -> Affine:
+    """Movement, rotation and expansion as z ↦ a·z + b·z̄ + c (per-frame a, b, c)."""
+    n = len(constants[0])
+    one, zero = np.ones(n, dtype=np.complex128), np.zeros(n, dtype=np.complex128)
+    if name == "move":
+        return one, zero, constants[0] + 1j * constants[1]
+    if name == "rotate":
+        return np.exp(1j * np.radians(constants[0])), zero, zero
+    if name == "scale":
+        sx, sy = constants
+        return (
+            (0.5 * (sx + sy)).astype(np.complex128),
+            (0.5 * (sx - sy)).astype(np.complex128),
+            zero,
+        )
+    raise KeyError(name)
+
+
+def compose(first: Affine, then: Affine) -> Affine:
+    """The affine map ``then ∘ first``."""
+    a1, b1, c1 = first
+    a2, b2, c2 = then
+    return (a2 * a1 + b2 * np.conj(b1), a2 * b1 + b2 * np.conj(a1), a2 * c1 + b2 * np.conj(c1) + c2)
+
+
+def apply_affine(m: Affine, z: ComplexArr) -> ComplexArr:
+    """a·z + b·z̄ + c for every frame; one (F, 3) @ (3, S) product when z is one shape."""
+    a, b, c = m
+    if z.shape[0] == 1 and len(a) > 1:
+        basis = np.stack([z[0], np.conj(z[0]), np.ones(z.shape[1], dtype=np.complex128)])
+        out: ComplexArr = np.stack([a, b, c], axis=1) @ basis
+        return out
+    return a[:, None] * z + b[:, None] * np.conj(z) + c[:, None]
