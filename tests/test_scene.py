@@ -28,6 +28,7 @@ def test_every_example_is_declared_here() -> None:
         "figure10.json",
         "obaq.json",
         "rabbit_car.json",
+        "head_turn.json",
     }
 
 

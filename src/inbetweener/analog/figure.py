@@ -255,7 +255,7 @@ def _style(obj: Any, where: str) -> Style:
             width=float(obj.get("width", 2.0)),
             color=parse_colour(obj.get("color", "#1a1a1a")),
             fill=fill,
-            curve="quadratic",
+            curve="polyline",
         )
     except (ValueError, TypeError) as exc:
         raise FigureError(f"{where}: {exc}") from None

@@ -32,7 +32,9 @@ __all__ = ["METHODS", "Method", "smooth", "smooth_segments"]
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 ComplexArray = NDArray[np.complex128]
-Method = Literal["analog", "quadratic", "cubic", "catmull_rom"]
+Method = Literal["analog", "quadratic", "cubic", "catmull_rom", "polyline"]
+# The curve generators; "polyline" (straight lines between the points, for drawings that are
+# already dense samples of a curve, like analog figures and turned heads) is accepted too.
 METHODS: tuple[Method, ...] = ("analog", "quadratic", "cubic", "catmull_rom")
 
 # Share of the tolerance for the chords; the rest is for stopping the analog response early.
@@ -146,6 +148,8 @@ def smooth_segments(
     This is :func:`smooth` without the split into per-stroke arrays; renderers use it to
     draw a whole frame from one buffer.
     """
+    if method == "polyline":
+        return _polylines(drawing)
     if method not in METHODS:
         raise ValueError(f"method: unknown method {method!r}; expected one of {', '.join(METHODS)}")
     tol = float(tolerance)
@@ -220,6 +224,18 @@ def smooth_segments(
     samples[seg_start[ends] + seg_counts[ends] - 1] = p2[ends]
     first_seg = np.flatnonzero(np.concatenate([[True], seg.last_in_stroke[:-1]]))
     return _as_xy(samples), seg_start[first_seg]
+
+
+def _polylines(drawing: Drawing) -> tuple[FloatArray, IntArray]:
+    """The points themselves, stroke by stroke (closed strokes back to their start)."""
+    closed = np.array(drawing.closed)
+    if not closed.any():
+        return drawing.points, drawing.stroke_bounds[:, 0].copy()
+    firsts = drawing.stroke_bounds[closed, 0]
+    at = drawing.stroke_bounds[closed, 1] + 1
+    pts = np.insert(drawing.points, at, drawing.points[firsts], axis=0)
+    shift = np.concatenate([[0], np.cumsum(closed)[:-1]])
+    return pts, drawing.stroke_bounds[:, 0] + shift
 
 
 def _as_xy(values: ComplexArray) -> FloatArray:

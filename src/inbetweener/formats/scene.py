@@ -10,6 +10,7 @@ pure function of the scene and the range.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
@@ -36,6 +37,7 @@ from .scene_model import (
     PartModel,
     SceneModel,
     StyleModel,
+    TurnShot,
     Type1Shot,
     Type2Shot,
 )
@@ -88,10 +90,20 @@ class Frame:
 class _ShotFrames:
     """The frames of one transition of a shot, with what the sheets need to show it."""
 
-    frames: Frames
+    frames: Frames | None
     styles: tuple[Style, ...]
     key_frames: frozenset[int]
     paths: tuple[NDArray[np.float64], ...] = ()
+    layers: tuple[Layer, ...] | None = None  # frames whose strokes change (a turning head)
+
+    def __len__(self) -> int:
+        return len(self.layers) if self.layers is not None else len(self.frames or ())
+
+    def layer(self, j: int) -> Layer:
+        if self.layers is not None:
+            return self.layers[j]
+        assert self.frames is not None
+        return Layer(self.frames[j], self.styles)
 
 
 @dataclass(frozen=True)
@@ -123,7 +135,7 @@ class Scene:
 
     @cached_property
     def _offsets(self) -> NDArray[np.int64]:
-        return np.concatenate([[0], np.cumsum([len(p.frames) for p in self._pieces])])
+        return np.concatenate([[0], np.cumsum([len(p) for p in self._pieces])])
 
     @property
     def frame_count(self) -> int:
@@ -134,7 +146,7 @@ class Scene:
             raise IndexError(f"frame {index} does not exist; the scene has {self.frame_count}")
         k = int(np.searchsorted(self._offsets, index, side="right") - 1)
         piece, j = self._pieces[k], index - int(self._offsets[k])
-        return Frame(index, (Layer(piece.frames[j], piece.styles),), j in piece.key_frames)
+        return Frame(index, (piece.layer(j),), j in piece.key_frames)
 
     def frames(self, indices: Sequence[int] | range | None = None) -> Iterator[Frame]:
         for j in indices if indices is not None else range(self.frame_count):
@@ -229,6 +241,8 @@ class _Compiler:
                 pieces.append(self._type2(shot, loc))
             elif isinstance(shot, AnalogShot):
                 pieces.append(self._analog(shot, loc))
+            elif isinstance(shot, TurnShot):
+                pieces.append(self._turn(shot, loc))
         return Scene(m, self.source, drawings, paths, styles, tuple(pieces))
 
     # -- references ---------------------------------------------------------------------
@@ -458,3 +472,105 @@ class _Compiler:
             raise self.fail(loc, str(exc)) from None
         z = np.concatenate(curves, axis=1)
         return _ShotFrames(Frames(first.drawing, z), first.styles, frozenset({0}))
+
+    def _surface(self, spec: Any, loc: Loc) -> Any:
+        from ..surface import Surface, SurfaceError
+
+        try:
+            if spec == "head":
+                return Surface.head()
+            if spec == "sphere":
+                return Surface.ellipsoid(1.0, 1.0, 1.0)
+            if isinstance(spec, dict) and set(spec) == {"ellipsoid"}:
+                a, b, c = (float(v) for v in spec["ellipsoid"])
+                return Surface.ellipsoid(a, b, c)
+            if (
+                isinstance(spec, dict)
+                and "expression" in spec
+                and set(spec) <= {"expression", "extent"}
+            ):
+                w, h = (float(v) for v in spec.get("extent", (1.0, 1.0)))
+                return Surface.expression(
+                    spec["expression"], extent=(w, h), where=f"{where(loc)}.expression"
+                )
+            if isinstance(spec, dict) and set(spec) == {"samples"}:
+                return Surface.fit(spec["samples"])
+        except (SurfaceError, TypeError, ValueError) as exc:
+            raise self.fail(loc, str(exc)) from None
+        raise self.fail(
+            loc,
+            'expected "head", "sphere", {"ellipsoid": [a, b, c]}, '
+            '{"expression": …} or {"samples": [[x, y, z], …]}',
+        )
+
+    def _turn(self, shot: TurnShot, loc: Loc) -> _ShotFrames:
+        from ..analog import Track
+        from ..surface import SurfaceError, View, as_drawing, project_features
+
+        surface = self._surface(shot.surface, [*loc, "surface"])
+        features = self._drawing(shot.features, [*loc, "features"])
+        feature_styles = self._styles_of(shot.features)
+        outline_style = (
+            self._style(shot.outline_style, [*loc, "outline_style"])
+            if shot.outline_style
+            else feature_styles[0]
+        )
+        grid_style = (
+            self._style(shot.grid_style, [*loc, "grid_style"])
+            if shot.grid_style
+            else Style(width=1.0, color=(0.45, 0.5, 0.6, 1.0))
+        )
+        angles: dict[str, NDArray[np.float64]] = {}
+        for name, tm in shot.tracks.items():
+            here: Loc = [*loc, "tracks", name]
+            if name not in ("yaw", "pitch", "roll"):
+                raise self.fail(here, "a turn has tracks yaw, pitch and roll (degrees)")
+            timing = self._timing(tm.timing, [*here, "timing"])
+            try:
+                angles[name] = Track(name, tuple(tm.keys), timing).values(shot.frames)
+            except TimingError as exc:
+                raise self.fail(here, str(exc)) from None
+        v = shot.view
+        frontal = View((v.x, v.y), v.scale)
+        layers = []
+        for j in range(shot.frames):
+            yaw, pitch, roll = (
+                float(angles[a][j]) if a in angles else 0.0 for a in ("yaw", "pitch", "roll")
+            )
+            view = View(
+                (v.x, v.y),
+                v.scale,
+                yaw=yaw,
+                pitch=pitch,
+                roll=roll,
+                projection=v.projection,
+                distance=v.distance,
+            )
+            try:
+                proj = project_features(
+                    features,
+                    surface,
+                    view,
+                    frontal=frontal,
+                    outline=shot.outline,
+                    wireframe=shot.wireframe,
+                )
+            except (SurfaceError, DrawingError) as exc:
+                raise self.fail([*loc, "features"], str(exc)) from None
+            # The outline first (its fill is the head), then the grid, then the features.
+            # Everything here is dense samples already: drawn as polylines, not re-smoothed.
+            flat = dataclasses.replace
+            has_outline = proj.outline is not None
+            parts = ([proj.outline] if proj.outline is not None else []) + list(proj.grid)
+            styles = ([flat(outline_style, curve="polyline")] if has_outline else []) + [
+                flat(grid_style, curve="polyline")
+            ] * len(proj.grid)
+            parts += proj.runs
+            styles += [flat(feature_styles[s], curve="polyline") for s in proj.run_feature]
+            if not parts:
+                raise self.fail(loc, f"frame {j}: nothing of the head is in view")
+            closed = [0] if has_outline else []
+            first_run = len(parts) - len(proj.runs)
+            closed += [first_run + k for k, c in enumerate(proj.run_closed) if c]
+            layers.append(Layer(as_drawing(parts, closed=closed), tuple(styles)))
+        return _ShotFrames(None, (), frozenset({0}), layers=tuple(layers))

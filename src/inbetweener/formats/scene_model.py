@@ -21,6 +21,7 @@ __all__ = [
     "PathModel",
     "SceneModel",
     "StyleModel",
+    "TurnShot",
     "Type1Shot",
     "Type2Shot",
 ]
@@ -58,7 +59,7 @@ class StyleModel(_Strict):
     width: float = Field(2.0, ge=0, le=1000)
     color: Colour = "#1a1a1a"
     fill: Colour | None = None
-    curve: Literal["analog", "quadratic", "cubic", "catmull_rom"] = "analog"
+    curve: Literal["analog", "quadratic", "cubic", "catmull_rom", "polyline"] = "analog"
     marks: bool = False
 
 
@@ -160,7 +161,40 @@ class AnalogShot(_Strict):
     place: PlaceModel | None = None
 
 
-Shot = Annotated[HoldShot | Type1Shot | Type2Shot | AnalogShot, Field(discriminator="kind")]
+class ViewModel(_Strict):
+    """Where a turning head is seen from: centre (pixels), scale (pixels per model unit),
+    the projection, and the camera distance (model units) for perspective."""
+
+    x: float = 320.0
+    y: float = 240.0
+    scale: float = Field(150.0, gt=0)
+    projection: Literal["orthographic", "perspective"] = "orthographic"
+    distance: float = Field(6.0, gt=1.0)
+
+
+class TurnShot(_Strict):
+    """3D from a clay model: frontal features lifted onto a surface and turned."""
+
+    kind: Literal["turn"]
+    surface: str | dict[str, Any] = Field(
+        description='"head", "sphere", {"ellipsoid": [a, b, c]}, {"expression": "z of x, y", '
+        '"extent": [w, h]} or {"samples": [[x, y, z], ...]} measured on a clay model'
+    )
+    features: str = Field(description="the frontal drawing's name (canvas pixels)")
+    frames: int = Field(ge=1, le=100000)
+    view: ViewModel = Field(default_factory=lambda: ViewModel())
+    tracks: dict[str, TrackModel] = Field(
+        default_factory=dict, description="yaw, pitch and roll in degrees over the frames"
+    )
+    outline: bool = True
+    wireframe: bool = False
+    outline_style: str | None = None
+    grid_style: str | None = None
+
+
+Shot = Annotated[
+    HoldShot | Type1Shot | Type2Shot | AnalogShot | TurnShot, Field(discriminator="kind")
+]
 
 
 class SceneModel(_Strict):
@@ -181,7 +215,7 @@ class SceneModel(_Strict):
     shots: list[Shot] = Field(min_length=1)
 
 
-SHOT_KINDS = ("hold", "type1", "type2", "analog")
+SHOT_KINDS = ("hold", "type1", "type2", "analog", "turn")
 
 
 def scene_json_schema() -> dict[str, Any]:

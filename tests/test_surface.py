@@ -1,0 +1,171 @@
+"""3D from a clay model: lifting, turning, projecting, hiding (issue 6)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from inbetweener import Drawing, smooth
+from inbetweener.backends.raster import RasterCanvas
+from inbetweener.formats.jsonio import FormatError
+from inbetweener.formats.scene import load_scene, scene_from_json
+from inbetweener.surface import Surface, SurfaceError, View, project_features, rotation
+
+from helpers import point_to_polyline
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+FRONT = View((320.0, 240.0), 100.0)
+
+
+def eye(cx: float, cy: float, r: float = 0.15, n: int = 10) -> list[tuple[float, float, str]]:
+    rows = []
+    for i in range(n):
+        a = 2 * math.pi * i / n
+        x, y = 320 + 100 * (cx + r * math.cos(a)), 240 - 100 * (cy + r * math.sin(a))
+        rows.append((x, y, "start" if i == 0 else "end" if i == n - 1 else "smooth"))
+    return rows
+
+
+def face() -> Drawing:
+    mouth = [(280.0, 280.0, "start"), (320.0, 292.0, "smooth"), (360.0, 280.0, "end")]
+    return Drawing.from_rows(eye(-0.45, 0.3) + eye(0.45, 0.3) + mouth, closed=[0, 1])
+
+
+def test_frontal_orthographic_view_reproduces_the_frontal_drawing() -> None:
+    d = face()
+    proj = project_features(d, Surface.ellipsoid(1, 1, 1), FRONT, frontal=FRONT)
+    lines = smooth(d, tolerance=0.25)
+    assert len(proj.runs) == len(lines)
+    for run, line in zip(proj.runs, lines, strict=True):
+        # The run is the smoothed frontal curve, finely resampled: same points, same path.
+        assert point_to_polyline(line, run).max() < 1e-9
+        assert point_to_polyline(run, line).max() < 1e-9
+        np.testing.assert_allclose(run[[0, -1]], line[[0, -1]], atol=1e-9)
+    assert proj.run_closed == [True, True, False]
+
+
+def test_a_quarter_turn_hides_the_far_side() -> None:
+    d = face()
+    turned = View((320.0, 240.0), 100.0, yaw=90.0)
+    proj = project_features(d, Surface.ellipsoid(1, 1, 1), turned, frontal=FRONT)
+    # Turning the head by +90° about the vertical axis shows its left (x < 0) side.
+    assert 0 in proj.run_feature
+    assert 1 not in proj.run_feature
+    # The mouth is cut in the middle of the face: only its x < 0 half is drawn.
+    mouth_runs = [r for r, s in zip(proj.runs, proj.run_feature, strict=True) if s == 2]
+    assert len(mouth_runs) == 1
+
+
+def test_cuts_fall_on_the_spheres_analytic_terminator() -> None:
+    line = Drawing.from_rows(
+        [(320 - 90, 240, "start"), (320, 240, "smooth"), (320 + 90, 240, "end")]
+    )
+    for yaw in (30.0, 40.0, 65.0):  # cos(yaw) < 0.9: the line reaches the terminator
+        view = View((320.0, 240.0), 100.0, yaw=yaw)
+        proj = project_features(
+            line, Surface.ellipsoid(1, 1, 1), view, frontal=FRONT, outline=False
+        )
+        assert len(proj.runs) == 1
+        # On the sphere the curve turns away where x = cos(yaw): seen from the turned view
+        # that is the limb, at x' = 1 (one radius right of the centre).
+        end = proj.runs[0][-1] if proj.runs[0][-1, 0] > proj.runs[0][0, 0] else proj.runs[0][0]
+        assert end[0] == pytest.approx(320 + 100.0, abs=0.6)
+        assert end[1] == pytest.approx(240.0, abs=1e-6)
+
+
+def test_the_outline_of_a_sphere_is_a_circle_from_any_direction() -> None:
+    for yaw, pitch in ((0, 0), (50, 20), (90, -40)):
+        view = View((320.0, 240.0), 100.0, yaw=yaw, pitch=pitch)
+        proj = project_features(face(), Surface.ellipsoid(1, 1, 1), view, frontal=FRONT)
+        assert proj.outline is not None
+        r = np.hypot(proj.outline[:, 0] - 320, proj.outline[:, 1] - 240)
+        np.testing.assert_allclose(r, 100.0, atol=1.5)
+
+
+angles = st.floats(-180, 180)
+
+
+@given(angles, angles, angles)
+def test_projection_commutes_with_rotations(yaw: float, pitch: float, roll: float) -> None:
+    rng = np.random.default_rng(7)
+    p = rng.normal(size=(20, 3))
+    turned = View((0.0, 0.0), 1.0, yaw=yaw, pitch=pitch, roll=roll).project(p)
+    frontal = View((0.0, 0.0), 1.0).project(p @ rotation(yaw, pitch, roll).T)
+    np.testing.assert_allclose(turned, frontal, atol=1e-9)
+    # A roll turns the projected picture about the view's centre.
+    base = View((0.0, 0.0), 1.0, yaw=yaw, pitch=pitch).project(p)
+    rolled = View((0.0, 0.0), 1.0, yaw=yaw, pitch=pitch, roll=roll).project(p)
+    z = (base[:, 0] - 1j * base[:, 1]) * np.exp(1j * math.radians(roll))
+    np.testing.assert_allclose(rolled, np.c_[z.real, -z.imag], atol=1e-9)
+
+
+def test_a_fitted_surface_reproduces_its_samples() -> None:
+    rng = np.random.default_rng(3)
+    xy = rng.uniform(-0.7, 0.7, size=(40, 2))
+    z = 1.0 - 0.5 * (xy[:, 0] ** 2 + xy[:, 1] ** 2) + 0.1 * xy[:, 0]
+    fitted = Surface.fit(np.c_[xy, z])
+    np.testing.assert_allclose(fitted.height(xy[:, 0], xy[:, 1]), z, atol=1e-8)
+    with pytest.raises(SurfaceError, match="3 given; a thin-plate fit needs at least 6"):
+        Surface.fit(np.c_[xy[:3], z[:3]])
+    with pytest.raises(SurfaceError, match="lie on one line"):
+        Surface.fit(np.c_[np.linspace(0, 1, 8), np.linspace(0, 1, 8), np.ones(8)])
+
+
+def test_bad_surfaces_are_clear_errors() -> None:
+    with pytest.raises(SurfaceError, match="unknown name 'w'"):
+        Surface.expression("sqrt(1 - x*x - w)")
+    with pytest.raises(SurfaceError, match="Attribute is not allowed"):
+        Surface.expression("x.__class__")
+    small = Surface.ellipsoid(0.2, 0.2, 0.2)
+    with pytest.raises(SurfaceError, match="is off the surface"):
+        project_features(face(), small, FRONT, frontal=FRONT)
+
+
+def test_expression_surfaces_and_perspective() -> None:
+    dome = Surface.expression("sqrt(max(1 - x*x - y*y, 0)) + 0*x", extent=(1, 1))
+    view = View((320.0, 240.0), 100.0, yaw=30, projection="perspective", distance=4.0)
+    proj = project_features(face(), dome, view, frontal=FRONT)
+    ortho = project_features(face(), dome, View((320.0, 240.0), 100.0, yaw=30), frontal=FRONT)
+    assert len(proj.runs) >= 2
+    # Perspective enlarges what is nearer the camera: the near eye is bigger.
+    near = next(r for r, s in zip(proj.runs, proj.run_feature, strict=True) if s == 0)
+    near_o = next(r for r, s in zip(ortho.runs, ortho.run_feature, strict=True) if s == 0)
+    assert np.ptp(near[:, 1]) > np.ptp(near_o[:, 1])
+
+
+def test_turn_shot_errors_are_located() -> None:
+    doc = {
+        "drawings": {"face": {"points": [[300, 240, "start"], [340, 240, "end"]]}},
+        "shots": [
+            {"kind": "turn", "surface": {"expression": "1 - x.y"}, "features": "face", "frames": 3}
+        ],
+    }
+    with pytest.raises(FormatError, match=r"shots\[0\]\.surface: .*Attribute is not allowed"):
+        scene_from_json(doc, source="s.json")
+    doc["shots"][0]["surface"] = {"samples": [[0, 0, 1], [1, 0, 1]]}  # type: ignore[index]
+    with pytest.raises(FormatError, match=r"shots\[0\]\.surface: clay samples: 2 given"):
+        scene_from_json(doc, source="s.json")
+    doc["shots"][0]["surface"] = "sphere"  # type: ignore[index]
+    doc["shots"][0]["tracks"] = {"spin": {"keys": [[0, 1]]}}  # type: ignore[index]
+    with pytest.raises(FormatError, match=r"tracks\.spin: a turn has tracks yaw, pitch"):
+        scene_from_json(doc, source="s.json")
+
+
+def test_head_turn_example_hides_and_shows_the_eyes(update_goldens: bool) -> None:
+    from test_render import compare_golden
+
+    scene = load_scene(EXAMPLES / "head_turn.json")
+    assert scene.frame_count == 48
+    whole = [sum(scene.frame(j).layers[0].drawing.closed) for j in range(36)]
+    # Facing us, the outline and all five closed features (eyes, pupils, lips) are whole;
+    # turned away, the far eye and pupil are hidden or cut.
+    assert whole[18] == 6
+    assert whole[0] < 6 and whole[35] < 6
+    canvas = RasterCanvas((scene.width, scene.height), (320, 240), background=scene.background)
+    for j in (0, 18, 44):
+        compare_golden(f"head_turn_{j}", canvas.render(scene.frame(j)), update_goldens)
