@@ -80,6 +80,10 @@ def main() -> None:
         "--crt", "--size", "320x240")
     cli("render", "examples/rabbit_car.json", "-o", str(OUT / "rabbit-crt.gif"), "--crt",
         "--size", "320x240")
+    cli("render", "examples/head_turn.json", "-o", str(OUT / "head_turn.gif"), "--size",
+        "320x240")
+    cli("render", "examples/head_turn.json", "-o", str(OUT / "head_turn-wire.png"), "--frames",
+        "41", "--size", "320x240")
     rotation_strip()
     for p in sorted(OUT.iterdir()):
         print(p.relative_to(ROOT), p.stat().st_size // 1024, "KB")

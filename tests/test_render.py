@@ -159,6 +159,15 @@ def test_plotter_svg_has_one_layer_per_frame(wave, tmp_path: Path) -> None:  # t
     layers = root.findall("{http://www.w3.org/2000/svg}g")
     assert len(layers) == 4
     assert layers[0].get("{http://www.inkscape.org/namespaces/inkscape}groupmode") == "layer"
+    by_pen = tmp_path / "pens.svg"
+    render(
+        wave,
+        by_pen,
+        options=RenderOptions(plotter_svg=True, plotter_layers="pen", frames=range(4, 8)),
+    )
+    pens = ET.parse(by_pen).getroot().findall("{http://www.w3.org/2000/svg}g")
+    colours = {p.get("stroke") for g in pens for p in g}
+    assert len(pens) == len(colours) == 1  # Pip is inked with one pen
 
 
 def rms(a: np.ndarray, b: np.ndarray) -> float:

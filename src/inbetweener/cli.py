@@ -230,6 +230,13 @@ def _render_to(
     help="With .svg: millimetre SVG for plotters, one layer per frame.",
 )
 @click.option(
+    "--plotter-layers",
+    type=click.Choice(["frame", "pen"]),
+    default="frame",
+    show_default=True,
+    help="Plotter SVG: one layer per frame, or one per pen colour.",
+)
+@click.option(
     "--crt",
     is_flag=True,
     help="Raster and film: a glowing phosphor trace on a dark screen that fades over a few "
@@ -252,6 +259,7 @@ def render_command(
     margin: float,
     device: str,
     plotter_svg: bool,
+    plotter_layers: str,
     crt: bool,
     quiet: bool,
 ) -> None:
@@ -281,6 +289,7 @@ def render_command(
         plotter=PlotterSetup(paper=paper, portrait=portrait, margin=margin, device=device),
         plotter_svg=plotter_svg,
         crt=crt,
+        plotter_layers=plotter_layers,  # type: ignore[arg-type]
     )
     summary = _render_to(scene, loaded, output, options, quiet)
     if not quiet:

@@ -59,6 +59,7 @@ class RenderOptions:
     tolerance_px: float = 0.2
     plotter: PlotterSetup = field(default_factory=PlotterSetup)
     plotter_svg: bool = False
+    plotter_layers: Literal["frame", "pen"] = "frame"
     png_level: int = 1
     crt: bool = False
 
@@ -387,8 +388,14 @@ def render(
 
         frames = list(scene.frames(indices))
         canvas = (scene.width, scene.height)
-        writer = {"hpgl": hpgl, "gcode": gcode, "plotter-svg": plotter_svg}[kind]
-        write_text_atomic(out, writer(frames, canvas=canvas, setup=options.plotter))
+        if kind == "plotter-svg":
+            text = plotter_svg(
+                frames, canvas=canvas, setup=options.plotter, layers=options.plotter_layers
+            )
+        else:
+            writer = hpgl if kind == "hpgl" else gcode
+            text = writer(frames, canvas=canvas, setup=options.plotter)
+        write_text_atomic(out, text)
         advance(total)
         return summary
     renderer = _FrameRenderer(scene, options)

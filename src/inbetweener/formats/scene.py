@@ -451,6 +451,8 @@ class _Compiler:
             raise self.fail([*loc, "figure"], str(exc)) from None
         if shot.place is not None:
             figure = replace(figure, origin=(shot.place.x, shot.place.y), scale=shot.place.scale)
+        if shot.out_of_range is not None:
+            figure = replace(figure, clamp=shot.out_of_range == "clamp")
         values = {}
         for pot, tm in shot.tracks.items():
             here: Loc = [*loc, "tracks", pot]

@@ -159,6 +159,9 @@ class AnalogShot(_Strict):
     frames: int = Field(ge=1, le=100000)
     tracks: dict[str, TrackModel] = Field(default_factory=dict)
     place: PlaceModel | None = None
+    out_of_range: Literal["clamp", "refuse"] | None = Field(
+        None, description="pot values outside their range: clamp them, or refuse the scene"
+    )
 
 
 class ViewModel(_Strict):
