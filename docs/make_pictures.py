@@ -74,16 +74,40 @@ def main() -> None:
     cli("render", "examples/wave.json", "-o", str(OUT / "wave-onion.png"), "--sheet", "onion")
     cli("render", "examples/figure10.json", "-o", str(OUT / "figure10.png"), "--frames", "1")
     cli("render", "examples/obaq.json", "-o", str(OUT / "obaq.gif"), "--size", "320x240")
-    cli("render", "examples/rabbit_car.json", "-o", str(OUT / "rabbit_car.gif"), "--size",
-        "320x240")
-    cli("render", "examples/obaq.json", "-o", str(OUT / "obaq-crt.png"), "--frames", "26",
-        "--crt", "--size", "320x240")
-    cli("render", "examples/rabbit_car.json", "-o", str(OUT / "rabbit-crt.gif"), "--crt",
-        "--size", "320x240")
-    cli("render", "examples/head_turn.json", "-o", str(OUT / "head_turn.gif"), "--size",
-        "320x240")
-    cli("render", "examples/head_turn.json", "-o", str(OUT / "head_turn-wire.png"), "--frames",
-        "41", "--size", "320x240")
+    cli(
+        "render", "examples/rabbit_car.json", "-o", str(OUT / "rabbit_car.gif"), "--size", "320x240"
+    )
+    cli(
+        "render",
+        "examples/obaq.json",
+        "-o",
+        str(OUT / "obaq-crt.png"),
+        "--frames",
+        "26",
+        "--crt",
+        "--size",
+        "320x240",
+    )
+    cli(
+        "render",
+        "examples/rabbit_car.json",
+        "-o",
+        str(OUT / "rabbit-crt.gif"),
+        "--crt",
+        "--size",
+        "320x240",
+    )
+    cli("render", "examples/head_turn.json", "-o", str(OUT / "head_turn.gif"), "--size", "320x240")
+    cli(
+        "render",
+        "examples/head_turn.json",
+        "-o",
+        str(OUT / "head_turn-wire.png"),
+        "--frames",
+        "41",
+        "--size",
+        "320x240",
+    )
     rotation_strip()
     for p in sorted(OUT.iterdir()):
         print(p.relative_to(ROOT), p.stat().st_size // 1024, "KB")

@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..core.ode import rk4_samples
+
 __all__ = [
     "Patch",
     "circle_test",
@@ -64,18 +66,7 @@ class Patch:
         def f(s: FloatArray) -> FloatArray:
             return a @ s + b
 
-        out = np.empty((len(times), len(names)))
-        now = 0.0
-        for k, target in enumerate(times):
-            while now < target:
-                h = min(step, target - now)
-                k1 = f(state)
-                k2 = f(state + 0.5 * h * k1)
-                k3 = f(state + 0.5 * h * k2)
-                k4 = f(state + h * k3)
-                state = state + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
-                now += h
-            out[k] = state
+        out = rk4_samples(f, state, times, step=step)
         return {n: out[:, k] for k, n in enumerate(names)}
 
 

@@ -13,6 +13,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .ode import rk4_samples
+
 __all__ = [
     "analog_curve",
     "analog_tail_parameter",
@@ -86,8 +88,6 @@ def simulate_analog_circuit(
     """
     p1a, qa, p2a = (np.asarray(v, dtype=np.float64).reshape(2) for v in (p1, q, p2))
     times = np.atleast_1d(np.asarray(t, dtype=np.float64))
-    if np.any(times < 0) or not np.all(np.isfinite(times)):
-        raise ValueError("t: the circuit runs forward from t = 0; give finite t ≥ 0")
     state = np.stack([qa, qa, p1a, p1a])  # (4 stages, 2 axes)
     drive = p2a
 
@@ -95,18 +95,4 @@ def simulate_analog_circuit(
         upstream = np.concatenate([drive[None, :], s[:-1]])
         return upstream - s
 
-    order = np.argsort(times)
-    out = np.empty((len(times), 2))
-    now = 0.0
-    for k in order:
-        target = times[k]
-        while now < target:
-            h = min(step, target - now)
-            k1 = deriv(state)
-            k2 = deriv(state + 0.5 * h * k1)
-            k3 = deriv(state + 0.5 * h * k2)
-            k4 = deriv(state + h * k3)
-            state = state + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
-            now += h
-        out[k] = state[3]
-    return out
+    return rk4_samples(deriv, state, times, step=step)[:, 3]
