@@ -31,7 +31,10 @@ def hausdorff(a: FloatArray, b: FloatArray) -> float:
     return float(max(point_to_polyline(a, b).max(), point_to_polyline(b, a).max()))
 
 
-coords = st.floats(min_value=-100.0, max_value=100.0, allow_nan=False, allow_infinity=False)
+# Coordinates on a 0.01 grid: points either coincide or stand well apart. (Points a
+# subnormal distance apart turn into one point under a translation by round-off, which
+# changes the drawing itself; the degenerate catalogue covers coincident points.)
+coords = st.integers(min_value=-10_000, max_value=10_000).map(lambda v: v / 100.0)
 
 
 @st.composite
