@@ -357,3 +357,16 @@ def test_render_help_names_every_output_type(tmp_path: Path) -> None:
         "--quiet",
     ):
         assert word in result.stdout
+
+
+def test_vpype_reads_the_plotter_svg_as_one_layer_per_frame(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    vpype = pytest.importorskip("vpype")
+    out = tmp_path / "plot.svg"
+    render(wave, out, options=RenderOptions(plotter_svg=True, frames=range(4, 8)))
+    doc = vpype.read_multilayer_svg(str(out), quantization=0.1)
+    assert sorted(doc.layers) == [5, 6, 7, 8]  # frames 5-8, numbered from 1
+    strokes = len(wave.frame(4).layers[0].drawing.strokes)
+    assert all(len(layer) == strokes for layer in doc.layers.values())
+    w, h = doc.page_size
+    assert w == pytest.approx(297 / 25.4 * 96, rel=1e-6)  # A4 landscape, in CSS pixels
+    assert h == pytest.approx(210 / 25.4 * 96, rel=1e-6)
