@@ -159,7 +159,7 @@ def test_builtin_figures_and_their_pots() -> None:
     obaq = builtin("obaq")
     assert {p.name for p in obaq.pots} == {"blink", "wave", "hop", "look"}
     pot = next(p for p in obaq.pots if p.name == "blink")
-    assert (pot.low, pot.high, pot.default) == (0.0, 1.0, 0.0)
+    assert (pot.name, pot.range, pot.default) == ("blink", (0.0, 1.0), 0.0)
     drawing, styles = obaq.draw({"blink": 1.0})
     assert isinstance(drawing, Drawing)
     assert len(styles) == len(drawing.strokes)

@@ -44,6 +44,10 @@ class Pot:
     high: float
     default: float
 
+    @property
+    def range(self) -> tuple[float, float]:
+        return (self.low, self.high)
+
     def check(self, values: Arr, *, clamp: bool, figure: str) -> Arr:
         if clamp:
             return np.clip(values, self.low, self.high)
