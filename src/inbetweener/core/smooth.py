@@ -184,8 +184,17 @@ def smooth_segments(
         base, offsets = p2, [e1, e2]
 
         def weights(t: FloatArray) -> list[FloatArray]:
-            e = np.exp(-t)
-            return [(1.0 + t) * e, t * t * (0.5 + t * (1.0 / 6.0)) * e]
+            # a = (1 + t)e^{-t}, b = (t²/2 + t³/6)e^{-t}, in place (no fresh temporaries)
+            e = np.negative(t)
+            np.exp(e, out=e)
+            wa = np.add(t, 1.0)
+            wa *= e
+            wb = np.multiply(t, 1.0 / 6.0)
+            wb += 0.5
+            wb *= t
+            wb *= t
+            wb *= e
+            return [wa, wb]
 
     elif method == "quadratic":
         warp_t, warp_phi, t_end = _UNIT, _UNIT[None, :], np.ones(len(p1))
@@ -216,7 +225,9 @@ def smooth_segments(
     )
     samples = base.take(seg_of)
     for w, off in zip(weights(t), offsets, strict=True):
-        samples += w * off.take(seg_of)
+        term = off.take(seg_of)  # (np.take with out= is several times slower here)
+        term *= w
+        samples += term
     seg_start = np.cumsum(seg_counts) - seg_counts
     # Land exactly on every point: each segment's first sample is P1, a stroke's last is P2.
     samples[seg_start] = p1

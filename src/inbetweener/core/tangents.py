@@ -61,18 +61,25 @@ def _parabolas(
         out = (np.empty(n, np.complex128), np.empty(n, np.complex128), np.empty(n, bool))
     off_in, off_out, ok = out
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        chord = z_r - z_l
-        w = (z_m - z_l) / chord
+        # Written with out= into a few buffers: at 100,000 points, fresh temporaries cost
+        # as much as the arithmetic.
+        n = len(z_m)
+        chord = np.subtract(z_r, z_l)
+        w = np.subtract(z_m, z_l)
+        np.divide(w, chord, out=w)
         s, h = w.real, w.imag
-        one_minus_s = 1.0 - s
-        k = chord * (0.5j * h)
-        np.multiply(k, s / one_minus_s, out=off_in)
-        np.multiply(k, one_minus_s / s, out=off_out)
+        one_minus_s = np.subtract(1.0, s)
+        ratio = np.empty(n)
+        k = np.multiply(h, 0.5j)  # k = i·h·(R − L)/2
+        np.multiply(k, chord, out=k)
+        np.multiply(k, np.divide(s, one_minus_s, out=ratio), out=off_in)
+        np.multiply(k, np.divide(one_minus_s, s, out=ratio), out=off_out)
         np.logical_and(usable, s > _EDGE, out=ok)
         ok &= one_minus_s > _EDGE
         # Finite inputs and s inside the chord give finite offsets; only overflow (points
         # near the float range's end) is left to catch.
-        ok &= np.isfinite(off_in + off_out)
+        ok &= np.isfinite(k)
+        ok &= np.isfinite(ratio)
     return off_in, off_out, ok
 
 
