@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 from hypothesis import strategies as st
 from numpy.typing import NDArray
@@ -56,3 +60,14 @@ def drawings(draw: st.DrawFn, *, max_strokes: int = 3, max_points: int = 8) -> D
         if n >= 3 and draw(st.booleans()):
             closed.append(s)
     return Drawing.from_rows(rows, closed=closed)
+
+
+def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    """Run the real command line in a child process and capture what it says."""
+    return subprocess.run(
+        [sys.executable, "-m", "inbetweener", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=600,
+    )

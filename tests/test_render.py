@@ -5,7 +5,6 @@ from __future__ import annotations
 import itertools
 import re
 import subprocess
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -19,6 +18,8 @@ from inbetweener.backends.plotter import PlotterSetup, gcode, hpgl, paper_size
 from inbetweener.formats.jsonio import FormatError
 from inbetweener.formats.scene import load_scene
 from inbetweener.render import RenderOptions, parse_frame_range, parse_size, render
+
+from helpers import run_cli
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 GOLDENS = Path(__file__).parent / "goldens"
@@ -299,13 +300,7 @@ def test_option_parsing_errors() -> None:
 
 
 def cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "inbetweener", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=600,
-    )
+    return run_cli(*args, cwd=cwd)
 
 
 @pytest.mark.parametrize(

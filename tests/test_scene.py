@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +13,8 @@ import pytest
 from inbetweener.formats.jsonio import FormatError
 from inbetweener.formats.scene import load_scene, scene_from_json
 from inbetweener.formats.scene_model import scene_json_schema
+
+from helpers import run_cli
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 SCHEMA = Path(__file__).parent.parent / "src" / "inbetweener" / "data" / "scene.schema.json"
@@ -164,16 +164,6 @@ def test_keys_that_do_not_correspond_are_located() -> None:
         r"does not correspond to key 'a' \(3 points\)",
     ):
         scene_from_json(scene, source="s.json")
-
-
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "inbetweener", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=300,
-    )
 
 
 def test_frames_command_writes_every_frame(tmp_path: Path) -> None:
