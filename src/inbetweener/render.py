@@ -315,7 +315,7 @@ def _dask_client(address: str) -> Any:
     if address == "local":
         cluster_type: Any = distributed.LocalCluster
         cluster = cluster_type(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         )
         return client_type(cluster)
     return client_type(address)
