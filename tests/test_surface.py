@@ -169,3 +169,19 @@ def test_head_turn_example_hides_and_shows_the_eyes(update_goldens: bool) -> Non
     canvas = RasterCanvas((scene.width, scene.height), (320, 240), background=scene.background)
     for j in (0, 18, 44):
         compare_golden(f"head_turn_{j}", canvas.render(scene.frame(j)), update_goldens)
+
+
+def test_a_nose_hides_what_is_behind_it() -> None:
+    """Beyond the back-face test: a part of the head in front of another hides it."""
+    nose = Surface.expression(
+        "sqrt(max(1 - x*x - y*y, 0)) + 0.6*exp(-(x*x + y*y)/0.0288)", extent=(1, 1)
+    )
+    cheek = Drawing.from_rows([(320 + 45, 240, "start"), (320 + 55, 240, "end")])
+    view = View((320.0, 240.0), 100.0, yaw=50.0)
+    behind = project_features(cheek, nose, view, frontal=FRONT, outline=False)
+    assert behind.runs == []  # the cheek faces us, but the nose is in the way
+    plain = project_features(cheek, Surface.ellipsoid(1, 1, 1), view, frontal=FRONT, outline=False)
+    assert len(plain.runs) == 1
+    # Turned the other way, nothing is in front of the cheek.
+    other = View((320.0, 240.0), 100.0, yaw=-50.0)
+    assert len(project_features(cheek, nose, other, frontal=FRONT, outline=False).runs) == 1

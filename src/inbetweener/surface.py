@@ -6,9 +6,10 @@ them is lifted to (x, y, f(x, y)), turned by a view (yaw, pitch, roll) and proje
 orthographically or in perspective. Beyond the paper, what the head itself hides is not
 drawn: strokes are cut where they turn away from the viewer (the pen lifts there), and the
 head's outline for the current view is drawn too. The head is taken as the closed body
-between the measured front z = f(x, y) and its mirror z = −f(x, y) behind; its outline and
-its hiding are exact for convex heads (the test checks a sphere against its analytic
-terminator).
+between the measured front z = f(x, y) and its mirror z = −f(x, y) behind. A point is hidden
+where it faces away (cut exactly at the terminator; the test checks a sphere's) or where the
+ray from it to the viewer passes through the body (a nose in front of a cheek). The outline
+is the convex hull of the projected body: exact for convex heads.
 """
 
 from __future__ import annotations
@@ -148,6 +149,23 @@ class Surface:
         n /= np.linalg.norm(n, axis=1, keepdims=True)
         return np.nan_to_num(n, nan=0.0)
 
+    def occluded(self, p: Arr, towards: Arr, reach: Arr, *, steps: int = 96) -> NDArray[np.bool_]:
+        """Whether the ray from each surface point towards the viewer passes through the
+        body (between z = −f and z = f) on its way: hidden behind another part of the head
+        (a nose, say), which a back-face test alone cannot see."""
+        ax, ay = self.extent
+        top = self.height(np.zeros(1), np.zeros(1))
+        zmax = float(top[0]) if np.isfinite(top[0]) else 0.0
+        span = 2.5 * max(ax, ay, zmax)
+        t = span * (np.arange(1, steps + 1) / steps)
+        q = p[:, None, :] + t[None, :, None] * towards[:, None, :]
+        z = self.height(q[..., 0], q[..., 1])
+        tol = 1e-6 * span
+        with np.errstate(invalid="ignore"):
+            inside = np.isfinite(z) & (np.abs(q[..., 2]) < z - tol)
+        inside &= t[None, :] < reach[:, None]
+        return np.asarray(inside.any(axis=1))
+
     def body_samples(self, count: int = 120) -> tuple[Arr, Arr]:
         """Points and outward normals of the closed body (front and mirrored back)."""
         ax, ay = self.extent
@@ -206,6 +224,18 @@ class View:
         cx, cy = self.centre
         return np.asarray(np.c_[cx + self.scale * x, cy - self.scale * y], dtype=np.float64)
 
+    def towards_eye(self, p: Arr) -> tuple[Arr, Arr]:
+        """Unit directions from model points towards the viewer, and how far the viewer is
+        (infinitely far, for the orthographic view: then the length is a large number)."""
+        r = rotation(self.yaw, self.pitch, self.roll)
+        if self.projection == "perspective":
+            eye = r.T @ np.array([0.0, 0.0, self.distance])
+            to_eye = eye - p
+            length = np.linalg.norm(to_eye, axis=1)
+            return to_eye / length[:, None], length
+        d = r.T @ np.array([0.0, 0.0, 1.0])
+        return np.broadcast_to(d, p.shape), np.full(len(p), np.inf)
+
     def facing(self, p: Arr, n: Arr) -> Arr:
         """How much each surface point faces the viewer (> 0: visible on a convex head)."""
         r = rotation(self.yaw, self.pitch, self.roll)
@@ -243,10 +273,13 @@ def _densify(line: Arr, step: float) -> Arr:
     return np.asarray(np.vstack([starts + offset[:, None] * deltas, line[-1:]]), dtype=np.float64)
 
 
-def _visible_runs(pts2: Arr, facing: Arr) -> list[Arr]:
-    """Split a projected polyline where it turns away; the cut points are interpolated
-    where the facing value crosses zero (the terminator)."""
+def _visible_runs(pts2: Arr, facing: Arr, hidden: NDArray[np.bool_] | None = None) -> list[Arr]:
+    """Split a projected polyline where it turns away or goes behind another part of the
+    head. Where the facing value crosses zero (the terminator) the cut is interpolated
+    there; where it goes behind, half-way between the samples (at most half a step off)."""
     vis = facing > 0
+    if hidden is not None:
+        vis &= ~hidden
     runs: list[Arr] = []
     current: list[Arr] = []
     for k in range(len(pts2)):
@@ -265,8 +298,17 @@ def _visible_runs(pts2: Arr, facing: Arr) -> list[Arr]:
 
 def _cross(pts2: Arr, facing: Arr, i: int, j: int) -> Arr:
     a, b = facing[i], facing[j]
-    u = a / (a - b) if a != b else 0.5
+    u = a / (a - b) if (a > 0) != (b > 0) else 0.5
     return np.asarray(pts2[i] + u * (pts2[j] - pts2[i]), dtype=np.float64)
+
+
+def _seen(surface: Surface, view: View, xy: Arr, *, what: str) -> list[Arr]:
+    """The visible runs of a frontal curve (model units) lifted onto the surface."""
+    p = surface.lift(xy, what=what)
+    facing = view.facing(p, surface.normals(xy))
+    towards, reach = view.towards_eye(p)
+    hidden = surface.occluded(p, towards, reach)
+    return _visible_runs(view.project(p), facing, hidden)
 
 
 def _outline(surface: Surface, view: View) -> Arr:
@@ -316,10 +358,7 @@ def project_features(
     owner: list[int] = []
     whole: list[bool] = []
     for s, line in enumerate(lines):
-        xy = frontal.to_model(line)
-        p = surface.lift(xy, what=f"features, stroke {s}")
-        facing = view.facing(p, surface.normals(xy))
-        seen = _visible_runs(view.project(p), facing)
+        seen = _seen(surface, view, frontal.to_model(line), what=f"features, stroke {s}")
         for run in seen:
             runs.append(run)
             owner.append(s)
@@ -327,8 +366,7 @@ def project_features(
     grid: list[Arr] = []
     if wireframe:
         for line in _grid_lines(surface):
-            p = surface.lift(line, what="grid")
-            grid += _visible_runs(view.project(p), view.facing(p, surface.normals(line)))
+            grid += _seen(surface, view, line, what="grid")
     return Projected(runs, owner, whole, _outline(surface, view) if outline else None, grid)
 
 
