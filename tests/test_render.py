@@ -365,3 +365,14 @@ def test_vpype_reads_the_plotter_svg_as_one_layer_per_frame(wave, tmp_path: Path
     w, h = doc.page_size
     assert w == pytest.approx(297 / 25.4 * 96, rel=1e-6)  # A4 landscape, in CSS pixels
     assert h == pytest.approx(210 / 25.4 * 96, rel=1e-6)
+
+
+def test_contact_sheet_cells_clip_what_leaves_the_canvas(tmp_path: Path) -> None:
+    glide = load_scene(EXAMPLES / "glide.json")  # the bird flies in from outside the canvas
+    out = tmp_path / "sheet.png"
+    render(glide, out, options=RenderOptions(sheet="contact"))
+    px = np.asarray(Image.open(out).convert("RGB")).astype(int)
+    background = np.array([0xE8, 0xF4, 0xFA])
+    # The gutter between the first two cells of the first row stays empty.
+    gutter = px[15:160, 233:247]
+    assert np.abs(gutter - background).max() <= 2

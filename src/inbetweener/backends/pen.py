@@ -38,6 +38,8 @@ class Pen(Protocol):
     def end_path(self) -> None: ...
     def polyline(self, points: FloatArray, closed: bool) -> None: ...
     def mark(self, x: float, y: float, kind: int, style: Style) -> None: ...
+    def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None: ...
+    def pop_clip(self) -> None: ...
 
 
 class BasePen:
@@ -56,6 +58,13 @@ class BasePen:
             self.end_path()
 
     def mark(self, x: float, y: float, kind: int, style: Style) -> None:
+        return None
+
+    def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        """Draw only inside this rectangle until ``pop_clip`` (backends that can, do)."""
+        return None
+
+    def pop_clip(self) -> None:
         return None
 
     def curve_to(

@@ -79,6 +79,13 @@ class SkiaPen(BasePen):
             )
             self.canvas.drawPath(path, ink)
 
+    def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        self.canvas.save()
+        self.canvas.clipRect(skia.Rect.MakeLTRB(x0, y0, x1, y1), doAntiAlias=True)
+
+    def pop_clip(self) -> None:
+        self.canvas.restore()
+
     def mark(self, x: float, y: float, kind: int, style: Style) -> None:
         r = max(2.5, style.width * 1.2) * self.width_scale
         paint = skia.Paint(AntiAlias=True, Color4f=_colour(style.color, self.alpha))

@@ -93,13 +93,16 @@ def draw_contact_sheet(
     """Every frame in its cell, with a thin border and its (1-based) number below."""
     for k, frame in enumerate(frames):
         tr = layout.transform(k, scene_size)
+        x0, y0 = tr.dx, tr.dy
+        x1, y1 = x0 + scene_size[0] * tr.scale, y0 + scene_size[1] * tr.scale
         if border is not None:
-            x0, y0 = tr.dx, tr.dy
-            x1, y1 = x0 + scene_size[0] * tr.scale, y0 + scene_size[1] * tr.scale
             pen.begin(border)
             pen.polyline(np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]), False)
         scaled = Transform(tr.scale, tr.dx, tr.dy)
+        # What stands outside the canvas stays out of the neighbouring cells.
+        pen.push_clip(x0, y0, x1, y1)
         draw_frame(_thin(frame, tr.scale), pen, tolerance=tolerance_px / tr.scale, transform=scaled)
+        pen.pop_clip()
         text = str(frame.index + 1)
         y_label = tr.dy + scene_size[1] * tr.scale + 0.4 * layout.label_height
         pen.begin(

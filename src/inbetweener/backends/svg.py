@@ -86,6 +86,17 @@ class SvgPen(BasePen):
                 attrs.append(f'stroke-opacity="{_num(alpha * self.opacity)}"')
         self.elements.append(f"<path {' '.join(attrs)}/>")
 
+    def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        n = sum(1 for e in self.elements if e.startswith("<clipPath"))
+        self.elements.append(
+            f'<clipPath id="clip{n}"><rect x="{_num(x0)}" y="{_num(y0)}" '
+            f'width="{_num(x1 - x0)}" height="{_num(y1 - y0)}"/></clipPath>'
+        )
+        self.elements.append(f'<g clip-path="url(#clip{n})">')
+
+    def pop_clip(self) -> None:
+        self.elements.append("</g>")
+
     def mark(self, x: float, y: float, kind: int, style: Style) -> None:
         colour, _ = svg_colour(style.color)
         r = _num(max(2.5, style.width * 1.2) * self.width_scale)
