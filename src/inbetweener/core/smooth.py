@@ -39,6 +39,8 @@ METHODS: tuple[Method, ...] = ("analog", "quadratic", "cubic", "catmull_rom")
 
 # Share of the tolerance for the chords; the rest is for stopping the analog response early.
 _CHORD_SHARE = 0.75
+# Samples evaluated per block (a few hundred kB of temporaries, cache-resident).
+_BLOCK = 8192
 # The chord bounds are local estimates (curvature at the step, not over it): keep a margin.
 _SAFETY = 1.0
 
@@ -223,11 +225,18 @@ def smooth_segments(
     t, seg_of, seg_counts = _equidistribute(
         warp_t, warp_phi, choice, t_end, rate, seg.last_in_stroke
     )
-    samples = base.take(seg_of)
-    for w, off in zip(weights(t), offsets, strict=True):
-        term = off.take(seg_of)  # (np.take with out= is several times slower here)
-        term *= w
-        samples += term
+    samples = np.empty(len(t), dtype=np.complex128)
+    # Evaluated in blocks that stay in the cache: whole-length temporaries would each cost
+    # fresh memory (page faults) as much as the arithmetic itself.
+    for lo in range(0, len(t), _BLOCK):
+        block = slice(lo, lo + _BLOCK)
+        idx = seg_of[block]
+        out = samples[block]
+        np.take(base, idx, out=out, mode="clip")
+        for w, off in zip(weights(t[block]), offsets, strict=True):
+            term = off.take(idx)
+            term *= w
+            out += term
     seg_start = np.cumsum(seg_counts) - seg_counts
     # Land exactly on every point: each segment's first sample is P1, a stroke's last is P2.
     samples[seg_start] = p1
@@ -286,11 +295,15 @@ def _equidistribute(
     seg_counts = n_steps.astype(np.int64) + last_in_stroke
     seg_start = np.cumsum(seg_counts) - seg_counts
     seg_of = np.repeat(np.arange(len(seg_counts)), seg_counts)
-    phi = np.arange(int(seg_counts.sum()), dtype=np.float64)
-    phi -= seg_start.take(seg_of)
-    phi *= (phi_end / n_steps).take(seg_of)
+    # Sample k overall is sample j = k − start of its segment: φ = j·step + shift, written
+    # as k·step + (shift − start·step) so that it takes two gathers, not three.
+    step = phi_end / n_steps
+    offset = -seg_start * step
     if len(warp_phi) > 1:
-        phi += shift[choice].take(seg_of)
+        offset += shift[choice]
+    phi = np.arange(int(seg_counts.sum()), dtype=np.float64)
+    phi *= step.take(seg_of)
+    phi += offset.take(seg_of)
     return np.interp(phi, table_phi, table_t), seg_of, seg_counts
 
 
