@@ -25,6 +25,8 @@ IntArray = NDArray[np.int64]
 # A middle point whose projection falls within this fraction of a chord end (or outside the
 # chord) makes its parabola degenerate: the tangents meet at infinity or behind the points.
 _EDGE = 1e-9
+# Points per block: a block's temporaries (a few hundred kB) stay in the cache.
+_BLOCK = 8192
 
 
 def as_complex(points: FloatArray) -> ComplexArray:
@@ -148,8 +150,17 @@ def _point_parabolas(drawing: Drawing) -> tuple[ComplexArray, ComplexArray, Bool
     off_in[[0, -1]] = off_out[[0, -1]] = 0.0
     ok[[0, -1]] = False
     if n >= 3:
-        inner = (off_in[1:-1], off_out[1:-1], ok[1:-1])
-        _parabolas(z[:-2], z[1:-1], z[2:], codes[1:-1] == SMOOTH, out=inner)
+        smooth_mid = codes[1:-1] == SMOOTH
+        # In blocks that keep the temporaries in the cache (see _BLOCK).
+        for lo in range(1, n - 1, _BLOCK):
+            hi = min(lo + _BLOCK, n - 1)
+            _parabolas(
+                z[lo - 1 : hi - 1],
+                z[lo:hi],
+                z[lo + 1 : hi + 1],
+                smooth_mid[lo - 1 : hi - 1],
+                out=(off_in[lo:hi], off_out[lo:hi], ok[lo:hi]),
+            )
     if any(drawing.closed):
         bounds = drawing.stroke_bounds[np.array(drawing.closed)]
         first, last = bounds[:, 0], bounds[:, 1]
