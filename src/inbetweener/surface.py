@@ -22,7 +22,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .core.drawing import END, SMOOTH, START, Drawing, DrawingError
+from .core.drawing import Drawing
 from .core.smooth import Method, smooth
 from .expr import ExprError, compile_expr
 
@@ -373,13 +373,6 @@ def project_features(
 def as_drawing(parts: Sequence[Arr], *, closed: Sequence[int] = ()) -> Drawing:
     """Polylines (each ≥ 2 points) as strokes of one Drawing; pen up between them. The
     ``closed`` ones are loops whose last point repeats the first (it is dropped)."""
-    if not parts:
-        raise DrawingError("nothing to draw")
     loops = set(closed)
     parts = [p[:-1] if k in loops else p for k, p in enumerate(parts)]
-    pts = np.concatenate(parts)
-    codes = np.full(len(pts), SMOOTH, dtype=np.int8)
-    ends = np.cumsum([len(p) for p in parts])
-    codes[np.concatenate([[0], ends[:-1]])] = START
-    codes[ends - 1] = END
-    return Drawing.from_arrays(pts, codes, closed=sorted(loops))
+    return Drawing.from_polylines(parts, closed=sorted(loops))

@@ -17,7 +17,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..core.drawing import END, SMOOTH, START, Drawing
+from ..core.drawing import Drawing
 from ..core.timing import Linear, Timing, TimingError
 from ..expr import Expr, ExprError, compile_expr
 from ..style import Style, parse_colour
@@ -209,28 +209,15 @@ class Figure:
         total = place if pending is None else compose(pending, place)
         return apply_affine(total, z)
 
-    def draw(
-        self, values: Mapping[str, float] | None = None, *, t: float = 0.0, frame: int = 0
-    ) -> FigureDrawing:
+    def draw(self, values: Mapping[str, float] | None = None, *, t: float = 0.0) -> FigureDrawing:
         """The figure for one setting of the pots (missing ones take their defaults)."""
         curves = self.evaluate(values, frames=1, t=t)
         return self._to_drawing([c[0] for c in curves])
 
-    def drawings(
-        self, values: Mapping[str, ArrayLike], *, frames: int, fps: float = 12.0
-    ) -> list[FigureDrawing]:
-        """One FigureDrawing per frame for per-frame pot values (arrays of ``frames``)."""
-        curves = self.evaluate(values, frames=frames, fps=fps)
-        return [self._to_drawing([c[j] for c in curves]) for j in range(frames)]
-
     def _to_drawing(self, samples: Sequence[ComplexArr]) -> FigureDrawing:
-        pts = np.concatenate(samples)
-        codes = np.full(len(pts), SMOOTH, dtype=np.int8)
-        ends = np.cumsum([len(s) for s in samples])
-        codes[np.concatenate([[0], ends[:-1]])] = START
-        codes[ends - 1] = END
-        drawing = Drawing.from_arrays(
-            np.stack([pts.real, pts.imag], axis=1), codes, closed=[c.closed for c in self.curves]
+        drawing = Drawing.from_polylines(
+            [np.stack([z.real, z.imag], axis=1) for z in samples],
+            closed=[c.closed for c in self.curves],
         )
         return FigureDrawing(drawing, tuple(c.style for c in self.curves))
 

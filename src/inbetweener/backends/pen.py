@@ -8,7 +8,6 @@ a drawing came from; measurements and tests use :class:`RecordingPen`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -174,8 +173,3 @@ def draw_frame(
 ) -> None:
     for layer in frame.layers:
         draw_layer(layer, pen, tolerance=tolerance, transform=transform)
-
-
-def iter_layers(frames: Iterable[Frame]) -> Iterable[Layer]:
-    for f in frames:
-        yield from f.layers

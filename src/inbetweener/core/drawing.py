@@ -133,6 +133,23 @@ class Drawing:
             kinds.append(PointKind.parse(kind, where=f"point {i}"))
         return cls.from_arrays(np.array(xy, dtype=np.float64).reshape(-1, 2), kinds, closed=closed)
 
+    @classmethod
+    def from_polylines(
+        cls, parts: Sequence[ArrayLike], *, closed: Iterable[int] | Sequence[bool] = ()
+    ) -> Drawing:
+        """One stroke per (k, 2) polyline, all points smooth: start, smooth…, end.
+
+        For drawings that are already dense samples of curves (analog figures, turned heads).
+        """
+        if not parts:
+            raise DrawingError("empty drawing: no polylines given")
+        arrays = [np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in parts]
+        codes = np.full(sum(len(a) for a in arrays), SMOOTH, dtype=np.int8)
+        ends = np.cumsum([len(a) for a in arrays])
+        codes[np.concatenate([[0], ends[:-1]])] = START
+        codes[ends - 1] = END
+        return cls.from_arrays(np.concatenate(arrays), codes, closed=closed)
+
     def with_points(self, points: ArrayLike) -> Drawing:
         """The same kinds and strokes at new positions (used by the interpolations)."""
         pts = np.array(points, dtype=np.float64, copy=True)

@@ -370,7 +370,7 @@ def inbetween(
             )
         if part.parent is not None:
             local = _apply_parent(
-                parts[part.parent], paths[part.parent], s, local, n, label=f"part {part.parent}"
+                parts[part.parent], paths[part.parent], s, local, label=f"part {part.parent}"
             )
         if out is None:
             out = local  # the first part in parent order spans the whole picture
@@ -457,7 +457,6 @@ def _parent_similarity(
     parent: Part,
     parent_paths: tuple[ComplexArray, ComplexArray],
     s: ComplexArray,
-    n: int,
     *,
     label: str,
 ) -> tuple[ComplexArray, complex]:
@@ -476,11 +475,10 @@ def _apply_parent(
     parent_paths: tuple[ComplexArray, ComplexArray],
     s: ComplexArray,
     local: ComplexArray,
-    n: int,
     *,
     label: str,
 ) -> ComplexArray:
-    mult, origin = _parent_similarity(parent, parent_paths, s, n, label=label)
+    mult, origin = _parent_similarity(parent, parent_paths, s, label=label)
     _, qz = parent_paths
     return mult[:, None] * (local - origin) + qz[:, None]
 

@@ -42,10 +42,6 @@ class MotionPath:
         object.__setattr__(self, "_line", line)
         object.__setattr__(self, "_arc", arc)
 
-    @classmethod
-    def from_rows(cls, rows: list[tuple[float, float, str]], **kw: object) -> MotionPath:
-        return cls(Drawing.from_rows(rows), **kw)  # type: ignore[arg-type]
-
     @property
     def length(self) -> float:
         return float(self._arc[-1])
