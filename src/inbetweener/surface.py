@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -166,19 +167,17 @@ class Surface:
         inside &= t[None, :] < reach[:, None]
         return np.asarray(inside.any(axis=1))
 
-    def body_samples(self, count: int = 120) -> tuple[Arr, Arr]:
-        """Points and outward normals of the closed body (front and mirrored back)."""
+    @cached_property
+    def body_points(self) -> Arr:
+        """Points of the closed body, front and mirrored back, on a 120 × 120 grid: the same
+        for every view, so computed once per surface."""
         ax, ay = self.extent
-        gx, gy = np.meshgrid(np.linspace(-ax, ax, count), np.linspace(-ay, ay, count))
+        gx, gy = np.meshgrid(np.linspace(-ax, ax, 120), np.linspace(-ay, ay, 120))
         xy = np.stack([gx.ravel(), gy.ravel()], axis=1)
         z = self.height(xy[:, 0], xy[:, 1])
         keep = np.isfinite(z)
         xy, z = xy[keep], z[keep]
-        n = self.normals(xy)
-        front = np.c_[xy, z]
-        back = np.c_[xy, -z]
-        n_back = n * np.array([1.0, 1.0, -1.0])
-        return np.concatenate([front, back]), np.concatenate([n, n_back])
+        return np.concatenate([np.c_[xy, z], np.c_[xy, -z]])
 
 
 def rotation(yaw: float, pitch: float, roll: float) -> Arr:
@@ -314,8 +313,7 @@ def _seen(surface: Surface, view: View, xy: Arr, *, what: str) -> list[Arr]:
 def _outline(surface: Surface, view: View) -> Arr:
     from scipy.spatial import ConvexHull
 
-    pts, _ = surface.body_samples()
-    proj = view.project(pts)
+    proj = view.project(surface.body_points)
     hull = ConvexHull(proj)
     ring = proj[hull.vertices]
     return np.vstack([ring, ring[:1]])
