@@ -289,12 +289,7 @@ def _pixels_in_order(
         for j in indices:
             yield r.pixels(j)
         return
-    source: str | dict[str, Any] = (
-        str(scene_path) if scene_path is not None else scene.model.model_dump(mode="json")
-    )
-    with ProcessPoolExecutor(
-        options.workers, initializer=_init_worker, initargs=(source, options)
-    ) as pool:
+    with _process_pool(scene, scene_path, options) as pool:
         window: deque[Future[list[NDArray[np.uint8]]]] = deque()
         pending = deque(_chunks(indices, 4))
         # A bounded window of chunks in flight keeps memory flat on long films.
@@ -302,6 +297,18 @@ def _pixels_in_order(
             while pending and len(window) < 2 * options.workers:
                 window.append(pool.submit(_chunk_pixels, pending.popleft()))
             yield from window.popleft().result()
+
+
+def _process_pool(
+    scene: Scene, scene_path: Path | None, options: RenderOptions
+) -> ProcessPoolExecutor:
+    """Worker processes that each load the scene once (from its file when there is one)."""
+    source: str | dict[str, Any] = (
+        str(scene_path) if scene_path is not None else scene.model.model_dump(mode="json")
+    )
+    return ProcessPoolExecutor(
+        options.workers, initializer=_init_worker, initargs=(source, options)
+    )
 
 
 def _dask_client(address: str) -> Any:
@@ -444,9 +451,8 @@ def _render_sequence(
         client = _dask_client(options.dask)
         try:
             doc = scene.model.model_dump(mode="json")
-            opts = replace(options, sequence_format=fmt)
             futures = [
-                client.submit(render_chunk, doc, chunk, opts, str(out.resolve()), pure=False)
+                client.submit(render_chunk, doc, chunk, options, str(out.resolve()), pure=False)
                 for chunk in _chunks(todo, 8)
             ]
             for fut in futures:
@@ -455,12 +461,7 @@ def _render_sequence(
             client.close()
         return
     if options.workers > 1 and len(todo) >= 4:
-        source: str | dict[str, Any] = (
-            str(scene_path) if scene_path is not None else scene.model.model_dump(mode="json")
-        )
-        with ProcessPoolExecutor(
-            options.workers, initializer=_init_worker, initargs=(source, options)
-        ) as pool:
+        with _process_pool(scene, scene_path, options) as pool:
             futures = [pool.submit(_chunk_files, c, str(out), fmt) for c in _chunks(todo, 4)]
             for fut in futures:
                 advance(fut.result())
