@@ -24,13 +24,11 @@ def user_errors(fn: F) -> F:
 
     @wraps(fn)
     def run(*args: Any, **kwargs: Any) -> Any:
-        from .core.drawing import DrawingError
-        from .core.timing import TimingError
-        from .formats.jsonio import FormatError
+        from .errors import InbetweenerError
 
         try:
             return fn(*args, **kwargs)
-        except (FormatError, DrawingError, TimingError) as exc:
+        except InbetweenerError as exc:
             click.echo(f"error: {exc}", err=True)
             sys.exit(2)
 

@@ -19,13 +19,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .errors import InbetweenerError
+
 __all__ = ["CONSTANTS", "FUNCTIONS", "Expr", "ExprError", "compile_expr"]
 
 Value = float | NDArray[np.float64]
 Env = Mapping[str, Value]
 
 
-class ExprError(ValueError):
+class ExprError(InbetweenerError):
     """An expression that is malformed, hostile, or refers to unknown names."""
 
 

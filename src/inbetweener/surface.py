@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .core.drawing import Drawing
 from .core.smooth import Method, smooth
+from .errors import InbetweenerError
 from .expr import ExprError, compile_expr
 
 __all__ = ["Surface", "SurfaceError", "View", "project_features", "rotation"]
@@ -33,7 +34,7 @@ Arr = NDArray[np.float64]
 HeightFn = Callable[[Arr, Arr], Arr]
 
 
-class SurfaceError(ValueError):
+class SurfaceError(InbetweenerError):
     """A surface that cannot be built or used; the message says what and where."""
 
 

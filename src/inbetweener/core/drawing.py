@@ -16,13 +16,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InbetweenerError
+
 __all__ = ["Drawing", "DrawingError", "PointKind"]
 
 FloatArray = NDArray[np.float64]
 CodeArray = NDArray[np.int8]
 
 
-class DrawingError(ValueError):
+class DrawingError(InbetweenerError):
     """A drawing (or a pair of drawings) breaks a rule; the message names the point and the rule."""
 
 

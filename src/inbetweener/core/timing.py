@@ -14,6 +14,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import InbetweenerError
+
 __all__ = [
     "EASE_FAMILIES",
     "Ease",
@@ -28,7 +30,7 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 
-class TimingError(ValueError):
+class TimingError(InbetweenerError):
     """A timing that cannot be used: wrong ends, wrong length, unknown easing."""
 
 

@@ -8,10 +8,12 @@ import os
 from pathlib import Path
 from typing import Any
 
+from ..errors import InbetweenerError
+
 __all__ = ["FormatError", "read_json", "where"]
 
 
-class FormatError(ValueError):
+class FormatError(InbetweenerError):
     """A file does not hold what its format requires; the message names the file and place."""
 
 
