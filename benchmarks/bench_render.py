@@ -23,8 +23,8 @@ from typing import Any
 
 import common  # noqa: F401  (one thread before numpy loads)
 from common import report
-from inbetweener.formats.scene import Scene, scene_from_json
-from inbetweener.render import RenderOptions, render
+from inbetweener.render import RasterOptions, render
+from inbetweener.scene import Scene, scene_from_json
 
 W, H, FRAMES = 1920, 1080, 49
 
@@ -148,7 +148,7 @@ def time_ours(scene: Scene, workers: int, scene_path: Path) -> float:
             render(
                 scene,
                 Path(tmp) / "seq",
-                options=RenderOptions(workers=workers),
+                workers=workers,
                 scene_path=scene_path,
             )
             best = min(best, time.perf_counter() - t0)
@@ -217,17 +217,17 @@ def bench_png() -> None:
 
 def bench_mp4() -> None:
     from inbetweener.backends.video import VideoWriter
-    from inbetweener.render import _FrameRenderer
+    from inbetweener.render import FrameRenderer
 
     frames = 120
     scene = scene_from_json(scene_doc(frames))
     best_total = best_encode = float("inf")
-    renderer = _FrameRenderer(scene, RenderOptions())
+    renderer = FrameRenderer(scene, RasterOptions())
     drawn = [renderer.pixels(j).copy() for j in range(frames)]
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(2):
             t0 = time.perf_counter()
-            render(scene, Path(tmp) / "a.mp4", options=RenderOptions())
+            render(scene, Path(tmp) / "a.mp4")
             best_total = min(best_total, time.perf_counter() - t0)
             t0 = time.perf_counter()
             with VideoWriter(Path(tmp) / "b.mp4", size=(W, H), fps=24) as video:

@@ -12,7 +12,8 @@ from PIL import Image
 
 from inbetweener import Drawing, type1
 from inbetweener.backends.raster import RasterCanvas
-from inbetweener.formats.scene import Frame, Layer, Style
+from inbetweener.frame import Frame, Layer
+from inbetweener.style import Style
 
 ROOT = Path(__file__).parent.parent
 OUT = ROOT / "docs" / "images"

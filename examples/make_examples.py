@@ -2,16 +2,17 @@
 
 The scenes are plain JSON files in this folder; this script is how their points were
 laid out (a drawing tablet would give the same kind of data). Coordinates are pixels,
-y pointing down.
+y pointing down. Files are written one point per line, so they read and diff well.
 """
 
 from __future__ import annotations
 
 import itertools
-import json
 import math
 from pathlib import Path
 from typing import Any
+
+from inbetweener.formats.jsonio import dumps_readable
 
 HERE = Path(__file__).parent
 Row = list[Any]
@@ -155,7 +156,7 @@ def wave_scene() -> dict[str, Any]:
         paths[f"shoulder_{t}"] = {"points": stroke([(sx, sy), (sx, sy)])}
     return {
         "format": "inbetweener/scene",
-        "version": 1,
+        "version": 2,
         "canvas": {"width": 640, "height": 480, "fps": 12, "background": "#fdf6e3"},
         "styles": {
             "ink": {"width": 4, "color": "#2b2118"},
@@ -165,34 +166,39 @@ def wave_scene() -> dict[str, Any]:
         },
         "drawings": drawings,
         "paths": paths,
-        "shots": [
-            {"kind": "hold", "drawing": "down", "frames": 4},
+        "layers": [
             {
-                "kind": "type1",
-                "keys": order,
-                "frames": 13,
-                "timing": {"ease": "in_out", "family": "sine"},
-                "parts": [
+                "name": "pip",
+                "shots": [
+                    {"kind": "hold", "drawing": "down", "frames": 4},
                     {
-                        "first": 0,
-                        "last": n - 1,
-                        "tip": top,
-                        "base": foot,
-                        "tip_path": ["head_0", "head_1"],
-                        "base_path": ["feet_0", "feet_1"],
+                        "kind": "type1",
+                        "keys": order,
+                        "frames": 13,
+                        "timing": {"ease": "in_out", "family": "sine"},
+                        "parts": [
+                            {
+                                "first": 0,
+                                "last": n - 1,
+                                "tip": top,
+                                "base": foot,
+                                "tip_path": ["head_0", "head_1"],
+                                "base_path": ["feet_0", "feet_1"],
+                            },
+                            {
+                                "first": shoulder,
+                                "last": n - 1,
+                                "tip": wrist,
+                                "base": shoulder,
+                                "tip_path": ["wrist_0", "wrist_1"],
+                                "base_path": ["shoulder_0", "shoulder_1"],
+                                "parent": 0,
+                            },
+                        ],
                     },
-                    {
-                        "first": shoulder,
-                        "last": n - 1,
-                        "tip": wrist,
-                        "base": shoulder,
-                        "tip_path": ["wrist_0", "wrist_1"],
-                        "base_path": ["shoulder_0", "shoulder_1"],
-                        "parent": 0,
-                    },
+                    {"kind": "hold", "drawing": "up_right", "frames": 6},
                 ],
-            },
-            {"kind": "hold", "drawing": "up_right", "frames": 6},
+            }
         ],
     }
 
@@ -259,7 +265,7 @@ def glide_scene() -> dict[str, Any]:
     tip = [at(total * j / (frames - 1) + length) for j in range(frames)]
     return {
         "format": "inbetweener/scene",
-        "version": 1,
+        "version": 2,
         "canvas": {"width": 640, "height": 480, "fps": 24, "background": "#e8f4fa"},
         "styles": {
             "ink": {"width": 3, "color": "#1d3557"},
@@ -277,20 +283,25 @@ def glide_scene() -> dict[str, Any]:
             }
         },
         "paths": {"tail": {"points": stroke(base)}, "beak": {"points": stroke(tip)}},
-        "shots": [
+        "layers": [
             {
-                "kind": "type2",
-                "drawing": "bird",
-                "frames": frames,
-                "timing": "read_points",
-                "parts": [
+                "name": "bird",
+                "shots": [
                     {
-                        "first": 0,
-                        "last": len(rows) - 1,
-                        "tip": [length / 2, 0.0],
-                        "base": [-length / 2, 0.0],
-                        "tip_path": "beak",
-                        "base_path": "tail",
+                        "kind": "type2",
+                        "drawing": "bird",
+                        "frames": frames,
+                        "timing": "read_points",
+                        "parts": [
+                            {
+                                "first": 0,
+                                "last": len(rows) - 1,
+                                "tip": [length / 2, 0.0],
+                                "base": [-length / 2, 0.0],
+                                "tip_path": "beak",
+                                "base_path": "tail",
+                            }
+                        ],
                     }
                 ],
             }
@@ -312,7 +323,7 @@ def figure10_scene() -> dict[str, Any]:
         styles[name] = {"width": 3, "color": colours[k], "curve": name, "marks": True}
     return {
         "format": "inbetweener/scene",
-        "version": 1,
+        "version": 2,
         "canvas": {"width": 640, "height": 480, "fps": 12, "background": "#ffffff"},
         "styles": styles,
         "drawings": {
@@ -322,7 +333,9 @@ def figure10_scene() -> dict[str, Any]:
                 "stroke_styles": {str(k): n for k, n in enumerate(names)},
             }
         },
-        "shots": [{"kind": "hold", "drawing": "figure10", "frames": 12}],
+        "layers": [
+            {"name": "curves", "shots": [{"kind": "hold", "drawing": "figure10", "frames": 12}]}
+        ],
     }
 
 
@@ -333,10 +346,11 @@ def main() -> None:
         ("figure10", figure10_scene()),
     ):
         path = HERE / f"{name}.json"
-        path.write_text(json.dumps(scene, indent=1) + "\n")
+        path.write_text(dumps_readable(scene))
         print(f"wrote {path}")
     # The demo scene ships inside the package too (inbetweener demo renders it).
-    bundled = HERE.parent / "src" / "inbetweener" / "data" / "wave.json"
+    bundled = HERE.parent / "src" / "inbetweener" / "data" / "examples" / "wave.json"
+    bundled.parent.mkdir(exist_ok=True)
     bundled.write_text((HERE / "wave.json").read_text())
 
 

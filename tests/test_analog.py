@@ -17,7 +17,8 @@ from inbetweener.analog.transforms import apply_transform
 from inbetweener.backends.raster import RasterCanvas
 from inbetweener.expr import ExprError
 from inbetweener.formats.jsonio import FormatError
-from inbetweener.formats.scene import Frame, Layer, load_scene, scene_from_json
+from inbetweener.frame import Frame, Layer
+from inbetweener.scene import load_scene, scene_from_json
 from inbetweener.style import Style
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
@@ -260,7 +261,7 @@ def test_analog_shot_errors_are_located() -> None:
         scene_from_json(base, source="s.json")
     base["shots"][0]["tracks"] = {}
     base["shots"][0]["figure"] = "dragon"
-    with pytest.raises(FormatError, match=r"shots\[0\]\.figure: no bundled figure 'dragon'"):
+    with pytest.raises(FormatError, match=r"shots\[0\]\.figure: figure 'dragon' does not exist"):
         scene_from_json(base, source="s.json")
 
 

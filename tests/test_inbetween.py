@@ -342,7 +342,8 @@ def test_coincident_tip_and_base_is_an_error_naming_the_points() -> None:
             base_path=np.array([[1, 1], [2, 2]]),
         )
     with pytest.raises(
-        DrawingError, match="base_path: has 4 positions but the motion has 3 frames"
+        DrawingError,
+        match=r"different frame counts \(part 0: tip_path has 3, part 0: base_path has 4\)",
     ):
         type2(b, tip=2, base=0, tip_path=np.ones((3, 2)), base_path=np.zeros((4, 2)))
 

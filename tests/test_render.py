@@ -15,9 +15,17 @@ from PIL import Image
 
 from inbetweener.backends.pen import RecordingPen, draw_frame
 from inbetweener.backends.plotter import PlotterSetup, gcode, hpgl, paper_size
-from inbetweener.formats.jsonio import FormatError
-from inbetweener.formats.scene import load_scene
-from inbetweener.render import RenderOptions, parse_frame_range, parse_size, render
+from inbetweener.errors import OptionError
+from inbetweener.render import (
+    AnimationOptions,
+    FilmOptions,
+    PlotterOptions,
+    RasterOptions,
+    SequenceOptions,
+    SheetOptions,
+    render,
+)
+from inbetweener.scene import load_scene
 
 from helpers import run_cli
 
@@ -31,8 +39,7 @@ def wave():  # type: ignore[no-untyped-def]
     return load_scene(EXAMPLES / "wave.json")
 
 
-def small(**kw: object) -> RenderOptions:
-    return RenderOptions(size=(320, 240), **kw)  # type: ignore[arg-type]
+SMALL = RasterOptions(size=(320, 240))
 
 
 def decode(path: Path) -> list[np.ndarray]:
@@ -43,7 +50,7 @@ def decode(path: Path) -> list[np.ndarray]:
 @pytest.mark.parametrize("suffix", [".mp4", ".webm"])
 def test_films_decode_with_the_right_frames(wave, tmp_path: Path, suffix: str) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / f"wave{suffix}"
-    render(wave, out, options=small())
+    render(wave, out, options=FilmOptions(SMALL))
     frames = decode(out)
     assert len(frames) == wave.frame_count
     assert frames[0].shape == (240, 320, 3)
@@ -63,7 +70,7 @@ def test_films_decode_with_the_right_frames(wave, tmp_path: Path, suffix: str) -
 @pytest.mark.parametrize("suffix", [".gif", ".apng", ".webp"])
 def test_animations_reopen_with_pillow(wave, tmp_path: Path, suffix: str) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / f"wave{suffix}"
-    render(wave, out, options=small())
+    render(wave, out, options=AnimationOptions(SMALL))
     with Image.open(out) as im:
         assert im.size == (320, 240)
         # Pillow merges identical neighbours (the held frames) into one longer frame, so
@@ -85,7 +92,7 @@ def test_animations_reopen_with_pillow(wave, tmp_path: Path, suffix: str) -> Non
 
 def test_svg_frames_are_valid_xml_with_one_path_per_stroke(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / "seq"
-    render(wave, out, options=RenderOptions(sequence_format="svg", frames=range(0, 3)))
+    render(wave, out, options=SequenceOptions("svg"), frames=range(0, 3))
     files = sorted(out.glob("*.svg"))
     assert [f.name for f in files] == ["frame_00001.svg", "frame_00002.svg", "frame_00003.svg"]
     root = ET.parse(files[0]).getroot()
@@ -154,7 +161,7 @@ def test_gcode_pen_lift_by_z_and_by_servo(wave) -> None:  # type: ignore[no-unty
 
 def test_plotter_svg_has_one_layer_per_frame(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / "plot.svg"
-    render(wave, out, options=RenderOptions(plotter_svg=True, frames=range(4, 8)))
+    render(wave, out, writer="plotter-svg", frames=range(4, 8))
     root = ET.parse(out).getroot()
     assert root.get("width") == "297mm"
     layers = root.findall("{http://www.w3.org/2000/svg}g")
@@ -162,9 +169,7 @@ def test_plotter_svg_has_one_layer_per_frame(wave, tmp_path: Path) -> None:  # t
     assert layers[0].get("{http://www.inkscape.org/namespaces/inkscape}groupmode") == "layer"
     by_pen = tmp_path / "pens.svg"
     render(
-        wave,
-        by_pen,
-        options=RenderOptions(plotter_svg=True, plotter_layers="pen", frames=range(4, 8)),
+        wave, by_pen, writer="plotter-svg", options=PlotterOptions(layers="pen"), frames=range(4, 8)
     )
     pens = ET.parse(by_pen).getroot().findall("{http://www.w3.org/2000/svg}g")
     colours = {p.get("stroke") for g in pens for p in g}
@@ -218,8 +223,8 @@ def test_recording_pen_sees_every_stroke_begin_and_end(wave) -> None:  # type: i
 def test_sheets_png_and_svg(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     for sheet in ("contact", "onion"):
         png, svg = tmp_path / f"{sheet}.png", tmp_path / f"{sheet}.svg"
-        render(wave, png, options=RenderOptions(sheet=sheet))
-        render(wave, svg, options=RenderOptions(sheet=sheet))
+        render(wave, png, writer=sheet)
+        render(wave, svg, writer=sheet)
         assert Image.open(png).size[0] > 300
         ET.parse(svg)
     # The contact sheet has one label per frame: count the thumbnails' borders.
@@ -238,18 +243,19 @@ def test_interrupted_render_leaves_nothing_under_the_final_name(wave, tmp_path: 
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        render(wave, out, options=small(), progress=stop)
+        render(wave, out, options=FilmOptions(SMALL), progress=stop)
     assert list(tmp_path.iterdir()) == []
 
 
 def test_sequence_resumes_where_it_stopped(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / "seq"
-    first = render(wave, out, options=small(frames=range(0, 6)))
-    assert first["skipped"] == 0
+    small = SequenceOptions(raster=SMALL)
+    first = render(wave, out, options=small, frames=range(0, 6))
+    assert first.skipped == 0
     (out / "frame_00003.png").unlink()
     before = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
-    again = render(wave, out, options=small(frames=range(0, 6)))
-    assert again["skipped"] == 5
+    again = render(wave, out, options=small, frames=range(0, 6))
+    assert again.skipped == 5
     after = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
     assert "frame_00003.png" in after
     assert all(after[k] == v for k, v in before.items())
@@ -257,9 +263,10 @@ def test_sequence_resumes_where_it_stopped(wave, tmp_path: Path) -> None:  # typ
 
 def test_workers_give_the_same_frames(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     one, two = tmp_path / "one", tmp_path / "two"
-    render(wave, one, options=small(frames=range(0, 8)))
+    small = SequenceOptions(raster=SMALL)
+    render(wave, one, options=small, frames=range(0, 8))
     render(
-        wave, two, options=small(frames=range(0, 8), workers=2), scene_path=EXAMPLES / "wave.json"
+        wave, two, options=small, frames=range(0, 8), workers=2, scene_path=EXAMPLES / "wave.json"
     )
     for f in sorted(one.iterdir()):
         assert f.read_bytes() == (two / f.name).read_bytes()
@@ -269,34 +276,28 @@ def test_workers_give_the_same_frames(wave, tmp_path: Path) -> None:  # type: ig
 def test_dask_local_cluster_renders_a_sequence_and_a_film(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     pytest.importorskip("distributed")
     serial, dask = tmp_path / "serial", tmp_path / "dask"
-    render(wave, serial, options=small(frames=range(0, 10)))
-    render(wave, dask, options=small(frames=range(0, 10), dask="local"))
-    for f in sorted(serial.iterdir()):
+    small = SequenceOptions(raster=SMALL)
+    render(wave, serial, options=small, frames=range(0, 10))
+    render(wave, dask, options=small, frames=range(0, 10), dask="local")
+    for f in sorted(serial.glob("*.png")):
         assert np.array_equal(np.asarray(Image.open(f)), np.asarray(Image.open(dask / f.name)))
     film = tmp_path / "d.mp4"
-    render(wave, film, options=small(dask="local"))
+    render(wave, film, options=FilmOptions(SMALL), dask="local")
     assert len(decode(film)) == wave.frame_count
 
 
-def test_option_parsing_errors() -> None:
-    assert parse_size("1920x1080") == (1920, 1080)
-    assert parse_frame_range("1-120", 35) == range(0, 35)
-    assert parse_frame_range("3", 35) == range(2, 3)
-    for bad, msg in (
-        ("0x100", "at least 1 pixel"),
-        ("99999x10", "too large"),
-        ("big", "WIDTHxHEIGHT"),
+def test_render_refuses_bad_options_naming_them(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    for kwargs, msg in (
+        ({"fps": float("nan")}, "fps: expected a rate"),
+        ({"fps": 0.0}, "fps: expected a rate"),
+        ({"workers": 0}, "workers: expected 1 to 256"),
+        ({"frames": []}, "frames: the selection holds no frame"),
+        ({"frames": [99]}, "frames: frame 100 does not exist"),
+        ({"options": SheetOptions()}, "takes FilmOptions, not SheetOptions"),
     ):
-        with pytest.raises(FormatError, match=msg):
-            parse_size(bad)
-    for bad, msg in (
-        ("5-2", "empty range"),
-        ("0-3", "empty range"),
-        ("40-50", "past the end"),
-        ("a-b", "expected A-B"),
-    ):
-        with pytest.raises(FormatError, match=msg):
-            parse_frame_range(bad, 35)
+        with pytest.raises(OptionError, match=msg):
+            render(wave, tmp_path / "x.mp4", **kwargs)
+    assert list(tmp_path.iterdir()) == []
 
 
 def cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
@@ -312,6 +313,10 @@ def cli(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
         ("x.mp4", ["--size", "0x0"], "at least 1 pixel"),
         ("x.mp4", ["--size", "100000x100000"], "too large"),
         ("x.png", [], "holds one frame and 35 are selected"),
+        ("x.mp4", ["--fps", "nan"], "expected a rate"),
+        ("x.mp4", ["--frames", "40-50"], "starts past the end; the scene has 35 frames"),
+        ("x.hpgl", ["--margin", "105"], "leaves nothing to draw on a4"),
+        ("x.mp4", ["--tolerance", "nan"], "got nan"),
     ],
 )
 def test_cli_bad_output_exits_2_and_writes_nothing(
@@ -357,7 +362,7 @@ def test_render_help_names_every_output_type(tmp_path: Path) -> None:
 def test_vpype_reads_the_plotter_svg_as_one_layer_per_frame(wave, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     vpype = pytest.importorskip("vpype")
     out = tmp_path / "plot.svg"
-    render(wave, out, options=RenderOptions(plotter_svg=True, frames=range(4, 8)))
+    render(wave, out, writer="plotter-svg", frames=range(4, 8))
     doc = vpype.read_multilayer_svg(str(out), quantization=0.1)
     assert sorted(doc.layers) == [5, 6, 7, 8]  # frames 5-8, numbered from 1
     strokes = len(wave.frame(4).layers[0].drawing.strokes)
@@ -370,7 +375,7 @@ def test_vpype_reads_the_plotter_svg_as_one_layer_per_frame(wave, tmp_path: Path
 def test_contact_sheet_cells_clip_what_leaves_the_canvas(tmp_path: Path) -> None:
     glide = load_scene(EXAMPLES / "glide.json")  # the bird flies in from outside the canvas
     out = tmp_path / "sheet.png"
-    render(glide, out, options=RenderOptions(sheet="contact"))
+    render(glide, out, writer="contact")
     px = np.asarray(Image.open(out).convert("RGB")).astype(int)
     background = np.array([0xE8, 0xF4, 0xFA])
     # The gutter between the first two cells of the first row stays empty.

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from inbetweener.formats.jsonio import FormatError
-from inbetweener.formats.scene import load_scene, scene_from_json
-from inbetweener.formats.scene_model import scene_json_schema
+from inbetweener.scene import load_scene, scene_from_json
+from inbetweener.scene.model import scene_json_schema
 
 from helpers import run_cli
 
@@ -48,7 +48,7 @@ def test_shipped_schema_is_the_generated_one() -> None:
 
 
 def test_bundled_demo_scene_is_the_example() -> None:
-    bundled = SCHEMA.parent / "wave.json"
+    bundled = SCHEMA.parent / "examples" / "wave.json"
     assert bundled.read_text() == (EXAMPLES / "wave.json").read_text()
 
 
@@ -118,27 +118,31 @@ def test_minimal_scene_compiles() -> None:
         ),
         (
             {"shots__0__kind": "dance"},
-            "s.json: shots[0]: unknown shot kind 'dance'; expected hold, type1, type2, analog",
+            "s.json: shots[0]: unknown shot kind 'dance'; expected one of hold, type1, type2",
         ),
-        ({"shots__0__frames": 0}, "s.json: shots[0].frames: Input should be greater than"),
+        ({"shots__0__frames": 0}, "s.json: shots[0].frames: expected greater than or equal to 1"),
+        ({"shots__0__frames": True}, "s.json: shots[0].frames: expected a valid integer, got true"),
+        ({"shots__0__frames": "4"}, 's.json: shots[0].frames: expected a valid integer, got "4"'),
         (
             {"drawings__a__points__1__2": "smoth"},
-            's.json: drawings.a.points[1][2]: unknown point kind "smoth"',
+            "s.json: drawings.a.points[1][2]: expected 'start', 'smooth', 'corner' or 'end', "
+            'got "smoth"',
         ),
         (
             {"drawings__a__points__0__2": "smooth"},
             "s.json: drawings.a.points: point 0: 'smooth' outside any stroke",
         ),
-        ({"version": 2}, "s.json: version: this inbetweener reads scene version 1"),
-        ({"canvas": {"width": 0}}, "s.json: canvas.width: Input should be greater than or equal"),
-        ({"canvas": {"background": "blue"}}, "s.json: canvas.background: String should match"),
+        ({"version": 3}, "s.json: version: this inbetweener reads scene versions 1 and 2"),
+        ({"canvas": {"width": 0}}, "s.json: canvas.width: expected greater than or equal to 1"),
+        ({"canvas": {"background": "blue"}}, "s.json: canvas.background: expected a colour"),
+        ({"canvas": {"fps": 1e400}}, "s.json: canvas.fps: expected a finite number"),
         (
             {"shots__1__timing": {"spacing": [0, 0.5, 0.9]}},
-            "s.json: shots[1].timing: spacing chart must start at 0 and end at 1",
+            "s.json: shots[1].timing.spacing: a spacing chart starts at 0 and ends at 1",
         ),
         (
             {"shots__1__timing": {"ease": "in_out", "family": "wobble"}},
-            "s.json: shots[1].timing: unknown easing family 'wobble'",
+            "s.json: shots[1].timing.family: expected 'sine', 'quad'",
         ),
         (
             {"drawings__a__style": "bold"},

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from inbetweener import Drawing, smooth
 from inbetweener.backends.raster import RasterCanvas
 from inbetweener.formats.jsonio import FormatError
-from inbetweener.formats.scene import load_scene, scene_from_json
+from inbetweener.scene import load_scene, scene_from_json
 from inbetweener.surface import Surface, SurfaceError, View, project_features, rotation
 
 from helpers import point_to_polyline
@@ -148,11 +148,16 @@ def test_turn_shot_errors_are_located() -> None:
     with pytest.raises(FormatError, match=r"shots\[0\]\.surface: .*Attribute is not allowed"):
         scene_from_json(doc, source="s.json")
     doc["shots"][0]["surface"] = {"samples": [[0, 0, 1], [1, 0, 1]]}  # type: ignore[index]
-    with pytest.raises(FormatError, match=r"shots\[0\]\.surface: clay samples: 2 given"):
+    with pytest.raises(
+        FormatError, match=r"shots\[0\]\.surface\.samples: list should have at least 6 items"
+    ):
         scene_from_json(doc, source="s.json")
     doc["shots"][0]["surface"] = "sphere"  # type: ignore[index]
     doc["shots"][0]["tracks"] = {"spin": {"keys": [[0, 1]]}}  # type: ignore[index]
-    with pytest.raises(FormatError, match=r"tracks\.spin: a turn has tracks yaw, pitch"):
+    with pytest.raises(
+        FormatError,
+        match=r"tracks\.spin: expected 'yaw', 'pitch', 'roll', 'x', 'y', 'scale' or 'distance'",
+    ):
         scene_from_json(doc, source="s.json")
 
 

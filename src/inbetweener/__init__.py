@@ -11,28 +11,50 @@ The core API (numpy only):
   the timings (:class:`Linear`, :class:`Ease`, :class:`SpacingChart`, :class:`ReadPoints`):
   inbetween frames (SPEC section 4); :func:`align` makes two keys correspond;
 - :func:`load_drawing`, :func:`save_drawing`, :func:`load_scene`: the file formats.
+
+Names are imported when first used, so ``import inbetweener`` (and the command line's
+start-up) costs almost nothing.
 """
 
-from .core.align import Alignment, align
-from .core.curves import analog_curve, analog_weights, simulate_analog_circuit
-from .core.drawing import Drawing, DrawingError, PointKind
-from .core.inbetween import Frames, Part, inbetween, type1, type2
-from .core.paths import MotionPath
-from .core.smooth import METHODS, smooth
-from .core.tangents import closing_controls, tangent_controls
-from .core.timing import Ease, Linear, ReadPoints, SpacingChart, Timing, TimingError
-from .formats.drawing_json import load_drawing, save_drawing
-from .formats.jsonio import FormatError
+from __future__ import annotations
 
-__version__ = "0.1.0"
+import importlib
+from typing import TYPE_CHECKING, Any
 
+__version__ = "0.2.0"
 
-def load_scene(path: str) -> object:
-    """Load and validate a scene file (see :mod:`inbetweener.formats.scene`)."""
-    from .formats.scene import load_scene as _load
-
-    return _load(path)
-
+_WHERE = {
+    "Alignment": "core.align",
+    "align": "core.align",
+    "analog_curve": "core.curves",
+    "analog_weights": "core.curves",
+    "simulate_analog_circuit": "core.curves",
+    "Drawing": "core.drawing",
+    "DrawingError": "core.drawing",
+    "PointKind": "core.drawing",
+    "Frames": "core.inbetween",
+    "Part": "core.inbetween",
+    "inbetween": "core.inbetween",
+    "type1": "core.inbetween",
+    "type2": "core.inbetween",
+    "MotionPath": "core.paths",
+    "METHODS": "core.smooth",
+    "smooth": "core.smooth",
+    "closing_controls": "core.tangents",
+    "tangent_controls": "core.tangents",
+    "Ease": "core.timing",
+    "Linear": "core.timing",
+    "ReadPoints": "core.timing",
+    "SpacingChart": "core.timing",
+    "Timing": "core.timing",
+    "TimingError": "core.timing",
+    "InbetweenerError": "errors",
+    "load_drawing": "formats.drawing_json",
+    "save_drawing": "formats.drawing_json",
+    "FormatError": "formats.jsonio",
+    "load_scene": "scene",
+    "Scene": "scene",
+}
 
 __all__ = [
     "METHODS",
@@ -42,11 +64,13 @@ __all__ = [
     "Ease",
     "FormatError",
     "Frames",
+    "InbetweenerError",
     "Linear",
     "MotionPath",
     "Part",
     "PointKind",
     "ReadPoints",
+    "Scene",
     "SpacingChart",
     "Timing",
     "TimingError",
@@ -64,3 +88,31 @@ __all__ = [
     "type1",
     "type2",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module 'inbetweener' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_WHERE])
+
+
+if TYPE_CHECKING:
+    from .core.align import Alignment, align
+    from .core.curves import analog_curve, analog_weights, simulate_analog_circuit
+    from .core.drawing import Drawing, DrawingError, PointKind
+    from .core.inbetween import Frames, Part, inbetween, type1, type2
+    from .core.paths import MotionPath
+    from .core.smooth import METHODS, smooth
+    from .core.tangents import closing_controls, tangent_controls
+    from .core.timing import Ease, Linear, ReadPoints, SpacingChart, Timing, TimingError
+    from .errors import InbetweenerError
+    from .formats.drawing_json import load_drawing, save_drawing
+    from .formats.jsonio import FormatError
+    from .scene import Scene, load_scene

@@ -1,5 +1,3 @@
-"""``python -m inbetweener`` runs the command line."""
-
 from .cli import main
 
 main()

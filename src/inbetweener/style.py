@@ -6,9 +6,25 @@ from dataclasses import dataclass
 
 from .core.smooth import Method
 
-__all__ = ["RGBA", "Style", "parse_colour"]
+__all__ = [
+    "DEFAULT_BACKGROUND",
+    "DEFAULT_COLOUR",
+    "DEFAULT_CURVE",
+    "DEFAULT_WIDTH",
+    "GRID_STYLE",
+    "RGBA",
+    "Style",
+    "parse_colour",
+]
 
 RGBA = tuple[float, float, float, float]
+
+# The defaults of every style, here and nowhere else (scene files, figures and the
+# command line take them from these names).
+DEFAULT_WIDTH = 2.0
+DEFAULT_COLOUR = "#1a1a1a"
+DEFAULT_BACKGROUND = "#ffffff"
+DEFAULT_CURVE: Method = "analog"
 
 
 def parse_colour(text: str) -> RGBA:
@@ -22,12 +38,20 @@ def parse_colour(text: str) -> RGBA:
     return (r, g, b, a)
 
 
+_DEFAULT_RGBA = parse_colour(DEFAULT_COLOUR)
+
+
 @dataclass(frozen=True)
 class Style:
-    """Ink for one stroke: width in pixels, colour, and a fill for closed strokes."""
+    """Ink for one stroke: width in pixels, colour, a fill for closed strokes, the curve
+    generator through its points, and whether its read points are marked."""
 
-    width: float = 2.0
-    color: RGBA = (0.1, 0.1, 0.1, 1.0)
+    width: float = DEFAULT_WIDTH
+    color: RGBA = _DEFAULT_RGBA
     fill: RGBA | None = None
-    curve: Method = "analog"
+    curve: Method = DEFAULT_CURVE
     marks: bool = False
+
+
+# The wireframe of a turning head (SPEC section 6), when the scene names no grid style.
+GRID_STYLE = Style(width=1.0, color=(0.45, 0.5, 0.6, 1.0), curve="polyline")

@@ -81,15 +81,20 @@ class Track:
             raise TimingError(f"track {self.pot!r}: key frames must increase, got {frames}")
 
     def values(self, frames: int) -> Arr:
-        f = np.arange(frames, dtype=np.float64)
+        """The track at every whole frame 0 … frames − 1."""
+        return self.at(np.arange(frames, dtype=np.float64))
+
+    def at(self, frame: ArrayLike) -> Arr:
+        """The track at frame positions ``frame`` (reals: time is continuous)."""
+        f = np.atleast_1d(np.asarray(frame, dtype=np.float64))
         kf = np.array([k for k, _ in self.keys], dtype=np.float64)
         kv = np.array([v for _, v in self.keys], dtype=np.float64)
         if len(kf) == 1:
-            return np.full(frames, kv[0])
+            return np.full(len(f), kv[0])
         seg = np.clip(np.searchsorted(kf, f, side="right") - 1, 0, len(kf) - 2)
         u = np.clip((f - kf[seg]) / (kf[seg + 1] - kf[seg]), 0.0, 1.0)
         eased = self.timing.at(u)
-        out = kv[seg] + (kv[seg + 1] - kv[seg]) * eased
+        out = np.asarray(kv[seg] + (kv[seg + 1] - kv[seg]) * eased, dtype=np.float64)
         exact = np.isin(f, kf)
         out[exact] = kv[np.searchsorted(kf, f[exact])]
         return out
@@ -154,11 +159,19 @@ class Figure:
         frames: int = 1,
         t: ArrayLike | None = None,
         fps: float = 12.0,
+        f: ArrayLike | None = None,
     ) -> list[ComplexArr]:
         """Every curve for ``frames`` settings at once: one (frames, samples) complex array
-        per curve, in the figure's placed coordinates (y down, like the canvas)."""
+        per curve, in the figure's placed coordinates (y down, like the canvas).
+
+        ``f`` is each setting's frame position (default 0, 1, …) and ``t`` its time in
+        seconds (default f / fps)."""
         env: dict[str, Any] = self._pot_values(values, frames)
-        f = np.arange(frames, dtype=np.float64)
+        f = (
+            np.arange(frames, dtype=np.float64)
+            if f is None
+            else np.broadcast_to(np.asarray(f, dtype=np.float64), (frames,))
+        )
         env["f"] = f
         env["t"] = (
             np.broadcast_to(np.asarray(t, dtype=np.float64), (frames,))

@@ -16,7 +16,7 @@ import numpy as np
 import skia
 from numpy.typing import NDArray
 
-from ..formats.scene import Frame, Layer
+from ..frame import Frame, restyle
 
 __all__ = ["CRT_BACKGROUND", "CrtLook"]
 
@@ -26,17 +26,10 @@ PHOSPHOR = (0.45, 1.0, 0.55, 1.0)
 
 def crt_frame(frame: Frame) -> Frame:
     """The same frame traced by the beam: phosphor lines, no fills."""
-    layers = tuple(
-        Layer(
-            layer.drawing,
-            tuple(
-                dataclasses.replace(s, color=PHOSPHOR, fill=None, width=max(s.width * 0.8, 1.2))
-                for s in layer.styles
-            ),
-        )
-        for layer in frame.layers
+    return restyle(
+        frame,
+        lambda s: dataclasses.replace(s, color=PHOSPHOR, fill=None, width=max(s.width * 0.8, 1.2)),
     )
-    return Frame(frame.index, layers, frame.is_key)
 
 
 @dataclasses.dataclass

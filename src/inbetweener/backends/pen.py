@@ -2,30 +2,58 @@
 
 A frame's layers are smoothed (SPEC section 3) and drawn into a *pen*: ``begin`` a stroke
 with its style, then ``move_to``/``line_to``/``curve_to``, ``close_path`` or ``end_path``.
-``polyline`` is the bulk form most backends implement directly. Backends never know where
-a drawing came from; measurements and tests use :class:`RecordingPen`.
+``polyline`` is the bulk form most backends implement directly. Pens work in output units
+(pixels, millimetres); :class:`TransformPen` is the filter that carries scene coordinates and
+line widths there, and :func:`draw_frame` is the one place where the curve tolerance, given in
+output units, becomes drawing units. Backends never know where a drawing came from;
+measurements and tests use :class:`RecordingPen`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..core.drawing import Drawing
 from ..core.smooth import smooth
-from ..formats.scene import Frame, Layer
+from ..frame import Frame, Layer
 from ..style import Style
 
-__all__ = ["Pen", "RecordingPen", "Transform", "draw_frame", "draw_layer", "fit_transform"]
+__all__ = [
+    "BasePen",
+    "Mark",
+    "Pen",
+    "RecordingPen",
+    "Transform",
+    "TransformPen",
+    "draw_frame",
+    "draw_layer",
+    "fit_transform",
+    "stroke_polylines",
+]
 
 FloatArray = NDArray[np.float64]
 
 
+@dataclass(frozen=True)
+class Mark:
+    """How a read point is marked, as in the paper's figures: a dot (start, end), a hollow
+    circle (smooth) or a square (corner) of ``radius``, outlined ``line_width`` wide."""
+
+    color: tuple[float, float, float, float]
+    radius: float
+    line_width: float
+
+    @classmethod
+    def of(cls, style: Style) -> Mark:
+        return cls(style.color, max(2.5, style.width * 1.2), 1.5)
+
+
 class Pen(Protocol):
-    """What a backend implements."""
+    """What a backend implements (coordinates and widths in output units)."""
 
     def begin(self, style: Style) -> None: ...
     def move_to(self, x: float, y: float) -> None: ...
@@ -36,9 +64,11 @@ class Pen(Protocol):
     def close_path(self) -> None: ...
     def end_path(self) -> None: ...
     def polyline(self, points: FloatArray, closed: bool) -> None: ...
-    def mark(self, x: float, y: float, kind: int, style: Style) -> None: ...
+    def mark(self, x: float, y: float, kind: int, mark: Mark) -> None: ...
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None: ...
     def pop_clip(self) -> None: ...
+    def push_group(self, opacity: float) -> None: ...
+    def pop_group(self) -> None: ...
 
 
 class BasePen:
@@ -56,7 +86,7 @@ class BasePen:
         else:
             self.end_path()
 
-    def mark(self, x: float, y: float, kind: int, style: Style) -> None:
+    def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         return None
 
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
@@ -64,6 +94,13 @@ class BasePen:
         return None
 
     def pop_clip(self) -> None:
+        return None
+
+    def push_group(self, opacity: float) -> None:
+        """Draw what follows as one group at ``opacity`` until ``pop_group`` (a layer)."""
+        return None
+
+    def pop_group(self) -> None:
         return None
 
     def curve_to(
@@ -105,8 +142,14 @@ class RecordingPen(BasePen):
     def end_path(self) -> None:
         self.value.append(("end_path", ()))
 
-    def mark(self, x: float, y: float, kind: int, style: Style) -> None:
+    def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         self.value.append(("mark", (x, y, kind)))
+
+    def push_group(self, opacity: float) -> None:
+        self.value.append(("push_group", (opacity,)))
+
+    def pop_group(self) -> None:
+        self.value.append(("pop_group", ()))
 
 
 @dataclass(frozen=True)
@@ -128,6 +171,10 @@ class Transform:
             out[:, 1] = self.dy + self.flip_height * self.scale - out[:, 1]
         return out
 
+    def point(self, x: float, y: float) -> tuple[float, float]:
+        out = self.apply(np.array([[x, y]], dtype=np.float64))
+        return float(out[0, 0]), float(out[0, 1])
+
 
 def fit_transform(
     src: tuple[float, float], dst: tuple[float, float], *, margin: float = 0.0, flip_y: bool = False
@@ -141,35 +188,118 @@ def fit_transform(
     return Transform(scale, dx, dy, sh if flip_y else None)
 
 
+class TransformPen(BasePen):
+    """A filter pen (fontTools' TransformPen): scene coordinates and line widths in, output
+    units out, to the wrapped ``pen``. Widths scale with the picture unless ``min_width``
+    keeps them readable (thumbnails)."""
+
+    def __init__(self, pen: Pen, transform: Transform, *, min_width: float = 0.0) -> None:
+        self.pen = pen
+        self.transform = transform
+        self.min_width = min_width
+        self._styles: dict[Style, Style] = {}
+
+    def _style(self, style: Style) -> Style:
+        out = self._styles.get(style)
+        if out is None:
+            width = style.width * self.transform.scale
+            if style.width > 0:
+                width = max(width, self.min_width)
+            out = self._styles[style] = dataclasses.replace(style, width=width)
+        return out
+
+    def begin(self, style: Style) -> None:
+        self.pen.begin(self._style(style))
+
+    def polyline(self, points: FloatArray, closed: bool) -> None:
+        self.pen.polyline(self.transform.apply(points), closed)
+
+    def move_to(self, x: float, y: float) -> None:
+        self.pen.move_to(*self.transform.point(x, y))
+
+    def line_to(self, x: float, y: float) -> None:
+        self.pen.line_to(*self.transform.point(x, y))
+
+    def curve_to(
+        self, c1: tuple[float, float], c2: tuple[float, float], p: tuple[float, float]
+    ) -> None:
+        t = self.transform.point
+        self.pen.curve_to(t(*c1), t(*c2), t(*p))
+
+    def close_path(self) -> None:
+        self.pen.close_path()
+
+    def end_path(self) -> None:
+        self.pen.end_path()
+
+    def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
+        s = self.transform.scale
+        self.pen.mark(
+            *self.transform.point(x, y),
+            kind,
+            Mark(mark.color, mark.radius * s, mark.line_width * s),
+        )
+
+    def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        (ax, ay), (bx, by) = self.transform.point(x0, y0), self.transform.point(x1, y1)
+        self.pen.push_clip(min(ax, bx), min(ay, by), max(ax, bx), max(ay, by))
+
+    def pop_clip(self) -> None:
+        self.pen.pop_clip()
+
+    def push_group(self, opacity: float) -> None:
+        self.pen.push_group(opacity)
+
+    def pop_group(self) -> None:
+        self.pen.pop_group()
+
+
 def stroke_polylines(layer: Layer, *, tolerance: float) -> list[FloatArray]:
-    """The smoothed polyline of every stroke, each with its own style's curve generator."""
+    """The smoothed polyline of every stroke (drawing units), each with its style's curve
+    generator; ``tolerance`` is in drawing units."""
     d = layer.drawing
     methods = {s.curve for s in layer.styles}
     by_method = {m: smooth(d, method=m, tolerance=tolerance) for m in methods}
     return [by_method[layer.styles[s].curve][s] for s in range(len(d.strokes))]
 
 
-def draw_layer(
-    layer: Layer, pen: Pen, *, tolerance: float, transform: Transform = Transform()
-) -> None:
-    """Smooth a layer and draw it into ``pen`` (fills and marks included)."""
-    d: Drawing = layer.drawing
+def draw_layer(layer: Layer, pen: Pen, *, tolerance: float) -> None:
+    """Smooth a layer (``tolerance`` in drawing units) and draw it into ``pen`` (fills,
+    marks and the layer's opacity included), in drawing units."""
+    d = layer.drawing
+    grouped = layer.opacity < 1.0
+    if grouped:
+        pen.push_group(layer.opacity)
     lines = stroke_polylines(layer, tolerance=tolerance)
     for s, line in enumerate(lines):
+        pen.begin(layer.styles[s])
+        pen.polyline(line, d.closed[s])
+    for s in range(len(lines)):
         style = layer.styles[s]
-        pen.begin(style)
-        pen.polyline(transform.apply(line), d.closed[s])
-    marked = [s for s in range(len(lines)) if layer.styles[s].marks]
-    for s in marked:
-        style = layer.styles[s]
+        if not style.marks:
+            continue
         stroke = d.strokes[s]
-        pts = transform.apply(d.points[stroke.start : stroke.stop])
+        mark = Mark.of(style)
+        pts = d.points[stroke.start : stroke.stop]
         for (x, y), code in zip(pts.tolist(), d.codes[stroke.start : stroke.stop], strict=True):
-            pen.mark(x, y, int(code), style)
+            pen.mark(x, y, int(code), mark)
+    if grouped:
+        pen.pop_group()
 
 
 def draw_frame(
-    frame: Frame, pen: Pen, *, tolerance: float, transform: Transform = Transform()
+    frame: Frame,
+    pen: Pen,
+    *,
+    tolerance: float,
+    transform: Transform = Transform(),
+    min_width: float = 0.0,
 ) -> None:
+    """Draw every layer of ``frame`` into ``pen`` (in output units) through ``transform``.
+
+    ``tolerance`` is the largest distance between a drawn curve and the exact one, in
+    output units (pixels, millimetres): this is the one place it becomes drawing units.
+    """
+    out = TransformPen(pen, transform, min_width=min_width)
     for layer in frame.layers:
-        draw_layer(layer, pen, tolerance=tolerance, transform=transform)
+        draw_layer(layer, out, tolerance=tolerance / transform.scale)

@@ -8,6 +8,7 @@ with margins; devices and papers are data (``data/plotters.json``), not code.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cache
@@ -17,7 +18,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..formats.scene import Frame
+from ..errors import OptionError
+from ..frame import Frame
 from ..style import Style
 from .pen import BasePen, Transform, draw_frame, fit_transform
 from .svg import _num, svg_colour
@@ -55,6 +57,22 @@ class PlotterSetup:
     margin: float = 10.0
     device: str = "hpgl"
     tolerance: float = 0.05
+
+    def check(self) -> None:
+        """Refuse a paper, device or margin that cannot be plotted, naming the option."""
+        try:
+            w, h = paper_size(self.paper, portrait=self.portrait)
+        except ValueError as exc:
+            raise OptionError(f"paper: {exc}") from None
+        if self.device not in devices():
+            raise OptionError(
+                f"plotter: unknown profile {self.device!r}; known: {', '.join(devices())}"
+            )
+        if not (math.isfinite(self.margin) and 0 <= self.margin < min(w, h) / 2):
+            raise OptionError(
+                f"margin: {self.margin:g} mm leaves nothing to draw on {self.paper} "
+                f"({w:g} x {h:g} mm); use less than {min(w, h) / 2:g} mm"
+            )
 
     def profile(self, language: str) -> dict[str, Any]:
         all_devices = devices()
@@ -103,7 +121,7 @@ class StrokeCollector(BasePen):
 
 def _collect(frame: Frame, transform: Transform, tolerance_mm: float) -> StrokeCollector:
     pen = StrokeCollector()
-    draw_frame(frame, pen, tolerance=tolerance_mm / transform.scale, transform=transform)
+    draw_frame(frame, pen, tolerance=tolerance_mm, transform=transform)
     return pen
 
 

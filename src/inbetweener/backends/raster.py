@@ -8,9 +8,9 @@ import numpy as np
 import skia
 from numpy.typing import NDArray
 
-from ..formats.scene import Frame
+from ..frame import Frame
 from ..style import Style
-from .pen import BasePen, Transform, draw_frame, fit_transform
+from .pen import BasePen, Mark, Transform, draw_frame, fit_transform
 
 __all__ = ["RasterCanvas", "SkiaPen"]
 
@@ -23,12 +23,10 @@ def _colour(rgba: tuple[float, float, float, float], alpha: float = 1.0) -> Any:
 
 
 class SkiaPen(BasePen):
-    """Draws strokes (and fills of closed strokes) onto a skia canvas."""
+    """Draws strokes (and fills of closed strokes) onto a skia canvas, in pixels."""
 
-    def __init__(self, canvas: Any, *, width_scale: float = 1.0, alpha: float = 1.0) -> None:
+    def __init__(self, canvas: Any) -> None:
         self.canvas = canvas
-        self.width_scale = width_scale
-        self.alpha = alpha
         self.style = Style()
         self._path = skia.Path()
 
@@ -65,17 +63,17 @@ class SkiaPen(BasePen):
             fill = skia.Paint(
                 AntiAlias=True,
                 Style=skia.Paint.kFill_Style,
-                Color4f=_colour(style.fill, self.alpha),
+                Color4f=_colour(style.fill),
             )
             self.canvas.drawPath(path, fill)
         if style.width > 0:
             ink = skia.Paint(
                 AntiAlias=True,
                 Style=skia.Paint.kStroke_Style,
-                StrokeWidth=style.width * self.width_scale,
+                StrokeWidth=style.width,
                 StrokeCap=skia.Paint.kRound_Cap,
                 StrokeJoin=skia.Paint.kRound_Join,
-                Color4f=_colour(style.color, self.alpha),
+                Color4f=_colour(style.color),
             )
             self.canvas.drawPath(path, ink)
 
@@ -86,16 +84,22 @@ class SkiaPen(BasePen):
     def pop_clip(self) -> None:
         self.canvas.restore()
 
-    def mark(self, x: float, y: float, kind: int, style: Style) -> None:
-        r = max(2.5, style.width * 1.2) * self.width_scale
-        paint = skia.Paint(AntiAlias=True, Color4f=_colour(style.color, self.alpha))
+    def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
+        r = mark.radius
+        paint = skia.Paint(AntiAlias=True, Color4f=_colour(mark.color))
         if kind == 2:  # corners are squares, as break points
             self.canvas.drawRect(skia.Rect.MakeXYWH(x - r, y - r, 2 * r, 2 * r), paint)
         else:
             hollow = kind == 1
             paint.setStyle(skia.Paint.kStroke_Style if hollow else skia.Paint.kFill_Style)
-            paint.setStrokeWidth(1.5 * self.width_scale)
+            paint.setStrokeWidth(mark.line_width)
             self.canvas.drawCircle(x, y, r, paint)
+
+    def push_group(self, opacity: float) -> None:
+        self.canvas.saveLayerAlpha(None, max(0, min(255, round(opacity * 255))))
+
+    def pop_group(self) -> None:
+        self.canvas.restore()
 
 
 class RasterCanvas:
@@ -114,7 +118,7 @@ class RasterCanvas:
         self.surface = skia.Surface(self.pixels)
         self.transform: Transform = fit_transform(scene_size, (self.width, self.height))
         self.background = background
-        self.tolerance = tolerance_px / self.transform.scale
+        self.tolerance_px = tolerance_px
 
     def clear(self) -> Any:
         canvas = self.surface.getCanvas()
@@ -124,7 +128,6 @@ class RasterCanvas:
     def render(self, frame: Frame) -> NDArray[np.uint8]:
         """Draw ``frame``; returns the (h, w, 4) RGBA buffer (reused by the next call)."""
         canvas = self.clear()
-        pen = SkiaPen(canvas, width_scale=self.transform.scale)
-        draw_frame(frame, pen, tolerance=self.tolerance, transform=self.transform)
+        draw_frame(frame, SkiaPen(canvas), tolerance=self.tolerance_px, transform=self.transform)
         self.surface.flushAndSubmit()
         return self.pixels

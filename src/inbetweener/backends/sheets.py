@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..formats.scene import Frame, Layer, Scene
+from ..frame import Frame, restyle
 from ..style import Style
 from .pen import Pen, Transform, draw_frame
 
@@ -37,6 +37,7 @@ _SEGMENTS: dict[str, list[list[tuple[int, int]]]] = {
 }
 LABEL_STYLE = Style(width=1.5, color=(0.25, 0.25, 0.3, 1.0))
 PATH_STYLE = Style(width=1.5, color=(0.11, 0.44, 0.72, 1.0))
+INBETWEEN_OPACITY = 0.22
 
 
 def label_strokes(text: str, *, x: float, y: float, height: float) -> list[FloatArray]:
@@ -98,10 +99,10 @@ def draw_contact_sheet(
         if border is not None:
             pen.begin(border)
             pen.polyline(np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]), False)
-        scaled = Transform(tr.scale, tr.dx, tr.dy)
-        # What stands outside the canvas stays out of the neighbouring cells.
+        # What stands outside the canvas stays out of the neighbouring cells; line widths
+        # shrink with the thumbnail, but not below a readable hairline.
         pen.push_clip(x0, y0, x1, y1)
-        draw_frame(_thin(frame, tr.scale), pen, tolerance=tolerance_px / tr.scale, transform=scaled)
+        draw_frame(frame, pen, tolerance=tolerance_px, transform=tr, min_width=0.75)
         pen.pop_clip()
         text = str(frame.index + 1)
         y_label = tr.dy + scene_size[1] * tr.scale + 0.4 * layout.label_height
@@ -114,52 +115,33 @@ def draw_contact_sheet(
             pen.polyline(line, False)
 
 
-def _thin(frame: Frame, scale: float) -> Frame:
-    """Line widths shrink with the thumbnail, but not below a readable hairline."""
-    layers = tuple(
-        Layer(
-            layer.drawing,
-            tuple(dataclasses.replace(s, width=max(s.width * scale, 0.75)) for s in layer.styles),
-        )
-        for layer in frame.layers
-    )
-    return Frame(frame.index, layers, frame.is_key)
-
-
-def onion_frames(scene: Scene, indices: Sequence[int]) -> list[tuple[Frame, float]]:
-    """(frame, opacity): keys drawn last and dark, inbetweens light, strokes only."""
-    out = []
-    for j in indices:
-        f = scene.frame(j)
-        layers = tuple(
-            Layer(
-                layer.drawing,
-                tuple(dataclasses.replace(s, fill=None, marks=False) for s in layer.styles),
-            )
-            for layer in f.layers
-        )
-        out.append((Frame(f.index, layers, f.is_key), 1.0 if f.is_key else 0.22))
-    out.sort(key=lambda fo: fo[1])
-    return out
+def _strokes_only(style: Style) -> Style:
+    return dataclasses.replace(style, fill=None, marks=False)
 
 
 def draw_onion_skin(
-    scene: Scene,
-    indices: Sequence[int],
-    make_pen: type | object,
+    frames: Iterable[Frame],
+    paths: Sequence[FloatArray],
+    pen: Pen,
     *,
     transform: Transform,
     tolerance: float,
 ) -> None:
-    """Draw the onion skin; ``make_pen(opacity)`` returns the pen for that opacity."""
-    for line in scene.motion_paths():
-        pen = make_pen(0.9)  # type: ignore[operator]
+    """The onion skin: the motion ``paths`` (scene units) in blue, then every frame as it
+    comes, strokes only: inbetweens light, and the keys dark on top of them all
+    (``tolerance`` in output units). Only the keys are held back, so a long shot streams."""
+    for line in paths:
+        pen.push_group(0.9)
         pen.begin(PATH_STYLE)
         pen.polyline(transform.apply(line), False)
-    for frame, opacity in onion_frames(scene, indices):
-        draw_frame(
-            frame,
-            make_pen(opacity),  # type: ignore[operator]
-            tolerance=tolerance,
-            transform=transform,
-        )
+        pen.pop_group()
+    keys: list[Frame] = []
+    for frame in frames:
+        if frame.is_key:
+            keys.append(frame)
+            continue
+        pen.push_group(INBETWEEN_OPACITY)
+        draw_frame(restyle(frame, _strokes_only), pen, tolerance=tolerance, transform=transform)
+        pen.pop_group()
+    for frame in keys:
+        draw_frame(restyle(frame, _strokes_only), pen, tolerance=tolerance, transform=transform)

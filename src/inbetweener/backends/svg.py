@@ -7,9 +7,9 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 from numpy.typing import NDArray
 
-from ..formats.scene import Frame
+from ..frame import Frame
 from ..style import RGBA, Style
-from .pen import BasePen, Transform, draw_frame
+from .pen import BasePen, Mark, Transform, draw_frame
 
 __all__ = ["SvgPen", "frame_svg", "svg_colour"]
 
@@ -27,12 +27,10 @@ def _num(v: float) -> str:
 
 
 class SvgPen(BasePen):
-    """Collects SVG elements; ``elements`` is the list of their texts."""
+    """Collects SVG elements (in output units); ``elements`` is the list of their texts."""
 
-    def __init__(self, *, width_scale: float = 1.0, opacity: float = 1.0) -> None:
+    def __init__(self) -> None:
         self.elements: list[str] = []
-        self.width_scale = width_scale
-        self.opacity = opacity
         self.style = Style()
         self._d: list[str] = []
 
@@ -70,20 +68,20 @@ class SvgPen(BasePen):
         if closed and s.fill is not None:
             colour, alpha = svg_colour(s.fill)
             attrs.append(f'fill="{colour}"')
-            if alpha * self.opacity < 1:
-                attrs.append(f'fill-opacity="{_num(alpha * self.opacity)}"')
+            if alpha < 1:
+                attrs.append(f'fill-opacity="{_num(alpha)}"')
         else:
             attrs.append('fill="none"')
         if s.width > 0:
             colour, alpha = svg_colour(s.color)
             attrs += [
                 f'stroke="{colour}"',
-                f'stroke-width="{_num(s.width * self.width_scale)}"',
+                f'stroke-width="{_num(s.width)}"',
                 'stroke-linecap="round"',
                 'stroke-linejoin="round"',
             ]
-            if alpha * self.opacity < 1:
-                attrs.append(f'stroke-opacity="{_num(alpha * self.opacity)}"')
+            if alpha < 1:
+                attrs.append(f'stroke-opacity="{_num(alpha)}"')
         self.elements.append(f"<path {' '.join(attrs)}/>")
 
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
@@ -97,21 +95,26 @@ class SvgPen(BasePen):
     def pop_clip(self) -> None:
         self.elements.append("</g>")
 
-    def mark(self, x: float, y: float, kind: int, style: Style) -> None:
-        colour, _ = svg_colour(style.color)
-        r = _num(max(2.5, style.width * 1.2) * self.width_scale)
+    def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
+        colour, _ = svg_colour(mark.color)
+        r = mark.radius
         if kind == 2:
-            side = float(r) * 2
             self.elements.append(
-                f'<rect x="{_num(x - float(r))}" y="{_num(y - float(r))}" width="{_num(side)}" '
-                f'height="{_num(side)}" fill="{colour}"/>'
+                f'<rect x="{_num(x - r)}" y="{_num(y - r)}" width="{_num(2 * r)}" '
+                f'height="{_num(2 * r)}" fill="{colour}"/>'
             )
         else:
             fill = "none" if kind == 1 else colour
             self.elements.append(
-                f'<circle cx="{_num(x)}" cy="{_num(y)}" r="{r}" fill="{fill}" stroke="{colour}" '
-                f'stroke-width="{_num(1.5 * self.width_scale)}"/>'
+                f'<circle cx="{_num(x)}" cy="{_num(y)}" r="{_num(r)}" fill="{fill}" '
+                f'stroke="{colour}" stroke-width="{_num(mark.line_width)}"/>'
             )
+
+    def push_group(self, opacity: float) -> None:
+        self.elements.append(f'<g opacity="{_num(opacity)}">')
+
+    def pop_group(self) -> None:
+        self.elements.append("</g>")
 
 
 def svg_document(
@@ -148,8 +151,8 @@ def frame_svg(
     background: RGBA | None,
     tolerance: float,
 ) -> str:
-    """One frame as a standalone SVG document."""
-    pen = SvgPen(width_scale=transform.scale)
+    """One frame as a standalone SVG document (``tolerance`` in output units)."""
+    pen = SvgPen()
     draw_frame(frame, pen, tolerance=tolerance, transform=transform)
     return svg_document(
         size[0], size[1], pen.elements, background=background, title=f"frame {frame.index + 1}"

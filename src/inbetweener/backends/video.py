@@ -34,7 +34,7 @@ class VideoWriter:
         size: tuple[int, int],
         fps: float,
         suffix: str | None = None,
-        crf: int = 20,
+        crf: int | None = None,
     ) -> None:
         suffix = (suffix or path.suffix).lower()
         codec, pix_fmt = CODECS[suffix]
@@ -48,14 +48,14 @@ class VideoWriter:
         self.stream = stream
         if codec == "libx264":
             self.stream.options = {
-                "crf": str(crf),
+                "crf": str(20 if crf is None else crf),
                 "preset": "veryfast",
                 "tune": "animation",
                 "movflags": "+faststart",
             }
         else:
             self.stream.options = {
-                "crf": "32",
+                "crf": str(32 if crf is None else crf),
                 "b": "0",
                 "deadline": "realtime",
                 "cpu-used": "8",

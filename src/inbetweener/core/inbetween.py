@@ -22,11 +22,18 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .drawing import Drawing, DrawingError
-from .paths import MotionPath, path_positions
+from .paths import MotionPath, motion
 from .similarity import to_complex
-from .timing import Timing
+from .timing import ReadPoints, Timing
 
-__all__ = ["Frames", "Part", "first_difference", "inbetween", "type1", "type2"]
+__all__ = [
+    "Frames",
+    "Part",
+    "first_difference",
+    "inbetween",
+    "type1",
+    "type2",
+]
 
 ComplexArray = NDArray[np.complex128]
 FloatArray = NDArray[np.float64]
@@ -78,19 +85,31 @@ class Part:
     points and paths (SPEC section 4, "several moving parts").
 
     ``tip`` and ``base`` are point indices for Type I; for Type II they may also be (x, y)
-    coordinates, the two ends of a reference vector. ``parent`` is the index of an enclosing
-    part (beyond the paper): this part's paths are then drawn relative to the parent, in the
-    parent's position in the first key, and the parent's motion is composed on top.
+    coordinates, the two ends of a reference vector. Left out, they are the range's first
+    and last points, as in the paper ("the first and the last point of the range").
+    ``parent`` is the index of an enclosing part (beyond the paper): this part's paths are
+    then drawn relative to the parent, in the parent's position in the first key, and the
+    parent's motion is composed on top. A representative point that is also a point of the
+    parent may have no path (``None``): it then follows the parent exactly, so the two stay
+    joined in every frame whatever their timings.
     """
 
     first: int
     last: int
-    tip: int | tuple[float, float]
-    base: int | tuple[float, float]
-    tip_path: PathLike
-    base_path: PathLike
+    tip: int | tuple[float, float] | None = None
+    base: int | tuple[float, float] | None = None
+    tip_path: PathLike | None = None
+    base_path: PathLike | None = None
     timing: Timing | None = None
     parent: int | None = None
+
+    @property
+    def tip_point(self) -> int | tuple[float, float]:
+        return self.first if self.tip is None else self.tip
+
+    @property
+    def base_point(self) -> int | tuple[float, float]:
+        return self.last if self.base is None else self.base
 
 
 def first_difference(a: Drawing, b: Drawing) -> str | None:
@@ -148,24 +167,6 @@ def _reference_vector(
     return ref
 
 
-def _path_pair(part: Part, frames: int | None, *, label: str) -> tuple[ComplexArray, ComplexArray]:
-    tips = path_positions(part.tip_path, frames, part.timing, name=f"{label}: tip_path")
-    bases = path_positions(part.base_path, len(tips), part.timing, name=f"{label}: base_path")
-    if len(tips) != len(bases):
-        raise DrawingError(
-            f"{label}: tip_path has {len(tips)} frames but base_path has {len(bases)}"
-        )
-    pz, qz = to_complex(tips), to_complex(bases)
-    same = np.flatnonzero(pz == qz)
-    if len(same):
-        j = int(same[0])
-        raise DrawingError(
-            f"{label}: frame {j}: the tip and base paths meet at ({pz[j].real:g}, {pz[j].imag:g}); "
-            "the reference vector would vanish"
-        )
-    return pz, qz
-
-
 def _blend_weights(m: int) -> FloatArray:
     return np.arange(m + 1) / m
 
@@ -198,14 +199,14 @@ def _type1_z(
     ends_e: tuple[complex, complex],
     pz: ComplexArray,
     qz: ComplexArray,
+    lam: FloatArray,
     *,
     method: BlendMethod,
     label: str,
     names: tuple[str, str],
 ) -> ComplexArray:
-    """Frames (m+1, len(s)) of one Type I part; ``ends_*`` are each key's (tip, base)."""
-    m = len(pz) - 1
-    lam = _blend_weights(m)
+    """Frames (rows, len(s)) of one Type I part; ``ends_*`` are each key's (tip, base) and
+    ``lam`` the blend of the keys at each row (the part's timing)."""
     if method == "linear":
         return _affine_frames([1.0 - lam, lam], [s, e])
     (tip_s, base_s), (tip_e, base_e) = ends_s, ends_e
@@ -234,12 +235,15 @@ def type1(
     frames: int | None = None,
     timing: Timing | None = None,
     method: BlendMethod = "similarity",
+    at: ArrayLike | None = None,
 ) -> Frames:
     """Type I inbetweens of two corresponding keys (SPEC section 4): m+1 frames.
 
     ``tip_path`` and ``base_path`` give the positions P_j and q_j of the representative
     points ``tip`` and ``base``: (m+1, 2) arrays, or MotionPaths timed by ``timing`` over
-    ``frames`` frames. ``method="linear"`` is the plain point-by-point blend, for comparison.
+    ``frames`` frames. The keys' shapes blend by the same timing as the points move.
+    ``method="linear"`` is the plain point-by-point blend, for comparison. ``at`` evaluates
+    only the given frame positions (reals in [0, m]).
     """
     return inbetween(
         start,
@@ -257,6 +261,7 @@ def type1(
         ],
         frames=frames,
         method=method,
+        at=at,
     )
 
 
@@ -269,6 +274,7 @@ def type2(
     base_path: PathLike,
     frames: int | None = None,
     timing: Timing | None = None,
+    at: ArrayLike | None = None,
 ) -> Frames:
     """Type II: one drawing carried along the paths, its shape kept exactly (SPEC section 4).
 
@@ -290,7 +296,46 @@ def type2(
             )
         ],
         frames=frames,
+        at=at,
     )
+
+
+Similarity = tuple[ComplexArray, ComplexArray]  # z ↦ a·z + b, one (a, b) per frame
+
+
+@dataclass
+class _PartMotion:
+    """What is known of a part once its motion is resolved: the paths of its tip and base
+    (in its parent's first-key frame), its blend, and its similarity to the picture."""
+
+    tip: ComplexArray | None
+    base: ComplexArray | None
+    lam: FloatArray | None
+    to_world: Similarity | None = None
+
+
+def _frame_count(parts: Sequence[Part], frames: int | None) -> int:
+    """The motion's frame count: given, or that of the parts' paths (which must agree)."""
+    counts: dict[int, str] = {}
+    for k, part in enumerate(parts):
+        for which, path in (("tip_path", part.tip_path), ("base_path", part.base_path)):
+            if path is None:
+                continue
+            if isinstance(path, MotionPath):
+                if isinstance(part.timing, ReadPoints):
+                    counts.setdefault(len(path.drawing), f"part {k}: {which}")
+            else:
+                counts.setdefault(len(np.asarray(path)), f"part {k}: {which}")
+    if frames is None:
+        if not counts:
+            raise DrawingError("give the number of frames (no path fixes it)")
+        if len(counts) > 1:
+            sizes = ", ".join(f"{where} has {c}" for c, where in counts.items())
+            raise DrawingError(f"the parts' paths have different frame counts ({sizes})")
+        frames = next(iter(counts))
+    if frames < 2:
+        raise DrawingError(f"an inbetween needs at least 2 frames, got {frames}")
+    return frames
 
 
 def inbetween(
@@ -300,63 +345,74 @@ def inbetween(
     parts: Sequence[Part],
     frames: int | None = None,
     method: BlendMethod = "similarity",
+    at: ArrayLike | None = None,
 ) -> Frames:
     """Frames of any number of moving parts: Type I with two keys, Type II with ``end=None``.
 
-    Points in no part blend linearly (Type I) or are held (Type II). Parts may share only a
-    representative point, which then must follow the same path in both, so the picture stays
-    connected. A part with a ``parent`` moves relative to that part (composed transforms).
+    Each part's shape blends between the keys by its own timing, the same fractions by which
+    its representative points move along their paths (SPEC section 4). Points in no part
+    blend linearly in time (Type I) or are held (Type II). Parts may share only a
+    representative point, which then must follow the same path in both, so the picture
+    stays connected. A part with a ``parent`` moves relative to that part (composed
+    transforms, to any depth). ``at`` evaluates only the given frame positions (reals in
+    [0, m], e.g. for another frame rate); by default every whole frame j = 0..m.
     """
     n = len(start)
     if end is not None:
         _require_correspondence(start, end)
     s = to_complex(start.points)
     e = to_complex(end.points) if end is not None else s
-    for zz, which in ((s, "first key"), (e, "second key")):
-        if not np.isfinite(zz).all():  # pragma: no cover - Drawing forbids it already
-            raise DrawingError(f"{which}: coordinates must be finite")
-    paths = [_path_pair(p, frames, label=f"part {k}") for k, p in enumerate(parts)]
-    counts = {len(pz) for pz, _ in paths}
-    if frames is None and not counts:
-        raise DrawingError("without parts, give the number of frames")
-    m1 = frames if frames is not None else counts.pop()
-    if len(counts) > 1 or any(len(pz) != m1 for pz, _ in paths):
-        sizes = ", ".join(f"part {k}: {len(pz)}" for k, (pz, _) in enumerate(paths))
-        raise DrawingError(f"the parts' paths have different frame counts ({sizes})")
-    if m1 < 2:
-        raise DrawingError(f"an inbetween needs at least 2 frames, got {m1}")
+    m1 = _frame_count(parts, frames)
     m = m1 - 1
-    lam = _blend_weights(m)
-    owner = _check_parts(parts, n)
-    out: ComplexArray | None = None  # allocated on first need; a whole-picture part fills it
-    if np.any(owner < 0) or not any(p.first == 0 and p.last == n - 1 for p in parts):
-        out = np.empty((m1, n), dtype=np.complex128)
+    j = (
+        np.arange(m1, dtype=np.float64)
+        if at is None
+        else np.atleast_1d(np.asarray(at, dtype=np.float64))
+    )
+    if j.ndim != 1 or not np.all(np.isfinite(j)) or np.any(j < 0) or np.any(j > m):
+        raise DrawingError(f"frame positions must lie in 0 … {m}")
+    owner = _check_parts(parts, n, end is not None)
+    order = _parent_first_order(parts)
+    out = np.empty((len(j), n), dtype=np.complex128)
     free = np.flatnonzero(owner < 0)
-    if len(free) and out is not None:
+    if len(free):
         if end is None:
             out[:, free] = s[free]
         else:
+            lam = j / m
             out[:, free] = _affine_frames([1.0 - lam, lam], [s[free], e[free]])
-    for k in _parent_first_order(parts):
+    motions: dict[int, _PartMotion] = {}
+    for k in order:
         part = parts[k]
         label = f"part {k}"
-        pz, qz = paths[k]
         lo, hi = part.first, part.last + 1
+        parent = motions[part.parent] if part.parent is not None else None
+        mo = _resolve_motion(part, parent, parts, out, j, m1, label=label)
+        motions[k] = mo
+        tip_p, base_p = part.tip_point, part.base_point
+        assert mo.tip is not None and mo.base is not None and mo.lam is not None
+        pz, qz = mo.tip, mo.base
+        same = np.flatnonzero(pz == qz)
+        if len(same):
+            r = int(same[0])
+            raise DrawingError(
+                f"{label}: frame {j[r]:g}: the tip and base paths meet at "
+                f"({pz[r].real:g}, {pz[r].imag:g}); the reference vector would vanish"
+            )
+        tip_s = _ref_point(s, tip_p, what=f"{label}: tip")
+        base_s = _ref_point(s, base_p, what=f"{label}: base")
         if end is None:
-            base_z = _ref_point(s, part.base, what=f"{label}: base")
-            tip_z = _ref_point(s, part.tip, what=f"{label}: tip")
             ref = _reference_vector(
-                tip_z, base_z, key="the drawing", part=label, tip_name=part.tip, base_name=part.base
+                tip_s, base_s, key="the drawing", part=label, tip_name=tip_p, base_name=base_p
             )
             w = (pz - qz) / ref
-            local = _affine_frames([w, qz - w * base_z], [s[lo:hi], None])
+            local = _affine_frames([w, qz - w * base_s], [s[lo:hi], None])
         else:
-            tip_i = _index(part.tip, n, what=f"{label}: tip")  # type: ignore[arg-type]
-            base_i = _index(part.base, n, what=f"{label}: base")  # type: ignore[arg-type]
+            tip_i, base_i = int(tip_p), int(base_p)  # type: ignore[arg-type]
             e_loc = e
             if part.parent is not None:
                 # Pull the second key back into the parent's first-key frame.
-                e_loc = _parent_inverse_end(parts[part.parent], s, e, n)
+                e_loc = _pull_back(parts[part.parent], s, e, n)
             local = _type1_z(
                 s[lo:hi],
                 e_loc[lo:hi],
@@ -364,20 +420,88 @@ def inbetween(
                 (e_loc[tip_i], e_loc[base_i]),
                 pz,
                 qz,
+                mo.lam,
                 method=method,
                 label=label,
                 names=(f"point {tip_i}", f"point {base_i}"),
             )
-        if part.parent is not None:
-            local = _apply_parent(
-                parts[part.parent], paths[part.parent], s, local, label=f"part {part.parent}"
-            )
-        if out is None:
-            out = local  # the first part in parent order spans the whole picture
+        own = _similarity(pz, qz, tip_s, base_s, label=label)
+        if parent is not None:
+            assert parent.to_world is not None
+            a, b = parent.to_world
+            local = a[:, None] * local + b[:, None]
+            mo.to_world = _compose(parent.to_world, own)
         else:
-            out[:, lo:hi] = local
-    assert out is not None
+            mo.to_world = own
+        out[:, lo:hi] = local
     return Frames(start, out)
+
+
+def _resolve_motion(
+    part: Part,
+    parent: _PartMotion | None,
+    parts: Sequence[Part],
+    out: ComplexArray,
+    j: FloatArray,
+    frames: int,
+    *,
+    label: str,
+) -> _PartMotion:
+    """The tip's and base's positions (in the parent's first-key frame) and the blend.
+
+    A representative point without a path follows its parent: its position is its place in
+    the parent's frame, read off the parent's own result and taken back by the parent's
+    similarity, so that composing the parent's motion again puts it exactly where the
+    parent put it.
+    """
+    found: dict[str, ComplexArray] = {}
+    lam: FloatArray | None = None
+    for which, point, path in (
+        ("tip", part.tip_point, part.tip_path),
+        ("base", part.base_point, part.base_path),
+    ):
+        if path is not None:
+            mo = motion(path, frames, part.timing, name=f"{label}: {which}_path", at=j)
+            found[which] = to_complex(mo.positions)
+            if lam is None:
+                lam = mo.fractions
+            continue
+        if parent is None or part.parent is None:
+            raise DrawingError(
+                f"{label}: {which}_path is missing (only a nested part's "
+                "points that belong to its parent may leave it out)"
+            )
+        owner = parts[part.parent]
+        if not (isinstance(point, (int, np.integer)) and owner.first <= point <= owner.last):
+            raise DrawingError(
+                f"{label}: {which} {point!r} has no path and is not a point of its parent "
+                f"(part {part.parent}: points {owner.first}-{owner.last})"
+            )
+        assert parent.to_world is not None
+        a, b = parent.to_world
+        found[which] = (out[:, int(point)] - b) / a
+    if lam is None:
+        assert parent is not None and parent.lam is not None
+        lam = parent.lam
+    return _PartMotion(found["tip"], found["base"], lam)
+
+
+def _similarity(
+    pz: ComplexArray, qz: ComplexArray, tip: complex, base: complex, *, label: str
+) -> Similarity:
+    """Per frame, the similarity carrying the first key's base -> tip onto q_j -> P_j."""
+    ref = _reference_vector(
+        tip, base, key="the first key", part=label, tip_name="tip", base_name="base"
+    )
+    a = (pz - qz) / ref
+    return a, qz - a * base
+
+
+def _compose(outer: Similarity, inner: Similarity) -> Similarity:
+    """outer ∘ inner, frame by frame."""
+    a1, b1 = outer
+    a2, b2 = inner
+    return a1 * a2, a1 * b2 + b1
 
 
 def _parent_first_order(parts: Sequence[Part]) -> list[int]:
@@ -402,7 +526,7 @@ def _parent_first_order(parts: Sequence[Part]) -> list[int]:
     return order
 
 
-def _check_parts(parts: Sequence[Part], n: int) -> NDArray[np.int64]:
+def _check_parts(parts: Sequence[Part], n: int, type1: bool) -> NDArray[np.int64]:
     """Ranges inside the drawing; siblings overlap only at a shared representative point."""
     owner = np.full(n, -1, dtype=np.int64)
     for k, part in enumerate(parts):
@@ -411,6 +535,9 @@ def _check_parts(parts: Sequence[Part], n: int) -> NDArray[np.int64]:
         last = _index(part.last, n, what=f"{label}: last")
         if last < first:
             raise DrawingError(f"{label}: last point {last} comes before first point {first}")
+        if type1:
+            _index(part.tip_point, n, what=f"{label}: tip")  # type: ignore[arg-type]
+            _index(part.base_point, n, what=f"{label}: base")  # type: ignore[arg-type]
         if part.parent is not None:
             if not (isinstance(part.parent, int) and 0 <= part.parent < len(parts)):
                 raise DrawingError(f"{label}: parent {part.parent} does not exist")
@@ -421,11 +548,17 @@ def _check_parts(parts: Sequence[Part], n: int) -> NDArray[np.int64]:
                     f"(part {part.parent}: points {parent.first}-{parent.last})"
                 )
             continue
+        for which, path in (("tip_path", part.tip_path), ("base_path", part.base_path)):
+            if path is None:
+                raise DrawingError(
+                    f"{label}: {which} is missing (only a nested part's "
+                    "points that belong to its parent may leave it out)"
+                )
         clash = np.flatnonzero(owner[first : last + 1] >= 0) + first
         for i in clash.tolist():
             other = parts[int(owner[i])]
-            reps_here = {part.tip, part.base}
-            reps_other = {other.tip, other.base}
+            reps_here = {part.tip_point, part.base_point}
+            reps_other = {other.tip_point, other.base_point}
             if i not in reps_here or i not in reps_other:
                 raise DrawingError(
                     f"{label} and part {owner[i]} overlap at point {i}; parts may share only "
@@ -440,53 +573,23 @@ def _check_parts(parts: Sequence[Part], n: int) -> NDArray[np.int64]:
     return owner
 
 
-def _path_for(part: Part, i: int) -> PathLike:
-    return part.tip_path if part.tip == i else part.base_path
+def _path_for(part: Part, i: int) -> PathLike | None:
+    return part.tip_path if part.tip_point == i else part.base_path
 
 
-def _same_path(a: PathLike, b: PathLike) -> bool:
+def _same_path(a: PathLike | None, b: PathLike | None) -> bool:
     if a is b:
         return True
-    if isinstance(a, MotionPath) or isinstance(b, MotionPath):
+    if a is None or b is None or isinstance(a, MotionPath) or isinstance(b, MotionPath):
         return False
     aa, bb = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
     return aa.shape == bb.shape and bool(np.array_equal(aa, bb))
 
 
-def _parent_similarity(
-    parent: Part,
-    parent_paths: tuple[ComplexArray, ComplexArray],
-    s: ComplexArray,
-    *,
-    label: str,
-) -> tuple[ComplexArray, complex]:
-    """Per-frame multiplier and origin of the parent's motion from its first-key position."""
-    pz, qz = parent_paths
-    tip_z = _ref_point(s, parent.tip, what=f"{label}: tip")
-    base_z = _ref_point(s, parent.base, what=f"{label}: base")
-    ref = _reference_vector(
-        tip_z, base_z, key="the first key", part=label, tip_name=parent.tip, base_name=parent.base
-    )
-    return (pz - qz) / ref, base_z
-
-
-def _apply_parent(
-    parent: Part,
-    parent_paths: tuple[ComplexArray, ComplexArray],
-    s: ComplexArray,
-    local: ComplexArray,
-    *,
-    label: str,
-) -> ComplexArray:
-    mult, origin = _parent_similarity(parent, parent_paths, s, label=label)
-    _, qz = parent_paths
-    return mult[:, None] * (local - origin) + qz[:, None]
-
-
-def _parent_inverse_end(parent: Part, s: ComplexArray, e: ComplexArray, n: int) -> ComplexArray:
+def _pull_back(parent: Part, s: ComplexArray, e: ComplexArray, n: int) -> ComplexArray:
     """The second key seen from the parent's first-key position (undo the parent's move)."""
-    tip_i = _index(parent.tip, n, what="parent: tip")  # type: ignore[arg-type]
-    base_i = _index(parent.base, n, what="parent: base")  # type: ignore[arg-type]
+    tip_i = _index(parent.tip_point, n, what="parent: tip")  # type: ignore[arg-type]
+    base_i = _index(parent.base_point, n, what="parent: base")  # type: ignore[arg-type]
     ref_s = s[tip_i] - s[base_i]
     ref_e = e[tip_i] - e[base_i]
     if ref_s == 0 or ref_e == 0:

@@ -9,6 +9,7 @@ frames themselves.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -17,7 +18,7 @@ from .drawing import Drawing, DrawingError
 from .smooth import Method, smooth
 from .timing import Linear, ReadPoints, Timing, TimingError
 
-__all__ = ["MotionPath", "path_positions"]
+__all__ = ["Motion", "MotionPath", "motion", "path_positions"]
 
 FloatArray = NDArray[np.float64]
 
@@ -68,15 +69,15 @@ class MotionPath:
 
     def positions(self, frames: int, timing: Timing | None = None) -> FloatArray:
         """The (frames, 2) positions of a representative point, by ``timing``."""
-        timing = timing or Linear()
-        if isinstance(timing, ReadPoints):
-            if len(self.drawing) != frames:
-                raise TimingError(
-                    f"read-points timing: the path has {len(self.drawing)} points "
-                    f"but the motion has {frames} frames"
-                )
-            return self.drawing.points.copy()
-        return self.at_fractions(timing.fractions(frames - 1))
+        return motion(self, frames, timing, name="path").positions
+
+    def read_fractions(self) -> FloatArray:
+        """How far along the path each read point is (by the length of the read polyline)."""
+        pts = self.drawing.points
+        arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+        if arc[-1] == 0:
+            return np.linspace(0.0, 1.0, len(pts))
+        return np.asarray(arc / arc[-1], dtype=np.float64)
 
 
 def _end_direction(line: FloatArray, end: int, inner: int) -> FloatArray:
@@ -85,23 +86,82 @@ def _end_direction(line: FloatArray, end: int, inner: int) -> FloatArray:
     return d / norm if norm > 0 else np.zeros(2)
 
 
-def path_positions(
-    path: MotionPath | ArrayLike, frames: int | None, timing: Timing | None, *, name: str
-) -> FloatArray:
-    """Positions from a MotionPath (needs ``frames``) or an explicit (m+1, 2) array."""
+class Motion(NamedTuple):
+    """Where a representative point is at each evaluated frame position, and how far along
+    its motion that is (the fraction by which the keys' shapes blend, SPEC section 4)."""
+
+    positions: FloatArray
+    fractions: FloatArray
+
+
+def _interp_rows(values: FloatArray, j: FloatArray) -> FloatArray:
+    """Rows of ``values`` (one per whole frame) at real frame positions ``j``."""
+    grid = np.arange(len(values), dtype=np.float64)
+    if values.ndim == 1:
+        return np.interp(j, grid, values)
+    return np.stack([np.interp(j, grid, values[:, k]) for k in range(values.shape[1])], axis=1)
+
+
+def motion(
+    path: MotionPath | ArrayLike,
+    frames: int | None,
+    timing: Timing | None,
+    *,
+    name: str,
+    at: ArrayLike | None = None,
+) -> Motion:
+    """The motion of a representative point over ``frames`` frames (m = frames − 1).
+
+    ``path`` is a MotionPath (placed along its arc length by ``timing``, or at its own read
+    points with ReadPoints) or an explicit (m+1, 2) array of positions. ``at`` are the frame
+    positions to evaluate (reals in [0, m]; default every whole frame); between whole frames
+    positions follow the same timing (MotionPath) or a straight line (explicit positions).
+    """
     if isinstance(path, MotionPath):
+        timing = timing or Linear()
         if frames is None:
             if isinstance(timing, ReadPoints):
                 frames = len(path.drawing)
             else:
                 raise TimingError(f"{name}: a motion path needs a frame count")
-        return path.positions(frames, timing)
+        if frames < 2:
+            raise TimingError(f"{name}: a motion needs at least 2 frames, got {frames}")
+        m = frames - 1
+        j = _positions_to_evaluate(at, frames, name=name)
+        if isinstance(timing, ReadPoints):
+            if len(path.drawing) != frames:
+                raise TimingError(
+                    f"{name}: read-points timing: the path has {len(path.drawing)} points "
+                    f"but the motion has {frames} frames"
+                )
+            return Motion(
+                _interp_rows(path.drawing.points, j), _interp_rows(path.read_fractions(), j)
+            )
+        f = timing.fractions_at(j, m)
+        return Motion(path.at_fractions(f), f)
     arr = np.asarray(path, dtype=np.float64)
     if arr.ndim != 2 or arr.shape[1] != 2 or len(arr) < 2:
         raise DrawingError(f"{name}: expected an (m+1, 2) array of positions, got {arr.shape}")
     if not np.isfinite(arr).all():
-        j = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
-        raise DrawingError(f"{name}: frame {j}: position must be finite, got {arr[j].tolist()}")
+        k = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
+        raise DrawingError(f"{name}: frame {k}: position must be finite, got {arr[k].tolist()}")
     if frames is not None and len(arr) != frames:
         raise DrawingError(f"{name}: has {len(arr)} positions but the motion has {frames} frames")
-    return arr
+    j = _positions_to_evaluate(at, len(arr), name=name)
+    return Motion(_interp_rows(arr, j), j / (len(arr) - 1))
+
+
+def _positions_to_evaluate(at: ArrayLike | None, frames: int, *, name: str) -> FloatArray:
+    if at is None:
+        return np.arange(frames, dtype=np.float64)
+    j = np.atleast_1d(np.asarray(at, dtype=np.float64))
+    if j.ndim != 1 or not np.all(np.isfinite(j)) or np.any(j < 0) or np.any(j > frames - 1):
+        raise TimingError(f"{name}: frame positions must lie in 0 … {frames - 1}")
+    return j
+
+
+def path_positions(
+    path: MotionPath | ArrayLike, frames: int | None, timing: Timing | None, *, name: str
+) -> FloatArray:
+    """Positions from a MotionPath (needs ``frames``) or an explicit (m+1, 2) array."""
+    return motion(path, frames, timing, name=name).positions

@@ -1,7 +1,9 @@
 """Timing: how far along a motion (or a potentiometer track) each frame is (SPEC section 4).
 
 A timing turns a frame count into m+1 fractions, the first 0 and the last 1. The same
-objects time motion paths, inbetween blends and, later, potentiometer tracks.
+objects time motion paths, inbetween blends and potentiometer tracks. Time is continuous:
+``fractions_at(j, m)`` gives the fraction at any frame position j in [0, m] (not only at
+whole frames), so a scene rendered at another frame rate samples the same motion.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InbetweenerError
 
@@ -89,29 +91,37 @@ def ease_function(kind: EaseKind, family: str) -> Callable[[FloatArray], FloatAr
     raise TimingError(f"unknown easing {kind!r}; expected in, out or in_out")
 
 
+def _check_m(m: int) -> None:
+    if m < 1:
+        raise TimingError(f"a motion needs at least 2 frames (m ≥ 1), got m = {m}")
+
+
 class Timing:
     """Base of the timings: ``fractions(m)`` gives m+1 values from 0 to 1."""
 
-    def fractions(self, m: int) -> FloatArray:  # pragma: no cover - abstract
-        raise NotImplementedError
+    def fractions(self, m: int) -> FloatArray:
+        """The fraction reached at each whole frame j = 0..m."""
+        _check_m(m)
+        return self.fractions_at(np.arange(m + 1, dtype=np.float64), m)
+
+    def fractions_at(self, j: ArrayLike, m: int) -> FloatArray:
+        """The fraction reached at frame positions ``j`` in [0, m] (any real j)."""
+        _check_m(m)
+        u = np.asarray(j, dtype=np.float64) / m
+        f = np.array(self.at(u), dtype=np.float64)
+        # The motion starts and ends exactly on its keys, whatever the rounding of the curve.
+        f[u <= 0.0] = 0.0
+        f[u >= 1.0] = 1.0
+        return f
 
     def at(self, u: FloatArray) -> FloatArray:
         """The timing as a function of the linear fraction u in [0, 1]."""
         raise TimingError(f"{type(self).__name__} has no continuous form")
 
 
-def _check_m(m: int) -> None:
-    if m < 1:
-        raise TimingError(f"a motion needs at least 2 frames (m ≥ 1), got m = {m}")
-
-
 @dataclass(frozen=True)
 class Linear(Timing):
     """Even spacing: frame j is at j/m."""
-
-    def fractions(self, m: int) -> FloatArray:
-        _check_m(m)
-        return np.arange(m + 1) / m
 
     def at(self, u: FloatArray) -> FloatArray:
         return np.asarray(u, dtype=np.float64)
@@ -126,12 +136,6 @@ class Ease(Timing):
 
     def __post_init__(self) -> None:
         ease_function(self.kind, self.family)  # validates
-
-    def fractions(self, m: int) -> FloatArray:
-        _check_m(m)
-        f = self.at(np.arange(m + 1) / m)
-        f[0], f[-1] = 0.0, 1.0
-        return f
 
     def at(self, u: FloatArray) -> FloatArray:
         return np.asarray(ease_function(self.kind, self.family)(np.asarray(u, float)), float)
@@ -158,17 +162,24 @@ class SpacingChart(Timing):
     def of(cls, values: Sequence[float]) -> SpacingChart:
         return cls(tuple(float(v) for v in values))
 
-    def fractions(self, m: int) -> FloatArray:
+    def fractions_at(self, j: ArrayLike, m: int) -> FloatArray:
+        """The chart's own entries at whole frames, straight lines between them."""
         if m != len(self.values) - 1:
             raise TimingError(
                 f"spacing chart has {len(self.values)} entries but the motion has {m + 1} frames"
             )
-        return np.asarray(self.values, dtype=np.float64)
+        jj = np.asarray(j, dtype=np.float64)
+        grid = np.arange(m + 1, dtype=np.float64)
+        return np.asarray(np.interp(jj, grid, np.asarray(self.values, float)), dtype=np.float64)
+
+    def at(self, u: FloatArray) -> FloatArray:
+        m = len(self.values) - 1
+        return self.fractions_at(np.asarray(u, dtype=np.float64) * m, m)
 
 
 @dataclass(frozen=True)
 class ReadPoints(Timing):
     """Literally as in the paper: the motion path's own read points are the frames."""
 
-    def fractions(self, m: int) -> FloatArray:
+    def fractions_at(self, j: ArrayLike, m: int) -> FloatArray:
         raise TimingError("ReadPoints takes the path's own points; it has no fractions")

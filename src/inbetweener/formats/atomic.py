@@ -1,14 +1,25 @@
-"""Write files so that an interrupted write never leaves a broken file under the final name."""
+"""Write files so that an interrupted write never leaves a broken file under the final name.
+
+A file is written under a hidden temporary name beside its final one, ``.NAME.HOST-PID-XXXX
+.part``, and renamed when complete. The name says which process on which machine writes
+it, so a rerun can remove what a killed render left behind without touching the files that
+another live process (here, or on another machine of a render farm) is still writing.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import os
+import re
+import socket
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["atomic_path", "write_text_atomic"]
+__all__ = ["atomic_path", "remove_stale_parts", "write_text_atomic"]
+
+_HOST = re.sub(r"[^A-Za-z0-9_]", "_", socket.gethostname())[:40] or "host"
+_PART = re.compile(r"^\.(?P<name>.+)\.(?P<host>[A-Za-z0-9_]+)-(?P<pid>\d+)-[^.]*\.part(\.\w+)?$")
 
 
 @contextlib.contextmanager
@@ -16,7 +27,9 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path beside ``final``; rename it onto ``final`` only on success."""
     target = Path(final)
     fd, tmp_name = tempfile.mkstemp(
-        prefix=f".{target.name}.", suffix=f".part{target.suffix}", dir=target.parent or "."
+        prefix=f".{target.name}.{_HOST}-{os.getpid()}-",
+        suffix=f".part{target.suffix}",
+        dir=target.parent or ".",
     )
     os.close(fd)
     tmp = Path(tmp_name)
@@ -35,3 +48,32 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
 def write_text_atomic(final: str | os.PathLike[str], text: str) -> None:
     with atomic_path(final) as tmp:
         tmp.write_text(text, encoding="utf-8")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # somebody else's live process
+        return True
+    return True
+
+
+def remove_stale_parts(folder: str | os.PathLike[str]) -> int:
+    """Remove the temporary files in ``folder`` that processes of this machine which are no
+    longer alive left behind; returns how many. Files of live processes, of other machines,
+    and everything else stay."""
+    removed = 0
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return 0
+    for entry in entries:
+        m = _PART.match(entry.name)
+        if m is None or m["host"] != _HOST or _alive(int(m["pid"])):
+            continue
+        with contextlib.suppress(OSError):
+            os.unlink(entry.path)
+            removed += 1
+    return removed

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Callable
 from typing import Any
 
 from ..core.drawing import Drawing, DrawingError, PointKind
@@ -35,25 +36,34 @@ DRAWING_FORMAT = "inbetweener/drawing"
 DRAWING_VERSION = 1
 
 
-def parse_point_rows(rows: Any, closed: Any, *, source: str, path: list[str | int]) -> Drawing:
-    """Validate (x, y, kind) rows at ``path`` of ``source`` into a Drawing, or FormatError."""
-    loc = f"{source}: {where(path)}"
+def parse_point_rows(
+    rows: Any,
+    closed: Any,
+    *,
+    source: str,
+    path: list[str | int],
+    locate: Callable[[list[str | int]], str] = where,
+) -> Drawing:
+    """Validate (x, y, kind) rows at ``path`` of ``source`` into a Drawing, or FormatError.
+
+    ``locate`` writes a JSON path as the message shows it (``where`` by default)."""
+    loc = f"{source}: {locate(path)}"
     if not isinstance(rows, list) or not rows:
         raise FormatError(f"{loc}: expected a non-empty list of [x, y, kind] rows")
     kinds = {k.value for k in PointKind}
     for i, row in enumerate(rows):
-        here = f"{source}: {where([*path, i])}"
+        here = f"{source}: {locate([*path, i])}"
         if not isinstance(row, list) or len(row) != 3:
             raise FormatError(f"{here}: expected [x, y, kind], got {json.dumps(row)}")
         for axis in (0, 1):
             if not finite_number(row[axis]):
                 raise FormatError(
-                    f"{source}: {where([*path, i, axis])}: expected a finite number, "
+                    f"{source}: {locate([*path, i, axis])}: expected a finite number, "
                     f"got {json.dumps(row[axis])}"
                 )
         if row[2] not in kinds:
             raise FormatError(
-                f"{source}: {where([*path, i, 2])}: unknown point kind {json.dumps(row[2])}; "
+                f"{source}: {locate([*path, i, 2])}: unknown point kind {json.dumps(row[2])}; "
                 f"expected one of {', '.join(sorted(kinds))}"
             )
     if closed is None:
@@ -62,7 +72,7 @@ def parse_point_rows(rows: Any, closed: Any, *, source: str, path: list[str | in
     if not isinstance(closed, list) or not all(
         isinstance(c, int) and not isinstance(c, bool) for c in closed
     ):
-        raise FormatError(f"{source}: {where(cpath)}: expected a list of stroke indices")
+        raise FormatError(f"{source}: {locate(cpath)}: expected a list of stroke indices")
     try:
         return Drawing.from_rows(rows, closed=closed)
     except DrawingError as exc:

@@ -56,3 +56,30 @@ def finite_number(value: Any) -> bool:
         and not isinstance(value, bool)
         and math.isfinite(float(value))
     )
+
+
+def dumps_readable(obj: Any, *, indent: int = 1, width: int = 100) -> str:
+    """JSON for people: nested objects indented, but a list or an object of plain values
+    (a point ``[x, y, "kind"]``, a key ``[frame, value]``, a style) kept on one line when it
+    fits, so drawings read one point per line and diff well. Numbers keep their shortest
+    exact form."""
+
+    def write(v: Any, depth: int) -> str:
+        pad = " " * (indent * (depth + 1))
+        end = " " * (indent * depth)
+        if isinstance(v, dict):
+            flat = json.dumps(v, separators=(", ", ": "))
+            if all(not isinstance(x, (dict, list)) for x in v.values()) and len(flat) <= width:
+                return flat
+            items = [f"{pad}{json.dumps(str(k))}: {write(x, depth + 1)}" for k, x in v.items()]
+            return "{\n" + ",\n".join(items) + "\n" + end + "}"
+        if isinstance(v, list):
+            flat = json.dumps(v, separators=(", ", ": "))
+            if all(not isinstance(x, (dict, list)) for x in v) and len(flat) <= width:
+                return flat
+            if not v:
+                return "[]"
+            return "[\n" + ",\n".join(pad + write(x, depth + 1) for x in v) + "\n" + end + "]"
+        return json.dumps(v)
+
+    return write(obj, 0) + "\n"

@@ -1,0 +1,119 @@
+"""``smooth`` and ``align``: drawing files, one at a time or two keys together."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import click
+
+from .types import tolerance_type
+
+__all__ = ["COMMANDS"]
+
+
+def _methods() -> list[str]:
+    # The choices come from the library's own list (one owner for that fact), read without
+    # importing numpy at start-up.
+    import ast
+    from importlib import resources
+
+    text = resources.files("inbetweener").joinpath("core/smooth.py").read_text("utf-8")
+    for node in ast.parse(text).body:
+        if isinstance(node, ast.AnnAssign) and getattr(node.target, "id", "") == "METHODS":
+            return [str(ast.literal_eval(e)) for e in node.value.elts]  # type: ignore[union-attr]
+    raise RuntimeError("core/smooth.py defines no METHODS")  # pragma: no cover
+
+
+@click.command("smooth")
+@click.argument("drawing", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "--method",
+    type=click.Choice(_methods()),
+    default=_methods()[0],
+    show_default=True,
+    help="Curve generator.",
+)
+@click.option(
+    "--tolerance",
+    type=tolerance_type(1e-4, 1e5),
+    default=0.05,
+    show_default=True,
+    help="Largest distance from the exact curve, in drawing units.",
+)
+def smooth_command(drawing: Path, method: str, tolerance: float) -> None:
+    """Print the smoothed polylines of a DRAWING file as JSON."""
+    from ..core.smooth import smooth
+    from ..formats.drawing_json import load_drawing
+
+    d = load_drawing(drawing)
+    lines = smooth(d, method=method, tolerance=tolerance)  # type: ignore[arg-type]
+    json.dump({"strokes": [line.tolist() for line in lines]}, sys.stdout)
+    sys.stdout.write("\n")
+
+
+def _pairs(text: str | None) -> list[tuple[int, int]]:
+    """'3:5,10:12' -> [(3, 5), (10, 12)]."""
+    if not text:
+        return []
+    out = []
+    for item in text.split(","):
+        try:
+            a, b = item.split(":")
+            out.append((int(a), int(b)))
+        except ValueError:
+            raise click.BadParameter(
+                f"expected A:B pairs such as 3:5,10:12, got {item!r}", param_hint="'--pairs'"
+            ) from None
+    return out
+
+
+@click.command("align")
+@click.argument("first", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("second", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "-o", "--output", nargs=2, required=True,
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="The two aligned drawing files to write (FIRST's, then SECOND's).",
+)  # fmt: skip
+@click.option(
+    "--pairs",
+    help="Points that correspond, each in its own drawing's numbering: A:B,A:B,… "
+    "(a representative point drawn as point 12 of FIRST and point 15 of SECOND: 12:15).",
+)
+@click.option("--keep", help="Points (the same index in both) kept as anchors: 3,17,…", default="")
+def align_command(
+    first: Path, second: Path, output: tuple[Path, Path], pairs: str | None, keep: str
+) -> None:
+    """Make two key drawings correspond point by point, for Type I inbetweens.
+
+    Each stroke is resampled along its curve, keeping ends, corners and the named points
+    as anchors that correspond one to one."""
+    from ..core.align import align
+    from ..errors import OptionError
+    from ..formats.drawing_json import load_drawing, save_drawing
+
+    for out in output:
+        for src in (first, second):
+            if out.resolve() == src.resolve():
+                raise OptionError(f"{out}: is an input drawing; choose other outputs")
+    if output[0].resolve() == output[1].resolve():
+        raise OptionError(f"{output[0]}: given twice; the two outputs need two names")
+    try:
+        kept = [int(k) for k in keep.split(",") if k.strip()]
+    except ValueError:
+        raise click.BadParameter(f"expected indices such as 3,17, got {keep!r}",
+                                 param_hint="'--keep'") from None  # fmt: skip
+    a, b = load_drawing(first), load_drawing(second)
+    result = align(a, b, keep=kept, pairs=_pairs(pairs))
+    save_drawing(result.start, output[0])
+    save_drawing(result.end, output[1])
+    click.echo(
+        f"wrote {output[0]} and {output[1]}: {len(result.start)} corresponding points "
+        f"(from {len(a)} and {len(b)})",
+        err=True,
+    )
+
+
+COMMANDS = [smooth_command, align_command]

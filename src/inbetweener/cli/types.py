@@ -1,0 +1,125 @@
+"""Command-line argument types: sizes, frame ranges, papers and rates, parsed once, here.
+
+Each is a click parameter type (as vpype's length and page-size types are): a bad value is
+a usage error naming the option, with exit code 2, before any work starts.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import click
+
+__all__ = ["FPS", "FRAMES", "PAPER", "SIZE", "FrameRange", "tolerance_type"]
+
+MAX_SIDE = 8192
+
+
+class SizeType(click.ParamType):  # type: ignore[type-arg]
+    """WIDTHxHEIGHT in pixels, e.g. 1280x720."""
+
+    name = "WIDTHxHEIGHT"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> tuple[int, int]:
+        if isinstance(value, tuple):
+            return value
+        try:
+            w_text, h_text = str(value).lower().replace("×", "x").split("x")
+            w, h = int(w_text), int(h_text)
+        except ValueError:
+            self.fail(f"expected WIDTHxHEIGHT such as 1280x720, got {value!r}", param, ctx)
+        if w < 1 or h < 1:
+            self.fail(f"width and height must be at least 1 pixel, got {value}", param, ctx)
+        if w > MAX_SIDE or h > MAX_SIDE:
+            self.fail(f"{value} is too large; each side may be at most {MAX_SIDE}", param, ctx)
+        return w, h
+
+
+class FrameRange(tuple[int, int]):
+    """Frames A-B, 1-based and inclusive, as render farms count them."""
+
+    def indices(self, count: int) -> range:
+        a, b = self
+        if a > count:
+            raise click.BadParameter(
+                f"{a}-{b} starts past the end; the scene has {count} frames",
+                param_hint="'--frames'",
+            )
+        return range(a - 1, min(b, count))
+
+
+class FrameRangeType(click.ParamType):  # type: ignore[type-arg]
+    name = "A-B"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> FrameRange:
+        if isinstance(value, FrameRange):
+            return value
+        text = str(value).strip()
+        try:
+            if "-" in text[1:]:
+                a_text, b_text = text.split("-", 1)
+                a, b = int(a_text), int(b_text)
+            else:
+                a = b = int(text)
+        except ValueError:
+            self.fail(f"expected A-B such as 1-120, or one frame N, got {value!r}", param, ctx)
+        if a < 1 or b < a:
+            self.fail(f"{text} is an empty range; frames count from 1", param, ctx)
+        if b > 10_000_000:
+            self.fail(f"{text} goes past 10,000,000 frames", param, ctx)
+        return FrameRange((a, b))
+
+
+class PaperType(click.ParamType):  # type: ignore[type-arg]
+    """A paper size by name (the plotters' data file lists them)."""
+
+    name = "PAPER"
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> str:
+        from ..backends.plotter import paper_size
+
+        try:
+            paper_size(str(value))
+        except ValueError as exc:
+            self.fail(str(exc), param, ctx)
+        return str(value).lower()
+
+
+class RateType(click.ParamType):  # type: ignore[type-arg]
+    """A finite rate in (0, max]."""
+
+    name = "FPS"
+
+    def __init__(self, maximum: float = 240.0) -> None:
+        self.maximum = maximum
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> float:
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            self.fail(f"expected a number, got {value!r}", param, ctx)
+        if not (math.isfinite(v) and 0 < v <= self.maximum) or v < 1e-3:
+            self.fail(f"expected a rate from 0.001 to {self.maximum:g}, got {value}", param, ctx)
+        return v
+
+
+class FiniteRange(click.FloatRange):
+    """A float in [low, high]; NaN is refused too (it compares false with both ends)."""
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> Any:
+        v = super().convert(value, param, ctx)
+        if isinstance(v, float) and math.isnan(v):
+            self.fail(f"expected a number from {self.min:g} to {self.max:g}, got nan", param, ctx)
+        return v
+
+
+def tolerance_type(low: float, high: float) -> FiniteRange:
+    """A finite float in [low, high]."""
+    return FiniteRange(min=low, max=high)
+
+
+SIZE = SizeType()
+FRAMES = FrameRangeType()
+PAPER = PaperType()
+FPS = RateType()

@@ -1,0 +1,145 @@
+"""Rendering a scene's frames to files: the writer is picked from the output's name.
+
+Rendering a frame range is a pure function of the scene, the range and the frame rate, so
+frames can be drawn by several processes (``workers``) or on a Dask cluster, and a render
+farm can render one range per job. Every file is written under a temporary name and
+renamed when complete: an interrupted render never leaves a broken file under the final
+name, and a rerun of a sequence writes only the frames still missing.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import OptionError
+from ..scene import Scene
+from .pixels import FrameRenderer, RasterOptions, encode_png
+from .writers import (
+    WRITERS,
+    AnimationOptions,
+    FilmOptions,
+    ImageOptions,
+    PlotterOptions,
+    SequenceOptions,
+    SheetOptions,
+    WriteJob,
+    Writer,
+    writer_for,
+)
+
+__all__ = [
+    "MAX_FPS",
+    "WRITERS",
+    "AnimationOptions",
+    "FilmOptions",
+    "FrameRenderer",
+    "ImageOptions",
+    "PlotterOptions",
+    "RasterOptions",
+    "RenderSummary",
+    "SequenceOptions",
+    "SheetOptions",
+    "Writer",
+    "encode_png",
+    "render",
+    "writer_for",
+]
+
+MAX_FPS = 240.0
+Progress = Callable[[int, int], None]
+
+
+@dataclass(frozen=True)
+class RenderSummary:
+    writer: str
+    output: str
+    frames: int
+    skipped: int = 0
+
+
+def _check_output(out: Path, writer: Writer, scene: Scene, scene_path: Path | None) -> None:
+    """Refuse an output that would overwrite the scene, or cannot be written at all."""
+    if scene_path is not None:
+        try:
+            same = out.exists() and os.path.samefile(out, scene_path)
+        except OSError:
+            same = False
+        if same or out.resolve() == scene_path.resolve():
+            raise OptionError(f"{out}: is the scene itself; choose another output")
+    if writer.holds == "folder":
+        return
+    if out.is_dir():
+        raise OptionError(f"{out}: is a folder; a {writer.name} output is a file")
+    if str(out).endswith(("/", "\\")):
+        raise OptionError(f"{out}: names a folder; a {writer.name} output is a file")
+    folder = out.parent
+    if not folder.is_dir():
+        raise OptionError(f"{out}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise OptionError(f"{out}: cannot write in {folder}")
+    if out.exists() and not out.is_file():
+        raise OptionError(f"{out}: exists and is not a regular file")
+
+
+def render(
+    scene: Scene,
+    out: str | os.PathLike[str],
+    *,
+    writer: str | None = None,
+    options: Any = None,
+    frames: Sequence[int] | None = None,
+    fps: float | None = None,
+    workers: int = 1,
+    dask: str | None = None,
+    scene_path: str | os.PathLike[str] | None = None,
+    progress: Progress | None = None,
+) -> RenderSummary:
+    """Render ``scene`` to ``out`` with the writer its name (or ``writer``) asks for.
+
+    ``options`` are the writer's own (e.g. :class:`FilmOptions`); ``frames`` are 0-based
+    indices at ``fps`` (default: the scene's; another rate resamples time and keeps every
+    duration); ``workers`` processes or a ``dask`` cluster ("local" or an address) draw
+    the frames. ``progress(done, total)`` is called as frames are written.
+    """
+    out = Path(out)
+    path = Path(scene_path) if scene_path is not None else None
+    w = writer_for(out, writer)
+    opts = w.options() if options is None else options
+    if not isinstance(opts, w.options):
+        raise OptionError(
+            f"options: the {w.name} writer takes {w.options.__name__}, not {type(opts).__name__}"
+        )
+    if fps is not None and not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
+        raise OptionError(f"fps: expected a rate above 0 and at most {MAX_FPS:g}, got {fps!r}")
+    if not 1 <= workers <= 256:
+        raise OptionError(f"workers: expected 1 to 256 processes, got {workers}")
+    count = scene.frame_count_at(fps)
+    indices = list(range(count) if frames is None else frames)
+    if not indices:
+        raise OptionError("frames: the selection holds no frame")
+    bad = [j for j in indices if not 0 <= j < count]
+    if bad:
+        raise OptionError(f"frames: frame {bad[0] + 1} does not exist; the scene has {count}")
+    if w.holds == "one frame" and len(indices) != 1:
+        raise OptionError(
+            f"{out}: a .{w.name} file holds one frame and {len(indices)} are selected; select "
+            "one frame, or render to a folder for a sequence"
+        )
+    _check_output(out, w, scene, path)
+    total = len(indices)
+    tick = progress or (lambda done, total: None)
+    done = 0
+
+    def advance(n: int) -> None:
+        nonlocal done
+        done += n
+        tick(done, total)
+
+    job = WriteJob(scene, out, indices, fps, opts, workers, dask, path, advance)
+    skipped = w.write(job) or 0
+    return RenderSummary(w.name, str(out), total, skipped)

@@ -1,0 +1,222 @@
+"""Drawing frames in parallel: worker processes on this machine, or a Dask cluster.
+
+Rendering a frame range is a pure function of the scene and the range, so each worker loads
+the scene once (from its file, or from the validated document) and draws chunks of frames.
+Workers die with the process that started them (on Linux a parent-death signal is set in
+each), so a killed render leaves no orphans writing frames.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+import signal
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import OptionError
+from ..scene import Scene, load_scene, scene_from_json
+from .pixels import FrameRenderer, RasterOptions, encode_png
+
+__all__ = ["chunks", "dask_client", "pixel_stream", "process_pool", "scene_source"]
+
+SceneSource = str | dict[str, Any]
+FrameWriter = Callable[[FrameRenderer, int], None]
+
+# One renderer per worker process, made by _init_worker (never used in the main process).
+_WORKER: dict[str, Any] = {}
+
+
+def _die_with_parent() -> None:
+    """Ask Linux to send SIGTERM to this worker when its parent dies (prctl PDEATHSIG)."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # pragma: no cover - not Linux
+        return
+    if os.getppid() == 1:  # the parent died before the signal was set
+        os._exit(1)
+
+
+def _init_worker(source: SceneSource, options: RasterOptions, fps: float | None) -> None:
+    _die_with_parent()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops us
+    scene = (
+        scene_from_json(source, source="<scene>")
+        if isinstance(source, dict)
+        else load_scene(source)
+    )
+    _WORKER["renderer"] = FrameRenderer(scene, options, fps=fps)
+
+
+def _chunk_pixels(indices: Sequence[int]) -> list[NDArray[np.uint8]]:
+    r: FrameRenderer = _WORKER["renderer"]
+    return [r.pixels(j).copy() for j in indices]
+
+
+def _chunk_files(indices: Sequence[int], write: FrameWriter) -> int:
+    r: FrameRenderer = _WORKER["renderer"]
+    for j in indices:
+        write(r, j)
+    return len(indices)
+
+
+def scene_source(scene: Scene, scene_path: Path | None) -> SceneSource:
+    return str(scene_path) if scene_path is not None else scene.document
+
+
+def chunks(indices: Sequence[int], size: int) -> list[list[int]]:
+    items = list(indices)
+    return [items[k : k + size] for k in range(0, len(items), size)]
+
+
+def process_pool(
+    source: SceneSource, options: RasterOptions, fps: float | None, workers: int
+) -> ProcessPoolExecutor:
+    """Worker processes that each load the scene once."""
+    return ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(source, options, fps))
+
+
+def pixel_stream(
+    scene: Scene,
+    source: SceneSource,
+    options: RasterOptions,
+    indices: Sequence[int],
+    *,
+    fps: float | None,
+    workers: int,
+    dask: str | None,
+) -> Iterator[NDArray[np.uint8]]:
+    """Frames' pixels in order: here, over a process pool, or over a Dask cluster."""
+    if dask:
+        yield from _dask_pixels(scene, options, indices, fps=fps, address=dask)
+        return
+    if workers <= 1 or len(indices) < 4:
+        r = FrameRenderer(scene, options, fps=fps)
+        for j in indices:
+            yield r.pixels(j)
+        return
+    with process_pool(source, options, fps, workers) as pool:
+        window: deque[Future[list[NDArray[np.uint8]]]] = deque()
+        pending = deque(chunks(indices, 4))
+        try:
+            # A bounded window of chunks in flight keeps memory flat on long films.
+            while pending or window:
+                while pending and len(window) < 2 * workers:
+                    window.append(pool.submit(_chunk_pixels, pending.popleft()))
+                yield from window.popleft().result()
+        finally:
+            for fut in window:
+                fut.cancel()
+
+
+def write_files(
+    scene: Scene,
+    source: SceneSource,
+    options: RasterOptions,
+    indices: Sequence[int],
+    write: FrameWriter,
+    advance: Callable[[int], None],
+    *,
+    fps: float | None,
+    workers: int,
+    dask: str | None,
+) -> None:
+    """Write one file per frame (``write(renderer, index)``): here, in a pool, or on Dask."""
+    if not indices:
+        return
+    if dask:
+        client = dask_client(dask)
+        try:
+            futures = [
+                client.submit(render_chunk, scene.document, chunk, options, fps, write, pure=False)
+                for chunk in chunks(indices, 8)
+            ]
+            for fut in futures:
+                advance(int(fut.result()))
+        finally:
+            client.close()
+        return
+    if workers > 1 and len(indices) >= 4:
+        with process_pool(source, options, fps, workers) as pool:
+            futures = [pool.submit(_chunk_files, c, write) for c in chunks(indices, 4)]
+            try:
+                for fut in futures:
+                    advance(fut.result())
+            finally:
+                for fut in futures:
+                    fut.cancel()
+        return
+    r = FrameRenderer(scene, options, fps=fps)
+    for j in indices:
+        write(r, j)
+        advance(1)
+
+
+def render_chunk(
+    document: dict[str, Any],
+    indices: Sequence[int],
+    options: RasterOptions,
+    fps: float | None,
+    write: FrameWriter | None = None,
+) -> list[bytes] | int:
+    """A chunk of frames on a cluster worker: PNG bytes, or (with ``write``) files written."""
+    key = hashlib.sha1(json.dumps([document, fps], sort_keys=True).encode()).hexdigest()
+    if _WORKER.get("key") != key:
+        scene = scene_from_json(document, source="<scene>")
+        _WORKER["renderer"] = FrameRenderer(scene, options, fps=fps)
+        _WORKER["key"] = key
+    if write is not None:
+        return _chunk_files(indices, write)
+    r: FrameRenderer = _WORKER["renderer"]
+    return [encode_png(r.pixels(j), level=options.png_level) for j in indices]
+
+
+def dask_client(address: str) -> Any:
+    try:
+        import distributed
+    except ImportError:
+        raise OptionError(
+            "dask: rendering on a cluster needs the optional extra: pip install 'inbetweener[dask]'"
+        ) from None
+    client_type: Any = distributed.Client
+    if address == "local":
+        cluster_type: Any = distributed.LocalCluster
+        cluster = cluster_type(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
+        )
+        return client_type(cluster)
+    return client_type(address)
+
+
+def _dask_pixels(
+    scene: Scene,
+    options: RasterOptions,
+    indices: Sequence[int],
+    *,
+    fps: float | None,
+    address: str,
+) -> Iterator[NDArray[np.uint8]]:
+    from PIL import Image
+
+    client = dask_client(address)
+    try:
+        futures = [
+            client.submit(render_chunk, scene.document, chunk, options, fps, pure=False)
+            for chunk in chunks(indices, 8)
+        ]
+        for fut in futures:
+            for data in fut.result():
+                yield np.asarray(Image.open(io.BytesIO(data)).convert("RGBA"))
+    finally:
+        client.close()

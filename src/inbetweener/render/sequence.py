@@ -1,0 +1,155 @@
+"""Numbered image sequences: one file per frame, resumable, safe for render farms.
+
+A rerun writes only the frames that are missing, and redoes any frame that does not decode.
+The folder keeps a small manifest of what made it (the scene's content, the size, the format,
+the frame rate and the drawing options); a rerun with anything else refuses, naming what
+differs, instead of mixing frames of two renders. Temporary files that killed renders of
+this machine left behind are removed first.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from ..backends.plotter import PlotterSetup
+from ..errors import OptionError
+from ..formats.atomic import atomic_path, remove_stale_parts, write_text_atomic
+from .parallel import scene_source, write_files
+from .pixels import FrameRenderer
+
+__all__ = ["MANIFEST", "sequence_name", "write_sequence"]
+
+MANIFEST = ".inbetweener-sequence.json"
+
+
+def sequence_name(index: int, fmt: str) -> str:
+    return f"frame_{index + 1:05d}.{fmt}"
+
+
+@dataclass(frozen=True)
+class SequenceFrame:
+    """Writes frame files of one format into one folder (sent to worker processes)."""
+
+    folder: str
+    fmt: str
+    plotter: PlotterSetup
+
+    def __call__(self, r: FrameRenderer, index: int) -> None:
+        target = Path(self.folder) / sequence_name(index, self.fmt)
+        if self.fmt == "png":
+            data = r.png(index)
+            with atomic_path(target) as tmp:
+                tmp.write_bytes(data)
+        elif self.fmt == "svg":
+            write_text_atomic(target, r.svg(index))
+        else:
+            from ..backends.plotter import gcode, hpgl
+
+            make = hpgl if self.fmt == "hpgl" else gcode
+            canvas = (r.scene.width, r.scene.height)
+            write_text_atomic(target, make([r.frame(index)], canvas=canvas, setup=self.plotter))
+
+
+def _complete(path: Path, fmt: str) -> bool:
+    """Whether a frame file already there is whole (a truncated one is redone)."""
+    try:
+        if fmt == "png":
+            from PIL import Image
+
+            with Image.open(path) as im:
+                im.load()
+            return True
+        text = path.read_text(encoding="utf-8")
+    except (OSError, ValueError, SyntaxError):
+        return False
+    if fmt == "svg":
+        return text.rstrip().endswith("</svg>")
+    if fmt == "hpgl":
+        return text.rstrip().endswith("SP0;")
+    return text.rstrip().endswith("M2")
+
+
+def _manifest(job: Any) -> dict[str, Any]:
+    opts = job.options
+    doc = json.dumps(job.scene.document, sort_keys=True, separators=(",", ":"))
+    raster = opts.raster
+    return {
+        "format": opts.format,
+        "scene": hashlib.sha256(doc.encode()).hexdigest(),
+        "size": list(raster.size or (job.scene.width, job.scene.height)),
+        "fps": job.rate,
+        "tolerance_px": raster.tolerance_px,
+        "crt": raster.crt,
+        "plotter": asdict(opts.plotter) if opts.format in ("hpgl", "gcode") else None,
+    }
+
+
+def _check_manifest(folder: Path, wanted: dict[str, Any]) -> None:
+    path = folder / MANIFEST
+    try:
+        found = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        write_text_atomic(path, json.dumps(wanted, indent=1) + "\n")
+        return
+    except (OSError, ValueError):
+        found = None
+    if not isinstance(found, dict):
+        raise OptionError(
+            f"{folder}: its {MANIFEST} is unreadable; delete it (and the frames it describes) "
+            "to render here again"
+        )
+    differ = [k for k in wanted if found.get(k) != wanted[k]]
+    if differ:
+        what = differ[0]
+        said = (
+            "the scene has changed"
+            if what == "scene"
+            else (f"{what} was {found.get(what)!r}, now {wanted[what]!r}")
+        )
+        raise OptionError(
+            f"{folder}: holds frames of another render ({said}); render into a new folder, or "
+            "empty this one first"
+        )
+
+
+def write_sequence(job: Any) -> int:
+    """Write the missing frames; returns how many were already there."""
+    opts = job.options
+    out: Path = job.out
+    if out.exists() and not out.is_dir():
+        raise OptionError(f"{out}: exists and is not a folder (a sequence is written to a folder)")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OptionError(f"{out}: cannot make the folder ({exc.strerror})") from None
+    if not os.access(out, os.W_OK):
+        raise OptionError(f"{out}: cannot write in this folder")
+    remove_stale_parts(out)
+    _check_manifest(out, _manifest(job))
+    fmt = opts.format
+    todo = [
+        j
+        for j in job.indices
+        if not (
+            (out / sequence_name(j, fmt)).exists() and _complete(out / sequence_name(j, fmt), fmt)
+        )
+    ]
+    job.advance(len(job.indices) - len(todo))
+    write = SequenceFrame(str(out.resolve()), fmt, opts.plotter)
+    write_files(
+        job.scene,
+        scene_source(job.scene, job.scene_path),
+        opts.raster,
+        todo,
+        write,
+        job.advance,
+        fps=job.fps,
+        workers=job.workers,
+        dask=job.dask,
+    )
+    return len(job.indices) - len(todo)

@@ -1,0 +1,165 @@
+"""What every shot compiler needs: the scene's named things, and located errors.
+
+References (a style, a drawing, a path by name; a point by index) are resolved here, so
+every message has the same form: ``scene.json: layers[1].shots[0].keys[1]: drawing 'b'
+does not exist (drawings: a, c)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..core.drawing import Drawing
+from ..core.paths import MotionPath
+from ..core.timing import Ease, Linear, ReadPoints, SpacingChart, Timing
+from ..formats.drawing_json import parse_point_rows
+from ..formats.jsonio import FormatError, where
+from ..style import Style, parse_colour
+from .fields import EaseModel, SpacingModel
+from .model import SceneModel, StyleModel
+
+__all__ = ["Context", "Loc"]
+
+Loc = list[str | int]
+PATH_TOLERANCE = 0.05  # pixels: motion paths are smoothed this finely
+
+
+def style_from_model(model: StyleModel, *, curve: str) -> Style:
+    return Style(
+        width=model.width,
+        color=parse_colour(model.color),
+        fill=parse_colour(model.fill) if model.fill else None,
+        curve=model.curve or curve,  # type: ignore[arg-type]
+        marks=model.marks,
+    )
+
+
+@dataclass
+class Context:
+    """The scene being compiled, its named styles, drawings and paths."""
+
+    model: SceneModel
+    source: str
+    locate: Any = None  # turns a version 2 JSON path into the file's own (version 1 files)
+    styles: dict[str, Style] = field(default_factory=dict)
+    drawings: dict[str, Drawing] = field(default_factory=dict)
+    drawing_styles: dict[str, tuple[Style, ...]] = field(default_factory=dict)
+    paths: dict[str, MotionPath] = field(default_factory=dict)
+    uses: dict[str, set[str]] = field(default_factory=dict)
+
+    @property
+    def fps(self) -> float:
+        return self.model.canvas.fps
+
+    @property
+    def default_style(self) -> Style:
+        return Style(curve=self.model.curve)
+
+    def where(self, loc: Loc) -> str:
+        return where(self.locate(loc) if self.locate is not None else loc)
+
+    def fail(self, loc: Loc, message: str) -> FormatError:
+        return FormatError(f"{self.source}: {self.where(loc)}: {message}")
+
+    def use(self, what: str, name: str) -> None:
+        self.uses.setdefault(what, set()).add(name)
+
+    # -- the named things, built once ---------------------------------------------------
+    def build(self) -> None:
+        m = self.model
+        self.styles = {n: style_from_model(s, curve=m.curve) for n, s in m.styles.items()}
+        for name, dm in m.drawings.items():
+            loc: Loc = ["drawings", name, "points"]
+            d = parse_point_rows(
+                [list(r) for r in dm.points],
+                list(dm.closed),
+                source=self.source,
+                path=loc,
+                locate=self.where,
+            )
+            self.drawings[name] = d
+            self.drawing_styles[name] = self._stroke_styles(name, d)
+        for name, pm in m.paths.items():
+            loc = ["paths", name, "points"]
+            d = parse_point_rows(
+                [list(r) for r in pm.points], [], source=self.source, path=loc, locate=self.where
+            )
+            if len(d.strokes) != 1:
+                raise self.fail(loc, f"a motion path is one stroke; this one has {len(d.strokes)}")
+            curve = pm.curve or m.curve
+            if curve == "polyline":
+                curve = "analog"
+            self.paths[name] = MotionPath(d, method=curve, tolerance=PATH_TOLERANCE)
+
+    def _stroke_styles(self, name: str, d: Drawing) -> tuple[Style, ...]:
+        dm = self.model.drawings[name]
+        loc: Loc = ["drawings", name]
+        default = self.style(dm.style, [*loc, "style"])
+        out = [default] * len(d.strokes)
+        for key, style_name in dm.stroke_styles.items():
+            here: Loc = [*loc, "stroke_styles", key]
+            if int(key) >= len(d.strokes):
+                raise self.fail(
+                    here,
+                    f"stroke {key} does not exist; drawing {name!r} has {len(d.strokes)} strokes",
+                )
+            out[int(key)] = self.style(style_name, here)
+        return tuple(out)
+
+    # -- references ---------------------------------------------------------------------
+    def style(self, name: str | None, loc: Loc) -> Style:
+        if name is None:
+            return self.default_style
+        if name not in self.styles:
+            known = ", ".join(sorted(self.styles)) or "none defined"
+            raise self.fail(loc, f"style {name!r} does not exist (styles: {known})")
+        return self.styles[name]
+
+    def drawing(self, name: str, loc: Loc) -> Drawing:
+        if name not in self.drawings:
+            known = ", ".join(sorted(self.drawings)) or "none defined"
+            raise self.fail(loc, f"drawing {name!r} does not exist (drawings: {known})")
+        return self.drawings[name]
+
+    def path(self, name: str, loc: Loc) -> MotionPath:
+        if name not in self.paths:
+            known = ", ".join(sorted(self.paths)) or "none defined"
+            raise self.fail(loc, f"path {name!r} does not exist (paths: {known})")
+        return self.paths[name]
+
+    def timing(self, spec: Any, loc: Loc) -> Timing:
+        if spec is None or spec == "linear":
+            return Linear()
+        if spec == "read_points":
+            return ReadPoints()
+        if isinstance(spec, EaseModel):
+            return Ease(spec.ease, spec.family)
+        if isinstance(spec, SpacingModel):
+            values = spec.spacing
+            if values[0] != 0.0 or values[-1] != 1.0:
+                raise self.fail(
+                    [*loc, "spacing"],
+                    f"a spacing chart starts at 0 and ends at 1; this one runs "
+                    f"{values[0]:g} … {values[-1]:g}",
+                )
+            return SpacingChart.of(values)
+        raise self.fail(loc, f"unknown timing {spec!r}")  # pragma: no cover - the model refuses
+
+    def point(self, value: Any, d: Drawing, dname: str, loc: Loc, *, coords_ok: bool) -> Any:
+        if isinstance(value, int) and not isinstance(value, bool):
+            if not 0 <= value < len(d):
+                raise self.fail(
+                    loc, f"point {value} does not exist; drawing {dname!r} has {len(d)} points"
+                )
+            return value
+        if coords_ok:
+            return (float(value[0]), float(value[1]))
+        raise self.fail(
+            loc, "expected a point index (Type I representative points are points of the keys)"
+        )
+
+
+def names(items: Mapping[str, Any]) -> str:
+    return ", ".join(sorted(items)) or "none defined"

@@ -1,0 +1,112 @@
+"""Field types shared by the scene models: numbers with sane ranges, colours, names, timings.
+
+Every number that enters from a file is range-checked here, where it enters (SPEC: bad input
+gets a clear error naming the field): coordinates within 1e6 of the origin, finite, never a
+boolean or a string. Timings are a tagged union, so the JSON Schema describes each form.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Strict, Tag
+
+from ..core.smooth import METHODS
+from ..core.timing import EASE_FAMILIES
+
+__all__ = [
+    "COORD_LIMIT",
+    "MAX_FRAMES",
+    "Colour",
+    "Coord",
+    "Count",
+    "CurveName",
+    "Name",
+    "Positive",
+    "Row",
+    "Strict_",
+    "TimingSpec",
+    "TrackModel",
+]
+
+COORD_LIMIT = 1e6
+MAX_FRAMES = 100_000  # per shot: over two hours at 12 frames per second
+
+
+class Strict_(BaseModel):
+    """Unknown fields are errors, and models are immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+Coord = Annotated[
+    float,
+    Strict(),
+    Field(ge=-COORD_LIMIT, le=COORD_LIMIT, allow_inf_nan=False),
+]
+Finite = Annotated[float, Strict(), Field(allow_inf_nan=False, ge=-1e9, le=1e9)]
+Positive = Annotated[float, Strict(), Field(gt=0, le=COORD_LIMIT, allow_inf_nan=False)]
+Count = Annotated[int, Strict(), Field(ge=1, le=MAX_FRAMES)]
+Colour = Annotated[
+    str,
+    Field(
+        pattern=r"^#([0-9a-fA-F]{3}|[0-9a-fA-F]{6}|[0-9a-fA-F]{8})$",
+        description="#rgb, #rrggbb or #rrggbbaa",
+    ),
+]
+Name = Annotated[str, Field(min_length=1, max_length=100)]
+CurveName = Literal[(*METHODS, "polyline")]  # type: ignore[valid-type]
+Kind = Literal["start", "smooth", "corner", "end"]
+Row = tuple[Coord, Coord, Kind]
+
+
+class EaseModel(Strict_):
+    """Slow in, slow out, or both."""
+
+    ease: Literal["in", "out", "in_out"]
+    family: Literal[tuple(EASE_FAMILIES)] = "sine"  # type: ignore[valid-type]
+
+
+class SpacingModel(Strict_):
+    """An animator's spacing chart: the fraction of the move reached at each frame."""
+
+    spacing: list[Annotated[float, Strict(), Field(ge=-10, le=10, allow_inf_nan=False)]] = Field(
+        min_length=2, max_length=MAX_FRAMES + 1
+    )
+
+
+def _timing_tag(value: Any) -> str | None:
+    if isinstance(value, str):
+        return value if value in ("linear", "read_points") else None
+    if isinstance(value, dict):
+        if "ease" in value:
+            return "ease"
+        if "spacing" in value:
+            return "spacing"
+        return None
+    if isinstance(value, (EaseModel, SpacingModel)):
+        return "ease" if isinstance(value, EaseModel) else "spacing"
+    return None
+
+
+TimingSpec = Annotated[
+    Annotated[Literal["linear"], Tag("linear")]
+    | Annotated[Literal["read_points"], Tag("read_points")]
+    | Annotated[EaseModel, Tag("ease")]
+    | Annotated[SpacingModel, Tag("spacing")],
+    Discriminator(
+        _timing_tag,
+        custom_error_type="timing",
+        custom_error_message='expected "linear", "read_points", {"ease": "in"|"out"|"in_out", '
+        '"family": …} or {"spacing": [0, …, 1]}',
+    ),
+]
+
+TrackKey = tuple[Annotated[int, Strict(), Field(ge=0, le=MAX_FRAMES)], Finite]
+
+
+class TrackModel(Strict_):
+    """Keyframed values: [frame, value] keys (frames count from 0 within the shot)."""
+
+    keys: list[TrackKey] = Field(min_length=1, max_length=10_000)
+    timing: TimingSpec | None = None

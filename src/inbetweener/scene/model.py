@@ -1,0 +1,282 @@
+"""The scene file's structure as pydantic models; its JSON Schema is generated from them.
+
+A scene (version 2) is a canvas with a frame rate, named styles, drawings and motion paths,
+and a timeline of **layers**, bottom to top, each a list of shots in time order. This module
+only describes shapes and ranges; what refers to what (drawing names, point indices,
+matching keys, carrying layers) is checked by the compiler (:mod:`.compile`). Version 1
+files (one list of shots) are read by turning them into version 2 first (:mod:`.upgrade`).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import ConfigDict, Field, Strict, model_validator
+
+from ..style import DEFAULT_BACKGROUND, DEFAULT_COLOUR, DEFAULT_CURVE, DEFAULT_WIDTH
+from .fields import MAX_FRAMES, Colour, Coord, Count, CurveName, Name, Row, Strict_, TimingSpec
+from .fields import TrackModel as TrackModel
+from .figure_model import FigureModel, PlaceModel, SurfaceSpec
+
+__all__ = [
+    "SCENE_FORMAT",
+    "SCENE_VERSION",
+    "SHOT_KINDS",
+    "AnalogShot",
+    "CanvasModel",
+    "CarryModel",
+    "DrawingModel",
+    "HoldShot",
+    "LayerModel",
+    "PartModel",
+    "PathModel",
+    "SceneModel",
+    "StyleModel",
+    "TurnShot",
+    "Type1Shot",
+    "Type2Shot",
+    "scene_json_schema",
+]
+
+SCENE_FORMAT = "inbetweener/scene"
+SCENE_VERSION = 2
+
+Index = Annotated[int, Strict(), Field(ge=0, le=10_000_000)]
+PointRef = Index | tuple[Coord, Coord]
+PathRef = Name | list[Name]
+Seconds = Annotated[str, Field(pattern=r"^[0-9]+(\.[0-9]+)?s$", description='e.g. "1.5s"')]
+
+
+class CanvasModel(Strict_):
+    """The picture: size in pixels, frames per second, background colour."""
+
+    width: Annotated[int, Strict(), Field(ge=1, le=16384)] = 640
+    height: Annotated[int, Strict(), Field(ge=1, le=16384)] = 480
+    fps: Annotated[float, Strict(), Field(gt=0, le=240, allow_inf_nan=False)] = 12.0
+    background: Colour = DEFAULT_BACKGROUND
+
+
+class StyleModel(Strict_):
+    """How a stroke is inked: line width (pixels), colour, a fill for closed strokes, the
+    curve generator (default: the scene's ``curve``), and whether to mark the read points
+    (as in the paper's Figure 10)."""
+
+    width: Annotated[float, Strict(), Field(ge=0, le=1000, allow_inf_nan=False)] = DEFAULT_WIDTH
+    color: Colour = DEFAULT_COLOUR
+    fill: Colour | None = None
+    curve: CurveName | None = None
+    marks: bool = False
+
+
+class DrawingModel(Strict_):
+    """A key drawing: (x, y, kind) rows, closed strokes by index, styles by stroke."""
+
+    points: list[Row] = Field(
+        min_length=1,
+        max_length=1_000_000,
+        description="[x, y, kind] rows; kind is start/smooth/corner/end",
+    )
+    closed: list[Index] = Field(default_factory=list, description="indices of closed strokes")
+    style: Name | None = Field(None, description="name of the style for every stroke")
+    stroke_styles: dict[Annotated[str, Field(pattern=r"^[0-9]{1,7}$")], Name] = Field(
+        default_factory=dict, description="stroke index (as a string) -> style name"
+    )
+
+
+class PathModel(Strict_):
+    """A motion path: a one-stroke drawing of typed points, and how it is smoothed."""
+
+    points: list[Row] = Field(min_length=2, max_length=1_000_000)
+    curve: CurveName | None = None
+
+
+class PartModel(Strict_):
+    """A moving part: a range of points with its representative points and their paths.
+
+    Without ``tip`` and ``base`` the range's first and last points are the representative
+    points, as in the paper. A nested part (``parent``) may leave out the path of a point
+    that belongs to its parent: that point then follows the parent exactly."""
+
+    name: Name | None = None
+    first: Index
+    last: Index
+    tip: PointRef | None = None
+    base: PointRef | None = None
+    tip_path: PathRef | None = Field(
+        None, description="path name, or one per transition of chained keys"
+    )
+    base_path: PathRef | None = None
+    timing: TimingSpec | None = None
+    parent: Index | Name | None = Field(
+        None, description="index or name of an enclosing part (nested motion)"
+    )
+
+
+class AlignModel(Strict_):
+    """Make keys that were drawn separately correspond before inbetweening them."""
+
+    pairs: list[tuple[Index, Index]] = Field(
+        default_factory=list,
+        description="[point of the earlier key, point of the later key]: named correspondences",
+    )
+
+
+class HoldShot(Strict_):
+    """A drawing held still for some frames."""
+
+    kind: Literal["hold"]
+    drawing: Name
+    frames: Count
+
+
+class Type1Shot(Strict_):
+    """Type I inbetweens between chained keys (a -> b -> c …)."""
+
+    kind: Literal["type1"]
+    keys: list[Name] = Field(min_length=2, max_length=1000)
+    frames: (
+        Annotated[int, Strict(), Field(ge=2, le=MAX_FRAMES)]
+        | list[Annotated[int, Strict(), Field(ge=2, le=MAX_FRAMES)]]
+    ) = Field(description="frames per transition, both keys included")
+    parts: list[PartModel] = Field(default_factory=list, max_length=1000)
+    method: Literal["similarity", "linear"] = "similarity"
+    timing: TimingSpec | None = None
+    align: AlignModel | None = None
+
+
+class Type2Shot(Strict_):
+    """Type II: one drawing carried along paths."""
+
+    kind: Literal["type2"]
+    drawing: Name
+    frames: Annotated[int, Strict(), Field(ge=2, le=MAX_FRAMES)]
+    parts: list[PartModel] = Field(min_length=1, max_length=1000)
+    timing: TimingSpec | None = None
+
+
+class AnalogShot(Strict_):
+    """The analog computer method: a figure of equations whose pots follow tracks."""
+
+    kind: Literal["analog"]
+    figure: Name | FigureModel = Field(
+        description="a bundled figure's name, a figure of the scene's figures, or a figure"
+    )
+    frames: Count
+    tracks: dict[Name, TrackModel] = Field(default_factory=dict)
+    place: PlaceModel | None = None
+    out_of_range: Literal["clamp", "refuse"] | None = Field(
+        None, description="pot values outside their range: clamp them, or refuse the scene"
+    )
+
+
+class ViewModel(Strict_):
+    """Where a turning head is seen from: centre (pixels), scale (pixels per model unit),
+    the projection, and the camera distance (model units) for perspective."""
+
+    x: Coord = 320.0
+    y: Coord = 240.0
+    scale: Annotated[float, Strict(), Field(gt=1e-3, le=1e5, allow_inf_nan=False)] = 150.0
+    projection: Literal["orthographic", "perspective"] = "orthographic"
+    distance: Annotated[float, Strict(), Field(gt=1.0, le=1e4, allow_inf_nan=False)] = 6.0
+
+
+TURN_TRACKS = ("yaw", "pitch", "roll", "x", "y", "scale", "distance")
+
+
+class TurnShot(Strict_):
+    """3D from a clay model: frontal features lifted onto a surface and turned."""
+
+    kind: Literal["turn"]
+    surface: SurfaceSpec
+    features: Name = Field(description="the frontal drawing's name (canvas pixels)")
+    frames: Count
+    view: ViewModel = Field(default_factory=lambda: ViewModel())
+    tracks: dict[Literal[TURN_TRACKS], TrackModel] = Field(  # type: ignore[valid-type]
+        default_factory=dict,
+        description="yaw, pitch and roll in degrees, and the view's x, y, scale and "
+        "distance, over the frames",
+    )
+    outline: bool = True
+    wireframe: bool = False
+    outline_style: Name | None = None
+    grid_style: Name | None = None
+
+
+Shot = Annotated[
+    HoldShot | Type1Shot | Type2Shot | AnalogShot | TurnShot, Field(discriminator="kind")
+]
+SHOT_KINDS = ("hold", "type1", "type2", "analog", "turn")
+
+
+class CarryModel(Strict_):
+    """Pin a layer on a part of another layer, as an animator pins a drawing on a peg: every
+    frame it moves by the similarity that carries the part's base -> tip from the other
+    layer's first frame to that layer's current frame. Give a ``part`` (its name or index in
+    the other layer's first shot that has parts) or the two points ``tip`` and ``base``."""
+
+    layer: Name
+    part: Name | Index | None = None
+    tip: Index | None = None
+    base: Index | None = None
+
+    @model_validator(mode="after")
+    def _one_way(self) -> CarryModel:
+        if (self.part is None) == (self.tip is None or self.base is None):
+            raise ValueError("give either a part, or both tip and base point indices")
+        return self
+
+
+class LayerModel(Strict_):
+    """One layer of the timeline: its shots in time order, when it starts, what it shows
+    after its last shot, its opacity, and what carries it."""
+
+    name: Name
+    shots: list[Shot] = Field(min_length=1, max_length=10_000)
+    start: Annotated[int, Strict(), Field(ge=0, le=MAX_FRAMES)] | Seconds = Field(
+        0, description='frame (an integer) or time ("1.5s") at which the layer begins'
+    )
+    after: Literal["hold", "hide"] = Field(
+        "hold", description="after its last shot: hold its last frame, or hide"
+    )
+    opacity: Annotated[float, Strict(), Field(ge=0, le=1, allow_inf_nan=False)] = 1.0
+    visible: bool = True
+    carried_by: CarryModel | None = None
+
+
+class SceneModel(Strict_):
+    """An inbetweener scene: canvas, styles, drawings, paths and a timeline of layers."""
+
+    model_config = ConfigDict(
+        extra="forbid",
+        frozen=True,
+        json_schema_extra={"$id": "https://inbetweener.example/scene-2.schema.json"},
+    )
+
+    format: Literal["inbetweener/scene"] = "inbetweener/scene"
+    version: Literal[2] = 2
+    canvas: CanvasModel = Field(default_factory=lambda: CanvasModel())
+    curve: CurveName = Field(
+        DEFAULT_CURVE, description="curve generator of the styles and paths that name none"
+    )
+    styles: dict[Name, StyleModel] = Field(default_factory=dict)
+    drawings: dict[Name, DrawingModel] = Field(default_factory=dict)
+    paths: dict[Name, PathModel] = Field(default_factory=dict)
+    figures: dict[Name, FigureModel] = Field(default_factory=dict)
+    layers: list[LayerModel] = Field(min_length=1, max_length=1000)
+
+    @model_validator(mode="after")
+    def _unique_layers(self) -> SceneModel:
+        seen: set[str] = set()
+        for layer in self.layers:
+            if layer.name in seen:
+                raise ValueError(f"two layers are named {layer.name!r}; layer names are unique")
+            seen.add(layer.name)
+        return self
+
+
+def scene_json_schema() -> dict[str, Any]:
+    """The JSON Schema of scene files (shipped as ``data/scene.schema.json``)."""
+    schema = SceneModel.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "inbetweener scene, version 2"
+    return schema

@@ -1,0 +1,247 @@
+"""A compiled scene: layers on a timeline, time in seconds, frames made when asked for.
+
+The scene's frame rate fixes the length of every shot (frames at that rate). A frame of an
+output at any frame rate F is the instant t = k / F; each layer shows what its shot shows at
+its own local position there (a real number: motion is continuous in time), so rendering at
+twice the rate gives twice the frames, and every other one is a frame of the scene's own
+rate. A frame composites every layer visible at that instant, bottom to top. A carried layer
+moves, every frame, by the similarity carrying its carrier's two points from where they are
+in the carrier's first frame to where they are now (an animator's peg).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core.drawing import Drawing
+from ..frame import Frame, Layer
+from ..style import RGBA, Style, parse_colour
+from .clips import Clip
+from .model import SceneModel
+
+__all__ = ["Carry", "Scene", "SceneLayer"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+_BATCH = 32  # frames made together: one matrix product per shot, memory kept flat
+
+
+@dataclass(frozen=True)
+class Carry:
+    """Layer ``layer`` (an index into the scene's layers) carries by its points ``tip`` and
+    ``base``, which sat at ``ref_tip`` and ``ref_base`` in its first frame."""
+
+    layer: int
+    tip: int
+    base: int
+    ref_tip: complex = 0j
+    ref_base: complex = 0j
+
+
+@dataclass(frozen=True)
+class SceneLayer:
+    """One layer of the timeline: its clips in order and how it sits in the scene."""
+
+    name: str
+    clips: tuple[Clip, ...]
+    start: float = 0.0  # in frames of the scene's rate (a time in seconds may fall between)
+    after: Literal["hold", "hide"] = "hold"
+    opacity: float = 1.0
+    visible: bool = True
+    carry: Carry | None = None
+    offsets: tuple[int, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        offsets = np.concatenate([[0], np.cumsum([c.duration for c in self.clips])])
+        object.__setattr__(self, "offsets", tuple(int(o) for o in offsets))
+
+    @property
+    def duration(self) -> int:
+        return self.offsets[-1]
+
+    @property
+    def end(self) -> float:
+        return self.start + self.duration
+
+    def local(self, s: FloatArray) -> tuple[FloatArray, NDArray[np.bool_]]:
+        """The layer's own position at scene positions ``s`` (clamped to its frames), and
+        whether it is shown there."""
+        u = s - self.start
+        shown = u >= 0
+        if self.after == "hide":
+            shown &= u < self.duration
+        if not self.visible:
+            shown[:] = False
+        return np.clip(u, 0.0, self.duration - 1.0), shown
+
+    def _split(self, u: FloatArray) -> Iterator[tuple[int, NDArray[np.int64], FloatArray]]:
+        """(clip, rows, position within the clip) for layer positions ``u``."""
+        which = np.searchsorted(np.asarray(self.offsets[1:-1]), u, side="right")
+        for k in np.unique(which).tolist():
+            rows = np.flatnonzero(which == k)
+            clip = self.clips[k]
+            yield k, rows, np.minimum(u[rows] - self.offsets[k], clip.duration - 1.0)
+
+    def layers(self, u: FloatArray) -> list[Layer]:
+        out: list[Layer | None] = [None] * len(u)
+        for k, rows, w in self._split(u):
+            for r, layer in zip(rows.tolist(), self.clips[k].layers(w), strict=True):
+                out[r] = layer
+        return out  # type: ignore[return-value]
+
+    def points(self, u: FloatArray, indices: Sequence[int]) -> ComplexArray:
+        out = np.empty((len(u), len(indices)), dtype=np.complex128)
+        for k, rows, w in self._split(u):
+            out[rows] = self.clips[k].points(w, indices)
+        return out
+
+    def keys(self, u: FloatArray) -> NDArray[np.bool_]:
+        out = np.zeros(len(u), dtype=bool)
+        for k, rows, w in self._split(u):
+            whole = w == np.round(w)
+            keys = self.clips[k].keys
+            out[rows] = whole & np.isin(np.round(w).astype(np.int64), list(keys))
+        return out
+
+    @property
+    def paths(self) -> list[FloatArray]:
+        return [line for clip in self.clips for line in clip.paths]
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene, ready to give frames at its own frame rate or any other."""
+
+    model: SceneModel
+    source: str
+    layers: tuple[SceneLayer, ...]
+    order: tuple[int, ...]  # carriers before the layers they carry
+    drawings: dict[str, Drawing]
+    styles: dict[str, Style]
+    document: dict[str, Any]  # the version 2 document (what worker processes load)
+    uses: dict[str, tuple[str, ...]] = field(default_factory=dict)  # figures, surfaces
+
+    @property
+    def width(self) -> int:
+        return self.model.canvas.width
+
+    @property
+    def height(self) -> int:
+        return self.model.canvas.height
+
+    @property
+    def fps(self) -> float:
+        return self.model.canvas.fps
+
+    @property
+    def background(self) -> RGBA:
+        return parse_colour(self.model.canvas.background)
+
+    @cached_property
+    def frame_count(self) -> int:
+        """Frames at the scene's own rate: as long as its longest layer."""
+        return max(1, math.ceil(max(layer.end for layer in self.layers) - 1e-9))
+
+    @property
+    def duration(self) -> float:
+        """Seconds."""
+        return self.frame_count / self.fps
+
+    def frame_count_at(self, fps: float | None = None) -> int:
+        """Frames at ``fps`` (default: the scene's): the same duration in seconds."""
+        if fps is None or fps == self.fps:
+            return self.frame_count
+        return max(1, round(self.frame_count * fps / self.fps))
+
+    def frame(self, index: int, *, fps: float | None = None) -> Frame:
+        count = self.frame_count_at(fps)
+        if not 0 <= index < count:
+            raise IndexError(f"frame {index} does not exist; the scene has {count}")
+        return next(self.frames([index], fps=fps))
+
+    def frames(
+        self, indices: Iterable[int] | None = None, *, fps: float | None = None
+    ) -> Iterator[Frame]:
+        """Frames at ``fps`` (default: the scene's), made a few at a time."""
+        rate = self.fps if fps is None else float(fps)
+        items = list(range(self.frame_count_at(fps)) if indices is None else indices)
+        for lo in range(0, len(items), _BATCH):
+            yield from self._batch(items[lo : lo + _BATCH], rate)
+
+    def _batch(self, indices: Sequence[int], rate: float) -> list[Frame]:
+        idx = np.asarray(indices, dtype=np.float64)
+        s = idx if rate == self.fps else idx * self.fps / rate
+        drawn: dict[int, list[Layer]] = {}
+        shown: dict[int, NDArray[np.bool_]] = {}
+        key = np.zeros(len(s), dtype=bool)
+        for k in self.order:
+            layer = self.layers[k]
+            u, visible = layer.local(s)
+            shown[k] = visible
+            rows = np.flatnonzero(visible)
+            if not len(rows):
+                continue
+            made = layer.layers(u[rows])
+            if layer.carry is not None:
+                a, b = self._carry(layer.carry, s[rows])
+                made = [
+                    _moved(m, complex(ar), complex(br))
+                    for m, ar, br in zip(made, a, b, strict=True)
+                ]
+            full: list[Layer] = [made[0]] * len(s)
+            for r, m in zip(rows.tolist(), made, strict=True):
+                full[r] = m
+            drawn[k] = full
+            key[rows] |= layer.keys(u[rows])
+        frames = []
+        for r, j in enumerate(indices):
+            layers = tuple(
+                _finish(drawn[k][r], self.layers[k])
+                for k in range(len(self.layers))
+                if k in drawn and shown[k][r]
+            )
+            frames.append(Frame(int(j), layers, bool(key[r]), float(j) / rate))
+        return frames
+
+    def world_points(self, k: int, s: FloatArray, indices: Sequence[int]) -> ComplexArray:
+        """Where layer ``k``'s points ``indices`` are on the canvas at scene positions ``s``
+        (its carrier's motion included)."""
+        layer = self.layers[k]
+        u, _ = layer.local(s)
+        z = layer.points(u, indices)
+        if layer.carry is not None:
+            a, b = self._carry(layer.carry, s)
+            z = a[:, None] * z + b[:, None]
+        return z
+
+    def _carry(self, carry: Carry, s: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+        """The peg's similarity z ↦ a·z + b at scene positions ``s``."""
+        now = self.world_points(carry.layer, s, [carry.tip, carry.base])
+        ref = carry.ref_tip - carry.ref_base
+        a = (now[:, 0] - now[:, 1]) / ref
+        return a, now[:, 1] - a * carry.ref_base
+
+    def motion_paths(self) -> list[FloatArray]:
+        """Every motion path's smoothed line (for onion-skin sheets)."""
+        return [line for layer in self.layers for line in layer.paths]
+
+
+def _moved(layer: Layer, a: complex, b: complex) -> Layer:
+    if a == 1 and b == 0:
+        return layer
+    p = layer.drawing.points
+    z = a * (p[:, 0] + 1j * p[:, 1]) + b
+    return Layer(layer.drawing.with_points(np.stack([z.real, z.imag], axis=1)), layer.styles)
+
+
+def _finish(layer: Layer, owner: SceneLayer) -> Layer:
+    if layer.opacity == owner.opacity and layer.name == owner.name:
+        return layer
+    return Layer(layer.drawing, layer.styles, owner.opacity, owner.name)
