@@ -230,17 +230,6 @@ def test_bundled_scenes_render_every_frame(name: str) -> None:
     assert moved > 40  # the figure moves in (nearly) every frame
 
 
-@pytest.mark.parametrize(
-    ("name", "frame"), [("obaq", 0), ("obaq", 11), ("obaq", 24), ("rabbit_car", 20)]
-)
-def test_bundled_figures_match_the_goldens(name: str, frame: int, update_goldens: bool) -> None:
-    from test_render import compare_golden
-
-    scene = load_scene(EXAMPLES / f"{name}.json")
-    canvas = RasterCanvas((scene.width, scene.height), (320, 240), background=scene.background)
-    compare_golden(f"{name}_{frame}", canvas.render(scene.frame(frame)), update_goldens)
-
-
 def test_analog_shot_errors_are_located() -> None:
     base: dict[str, Any] = {
         "drawings": {},

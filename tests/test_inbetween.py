@@ -386,3 +386,135 @@ def test_frames_are_a_lazy_sequence_over_one_array() -> None:
     assert isinstance(frames[2], Drawing)
     assert len(frames[1:4]) == 3
     assert [f.closed for f in frames] == [a.closed] * m1
+
+
+# -- timing moves shapes and points together; nested parts stay joined (issue 9) -------------
+
+
+def _body_and_arm(deform: float) -> tuple[Drawing, Drawing]:
+    """A body (points 0-5) whose second key is deformed, and an arm (points 5-8) on it:
+    point 5 (the shoulder) belongs to both."""
+    rows_a = [(0, 0, "start"), (20, -5, "smooth"), (40, 0, "smooth"), (45, 20, "smooth"),
+              (30, 40, "smooth"), (10, 40, "smooth"), (0, 60, "smooth"), (-10, 80, "smooth"),
+              (-5, 100, "end")]  # fmt: skip
+    a = Drawing.from_rows(rows_a)
+    pts = a.points.copy()
+    pts[:6] += deform * np.array([[0, 0], [3, 8], [-4, 6], [5, -7], [2, 9], [-6, 3]])
+    pts[6:] += [[15, 5], [25, 0], [40, -10]]
+    return a, a.with_points(pts)
+
+
+@pytest.mark.parametrize("family", ["sine", "cubic", "back", "expo"])
+def test_nested_part_stays_on_a_deforming_parent_under_easing(family: str) -> None:
+    from inbetweener import Ease
+
+    a, b = _body_and_arm(1.0)
+    body_tip = MotionPath(
+        Drawing.from_rows([(0, 0, "start"), (60, -30, "smooth"), (120, 0, "end")])
+    )
+    body_base = MotionPath(
+        Drawing.from_rows([(10, 40, "start"), (70, 20, "smooth"), (130, 40, "end")])
+    )
+    wrist = MotionPath(
+        Drawing.from_rows([(-5, 100, "start"), (20, 110, "smooth"), (35, 90, "end")])
+    )
+    ease = Ease("in_out", family)
+    parts = [
+        Part(0, 8, tip=0, base=5, tip_path=body_tip, base_path=body_base, timing=ease),
+        Part(5, 8, tip=8, base=5, tip_path=wrist, base_path=None, timing=ease, parent=0),
+    ]
+    fr = inbetween(a, b, parts=parts, frames=17)
+    body_only = inbetween(a, b, parts=parts[:1], frames=17)
+    # The shoulder is where the body alone puts it, in every frame.
+    np.testing.assert_allclose(fr.points[:, 5], body_only.points[:, 5], atol=1e-9)
+    np.testing.assert_allclose(fr[0].points, a.points, atol=1e-9)
+
+
+def test_a_drawn_shoulder_path_stays_shared_when_timings_agree() -> None:
+    """With the parent's blend following its own timing, a straight shoulder path (the
+    wave example's way) keeps the shoulder on the body under easing too."""
+    from inbetweener import Ease
+
+    a, b = _body_and_arm(0.0)
+    b = b.with_points(np.r_[a.points[:6], b.points[6:]])  # the body keeps its shape
+    shoulder = a.points[5]
+    body_tip = MotionPath(
+        Drawing.from_rows([(0, 0, "start"), (60, -30, "smooth"), (120, 0, "end")])
+    )
+    body_base = MotionPath(
+        Drawing.from_rows([(10, 40, "start"), (70, 20, "smooth"), (130, 40, "end")])
+    )
+    still = MotionPath(Drawing.from_rows([(*shoulder, "start"), (*shoulder, "end")]))
+    wrist = MotionPath(Drawing.from_rows([(-5, 100, "start"), (35, 90, "end")]))
+    ease = Ease("in_out", "cubic")
+    parts = [
+        Part(0, 8, tip=0, base=5, tip_path=body_tip, base_path=body_base, timing=ease),
+        Part(5, 8, tip=8, base=5, tip_path=wrist, base_path=still, timing=ease, parent=0),
+    ]
+    fr = inbetween(a, b, parts=parts, frames=13)
+    np.testing.assert_allclose(fr.points[:, 5], body_base.positions(13, ease), atol=1e-9)
+
+
+def test_three_levels_of_nesting_compose_every_parent() -> None:
+    """A hand on an arm on a body: the hand follows both."""
+    rows = [(float(x), 0.0, "smooth") for x in range(0, 70, 10)]
+    rows[0] = (0.0, 0.0, "start")
+    rows[-1] = (60.0, 0.0, "end")
+    a = Drawing.from_rows(rows)
+    fixed = lambda p: np.repeat([p], 9, axis=0)  # noqa: E731
+    turn = arc(0j, 60 + 0j, math.pi / 2, 9)  # the body turns a quarter about point 0
+    parts = [
+        Part(0, 6, tip=6, base=0, tip_path=turn, base_path=fixed((0, 0))),
+        Part(2, 6, tip=6, base=2, tip_path=fixed((60, 0)), base_path=None, parent=0),
+        Part(4, 6, tip=6, base=4, tip_path=fixed((60, 0)), base_path=None, parent=1),
+    ]
+    fr = inbetween(a, a, parts=parts, frames=9)
+    # Nothing moves relative to its parent: the whole stroke turns with the body.
+    np.testing.assert_allclose(fr[-1].points, np.c_[np.zeros(7), np.arange(0, 70, 10)], atol=1e-9)
+
+
+def test_part_without_tip_and_base_uses_its_first_and_last_points() -> None:
+    a = ring(10)
+    b = moved(a, 0.5, 1.2, (30, 5))
+    tip_path = straight(a.points[0], b.points[0], 7)
+    base_path = straight(a.points[9], b.points[9], 7)
+    explicit = inbetween(
+        a, b, parts=[Part(0, 9, tip=0, base=9, tip_path=tip_path, base_path=base_path)]
+    )
+    implied = inbetween(a, b, parts=[Part(0, 9, tip_path=tip_path, base_path=base_path)])
+    np.testing.assert_array_equal(explicit.complex, implied.complex)
+
+
+def test_frames_between_whole_frames_follow_the_same_motion() -> None:
+    from inbetweener import Ease
+
+    a = ring(9)
+    b = moved(a, 1.0, 0.8, (40, -10))
+    path = MotionPath(
+        Drawing.from_rows([(*a.points[0], "start"), (80, -60, "smooth"), (*b.points[0], "end")])
+    )
+    other = MotionPath(Drawing.from_rows([(*a.points[4], "start"), (*b.points[4], "end")]))
+    kw = dict(
+        tip=0, base=4, tip_path=path, base_path=other, frames=9, timing=Ease("in_out", "quad")
+    )
+    whole = type1(a, b, **kw)  # type: ignore[arg-type]
+    halves = type1(a, b, at=np.arange(17) / 2, **kw)  # type: ignore[arg-type]
+    np.testing.assert_allclose(halves.complex[::2], whole.complex, atol=1e-9)
+    # Half-way frames fall between their neighbours: no step is larger than a whole one.
+    half_steps = np.abs(np.diff(halves.complex, axis=0)).max()
+    whole_steps = np.abs(np.diff(whole.complex, axis=0)).max()
+    assert half_steps < 0.75 * whole_steps
+
+
+def test_the_blend_follows_the_timing() -> None:
+    """At a frame where the timing is a quarter of the way, so is the blend of the shapes."""
+    from inbetweener import SpacingChart
+
+    a = ring(8)
+    b = a.with_points(a.points * [1.0, 2.0] + [30, 0])  # another shape, elsewhere
+    pos = MotionPath(Drawing.from_rows([(*a.points[0], "start"), (*b.points[0], "end")]))
+    other = MotionPath(Drawing.from_rows([(*a.points[4], "start"), (*b.points[4], "end")]))
+    chart = SpacingChart.of([0.0, 0.25, 1.0])
+    fr = type1(a, b, tip=0, base=4, tip_path=pos, base_path=other, frames=3, timing=chart,
+               method="linear")  # fmt: skip
+    np.testing.assert_allclose(fr[1].points, 0.75 * a.points + 0.25 * b.points, atol=1e-9)

@@ -199,13 +199,20 @@ def compare_golden(name: str, pixels: np.ndarray, update: bool, tol: float = 6.0
         pytest.fail(f"{name}: RMS {err:.2f} > {tol}; see {FAILURES}")
 
 
+V1 = Path(__file__).parent / "data" / "v1"
+
+
 @pytest.mark.parametrize(
-    ("scene", "frame"), [("wave", 0), ("wave", 10), ("wave", 22), ("glide", 20), ("figure10", 0)]
-)
-def test_raster_frames_match_the_goldens(scene: str, frame: int, update_goldens: bool) -> None:
+    ("scene", "frame"),
+    [("wave", 0), ("wave", 10), ("wave", 22), ("glide", 20), ("figure10", 0), ("obaq", 0),
+     ("obaq", 11), ("obaq", 24), ("rabbit_car", 20), ("head_turn", 0), ("head_turn", 18),
+     ("head_turn", 44)],
+)  # fmt: skip
+def test_version_1_scenes_render_as_before(scene: str, frame: int, update_goldens: bool) -> None:
+    """The examples as they were written in version 1 still match their golden images."""
     from inbetweener.backends.raster import RasterCanvas
 
-    s = load_scene(EXAMPLES / f"{scene}.json")
+    s = load_scene(V1 / f"{scene}.json")
     canvas = RasterCanvas((s.width, s.height), (320, 240), background=s.background)
     compare_golden(f"{scene}_{frame}", canvas.render(s.frame(frame)), update_goldens)
 

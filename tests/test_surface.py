@@ -11,7 +11,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from inbetweener import Drawing, smooth
-from inbetweener.backends.raster import RasterCanvas
 from inbetweener.formats.jsonio import FormatError
 from inbetweener.scene import load_scene, scene_from_json
 from inbetweener.surface import Surface, SurfaceError, View, project_features, rotation
@@ -161,9 +160,7 @@ def test_turn_shot_errors_are_located() -> None:
         scene_from_json(doc, source="s.json")
 
 
-def test_head_turn_example_hides_and_shows_the_eyes(update_goldens: bool) -> None:
-    from test_render import compare_golden
-
+def test_head_turn_example_hides_and_shows_the_eyes() -> None:
     scene = load_scene(EXAMPLES / "head_turn.json")
     assert scene.frame_count == 48
     whole = [sum(scene.frame(j).layers[0].drawing.closed) for j in range(36)]
@@ -171,9 +168,6 @@ def test_head_turn_example_hides_and_shows_the_eyes(update_goldens: bool) -> Non
     # turned away, the far eye and pupil are hidden or cut.
     assert whole[18] == 6
     assert whole[0] < 6 and whole[35] < 6
-    canvas = RasterCanvas((scene.width, scene.height), (320, 240), background=scene.background)
-    for j in (0, 18, 44):
-        compare_golden(f"head_turn_{j}", canvas.render(scene.frame(j)), update_goldens)
 
 
 def test_a_nose_hides_what_is_behind_it() -> None:
