@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 import common  # noqa: F401  (one thread before numpy loads)
-from common import best_time, report
+from common import best_time, report, size
 from inbetweener.analog import Figure, builtin
 
 
@@ -96,7 +96,7 @@ def main() -> None:
     rows = []
     for samples in (128, 256, 512):
         f = with_samples(base, samples)
-        batch = 1000
+        batch = size(1000, 20)
         values = {
             "blink": rng.random(batch),
             "wave": rng.uniform(-1, 1, batch),

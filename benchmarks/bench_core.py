@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 import common  # noqa: F401  (sets one thread before numpy loads)
-from common import best_time, report, wiggly_drawing
+from common import best_time, report, size, wiggly_drawing
 from inbetweener import Drawing, smooth, tangent_controls
 from inbetweener.core.curves import analog_tail_parameter
 
@@ -96,7 +96,7 @@ def loop_smooth(d: Drawing) -> int:
 
 
 def main() -> None:
-    d = wiggly_drawing(100_000)
+    d = wiggly_drawing(size(100_000, 3_000))
     n = len(d)
     t_vec = best_time(lambda: tangent_controls(d), repeat=40)
     t_loop = best_time(lambda: loop_tangent_controls(d), repeat=2)

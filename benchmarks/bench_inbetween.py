@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 import common  # noqa: F401  (one thread before numpy loads)
-from common import best_time, report, wiggly_drawing
+from common import best_time, report, size, wiggly_drawing
 from inbetweener import Drawing, type1
 
 
@@ -32,7 +32,7 @@ def per_frame_loop(
 
 
 def main() -> None:
-    n, frames = 10_000, 240
+    n, frames = size(10_000, 500), size(240, 24)
     s = wiggly_drawing(n, seed=3)
     angle = 0.8
     rot = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])

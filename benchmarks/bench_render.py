@@ -22,11 +22,11 @@ from pathlib import Path
 from typing import Any
 
 import common  # noqa: F401  (one thread before numpy loads)
-from common import report
+from common import QUICK, report, size
 from inbetweener.render import RasterOptions, render
 from inbetweener.scene import Scene, scene_from_json
 
-W, H, FRAMES = 1920, 1080, 49
+W, H, FRAMES = size(1920, 320), size(1080, 180), size(49, 5)
 
 
 def blob(cx: float, cy: float, r: float, k: int) -> list[tuple[float, float]]:
@@ -158,7 +158,7 @@ def time_ours(scene: Scene, workers: int, scene_path: Path) -> float:
 
 def time_synfig() -> float | None:
     exe = shutil.which("synfig")
-    if exe is None:
+    if exe is None or QUICK:
         return None
     best = float("inf")
     with tempfile.TemporaryDirectory() as tmp:
@@ -219,7 +219,7 @@ def bench_mp4() -> None:
     from inbetweener.backends.video import VideoWriter
     from inbetweener.render import FrameRenderer
 
-    frames = 120
+    frames = size(120, 5)
     scene = scene_from_json(scene_doc(frames))
     best_total = best_encode = float("inf")
     renderer = FrameRenderer(scene, RasterOptions())
@@ -245,7 +245,7 @@ def bench_mp4() -> None:
 
 
 def bench_memory() -> None:
-    frames = 10_000
+    frames = size(10_000, 50)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "long.json"
         path.write_text(json.dumps(scene_doc(frames, size=(640, 360))))
@@ -286,7 +286,7 @@ def bench_memory() -> None:
 def main() -> None:
     # Memory first: Linux keeps a process's peak RSS across fork and exec, so the child
     # must be started before this process holds the MP4 benchmark's drawn frames.
-    if "--skip-memory" not in sys.argv:
+    if "--skip-memory" not in sys.argv and not QUICK:
         bench_memory()
     bench_png()
     bench_mp4()

@@ -8,6 +8,10 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import time  # noqa: E402  (threads are set above, before numpy loads)
+
+# INBETWEENER_QUICK=1 runs every benchmark on small sizes, once: the README test uses it to
+# check that the commands it shows still work. The figures are only meaningful without it.
+QUICK = bool(os.environ.get("INBETWEENER_QUICK"))
 from collections.abc import Callable  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -18,7 +22,7 @@ from inbetweener import Drawing  # noqa: E402
 def best_time(fn: Callable[[], object], *, repeat: int = 7, min_time: float = 0.0) -> float:
     """The best wall time of ``repeat`` runs (the least disturbed by a shared machine)."""
     best = float("inf")
-    for _ in range(repeat):
+    for _ in range(1 if QUICK else repeat):
         t0 = time.perf_counter()
         fn()
         best = min(best, time.perf_counter() - t0)
@@ -37,6 +41,11 @@ def wiggly_drawing(n: int, *, seed: int = 1, stroke_len: int = 1000) -> Drawing:
     codes[stroke_len - 1 :: stroke_len] = 3
     codes[-1] = 3
     return Drawing.from_arrays(pts, codes)
+
+
+def size(full: int, quick: int) -> int:
+    """A benchmark's size: ``full`` normally, ``quick`` in quick mode."""
+    return quick if QUICK else full
 
 
 def report(title: str, rows: list[tuple[str, float, str]]) -> None:

@@ -1,0 +1,112 @@
+"""The README cannot drift from the code: every command and snippet it shows is run here.
+
+Shell commands run in a temporary folder holding a copy of the examples, with a short frame
+range where the command takes one (the real thing, just shorter). The install commands are
+the ones ``.ci/run`` runs (the test command) or that ``.ci/wheel-check`` runs for the wheel;
+the benchmarks run in their quick mode. Python snippets run one after the other in a fresh
+interpreter, as a reader would paste them.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).parent.parent
+README = ROOT / "README.md"
+FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
+INSTALL = "python3 -m pip install . && inbetweener demo"
+TEST = 'python3 -m pip install -e ".[test]" && python3 -m pytest'
+
+
+def blocks(lang: str) -> list[str]:
+    return [body for kind, body in FENCE.findall(README.read_text()) if kind == lang]
+
+
+def shell_commands() -> list[str]:
+    out = []
+    for body in blocks("sh"):
+        for line in body.replace("\\\n", " ").splitlines():
+            line = line.strip()
+            if line and not line.startswith("#"):
+                out.append(line)
+    return out
+
+
+def test_the_two_setup_commands_are_the_ones_ci_runs() -> None:
+    commands = shell_commands()
+    assert commands[:2] == [INSTALL, TEST]
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert 'python3 -m pip install -e ".[test]"' in ci and "python3 -m pytest" in ci
+    assert (
+        'inbetweener" demo' in (ROOT / ".ci" / "wheel-check").read_text().replace('"$@"', "")
+        or "run demo" in (ROOT / ".ci" / "wheel-check").read_text()
+    )
+
+
+def _prepare(tmp: Path) -> dict[str, str]:
+    shutil.copytree(ROOT / "examples", tmp / "examples")
+    (tmp / "benchmarks").symlink_to(ROOT / "benchmarks")
+    env = dict(os.environ, INBETWEENER_QUICK="1")
+    return env
+
+
+def _shorten(words: list[str], tmp: Path) -> list[str]:
+    """The same command on less work: a few frames, outputs inside ``tmp``."""
+    out = []
+    for w in words:
+        if w.startswith("/"):  # an absolute output (a render farm's folder): put it here
+            w = str(tmp / w.lstrip("/"))
+            Path(w).parent.mkdir(parents=True, exist_ok=True)
+        out.append(w)
+    if out[:2] == ["inbetweener", "render"] and "--frames" not in out and "--sheet" not in out:
+        out += ["--frames", "1-3"]
+    if out[0] == "inbetweener":
+        out = [sys.executable, "-m", "inbetweener", *out[1:]]
+    elif out[0] in ("python", "python3"):
+        out[0] = sys.executable
+    return out
+
+
+@pytest.mark.parametrize(
+    "command", [c for c in shell_commands() if c not in (INSTALL, TEST)] or ["none"]
+)
+def test_every_shell_command_in_the_readme_runs(command: str, tmp_path: Path) -> None:
+    if command == "none":
+        pytest.skip("the README shows no other command")
+    env = _prepare(tmp_path)
+    for part in command.split("&&"):
+        words = shlex.split(part.split(" #")[0])
+        done = subprocess.run(
+            _shorten(words, tmp_path), cwd=tmp_path, env=env, capture_output=True, text=True,
+            timeout=600,
+        )  # fmt: skip
+        assert done.returncode == 0, f"{command}\n{done.stdout}\n{done.stderr}"
+        assert "Traceback" not in done.stderr
+
+
+def test_the_python_snippets_in_the_readme_run(tmp_path: Path) -> None:
+    snippets = blocks("python")
+    assert snippets, "the README shows no Python"
+    _prepare(tmp_path)
+    program = "\n\n".join(snippets)
+    done = subprocess.run(
+        [sys.executable, "-c", program], cwd=tmp_path, capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stderr
+
+
+def test_the_demo_part_of_the_first_command_runs(tmp_path: Path) -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "inbetweener", "demo", "-q"], cwd=tmp_path, capture_output=True,
+        text=True, timeout=600,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "demo.mp4").stat().st_size > 10_000
