@@ -461,7 +461,10 @@ def test_three_levels_of_nesting_compose_every_parent() -> None:
     rows[0] = (0.0, 0.0, "start")
     rows[-1] = (60.0, 0.0, "end")
     a = Drawing.from_rows(rows)
-    fixed = lambda p: np.repeat([p], 9, axis=0)  # noqa: E731
+
+    def fixed(p: tuple[float, float]) -> np.ndarray:
+        return np.repeat([p], 9, axis=0)
+
     turn = arc(0j, 60 + 0j, math.pi / 2, 9)  # the body turns a quarter about point 0
     parts = [
         Part(0, 6, tip=6, base=0, tip_path=turn, base_path=fixed((0, 0))),
