@@ -69,6 +69,8 @@ def rotation_strip() -> None:
 
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
+    cli("render", "examples/walk.json", "-o", str(OUT / "walk.gif"), "--size", "480x270")
+    cli("render", "examples/walk.json", "-o", str(OUT / "walk-frame.png"), "--frames", "20")
     cli("render", "examples/wave.json", "-o", str(OUT / "wave.gif"), "--size", "320x240")
     cli("render", "examples/glide.json", "-o", str(OUT / "glide.gif"), "--size", "320x240")
     cli("render", "examples/wave.json", "-o", str(OUT / "wave-contact.png"), "--sheet", "contact")

@@ -8,6 +8,7 @@ y pointing down. Files are written one point per line, so they read and diff wel
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from pathlib import Path
 from typing import Any
@@ -339,11 +340,215 @@ def figure10_scene() -> dict[str, Any]:
     }
 
 
+# -- A walk: a hand-drawn walker with a turning clay-model head, Oba-Q, a still background ----
+
+HIP_Y, THIGH, SHIN, FOOT = 318.0, 46.0, 46.0, 14.0
+STEP = 34.0  # how far the walker goes from one key to the next
+POSES = [  # (left thigh, left knee bend, right thigh, right knee bend), degrees from down
+    (24.0, 4.0, -24.0, 20.0),  # contact: left leg forward
+    (0.0, 2.0, -6.0, 55.0),  # passing: right leg swings through, bent
+    (-24.0, 20.0, 24.0, 4.0),  # contact: right leg forward
+    (-6.0, 55.0, 0.0, 2.0),  # passing: left leg swings through
+]
+
+
+def leg(hip: tuple[float, float], thigh: float, bend: float) -> list[tuple[float, float]]:
+    """Hip, knee, ankle and toe of a leg whose thigh leans ``thigh`` degrees forward."""
+    a = math.radians(thigh)
+    knee = (hip[0] + THIGH * math.sin(a), hip[1] + THIGH * math.cos(a))
+    b = math.radians(thigh - bend)
+    ankle = (knee[0] + SHIN * math.sin(b), knee[1] + SHIN * math.cos(b))
+    return [hip, knee, ankle, (ankle[0] + FOOT, ankle[1])]
+
+
+def limb(
+    root: tuple[float, float], angle: float, lengths: tuple[float, float]
+) -> list[tuple[float, float]]:
+    a = math.radians(angle)
+    mid = (root[0] + lengths[0] * math.sin(a), root[1] + lengths[0] * math.cos(a))
+    b = math.radians(angle + 25.0)
+    return [root, mid, (mid[0] + lengths[1] * math.sin(b), mid[1] + lengths[1] * math.cos(b))]
+
+
+def walker(x: float, pose: tuple[float, float, float, float]) -> tuple[list[Row], dict[str, int]]:
+    """Torso (closed), neck, two legs, two arms, with the indices the parts need."""
+    lt, lb, rt, rb = pose
+    rows: list[Row] = []
+    at: dict[str, int] = {}
+    at["torso"] = len(rows)
+    rows += ring(x, HIP_Y - 38, 20, 42, 10)
+    at["neck_bottom"] = len(rows)
+    rows += stroke([(x, HIP_Y - 78), (x, HIP_Y - 96)])
+    at["neck_top"] = len(rows) - 1
+    for side, thigh, bend in (("leg_l", lt, lb), ("leg_r", rt, rb)):
+        at[side] = len(rows)
+        rows += stroke(leg((x, HIP_Y), thigh, bend), "cc")
+    for side, swing in (("arm_l", -0.8 * lt), ("arm_r", -0.8 * rt)):
+        at[side] = len(rows)
+        rows += stroke(limb((x, HIP_Y - 66), swing, (30.0, 28.0)))
+    return rows, at
+
+
+def walk_scene() -> dict[str, Any]:
+    keys = 9  # four steps of the cycle, twice, back to its first pose
+    frames = 7
+    x0 = 110.0
+    drawings: dict[str, Any] = {}
+    at: dict[str, int] = {}
+    rows_of = []
+    for k in range(keys):
+        rows, at = walker(x0 + STEP * k, POSES[k % 4])
+        rows_of.append(rows)
+        drawings[f"walk_{k}"] = {
+            "points": rows,
+            "closed": [0],
+            "style": "ink",
+            "stroke_styles": {"0": "coat"},
+        }
+    paths: dict[str, Any] = {}
+    top, bottom = at["torso"], at["torso"] + 5
+    for t in range(keys - 1):
+        a, b = rows_of[t], rows_of[t + 1]
+        bob = -5.0 if t % 2 == 0 else 5.0  # up through the passing pose, down to contact
+        for name, i in (("top", top), ("bottom", bottom)):
+            (ax, ay), (bx, by) = a[i][:2], b[i][:2]
+            paths[f"{name}_{t}"] = {
+                "points": stroke([(ax, ay), ((ax + bx) / 2, (ay + by) / 2 + bob), (bx, by)])
+            }
+        # Each foot's path is drawn relative to the body where it stands in key t.
+        for side in ("leg_l", "leg_r"):
+            toe = at[side] + 3
+            (ax, ay), (bx, by) = a[toe][:2], b[toe][:2]
+            bx -= STEP
+            lift = -14.0 if bx > ax + 1 else 0.0  # a foot swinging forward leaves the ground
+            paths[f"{side}_{t}"] = {
+                "points": stroke([(ax, ay), ((ax + bx) / 2, max(ay, by) + lift), (bx, by)])
+            }
+    per = lambda name: [f"{name}_{t}" for t in range(keys - 1)]  # noqa: E731
+    n = len(rows_of[0])
+    parts = [
+        {"name": "body", "first": 0, "last": n - 1, "tip": top, "base": bottom,
+         "tip_path": per("top"), "base_path": per("bottom")},
+        {"name": "neck", "first": at["neck_bottom"], "last": at["neck_top"], "tip": at["neck_top"],
+         "base": at["neck_bottom"], "parent": "body"},
+    ]  # fmt: skip
+    for side in ("leg_l", "leg_r"):
+        parts.append({"name": side, "first": at[side], "last": at[side] + 3, "tip": at[side] + 3,
+                      "base": at[side], "tip_path": per(side), "parent": "body"})  # fmt: skip
+    # The face, drawn frontally where the head sits on the first key's neck.
+    face_src = json.loads((HERE / "head_turn.json").read_text())["drawings"]["face"]
+    hx, hy = x0, HIP_Y - 96 - 30
+    k = 30.0 / 160.0
+    face = [[round(hx + (x - 320) * k, 2), round(hy + (y - 250) * k, 2), kind]
+            for x, y, kind in face_src["points"]]  # fmt: skip
+    background = (
+        stroke([(0, 412), (800, 412)])
+        + ring(690, 90, 34, 34, 12)
+        + stroke([(0, 412), (120, 366), (260, 390), (380, 354), (520, 398), (640, 374), (800, 404)])
+    )
+    return {
+        "format": "inbetweener/scene",
+        "version": 2,
+        "canvas": {"width": 800, "height": 450, "fps": 12, "background": "#f6f1e4"},
+        "styles": {
+            "ink": {"width": 3.5, "color": "#2b2118"},
+            "coat": {"width": 3.5, "color": "#2b2118", "fill": "#3d7fb8"},
+            "ground": {"width": 3, "color": "#7a6a50"},
+            "sun": {"width": 2, "color": "#d08a1a", "fill": "#f6c344"},
+            "hills": {"width": 2.5, "color": "#6f8f55"},
+            "head": {"width": 3.5, "color": "#2b2118", "fill": "#ffe0bd"},
+            "eye": {"width": 2, "color": "#2b2118", "fill": "#ffffff"},
+            "pupil": {"width": 1.5, "color": "#2b2118", "fill": "#2b2118"},
+            "lips": {"width": 2, "color": "#2b2118", "fill": "#e23d28"},
+        },
+        "drawings": {
+            **drawings,
+            "face": {
+                "points": face,
+                "closed": face_src["closed"],
+                "style": "ink",
+                "stroke_styles": face_src["stroke_styles"],
+            },
+            "landscape": {
+                "points": background,
+                "closed": [1],
+                "style": "ground",
+                "stroke_styles": {"1": "sun", "2": "hills"},
+            },
+        },  # fmt: skip
+        "paths": paths,
+        "layers": [
+            {
+                "name": "background",
+                "shots": [{"kind": "hold", "drawing": "landscape", "frames": 1}],
+            },
+            {
+                "name": "walker",
+                "shots": [
+                    {
+                        "kind": "type1",
+                        "keys": [f"walk_{k}" for k in range(keys)],
+                        "frames": frames,
+                        "parts": parts,
+                    }
+                ],
+            },
+            {
+                "name": "head",
+                "carried_by": {"layer": "walker", "part": "neck"},
+                "shots": [
+                    {
+                        "kind": "turn",
+                        "surface": "head",
+                        "features": "face",
+                        "frames": 1 + (keys - 1) * (frames - 1),
+                        "view": {"x": hx, "y": hy, "scale": 30.0},
+                        "tracks": {
+                            "yaw": {
+                                "keys": [[0, -30], [16, 50], [34, 50], [48, 0]],
+                                "timing": {"ease": "in_out", "family": "sine"},
+                            },
+                            "pitch": {
+                                "keys": [[0, 0], [24, 10], [48, 0]],
+                                "timing": {"ease": "in_out", "family": "sine"},
+                            },
+                        },
+                        "outline_style": "head",
+                    }
+                ],
+            },
+            {
+                "name": "obaq",
+                "shots": [
+                    {
+                        "kind": "analog",
+                        "figure": "obaq",
+                        "frames": 49,
+                        "place": {"x": 640, "y": 290, "scale": 62},
+                        "tracks": {
+                            "wave": {
+                                "keys": [[0, 0], [8, 1], [16, -1], [24, 1], [32, -1], [40, 0]],
+                                "timing": {"ease": "in_out", "family": "sine"},
+                            },
+                            "blink": {"keys": [[0, 0], [20, 0], [22, 1], [24, 0]]},
+                            "look": {
+                                "keys": [[0, 0], [12, -1], [36, -1], [48, 0]],
+                                "timing": {"ease": "in_out", "family": "sine"},
+                            },
+                        },
+                    }
+                ],
+            },
+        ],  # fmt: skip
+    }
+
+
 def main() -> None:
     for name, scene in (
         ("wave", wave_scene()),
         ("glide", glide_scene()),
         ("figure10", figure10_scene()),
+        ("walk", walk_scene()),
     ):
         path = HERE / f"{name}.json"
         path.write_text(dumps_readable(scene))

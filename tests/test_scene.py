@@ -21,15 +21,38 @@ SCHEMA = Path(__file__).parent.parent / "src" / "inbetweener" / "data" / "scene.
 SCENES = sorted(EXAMPLES.glob("*.json"))
 
 
+# Every example says how the suite checks it: the frames compared with golden images, or
+# rendered and checked (every example also loads, validates against the schema and renders
+# in the wheel check of .ci/run).
+GOLDEN_FRAMES = {
+    "wave.json": (0, 10, 22),
+    "glide.json": (20,),
+    "figure10.json": (0,),
+    "obaq.json": (0, 11, 24),
+    "rabbit_car.json": (20,),
+    "head_turn.json": (0, 18, 44),
+    "walk.json": (0, 9, 20, 40),
+}
+
+
 def test_every_example_is_declared_here() -> None:
-    assert {p.name for p in SCENES} == {
-        "wave.json",
-        "glide.json",
-        "figure10.json",
-        "obaq.json",
-        "rabbit_car.json",
-        "head_turn.json",
-    }
+    assert {p.name for p in SCENES} == set(GOLDEN_FRAMES)
+
+
+@pytest.mark.parametrize(
+    ("name", "frame"), [(n, f) for n, frames in GOLDEN_FRAMES.items() for f in frames]
+)
+def test_examples_match_their_goldens(name: str, frame: int, update_goldens: bool) -> None:
+    from test_render import compare_golden
+
+    from inbetweener.backends.raster import RasterCanvas
+
+    scene = load_scene(EXAMPLES / name)
+    canvas = RasterCanvas((scene.width, scene.height), (320, 180 if scene.width == 800 else 240),
+                          background=scene.background)  # fmt: skip
+    compare_golden(
+        f"example_{name[:-5]}_{frame}", canvas.render(scene.frame(frame)), update_goldens
+    )
 
 
 @pytest.mark.parametrize("path", SCENES, ids=lambda p: p.stem)
