@@ -475,7 +475,7 @@ def walk_scene() -> dict[str, Any]:
                 "style": "ground",
                 "stroke_styles": {"1": "sun", "2": "hills"},
             },
-        },  # fmt: skip
+        },
         "paths": paths,
         "layers": [
             {
@@ -539,7 +539,7 @@ def walk_scene() -> dict[str, Any]:
                     }
                 ],
             },
-        ],  # fmt: skip
+        ],
     }
 
 
