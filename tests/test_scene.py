@@ -43,9 +43,8 @@ def test_every_example_is_declared_here() -> None:
     ("name", "frame"), [(n, f) for n, frames in GOLDEN_FRAMES.items() for f in frames]
 )
 def test_examples_match_their_goldens(name: str, frame: int, update_goldens: bool) -> None:
-    from test_render import compare_golden
-
     from inbetweener.backends.raster import RasterCanvas
+    from test_render import compare_golden
 
     scene = load_scene(EXAMPLES / name)
     canvas = RasterCanvas((scene.width, scene.height), (320, 180 if scene.width == 800 else 240),
