@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given
 
@@ -30,6 +31,11 @@ def test_round_trip_is_exact(d: Drawing) -> None:
 @pytest.mark.parametrize("name", sorted(CATALOGUE))
 def test_catalogue_round_trips(name: str, tmp_path: Path) -> None:
     path = tmp_path / f"{name}.json"
+    if np.abs(CATALOGUE[name].points).max() > 1e6:  # beyond what files hold: refused, clearly
+        with pytest.raises(FormatError, match=r"point 0 at .* is more than 1e\+06 from the origin"):
+            save_drawing(CATALOGUE[name], path)
+        assert list(tmp_path.iterdir()) == []
+        return
     save_drawing(CATALOGUE[name], path)
     assert load_drawing(path) == CATALOGUE[name]
     assert not [p for p in tmp_path.iterdir() if p.name != path.name]  # no temporary left

@@ -8,7 +8,7 @@ message on one line with exit code 2; anything else is a bug and keeps its trace
 
 from __future__ import annotations
 
-__all__ = ["InbetweenerError", "OptionError"]
+__all__ = ["InbetweenerError", "OptionError", "OutputError"]
 
 
 class InbetweenerError(ValueError):
@@ -17,3 +17,8 @@ class InbetweenerError(ValueError):
 
 class OptionError(InbetweenerError):
     """An option of a library call or of the command line that cannot be used (not a file error)."""
+
+
+class OutputError(InbetweenerError):
+    """An output that cannot be written (a full disk, a read-only folder): the message names
+    the file and the reason. Nothing is left under the output's name."""

@@ -121,7 +121,12 @@ def compile_expr(
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise fail(f"only numbers are allowed, not {node.value!r}")
-            v = np.float64(node.value)  # numpy floats: 1/0 is inf (refused), never an exception
+            try:
+                v = np.float64(node.value)  # numpy floats: 1/0 is inf (refused), not an error
+            except OverflowError:
+                raise fail(f"the number {str(node.value)[:20]}… is too large") from None
+            if not np.isfinite(v):
+                raise fail(f"the number {str(node.value)[:20]}… is too large")
             return lambda env: v
         if isinstance(node, ast.Name):
             if node.id not in allowed:

@@ -9,6 +9,7 @@ another live process (here, or on another machine of a render farm) is still wri
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import re
 import socket
@@ -16,8 +17,13 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+from ..errors import OutputError
+
 __all__ = ["atomic_path", "remove_stale_parts", "write_text_atomic"]
 
+_OUTPUT_ERRNOS = {
+    errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EFBIG,
+}  # fmt: skip
 _HOST = re.sub(r"[^A-Za-z0-9_]", "_", socket.gethostname())[:40] or "host"
 _PART = re.compile(r"^\.(?P<name>.+)\.(?P<host>[A-Za-z0-9_]+)-(?P<pid>\d+)-[^.]*\.part(\.\w+)?$")
 
@@ -26,11 +32,16 @@ _PART = re.compile(r"^\.(?P<name>.+)\.(?P<host>[A-Za-z0-9_]+)-(?P<pid>\d+)-[^.]*
 def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path beside ``final``; rename it onto ``final`` only on success."""
     target = Path(final)
-    fd, tmp_name = tempfile.mkstemp(
-        prefix=f".{target.name}.{_HOST}-{os.getpid()}-",
-        suffix=f".part{target.suffix}",
-        dir=target.parent or ".",
-    )
+    try:
+        fd, tmp_name = tempfile.mkstemp(
+            prefix=f".{target.name}.{_HOST}-{os.getpid()}-",
+            suffix=f".part{target.suffix}",
+            dir=target.parent or ".",
+        )
+    except OSError as exc:
+        if exc.errno in _OUTPUT_ERRNOS:
+            raise OutputError(f"{target}: cannot be written ({exc.strerror})") from None
+        raise
     os.close(fd)
     tmp = Path(tmp_name)
     # mkstemp makes the file private; give the result the usual permissions (umask applies).
@@ -40,6 +51,10 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     try:
         yield tmp
         os.replace(tmp, target)
+    except OSError as exc:
+        if exc.errno in _OUTPUT_ERRNOS:
+            raise OutputError(f"{target}: cannot be written ({exc.strerror})") from None
+        raise
     finally:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
@@ -60,10 +75,10 @@ def _alive(pid: int) -> bool:
     return True
 
 
-def remove_stale_parts(folder: str | os.PathLike[str]) -> int:
-    """Remove the temporary files in ``folder`` that processes of this machine which are no
-    longer alive left behind; returns how many. Files of live processes, of other machines,
-    and everything else stay."""
+def remove_stale_parts(folder: str | os.PathLike[str], *, name: str | None = None) -> int:
+    """Remove the temporary files in ``folder`` (of the output ``name`` only, if given) that
+    processes of this machine which are no longer alive left behind; returns how many.
+    Files of live processes, of other machines, and everything else stay."""
     removed = 0
     try:
         entries = list(os.scandir(folder))
@@ -71,7 +86,9 @@ def remove_stale_parts(folder: str | os.PathLike[str]) -> int:
         return 0
     for entry in entries:
         m = _PART.match(entry.name)
-        if m is None or m["host"] != _HOST or _alive(int(m["pid"])):
+        if m is None or m["host"] != _HOST or (name is not None and m["name"] != name):
+            continue
+        if _alive(int(m["pid"])):
             continue
         with contextlib.suppress(OSError):
             os.unlink(entry.path)

@@ -18,9 +18,11 @@ import os
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+
 from ..core.drawing import Drawing, DrawingError, PointKind
 from .atomic import write_text_atomic
-from .jsonio import FormatError, finite_number, read_json, where
+from .jsonio import COORD_LIMIT, FormatError, finite_number, read_json, where
 
 __all__ = [
     "DRAWING_FORMAT",
@@ -56,10 +58,10 @@ def parse_point_rows(
         if not isinstance(row, list) or len(row) != 3:
             raise FormatError(f"{here}: expected [x, y, kind], got {json.dumps(row)}")
         for axis in (0, 1):
-            if not finite_number(row[axis]):
+            if not finite_number(row[axis]) or abs(row[axis]) > COORD_LIMIT:
                 raise FormatError(
-                    f"{source}: {locate([*path, i, axis])}: expected a finite number, "
-                    f"got {json.dumps(row[axis])}"
+                    f"{source}: {locate([*path, i, axis])}: expected a finite number within "
+                    f"{COORD_LIMIT:g} of the origin, got {json.dumps(row[axis])}"
                 )
         if row[2] not in kinds:
             raise FormatError(
@@ -112,7 +114,15 @@ def load_drawing(path: str | os.PathLike[str]) -> Drawing:
 
 
 def save_drawing(drawing: Drawing, path: str | os.PathLike[str]) -> None:
-    """Write a drawing file atomically (never half-written)."""
+    """Write a drawing file atomically (never half-written); coordinates beyond the files'
+    range (see :data:`COORD_LIMIT`) are refused, since they could not be read back."""
+    far = np.flatnonzero(np.abs(drawing.points).max(axis=1) > COORD_LIMIT)
+    if len(far):
+        i = int(far[0])
+        raise FormatError(
+            f"{path}: point {i} at {drawing.points[i].tolist()} is more than {COORD_LIMIT:g} "
+            "from the origin; drawing files hold coordinates within that range"
+        )
     obj = drawing_to_json(drawing)
     lines = ",\n    ".join(json.dumps(row) for row in obj["points"])
     text = (

@@ -5,12 +5,16 @@ from __future__ import annotations
 import json
 import math
 import os
+import stat
 from pathlib import Path
 from typing import Any
 
 from ..errors import InbetweenerError
 
-__all__ = ["FormatError", "read_json", "where"]
+__all__ = ["COORD_LIMIT", "MAX_BYTES", "FormatError", "dumps_readable", "read_json", "where"]
+
+COORD_LIMIT = 1e6  # coordinates read from files lie within this distance of the origin
+MAX_BYTES = 64_000_000  # the largest drawing or scene file read
 
 
 class FormatError(InbetweenerError):
@@ -29,23 +33,44 @@ def _reject_constant(name: str) -> float:
     raise ValueError(f"{name} is not a number JSON allows; write a finite number")
 
 
-def read_json(source: str | os.PathLike[str]) -> Any:
-    """Parse a JSON file; syntax errors become FormatError with line and column."""
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"the number {text[:30]} is too large; numbers must be finite")
+    return value
+
+
+def read_json(source: str | os.PathLike[str], *, max_bytes: int = MAX_BYTES) -> Any:
+    """Parse a JSON file; syntax errors become FormatError with line and column.
+
+    Only regular files up to ``max_bytes`` are read (a device such as /dev/zero, or a file
+    too large to be a drawing or a scene, is refused before reading), numbers must be
+    finite, and nesting is bounded."""
     path = Path(source)
     try:
+        info = path.stat()
+        if stat.S_ISDIR(info.st_mode):
+            raise FormatError(f"{path}: is a folder, not a JSON file")
+        if not stat.S_ISREG(info.st_mode):
+            raise FormatError(f"{path}: is not a regular file")
+        if info.st_size > max_bytes:
+            raise FormatError(
+                f"{path}: is {info.st_size / 1e6:,.0f} MB; files of more than "
+                f"{max_bytes / 1e6:,.0f} MB are refused"
+            )
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise FormatError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise FormatError(f"{path}: is a folder, not a JSON file") from None
     except UnicodeDecodeError as exc:
         raise FormatError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except OSError as exc:
         raise FormatError(f"{path}: cannot read ({exc.strerror})") from None
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        return json.loads(text, parse_constant=_reject_constant, parse_float=_finite_float)
     except json.JSONDecodeError as exc:
         raise FormatError(f"{path}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from None
+    except RecursionError:
+        raise FormatError(f"{path}: the JSON is nested too deeply") from None
     except ValueError as exc:
         raise FormatError(f"{path}: {exc}") from None
 

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import OptionError
+from ..formats.atomic import remove_stale_parts
 from ..scene import Scene
 from .pixels import FrameRenderer, RasterOptions, encode_png
 from .writers import (
@@ -140,6 +141,8 @@ def render(
         done += n
         tick(done, total)
 
+    if w.holds != "folder":
+        remove_stale_parts(out.parent, name=out.name)  # what a killed render of it left
     job = WriteJob(scene, out, indices, fps, opts, workers, dask, path, advance)
     skipped = w.write(job) or 0
     return RenderSummary(w.name, str(out), total, skipped)

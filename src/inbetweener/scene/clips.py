@@ -18,6 +18,8 @@ from numpy.typing import NDArray
 
 from ..core.drawing import Drawing
 from ..core.inbetween import BlendMethod, Part, inbetween
+from ..errors import InbetweenerError
+from ..formats.jsonio import FormatError
 from ..frame import Layer
 from ..style import Style
 
@@ -25,6 +27,7 @@ __all__ = ["Clip", "FigureClip", "MotionClip", "StillClip", "Transition", "TurnC
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
+_POINTS_PER_PRODUCT = 2_000_000
 
 
 class Clip(Protocol):
@@ -76,11 +79,21 @@ class Transition:
     frames: int
     method: BlendMethod = "similarity"
     index_map: NDArray[np.int64] | None = None
+    where: str = "shot"  # the file and JSON path, for errors found while rendering
 
     def z(self, j: FloatArray) -> ComplexArray:
-        return inbetween(
-            self.start, self.end, parts=self.parts, frames=self.frames, method=self.method, at=j
-        ).complex
+        """Frames at positions ``j``, a few at a time (a few million points per product)."""
+        rows = max(1, _POINTS_PER_PRODUCT // max(1, len(self.start)))
+        out = np.empty((len(j), len(self.start)), dtype=np.complex128)
+        try:
+            for lo in range(0, len(j), rows):
+                out[lo : lo + rows] = inbetween(
+                    self.start, self.end, parts=self.parts, frames=self.frames,
+                    method=self.method, at=j[lo : lo + rows],
+                ).complex  # fmt: skip
+        except InbetweenerError as exc:
+            raise FormatError(f"{self.where}: {exc}") from None
+        return out
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ from pydantic import BaseModel, ConfigDict, Discriminator, Field, Strict, Tag
 
 from ..core.smooth import METHODS
 from ..core.timing import EASE_FAMILIES
+from ..formats.jsonio import COORD_LIMIT
 
 __all__ = [
     "COORD_LIMIT",
@@ -29,7 +30,6 @@ __all__ = [
     "TrackModel",
 ]
 
-COORD_LIMIT = 1e6
 MAX_FRAMES = 100_000  # per shot: over two hours at 12 frames per second
 
 

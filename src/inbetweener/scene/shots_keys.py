@@ -202,7 +202,9 @@ def compile_type1(ctx: Context, shot: Type1Shot, loc: Loc) -> MotionClip:
                     f"to key {shot.keys[t]!r} ({len(a)} points): {why}; make them correspond "
                     '(inbetweener align A.json B.json, or "align": {} in the shot)',
                 )
-        tr = Transition(a, b, tuple(parts), frames[t], shot.method, index_map)
+        tr = Transition(
+            a, b, tuple(parts), frames[t], shot.method, index_map, f"{ctx.source}: {ctx.where(loc)}"
+        )
         _check(ctx, tr, loc)
         transitions.append(tr)
         styles.append(ctx.drawing_styles[shot.keys[t]])
@@ -218,6 +220,6 @@ def compile_type2(ctx: Context, shot: Type2Shot, loc: Loc) -> MotionClip:
         ctx, shot.parts, d, shot.drawing, loc,
         transition=0, count=1, shot_timing=shot.timing, coords_ok=True,
     )  # fmt: skip
-    tr = Transition(d, None, tuple(parts), shot.frames)
+    tr = Transition(d, None, tuple(parts), shot.frames, where=f"{ctx.source}: {ctx.where(loc)}")
     _check(ctx, tr, loc)
     return MotionClip((tr,), (ctx.drawing_styles[shot.drawing],), frozenset({0}), _lines(parts))
