@@ -22,12 +22,12 @@ def _canvas_size(job: Any, which: str) -> tuple[Any, tuple[int, int]]:
 
     scene = job.scene
     scene_size = (float(scene.width), float(scene.height))
+    if len(job.indices) > MAX_CELLS:
+        raise OptionError(
+            f"{job.out}: a {which} sheet of {len(job.indices)} frames is too many to read (at "
+            f"most {MAX_CELLS}); choose a range of frames"
+        )
     if which == "contact":
-        if len(job.indices) > MAX_CELLS:
-            raise OptionError(
-                f"{job.out}: a contact sheet of {len(job.indices)} frames is too large (at most "
-                f"{MAX_CELLS}); choose a range of frames"
-            )
         layout = sheets.contact_layout(len(job.indices), scene_size)
         size = layout.size
     else:

@@ -20,7 +20,14 @@ __all__ = ["FigureModel", "SurfaceSpec"]
 
 Number = Annotated[float, Strict(), Field(allow_inf_nan=False, ge=-1e9, le=1e9)]
 ExprText = Annotated[str, Field(min_length=1, max_length=400)]
-Constant = Number | ExprText
+Constant = Annotated[
+    Annotated[Number, Tag("number")] | Annotated[ExprText, Tag("expression")],
+    Discriminator(
+        lambda v: "expression" if isinstance(v, str) else "number",
+        custom_error_type="constant",
+        custom_error_message="expected a number or an expression",
+    ),
+]
 Width = Annotated[float, Strict(), Field(ge=0, le=1000, allow_inf_nan=False)]
 RESERVED = frozenset({"t", "f"}) | frozenset(CONSTANTS) | frozenset(FUNCTIONS)
 

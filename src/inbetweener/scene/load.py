@@ -75,6 +75,9 @@ def _sentence(err: Any) -> str:
         for mark, words in _PATTERNS.items():
             if mark in pattern:
                 return f"expected {words}"
+    ctx = err.get("ctx", {})
+    if err["type"] == "string_too_long":
+        return f"expected at most {ctx.get('max_length')} characters"
     msg = str(err["msg"]).removeprefix("Value error, ").replace("Input should be", "expected")
     return msg[0].lower() + msg[1:] if msg[:1].isupper() and not msg[1:2].isupper() else msg
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import ConfigDict, Field, Strict, model_validator
+from pydantic import ConfigDict, Discriminator, Field, Strict, Tag, model_validator
 
 from ..style import DEFAULT_BACKGROUND, DEFAULT_COLOUR, DEFAULT_CURVE, DEFAULT_WIDTH
 from .fields import MAX_FRAMES, Colour, Coord, Count, CurveName, Name, Row, Strict_, TimingSpec
@@ -52,7 +52,7 @@ class CanvasModel(Strict_):
 
     width: Annotated[int, Strict(), Field(ge=1, le=16384)] = 640
     height: Annotated[int, Strict(), Field(ge=1, le=16384)] = 480
-    fps: Annotated[float, Strict(), Field(gt=0, le=240, allow_inf_nan=False)] = 12.0
+    fps: Annotated[float, Strict(), Field(ge=0.01, le=240, allow_inf_nan=False)] = 12.0
     background: Colour = DEFAULT_BACKGROUND
 
 
@@ -158,9 +158,14 @@ class AnalogShot(Strict_):
     """The analog computer method: a figure of equations whose pots follow tracks."""
 
     kind: Literal["analog"]
-    figure: Name | FigureModel = Field(
-        description="a bundled figure's name, a figure of the scene's figures, or a figure"
-    )
+    figure: Annotated[
+        Annotated[Name, Tag("name")] | Annotated[FigureModel, Tag("figure")],
+        Discriminator(
+            lambda v: "name" if isinstance(v, str) else "figure",
+            custom_error_type="figure",
+            custom_error_message="expected a figure's name or a figure",
+        ),
+    ] = Field(description="a bundled figure's name, a figure of the scene's figures, or a figure")
     frames: Count
     tracks: dict[Name, TrackModel] = Field(default_factory=dict)
     place: PlaceModel | None = None

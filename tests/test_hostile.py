@@ -1,0 +1,338 @@
+"""Hostile, broken and extreme input against the real command line (issue 13).
+
+Every case runs the installed command in a child process with a short timeout and must end
+the same way: exit code 2, one line on standard error naming the file (or the option) and
+the place, no traceback, and no output file left behind. Cases are grouped by the class of
+fault, each fixed at its root.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+ROOT = Path(__file__).parent.parent
+EXAMPLES = ROOT / "examples"
+
+
+def cli(*args: str, cwd: Path, timeout: float = 60) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "inbetweener", *args],
+        cwd=cwd, capture_output=True, text=True, timeout=timeout,
+    )  # fmt: skip
+
+
+def refused(result: subprocess.CompletedProcess[str], *words: str) -> None:
+    """Exit code 2, one line naming what is wrong, no traceback."""
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert result.returncode == 2, result.stderr
+    assert "Traceback" not in result.stderr, result.stderr
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("error: ") or "Error: " in lines[0], lines[0]
+    for w in words:
+        assert w in lines[0], lines[0]
+
+
+def only(folder: Path, *names: str) -> None:
+    """Nothing but ``names`` in ``folder`` (no output, no temporary)."""
+    assert sorted(p.name for p in folder.iterdir()) == sorted(names)
+
+
+def write_scene(folder: Path, doc: dict[str, Any] | str, name: str = "s.json") -> Path:
+    path = folder / name
+    path.write_text(doc if isinstance(doc, str) else json.dumps(doc))
+    return path
+
+
+def figure_scene(figure: dict[str, Any] | str) -> str:
+    """A scene with one analog shot of an inline figure, as JSON text (so that a raw literal
+    such as 1e400 can be put in)."""
+    fig = figure if isinstance(figure, str) else json.dumps(figure)
+    return (
+        '{"version": 2, "layers": [{"name": "f", "shots": [{"kind": "analog", "frames": 3, '
+        f'"figure": {fig}}}]}}]}}'
+    )
+
+
+CIRCLE = '{"kind": "circle", "params": {"r": 1}}'
+
+
+# -- expressions in inline figures ---------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("expression", "words"),
+    [
+        ("bogus + 1", ["unknown name 'bogus'"]),
+        ("r.__class__", ["Attribute is not allowed"]),
+        ("(lambda: 1)()", ["unknown function"]),
+        ("r(1)", ["unknown function"]),
+        ("9**9**9", ["exponents must be numbers"]),
+        ("10**10000", ["exponent 10000 is too large"]),
+        ("1/0", ["not finite"]),
+        ("1" * 310, ["too large"]),
+        ("1+" * 300 + "1", ["params.r", "at most 400 characters"]),
+        ("-(" * 60 + "1" + ")" * 60, ["nested too deeply"]),
+    ],
+)
+def test_hostile_expressions_are_refused_in_one_line(
+    tmp_path: Path, expression: str, words: list[str]
+) -> None:
+    curve = json.dumps({"kind": "circle", "params": {"r": expression}})
+    path = write_scene(tmp_path, figure_scene(f'{{"curves": [{curve}]}}'))
+    refused(cli("render", str(path), "-o", "x.mp4", cwd=tmp_path), "s.json", *words)
+    only(tmp_path, "s.json")
+
+
+# -- inline figures validated as data ------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("figure", "words"),
+    [
+        (f'{{"pots": [1, 2], "curves": [{CIRCLE}]}}', ["figure.pots", "dictionary"]),
+        ('{"curves": {"a": 1}}', ["figure.curves", "list"]),
+        ('{"curves": [{"kind": "circle", "samples": "many"}]}', ["samples", "integer"]),
+        ('{"curves": [{"kind": "circle", "samples": 1e400}]}', ["too large"]),
+        (f'{{"place": {{"x": "left", "y": 0, "scale": 1}}, "curves": [{CIRCLE}]}}', ["place.x"]),
+        (f'{{"place": {{"x": 0, "y": 0, "scale": 0}}, "curves": [{CIRCLE}]}}', ["place.scale"]),
+        (f'{{"place": {{"x": 0, "y": 0, "scale": -2}}, "curves": [{CIRCLE}]}}', ["place.scale"]),
+        (f'{{"styles": {{"a": {{"width": 1e308}}}}, "curves": [{CIRCLE}]}}', ["styles.a.width"]),
+        (f'{{"styles": {{"a": {{"width": -3}}}}, "curves": [{CIRCLE}]}}', ["styles.a.width"]),
+        (f'{{"styles": {{"a": {{"width": true}}}}, "curves": [{CIRCLE}]}}', ["styles.a.width"]),
+        (f'{{"pots": {{"t": {{}}}}, "curves": [{CIRCLE}]}}', ["pot name 't' is taken"]),
+        (f'{{"pots": {{"a": {{"range": [1, 0]}}}}, "curves": [{CIRCLE}]}}', ["range"]),
+        ('{"curves": [{"kind": "blob"}]}', ["curves[0]", "kind"]),
+        ('{"curves": [{"kind": "circle", "transforms": [["spin", 1]]}]}', ["transforms[0]"]),
+        ('{"curves": [{"kind": "circle", "style": "nope"}]}', ["style 'nope' does not exist"]),
+    ],
+)
+def test_inline_figures_are_checked_as_data(tmp_path: Path, figure: str, words: list[str]) -> None:
+    path = write_scene(tmp_path, figure_scene(figure))
+    refused(cli("render", str(path), "-o", "x.mp4", cwd=tmp_path), "s.json", *words)
+    only(tmp_path, "s.json")
+
+
+# -- numbers at the edges ---------------------------------------------------------------------
+
+
+def wave_text() -> str:
+    return (EXAMPLES / "wave.json").read_text()
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "words"),
+    [
+        ("[150.0, 148.0, \"start\"]", "[1e308, 148.0, \"start\"]", ["drawings.down.points[0][0]"]),
+        ("[150.0, 148.0, \"start\"]", "[1e200, 148.0, \"start\"]", ["drawings.down.points[0][0]"]),
+        ("[150.0, 148.0, \"start\"]", "[1e400, 148.0, \"start\"]", ["too large"]),
+        ('"fps": 12', '"fps": 1e-300', ["canvas.fps"]),
+        ('"width": 4,', '"width": true,', ["width"]),
+        ('"frames": 13', '"frames": 1000000000', ["frames"]),
+        ('"timing": {"ease": "in_out", "family": "sine"}', '"timing": {"spacing": [0, 1e308, 1]}',
+         ["spacing"]),
+    ],
+)  # fmt: skip
+def test_numbers_out_of_range_are_refused_naming_the_field(
+    tmp_path: Path, old: str, new: str, words: list[str]
+) -> None:
+    text = wave_text()
+    assert old in text
+    path = write_scene(tmp_path, text.replace(old, new, 1))
+    refused(cli("render", str(path), "-o", "x.mp4", cwd=tmp_path), "s.json", *words)
+    only(tmp_path, "s.json")
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--fps", "nan"], ["--fps"]),
+        (["--fps", "1e-300"], ["--fps"]),
+        (["--fps", "1e400"], ["--fps"]),
+        (["--tolerance", "inf"], ["--tolerance"]),
+        (["--tolerance", "nan"], ["--tolerance"]),
+        (["--tolerance", "1e-300"], ["--tolerance"]),
+        (["--size", "0x10"], ["--size"]),
+        (["--frames", "0-3"], ["--frames"]),
+        (["--workers", "0"], ["--workers"]),
+        (["--paper", "napkin"], ["--paper"]),
+        (["--crf", "99"], ["--crf"]),
+    ],
+)
+def test_options_out_of_range_are_refused_naming_the_option(
+    tmp_path: Path, args: list[str], words: list[str]
+) -> None:
+    result = cli("render", str(EXAMPLES / "wave.json"), "-o", "x.mp4", *args, cwd=tmp_path)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    for w in words:
+        assert w in result.stderr
+    only(tmp_path)
+
+
+def test_plotter_margin_that_leaves_no_paper(tmp_path: Path) -> None:
+    result = cli("render", str(EXAMPLES / "wave.json"), "-o", "x.hpgl", "--margin", "105",
+                 "--frames", "1", cwd=tmp_path)  # fmt: skip
+    refused(result, "margin", "105", "a4")
+    only(tmp_path)
+
+
+@pytest.mark.parametrize(
+    ("change", "words"),
+    [
+        ({"surface": {"ellipsoid": [0, 1, 1]}}, ["surface.ellipsoid[0]"]),
+        ({"surface": {"expression": "1", "extent": [0, 0]}}, ["surface.extent[0]"]),
+        ({"view": {"scale": 1e308}}, ["view.scale"]),
+        ({"tracks": {"yaw": {"keys": [[0, 1e300]]}}}, ["tracks.yaw.keys[0][1]"]),
+        ({"tracks": {"roll": {"keys": [[5, 1], [2, 3]]}}}, ["tracks.roll", "must increase"]),
+    ],
+)
+def test_turn_shots_at_the_edges(tmp_path: Path, change: dict[str, Any], words: list[str]) -> None:
+    doc = json.loads((EXAMPLES / "head_turn.json").read_text())
+    doc["layers"][0]["shots"][0].update(change)
+    path = write_scene(tmp_path, doc)
+    refused(
+        cli("render", str(path), "-o", "x.png", "--frames", "1", cwd=tmp_path), "s.json", *words
+    )
+    only(tmp_path, "s.json")
+
+
+# -- runaway work from small input ------------------------------------------------------------
+
+
+def test_long_shots_render_one_frame_quickly(tmp_path: Path) -> None:
+    doc = json.loads((EXAMPLES / "head_turn.json").read_text())
+    doc["layers"][0]["shots"] = doc["layers"][0]["shots"][:1]
+    doc["layers"][0]["shots"][0]["frames"] = 100_000
+    doc["layers"].append(
+        {"name": "obaq", "shots": [{"kind": "analog", "figure": "obaq", "frames": 100_000}]}
+    )
+    path = write_scene(tmp_path, doc)
+    result = cli(
+        "render", str(path), "-o", "one.png", "--frames", "99999", cwd=tmp_path, timeout=30
+    )
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "one.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("sheet", ["contact", "onion"])
+def test_sheets_of_too_many_frames_are_refused_with_the_size(tmp_path: Path, sheet: str) -> None:
+    shot = {"kind": "hold", "drawing": "a", "frames": 100000}
+    doc = {"version": 2, "drawings": {"a": {"points": [[0, 0, "start"], [9, 9, "end"]]}},
+           "layers": [{"name": "l", "shots": [shot]}]}  # fmt: skip
+    path = write_scene(tmp_path, doc)
+    result = cli("render", str(path), "-o", "sheet.png", "--sheet", sheet, cwd=tmp_path, timeout=30)
+    refused(result, "sheet.png", "100000 frames")
+    only(tmp_path, "s.json")
+
+
+def test_smoothing_too_finely_is_refused_with_how_much_it_would_take(tmp_path: Path) -> None:
+    d = tmp_path / "d.json"
+    d.write_text(json.dumps({"points": [[0, 0, "start"], [500, 900, "smooth"], [1000, 0, "end"]]}))
+    result = cli("smooth", str(d), "--tolerance", "1e-12", cwd=tmp_path, timeout=30)
+    assert result.returncode == 2 and "--tolerance" in result.stderr
+
+
+# -- files ----------------------------------------------------------------------------------------
+
+
+def test_output_that_is_an_existing_file_without_suffix(tmp_path: Path) -> None:
+    (tmp_path / "notes").write_text("mine")
+    refused(cli("render", str(EXAMPLES / "wave.json"), "-o", "notes", cwd=tmp_path), "notes",
+            "not a folder")  # fmt: skip
+    assert (tmp_path / "notes").read_text() == "mine"
+
+
+def test_output_to_dev_null_and_under_a_file(tmp_path: Path) -> None:
+    refused(
+        cli("render", str(EXAMPLES / "wave.json"), "-o", "/dev/null", cwd=tmp_path), "/dev/null"
+    )
+    (tmp_path / "afile").write_text("x")
+    refused(cli("render", str(EXAMPLES / "wave.json"), "-o", "afile/sub/", cwd=tmp_path), "afile")
+    only(tmp_path, "afile")
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_read_only_folder(tmp_path: Path) -> None:
+    ro = tmp_path / "ro"
+    ro.mkdir(mode=0o555)
+    refused(cli("render", str(EXAMPLES / "wave.json"), "-o", "ro/x.mp4", cwd=tmp_path), "ro")
+
+
+@pytest.fixture
+def full_disk(tmp_path: Path):  # type: ignore[no-untyped-def]
+    """A folder on a 64 kB file system (mounting needs root; skipped elsewhere)."""
+    mnt = tmp_path / "full"
+    mnt.mkdir()
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(mnt)],
+                          capture_output=True)  # fmt: skip
+    if done.returncode != 0:
+        pytest.skip("cannot mount a small file system here")
+    yield mnt
+    subprocess.run(["umount", str(mnt)], check=False)
+
+
+@pytest.mark.parametrize(
+    "out", ["x.mp4", "x.webm", "x.gif", "x.png", "x.svg", "x.hpgl", "seq/", "sheet.png"]
+)
+def test_a_full_disk_is_one_line_and_leaves_nothing(full_disk: Path, out: str) -> None:
+    extra = ["--sheet", "contact"] if out == "sheet.png" else []
+    extra += ["--frames", "3"] if out in ("x.png", "x.svg") else []
+    result = cli("render", str(EXAMPLES / "walk.json"), "-o", str(full_disk / out), "-q", "--size",
+                 "1280x720", *extra, cwd=full_disk.parent)  # fmt: skip
+    refused(result, "No space left on device")
+    leftovers = [p for p in full_disk.rglob("*") if p.is_file() and p.suffix != ".json"]
+    assert leftovers == [], leftovers
+
+
+def test_reading_a_device_or_a_huge_file(tmp_path: Path) -> None:
+    refused(cli("render", "/dev/zero", "-o", "x.mp4", cwd=tmp_path, timeout=20), "/dev/zero",
+            "not a regular file")  # fmt: skip
+    big = tmp_path / "big.json"
+    with big.open("wb") as f:
+        f.truncate(200_000_000)  # sparse: takes no room
+    refused(cli("render", str(big), "-o", "x.mp4", cwd=tmp_path, timeout=20), "big.json", "200 MB")
+    only(tmp_path, "big.json")
+
+
+def test_json_nested_a_thousand_deep(tmp_path: Path) -> None:
+    path = write_scene(tmp_path, "[" * 1000 + "]" * 1000)
+    refused(cli("render", str(path), "-o", "x.mp4", cwd=tmp_path), "s.json")
+    path = write_scene(tmp_path, '{"version": 2, "layers": ' + "[" * 1000 + "]" * 1000 + "}")
+    refused(cli("render", str(path), "-o", "x.mp4", cwd=tmp_path), "s.json")
+
+
+def test_the_output_is_never_the_input(tmp_path: Path) -> None:
+    scene = tmp_path / "scene.json"
+    scene.write_text(wave_text())
+    refused(cli("frames", "scene.json", "-o", "scene.json", cwd=tmp_path), "scene.json")
+    svg = tmp_path / "scene.svg"
+    svg.write_text(wave_text())
+    refused(
+        cli("render", "scene.svg", "-o", "scene.svg", "--frames", "1", cwd=tmp_path), "scene.svg"
+    )
+    assert scene.read_text() == svg.read_text() == wave_text()
+
+
+def test_a_stroke_style_key_that_only_looks_like_a_number(tmp_path: Path) -> None:
+    doc = json.loads(wave_text())
+    doc["drawings"]["down"]["stroke_styles"]["²"] = "skin"
+    path = write_scene(tmp_path, doc)
+    refused(cli("render", str(path), "-o", "x.mp4", cwd=tmp_path), "s.json", "stroke_styles")
+
+
+def test_drawing_errors_name_the_file_and_the_point(tmp_path: Path) -> None:
+    d = tmp_path / "d.json"
+    d.write_text(json.dumps({"points": [[0, 0, "start"], [5, 5, "smooth"], [9, 9, "start"]]}))
+    refused(cli("smooth", str(d), cwd=tmp_path), "d.json", "point 2")
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    a.write_text(json.dumps({"points": [[0, 0, "start"], [9, 9, "end"]]}))
+    b.write_text(json.dumps({"points": [[0, 0, "start"], [9, 9, "end"], [1, 1, "start"],
+                                        [2, 2, "end"]]}))  # fmt: skip
+    refused(cli("align", str(a), str(b), "-o", "a2.json", "b2.json", cwd=tmp_path), "a.json",
+            "b.json")  # fmt: skip
