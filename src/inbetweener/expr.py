@@ -12,6 +12,7 @@ from __future__ import annotations
 import ast
 import math
 import operator
+import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -104,9 +105,12 @@ def compile_expr(
     if len(text) > _MAX_LENGTH:
         raise ExprError(f"{where}: the expression is longer than {_MAX_LENGTH} characters")
     try:
-        tree = ast.parse(text, mode="eval")
-    except SyntaxError as exc:
-        raise ExprError(f"{where}: {text!r} is not a valid expression ({exc.msg})") from None
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # Python's own hints about odd literals
+            tree = ast.parse(text, mode="eval")
+    except (SyntaxError, ValueError) as exc:
+        reason = getattr(exc, "msg", str(exc))
+        raise ExprError(f"{where}: {text!r} is not a valid expression ({reason})") from None
     allowed = frozenset(names) | frozenset(CONSTANTS)
     used: set[str] = set()
 
