@@ -49,8 +49,11 @@ def _die_with_parent() -> None:
 
 
 def _init_worker(source: SceneSource, options: RasterOptions, fps: float | None) -> None:
+    # A forked worker inherits the parent's handlers: SIGTERM must end it at once, and Ctrl-C
+    # is the parent's to handle (it stops the workers).
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _die_with_parent()
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops us
     scene = (
         scene_from_json(source, source="<scene>")
         if isinstance(source, dict)
@@ -69,6 +72,16 @@ def _chunk_files(indices: Sequence[int], write: FrameWriter) -> int:
     for j in indices:
         write(r, j)
     return len(indices)
+
+
+def stop(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool now (Ctrl-C, SIGTERM, an error): nothing more is started, and the
+    workers drawing frames are ended instead of being waited for."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
 
 
 def scene_source(scene: Scene, scene_path: Path | None) -> SceneSource:
@@ -115,9 +128,9 @@ def pixel_stream(
                 while pending and len(window) < 2 * workers:
                     window.append(pool.submit(_chunk_pixels, pending.popleft()))
                 yield from window.popleft().result()
-        finally:
-            for fut in window:
-                fut.cancel()
+        except BaseException:
+            stop(pool)
+            raise
 
 
 def write_files(
@@ -153,9 +166,9 @@ def write_files(
             try:
                 for fut in futures:
                     advance(fut.result())
-            finally:
-                for fut in futures:
-                    fut.cancel()
+            except BaseException:
+                stop(pool)
+                raise
         return
     r = FrameRenderer(scene, options, fps=fps)
     for j in indices:

@@ -1,0 +1,127 @@
+"""Killed and interrupted renders: no orphans, no stale temporaries, no mixed frames (issue 13)."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+
+
+def start(*args: str, cwd: Path) -> subprocess.Popen[bytes]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", *args], cwd=cwd,
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+    )  # fmt: skip
+
+
+def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "inbetweener", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=300)  # fmt: skip
+
+
+def wait_for(condition, timeout: float = 60.0) -> None:  # type: ignore[no-untyped-def]
+    end = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > end:
+            raise AssertionError("timed out waiting")
+        time.sleep(0.05)
+
+
+def workers_of(marker: str) -> list[psutil.Process]:
+    """Processes whose command line names ``marker`` (forked workers share the parent's)."""
+    found = []
+    for p in psutil.process_iter(["cmdline", "pid"]):
+        try:
+            if marker in " ".join(p.info["cmdline"] or []) and p.pid != os.getpid():
+                found.append(p)
+        except psutil.Error:
+            continue
+    return found
+
+
+@pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGTERM])
+def test_workers_die_with_their_parent(tmp_path: Path, how: signal.Signals) -> None:
+    out = tmp_path / f"seq-{how.name}"
+    proc = start("render", str(EXAMPLES / "walk.json"), "-o", str(out), "--workers", "2",
+                 "--size", "1920x1080", "-q", cwd=tmp_path)  # fmt: skip
+    wait_for(lambda: len(list(out.glob("frame_*.png"))) >= 2)
+    marker = str(out)
+    assert len(workers_of(marker)) >= 3  # the parent and its two workers
+    proc.send_signal(how)
+    proc.wait(timeout=30)
+    wait_for(lambda: not workers_of(marker), timeout=15)
+    if how == signal.SIGTERM:  # stopped as by Ctrl-C: a clear word, no traceback
+        err = proc.stderr.read().decode() if proc.stderr else ""
+        assert "Traceback" not in err
+    # What was written is whole; a rerun finishes the sequence and leaves no temporaries.
+    done = run("render", str(EXAMPLES / "walk.json"), "-o", str(out), "--size", "1920x1080", "-q",
+               "--workers", "2")  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert len(list(out.glob("frame_*.png"))) == 49
+    assert not [p for p in out.iterdir() if ".part" in p.name]
+
+
+def test_a_killed_film_leaves_a_temporary_that_the_rerun_removes(tmp_path: Path) -> None:
+    proc = start("render", str(EXAMPLES / "walk.json"), "-o", "walk.mp4", "--size", "1920x1080",
+                 "-q", cwd=tmp_path)  # fmt: skip
+    wait_for(lambda: any(".part" in p.name for p in tmp_path.iterdir()))
+    time.sleep(0.5)
+    proc.kill()
+    proc.wait(timeout=30)
+    assert not (tmp_path / "walk.mp4").exists()
+    assert [p for p in tmp_path.iterdir() if ".part" in p.name]
+    done = run("render", str(EXAMPLES / "walk.json"), "-o", "walk.mp4", "--size", "320x180", "-q",
+               cwd=tmp_path)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["walk.mp4"]
+
+
+def test_temporaries_of_live_processes_are_left_alone(tmp_path: Path) -> None:
+    from inbetweener.formats.atomic import _HOST, remove_stale_parts
+
+    live = tmp_path / f".x.mp4.{_HOST}-{os.getpid()}-abc.part.mp4"
+    dead_pid = 2**22 + 12345
+    dead = tmp_path / f".x.mp4.{_HOST}-{dead_pid}-abc.part.mp4"
+    other_host = tmp_path / f".x.mp4.elsewhere-{dead_pid}-abc.part.mp4"
+    for p in (live, dead, other_host):
+        p.write_bytes(b"x")
+    assert remove_stale_parts(tmp_path) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([live.name, other_host.name])
+
+
+def render_seq(scene: Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+    return run("render", str(scene), "-o", str(out), "--frames", "1-6", "--size", "320x240", "-q",
+               *extra)  # fmt: skip
+
+
+def test_resume_redoes_broken_frames_and_refuses_another_render(tmp_path: Path) -> None:
+    scene = tmp_path / "wave.json"
+    scene.write_text((EXAMPLES / "wave.json").read_text())
+    out = tmp_path / "seq"
+    assert render_seq(scene, out).returncode == 0
+    third = out / "frame_00003.png"
+    whole = third.read_bytes()
+    third.write_bytes(whole[: len(whole) // 2])  # a frame cut short
+    assert render_seq(scene, out).returncode == 0
+    assert third.read_bytes() == whole
+    # Another size: refused, naming what differs; nothing is overwritten.
+    before = {p.name: p.read_bytes() for p in out.glob("*.png")}
+    bigger = render_seq(scene, out, "--size", "640x480")
+    assert bigger.returncode == 2 and "size was [320, 240], now [640, 480]" in bigger.stderr
+    # A changed scene: refused too.
+    doc = json.loads(scene.read_text())
+    doc["canvas"]["background"] = "#000000"
+    scene.write_text(json.dumps(doc))
+    changed = render_seq(scene, out)
+    assert changed.returncode == 2 and "the scene has changed" in changed.stderr
+    assert "Traceback" not in changed.stderr
+    assert {p.name: p.read_bytes() for p in out.glob("*.png")} == before
