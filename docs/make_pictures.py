@@ -75,7 +75,11 @@ def main() -> None:
     cli("render", "examples/glide.json", "-o", str(OUT / "glide.gif"), "--size", "320x240")
     cli("render", "examples/wave.json", "-o", str(OUT / "wave-contact.png"), "--sheet", "contact")
     cli("render", "examples/wave.json", "-o", str(OUT / "wave-onion.png"), "--sheet", "onion")
-    cli("render", "examples/figure10.json", "-o", str(OUT / "figure10.png"), "--frames", "1")
+    cli("render", "examples/figure10.json", "-o", str(OUT / "figure10.png"), "--sheet", "contact")
+    cli("render", "examples/generators.json", "-o", str(OUT / "generators.png"), "--frames", "1")
+    cli("render", "examples/figure3.json", "-o", str(OUT / "figure3.gif"), "--size", "460x310")
+    cli("render", "examples/figure3.json", "-o", str(OUT / "figure3.png"), "--frames", "13")
+    cli("render", "examples/spirals.json", "-o", str(OUT / "spirals.png"), "--frames", "25")
     cli("render", "examples/obaq.json", "-o", str(OUT / "obaq.gif"), "--size", "320x240")
     cli(
         "render", "examples/rabbit_car.json", "-o", str(OUT / "rabbit_car.gif"), "--size", "320x240"

@@ -311,7 +311,135 @@ def glide_scene() -> dict[str, Any]:
 
 
 def figure10_scene() -> dict[str, Any]:
-    """The paper's Figure 10: the same read points through each curve generator."""
+    """The paper's Figure 10 as the paper has it: one analog segment from P1 to P2 changing
+    its shape inside its tangent triangle as the tangents T1 and T2 change. The segment is
+    the circuit's response (the ``response`` curve of the analog computer); the tangent
+    angles at P1 and P2 are two pots, turned from frame to frame."""
+    # Q is where the tangent at P1 = (-1, 0), leaving at ``leave`` degrees above the chord,
+    # meets the tangent at P2 = (1, 0), arriving at ``arrive`` degrees.
+    u = "2 * sin(radians(arrive)) / sin(radians(leave + arrive))"
+    qx, qy = f"-1 + {u} * cos(radians(leave))", f"{u} * sin(radians(leave))"
+    dot = {"kind": "circle", "params": {"r": 0.035}, "style": "point"}
+    figure = {
+        "name": "figure10",
+        "pots": {"leave": {"range": [5, 85], "default": 45}, "arrive": {"range": [5, 85], "default": 45}},
+        "styles": {
+            "curve": {"width": 3.5, "color": "#c0392b"},
+            "tangent": {"width": 1.5, "color": "#5d6d7e"},
+            "chord": {"width": 1, "color": "#aab7b8"},
+            "point": {"width": 1.5, "color": "#1b2631", "fill": "#1b2631"},
+            "q": {"width": 1.5, "color": "#1b2631", "fill": "#ffffff"},
+        },
+        "curves": [
+            {"name": "chord", "kind": "line", "params": {"x0": -1, "y0": 0, "x1": 1, "y1": 0}, "style": "chord"},
+            {"name": "T1", "kind": "line", "params": {"x0": -1, "y0": 0, "x1": qx, "y1": qy}, "style": "tangent"},
+            {"name": "T2", "kind": "line", "params": {"x0": qx, "y0": qy, "x1": 1, "y1": 0}, "style": "tangent"},
+            {"name": "segment", "kind": "response", "samples": 400, "style": "curve",
+             "params": {"x1": -1, "y1": 0, "qx": qx, "qy": qy, "x2": 1, "y2": 0}},
+            {**dot, "name": "P1", "transforms": [["move", -1, 0]]},
+            {**dot, "name": "P2", "transforms": [["move", 1, 0]]},
+            {**dot, "name": "Q", "style": "q", "transforms": [["move", qx, qy]]},
+        ],
+    }  # fmt: skip
+    leave = [20, 35, 50, 65, 30, 52]
+    arrive = [70, 55, 40, 25, 30, 52]
+    return {
+        "format": "inbetweener/scene",
+        "version": 2,
+        "canvas": {"width": 640, "height": 400, "fps": 2, "background": "#ffffff"},
+        "figures": {"figure10": figure},
+        "layers": [{"name": "segment", "shots": [{
+            "kind": "analog", "figure": "figure10", "frames": len(leave),
+            "place": {"x": 320, "y": 340, "scale": 230},
+            "tracks": {"leave": {"keys": [[k, v] for k, v in enumerate(leave)]},
+                       "arrive": {"keys": [[k, v] for k, v in enumerate(arrive)]}},
+        }]}],
+    }  # fmt: skip
+
+
+def figure3_scene() -> dict[str, Any]:
+    """The paper's Figure 3: how the coordinate transformations of Figure 2 change a grid,
+    (a) movement, (b) rotation, (c) expansion and contraction, and the distortions of the
+    axes (d) bending and (e) tapering; a pot ``k`` turns each from nothing to full."""
+    lines = []
+    for v in (-1.0, -2 / 3, -1 / 3, 0.0, 1 / 3, 2 / 3, 1.0):
+        v = round(v, 4)
+        lines.append(
+            {"kind": "line", "samples": 60, "params": {"x0": -1, "y0": v, "x1": 1, "y1": v}}
+        )
+        lines.append(
+            {"kind": "line", "samples": 60, "params": {"x0": v, "y0": -1, "x1": v, "y1": 1}}
+        )
+    steps = {
+        "original": [],
+        "movement": [["move", "0.35*k", "0.25*k"]],
+        "rotation": [["rotate", "30*k"]],
+        "expansion": [["scale", "1 + 0.35*k", "1 - 0.35*k"]],
+        "bending": [["bend_x", "0.45*k"]],
+        "tapering": [["taper_x", "0.45*k"]],
+    }
+    figures = {}
+    for name, transforms in steps.items():
+        figures[f"grid_{name}"] = {
+            "name": f"grid_{name}",
+            "pots": {"k": {"range": [0, 1], "default": 0}},
+            "styles": {"grid": {"width": 2, "color": "#1d3557"}},
+            "curves": [{**c, "name": f"line {i}", "style": "grid", "transforms": transforms}
+                       for i, c in enumerate(lines)],
+        }  # fmt: skip
+    layers = []
+    for i, name in enumerate(steps):
+        x, y = 160 + 300 * (i % 3), 160 + 300 * (i // 3)
+        layers.append({"name": name, "shots": [{
+            "kind": "analog", "figure": f"grid_{name}", "frames": 25,
+            "place": {"x": x, "y": y, "scale": 95},
+            "tracks": {"k": {"keys": [[0, 0], [12, 1], [24, 1]],
+                             "timing": {"ease": "in_out", "family": "sine"}}},
+        }]})  # fmt: skip
+    return {
+        "format": "inbetweener/scene",
+        "version": 2,
+        "canvas": {"width": 920, "height": 620, "fps": 12, "background": "#ffffff"},
+        "figures": figures,
+        "layers": layers,
+    }
+
+
+def spirals_scene() -> dict[str, Any]:
+    """The damped oscillator on its phase plane is a logarithmic spiral (SPEC section 5): with
+    a small decrement and many turns it blacks out a disk (Oba-Q's eyeballs); stopped early,
+    it draws a thick ring. The pot ``run`` is how long the oscillator has run."""
+
+    def figure(name: str, turns: float) -> dict[str, Any]:
+        return {
+            "name": name,
+            "pots": {"run": {"range": [0, 1], "default": 1}},
+            "styles": {"beam": {"width": 2.2, "color": "#111111"}},
+            "curves": [{"name": "spiral", "kind": "spiral", "samples": 40000, "style": "beam",
+                        "params": {"r": 1, "zeta": 0.0025, "turns": f"0.001 + {turns} * run"}}],
+        }  # fmt: skip
+
+    shot = {"kind": "analog", "frames": 25, "tracks": {"run": {"keys": [[0, 0], [20, 1]]}}}
+    return {
+        "format": "inbetweener/scene",
+        "version": 2,
+        "canvas": {"width": 640, "height": 320, "fps": 12, "background": "#ffffff"},
+        "figures": {"disk": figure("disk", 260.0), "ring": figure("ring", 50.0)},
+        "layers": [
+            {
+                "name": "disk",
+                "shots": [{**shot, "figure": "disk", "place": {"x": 170, "y": 160, "scale": 120}}],
+            },
+            {
+                "name": "ring",
+                "shots": [{**shot, "figure": "ring", "place": {"x": 470, "y": 160, "scale": 120}}],
+            },
+        ],  # fmt: skip
+    }
+
+
+def generators_scene() -> dict[str, Any]:
+    """The same read points through each curve generator, side by side (beyond the paper)."""
     base = [(0, 60), (40, 0), (90, 40), (120, 100), (170, 60)]
     kinds = "ssc"
     rows: list[Row] = []
@@ -548,6 +676,9 @@ def main() -> None:
         ("wave", wave_scene()),
         ("glide", glide_scene()),
         ("figure10", figure10_scene()),
+        ("generators", generators_scene()),
+        ("figure3", figure3_scene()),
+        ("spirals", spirals_scene()),
         ("walk", walk_scene()),
     ):
         path = HERE / f"{name}.json"

@@ -279,3 +279,20 @@ def test_live_draw_is_fast_enough_for_a_slider() -> None:
     b = obaq.draw({"wave": 1.0}).drawing.points
     assert not np.allclose(a, b)
     assert all(isinstance(s, Style) for s in obaq.draw().styles)
+
+
+def test_the_response_curve_is_the_papers_generator_and_its_circuit() -> None:
+    """The analog computer's ``response`` curve draws the paper's Figure 9 response: the
+    closed form of core.curves, which the circuit simulation reproduces."""
+    from inbetweener import analog_curve, simulate_analog_circuit
+
+    fn, defaults, _ = primitives.PRIMITIVES["response"]
+    params = {"x1": -1.0, "y1": 0.2, "qx": 0.3, "qy": 1.4, "x2": 1.2, "y2": -0.1, "t1": 15.0}
+    u = np.linspace(0.0, 1.0, 31)
+    z = fn({k: np.array([v]) for k, v in params.items()}, u)[0]
+    t = 15.0 * u
+    closed = analog_curve((-1.0, 0.2), (0.3, 1.4), (1.2, -0.1), t)
+    np.testing.assert_allclose(np.c_[z.real, z.imag], closed, atol=1e-12)
+    circuit = simulate_analog_circuit((-1.0, 0.2), (0.3, 1.4), (1.2, -0.1), t)
+    np.testing.assert_allclose(np.c_[z.real, z.imag], circuit, atol=1e-6)
+    assert set(defaults) == set(params)

@@ -27,7 +27,10 @@ SCENES = sorted(EXAMPLES.glob("*.json"))
 GOLDEN_FRAMES = {
     "wave.json": (0, 10, 22),
     "glide.json": (20,),
-    "figure10.json": (0,),
+    "figure10.json": (0, 3),
+    "generators.json": (0,),
+    "figure3.json": (0, 6, 12),
+    "spirals.json": (8, 24),
     "obaq.json": (0, 11, 24),
     "rabbit_car.json": (20,),
     "head_turn.json": (0, 18, 44),
@@ -66,7 +69,10 @@ def test_examples_load_and_validate_against_the_schema(path: Path) -> None:
 
 
 def test_shipped_schema_is_the_generated_one() -> None:
-    assert json.loads(SCHEMA.read_text()) == json.loads(json.dumps(scene_json_schema()))
+    shipped = json.loads(SCHEMA.read_text())
+    assert shipped == json.loads(json.dumps(scene_json_schema())), (
+        "the shipped schema is stale: run python -m inbetweener.scene.model"
+    )
 
 
 def test_bundled_demo_scene_is_the_example() -> None:

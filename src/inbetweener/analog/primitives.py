@@ -8,6 +8,7 @@ u in [0, 1] to complex points z = x + iy, shape (frames, samples). The circuits 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -70,14 +71,41 @@ def line(p: Params, u: Arr) -> ComplexArr:
     return np.asarray(z0 + (z1 - z0) * u, dtype=np.complex128)
 
 
-Primitive = tuple[Callable[[Params, Arr], ComplexArr], dict[str, float], bool]
+def response(p: Params, u: Arr) -> ComplexArr:
+    """The paper's curve generator as a figure (SPEC section 3, Figure 9): the analog
+    circuit's response from P1 = (x1, y1) towards P2 = (x2, y2) on the tangent intersection
+    Q = (qx, qy), B(t) = a(t)·P1 + b(t)·Q + c(t)·P2, for t from 0 to ``t1`` (the response
+    is within 2·10⁻⁴ of the triangle's size from P2 at the default t1 = 15)."""
+    t = _col(p["t1"]) * u
+    e = np.exp(-t)
+    a = (1.0 + t) * e
+    b = t * t * (0.5 + t / 6.0) * e
+    c = 1.0 - a - b
+    z1 = _col(p["x1"]) + 1j * _col(p["y1"])
+    zq = _col(p["qx"]) + 1j * _col(p["qy"])
+    z2 = _col(p["x2"]) + 1j * _col(p["y2"])
+    return np.asarray(a * z1 + b * zq + c * z2, dtype=np.complex128)
 
-# name -> (function, parameters with defaults, closed when the sweep is a full turn)
+
+class Primitive(NamedTuple):
+    """A curve of the analog computer: how it is evaluated, its parameters with their
+    defaults, and whether a full sweep closes it."""
+
+    fn: Callable[[Params, Arr], ComplexArr]
+    defaults: dict[str, float]
+    closable: bool
+
+
 PRIMITIVES: dict[str, Primitive] = {
-    "circle": (circle, {"r": 1.0, "a0": 0.0, "sweep": 360.0}, True),
-    "ellipse": (ellipse, {"rx": 1.0, "ry": 0.5, "a0": 0.0, "sweep": 360.0}, True),
-    "spiral": (spiral, {"r": 1.0, "zeta": 0.02, "turns": 12.0}, False),
-    "parabola": (parabola, {"a": 1.0, "x0": -1.0, "x1": 1.0}, False),
-    "hyperbola": (hyperbola, {"a": 1.0, "b": 1.0, "s0": -1.0, "s1": 1.0}, False),
-    "line": (line, {"x0": 0.0, "y0": 0.0, "x1": 1.0, "y1": 0.0}, False),
+    "circle": Primitive(circle, {"r": 1.0, "a0": 0.0, "sweep": 360.0}, True),
+    "ellipse": Primitive(ellipse, {"rx": 1.0, "ry": 0.5, "a0": 0.0, "sweep": 360.0}, True),
+    "spiral": Primitive(spiral, {"r": 1.0, "zeta": 0.02, "turns": 12.0}, False),
+    "parabola": Primitive(parabola, {"a": 1.0, "x0": -1.0, "x1": 1.0}, False),
+    "hyperbola": Primitive(hyperbola, {"a": 1.0, "b": 1.0, "s0": -1.0, "s1": 1.0}, False),
+    "line": Primitive(line, {"x0": 0.0, "y0": 0.0, "x1": 1.0, "y1": 0.0}, False),
+    "response": Primitive(
+        response,
+        {"x1": -1.0, "y1": 0.0, "qx": 0.0, "qy": 1.0, "x2": 1.0, "y2": 0.0, "t1": 15.0},
+        False,
+    ),
 }

@@ -155,8 +155,31 @@ class LineCurve(_Curve):
     params: LineParams = LineParams()
 
 
+class ResponseParams(Strict_):
+    x1: Constant = -1.0
+    y1: Constant = 0.0
+    qx: Constant = 0.0
+    qy: Constant = 1.0
+    x2: Constant = 1.0
+    y2: Constant = 0.0
+    t1: Constant = 15.0
+
+
+class ResponseCurve(_Curve):
+    """The paper's curve generator itself: one analog segment P1 -> P2 on Q (Figure 10)."""
+
+    kind: Literal["response"]
+    params: ResponseParams = ResponseParams()
+
+
 Curve = Annotated[
-    CircleCurve | EllipseCurve | SpiralCurve | ParabolaCurve | HyperbolaCurve | LineCurve,
+    CircleCurve
+    | EllipseCurve
+    | SpiralCurve
+    | ParabolaCurve
+    | HyperbolaCurve
+    | LineCurve
+    | ResponseCurve,
     Field(discriminator="kind"),
 ]
 

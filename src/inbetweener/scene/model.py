@@ -285,3 +285,12 @@ def scene_json_schema() -> dict[str, Any]:
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "inbetweener scene, version 2"
     return schema
+
+
+if __name__ == "__main__":  # python -m inbetweener.scene.model: rewrite the shipped schema
+    import json
+    from pathlib import Path
+
+    target = Path(__file__).parent.parent / "data" / "scene.schema.json"
+    target.write_text(json.dumps(scene_json_schema(), indent=1) + "\n", encoding="utf-8")
+    print(f"wrote {target}")
