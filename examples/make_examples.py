@@ -76,8 +76,16 @@ def character(x0: float, pose: tuple[float, float]) -> tuple[list[Row], dict[str
     add("eye_l", ring(x0 - 18, 188, 6, 9, 8), "pupil")
     add("eye_r", ring(x0 + 18, 188, 6, 9, 8), "pupil")
     add("mouth", stroke([(x0 - 20, 214), (x0 - 8, 225), (x0 + 8, 225), (x0 + 20, 214)]))
-    body = [(x0, 246), (x0 + 24, 258), (x0 + 36, 296), (x0 + 30, 332), (x0, 342),
-            (x0 - 30, 332), (x0 - 36, 296), (x0 - 24, 258)]  # fmt: skip
+    body = [
+        (x0, 246),
+        (x0 + 24, 258),
+        (x0 + 36, 296),
+        (x0 + 30, 332),
+        (x0, 342),
+        (x0 - 30, 332),
+        (x0 - 36, 296),
+        (x0 - 24, 258),
+    ]
     add(
         "body",
         [
@@ -150,9 +158,13 @@ def wave_scene() -> dict[str, Any]:
         t0, t1 = math.atan2(w0[1], w0[0]), math.atan2(w1[1], w1[0])
         if t1 - t0 > math.pi:
             t1 -= 2 * math.pi
-        arc = [(sx + (r0 + (r1 - r0) * k / 4) * math.cos(t0 + (t1 - t0) * k / 4),
-                sy + (r0 + (r1 - r0) * k / 4) * math.sin(t0 + (t1 - t0) * k / 4))
-               for k in range(5)]  # fmt: skip
+        arc = [
+            (
+                sx + (r0 + (r1 - r0) * k / 4) * math.cos(t0 + (t1 - t0) * k / 4),
+                sy + (r0 + (r1 - r0) * k / 4) * math.sin(t0 + (t1 - t0) * k / 4),
+            )
+            for k in range(5)
+        ]
         paths[f"wrist_{t}"] = {"points": stroke(arc)}
         paths[f"shoulder_{t}"] = {"points": stroke([(sx, sy), (sx, sy)])}
     return {
@@ -322,7 +334,10 @@ def figure10_scene() -> dict[str, Any]:
     dot = {"kind": "circle", "params": {"r": 0.035}, "style": "point"}
     figure = {
         "name": "figure10",
-        "pots": {"leave": {"range": [5, 85], "default": 45}, "arrive": {"range": [5, 85], "default": 45}},
+        "pots": {
+            "leave": {"range": [5, 85], "default": 45},
+            "arrive": {"range": [5, 85], "default": 45},
+        },
         "styles": {
             "curve": {"width": 3.5, "color": "#c0392b"},
             "tangent": {"width": 1.5, "color": "#5d6d7e"},
@@ -331,16 +346,36 @@ def figure10_scene() -> dict[str, Any]:
             "q": {"width": 1.5, "color": "#1b2631", "fill": "#ffffff"},
         },
         "curves": [
-            {"name": "chord", "kind": "line", "params": {"x0": -1, "y0": 0, "x1": 1, "y1": 0}, "style": "chord"},
-            {"name": "T1", "kind": "line", "params": {"x0": -1, "y0": 0, "x1": qx, "y1": qy}, "style": "tangent"},
-            {"name": "T2", "kind": "line", "params": {"x0": qx, "y0": qy, "x1": 1, "y1": 0}, "style": "tangent"},
-            {"name": "segment", "kind": "response", "samples": 400, "style": "curve",
-             "params": {"x1": -1, "y1": 0, "qx": qx, "qy": qy, "x2": 1, "y2": 0}},
+            {
+                "name": "chord",
+                "kind": "line",
+                "params": {"x0": -1, "y0": 0, "x1": 1, "y1": 0},
+                "style": "chord",
+            },
+            {
+                "name": "T1",
+                "kind": "line",
+                "params": {"x0": -1, "y0": 0, "x1": qx, "y1": qy},
+                "style": "tangent",
+            },
+            {
+                "name": "T2",
+                "kind": "line",
+                "params": {"x0": qx, "y0": qy, "x1": 1, "y1": 0},
+                "style": "tangent",
+            },
+            {
+                "name": "segment",
+                "kind": "response",
+                "samples": 400,
+                "style": "curve",
+                "params": {"x1": -1, "y1": 0, "qx": qx, "qy": qy, "x2": 1, "y2": 0},
+            },
             {**dot, "name": "P1", "transforms": [["move", -1, 0]]},
             {**dot, "name": "P2", "transforms": [["move", 1, 0]]},
             {**dot, "name": "Q", "style": "q", "transforms": [["move", qx, qy]]},
         ],
-    }  # fmt: skip
+    }
     leave = [20, 35, 50, 65, 30, 52]
     arrive = [70, 55, 40, 25, 30, 52]
     return {
@@ -348,13 +383,24 @@ def figure10_scene() -> dict[str, Any]:
         "version": 2,
         "canvas": {"width": 640, "height": 400, "fps": 2, "background": "#ffffff"},
         "figures": {"figure10": figure},
-        "layers": [{"name": "segment", "shots": [{
-            "kind": "analog", "figure": "figure10", "frames": len(leave),
-            "place": {"x": 320, "y": 340, "scale": 230},
-            "tracks": {"leave": {"keys": [[k, v] for k, v in enumerate(leave)]},
-                       "arrive": {"keys": [[k, v] for k, v in enumerate(arrive)]}},
-        }]}],
-    }  # fmt: skip
+        "layers": [
+            {
+                "name": "segment",
+                "shots": [
+                    {
+                        "kind": "analog",
+                        "figure": "figure10",
+                        "frames": len(leave),
+                        "place": {"x": 320, "y": 340, "scale": 230},
+                        "tracks": {
+                            "leave": {"keys": [[k, v] for k, v in enumerate(leave)]},
+                            "arrive": {"keys": [[k, v] for k, v in enumerate(arrive)]},
+                        },
+                    }
+                ],
+            }
+        ],
+    }
 
 
 def figure3_scene() -> dict[str, Any]:
@@ -384,18 +430,33 @@ def figure3_scene() -> dict[str, Any]:
             "name": f"grid_{name}",
             "pots": {"k": {"range": [0, 1], "default": 0}},
             "styles": {"grid": {"width": 2, "color": "#1d3557"}},
-            "curves": [{**c, "name": f"line {i}", "style": "grid", "transforms": transforms}
-                       for i, c in enumerate(lines)],
-        }  # fmt: skip
+            "curves": [
+                {**c, "name": f"line {i}", "style": "grid", "transforms": transforms}
+                for i, c in enumerate(lines)
+            ],
+        }
     layers = []
     for i, name in enumerate(steps):
         x, y = 160 + 300 * (i % 3), 160 + 300 * (i // 3)
-        layers.append({"name": name, "shots": [{
-            "kind": "analog", "figure": f"grid_{name}", "frames": 25,
-            "place": {"x": x, "y": y, "scale": 95},
-            "tracks": {"k": {"keys": [[0, 0], [12, 1], [24, 1]],
-                             "timing": {"ease": "in_out", "family": "sine"}}},
-        }]})  # fmt: skip
+        layers.append(
+            {
+                "name": name,
+                "shots": [
+                    {
+                        "kind": "analog",
+                        "figure": f"grid_{name}",
+                        "frames": 25,
+                        "place": {"x": x, "y": y, "scale": 95},
+                        "tracks": {
+                            "k": {
+                                "keys": [[0, 0], [12, 1], [24, 1]],
+                                "timing": {"ease": "in_out", "family": "sine"},
+                            }
+                        },
+                    }
+                ],
+            }
+        )
     return {
         "format": "inbetweener/scene",
         "version": 2,
@@ -415,9 +476,16 @@ def spirals_scene() -> dict[str, Any]:
             "name": name,
             "pots": {"run": {"range": [0, 1], "default": 1}},
             "styles": {"beam": {"width": 2.2, "color": "#111111"}},
-            "curves": [{"name": "spiral", "kind": "spiral", "samples": 40000, "style": "beam",
-                        "params": {"r": 1, "zeta": 0.0025, "turns": f"0.001 + {turns} * run"}}],
-        }  # fmt: skip
+            "curves": [
+                {
+                    "name": "spiral",
+                    "kind": "spiral",
+                    "samples": 40000,
+                    "style": "beam",
+                    "params": {"r": 1, "zeta": 0.0025, "turns": f"0.001 + {turns} * run"},
+                }
+            ],
+        }
 
     shot = {"kind": "analog", "frames": 25, "tracks": {"run": {"keys": [[0, 0], [20, 1]]}}}
     return {
@@ -434,7 +502,7 @@ def spirals_scene() -> dict[str, Any]:
                 "name": "ring",
                 "shots": [{**shot, "figure": "ring", "place": {"x": 470, "y": 160, "scale": 120}}],
             },
-        ],  # fmt: skip
+        ],
     }
 
 
@@ -555,20 +623,44 @@ def walk_scene() -> dict[str, Any]:
     per = lambda name: [f"{name}_{t}" for t in range(keys - 1)]  # noqa: E731
     n = len(rows_of[0])
     parts = [
-        {"name": "body", "first": 0, "last": n - 1, "tip": top, "base": bottom,
-         "tip_path": per("top"), "base_path": per("bottom")},
-        {"name": "neck", "first": at["neck_bottom"], "last": at["neck_top"], "tip": at["neck_top"],
-         "base": at["neck_bottom"], "parent": "body"},
-    ]  # fmt: skip
+        {
+            "name": "body",
+            "first": 0,
+            "last": n - 1,
+            "tip": top,
+            "base": bottom,
+            "tip_path": per("top"),
+            "base_path": per("bottom"),
+        },
+        {
+            "name": "neck",
+            "first": at["neck_bottom"],
+            "last": at["neck_top"],
+            "tip": at["neck_top"],
+            "base": at["neck_bottom"],
+            "parent": "body",
+        },
+    ]
     for side in ("leg_l", "leg_r"):
-        parts.append({"name": side, "first": at[side], "last": at[side] + 3, "tip": at[side] + 3,
-                      "base": at[side], "tip_path": per(side), "parent": "body"})  # fmt: skip
+        parts.append(
+            {
+                "name": side,
+                "first": at[side],
+                "last": at[side] + 3,
+                "tip": at[side] + 3,
+                "base": at[side],
+                "tip_path": per(side),
+                "parent": "body",
+            }
+        )
     # The face, drawn frontally where the head sits on the first key's neck.
     face_src = json.loads((HERE / "head_turn.json").read_text())["drawings"]["face"]
     hx, hy = x0, HIP_Y - 96 - 30
     k = 30.0 / 160.0
-    face = [[round(hx + (x - 320) * k, 2), round(hy + (y - 250) * k, 2), kind]
-            for x, y, kind in face_src["points"]]  # fmt: skip
+    face = [
+        [round(hx + (x - 320) * k, 2), round(hy + (y - 250) * k, 2), kind]
+        for x, y, kind in face_src["points"]
+    ]
     background = (
         stroke([(0, 412), (800, 412)])
         + ring(690, 90, 34, 34, 12)
