@@ -67,6 +67,7 @@ def writer_options(writer: Any, **flags: Any) -> Any:
         SequenceOptions,
         SheetOptions,
     )
+    from ..render.lottie import LottieOptions
 
     raster = RasterOptions(size=flags["size"], tolerance_px=flags["tolerance"], crt=flags["crt"])
     setup = PlotterSetup(
@@ -83,6 +84,7 @@ def writer_options(writer: Any, **flags: Any) -> Any:
         PlotterOptions: lambda: PlotterOptions(setup, layers=flags["plotter_layers"]),
         SheetOptions: lambda: SheetOptions(size=flags["size"], tolerance_px=flags["tolerance"]),
         SequenceOptions: lambda: SequenceOptions(flags["sequence_format"], raster, setup),
+        LottieOptions: lambda: LottieOptions(size=flags["size"], tolerance_px=flags["tolerance"]),
     }
     return make[writer.options]()
 
@@ -94,7 +96,7 @@ def writer_options(writer: Any, **flags: Any) -> Any:
     "--output",
     type=click.Path(path_type=Path),
     required=True,
-    help="OUT: .mp4 .webm .gif .apng .webp .png .svg .hpgl .gcode, or a folder "
+    help="OUT: .mp4 .webm .gif .apng .webp .png .svg .hpgl .gcode .lottie, or a folder "
     "for a numbered sequence.",
 )
 @click.option("--size", type=SIZE, help="Output size in pixels (default: the scene's canvas).")
@@ -125,10 +127,10 @@ def writer_options(writer: Any, **flags: Any) -> Any:
 @click.option(
     "--format",
     "sequence_format",
-    type=click.Choice(["png", "svg", "hpgl", "gcode"]),
+    type=click.Choice(["png", "svg", "hpgl", "gcode", "lottie"]),
     default="png",
     show_default=True,
-    help="File type of a folder sequence.",
+    help="File type of a folder sequence; or lottie, to write a Lottie animation to OUT.json.",
 )
 @click.option("--paper", type=PAPER, default="a4", show_default=True, help="Plotter paper.")
 @click.option("--portrait", is_flag=True, help="Plotter paper upright.")
@@ -190,11 +192,16 @@ def render_command(
     **flags: Any,
 ) -> None:
     """Render SCENE to a film, images, a sheet or plotter files (picked from OUT's name)."""
+    from ..errors import OptionError
     from ..render import writer_for
     from ..scene import load_scene
 
     loaded = load_scene(scene)
     name = sheet or ("plotter-svg" if plotter_svg and output.suffix.lower() == ".svg" else None)
+    if flags["sequence_format"] == "lottie":
+        name = "lottie"
+    elif output.suffix.lower() == ".json":
+        raise OptionError(f"{output}: a .json output is a Lottie animation: add --format lottie")
     if output.suffix.lower() in (".gcode", ".nc") and flags["device"] == "hpgl":
         flags["device"] = "gcode-z"
     writer = writer_for(output, name)

@@ -20,6 +20,7 @@ from ..backends.plotter import PlotterSetup
 from ..errors import OptionError
 from ..formats.atomic import atomic_path, write_text_atomic
 from ..scene import Scene
+from .lottie import LottieOptions
 from .parallel import pixel_stream, scene_source
 from .pixels import FrameRenderer, RasterOptions
 
@@ -201,6 +202,12 @@ def _sheet(which: str) -> Callable[[WriteJob], None]:
     return write
 
 
+def _lottie(job: WriteJob) -> int:
+    from .lottie import write_lottie
+
+    return write_lottie(job)
+
+
 def _sequence(job: WriteJob) -> int:
     from .sequence import write_sequence
 
@@ -222,6 +229,7 @@ WRITERS: dict[str, Writer] = {
         Writer("plotter-svg", (), PlotterOptions, _plotter("svg"), description="plotter SVG, mm"),
         Writer("contact", (), SheetOptions, _sheet("contact"), description="contact sheet"),
         Writer("onion", (), SheetOptions, _sheet("onion"), description="onion-skin sheet"),
+        Writer("lottie", (".lottie",), LottieOptions, _lottie, description="Lottie animation"),
         Writer("sequence", (), SequenceOptions, _sequence, "folder", "one file per frame"),
     )
 }

@@ -1,0 +1,182 @@
+"""Lottie animations (JSON, and the zipped .lottie): every stroke a path keyframed per frame.
+
+Each stroke of each layer becomes a shape group whose path is keyframed at every frame with
+the same number of vertices (the smoothed polyline resampled along its length), with its
+stroke width and colour and, for closed strokes, its fill. Keyframes hold (``"h": 1``), so
+a player shows exactly our frames at the scene's rate. A stroke missing from some frames (a
+layer not yet started, a feature hidden behind a turning head) is keyframed transparent
+there. Layers are Lottie shape layers, in the same order (Lottie lists the top one first).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import zipfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..backends.pen import stroke_polylines
+from ..errors import OptionError
+from ..formats.atomic import atomic_path
+from ..frame import Frame
+from ..style import Style
+
+__all__ = ["LottieOptions", "lottie_document", "write_lottie"]
+
+FloatArray = NDArray[np.float64]
+LOTTIE_VERSION = "5.7.4"
+
+
+@dataclass(frozen=True)
+class LottieOptions:
+    """The output's size (default the scene's canvas) and the curve tolerance in pixels;
+    ``max_vertices`` bounds each stroke's path."""
+
+    size: tuple[int, int] | None = None
+    tolerance_px: float = 0.3
+    max_vertices: int = 400
+
+
+def _resample(line: FloatArray, count: int) -> FloatArray:
+    """``count`` points evenly along a polyline (its ends kept)."""
+    seg = np.hypot(*np.diff(line, axis=0).T)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    if arc[-1] == 0:
+        return np.repeat(line[:1], count, axis=0)
+    s = np.linspace(0.0, arc[-1], count)
+    return np.stack([np.interp(s, arc, line[:, 0]), np.interp(s, arc, line[:, 1])], axis=1)
+
+
+def _rgba(colour: tuple[float, float, float, float]) -> list[float]:
+    return [round(c, 4) for c in colour[:3]] + [1]
+
+
+def _hold(frames: Sequence[int], values: Sequence[Any], *, shape: bool = False) -> dict[str, Any]:
+    """A property keyframed at ``frames`` (holding each value), or static if it never moves.
+
+    A path's keyframe value is a list of one shape, its static value the shape itself."""
+    if all(v == values[0] for v in values):
+        return {"a": 0, "k": values[0] if not shape else values[0][0]}
+    keys = [
+        {"t": t, "s": v if isinstance(v, list) else [v], "h": 1}
+        for t, v in zip(frames, values, strict=True)
+    ]
+    return {"a": 1, "k": keys}
+
+
+def lottie_document(
+    frames: Sequence[Frame],
+    *,
+    canvas: tuple[float, float],
+    fps: float,
+    options: LottieOptions,
+    name: str = "inbetweener",
+) -> dict[str, Any]:
+    """The Lottie JSON of ``frames`` (consecutive, from frame 0 of the output)."""
+    width, height = options.size or (int(canvas[0]), int(canvas[1]))
+    scale = min(width / canvas[0], height / canvas[1])
+    dx, dy = (width - canvas[0] * scale) / 2, (height - canvas[1] * scale) / 2
+    tolerance = options.tolerance_px / scale
+    # slot (layer position, layer name, stroke) -> per frame: (polyline, closed, style) or None
+    slots: dict[tuple[int, str, int], list[Any]] = {}
+    layer_names: list[tuple[int, str]] = []
+    for k, frame in enumerate(frames):
+        for li, layer in enumerate(frame.layers):
+            if (li, layer.name) not in layer_names:
+                layer_names.append((li, layer.name))
+            lines = stroke_polylines(layer, tolerance=tolerance)
+            for s, line in enumerate(lines):
+                slot = slots.setdefault((li, layer.name, s), [None] * len(frames))
+                slot[k] = (line * scale + [dx, dy], layer.drawing.closed[s], layer.styles[s],
+                           layer.opacity)  # fmt: skip
+    n = len(frames)
+    layers = []
+    for index, (li, lname) in enumerate(sorted(layer_names)):
+        groups = []
+        for (sli, sname, s), per_frame in sorted(slots.items()):
+            if (sli, sname) != (li, lname):
+                continue
+            groups.append(_group(per_frame, s, options.max_vertices, scale))
+        groups.reverse()  # Lottie draws a list's first item on top
+        layers.append(
+            {
+                "ddd": 0, "ind": index + 1, "ty": 4, "nm": lname or f"layer {li}", "sr": 1,
+                "ks": {"o": {"a": 0, "k": 100}, "r": {"a": 0, "k": 0},
+                       "p": {"a": 0, "k": [0, 0, 0]}, "a": {"a": 0, "k": [0, 0, 0]},
+                       "s": {"a": 0, "k": [100, 100, 100]}},
+                "ao": 0, "shapes": groups, "ip": 0, "op": n, "st": 0, "bm": 0,
+            }
+        )  # fmt: skip
+    layers.reverse()  # the top layer first
+    return {
+        "v": LOTTIE_VERSION, "fr": fps, "ip": 0, "op": n, "w": width, "h": height,
+        "nm": name, "ddd": 0, "assets": [], "layers": layers,
+    }  # fmt: skip
+
+
+def _group(per_frame: list[Any], s: int, max_vertices: int, scale: float) -> dict[str, Any]:
+    present = [p for p in per_frame if p is not None]
+    count = min(max_vertices, max(len(p[0]) for p in present))
+    count = max(count, 2)
+    first = present[0]
+    times = list(range(len(per_frame)))
+    paths, widths, colours, fills, opacity = [], [], [], [], []
+    shown = first
+    for p in per_frame:
+        if p is None:  # not in this frame: keep the shape shown last, transparent
+            opacity.append(0)
+        else:
+            shown = p
+            opacity.append(round(100 * p[3]))
+        line, closed, style, _ = shown
+        pts = _resample(line[:-1] if closed and len(line) > 2 else line, count)
+        zeros = [[0, 0]] * count
+        paths.append([{"i": zeros, "o": zeros, "v": np.round(pts, 2).tolist(), "c": bool(closed)}])
+        st: Style = style
+        widths.append(round(st.width * scale, 3))
+        colours.append(_rgba(st.color))
+        fills.append(_rgba(st.fill) if st.fill is not None else None)
+    path = _hold(times, paths, shape=True)
+    items: list[dict[str, Any]] = [{"ty": "sh", "nm": f"stroke {s}", "ks": path}]
+    items.append({"ty": "st", "c": _hold(times, colours), "o": {"a": 0, "k": 100},
+                  "w": _hold(times, widths), "lc": 2, "lj": 2, "ml": 4})  # fmt: skip
+    if any(f is not None for f in fills):
+        solid = [f if f is not None else [0, 0, 0, 1] for f in fills]
+        shown = [100 if f is not None else 0 for f in fills]
+        items.append({"ty": "fl", "c": _hold(times, solid), "o": _hold(times, shown), "r": 1})
+    items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]},
+                  "s": {"a": 0, "k": [100, 100]}, "r": {"a": 0, "k": 0},
+                  "o": _hold(times, opacity)})  # fmt: skip
+    return {"ty": "gr", "nm": f"stroke {s}", "it": items}
+
+
+def write_lottie(job: Any) -> int:
+    """The writer: ``.json`` (Lottie) or ``.lottie`` (a dotLottie archive holding it)."""
+    opts: LottieOptions = job.options
+    indices = list(job.indices)
+    if indices != list(range(indices[0], indices[0] + len(indices))):
+        raise OptionError(f"{job.out}: a Lottie animation holds consecutive frames")
+    frames = list(job.scene.frames(indices, fps=job.fps))
+    doc = lottie_document(
+        frames, canvas=(job.scene.width, job.scene.height), fps=job.rate, options=opts,
+        name=job.out.stem,
+    )  # fmt: skip
+    text = json.dumps(doc, separators=(",", ":"))
+    job.advance(len(indices))
+    with atomic_path(job.out) as tmp:
+        if job.out.suffix.lower() == ".lottie":
+            buf = io.BytesIO()
+            with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+                manifest = {"version": "1", "generator": "inbetweener",
+                            "animations": [{"id": job.out.stem}]}  # fmt: skip
+                z.writestr("manifest.json", json.dumps(manifest))
+                z.writestr(f"animations/{job.out.stem}.json", text)
+            tmp.write_bytes(buf.getvalue())
+        else:
+            tmp.write_text(text, encoding="utf-8")
+    return 0

@@ -1,0 +1,131 @@
+"""Lottie export, checked by structure and by a real player: lottie-web in Chromium (issue 11)."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from inbetweener.backends.raster import RasterCanvas
+from inbetweener.render import render
+from inbetweener.render.lottie import LottieOptions
+from inbetweener.scene import load_scene
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+CACHE = Path(os.environ.get("INBETWEENER_TEST_CACHE", Path.home() / ".cache" / "inbetweener-tests"))
+LOTTIE_WEB = "lottie-web@5.12.2"
+CHROMIUM = Path("/usr/bin/chromium")
+
+
+def shapes(doc: dict[str, Any]) -> list[dict[str, Any]]:
+    return [g for layer in doc["layers"] for g in layer["shapes"]]
+
+
+def test_every_stroke_is_a_path_keyframed_per_frame_with_equal_vertex_counts(
+    tmp_path: Path,
+) -> None:
+    scene = load_scene(EXAMPLES / "wave.json")
+    out = tmp_path / "wave.json"
+    render(scene, out, writer="lottie")
+    doc = json.loads(out.read_text())
+    assert (doc["w"], doc["h"], doc["fr"], doc["op"]) == (640, 480, 12, scene.frame_count)
+    groups = shapes(doc)
+    assert len(groups) == len(scene.frame(0).layers[0].drawing.strokes)
+    for g in groups:
+        path = g["it"][0]["ks"]
+        if path["a"] == 0:
+            continue
+        assert len(path["k"]) == scene.frame_count and all(k["h"] == 1 for k in path["k"])
+        counts = {len(k["s"][0]["v"]) for k in path["k"]}
+        assert len(counts) == 1
+    stroke = groups[-1]["it"][1]  # the first stroke (Lottie lists the top one first)
+    assert stroke["w"]["k"] == 4 and stroke["c"]["k"] == [
+        round(0x2B / 255, 4),
+        round(0x21 / 255, 4),
+        round(0x18 / 255, 4),
+        1,
+    ]
+
+
+def test_a_dotlottie_archive_holds_the_animation(tmp_path: Path) -> None:
+    out = tmp_path / "glide.lottie"
+    render(load_scene(EXAMPLES / "glide.json"), out)
+    with zipfile.ZipFile(out) as z:
+        manifest = json.loads(z.read("manifest.json"))
+        doc = json.loads(z.read(f"animations/{manifest['animations'][0]['id']}.json"))
+    assert doc["op"] == 48
+
+
+def lottie_web() -> Path:
+    player = CACHE / "lottie" / "node_modules" / "lottie-web" / "build" / "player" / "lottie.min.js"
+    if player.exists():
+        return player
+    if shutil.which("npm") is None:
+        pytest.skip("npm is not installed: the Lottie player test needs lottie-web from npm")
+    (CACHE / "lottie").mkdir(parents=True, exist_ok=True)
+    done = subprocess.run(["npm", "install", "--no-audit", "--no-fund", "--prefix",
+                           str(CACHE / "lottie"), LOTTIE_WEB], capture_output=True, text=True,
+                          timeout=300)  # fmt: skip
+    if done.returncode != 0 or not player.exists():
+        pytest.skip(f"cannot install {LOTTIE_WEB}: {done.stderr.strip()[:200]}")
+    return player
+
+
+@pytest.mark.parametrize(("name", "frames"), [("wave", (0, 10, 22)), ("walk", (0, 20))])
+def test_lottie_web_plays_what_we_draw(tmp_path: Path, name: str, frames: tuple[int, ...]) -> None:
+    sync_api = pytest.importorskip("playwright.sync_api")
+    if not CHROMIUM.exists():
+        pytest.skip("Debian's chromium is not installed")
+    player = lottie_web()
+    scene = load_scene(EXAMPLES / f"{name}.json")
+    size = (scene.width // 2, scene.height // 2)
+    out = tmp_path / f"{name}.json"
+    render(scene, out, writer="lottie", options=LottieOptions(size=size))
+    page_html = tmp_path / "play.html"
+    page_html.write_text(
+        "<!doctype html><html><body style='margin:0;background:#"
+        f"{scene.model.canvas.background[1:]}'>"
+        f"<div id='c' style='width:{size[0]}px;height:{size[1]}px'></div>"
+        f"<script src='file://{player}'></script><script>"
+        f"window.anim = lottie.loadAnimation({{container: document.getElementById('c'), "
+        f"renderer: 'svg', loop: false, autoplay: false, animationData: {out.read_text()}}});"
+        "</script></body></html>"
+    )
+    canvas = RasterCanvas((scene.width, scene.height), size, background=scene.background)
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=str(CHROMIUM),
+            args=["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                  "--no-first-run", "--allow-file-access-from-files"],
+        )  # fmt: skip
+        page = browser.new_page(viewport={"width": size[0], "height": size[1]})
+        page.goto(f"file://{page_html}")
+        page.wait_for_function("window.anim && window.anim.isLoaded")
+        for j in frames:
+            page.evaluate(f"window.anim.goToAndStop({j}, true)")
+            shot = tmp_path / f"{name}_{j}.png"
+            page.locator("#c").screenshot(path=str(shot))
+            theirs = np.asarray(Image.open(shot).convert("RGB")).astype(float)
+            ours = canvas.render(scene.frame(j))[:, :, :3].astype(float)
+            rms = float(np.sqrt(np.mean((theirs - ours) ** 2)))
+            assert rms < 10.0, f"{name} frame {j}: RMS {rms:.1f} between lottie-web and our raster"
+        browser.close()
+
+
+def test_the_command_line_writes_lottie(tmp_path: Path) -> None:
+    from helpers import run_cli
+
+    done = run_cli("render", str(EXAMPLES / "obaq.json"), "-o", str(tmp_path / "o.json"),
+                   "--format", "lottie", "-q")  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert json.loads((tmp_path / "o.json").read_text())["op"] == 48
+    bare = run_cli("render", str(EXAMPLES / "obaq.json"), "-o", str(tmp_path / "x.json"))
+    assert bare.returncode == 2 and "--format lottie" in bare.stderr
