@@ -9,7 +9,7 @@ from typing import Any
 
 import click
 
-from .types import FPS, FRAMES, PAPER, SIZE, FrameRange, tolerance_type
+from .types import FPS, FRAMES, PAPER, SIZE, FrameRange, frame_indices, tolerance_type
 
 __all__ = ["COMMANDS"]
 
@@ -213,7 +213,7 @@ def render_command(
         quiet=quiet,
         writer=writer.name,
         options=options,
-        frames=frame_range.indices(count) if frame_range else None,
+        frames=frame_indices(frame_range, count) if frame_range else None,
         fps=fps,
         workers=workers,
         dask=dask,

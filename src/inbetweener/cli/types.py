@@ -11,7 +11,7 @@ from typing import Any
 
 import click
 
-__all__ = ["FPS", "FRAMES", "PAPER", "SIZE", "FrameRange", "tolerance_type"]
+__all__ = ["FPS", "FRAMES", "PAPER", "SIZE", "FrameRange", "frame_indices", "tolerance_type"]
 
 MAX_SIDE = 8192
 
@@ -36,24 +36,24 @@ class SizeType(click.ParamType):  # type: ignore[type-arg]
         return w, h
 
 
-class FrameRange(tuple[int, int]):
-    """Frames A-B, 1-based and inclusive, as render farms count them."""
+FrameRange = tuple[int, int]  # frames A-B, 1-based and inclusive, as render farms count them
 
-    def indices(self, count: int) -> range:
-        a, b = self
-        if a > count:
-            raise click.BadParameter(
-                f"{a}-{b} starts past the end; the scene has {count} frames",
-                param_hint="'--frames'",
-            )
-        return range(a - 1, min(b, count))
+
+def frame_indices(frames: FrameRange, count: int) -> range:
+    """The 0-based indices of a range of 1-based frames, within ``count`` frames."""
+    a, b = frames
+    if a > count:
+        raise click.BadParameter(
+            f"{a}-{b} starts past the end; the scene has {count} frames", param_hint="'--frames'"
+        )
+    return range(a - 1, min(b, count))
 
 
 class FrameRangeType(click.ParamType):  # type: ignore[type-arg]
     name = "A-B"
 
     def convert(self, value: Any, param: Any, ctx: Any) -> FrameRange:
-        if isinstance(value, FrameRange):
+        if isinstance(value, tuple):
             return value
         text = str(value).strip()
         try:
@@ -68,7 +68,7 @@ class FrameRangeType(click.ParamType):  # type: ignore[type-arg]
             self.fail(f"{text} is an empty range; frames count from 1", param, ctx)
         if b > 10_000_000:
             self.fail(f"{text} goes past 10,000,000 frames", param, ctx)
-        return FrameRange((a, b))
+        return (a, b)
 
 
 class PaperType(click.ParamType):  # type: ignore[type-arg]
