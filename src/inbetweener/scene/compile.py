@@ -148,7 +148,17 @@ def compile_scene(
         )
     layers = tuple(built[k] for k in range(len(layers_m)))
     uses = {what: tuple(sorted(v)) for what, v in ctx.uses.items()}
-    scene = Scene(model, source, layers, tuple(order), ctx.drawings, ctx.styles, document, uses)
+    scene = Scene(
+        model,
+        source,
+        layers,
+        tuple(order),
+        ctx.drawings,
+        ctx.styles,
+        document,
+        uses,
+        drawing_styles=ctx.drawing_styles,
+    )
     # Where each carrier's points sit in its first frame: the pegs' reference.
     fixed = list(layers)
     for k in order:

@@ -8,8 +8,8 @@ frontal features for the view of that instant. Neither computes a frame before i
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,7 +29,10 @@ from .figure_model import (
 )
 from .model import AnalogShot, TrackModel, TurnShot
 
-__all__ = ["compile_analog", "compile_turn"]
+if TYPE_CHECKING:
+    from ..surface import Projected
+
+__all__ = ["compile_analog", "compile_turn", "turned_layer"]
 
 FloatArray = NDArray[np.float64]
 
@@ -142,7 +145,7 @@ def _surface(ctx: Context, spec: Any, loc: Loc) -> Any:
 
 
 def compile_turn(ctx: Context, shot: TurnShot, loc: Loc) -> TurnClip:
-    from ..surface import View, as_drawing, project_features
+    from ..surface import View, project_features
 
     surface = _surface(ctx, shot.surface, [*loc, "surface"])
     ctx.use("surfaces", surface.name)
@@ -157,7 +160,6 @@ def compile_turn(ctx: Context, shot: TurnShot, loc: Loc) -> TurnClip:
     tracks = _tracks(ctx, shot.tracks, shot.frames, loc)
     v = shot.view
     frontal = View((v.x, v.y), v.scale)
-    flat = dataclasses.replace
 
     def at(name: str, w: float, default: float) -> float:
         fn = tracks.get(name)
@@ -189,24 +191,44 @@ def compile_turn(ctx: Context, shot: TurnShot, loc: Loc) -> TurnClip:
             )
         except InbetweenerError as exc:
             raise ctx.fail([*loc, "features"], str(exc)) from None
-        # The outline first (its fill is the head), then the grid, then the features.
-        # Everything here is dense samples already: drawn as polylines, not re-smoothed.
-        has_outline = proj.outline is not None
-        parts = ([proj.outline] if proj.outline is not None else []) + list(proj.grid)
-        styles: list[Style] = ([flat(outline_style, curve="polyline")] if has_outline else []) + [
-            flat(grid_style, curve="polyline")
-        ] * len(proj.grid)
-        parts += proj.runs
-        styles += [flat(feature_styles[s], curve="polyline") for s in proj.run_feature]
-        if not parts:
-            raise ctx.fail(loc, f"frame {w:g}: nothing of the head is in view")
-        closed = [0] if has_outline else []
-        first_run = len(parts) - len(proj.runs)
-        closed += [first_run + k for k, c in enumerate(proj.run_closed) if c]
         try:
-            return Layer(as_drawing(parts, closed=closed), tuple(styles))
+            layer = turned_layer(
+                proj, feature_styles, outline_style=outline_style, grid_style=grid_style
+            )
         except DrawingError as exc:
             raise ctx.fail(loc, f"frame {w:g}: {exc}") from None
+        if layer is None:
+            raise ctx.fail(loc, f"frame {w:g}: nothing of the head is in view")
+        return layer
 
     project(0.0)  # the first frame is checked at load: a face off the surface is reported
     return TurnClip(shot.frames, project)
+
+
+def turned_layer(
+    proj: Projected,
+    feature_styles: Sequence[Style],
+    *,
+    outline_style: Style,
+    grid_style: Style = GRID_STYLE,
+) -> Layer | None:
+    """One view of a turning head as a layer (None if nothing of it is in view): the outline
+    first (its fill is the head), then the grid, then the visible runs of the features, each
+    in its feature's style. Everything is dense samples already: drawn as polylines, not
+    re-smoothed. Raises :class:`DrawingError` if a run cannot be drawn."""
+    from ..surface import as_drawing
+
+    flat = dataclasses.replace
+    has_outline = proj.outline is not None
+    parts = ([proj.outline] if proj.outline is not None else []) + list(proj.grid)
+    styles: list[Style] = ([flat(outline_style, curve="polyline")] if has_outline else []) + [
+        flat(grid_style, curve="polyline")
+    ] * len(proj.grid)
+    parts += proj.runs
+    styles += [flat(feature_styles[s], curve="polyline") for s in proj.run_feature]
+    if not parts:
+        return None
+    closed = [0] if has_outline else []
+    first_run = len(parts) - len(proj.runs)
+    closed += [first_run + k for k, c in enumerate(proj.run_closed) if c]
+    return Layer(as_drawing(parts, closed=closed), tuple(styles))

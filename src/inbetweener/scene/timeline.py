@@ -127,6 +127,7 @@ class Scene:
     styles: dict[str, Style]
     document: dict[str, Any]  # the version 2 document (what worker processes load)
     uses: dict[str, tuple[str, ...]] = field(default_factory=dict)  # figures, surfaces
+    drawing_styles: dict[str, tuple[Style, ...]] = field(default_factory=dict)  # per stroke
 
     @property
     def width(self) -> int:
