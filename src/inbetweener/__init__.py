@@ -13,12 +13,15 @@ The core API (numpy only):
 - :func:`load_drawing`, :func:`save_drawing`, :func:`load_scene`: the file formats.
 
 Names are imported when first used, so ``import inbetweener`` (and the command line's
-start-up) costs almost nothing.
+start-up) costs almost nothing. Under IPython (a Jupyter notebook), importing the package
+also registers the rich displays of :mod:`inbetweener.notebook` (drawings as SVG, inbetweens
+and scenes as inline videos), still without importing numpy.
 """
 
 from __future__ import annotations
 
 import importlib
+import sys
 from typing import TYPE_CHECKING, Any
 
 __version__ = "0.2.0"
@@ -102,6 +105,19 @@ def __getattr__(name: str) -> Any:
 def __dir__() -> list[str]:
     return sorted([*globals(), *_WHERE])
 
+
+def _register_in_ipython() -> None:
+    """Attach the notebook displays if IPython is running (it is then already imported)."""
+    ipython = sys.modules.get("IPython")
+    get = getattr(ipython, "get_ipython", None)
+    shell = get() if get is not None else None
+    if shell is not None and hasattr(shell, "display_formatter"):
+        from .notebook import register
+
+        register(shell)
+
+
+_register_in_ipython()
 
 if TYPE_CHECKING:
     from .core.align import Alignment, align

@@ -234,6 +234,14 @@ class Figure:
         )
         return FigureDrawing(drawing, tuple(c.style for c in self.curves))
 
+    def interact(self, **options: Any) -> Any:
+        """One slider per pot in a Jupyter notebook, redrawing the figure as they move
+        (needs ``pip install "inbetweener[notebook]"``); the options are those of
+        :func:`inbetweener.notebook.interact_figure`, which this calls."""
+        from ..notebook import interact_figure  # the notebook face, only when asked for
+
+        return interact_figure(self, **options)
+
 
 def _per_frame(
     e: Expr, env: Mapping[str, Any], frames: int, figure: str, curve: str, what: str
