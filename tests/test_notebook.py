@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import io
+import json
 import re
 import subprocess
 import sys
@@ -391,3 +392,48 @@ def test_without_ipywidgets_the_sliders_say_what_to_install(
         interact_head(drawing)
     assert "<svg" in show(drawing).svg  # static pictures and previews still work
     assert "<video" in preview([drawing, drawing]).html()
+
+
+# -- the frame slider, in a real browser (where one is installed) ----------------------------
+
+CHROMIUM = Path("/usr/bin/chromium")
+
+
+def test_the_frame_slider_seeks_and_steps_in_a_browser(tmp_path: Path) -> None:
+    sync_api = pytest.importorskip("playwright.sync_api")
+    if not CHROMIUM.exists():
+        pytest.skip("no chromium at /usr/bin/chromium")
+    scene = load_scene(EXAMPLES / "wave.json")
+    page = tmp_path / "preview.html"
+    # The script runs before its element is in the page, as some front ends do it.
+    html = preview(scene, size=(240, 180)).html()
+    element, script = html.split("<script>")
+    page.write_text(
+        f"<script>{script}<div id=late></div><script>setTimeout(function () {{"
+        f"document.getElementById('late').innerHTML = {json.dumps(element)}; }}, 200);</script>"
+    )
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(
+            executable_path=str(CHROMIUM), headless=True,
+            args=["--no-sandbox", "--disable-gpu", "--disable-background-networking"],
+        )  # fmt: skip
+        tab = browser.new_page()
+        tab.goto(page.as_uri())
+        tab.wait_for_selector(".ib-bar input", state="visible")
+        state = "() => [document.querySelector('video').paused, " \
+            "document.querySelector('video').currentTime, " \
+            "document.querySelector('.ib-bar span').textContent, " \
+            "document.querySelector('video').controls]"  # fmt: skip
+        tab.fill(".ib-bar input", "3")
+        paused, time, label, controls = tab.evaluate(state)
+        assert paused and abs(time - 3.5 / scene.fps) < 1e-3 and not controls
+        assert label == "frame 4 / 35"
+        tab.click("button[title='next frame']")
+        assert tab.evaluate(state)[2] == "frame 5 / 35 · key"  # frame 5 is a key of wave.json
+        tab.click("button[title='previous frame']")
+        tab.click("button[title='previous frame']")
+        assert tab.evaluate(state)[2] == "frame 3 / 35"
+        tab.click("button[title='play or pause']")
+        tab.wait_for_timeout(300)
+        assert tab.evaluate(state)[0] is False
+        browser.close()

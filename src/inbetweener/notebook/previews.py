@@ -109,13 +109,17 @@ _BAR = (
     "</div>"
 )
 # The frame slider. A frame j is shown from j / fps to (j + 1) / fps: seeking lands in the
-# middle of it. While playing, the slider follows the video at every repaint.
-_PLAYER = """function (id, o) {
+# middle of it. While playing, the slider follows the video at every repaint. Some front
+# ends run an output's scripts before the output is in the page: the player waits for it.
+_PLAYER = """function player(id, o, tries) {
   var root = document.getElementById(id);
-  if (!root) return;
+  if (!root) {
+    if ((tries || 0) < 100) setTimeout(player, 50, id, o, (tries || 0) + 1);
+    return;
+  }
   var v = root.querySelector("video"), bar = root.querySelector(".ib-bar");
   var b = bar.querySelectorAll("button"), s = bar.querySelector("input");
-  var label = bar.querySelector("span"), PLAY = "\u25b6", PAUSE = "\u275a\u275a";
+  var label = bar.querySelector("span"), PLAY = "\\u25b6", PAUSE = "\\u275a\\u275a";
   v.controls = false;
   bar.style.display = "flex";
   function at() { return Math.max(0, Math.min(o.frames - 1, Math.floor(v.currentTime * o.fps))); }
