@@ -324,6 +324,18 @@ def test_a_preview_is_a_value_with_its_html(drawing: ib.Drawing) -> None:
     assert p.html() != p.html()  # each display gets its own element ids
 
 
+def test_the_plain_reprs_stay_short(drawing: ib.Drawing) -> None:
+    """What a notebook stores beside each picture (text/plain) is a line, not the data."""
+    scene = load_scene(EXAMPLES / "wave.json")
+    frames = ib.type2(drawing, tip=0, base=5, tip_path=[[0, 0], [1, 1]], base_path=[[9, 0], [9, 1]])
+    assert repr(scene).endswith("640×480 at 12 fps, 35 frames, 1 layer)")
+    assert repr(frames) == "Frames(2 frames of 8 points)"
+    assert repr(builtin("obaq")) == "Figure('obaq', pots blink, wave, hop, look, 14 curves)"
+    assert re.fullmatch(r"Picture\(480×\d+ SVG, [\d.]+ kB\)", repr(show(drawing)))
+    p = preview(frames, media="video")
+    assert re.fullmatch(r"Preview\(2 frames at 12 fps, 480×\d+, webm\+mp4, \d+ kB\)", repr(p))
+
+
 # -- live sliders ---------------------------------------------------------------------------
 
 

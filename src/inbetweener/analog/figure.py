@@ -242,6 +242,9 @@ class Figure:
 
         return interact_figure(self, **options)
 
+    def __repr__(self) -> str:
+        return f"Figure({self.name!r}, pots {', '.join(self.pot_names)}, {len(self.curves)} curves)"
+
 
 def _per_frame(
     e: Expr, env: Mapping[str, Any], frames: int, figure: str, curve: str, what: str

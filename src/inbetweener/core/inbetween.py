@@ -78,6 +78,9 @@ class Frames(Sequence[Drawing]):
         for j in range(len(self)):
             yield self[j]
 
+    def __repr__(self) -> str:
+        return f"Frames({len(self)} frames of {len(self._template)} points)"
+
 
 @dataclass(frozen=True)
 class Part:

@@ -116,6 +116,9 @@ class Picture:
     def _repr_svg_(self) -> str:
         return self.svg
 
+    def __repr__(self) -> str:
+        return f"Picture({self.width}×{self.height} SVG, {len(self.svg) / 1000:.1f} kB)"
+
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the picture as an .svg file."""
         Path(path).write_text(self.svg, encoding="utf-8")

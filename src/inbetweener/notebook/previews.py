@@ -70,6 +70,13 @@ class Preview:
     def _repr_html_(self) -> str:
         return self.html()
 
+    def __repr__(self) -> str:
+        kinds = "+".join(mime.split(";")[0].split("/")[1] for mime, _ in self.media)
+        return (
+            f"Preview({self.frames} frames at {self.fps:g} fps, {self.width}×{self.height}, "
+            f"{kinds}, {self.nbytes / 1000:.0f} kB)"
+        )
+
     def html(self) -> str:
         """The preview as one self-contained HTML fragment."""
         digest = hashlib.sha1(b"".join(d for _, d in self.media)).hexdigest()[:10]

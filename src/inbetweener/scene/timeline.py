@@ -129,6 +129,13 @@ class Scene:
     uses: dict[str, tuple[str, ...]] = field(default_factory=dict)  # figures, surfaces
     drawing_styles: dict[str, tuple[Style, ...]] = field(default_factory=dict)  # per stroke
 
+    def __repr__(self) -> str:
+        name = f"{self.source!r}, " if self.source else ""
+        return (
+            f"Scene({name}{self.width}×{self.height} at {self.fps:g} fps, "
+            f"{self.frame_count} frames, {len(self.layers)} layer{'s' * (len(self.layers) != 1)})"
+        )
+
     @property
     def width(self) -> int:
         return self.model.canvas.width
