@@ -196,6 +196,18 @@ def test_frames_and_scenes_format_as_html(shell: Shell, drawing: ib.Drawing) -> 
     assert "<video" in data["text/html"]
 
 
+def test_the_extension_registers_by_hand_and_nothing_happens_outside_ipython(
+    drawing: ib.Drawing,
+) -> None:
+    from inbetweener.notebook import load_ipython_extension
+
+    s = Shell()
+    assert "image/svg+xml" not in s.format(drawing)
+    load_ipython_extension(s)  # %load_ext inbetweener.notebook
+    assert "image/svg+xml" in s.format(drawing)
+    register()  # no IPython running here: nothing to do, no error
+
+
 def test_import_inbetweener_stays_cheap_and_registers_under_ipython() -> None:
     plain = "import sys, inbetweener; print(sorted(m for m in ('numpy', 'IPython', " \
         "'inbetweener.notebook') if m in sys.modules))"  # fmt: skip
