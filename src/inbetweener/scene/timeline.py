@@ -127,6 +127,14 @@ class Scene:
     styles: dict[str, Style]
     document: dict[str, Any]  # the version 2 document (what worker processes load)
     uses: dict[str, tuple[str, ...]] = field(default_factory=dict)  # figures, surfaces
+    drawing_styles: dict[str, tuple[Style, ...]] = field(default_factory=dict)  # per stroke
+
+    def __repr__(self) -> str:
+        name = f"{self.source!r}, " if self.source else ""
+        return (
+            f"Scene({name}{self.width}×{self.height} at {self.fps:g} fps, "
+            f"{self.frame_count} frames, {len(self.layers)} layer{'s' * (len(self.layers) != 1)})"
+        )
 
     @property
     def width(self) -> int:
