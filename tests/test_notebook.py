@@ -283,13 +283,15 @@ def test_every_example_previews_under_two_megabytes(name: str) -> None:
     scene = load_scene(EXAMPLES / f"{name}.json")
     p = preview(scene)
     assert p.frames == scene.frame_count and p.fps == scene.fps
-    assert (p.width, p.height) == (480, 360)
+    # Fitted into 480 x 360, keeping the canvas's shape (sides even, for the video codecs).
+    assert p.width <= 480 and p.height <= 360 and (p.width == 480 or p.height == 360)
+    assert p.width / p.height == pytest.approx(scene.width / scene.height, rel=0.02)
     assert len(p.html()) < 2_000_000
     keys = [f.index for f in scene.frames() if f.is_key]
     assert list(p.keys) == keys
     assert_preview_html(p.html(), frames=scene.frame_count, keys=keys)
     for _, mime, data in media_of(p.html()):
-        assert decoded_frames(mime, data)[1] == (480, 360)
+        assert decoded_frames(mime, data)[1] == (p.width, p.height)
 
 
 @pytest.mark.parametrize("media", ["gif", "webp"])
