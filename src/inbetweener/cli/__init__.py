@@ -63,8 +63,8 @@ def main() -> None:
     """
 
 
-from . import drawing_commands, render_commands, scene_commands  # noqa: E402
+from . import drawing_commands, render_commands, scene_commands, studio_commands  # noqa: E402
 
-for _module in (render_commands, scene_commands, drawing_commands):
+for _module in (render_commands, scene_commands, drawing_commands, studio_commands):
     for _command in _module.COMMANDS:
         main.add_command(_command)

@@ -1,0 +1,299 @@
+"""The studio's JSON API: each handler is a few lines around a call into the core.
+
+Every answer is JSON; a refusal is ``{"error": {"message", "loc", "point", "kind"}}`` with
+an HTTP status saying what kind of refusal it is (400 bad input, 404 no such thing, 409 a
+save conflict, 410 a preview token the server no longer has, 413 too large).
+"""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from starlette.concurrency import run_in_threadpool
+from starlette.requests import Request
+from starlette.responses import JSONResponse, Response
+
+from ..core.smooth import METHODS
+from ..core.timing import EASE_FAMILIES
+from ..errors import InbetweenerError
+from .geometry import located, smooth_rows
+from .jobs import EXPORTS, Jobs
+from .live import TURN_AXES, LiveFigures
+from .preview import Previewer
+from .security import BodyTooLarge, PathError, confined
+from .workspace import Conflict, Workspace
+
+__all__ = ["Api"]
+
+
+def _error(message: str, status: int = 400, **extra: Any) -> JSONResponse:
+    return JSONResponse({"error": {"message": message, **extra}}, status_code=status)
+
+
+class BadRequest(Exception):
+    def __init__(self, message: str, status: int = 400) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+async def _body(request: Request) -> dict[str, Any]:
+    if not request.headers.get("content-type", "").startswith("application/json"):
+        raise BadRequest("send JSON (Content-Type: application/json)", 415)
+    try:
+        raw = await request.body()
+    except BodyTooLarge as exc:
+        raise BadRequest(str(exc), 413) from None
+    try:
+        data = json.loads(raw, parse_constant=_no_constant)
+    except (ValueError, RecursionError) as exc:
+        raise BadRequest(f"the request is not valid JSON: {exc}") from None
+    if not isinstance(data, dict):
+        raise BadRequest("expected a JSON object")
+    return data
+
+
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def _int(data: dict[str, Any], key: str, default: int | None = None) -> int:
+    v = data.get(key, default)
+    if not isinstance(v, int) or isinstance(v, bool):
+        raise BadRequest(f"{key}: expected an integer")
+    return v
+
+
+class Api:
+    """The handlers, sharing one workspace, previewer, live figures and export jobs."""
+
+    def __init__(self, workspace: Workspace) -> None:
+        self.ws = workspace
+        self.previewer = Previewer()
+        self.live = LiveFigures()
+        self.jobs = Jobs()
+
+    def endpoint(self, name: str) -> Any:
+        """The handler ``self.<name>``, with bad input turned into located refusals."""
+
+        async def run(request: Request) -> Response:
+            return await self.handle(name, request)
+
+        return run
+
+    async def handle(self, name: str, request: Request) -> Response:
+        try:
+            result: Response = await getattr(self, name)(request)
+            return result
+        except BadRequest as exc:
+            return _error(str(exc), exc.status)
+        except PathError as exc:
+            return _error(str(exc), 400, kind="path")
+        except Conflict as exc:
+            return _error(str(exc), 409, kind="conflict", revision=exc.revision)
+        except InbetweenerError as exc:
+            return JSONResponse({"error": located(exc, source="scene")}, status_code=400)
+
+    # -- the session and files --------------------------------------------------------
+    async def session(self, request: Request) -> Response:
+        opened = self.ws.open()
+        return JSONResponse(self._opened(opened))
+
+    def _opened(self, opened: Any) -> dict[str, Any]:
+        journal = self.ws.read_journal(opened.path)
+        offer = None
+        if journal is not None and journal.get("doc") != opened.doc:
+            offer = {"saved_at": journal.get("saved_at"), "scene": journal.get("scene")}
+        return {
+            "folder": str(self.ws.root),
+            "path": opened.path,
+            "doc": opened.doc,
+            "revision": opened.revision,
+            "example": opened.example,
+            "load_error": opened.error,
+            "journal": offer,
+            "methods": list(METHODS),
+            "ease_families": list(EASE_FAMILIES),
+            "exports": {k: {"label": v[0], "suffix": v[1]} for k, v in EXPORTS.items()},
+            "turn_axes": TURN_AXES,
+            "files": self.ws.scene_files(),
+        }
+
+    async def open_file(self, request: Request) -> Response:
+        data = await _body(request)
+        path = data.get("path")
+        if not isinstance(path, str):
+            raise BadRequest("path: expected a file name")
+        opened = self.ws.open(path)
+        if opened.error is None:
+            self.ws.path = opened.path
+        return JSONResponse(self._opened(opened))
+
+    async def save(self, request: Request) -> Response:
+        data = await _body(request)
+        doc = data.get("doc")
+        path = data.get("path")
+        if path is not None and not isinstance(path, str):
+            raise BadRequest("path: expected a file name")
+        check = data.get("check", True)
+        if check:
+            _, compiled, err = await run_in_threadpool(self.previewer.compile, doc)
+            if err is not None and not data.get("invalid_ok"):
+                return JSONResponse({"error": {**err, "kind": "invalid_save"}}, status_code=400)
+        name, revision = await run_in_threadpool(
+            self.ws.save, doc, path, data.get("revision"), force=bool(data.get("force"))
+        )
+        return JSONResponse({"path": name, "revision": revision})
+
+    async def journal_put(self, request: Request) -> Response:
+        data = await _body(request)
+        tab = data.get("tab")
+        if not isinstance(tab, str) or not 0 < len(tab) <= 64:
+            raise BadRequest("tab: expected a short name")
+        out = await run_in_threadpool(
+            self.ws.write_journal, data.get("doc"), self.ws.path, data.get("revision"), tab
+        )
+        return JSONResponse(out)
+
+    async def journal_get(self, request: Request) -> Response:
+        record = self.ws.read_journal(self.ws.path)
+        if record is None:
+            return _error("there is no journal", 404)
+        return JSONResponse(record)
+
+    async def journal_delete(self, request: Request) -> Response:
+        self.ws.discard_journal(self.ws.path)
+        return JSONResponse({"ok": True})
+
+    # -- geometry ---------------------------------------------------------------------
+    async def smooth(self, request: Request) -> Response:
+        data = await _body(request)
+        rows = data.get("points")
+        if not isinstance(rows, list) or len(rows) > 200_000:
+            raise BadRequest("points: expected a list of [x, y, kind] rows")
+        closed = data.get("closed") or []
+        if not isinstance(closed, list) or not all(isinstance(c, int) for c in closed):
+            raise BadRequest("closed: expected stroke indices")
+        tol = data.get("tolerance", 0.25)
+        if not isinstance(tol, (int, float)) or not 0.01 <= tol <= 50:
+            raise BadRequest("tolerance: expected a number of pixels, 0.01 to 50")
+        out = smooth_rows(
+            rows, closed=closed, method=str(data.get("method", "analog")), tolerance=float(tol)
+        )
+        return JSONResponse(out)
+
+    async def preview(self, request: Request) -> Response:
+        """Compile a document; answer its frames ``frames`` and the ticks of one shot."""
+        data = await _body(request)
+        token, compiled, err = await run_in_threadpool(self.previewer.compile, data.get("doc"))
+        if compiled is None:
+            return JSONResponse({"token": token, "error": err})
+        return JSONResponse(await run_in_threadpool(self._frames_of, token, compiled, data))
+
+    async def frames(self, request: Request) -> Response:
+        data = await _body(request)
+        token = data.get("token")
+        compiled = self.previewer.get(token) if isinstance(token, str) else None
+        if compiled is None:
+            return _error("this preview is no longer kept; send the document again", 410)
+        return JSONResponse(await run_in_threadpool(self._frames_of, token, compiled, data))
+
+    def _frames_of(self, token: str, compiled: Any, data: dict[str, Any]) -> dict[str, Any]:
+        want = data.get("frames") or []
+        if not isinstance(want, list) or len(want) > 2000:
+            raise BadRequest("frames: expected a list of frame indices")
+        indices = [i for i in want if isinstance(i, int) and not isinstance(i, bool)]
+        frames, err = self.previewer.frames(compiled, indices)
+        out: dict[str, Any] = {"token": token, **self.previewer.summary(compiled)}
+        out["frames"] = frames
+        if err is not None:
+            out["error"] = err
+        ticks = data.get("ticks")
+        if isinstance(ticks, list) and len(ticks) == 2 and all(isinstance(v, int) for v in ticks):
+            out["ticks"] = self.previewer.ticks(compiled, ticks[0], ticks[1])
+        return out
+
+    async def align(self, request: Request) -> Response:
+        """Resample two keys so that they correspond (an explicit step the user sees)."""
+        from ..core.align import align
+        from ..core.drawing import Drawing
+
+        data = await _body(request)
+        a_rows, b_rows = data.get("a"), data.get("b")
+        if not isinstance(a_rows, list) or not isinstance(b_rows, list):
+            raise BadRequest("a, b: expected two drawings' points")
+        keep = [int(k) for k in data.get("keep") or [] if isinstance(k, int)]
+        pairs = [
+            (int(p[0]), int(p[1]))
+            for p in data.get("pairs") or []
+            if isinstance(p, list) and len(p) == 2 and all(isinstance(v, int) for v in p)
+        ]
+        a = Drawing.from_rows(a_rows, closed=data.get("a_closed") or [])
+        b = Drawing.from_rows(b_rows, closed=data.get("b_closed") or [])
+        # ``pairs`` (named correspondences) is newer than ``keep``: pass it only when used.
+        extra: dict[str, Any] = {"pairs": pairs} if pairs else {}
+        al = await run_in_threadpool(lambda: align(a, b, keep=keep, **extra))
+        return JSONResponse(
+            {
+                "a": [list(r) for r in al.start.rows()],
+                "b": [list(r) for r in al.end.rows()],
+                "closed": [s for s, c in enumerate(al.start.closed) if c],
+                "a_index": al.start_index.tolist(),
+                "b_index": al.end_index.tolist(),
+            }
+        )
+
+    async def sheet(self, request: Request) -> Response:
+        """The scene's contact sheet, drawn by the renderer, as a PNG."""
+        from ..render import render
+
+        data = await _body(request)
+        _, compiled, err = await run_in_threadpool(self.previewer.compile, data.get("doc"))
+        if compiled is None:
+            return JSONResponse({"error": err}, status_code=400)
+        which = "onion" if data.get("which") == "onion" else "contact"
+
+        def draw() -> bytes:
+            with tempfile.TemporaryDirectory(prefix="inbetweener-studio-") as tmp:
+                out = Path(tmp) / f"{which}.png"
+                render(compiled.scene, out, writer=which)
+                return out.read_bytes()
+
+        png = await run_in_threadpool(draw)
+        return Response(png, media_type="image/png")
+
+    # -- export -----------------------------------------------------------------------
+    async def export(self, request: Request) -> Response:
+        data = await _body(request)
+        writer = data.get("writer")
+        if writer not in EXPORTS:
+            raise BadRequest(f"writer: expected one of {', '.join(EXPORTS)}")
+        output = data.get("output")
+        target = confined(self.ws.root, str(output), suffixes=(EXPORTS[writer][1],))
+        _, compiled, err = await run_in_threadpool(self.previewer.compile, data.get("doc"))
+        if compiled is None:
+            return JSONResponse({"error": err}, status_code=400)
+        shown = target.relative_to(self.ws.root.resolve()).as_posix()
+        job = self.jobs.start(compiled.scene, target, shown, writer)
+        return JSONResponse(job.public())
+
+    async def job(self, request: Request) -> Response:
+        job = self.jobs.get(request.path_params["job_id"])
+        if job is None:
+            return _error("no such export", 404)
+        return JSONResponse(job.public())
+
+    async def job_cancel(self, request: Request) -> Response:
+        job = self.jobs.get(request.path_params["job_id"])
+        if job is None:
+            return _error("no such export", 404)
+        job.cancel.set()
+        return JSONResponse(job.public())
+
+    # -- figures ----------------------------------------------------------------------
+    async def pots(self, request: Request) -> Response:
+        data = await _body(request)
+        layer, shot = _int(data, "layer"), _int(data, "shot")
+        return JSONResponse({"pots": self.live.pots(data.get("doc"), layer, shot)})

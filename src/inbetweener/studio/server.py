@@ -1,0 +1,79 @@
+"""Starting the studio: a socket on this machine, the app, uvicorn, and the URL printed."""
+
+from __future__ import annotations
+
+import logging
+import socket
+import sys
+import webbrowser
+from pathlib import Path
+
+import click
+
+from ..errors import OptionError
+from .security import MAX_BODY, allowed_hosts, is_loopback
+from .workspace import Workspace
+
+__all__ = ["bind", "serve"]
+
+
+def bind(host: str, port: int) -> socket.socket:
+    """A listening socket on ``host``:``port`` (port 0: a free one)."""
+    family = socket.AF_INET6 if ":" in host.strip("[]") else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind((host.strip("[]"), port))
+    except OSError as exc:
+        sock.close()
+        raise OptionError(f"cannot listen on {host}:{port}: {exc.strerror}") from None
+    sock.listen(64)
+    sock.set_inheritable(True)
+    return sock
+
+
+def serve(
+    scene: Path | None,
+    *,
+    host: str = "127.0.0.1",
+    port: int = 0,
+    open_browser: bool = False,
+) -> None:
+    """Serve the studio on ``scene`` (None: the bundled example) until interrupted."""
+    import uvicorn
+
+    from .app import create_app
+
+    if scene is not None and scene.is_dir():
+        raise OptionError(f"{scene}: is a folder; give a scene file (it may not exist yet)")
+    if scene is not None and not scene.parent.resolve().is_dir():
+        raise OptionError(f"{scene}: the folder {scene.parent} does not exist")
+    workspace = Workspace.for_scene(scene)
+    sock = bind(host, port)
+    actual = sock.getsockname()[1]
+    wildcard = host in ("0.0.0.0", "::")
+    app = create_app(workspace, hosts=allowed_hosts(host, actual), wildcard=wildcard)
+    shown = "127.0.0.1" if wildcard or is_loopback(host) else host
+    url = f"http://{shown if ':' not in shown else f'[{shown}]'}:{actual}/"
+    if not is_loopback(host):
+        click.echo(
+            f"warning: the studio listens on {host}, not only on this machine: anyone who can "
+            f"reach it can read and write scenes in {workspace.root}",
+            err=True,
+        )
+    what = workspace.path or "the bundled example (save it under a name of your own)"
+    click.echo(f"inbetweener studio: {what} in {workspace.root}")
+    click.echo(f"open {url}  (Ctrl+C stops the studio)")
+    sys.stdout.flush()
+    config = uvicorn.Config(
+        app,
+        log_level="warning",
+        ws_max_size=MAX_BODY,
+        h11_max_incomplete_event_size=64 * 1024,
+        lifespan="off",
+    )
+    server = uvicorn.Server(config)
+    if open_browser:
+        webbrowser.open(url)
+    logging.getLogger("uvicorn.error").setLevel(logging.WARNING)
+    server.run(sockets=[sock])
