@@ -158,7 +158,7 @@ def smooth_rows(
     lines = smooth(d, method=method, tolerance=tolerance)  # type: ignore[arg-type]
     return {
         "lines": encode_lines(lines),
-        "closed": list(d.closed),
+        "closed": [s for s, c in enumerate(d.closed) if c],
         "note": note,
         "problem": problem,
     }

@@ -1,0 +1,115 @@
+// Talking to the studio's server: JSON requests, coalesced live requests, the live socket.
+
+export class ApiError extends Error {
+  constructor(status, error) {
+    super(error?.message || `request failed (${status})`);
+    this.status = status;
+    this.error = error || { message: this.message };
+  }
+}
+
+async function call(method, url, body) {
+  const opts = { method, headers: {} };
+  if (body !== undefined) {
+    opts.headers["Content-Type"] = "application/json";
+    opts.body = JSON.stringify(body);
+  }
+  let res;
+  try {
+    res = await fetch(url, opts);
+  } catch (e) {
+    throw new ApiError(0, { message: "the studio's server does not answer (was it stopped?)", kind: "offline" });
+  }
+  const type = res.headers.get("content-type") || "";
+  if (!type.includes("json")) {
+    if (!res.ok) throw new ApiError(res.status, { message: `request failed (${res.status})` });
+    return res;
+  }
+  const data = await res.json();
+  if (!res.ok) throw new ApiError(res.status, data.error);
+  return data;
+}
+
+export const get = (url) => call("GET", url);
+export const post = (url, body) => call("POST", url, body ?? {});
+export const put = (url, body) => call("PUT", url, body);
+export const del = (url) => call("DELETE", url);
+
+/**
+ * At most one request in flight; while it runs, only the newest of the next ones is kept
+ * (a drag sends many, the screen needs only the latest).
+ */
+export class Latest {
+  constructor(fn) {
+    this.fn = fn;
+    this.busy = false;
+    this.next = null;
+  }
+  run(...args) {
+    return new Promise((resolve, reject) => {
+      if (this.next) this.next.resolve(undefined); // superseded
+      this.next = { args, resolve, reject };
+      this._pump();
+    });
+  }
+  async _pump() {
+    if (this.busy || !this.next) return;
+    const job = this.next;
+    this.next = null;
+    this.busy = true;
+    try {
+      job.resolve(await this.fn(...job.args));
+    } catch (e) {
+      job.reject(e);
+    } finally {
+      this.busy = false;
+      this._pump();
+    }
+  }
+}
+
+/** The live socket for sliders: request/answer by id, reconnecting when needed. */
+export class LiveSocket {
+  constructor() {
+    this.ws = null;
+    this.waiting = new Map();
+    this.id = 0;
+    this.sentDoc = null;
+  }
+  _open() {
+    if (this.ws && this.ws.readyState <= 1) return this.ready;
+    this.ws = new WebSocket(`ws://${location.host}/ws/live`);
+    this.sentDoc = null;
+    this.ready = new Promise((resolve, reject) => {
+      this.ws.onopen = () => resolve();
+      this.ws.onerror = () => reject(new ApiError(0, { message: "the live connection failed" }));
+    });
+    this.ws.onmessage = (ev) => {
+      const msg = JSON.parse(ev.data);
+      const w = this.waiting.get(msg.id);
+      if (!w) return;
+      this.waiting.delete(msg.id);
+      if (msg.error) w.reject(new ApiError(400, msg.error));
+      else w.resolve(msg.layer);
+    };
+    this.ws.onclose = () => {
+      for (const w of this.waiting.values()) w.reject(new ApiError(0, { message: "the live connection closed" }));
+      this.waiting.clear();
+    };
+    return this.ready;
+  }
+  /** `version` names the document: it is sent again only when it changed. */
+  async request(kind, doc, version, layer, shot, values) {
+    await this._open();
+    const id = ++this.id;
+    const msg = { id, kind, layer, shot, values };
+    if (this.sentDoc !== version) {
+      msg.doc = doc;
+      this.sentDoc = version;
+    }
+    return new Promise((resolve, reject) => {
+      this.waiting.set(id, { resolve, reject });
+      this.ws.send(JSON.stringify(msg));
+    });
+  }
+}

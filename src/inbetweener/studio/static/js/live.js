@@ -1,0 +1,230 @@
+// The live panel: one slider per potentiometer of an analog figure (or yaw, pitch, roll of
+// a turning head) redrawing it on a CRT-style screen while dragging, as the ALS-2000 did,
+// and keyframing a slider's value at the current frame into the shot's tracks.
+// The figure is drawn by the core over the live socket; at most one request is in flight,
+// and each display frame shows the newest answer.
+
+import { LiveSocket, post } from "./api.js";
+import { preview } from "./preview.js";
+import { store } from "./store.js";
+import { $, clamp, decodeLines, h } from "./util.js";
+
+const PHOSPHOR = "#8dffb4";
+
+class Live {
+  constructor() {
+    this.socket = new LiveSocket();
+    this.values = {};
+    this.pots = [];
+    this.kind = null;
+    this.inFlight = false;
+    this.sentKey = null;
+    this.wantKey = null;
+    this.fresh = null; // the newest answer, not drawn yet
+    this.redraws = 0;
+    this.dragging = false;
+    this.dragStart = 0;
+    this.dragRedraws = 0;
+    this.rate = 0;
+    this.loop = null;
+  }
+
+  mount() {
+    this.box = $("#live-panel");
+    store.on("sel", () => this.refresh());
+    store.on("doc", (d) => !d?.live && this.refresh());
+    store.on("frame", () => this.fromTracks());
+  }
+
+  /** Which shot, and where the current frame falls in it. */
+  local() {
+    const span = preview.summary?.layers?.[store.sel.layer];
+    if (!span) return 0;
+    const start = span.start + (span.offsets[store.sel.shot] || 0);
+    return Math.max(0, Math.round(store.frame - start));
+  }
+
+  async refresh() {
+    const shot = store.shot;
+    const kind = shot && (shot.kind === "analog" || shot.kind === "turn") ? shot.kind : null;
+    this.box.hidden = !kind;
+    if (!kind) {
+      this.kind = null;
+      return;
+    }
+    const key = JSON.stringify([store.sel.layer, store.sel.shot, kind, shot.figure, shot.place, shot.features]);
+    if (key !== this.shotKey) {
+      this.shotKey = key;
+      this.kind = kind;
+      try {
+        this.pots =
+          kind === "analog"
+            ? (await post("/api/pots", { doc: store.doc, layer: store.sel.layer, shot: store.sel.shot })).pots
+            : Object.entries(store.session.turn_axes || {}).map(([name, [low, high]]) => ({ name, low, high, default: 0 }));
+      } catch (e) {
+        this.box.replaceChildren(h("h2", {}, "Live"), h("p", { class: "error" }, e.message));
+        return;
+      }
+      this.values = Object.fromEntries(this.pots.map((p) => [p.name, p.default]));
+      this.build();
+    }
+    this.fromTracks();
+  }
+
+  /** The sliders show the tracks' values at the current frame (keys hold until the next). */
+  fromTracks() {
+    const shot = store.shot;
+    if (!this.kind || !shot) return;
+    const f = this.local();
+    for (const p of this.pots) {
+      const keys = shot.tracks?.[p.name]?.keys;
+      if (keys && keys.length) {
+        let v = keys[0][1];
+        for (const [k, val] of keys) if (k <= f) v = val;
+        this.values[p.name] = v;
+      }
+    }
+    this.syncSliders();
+    this.request();
+    this.pump();
+  }
+
+  build() {
+    this.crt = h("canvas", { class: "crt", id: "crt", width: 560, height: 420, "aria-label": "CRT view" });
+    this.rateLabel = h("span", { class: "rate", id: "redraw-rate" }, "drag a slider");
+    const rows = this.pots.map((p) => {
+      const step = (p.high - p.low) / 1000 || 0.001;
+      const input = h("input", {
+        type: "range",
+        min: p.low,
+        max: p.high,
+        step,
+        value: this.values[p.name],
+        dataset: { pot: p.name },
+        "aria-label": p.name,
+      });
+      const out = h("output", {}, fmt(this.values[p.name]));
+      input.addEventListener("input", () => {
+        this.values[p.name] = Number(input.value);
+        out.textContent = fmt(input.value);
+        this.request();
+      });
+      input.addEventListener("pointerdown", () => this.startDrag());
+      const key = h("button", { title: `Key ${p.name} at this frame`, dataset: { keyPot: p.name }, onclick: () => this.keyframe(p.name) }, "◆");
+      return h("div", { class: "pot", dataset: { potRow: p.name } }, h("span", { class: "name", title: `${p.name}: ${p.low} … ${p.high}` }, p.name), input, out, key);
+    });
+    this.box.replaceChildren(
+      h("h2", {}, this.kind === "analog" ? "Potentiometers" : "Head", this.rateLabel),
+      this.crt,
+      h("div", { class: "form" }, rows),
+      h("p", { class: "hint" }, "◆ keys the value at the current frame into the shot's track."),
+    );
+    window.addEventListener("pointerup", () => this.endDrag());
+  }
+
+  syncSliders() {
+    for (const input of this.box.querySelectorAll("input[data-pot]")) {
+      const v = this.values[input.dataset.pot];
+      if (document.activeElement !== input) input.value = v;
+      input.nextElementSibling.textContent = fmt(v);
+      const keys = store.shot?.tracks?.[input.dataset.pot]?.keys || [];
+      input.parentElement.querySelector("button").classList.toggle("keyed", keys.some(([k]) => k === this.local()));
+    }
+  }
+
+  keyframe(name) {
+    const shot = store.shot;
+    const f = this.local();
+    const v = Math.round(this.values[name] * 10000) / 10000;
+    store.change(`key ${name} at frame ${f}`, () => {
+      shot.tracks = shot.tracks || {};
+      const track = (shot.tracks[name] = shot.tracks[name] || { keys: [] });
+      track.keys = track.keys.filter(([k]) => k !== f);
+      track.keys.push([f, v]);
+      track.keys.sort((a, b) => a[0] - b[0]);
+      shot.frames = Math.max(shot.frames, f + 1);
+    });
+  }
+
+  // -- the redraw loop ----------------------------------------------------------------
+  request() {
+    this.wantKey = JSON.stringify(this.values);
+    this.pump();
+  }
+
+  async pump() {
+    if (this.inFlight || !this.kind || this.wantKey === this.sentKey) return;
+    this.inFlight = true;
+    this.sentKey = this.wantKey;
+    const values = { ...this.values, frame: this.local() };
+    try {
+      this.fresh = await this.socket.request(this.kind, store.doc, store.version, store.sel.layer, store.sel.shot, values);
+      if (!this.dragging) this.draw();
+    } catch (e) {
+      this.rateLabel.textContent = e.message;
+    } finally {
+      this.inFlight = false;
+      this.pump();
+    }
+  }
+
+  startDrag() {
+    this.dragging = true;
+    this.dragStart = performance.now();
+    this.dragRedraws = 0;
+    const frame = () => {
+      if (this.fresh) {
+        this.draw();
+        this.dragRedraws++;
+        const secs = (performance.now() - this.dragStart) / 1000;
+        if (secs > 0.25) {
+          this.rate = this.dragRedraws / secs;
+          this.rateLabel.textContent = `${this.rate.toFixed(0)} redraws/s`;
+        }
+      }
+      if (this.dragging) this.loop = requestAnimationFrame(frame);
+    };
+    this.loop = requestAnimationFrame(frame);
+  }
+
+  endDrag() {
+    if (!this.dragging) return;
+    this.dragging = false;
+    cancelAnimationFrame(this.loop);
+  }
+
+  draw() {
+    const enc = this.fresh;
+    if (!enc || !this.crt) return;
+    this.fresh = null;
+    this.redraws++;
+    const ctx = this.crt.getContext("2d");
+    const c = store.doc.canvas || {};
+    const w = c.width || 640;
+    const hgt = c.height || 480;
+    const k = Math.min(this.crt.width / w, this.crt.height / hgt);
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.fillStyle = "rgba(4, 10, 6, 0.55)"; // the phosphor fades: the last redraws glow on
+    ctx.fillRect(0, 0, this.crt.width, this.crt.height);
+    ctx.setTransform(k, 0, 0, k, (this.crt.width - w * k) / 2, (this.crt.height - hgt * k) / 2);
+    ctx.strokeStyle = PHOSPHOR;
+    ctx.shadowColor = "rgba(80, 255, 140, 0.8)";
+    ctx.shadowBlur = 6;
+    ctx.lineWidth = clamp(1.6 / k, 1, 4);
+    ctx.lineJoin = "round";
+    ctx.beginPath();
+    decodeLines(enc).forEach((line, s) => {
+      if (line.length < 4) return;
+      ctx.moveTo(line[0], line[1]);
+      for (let i = 2; i < line.length; i += 2) ctx.lineTo(line[i], line[i + 1]);
+      if (enc.closed[s]) ctx.closePath();
+    });
+    ctx.stroke();
+  }
+}
+
+function fmt(v) {
+  return Number(v).toFixed(Math.abs(v) >= 100 ? 0 : 2);
+}
+
+export const live = new Live();

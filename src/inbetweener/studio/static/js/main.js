@@ -1,0 +1,207 @@
+// The studio page: wires the modules together and exposes `window.studio` (used by the
+// browser tests and the benchmark to read what the page did; nothing is evaluated from it).
+
+import { post } from "./api.js";
+import { ask } from "./dialog.js";
+import { exporter } from "./exporter.js";
+import { files } from "./files.js";
+import { mountKeys, redo, toggleMode, undo } from "./keys.js";
+import { live } from "./live.js";
+import { clear, coreError, goTo, say } from "./messages.js";
+import { editTarget, mountPanels } from "./panels.js";
+import { preview } from "./preview.js";
+import { mountShots } from "./shot.js";
+import { loadReference, stage } from "./stage.js";
+import { store } from "./store.js";
+import { timeline } from "./timeline.js";
+import { $, $$, h } from "./util.js";
+
+function showSwitches() {
+  for (const b of $$(".switches button")) b.setAttribute("aria-checked", String(b.dataset.kind === store.kind));
+}
+
+function showMode() {
+  const edit = store.mode === "edit";
+  $("#mode-edit").setAttribute("aria-selected", String(edit));
+  $("#mode-preview").setAttribute("aria-selected", String(!edit));
+  $("#stage").classList.toggle("preview", !edit);
+  showTarget();
+  if (!edit) preview.ensure();
+  stage.invalidate();
+}
+
+function showTarget() {
+  const el = $("#target-label");
+  const t = store.sel.target;
+  if (store.mode === "preview") {
+    el.replaceChildren("Preview of the scene · ", h("b", {}, `${preview.count} frames`));
+    return;
+  }
+  if (!t) return el.replaceChildren("Click to draw the first key");
+  const pts = store.targetPoints() || [];
+  el.replaceChildren(
+    `Editing ${t.type === "drawing" ? "key drawing" : "motion path"} `,
+    h("b", { id: "target-name" }, t.name),
+    ` · ${pts.length} points · ${store.targetMethod()}`,
+  );
+}
+
+function showStatus() {
+  const el = $("#status");
+  const pick = store.pick;
+  if (pick) {
+    const what = pick.what === "range" ? (pick.first === undefined ? "the first point of the part" : "its last point") : `the ${pick.what} point`;
+    el.textContent = `Click ${what} (Esc to stop picking)`;
+    return;
+  }
+  const a = stage.targetAnswer;
+  el.textContent = store.mode === "edit" ? a?.problem || a?.note || "" : "";
+}
+
+/** Resample two keys of a shot so that they correspond (what the core asks for). */
+async function alignKeys(err) {
+  const loc = err.loc || [];
+  const layer = store.doc.layers[loc[1]];
+  const shot = layer?.shots?.[loc[3]];
+  const t = typeof loc[5] === "number" ? loc[5] : 1;
+  if (!shot?.keys || t < 1) return goTo(loc);
+  const [an, bn] = [shot.keys[t - 1], shot.keys[t]];
+  const a = store.doc.drawings[an];
+  const b = store.doc.drawings[bn];
+  const r = await ask({
+    title: "Align the keys?",
+    text: `${an} has ${a.points.length} points and ${bn} ${b.points.length}. Resample both along their curves so that they correspond point by point (corners, stroke ends and the parts' points stay where they are)? You can undo it.`,
+    choices: [
+      { label: "Cancel", value: "cancel" },
+      { label: "Align", value: "align", primary: true, id: "align-ok" },
+    ],
+  });
+  if (!r) return;
+  const keep = [...new Set((shot.parts || []).flatMap((p) => [p.first, p.last, p.tip, p.base]).filter((v) => typeof v === "number"))];
+  try {
+    const al = await post("/api/align", { a: a.points, b: b.points, a_closed: a.closed || [], b_closed: b.closed || [], keep });
+    store.change(`align ${an} and ${bn}`, () => {
+      a.points = al.a;
+      b.points = al.b;
+      a.closed = al.closed;
+      b.closed = [...al.closed];
+      for (const p of shot.parts || []) for (const f of ["first", "last", "tip", "base"]) if (typeof p[f] === "number" && al.a_index[p[f]] >= 0) p[f] = al.a_index[p[f]];
+    });
+    say("info", { level: "info", text: `Aligned: ${an} and ${bn} have ${al.a.length} points each.` });
+  } catch (e) {
+    say("core", { text: e.message, where: `layers[${loc[1]}].shots[${loc[3]}]` });
+  }
+}
+
+function showPaths(err) {
+  goTo(err.loc);
+  const shot = store.doc.layers[err.loc?.[1]]?.shots?.[err.loc?.[3]];
+  const p = shot?.parts?.[0]?.tip_path;
+  const name = Array.isArray(p) ? p[0] : p;
+  if (name && store.doc.paths[name]) editTarget("path", name);
+}
+
+function onPreview() {
+  const err = preview.error;
+  coreError(err, { align: alignKeys, paths: showPaths });
+  stage.errorPoint = null;
+  if (err && err.point !== null && err.loc?.[0] === "layers") {
+    const shot = store.doc.layers[err.loc[1]]?.shots?.[err.loc[3]];
+    const name = err.loc[4] === "keys" && typeof err.loc[5] === "number" ? shot?.keys?.[err.loc[5]] : shot?.keys?.[0] || shot?.drawing;
+    if (name) stage.errorPoint = { target: name, index: err.point };
+  }
+  stage.drawNow();
+  if (preview.editStarted) {
+    preview.lastLatency = performance.now() - preview.editStarted;
+    preview.editStarted = 0;
+  }
+  showTarget();
+}
+
+async function boot() {
+  stage.mount($("#canvas"), $("#hover-tip"));
+  mountPanels();
+  mountShots();
+  timeline.mount();
+  live.mount();
+  files.mount();
+  exporter.mount();
+  mountKeys();
+  for (const b of $$(".switches button")) b.onclick = () => store.setKind(b.dataset.kind);
+  $("#undo").onclick = undo;
+  $("#redo").onclick = redo;
+  $("#mode-edit").onclick = () => store.setMode("edit");
+  $("#mode-preview").onclick = () => store.setMode("preview");
+  $("#help").onclick = () => $("#help-dialog").showModal();
+  $("#zoom-fit").onclick = () => stage.fit();
+  $("#grid").onchange = (e) => {
+    stage.showGrid = e.target.checked;
+    stage.invalidate();
+  };
+  $("#onion").onchange = (e) => {
+    stage.onionKeys = e.target.checked;
+    preview.onion = e.target.checked;
+    preview.ensure();
+    stage.invalidate();
+  };
+  $("#show-points").onchange = (e) => {
+    stage.showPoints = e.target.checked;
+    stage.invalidate();
+  };
+  $("#ref-file").onchange = (e) => {
+    if (!e.target.files[0]) return;
+    loadReference(e.target.files[0]);
+    $("#ref-opacity").hidden = false;
+  };
+  $("#ref-opacity").oninput = (e) => {
+    if (stage.reference) stage.reference.opacity = Number(e.target.value);
+    stage.invalidate();
+  };
+  $("#curve").onchange = (e) => store.change("choose the curve generator", (doc) => (doc.curve = e.target.value));
+  preview.onion = $("#onion").checked;
+
+  store.on("kind", showSwitches);
+  store.on("mode", showMode);
+  store.on("pick", () => {
+    showStatus();
+    stage.invalidate();
+  });
+  store.on("sel", () => {
+    showTarget();
+    stage.invalidate();
+    preview.update();
+  });
+  store.on("doc", (d) => {
+    if (d?.loaded) {
+      stage.view.fitted = false;
+      stage.fit();
+      $("#curve").replaceChildren(...(store.session.methods || []).map((m) => h("option", { value: m }, m)));
+      clear("core");
+    }
+    $("#curve").value = store.doc.curve || "analog";
+    $("#undo").disabled = !store.undoStack.length;
+    $("#redo").disabled = !store.redoStack.length;
+    showTarget();
+    stage.invalidate();
+    preview.update();
+  });
+  stage.afterDrawHook = showStatus;
+  preview.onChange((what) => (what === "more" ? timeline.render() : onPreview()));
+  const draw = stage.drawNow.bind(stage);
+  stage.drawNow = () => {
+    draw();
+    showStatus();
+  };
+  showSwitches();
+  showMode();
+  window.studio = { store, preview, stage, live, timeline, files, ready: false };
+  try {
+    await files.start();
+  } catch (e) {
+    say("load", { text: e.message });
+  }
+  window.studio.ready = true;
+  document.body.dataset.ready = "true";
+}
+
+boot();

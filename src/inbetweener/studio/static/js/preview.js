@@ -1,0 +1,140 @@
+// The preview: the document compiled by the server, its frames fetched as they are needed
+// (the current one first, then the rest for playing), the spacing ticks of the selected
+// shot, and the core's located error when it refuses the scene.
+
+import { ApiError, Latest, post } from "./api.js";
+import { store } from "./store.js";
+
+const CHUNK = 16;
+
+class Preview {
+  constructor() {
+    this.token = null;
+    this.summary = null; // {frame_count, fps, keys, layers, width, height}
+    this.frames = new Map(); // index -> encoded frame (for this.token)
+    this.ticks = [];
+    this.error = null;
+    this.onion = false;
+    this.editStarted = 0; // performance.now() of the edit being previewed
+    this.lastLatency = null; // ms from an edit to its preview drawn
+    this.lane = new Latest((body) => post("/api/preview", body));
+    this.fetching = false;
+    this.listeners = [];
+  }
+
+  onChange(fn) {
+    this.listeners.push(fn);
+  }
+
+  _emit(what) {
+    for (const fn of this.listeners) fn(what);
+  }
+
+  wanted() {
+    const f = store.frame;
+    const out = [f];
+    if (this.onion) out.push(f - 2, f - 1, f + 1, f + 2);
+    return out.filter((i) => i >= 0);
+  }
+
+  /** The document changed: compile it and fetch the frames on screen. */
+  async update() {
+    const started = performance.now();
+    const version = store.version;
+    const body = { doc: store.doc, frames: this.wanted(), ticks: [store.sel.layer, store.sel.shot] };
+    let answer;
+    try {
+      answer = await this.lane.run(body);
+    } catch (e) {
+      if (e instanceof ApiError) {
+        this.error = e.error;
+        this._emit("error");
+      }
+      return;
+    }
+    if (!answer) return; // superseded by a newer edit
+    this.editStarted = started;
+    this._apply(answer, version);
+  }
+
+  _apply(answer, version) {
+    if (answer.token !== this.token) {
+      this.token = answer.token;
+      this.frames = new Map();
+    }
+    this.error = answer.error || null;
+    if (answer.frame_count !== undefined) {
+      this.summary = answer;
+      this.ticks = answer.ticks || [];
+      for (const [k, v] of Object.entries(answer.frames || {})) this.frames.set(+k, v);
+      if (store.frame >= answer.frame_count) store.setFrame(answer.frame_count - 1);
+    }
+    this.version = version;
+    this._emit("frames");
+    if (!this.error) this.prefetch();
+  }
+
+  /** Frames around `index` and then the whole scene, a chunk at a time. */
+  async prefetch() {
+    if (this.fetching || !this.summary) return;
+    this.fetching = true;
+    try {
+      while (this.summary) {
+        const token = this.token;
+        const missing = [];
+        const n = this.summary.frame_count;
+        for (let d = 0; d < n && missing.length < CHUNK; d++) {
+          const i = (store.frame + d) % n;
+          if (!this.frames.has(i)) missing.push(i);
+        }
+        if (!missing.length) break;
+        let answer;
+        try {
+          answer = await post("/api/frames", { token, frames: missing });
+        } catch (e) {
+          if (e instanceof ApiError && e.status === 410) this.update();
+          break;
+        }
+        if (token !== this.token) continue;
+        for (const [k, v] of Object.entries(answer.frames || {})) this.frames.set(+k, v);
+        if (answer.error) {
+          this.error = answer.error;
+          this._emit("error");
+          break;
+        }
+        this._emit("more");
+      }
+    } finally {
+      this.fetching = false;
+    }
+  }
+
+  /** Ask for the frames on screen now (after scrubbing to a frame not fetched yet). */
+  async ensure() {
+    const missing = this.wanted().filter((i) => !this.frames.has(i));
+    if (!missing.length || !this.token) return;
+    const token = this.token;
+    try {
+      const answer = await post("/api/frames", { token, frames: missing });
+      if (token !== this.token) return;
+      for (const [k, v] of Object.entries(answer.frames || {})) this.frames.set(+k, v);
+      this._emit("frames");
+    } catch (e) {
+      if (e instanceof ApiError && e.status === 410) this.update();
+    }
+  }
+
+  get count() {
+    return this.summary ? this.summary.frame_count : 0;
+  }
+
+  frame(i) {
+    return this.frames.get(i);
+  }
+
+  isKey(i) {
+    return this.summary ? this.summary.keys.includes(i) : false;
+  }
+}
+
+export const preview = new Preview();

@@ -1,0 +1,331 @@
+// The drawing area: the key drawing or motion path being edited, with its smoothed curve,
+// or the preview of a frame; zoom, pan, the grid and a reference image to trace over.
+
+import { smoothed } from "./curves.js";
+import * as paint from "./paint.js";
+import { preview } from "./preview.js";
+import * as reader from "./reader.js";
+import { store } from "./store.js";
+import { $, decodeF32, decodeLines } from "./util.js";
+import { View } from "./view.js";
+
+const HIT = 9; // screen pixels
+const ONION_BEFORE = "rgba(200, 70, 60, 0.9)";
+const ONION_AFTER = "rgba(40, 130, 90, 0.9)";
+
+class Stage {
+  constructor() {
+    this.view = new View();
+    this.showGrid = true;
+    this.showPoints = false; // in the preview: the typed points of each frame
+    this.onionKeys = true;
+    this.reference = null; // {image, opacity}
+    this.hover = -1;
+    this.errorPoint = null; // {target, index} named by the core's last error
+    this.pending = false;
+    this.drawn = 0;
+    this.afterDraw = [];
+  }
+
+  mount(canvas, tip) {
+    this.canvas = canvas;
+    this.tip = tip;
+    this.ctx = canvas.getContext("2d");
+    new ResizeObserver(() => this.resize()).observe(canvas.parentElement);
+    this.resize();
+    this.bindPointer();
+  }
+
+  resize() {
+    const box = this.canvas.parentElement.getBoundingClientRect();
+    const dpr = window.devicePixelRatio || 1;
+    this.dpr = dpr;
+    this.canvas.width = Math.max(1, Math.round(box.width * dpr));
+    this.canvas.height = Math.max(1, Math.round(box.height * dpr));
+    this.canvas.style.width = `${box.width}px`;
+    this.canvas.style.height = `${box.height}px`;
+    this.view.width = box.width;
+    this.view.height = box.height;
+    if (!this.view.fitted && store.doc) this.fit();
+    this.drawNow();
+  }
+
+  fit() {
+    const c = store.doc?.canvas || {};
+    this.view.fit(c.width || 640, c.height || 480);
+    this.invalidate();
+  }
+
+  invalidate() {
+    if (this.pending) return;
+    this.pending = true;
+    requestAnimationFrame(() => {
+      this.pending = false;
+      this.drawNow();
+    });
+  }
+
+  /** Paint at once (the preview's latency is measured to the end of this). */
+  drawNow() {
+    if (!this.ctx || !store.doc) return;
+    const { ctx, dpr, view } = this;
+    const c = store.doc.canvas || {};
+    const w = c.width || 640;
+    const hgt = c.height || 480;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+    view.apply(ctx, dpr);
+    paint.paper(ctx, w, hgt, c.background);
+    if (this.reference) this.drawReference(ctx, w, hgt);
+    if (this.showGrid) paint.grid(ctx, w, hgt, view.scale);
+    if (store.mode === "preview") this.drawPreview(ctx);
+    else this.drawEdit(ctx);
+    this.drawn++;
+    const done = this.afterDraw;
+    this.afterDraw = [];
+    for (const fn of done) fn();
+  }
+
+  drawReference(ctx, w, hgt) {
+    const { image, opacity } = this.reference;
+    const k = Math.min(w / image.width, hgt / image.height);
+    ctx.save();
+    ctx.globalAlpha = opacity;
+    ctx.drawImage(image, (w - image.width * k) / 2, (hgt - image.height * k) / 2, image.width * k, image.height * k);
+    ctx.restore();
+  }
+
+  // -- editing ---------------------------------------------------------------------
+  styleOf(drawing, s) {
+    const doc = store.doc;
+    const name = drawing.stroke_styles?.[String(s)] || drawing.style;
+    const st = (name && doc.styles?.[name]) || {};
+    return { color: st.color || paint.INK, width: st.width ?? 2, fill: st.fill || null };
+  }
+
+  curvesOf(name, obj, method) {
+    return smoothed(name, obj, method, () => this.invalidate());
+  }
+
+  /** The keys before and after the target in the selected shot (the onion skin). */
+  neighbours() {
+    const shot = store.shot;
+    const t = store.sel.target;
+    if (!shot || !t || t.type !== "drawing" || !shot.keys) return [];
+    const k = shot.keys.indexOf(t.name);
+    if (k < 0) return [];
+    return [
+      [shot.keys[k - 1], ONION_BEFORE],
+      [shot.keys[k + 1], ONION_AFTER],
+    ].filter(([n]) => n && n !== t.name && store.doc.drawings[n]);
+  }
+
+  drawEdit(ctx) {
+    const doc = store.doc;
+    const t = store.sel.target;
+    const obj = store.target();
+    const method = store.targetMethod();
+    const shot = store.shot;
+    if (t && t.type === "path" && shot) {
+      for (const name of [shot.keys?.[0], shot.keys?.at(-1), shot.drawing].filter(Boolean)) {
+        const d = doc.drawings[name];
+        const a = d && this.curvesOf(name, d, method);
+        if (a) paint.lines(ctx, decodeLines(a.lines), { color: "rgba(31,35,40,0.22)", width: 1.5 / this.view.scale + 1, closed: a.closed });
+      }
+    }
+    if (this.onionKeys) {
+      for (const [name, colour] of this.neighbours()) {
+        const a = this.curvesOf(name, doc.drawings[name], method);
+        if (a) paint.lines(ctx, decodeLines(a.lines), { color: colour, width: 1.5, closed: a.closed, dash: [6, 4] });
+      }
+    }
+    if (obj) {
+      const a = this.curvesOf(t.name, obj, method);
+      this.targetAnswer = a;
+      if (a && a.lines) {
+        const list = decodeLines(a.lines);
+        if (t.type === "path") {
+          paint.lines(ctx, list, { color: paint.ACCENT, width: 2 / this.view.scale + 1 });
+        } else {
+          list.forEach((line, s) => {
+            const st = this.styleOf(obj, s);
+            paint.lines(ctx, [line], { ...st, closed: a.closed.includes(s) ? [0] : [] });
+          });
+        }
+      }
+    }
+    // Screen units from here: marks keep their size whatever the zoom.
+    ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
+    if (t && t.type === "path") {
+      for (const tk of preview.ticks) if (tk.path === t.name) paint.ticks(ctx, this.view, decodeF32(tk.xy));
+    }
+    if (obj) {
+      paint.points(ctx, this.view, obj.points, {
+        selected: store.sel.point,
+        highlight: this.highlights(),
+      });
+    }
+  }
+
+  /** Representative points of the selected shot's parts, the picked point, an error's point. */
+  highlights() {
+    const out = new Map();
+    const shot = store.shot;
+    const t = store.sel.target;
+    if (shot && t && t.type === "drawing" && (shot.keys?.includes(t.name) || shot.drawing === t.name)) {
+      (shot.parts || []).forEach((p, k) => {
+        const tip = typeof p.tip === "number" ? p.tip : p.first;
+        const base = typeof p.base === "number" ? p.base : p.last;
+        const label = shot.parts.length > 1 ? String(k + 1) : "";
+        if (typeof tip === "number") out.set(tip, { color: "#2f6fb3", label: `tip${label}` });
+        if (typeof base === "number") out.set(base, { color: "#7a4bb0", label: `base${label}` });
+      });
+    }
+    if (store.pick?.first !== undefined) out.set(store.pick.first, { color: paint.ACCENT, label: "first" });
+    const e = this.errorPoint;
+    if (e && t && e.target === t.name) out.set(e.index, { color: "#c0262d", label: `point ${e.index}?` });
+    return out;
+  }
+
+  // -- preview ---------------------------------------------------------------------
+  drawPreview(ctx) {
+    const f = store.frame;
+    const frame = preview.frame(f);
+    if (preview.onion) {
+      for (const [d, colour] of [[-2, ONION_BEFORE], [-1, ONION_BEFORE], [1, ONION_AFTER], [2, ONION_AFTER]]) {
+        const other = preview.frame(f + d);
+        if (!other) continue;
+        for (const enc of other.layers) paint.layer(ctx, enc, { tint: colour, alpha: Math.abs(d) === 1 ? 0.45 : 0.22 });
+      }
+    }
+    if (frame) for (const enc of frame.layers) paint.layer(ctx, enc);
+    ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
+    if (frame && this.showPoints) for (const enc of frame.layers) paint.framePoints(ctx, this.view, enc);
+    if (!frame) {
+      ctx.fillStyle = "rgba(31,35,40,0.5)";
+      ctx.font = "14px system-ui, sans-serif";
+      ctx.fillText(preview.error ? "No preview: see the message above" : "Computing…", 16, 26);
+    }
+  }
+
+  // -- pointer and pen -------------------------------------------------------------
+  hitTest(sx, sy) {
+    const pts = store.targetPoints();
+    if (!pts || store.mode !== "edit") return -1;
+    let best = -1;
+    let bestD = HIT;
+    pts.forEach(([x, y], i) => {
+      const [px, py] = this.view.toScreen(x, y);
+      const d = Math.hypot(px - sx, py - sy);
+      if (d <= bestD) {
+        best = i;
+        bestD = d;
+      }
+    });
+    return best;
+  }
+
+  local(e) {
+    const r = this.canvas.getBoundingClientRect();
+    return [e.clientX - r.left, e.clientY - r.top];
+  }
+
+  bindPointer() {
+    const cv = this.canvas;
+    let drag = null;
+    cv.addEventListener("pointerdown", (e) => {
+      cv.focus();
+      const [sx, sy] = this.local(e);
+      const panning = e.button === 1 || (e.button === 0 && (this.spaceDown || e.altKey));
+      if (e.button !== 0 && !panning) return;
+      cv.setPointerCapture(e.pointerId);
+      const hit = panning ? -1 : this.hitTest(sx, sy);
+      if (hit >= 0 && store.pick) {
+        reader.pickPoint(hit);
+        drag = null;
+        return;
+      }
+      if (hit >= 0) {
+        reader.beginMove(hit);
+        drag = { mode: "point", index: hit, sx, sy };
+      } else {
+        drag = { mode: panning ? "pan" : "maybe-add", sx, sy, lx: sx, ly: sy };
+      }
+    });
+    cv.addEventListener("pointermove", (e) => {
+      const [sx, sy] = this.local(e);
+      if (!drag) {
+        this.setHover(this.hitTest(sx, sy), sx, sy);
+        return;
+      }
+      if (drag.mode === "point") {
+        const [x, y] = this.view.toWorld(sx, sy);
+        reader.moveTo(drag.index, x, y);
+        this.setHover(drag.index, sx, sy);
+      } else {
+        if (drag.mode === "maybe-add" && Math.hypot(sx - drag.sx, sy - drag.sy) > 4) drag.mode = "pan";
+        if (drag.mode === "pan") {
+          this.view.pan(sx - drag.lx, sy - drag.ly);
+          this.invalidate();
+        }
+        drag.lx = sx;
+        drag.ly = sy;
+      }
+    });
+    const finish = (e) => {
+      if (!drag) return;
+      const d = drag;
+      drag = null;
+      if (d.mode === "point") reader.endMove();
+      else if (d.mode === "maybe-add" && e.type === "pointerup" && store.mode === "edit" && !store.pick) {
+        const [x, y] = this.view.toWorld(d.sx, d.sy);
+        reader.addPoint(x, y);
+      }
+    };
+    cv.addEventListener("pointerup", finish);
+    cv.addEventListener("pointercancel", finish);
+    cv.addEventListener("pointerleave", () => this.setHover(-1));
+    cv.addEventListener(
+      "wheel",
+      (e) => {
+        e.preventDefault();
+        const [sx, sy] = this.local(e);
+        this.view.zoomAt(Math.exp(-e.deltaY * 0.0015), sx, sy);
+        this.invalidate();
+      },
+      { passive: false },
+    );
+  }
+
+  setHover(i, sx, sy) {
+    if (i !== this.hover) {
+      this.hover = i;
+      this.invalidate();
+    }
+    const pts = store.targetPoints();
+    if (i < 0 || !pts || !pts[i]) {
+      this.tip.hidden = true;
+      return;
+    }
+    this.tip.hidden = false;
+    this.tip.textContent = `point ${i} · ${pts[i][2]}`;
+    this.tip.style.left = `${sx + 14}px`;
+    this.tip.style.top = `${sy - 30}px`;
+  }
+
+  zoomBy(factor) {
+    this.view.zoomAt(factor, this.view.width / 2, this.view.height / 2);
+    this.invalidate();
+  }
+}
+
+export const stage = new Stage();
+
+export function loadReference(file) {
+  const img = new Image();
+  img.onload = () => {
+    stage.reference = { image: img, opacity: Number($("#ref-opacity")?.value || 0.5) };
+    stage.invalidate();
+  };
+  img.src = URL.createObjectURL(file);
+}

@@ -1,0 +1,204 @@
+// The studio's state: the scene document being edited, what is selected, and the undo
+// history. Every edit goes through `change` (or a gesture: begin, move…, end), so every
+// edit can be undone, and every module hears about it through `on("doc")`.
+
+import { clone, freshName } from "./util.js";
+
+const MAX_UNDO = 300;
+
+class Store {
+  constructor() {
+    this.doc = null;
+    this.version = 0; // increases with every change of the document
+    this.path = null; // the scene file, relative to the folder; null: not saved yet
+    this.revision = null; // the file's revision when it was loaded or saved
+    this.savedVersion = 0;
+    this.session = {};
+    this.sel = { layer: 0, shot: 0, target: null, point: -1 };
+    this.kind = "start"; // the current function switch
+    this.mode = "edit"; // edit | preview
+    this.frame = 0;
+    this.pick = null; // {what: "tip"|"base"|"range", part, first?} while picking points
+    this.undoStack = [];
+    this.redoStack = [];
+    this.listeners = new Map();
+    this._gesture = null;
+  }
+
+  on(event, fn) {
+    if (!this.listeners.has(event)) this.listeners.set(event, []);
+    this.listeners.get(event).push(fn);
+  }
+
+  emit(event, detail) {
+    for (const fn of this.listeners.get(event) || []) fn(detail);
+  }
+
+  /** Load a document (from a file, the example, or the journal): history starts anew. */
+  load(doc, { path = this.path, revision = this.revision, dirty = false } = {}) {
+    this.doc = doc;
+    this.path = path;
+    this.revision = revision;
+    this.undoStack = [];
+    this.redoStack = [];
+    this.version++;
+    this.savedVersion = dirty ? -1 : this.version;
+    this.sel = { layer: 0, shot: 0, target: null, point: -1 };
+    this.fixSelection();
+    this.frame = 0;
+    this.emit("doc", { loaded: true });
+    this.emit("sel");
+  }
+
+  get dirty() {
+    return this.version !== this.savedVersion;
+  }
+
+  markSaved(path, revision) {
+    this.path = path;
+    this.revision = revision;
+    this.savedVersion = this.version;
+    this.emit("saved");
+  }
+
+  /** One undoable edit: `fn(doc)` changes the document in place. */
+  change(label, fn) {
+    const before = JSON.stringify(this.doc);
+    const result = fn(this.doc);
+    if (JSON.stringify(this.doc) === before) return result;
+    this._push(before, label);
+    this.version++;
+    this.fixSelection();
+    this.emit("doc", { label });
+    return result;
+  }
+
+  /** A drag: many small changes, one undo step. */
+  beginGesture(label) {
+    this._gesture = { before: JSON.stringify(this.doc), label };
+  }
+  moveGesture(fn) {
+    fn(this.doc);
+    this.version++;
+    this.emit("doc", { live: true });
+  }
+  endGesture() {
+    if (!this._gesture) return;
+    const { before, label } = this._gesture;
+    this._gesture = null;
+    if (JSON.stringify(this.doc) !== before) this._push(before, label);
+    this.emit("doc", { label, endOfGesture: true });
+  }
+
+  _push(before, label) {
+    this.undoStack.push({ doc: before, label, sel: clone(this.sel) });
+    if (this.undoStack.length > MAX_UNDO) this.undoStack.shift();
+    this.redoStack = [];
+  }
+
+  undo() {
+    const step = this.undoStack.pop();
+    if (!step) return false;
+    this.redoStack.push({ doc: JSON.stringify(this.doc), label: step.label, sel: clone(this.sel) });
+    this._restore(step);
+    return step.label;
+  }
+
+  redo() {
+    const step = this.redoStack.pop();
+    if (!step) return false;
+    this.undoStack.push({ doc: JSON.stringify(this.doc), label: step.label, sel: clone(this.sel) });
+    this._restore(step);
+    return step.label;
+  }
+
+  _restore(step) {
+    this.doc = JSON.parse(step.doc);
+    this.sel = step.sel;
+    this.version++;
+    this.fixSelection();
+    this.emit("doc", { label: step.label, undo: true });
+    this.emit("sel");
+  }
+
+  // -- selection -------------------------------------------------------------------
+  select(patch) {
+    Object.assign(this.sel, patch);
+    this.fixSelection();
+    this.emit("sel");
+  }
+
+  setKind(kind) {
+    this.kind = kind;
+    this.emit("kind");
+  }
+
+  setMode(mode) {
+    if (this.mode === mode) return;
+    this.mode = mode;
+    this.emit("mode");
+  }
+
+  setFrame(frame) {
+    this.frame = Math.max(0, frame | 0);
+    this.emit("frame");
+  }
+
+  setPick(pick) {
+    this.pick = pick;
+    this.emit("pick");
+  }
+
+  /** Keep the selection pointing at things that exist. */
+  fixSelection() {
+    const d = this.doc;
+    if (!d) return;
+    const layers = d.layers || [];
+    const s = this.sel;
+    s.layer = Math.min(Math.max(0, s.layer), Math.max(0, layers.length - 1));
+    const shots = layers[s.layer]?.shots || [];
+    s.shot = Math.min(Math.max(0, s.shot), Math.max(0, shots.length - 1));
+    const t = s.target;
+    const exists = t && (t.type === "drawing" ? d.drawings?.[t.name] : d.paths?.[t.name]);
+    if (!exists) {
+      const shot = shots[s.shot];
+      const first = shot && (shot.keys?.[0] || shot.drawing || shot.features);
+      const name = first && d.drawings?.[first] ? first : Object.keys(d.drawings || {})[0];
+      s.target = name ? { type: "drawing", name } : null;
+    }
+    const pts = this.targetPoints();
+    if (!pts || s.point >= pts.length) s.point = pts ? pts.length - 1 : -1;
+  }
+
+  // -- what is being edited ----------------------------------------------------------
+  get layer() {
+    return this.doc?.layers?.[this.sel.layer];
+  }
+  get shot() {
+    return this.layer?.shots?.[this.sel.shot];
+  }
+  /** The drawing or path being edited (its JSON object), or undefined. */
+  target() {
+    const t = this.sel.target;
+    if (!t || !this.doc) return undefined;
+    return t.type === "drawing" ? this.doc.drawings?.[t.name] : this.doc.paths?.[t.name];
+  }
+  targetPoints() {
+    return this.target()?.points;
+  }
+  /** The curve generator of the target: its style's, the path's, else the scene's. */
+  targetMethod() {
+    const t = this.target();
+    const d = this.doc;
+    if (!t) return d?.curve || "analog";
+    if (this.sel.target.type === "path") return t.curve || d.curve || "analog";
+    const style = t.style && d.styles?.[t.style];
+    return style?.curve || d.curve || "analog";
+  }
+
+  freshName(base, kind = "drawings") {
+    return freshName(base, Object.keys(this.doc[kind] || {}));
+  }
+}
+
+export const store = new Store();

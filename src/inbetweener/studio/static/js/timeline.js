@@ -1,0 +1,151 @@
+// The timeline: every frame of the scene as a cell (keys marked), the selected layer's
+// shots beneath; scrub by clicking or dragging, play at the scene's frame rate, loop, step.
+
+import { post } from "./api.js";
+import { say } from "./messages.js";
+import { preview } from "./preview.js";
+import { stage } from "./stage.js";
+import { store } from "./store.js";
+import { $, h } from "./util.js";
+
+class Timeline {
+  constructor() {
+    this.playing = false;
+    this.timer = null;
+    this.shown = 0; // frames shown while playing (the tests count them)
+  }
+
+  mount() {
+    this.ruler = $("#ruler");
+    $("#play").onclick = () => this.toggle();
+    $("#step").onclick = () => this.step(1);
+    $("#step-back").onclick = () => this.step(-1);
+    $("#first").onclick = () => this.go(0);
+    $("#sheet").onclick = () => this.sheet();
+    let scrubbing = false;
+    const at = (e) => {
+      const r = this.ruler.getBoundingClientRect();
+      const n = Math.max(1, preview.count);
+      return Math.max(0, Math.min(n - 1, Math.floor(((e.clientX - r.left) / r.width) * n)));
+    };
+    this.ruler.addEventListener("pointerdown", (e) => {
+      scrubbing = true;
+      this.ruler.setPointerCapture(e.pointerId);
+      this.go(at(e));
+    });
+    this.ruler.addEventListener("pointermove", (e) => scrubbing && this.go(at(e)));
+    this.ruler.addEventListener("pointerup", () => (scrubbing = false));
+    preview.onChange(() => this.render());
+    store.on("frame", () => this.render());
+    store.on("sel", () => this.render());
+  }
+
+  /** Show frame i in the preview. */
+  go(i) {
+    if (store.mode !== "preview") store.setMode("preview");
+    store.setFrame(i);
+    preview.ensure();
+    stage.invalidate();
+  }
+
+  step(by) {
+    const n = preview.count;
+    if (!n) return;
+    let i = store.frame + by;
+    if ($("#loop").checked) i = (i + n) % n;
+    this.go(Math.max(0, Math.min(n - 1, i)));
+  }
+
+  toggle() {
+    if (this.playing) this.stop();
+    else this.play();
+  }
+
+  play() {
+    if (!preview.count) return;
+    store.setMode("preview");
+    this.playing = true;
+    this.shown = 0;
+    $("#play").textContent = "⏸";
+    const fps = preview.summary?.fps || 12;
+    let last = performance.now();
+    let debt = 0;
+    const tick = (now) => {
+      if (!this.playing) return;
+      debt += (now - last) / 1000;
+      last = now;
+      if (debt >= 1 / fps) {
+        debt = Math.min(debt - 1 / fps, 1 / fps);
+        const n = preview.count;
+        if (store.frame + 1 >= n && !$("#loop").checked) return this.stop();
+        if (preview.frame((store.frame + 1) % n)) {
+          store.setFrame((store.frame + 1) % n);
+          this.shown++;
+          stage.invalidate();
+        } else preview.prefetch();
+      }
+      this.timer = requestAnimationFrame(tick);
+    };
+    this.timer = requestAnimationFrame(tick);
+  }
+
+  stop() {
+    this.playing = false;
+    cancelAnimationFrame(this.timer);
+    $("#play").textContent = "▶︎";
+  }
+
+  render() {
+    const n = preview.count;
+    const f = store.frame;
+    $("#frame-label").textContent = n
+      ? `frame ${f + 1} / ${n}${preview.isKey(f) ? " · key" : ""} · ${(preview.summary.fps || 12).toFixed(4).replace(/\.?0+$/, "")} fps`
+      : "frame – / –";
+    if (!n) return this.ruler.replaceChildren();
+    const w = 100 / n;
+    const cells = [];
+    const keys = new Set(preview.summary.keys);
+    for (let i = 0; i < n; i++) {
+      cells.push(
+        h("div", {
+          class: `cell${keys.has(i) ? " key" : ""}${i === f ? " now" : ""}${preview.frames.has(i) ? " ready" : ""}`,
+          style: `left:${i * w}%;width:${w}%`,
+          dataset: { frame: i },
+          title: `frame ${i + 1}${keys.has(i) ? " (key)" : ""}`,
+        }),
+      );
+    }
+    const span = preview.summary.layers?.[store.sel.layer];
+    if (span) {
+      span.offsets.slice(0, -1).forEach((o, k) => {
+        const start = span.start + o;
+        const len = span.offsets[k + 1] - o;
+        cells.push(
+          h("div", { class: `shot-band${k === store.sel.shot ? " selected" : ""}`, style: `left:${(start / n) * 100}%;width:${(len / n) * 100}%` }, `shot ${k + 1}`),
+        );
+      });
+      const shot = store.shot;
+      const base = span.start + (span.offsets[store.sel.shot] || 0);
+      for (const track of Object.values(shot?.tracks || {}))
+        for (const [frame] of track.keys || []) cells.push(h("div", { class: "track-key", style: `left:${((base + frame + 0.5) / n) * 100}%` }));
+    }
+    this.ruler.replaceChildren(...cells);
+  }
+
+  /** The contact sheet, drawn by the renderer. */
+  async sheet() {
+    const body = $("#sheet-body");
+    body.replaceChildren(h("p", { class: "hint" }, "Drawing the contact sheet…"));
+    $("#sheet-dialog").showModal();
+    try {
+      const res = await post("/api/sheet", { doc: store.doc });
+      const url = URL.createObjectURL(await res.blob());
+      body.replaceChildren(h("img", { src: url, alt: "contact sheet", id: "sheet-image" }));
+    } catch (e) {
+      body.replaceChildren(h("p", { class: "error" }, e.message));
+      say("core", { text: e.message });
+    }
+  }
+}
+
+export const timeline = new Timeline();
