@@ -11,7 +11,9 @@ __all__ = ["COMMANDS"]
 
 @click.command("studio")
 @click.argument("scene", required=False, type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--port", type=click.IntRange(0, 65535), default=0, help="Port (default: a free one).")
+@click.option(
+    "--port", type=click.IntRange(0, 65535), default=0, help="Port (default: a free one)."
+)
 @click.option(
     "--host",
     default="127.0.0.1",

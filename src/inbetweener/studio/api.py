@@ -139,7 +139,7 @@ class Api:
             raise BadRequest("path: expected a file name")
         check = data.get("check", True)
         if check:
-            _, compiled, err = await run_in_threadpool(self.previewer.compile, doc)
+            _, _, err = await run_in_threadpool(self.previewer.compile, doc)
             if err is not None and not data.get("invalid_ok"):
                 return JSONResponse({"error": {**err, "kind": "invalid_save"}}, status_code=400)
         name, revision = await run_in_threadpool(
@@ -152,8 +152,13 @@ class Api:
         tab = data.get("tab")
         if not isinstance(tab, str) or not 0 < len(tab) <= 64:
             raise BadRequest("tab: expected a short name")
+        revision = data.get("revision")
         out = await run_in_threadpool(
-            self.ws.write_journal, data.get("doc"), self.ws.path, data.get("revision"), tab
+            self.ws.write_journal,
+            data.get("doc"),
+            self.ws.path,
+            revision if isinstance(revision, str) else None,
+            tab,
         )
         return JSONResponse(out)
 
@@ -196,7 +201,7 @@ class Api:
         data = await _body(request)
         token = data.get("token")
         compiled = self.previewer.get(token) if isinstance(token, str) else None
-        if compiled is None:
+        if compiled is None or not isinstance(token, str):
             return _error("this preview is no longer kept; send the document again", 410)
         return JSONResponse(await run_in_threadpool(self._frames_of, token, compiled, data))
 

@@ -28,8 +28,8 @@ from ..frame import Frame, Layer
 from ..style import Style
 
 __all__ = [
-    "encode_lines",
     "encode_frame",
+    "encode_lines",
     "located",
     "motion_ticks",
     "smooth_rows",
@@ -155,7 +155,7 @@ def smooth_rows(
     shut = sorted({int(s) for s in closed if 0 <= int(s) < strokes})
     shut = [s for s in shut if len(d.strokes[s]) >= 3]
     d = Drawing.from_arrays(d.points, d.codes, closed=shut)
-    lines = smooth(d, method=method, tolerance=tolerance)  # type: ignore[arg-type]
+    lines = smooth(d, method=method, tolerance=tolerance)
     return {
         "lines": encode_lines(lines),
         "closed": [s for s, c in enumerate(d.closed) if c],

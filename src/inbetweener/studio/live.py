@@ -19,7 +19,7 @@ from ..frame import Layer
 from ..scene import scene_from_json
 from .geometry import encode_layer, located
 
-__all__ = ["LiveFigures", "TURN_AXES"]
+__all__ = ["TURN_AXES", "LiveFigures"]
 
 TURN_AXES = {"yaw": (-90.0, 90.0), "pitch": (-60.0, 60.0), "roll": (-45.0, 45.0)}
 LIVE_TOLERANCE = 0.5

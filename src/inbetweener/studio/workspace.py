@@ -197,9 +197,7 @@ class Workspace:
             write_text_atomic(self.journal_path(relative), json.dumps(record))
             self._journal_tab = (tab, now)
         other = (
-            previous is not None
-            and previous[0] != tab
-            and now - previous[1] < OTHER_TAB_SECONDS
+            previous is not None and previous[0] != tab and now - previous[1] < OTHER_TAB_SECONDS
         )
         return {"saved_at": now, "other_tab": other}
 
