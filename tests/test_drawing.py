@@ -98,3 +98,16 @@ def test_equality_is_by_value() -> None:
     rows = [(0, 0, "start"), (1, 1, "end")]
     assert Drawing.from_rows(rows) == Drawing.from_rows(rows)
     assert Drawing.from_rows(rows) != Drawing.from_rows([(0, 0, "start"), (1, 2, "end")])
+
+
+def test_integer_code_arrays_are_checked_at_once() -> None:
+    import numpy as np
+
+    from inbetweener.core.drawing import DrawingError
+
+    d = Drawing.from_arrays([[0, 0], [1, 0], [2, 1]], np.array([0, 1, 3], dtype=np.int64))
+    assert d.kinds[1].value == "smooth" and d.codes.dtype == np.int8
+    with pytest.raises(DrawingError, match="point 1: kind code 7"):
+        Drawing.from_arrays([[0, 0], [1, 0], [2, 1]], np.array([0, 7, 3]))
+    with pytest.raises(DrawingError, match="2 kinds given for 3 points"):
+        Drawing.from_arrays([[0, 0], [1, 0], [2, 1]], np.array([0, 3]))

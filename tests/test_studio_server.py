@@ -230,8 +230,11 @@ def test_live_socket_draws_an_analog_figure(tmp_path: Path) -> None:
     with c.websocket_connect("/ws/live", headers=WS_HEADERS) as ws:
         ws.send_text(json.dumps({"id": 1, "kind": "analog", "layer": 0, "shot": 0, "doc": doc,
                                  "values": {name: pots["pots"][0]["high"]}}))  # fmt: skip
-        reply = json.loads(ws.receive_text())
+        data = ws.receive_bytes()
+        n = int.from_bytes(data[:4], "little")
+        reply = json.loads(data[4 : 4 + n])
         assert reply["id"] == 1 and reply["layer"]["counts"]
+        assert len(data) - 4 - n == 8 * sum(reply["layer"]["counts"])  # float32 x, y
         ws.send_text(json.dumps({"id": 2, "kind": "analog", "layer": 0, "shot": 5, "values": {}}))
         assert "no such shot" in json.loads(ws.receive_text())["error"]["message"]
 

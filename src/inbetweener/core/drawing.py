@@ -197,6 +197,14 @@ class Drawing:
 
 
 def _kind_codes(kinds: ArrayLike | Sequence[PointKind | str], n: int) -> CodeArray:
+    if isinstance(kinds, np.ndarray) and np.issubdtype(kinds.dtype, np.integer):
+        # Codes already (figures and turned heads build their drawings so): checked at once.
+        if kinds.shape != (n,):
+            raise DrawingError(f"kinds: {kinds.size} kinds given for {n} points")
+        bad = np.flatnonzero((kinds < 0) | (kinds > 3))
+        if len(bad):
+            raise DrawingError(f"point {bad[0]}: kind code {kinds[bad[0]]} is not 0..3")
+        return kinds.astype(np.int8)
     seq: list[Any] = kinds.tolist() if isinstance(kinds, np.ndarray) else list(kinds)  # type: ignore[arg-type]
     if len(seq) != n:
         raise DrawingError(f"kinds: {len(seq)} kinds given for {n} points")

@@ -12,6 +12,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from starlette.concurrency import run_in_threadpool
 from starlette.requests import Request
 from starlette.responses import JSONResponse, Response
@@ -223,7 +224,7 @@ class Api:
     async def align(self, request: Request) -> Response:
         """Resample two keys so that they correspond (an explicit step the user sees)."""
         from ..core.align import align
-        from ..core.drawing import Drawing
+        from ..core.drawing import Drawing, DrawingError
 
         data = await _body(request)
         a_rows, b_rows = data.get("a"), data.get("b")
@@ -237,16 +238,32 @@ class Api:
         ]
         a = Drawing.from_rows(a_rows, closed=data.get("a_closed") or [])
         b = Drawing.from_rows(b_rows, closed=data.get("b_closed") or [])
-        # ``pairs`` (named correspondences) is newer than ``keep``: pass it only when used.
-        extra: dict[str, Any] = {"pairs": pairs} if pairs else {}
-        al = await run_in_threadpool(lambda: align(a, b, keep=keep, **extra))
+
+        def run() -> Any:
+            # ``pairs`` (named correspondences) is newer than ``keep``: passed only when used.
+            extra: dict[str, Any] = {"pairs": pairs} if pairs else {}
+            try:
+                return align(a, b, keep=keep, **extra), True
+            except DrawingError:
+                if not keep:
+                    raise
+                # The kept points do not fall alike in both keys: anchor ends and corners only.
+                return align(a, b, **extra), False
+
+        al, kept = await run_in_threadpool(run)
+        # Every original point of the first key, renumbered: its own new index where it is an
+        # anchor, else the nearest new point (for the parts' ranges and representative points).
+        new = al.start.points
+        near = np.argmin(((a.points[:, None, :] - new[None, :, :]) ** 2).sum(axis=2), axis=1)
+        index = np.where(al.start_index >= 0, al.start_index, near)
         return JSONResponse(
             {
                 "a": [list(r) for r in al.start.rows()],
                 "b": [list(r) for r in al.end.rows()],
                 "closed": [s for s, c in enumerate(al.start.closed) if c],
-                "a_index": al.start_index.tolist(),
+                "a_index": index.tolist(),
                 "b_index": al.end_index.tolist(),
+                "kept": kept,
             }
         )
 

@@ -63,10 +63,32 @@ class _Headers:
 
 async def _live(api: Api, websocket: WebSocket) -> None:
     """Slider redraws: each message {id, kind: analog|turn, layer, shot, values, doc?} is
-    answered with {id, layer} or {id, error}. The document is sent when it changed."""
+    answered with one binary message (a JSON header {id, ms, layer} and the float32 points,
+    see :func:`.geometry.encode_layer_binary`), or a text message {id, error}. The document
+    is sent only when it changed. Requests are answered in parallel, in any order."""
     await websocket.accept()
-    doc: Any = None
+    state: dict[str, Any] = {"doc": None}
     loop = asyncio.get_running_loop()
+    tasks: set[asyncio.Task[None]] = set()
+
+    async def answer(msg: dict[str, Any], doc: Any) -> None:
+        try:
+            layer, shot = int(msg.get("layer", 0)), int(msg.get("shot", 0))
+            values = msg.get("values") or {}
+            if not isinstance(values, dict):
+                raise ValueError("values: expected an object")
+            fn = api.live.turn_binary if msg.get("kind") == "turn" else api.live.analog_binary
+            extra = {"id": msg.get("id")}
+            data = await loop.run_in_executor(None, fn, doc, layer, shot, values, extra)
+            await websocket.send_bytes(data)
+        except InbetweenerError as exc:
+            await websocket.send_text(
+                json.dumps({"id": msg.get("id"), "error": located(exc, source="scene")})
+            )
+        except (TypeError, ValueError) as exc:
+            error = {"id": msg.get("id"), "error": {"message": str(exc)}}
+            await websocket.send_text(json.dumps(error))
+
     try:
         while True:
             text = await websocket.receive_text()
@@ -78,22 +100,13 @@ async def _live(api: Api, websocket: WebSocket) -> None:
                 await websocket.send_text(json.dumps({"error": {"message": str(exc)}}))
                 continue
             if "doc" in msg:
-                doc = msg["doc"]
-            reply: dict[str, Any] = {"id": msg.get("id")}
-            try:
-                layer, shot = int(msg.get("layer", 0)), int(msg.get("shot", 0))
-                values = msg.get("values") or {}
-                if not isinstance(values, dict):
-                    raise ValueError("values: expected an object")
-                fn = api.live.turn if msg.get("kind") == "turn" else api.live.analog
-                reply["layer"] = await loop.run_in_executor(None, fn, doc, layer, shot, values)
-            except InbetweenerError as exc:
-                reply["error"] = located(exc, source="scene")
-            except (TypeError, ValueError) as exc:
-                reply["error"] = {"message": str(exc)}
-            await websocket.send_text(json.dumps(reply))
+                state["doc"] = msg["doc"]
+            task = asyncio.create_task(answer(msg, state["doc"]))
+            tasks.add(task)
+            task.add_done_callback(tasks.discard)
     except WebSocketDisconnect:
-        return
+        for task in tasks:
+            task.cancel()
 
 
 def create_app(

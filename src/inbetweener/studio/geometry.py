@@ -13,6 +13,7 @@ align them; a reference vector that vanishes).
 from __future__ import annotations
 
 import base64
+import json
 import re
 from collections.abc import Iterable, Sequence
 from typing import Any
@@ -29,6 +30,8 @@ from ..style import Style
 
 __all__ = [
     "encode_frame",
+    "encode_layer",
+    "encode_layer_binary",
     "encode_lines",
     "located",
     "motion_ticks",
@@ -63,8 +66,7 @@ def style_css(style: Style) -> dict[str, Any]:
     return {"width": style.width, "color": _css(style.color), "fill": _css(style.fill)}
 
 
-def encode_layer(layer: Layer, *, tolerance: float) -> dict[str, Any]:
-    """One layer of a frame: its strokes' smoothed lines, styles, and its typed points."""
+def _layer_parts(layer: Layer, tolerance: float) -> tuple[dict[str, Any], FloatArray]:
     lines = stroke_polylines(layer, tolerance=tolerance)
     table: list[Style] = []
     which = []
@@ -72,17 +74,37 @@ def encode_layer(layer: Layer, *, tolerance: float) -> dict[str, Any]:
         if s not in table:
             table.append(s)
         which.append(table.index(s))
-    d = layer.drawing
-    return {
+    head = {
         "name": layer.name,
         "opacity": layer.opacity,
         "styles": [style_css(s) for s in table],
         "stroke_style": which,
-        "closed": list(d.closed),
-        **encode_lines(lines),
+        "closed": list(layer.drawing.closed),
+        "counts": [len(line) for line in lines],
+    }
+    return head, (np.concatenate(lines) if lines else np.zeros((0, 2)))
+
+
+def encode_layer(layer: Layer, *, tolerance: float) -> dict[str, Any]:
+    """One layer of a frame: its strokes' smoothed lines, styles, and its typed points."""
+    head, block = _layer_parts(layer, tolerance)
+    d = layer.drawing
+    return {
+        **head,
+        "xy": b64(block),
         "points": b64(d.points),
         "codes": "".join(str(int(c)) for c in d.codes),
     }
+
+
+def encode_layer_binary(layer: Layer, *, tolerance: float, extra: dict[str, Any]) -> bytes:
+    """A layer's lines as one binary message (for the live socket): a 4-byte length, a JSON
+    header (``extra`` and the layer's counts, styles, closed flags), then float32 (x, y)."""
+    head, block = _layer_parts(layer, tolerance)
+    text = json.dumps({**extra, "layer": head}).encode("utf-8")
+    text += b" " * (-len(text) % 4)  # the floats start 4-byte aligned
+    data = np.ascontiguousarray(block, dtype="<f4").tobytes()
+    return len(text).to_bytes(4, "little") + text + data
 
 
 def encode_frame(frame: Frame, *, tolerance: float) -> dict[str, Any]:

@@ -17,7 +17,7 @@ from typing import Any
 from ..errors import InbetweenerError
 from ..frame import Layer
 from ..scene import scene_from_json
-from .geometry import encode_layer, located
+from .geometry import encode_layer, encode_layer_binary, located
 
 __all__ = ["TURN_AXES", "LiveFigures"]
 
@@ -91,6 +91,15 @@ class LiveFigures:
         ]
 
     def analog(self, doc: Any, layer: int, shot: int, values: dict[str, Any]) -> dict[str, Any]:
+        return encode_layer(self._analog(doc, layer, shot, values), tolerance=LIVE_TOLERANCE)
+
+    def analog_binary(
+        self, doc: Any, layer: int, shot: int, values: dict[str, Any], extra: dict[str, Any]
+    ) -> bytes:
+        drawn = self._analog(doc, layer, shot, values)
+        return encode_layer_binary(drawn, tolerance=LIVE_TOLERANCE, extra=extra)
+
+    def _analog(self, doc: Any, layer: int, shot: int, values: dict[str, Any]) -> Layer:
         fig = self.figure(doc, layer, shot)
         clean = {
             k: float(v)
@@ -98,9 +107,18 @@ class LiveFigures:
             if k in fig.pot_names and isinstance(v, (int, float)) and not isinstance(v, bool)
         }
         drawn = fig.draw(clean)
-        return encode_layer(Layer(drawn.drawing, drawn.styles), tolerance=LIVE_TOLERANCE)
+        return Layer(drawn.drawing, drawn.styles)
+
+    def turn_binary(
+        self, doc: Any, layer: int, shot: int, values: dict[str, Any], extra: dict[str, Any]
+    ) -> bytes:
+        drawn = self._turn(doc, layer, shot, values)
+        return encode_layer_binary(drawn, tolerance=LIVE_TOLERANCE, extra=extra)
 
     def turn(self, doc: Any, layer: int, shot: int, values: dict[str, Any]) -> dict[str, Any]:
+        return encode_layer(self._turn(doc, layer, shot, values), tolerance=LIVE_TOLERANCE)
+
+    def _turn(self, doc: Any, layer: int, shot: int, values: dict[str, Any]) -> Layer:
         """The turning head of shot ``shot`` seen at the sliders' yaw, pitch and roll."""
         s = copy.deepcopy(_shot(doc, layer, shot))
         if s.get("kind") != "turn":
@@ -133,7 +151,7 @@ class LiveFigures:
             scene = scene_from_json(mini, source="scene")
         except InbetweenerError as exc:
             raise LiveError(located(exc, source="scene")["message"]) from None
-        return encode_layer(scene.frame(0).layers[0], tolerance=LIVE_TOLERANCE)
+        return scene.frame(0).layers[0]
 
 
 def _value_at(track: Any, frame: int) -> float:

@@ -69,6 +69,7 @@ def serve(
         app,
         log_level="warning",
         ws_max_size=MAX_BODY,
+        ws_per_message_deflate=False,  # live redraws are sent as they are: no time compressing
         h11_max_incomplete_event_size=64 * 1024,
         lifespan="off",
     )

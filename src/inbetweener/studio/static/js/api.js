@@ -84,8 +84,16 @@ export class LiveSocket {
       this.ws.onopen = () => resolve();
       this.ws.onerror = () => reject(new ApiError(0, { message: "the live connection failed" }));
     });
+    this.ws.binaryType = "arraybuffer";
     this.ws.onmessage = (ev) => {
-      const msg = JSON.parse(ev.data);
+      let msg;
+      if (typeof ev.data === "string") msg = JSON.parse(ev.data);
+      else {
+        // [4-byte header length][JSON header][float32 x, y…]: no base64, no big JSON.
+        const n = new DataView(ev.data).getUint32(0, true);
+        msg = JSON.parse(new TextDecoder().decode(new Uint8Array(ev.data, 4, n)));
+        msg.layer.xyArray = new Float32Array(ev.data, 4 + n);
+      }
       const w = this.waiting.get(msg.id);
       if (!w) return;
       this.waiting.delete(msg.id);

@@ -9,7 +9,12 @@ import { preview } from "./preview.js";
 import { store } from "./store.js";
 import { $, clamp, decodeLines, h } from "./util.js";
 
-const PHOSPHOR = "#8dffb4";
+const GLOW = "rgba(60, 255, 130, 0.28)";
+const BEAM = [
+  [-0.8, -0.8, GLOW],
+  [0.8, 0.8, GLOW],
+  [0, 0, "#b4ffd0"],
+];
 
 class Live {
   constructor() {
@@ -17,7 +22,9 @@ class Live {
     this.values = {};
     this.pots = [];
     this.kind = null;
-    this.inFlight = false;
+    this.inFlight = 0;
+    this.seq = 0;
+    this.freshSeq = 0;
     this.sentKey = null;
     this.wantKey = null;
     this.fresh = null; // the newest answer, not drawn yet
@@ -90,7 +97,8 @@ class Live {
   }
 
   build() {
-    this.crt = h("canvas", { class: "crt", id: "crt", width: 560, height: 420, "aria-label": "CRT view" });
+    this.crt = h("canvas", { class: "crt", id: "crt", width: 280, height: 210, "aria-label": "CRT view" });
+    requestAnimationFrame(() => this.fitCrt());
     this.rateLabel = h("span", { class: "rate", id: "redraw-rate" }, "drag a slider");
     const rows = this.pots.map((p) => {
       const step = (p.high - p.low) / 1000 || 0.001;
@@ -120,6 +128,16 @@ class Live {
       h("p", { class: "hint" }, "◆ keys the value at the current frame into the shot's track."),
     );
     window.addEventListener("pointerup", () => this.endDrag());
+  }
+
+  /** The screen's pixels: its size on the page times the device's pixel ratio. */
+  fitCrt() {
+    const w = Math.round(this.crt.clientWidth * (window.devicePixelRatio || 1));
+    if (w > 0 && w !== this.crt.width) {
+      this.crt.width = w;
+      this.crt.height = Math.round((w * 3) / 4);
+      if (this.last) this.settleScreen(4);
+    }
   }
 
   syncSliders() {
@@ -152,18 +170,25 @@ class Live {
     this.pump();
   }
 
+  /** Up to two requests in flight (the server answers them in parallel); the newest
+   * answer is drawn at the next display frame, an older one arriving late is dropped. */
   async pump() {
-    if (this.inFlight || !this.kind || this.wantKey === this.sentKey) return;
-    this.inFlight = true;
+    if (this.inFlight >= 2 || !this.kind || this.wantKey === this.sentKey) return;
+    this.inFlight++;
     this.sentKey = this.wantKey;
+    const seq = ++this.seq;
     const values = { ...this.values, frame: this.local() };
     try {
-      this.fresh = await this.socket.request(this.kind, store.doc, store.version, store.sel.layer, store.sel.shot, values);
-      if (!this.dragging) this.draw();
+      const enc = await this.socket.request(this.kind, store.doc, store.version, store.sel.layer, store.sel.shot, values);
+      if (seq > this.freshSeq) {
+        this.fresh = enc;
+        this.freshSeq = seq;
+        if (!this.dragging) this.draw();
+      }
     } catch (e) {
       this.rateLabel.textContent = e.message;
     } finally {
-      this.inFlight = false;
+      this.inFlight--;
       this.pump();
     }
   }
@@ -197,6 +222,7 @@ class Live {
     const enc = this.fresh;
     if (!enc || !this.crt) return;
     this.fresh = null;
+    this.last = enc;
     this.redraws++;
     const ctx = this.crt.getContext("2d");
     const c = store.doc.canvas || {};
@@ -206,22 +232,33 @@ class Live {
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.fillStyle = "rgba(4, 10, 6, 0.55)"; // the phosphor fades: the last redraws glow on
     ctx.fillRect(0, 0, this.crt.width, this.crt.height);
-    ctx.setTransform(k, 0, 0, k, (this.crt.width - w * k) / 2, (this.crt.height - hgt * k) / 2);
-    ctx.strokeStyle = PHOSPHOR;
-    ctx.shadowColor = "rgba(80, 255, 140, 0.8)";
-    ctx.shadowBlur = 6;
-    ctx.lineWidth = clamp(1.6 / k, 1, 4);
-    ctx.lineJoin = "round";
-    ctx.beginPath();
+    const path = new Path2D();
     decodeLines(enc).forEach((line, s) => {
       if (line.length < 4) return;
-      ctx.moveTo(line[0], line[1]);
-      for (let i = 2; i < line.length; i += 2) ctx.lineTo(line[i], line[i + 1]);
-      if (enc.closed[s]) ctx.closePath();
+      path.moveTo(line[0], line[1]);
+      for (let i = 2; i < line.length; i += 2) path.lineTo(line[i], line[i + 1]);
+      if (enc.closed[s]) path.closePath();
     });
-    ctx.stroke();
+    // The beam as hairlines (one device pixel: the fast way to stroke thousands of points),
+    // its glow as fainter hairlines beside it.
+    const x0 = (this.crt.width - w * k) / 2;
+    const y0 = (this.crt.height - hgt * k) / 2;
+    ctx.lineWidth = 1 / k;
+    for (const [dx, dy, colour] of BEAM) {
+      ctx.setTransform(k, 0, 0, k, x0 + dx, y0 + dy);
+      ctx.strokeStyle = colour;
+      ctx.stroke(path);
+    }
   }
 }
+
+/** Redraw the last figure until the phosphor's afterglow has settled (for still pictures). */
+Live.prototype.settleScreen = function (times = 12) {
+  for (let k = 0; k < times && this.last; k++) {
+    this.fresh = this.last;
+    this.draw();
+  }
+};
 
 function fmt(v) {
   return Number(v).toFixed(Math.abs(v) >= 100 ? 0 : 2);

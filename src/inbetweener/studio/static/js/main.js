@@ -85,9 +85,10 @@ async function alignKeys(err) {
       b.points = al.b;
       a.closed = al.closed;
       b.closed = [...al.closed];
-      for (const p of shot.parts || []) for (const f of ["first", "last", "tip", "base"]) if (typeof p[f] === "number" && al.a_index[p[f]] >= 0) p[f] = al.a_index[p[f]];
+      for (const p of shot.parts || []) for (const f of ["first", "last", "tip", "base"]) if (typeof p[f] === "number" && p[f] < al.a_index.length) p[f] = al.a_index[p[f]];
     });
-    say("info", { level: "info", text: `Aligned: ${an} and ${bn} have ${al.a.length} points each.` });
+    const note = al.kept ? "" : " The parts' points did not fall alike in both keys: check the parts' ranges.";
+    say("info", { level: "info", text: `Aligned: ${an} and ${bn} have ${al.a.length} points each.${note}` });
   } catch (e) {
     say("core", { text: e.message, where: `layers[${loc[1]}].shots[${loc[3]}]` });
   }

@@ -264,8 +264,12 @@ function renderDrawings() {
   );
 }
 
+/** Edit a drawing (points are added at its end) or a path (points go between its ends). */
 export function editTarget(type, name) {
-  store.select({ target: { type, name }, point: (type === "drawing" ? store.doc.drawings : store.doc.paths)[name].points.length - 1 });
+  const pts = (type === "drawing" ? store.doc.drawings : store.doc.paths)[name].points;
+  const path = type === "path" && pts.length >= 2;
+  store.select({ target: { type, name }, point: path ? pts.length - 2 : pts.length - 1 });
+  if (path) store.setKind("smooth");
   store.setMode("edit");
 }
 

@@ -35,7 +35,7 @@ export function decodeF32(b64) {
 export function decodeLines(enc) {
   if (!enc) return [];
   if (enc._lines) return enc._lines;
-  const all = decodeF32(enc.xy);
+  const all = enc.xyArray || decodeF32(enc.xy);
   const out = [];
   let at = 0;
   for (const n of enc.counts) {

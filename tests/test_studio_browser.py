@@ -1,0 +1,336 @@
+"""The studio in a real browser: an animator's session from the first click to the render.
+
+Playwright drives Debian's chromium (headless) against the real ``inbetweener studio``
+started in a child process. Skipped, with the reason, where either is missing.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import time
+import urllib.error
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from helpers import run_cli
+from PIL import Image
+from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle
+from test_render import compare_golden
+
+pytestmark = [
+    pytest.mark.browser,
+    pytest.mark.skipif(browser_missing() is not None, reason=str(browser_missing())),
+]
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+
+
+@pytest.fixture(scope="module")
+def chromium() -> Iterator[Any]:
+    with browser() as b:
+        yield b
+
+
+def doc(page: Any) -> Any:
+    return page.evaluate("() => window.studio.store.doc")
+
+
+def click_at(page: Any, x: float, y: float) -> None:
+    page.mouse.click(*on_screen(page, x, y))
+
+
+def drag(page: Any, a: tuple[float, float], b: tuple[float, float]) -> None:
+    page.mouse.move(*on_screen(page, *a))
+    page.mouse.down()
+    page.mouse.move(*on_screen(page, *b), steps=6)
+    page.mouse.up()
+
+
+def test_an_animator_draws_two_keys_and_a_path_and_renders_the_saved_scene(
+    chromium: Any, tmp_path: Path
+) -> None:
+    scene = tmp_path / "hop.json"
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        # The first key, point by point, with all four function switches.
+        strokes = [
+            ("1", 200, 300), ("2", 260, 220), ("3", 320, 200), ("2", 380, 220), ("4", 440, 300),
+        ]  # fmt: skip
+        for key, x, y in strokes:
+            page.keyboard.press(key)
+            checked = page.get_attribute(".switches button[aria-checked=true]", "data-kind")
+            assert checked == {"1": "start", "2": "smooth", "3": "corner", "4": "end"}[key]
+            click_at(page, x, y)
+        settle(page)
+        key1 = doc(page)["drawings"]["key 1"]["points"]
+        assert [p[2] for p in key1] == ["start", "smooth", "corner", "smooth", "end"]
+        assert page.get_attribute(".switches button[aria-checked=true]", "data-kind") == "start"
+        # Its smoothed curve came back from the core; the index shows on hover.
+        assert page.evaluate("() => window.studio.stage.targetAnswer.lines.counts[0]") > 10
+        page.mouse.move(*on_screen(page, 320, 200))
+        assert page.text_content("#hover-tip") == "point 2 · corner"
+        # Undo and redo every edit.
+        page.keyboard.press("Control+z")
+        assert len(doc(page)["drawings"]["key 1"]["points"]) == 4
+        page.keyboard.press("Control+Shift+z")
+        assert len(doc(page)["drawings"]["key 1"]["points"]) == 5
+
+        # The second key: a duplicate, so it corresponds by construction; move its points.
+        page.click("#drawing-dup")
+        assert doc(page)["layers"][0]["shots"][0]["keys"] == ["key 1", "key 2"]
+        drag(page, (320, 200), (330, 150))
+        drag(page, (440, 300), (470, 290))
+        drag(page, (200, 300), (240, 310))
+        key2 = doc(page)["drawings"]["key 2"]["points"]
+        assert key2[2][:2] == pytest.approx([330, 150], abs=1.5)
+        assert doc(page)["drawings"]["key 1"]["points"][2][:2] == [320, 200]
+
+        # A part over the whole drawing with its paths; bend the tip's path.
+        page.click("#part-add")
+        assert page.evaluate("() => window.studio.store.sel.target.type") == "path"
+        click_at(page, 215, 250)
+        settle(page)
+        d = doc(page)
+        part = d["layers"][0]["shots"][0]["parts"][0]
+        tip_path = d["paths"][part["tip_path"]]["points"]
+        assert [p[2] for p in tip_path] == ["start", "smooth", "end"]
+        assert page.evaluate("() => window.studio.preview.ticks.length") >= 2
+
+        # Preview: every frame, scrub, play.
+        page.click("#mode-preview")
+        settle(page)
+        assert page.evaluate("() => window.studio.preview.count") == 13
+        assert page.locator("#ruler .cell").count() == 13
+        assert page.locator("#ruler .cell.key").count() == 2
+        page.click("#ruler .cell[data-frame='6']")
+        assert "frame 7 / 13" in page.text_content("#frame-label")
+        page.click("#play")
+        time.sleep(1.3)
+        page.click("#play")
+        assert page.evaluate("() => window.studio.timeline.shown") >= 8
+        assert not page.errors
+
+        # Save, reload: the same scene; then render the saved file from the command line.
+        page.keyboard.press("Control+s")
+        page.wait_for_selector("#file-state.saved")
+        saved = json.loads(scene.read_text())
+        assert saved == doc(page)
+        assert '"start"],\n' in scene.read_text()
+        page.reload()
+        page.wait_for_selector("body[data-ready=true]")
+        assert doc(page) == saved
+        assert page.locator("#dialog[open]").count() == 0
+        out = tmp_path / "hop.gif"
+        done = run_cli("render", str(scene), "-o", str(out), "--size", "160x120", "--quiet")
+        assert done.returncode == 0, done.stderr
+        assert Image.open(out).n_frames == 13
+    finally:
+        studio.stop()
+
+
+def test_edits_survive_a_killed_server(chromium: Any, tmp_path: Path) -> None:
+    scene = tmp_path / "wave.json"
+    scene.write_text((EXAMPLES / "wave.json").read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    page = open_page(chromium, studio.url)
+    page.click("#drawings li[data-drawing='up_left']")
+    drag(page, (310, 148), (330, 120))
+    moved = doc(page)["drawings"]["up_left"]["points"][0][:2]
+    page.wait_for_function("() => document.querySelector('#file-state').textContent.includes('autosaved')")
+    studio.kill()  # mid-edit: nothing saved, the page still open
+    again = Studio(scene, cwd=tmp_path)
+    try:
+        page.goto(again.url)
+        page.click("#journal-recover")
+        page.wait_for_selector("body[data-ready=true]")
+        assert doc(page)["drawings"]["up_left"]["points"][0][:2] == moved
+        assert "unsaved" in page.text_content("#file-state")
+        assert json.loads(scene.read_text())["drawings"]["up_left"]["points"][0][:2] == [310, 148]
+    finally:
+        again.stop()
+
+
+def test_two_tabs_never_overwrite_each_other_silently(chromium: Any, tmp_path: Path) -> None:
+    scene = tmp_path / "wave.json"
+    scene.write_text((EXAMPLES / "wave.json").read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        a = open_page(chromium, studio.url)
+        b = open_page(chromium, studio.url)
+        a.evaluate("() => window.studio.store.change('a', d => d.canvas.fps = 24)")
+        a.keyboard.press("Control+s")
+        a.wait_for_selector("#file-state.saved")
+        b.evaluate("() => window.studio.store.change('b', d => d.canvas.fps = 6)")
+        b.click("#save")
+        b.wait_for_selector("#conflict-overwrite")
+        assert "changed since" in b.text_content("#dialog")
+        assert json.loads(scene.read_text())["canvas"]["fps"] == 24
+        b.click("#dialog button[value=cancel]")
+        b.wait_for_selector(".message[data-source=save]")
+        assert "Not saved" in b.text_content(".message[data-source=save]")
+    finally:
+        studio.stop()
+
+
+def test_load_errors_and_refusals_are_located_in_the_page(chromium: Any, tmp_path: Path) -> None:
+    data = json.loads((EXAMPLES / "wave.json").read_text())
+    data["layers"][0]["shots"][1]["parts"][0]["tip"] = 99
+    scene = tmp_path / "bad.json"
+    scene.write_text(json.dumps(data))
+    broken = tmp_path / "broken.json"
+    broken.write_text('{"format": "inbetweener/scene",\n "version": 2,,}')
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        page.wait_for_selector(".message[data-source=core]")
+        text = page.text_content(".message[data-source=core]")
+        assert "layers[0].shots[1].parts[0].tip" in text and "point 99 does not exist" in text
+        page.click("#error-show")
+        assert page.evaluate("() => window.studio.store.sel.shot") == 1
+        # Keys that do not correspond: the page offers to align them.
+        page.evaluate(
+            "() => window.studio.store.change('x', d => { d.layers[0].shots[1].parts[0].tip = 0;"
+            " d.drawings.up_left.points.splice(3, 0, [330, 160, 'smooth']); })"
+        )
+        page.wait_for_selector("#error-align")
+        page.click("#error-align")
+        page.click("#align-ok")
+        page.wait_for_function(
+            "() => !document.querySelector('.message[data-source=core]')"
+            " || !document.querySelector('.message[data-source=core] .where')"
+            "      .textContent.endsWith('keys[1]')"
+        )  # (the chain's next key, up_right, may now be the one that differs)
+        d = doc(page)
+        assert len(d["drawings"]["down"]["points"]) == len(d["drawings"]["up_left"]["points"])
+        # A file that is not JSON: its line and column.
+        page.evaluate("() => window.studio.files.open('broken.json')")
+        page.wait_for_selector(".message[data-source=load]")
+        assert "broken.json:2:" in page.text_content(".message[data-source=load]")
+    finally:
+        studio.stop()
+
+
+def test_an_analog_slider_redraws_at_every_display_frame(chromium: Any, tmp_path: Path) -> None:
+    scene = tmp_path / "obaq.json"
+    scene.write_text((EXAMPLES / "obaq.json").read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        page.click("#shots li[data-shot='0']")
+        page.wait_for_selector("#live-panel input[data-pot]")
+        slider = page.locator("#live-panel input[data-pot]").first
+        box = slider.bounding_box()
+        assert box is not None
+        y = box["y"] + box["height"] / 2
+        # Press on the slider with the mouse, then move it once per display frame from inside
+        # the page: Playwright's own mouse moves arrive some 30 times a second, a real mouse
+        # 125 to 1000 times. Each move is a real input event through the page's handler.
+        idle = page.evaluate(
+            """() => new Promise((done) => {
+                let n = 0; const t0 = performance.now();
+                const f = (now) => now - t0 < 500 ? (n++, requestAnimationFrame(f)) : done(n / 0.5);
+                requestAnimationFrame(f);
+            })"""
+        )
+        if idle < 50:
+            pytest.skip(f"the machine is too busy to judge: an idle page gets {idle:.0f} frames/s")
+        page.mouse.move(box["x"] + 4, y)
+        page.mouse.down()
+        frames, redraws, seconds = page.evaluate(
+            """() => new Promise((done) => {
+                const input = document.querySelector('#live-panel input[data-pot]');
+                const live = window.studio.live;
+                const lo = Number(input.min), hi = Number(input.max);
+                const r0 = live.redraws, t0 = performance.now();
+                let frames = 0;
+                const move = (now) => {
+                    frames++;
+                    const u = 0.5 + 0.5 * Math.sin(frames / 9);
+                    input.value = String(lo + (hi - lo) * u);
+                    input.dispatchEvent(new Event('input', {bubbles: true}));
+                    if (now - t0 < 1500) requestAnimationFrame(move);
+                    else done([frames, live.redraws - r0, (now - t0) / 1000]);
+                };
+                requestAnimationFrame(move);
+            })"""
+        )
+        page.mouse.up()
+        rate = redraws / seconds
+        print(f"\nanalog slider: {rate:.0f} redraws/s while dragging, display {idle:.0f} frames/s")
+        assert rate >= 0.9 * idle  # a redraw at (nearly) every display frame
+        assert rate >= 54 or idle < 60  # at least 60 a second where the display runs at 60
+        # Keyframe the slider's value at the current frame into the shot's tracks.
+        name = slider.get_attribute("data-pot")
+        page.click(f"#live-panel button[data-key-pot='{name}']")
+        tracks = doc(page)["layers"][0]["shots"][0]["tracks"][name]["keys"]
+        assert [0, pytest.approx(float(slider.input_value()), abs=1e-3)] in tracks
+    finally:
+        studio.stop()
+
+
+def test_the_real_server_refuses_foreign_hosts_and_origins(tmp_path: Path) -> None:
+    studio = Studio(None, cwd=tmp_path)
+    try:
+        url = studio.url + "api/session"
+        with urllib.request.urlopen(url) as ok:
+            assert ok.status == 200
+        foreign = urllib.request.Request(url, headers={"Host": "rebound.example"})
+        with pytest.raises(urllib.error.HTTPError) as err:
+            urllib.request.urlopen(foreign)
+        assert err.value.code == 421
+        post = urllib.request.Request(
+            studio.url + "api/journal",
+            data=b'{"doc": {}, "tab": "x"}',
+            method="PUT",
+            headers={"Content-Type": "application/json", "Origin": "http://evil.example"},
+        )
+        with pytest.raises(urllib.error.HTTPError) as err:
+            urllib.request.urlopen(post)
+        assert err.value.code == 403
+        assert not list(tmp_path.glob(".*journal*"))
+        assert "127.0.0.1" in studio.url
+    finally:
+        studio.stop()
+
+
+@pytest.mark.parametrize("view", ["edit", "preview", "crt"])
+def test_main_views_match_the_goldens(
+    chromium: Any, tmp_path: Path, view: str, update_goldens: bool
+) -> None:
+    name = "obaq" if view == "crt" else "wave"
+    scene = tmp_path / f"{name}.json"
+    scene.write_text((EXAMPLES / f"{name}.json").read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url, width=1280, height=800)
+        if view == "edit":
+            page.click("#shots li[data-shot='1']")
+            page.click("#drawings li[data-drawing='up_left']")
+            settle(page)
+            time.sleep(0.3)
+            target = "#stage"
+        elif view == "preview":
+            page.click("#shots li[data-shot='1']")
+            page.click("#mode-preview")
+            page.click("#ruler .cell[data-frame='10']")
+            settle(page)
+            page.wait_for_function("() => window.studio.preview.frames.has(12)")
+            page.evaluate("() => window.studio.stage.drawNow()")
+            target = "#stage"
+        else:
+            page.wait_for_selector("#live-panel input[data-pot]")
+            page.wait_for_function("() => window.studio.live.redraws > 0")
+            time.sleep(0.3)
+            page.evaluate("() => window.studio.live.settleScreen()")
+            target = "#crt"
+        png = page.locator(target).screenshot()
+        pixels = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+        compare_golden(f"studio_{view}", pixels, update_goldens, tol=8.0)
+    finally:
+        studio.stop()
