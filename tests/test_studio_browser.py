@@ -17,8 +17,9 @@ from typing import Any
 
 import numpy as np
 import pytest
-from helpers import run_cli
 from PIL import Image
+
+from helpers import run_cli
 from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle
 from test_render import compare_golden
 
@@ -142,7 +143,7 @@ def test_edits_survive_a_killed_server(chromium: Any, tmp_path: Path) -> None:
     page.click("#drawings li[data-drawing='up_left']")
     drag(page, (310, 148), (330, 120))
     moved = doc(page)["drawings"]["up_left"]["points"][0][:2]
-    page.wait_for_function("() => document.querySelector('#file-state').textContent.includes('autosaved')")
+    page.wait_for_function("() => /autosaved/.test(document.querySelector('#file-state').textContent)")
     studio.kill()  # mid-edit: nothing saved, the page still open
     again = Studio(scene, cwd=tmp_path)
     try:
@@ -242,7 +243,7 @@ def test_an_analog_slider_redraws_at_every_display_frame(chromium: Any, tmp_path
             pytest.skip(f"the machine is too busy to judge: an idle page gets {idle:.0f} frames/s")
         page.mouse.move(box["x"] + 4, y)
         page.mouse.down()
-        frames, redraws, seconds = page.evaluate(
+        _, redraws, seconds = page.evaluate(
             """() => new Promise((done) => {
                 const input = document.querySelector('#live-panel input[data-pot]');
                 const live = window.studio.live;
