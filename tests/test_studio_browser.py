@@ -143,7 +143,7 @@ def test_edits_survive_a_killed_server(chromium: Any, tmp_path: Path) -> None:
     page.click("#drawings li[data-drawing='up_left']")
     drag(page, (310, 148), (330, 120))
     moved = doc(page)["drawings"]["up_left"]["points"][0][:2]
-    page.wait_for_function("() => /autosaved/.test(document.querySelector('#file-state').textContent)")
+    page.wait_for_selector("#file-state:has-text('autosaved')")
     studio.kill()  # mid-edit: nothing saved, the page still open
     again = Studio(scene, cwd=tmp_path)
     try:
