@@ -130,7 +130,7 @@ def test_an_animator_draws_two_keys_and_a_path_and_renders_the_saved_scene(
         out = tmp_path / "hop.gif"
         done = run_cli("render", str(scene), "-o", str(out), "--size", "160x120", "--quiet")
         assert done.returncode == 0, done.stderr
-        assert Image.open(out).n_frames == 13
+        assert getattr(Image.open(out), "n_frames", 1) == 13
     finally:
         studio.stop()
 
