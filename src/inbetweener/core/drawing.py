@@ -58,6 +58,7 @@ class PointKind(enum.StrEnum):
 KINDS: tuple[PointKind, ...] = (PointKind.START, PointKind.SMOOTH, PointKind.CORNER, PointKind.END)
 _CODE_OF = {kind: code for code, kind in enumerate(KINDS)}
 START, SMOOTH, CORNER, END = range(4)
+_CODE_OF_NAME = {kind.value: code for kind, code in _CODE_OF.items()}  # exact names, quickly
 
 
 def _frozen(array: NDArray[Any]) -> NDArray[Any]:
@@ -123,7 +124,7 @@ class Drawing:
     ) -> Drawing:
         """Build from (x, y, kind) rows, e.g. ``[(0, 0, "start"), (1, 0, "end")]``."""
         xy: list[tuple[float, float]] = []
-        kinds: list[PointKind] = []
+        codes: list[int] = []
         for i, row in enumerate(rows):
             if len(row) != 3:
                 raise DrawingError(f"point {i}: expected a row (x, y, kind), got {row!r}")
@@ -132,8 +133,11 @@ class Drawing:
                 xy.append((float(x), float(y)))
             except (TypeError, ValueError):
                 raise DrawingError(f"point {i}: coordinates must be numbers, got {row!r}") from None
-            kinds.append(PointKind.parse(kind, where=f"point {i}"))
-        return cls.from_arrays(np.array(xy, dtype=np.float64).reshape(-1, 2), kinds, closed=closed)
+            code = _CODE_OF_NAME.get(kind) if isinstance(kind, str) else None
+            codes.append(code if code is not None else PointKind.parse(kind, where=f"point {i}").code)
+        return cls.from_arrays(
+            np.array(xy, dtype=np.float64).reshape(-1, 2), np.array(codes, np.int8), closed=closed
+        )
 
     @classmethod
     def from_polylines(

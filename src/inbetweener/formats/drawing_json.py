@@ -52,8 +52,8 @@ def parse_point_rows(
         raise FormatError(f"{loc}: expected a non-empty list of [x, y, kind] rows")
     kinds = {k.value for k in PointKind}
     for i, row in enumerate(rows):
-        here = f"{source}: {locate([*path, i])}"
         if not isinstance(row, list) or len(row) != 3:
+            here = f"{source}: {locate([*path, i])}"  # written only when it is needed
             raise FormatError(f"{here}: expected [x, y, kind], got {json.dumps(row)}")
         for axis in (0, 1):
             if not finite_number(row[axis]):

@@ -5,7 +5,8 @@
 import { ApiError, Latest, post } from "./api.js";
 import { store } from "./store.js";
 
-const CHUNK = 16;
+const CHUNK = 8;
+const QUIET = 300; // ms without edits before the other frames are fetched (edits come first)
 
 class Preview {
   constructor() {
@@ -19,6 +20,8 @@ class Preview {
     this.lastLatency = null; // ms from an edit to its preview drawn
     this.lane = new Latest((body) => post("/api/preview", body));
     this.fetching = false;
+    this.lastEdit = 0;
+    this.quietTimer = null;
     this.listeners = [];
   }
 
@@ -40,6 +43,7 @@ class Preview {
   /** The document changed: compile it and fetch the frames on screen. */
   async update() {
     const started = performance.now();
+    this.lastEdit = started;
     const version = store.version;
     const body = { doc: store.doc, frames: this.wanted(), ticks: [store.sel.layer, store.sel.shot] };
     let answer;
@@ -71,7 +75,8 @@ class Preview {
     }
     this.version = version;
     this._emit("frames");
-    if (!this.error) this.prefetch();
+    clearTimeout(this.quietTimer);
+    if (!this.error) this.quietTimer = setTimeout(() => this.prefetch(), QUIET);
   }
 
   /** Frames around `index` and then the whole scene, a chunk at a time. */
@@ -81,6 +86,7 @@ class Preview {
     try {
       while (this.summary) {
         const token = this.token;
+        if (performance.now() - this.lastEdit < QUIET) break; // an edit is being previewed
         const missing = [];
         const n = this.summary.frame_count;
         for (let d = 0; d < n && missing.length < CHUNK; d++) {
