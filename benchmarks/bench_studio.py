@@ -24,7 +24,7 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).parent.parent / "tests"))
 
-from studio_browser import Studio, browser, browser_missing, open_page, settle  # noqa: E402
+from studio_browser import Studio, browser, browser_missing, open_page, settle
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 EDITS = 25
@@ -37,7 +37,8 @@ def key(dx: float, grow: float) -> dict[str, Any]:
         for i in range(100):
             a = 2 * math.pi * i / 100
             kind = "start" if i == 0 else "end" if i == 99 else "smooth"
-            points.append([round(320 + dx + r * math.cos(a), 2), round(240 + r * math.sin(a), 2), kind])
+            x, y = round(320 + dx + r * math.cos(a), 2), round(240 + r * math.sin(a), 2)
+            points.append([x, y, kind])
     return {"points": points, "closed": list(range(10)), "style": "ink"}
 
 

@@ -134,7 +134,9 @@ class Drawing:
             except (TypeError, ValueError):
                 raise DrawingError(f"point {i}: coordinates must be numbers, got {row!r}") from None
             code = _CODE_OF_NAME.get(kind) if isinstance(kind, str) else None
-            codes.append(code if code is not None else PointKind.parse(kind, where=f"point {i}").code)
+            if code is None:
+                code = PointKind.parse(kind, where=f"point {i}").code
+            codes.append(code)
         return cls.from_arrays(
             np.array(xy, dtype=np.float64).reshape(-1, 2), np.array(codes, np.int8), closed=closed
         )
