@@ -227,6 +227,12 @@ def test_live_socket_draws_an_analog_figure(tmp_path: Path) -> None:
     c = client_for(None, root=tmp_path)
     pots = c.post("/api/pots", json={"doc": doc, "layer": 0, "shot": 0}, headers=ORIGIN).json()
     name = pots["pots"][0]["name"]
+    assert pots["values"] == {}
+    obaq = json.loads((EXAMPLES / "obaq.json").read_text())
+    at = c.post(
+        "/api/pots", json={"doc": obaq, "layer": 0, "shot": 0, "frame": 4}, headers=ORIGIN
+    ).json()["values"]
+    assert 0 < at["wave"] < 1  # eased between its keys at frames 0 and 8, as rendered
     with c.websocket_connect("/ws/live", headers=WS_HEADERS) as ws:
         ws.send_text(json.dumps({"id": 1, "kind": "analog", "layer": 0, "shot": 0, "doc": doc,
                                  "values": {name: pots["pots"][0]["high"]}}))  # fmt: skip

@@ -22,7 +22,7 @@ from ..core.timing import EASE_FAMILIES
 from ..errors import InbetweenerError
 from .geometry import located, smooth_rows
 from .jobs import EXPORTS, Jobs
-from .live import TURN_AXES, LiveFigures
+from .live import TURN_AXES, LiveFigures, track_values
 from .preview import Previewer
 from .security import BodyTooLarge, PathError, confined
 from .workspace import Conflict, Workspace
@@ -316,6 +316,19 @@ class Api:
 
     # -- figures ----------------------------------------------------------------------
     async def pots(self, request: Request) -> Response:
+        """The sliders of a shot (an analog figure's pots, or a head's yaw, pitch, roll) and
+        their tracks' values at ``frame``."""
         data = await _body(request)
+        doc = data.get("doc")
         layer, shot = _int(data, "layer"), _int(data, "shot")
-        return JSONResponse({"pots": self.live.pots(data.get("doc"), layer, shot)})
+        frame = data.get("frame", 0)
+        if not isinstance(frame, (int, float)) or isinstance(frame, bool):
+            raise BadRequest("frame: expected a number")
+        kind = (doc or {}).get("layers", [{}])[layer].get("shots", [{}])[shot].get("kind")
+        if kind == "turn":
+            pots = [{"name": k, "low": lo, "high": hi, "default": 0.0}
+                    for k, (lo, hi) in TURN_AXES.items()]  # fmt: skip
+        else:
+            pots = self.live.pots(doc, layer, shot)
+        values = await run_in_threadpool(track_values, doc, layer, shot, float(frame))
+        return JSONResponse({"pots": pots, "values": values})

@@ -19,7 +19,7 @@ from ..frame import Layer
 from ..scene import scene_from_json
 from .geometry import encode_layer, encode_layer_binary, located
 
-__all__ = ["TURN_AXES", "LiveFigures"]
+__all__ = ["TURN_AXES", "LiveFigures", "track_values"]
 
 TURN_AXES = {"yaw": (-90.0, 90.0), "pitch": (-60.0, 60.0), "roll": (-45.0, 45.0)}
 LIVE_TOLERANCE = 0.5
@@ -152,6 +152,28 @@ class LiveFigures:
         except InbetweenerError as exc:
             raise LiveError(located(exc, source="scene")["message"]) from None
         return scene.frame(0).layers[0]
+
+
+def track_values(doc: Any, layer: int, shot: int, frame: float) -> dict[str, float]:
+    """Every track of a shot at ``frame`` (the shot's own frames), as the renderer reads
+    them: the core's :class:`~inbetweener.analog.Track` with the scene's timings."""
+    from ..analog import Track
+    from ..scene.context import Context
+    from ..scene.load import validate_scene
+
+    model, _, _ = validate_scene(doc, source="scene")
+    try:
+        sm = model.layers[layer].shots[shot]
+    except IndexError:
+        raise LiveError(f"layers[{layer}].shots[{shot}]: there is no such shot") from None
+    ctx = Context(model, "scene")
+    out = {}
+    for name, tm in (getattr(sm, "tracks", None) or {}).items():
+        loc: list[str | int] = ["layers", layer, "shots", shot, "tracks", name]
+        keys = tuple((int(k), float(v)) for k, v in tm.keys)
+        track = Track(name, keys, ctx.timing(tm.timing, loc))
+        out[name] = float(track.at([frame])[0])
+    return out
 
 
 def _value_at(track: Any, frame: int) -> float:

@@ -4,7 +4,7 @@
 // The figure is drawn by the core over the live socket; at most one request is in flight,
 // and each display frame shows the newest answer.
 
-import { LiveSocket, post } from "./api.js";
+import { Latest, LiveSocket, post } from "./api.js";
 import { preview } from "./preview.js";
 import { store } from "./store.js";
 import { $, clamp, decodeLines, h } from "./util.js";
@@ -34,6 +34,8 @@ class Live {
     this.dragRedraws = 0;
     this.rate = 0;
     this.loop = null;
+    this.built = false;
+    this.potsLane = new Latest((body) => post("/api/pots", body));
   }
 
   mount() {
@@ -41,6 +43,7 @@ class Live {
     store.on("sel", () => this.refresh());
     store.on("doc", (d) => !d?.live && this.refresh());
     store.on("frame", () => this.fromTracks());
+    window.addEventListener("pointerup", () => this.endDrag());
   }
 
   /** Which shot, and where the current frame falls in it. */
@@ -63,37 +66,34 @@ class Live {
     if (key !== this.shotKey) {
       this.shotKey = key;
       this.kind = kind;
-      try {
-        this.pots =
-          kind === "analog"
-            ? (await post("/api/pots", { doc: store.doc, layer: store.sel.layer, shot: store.sel.shot })).pots
-            : Object.entries(store.session.turn_axes || {}).map(([name, [low, high]]) => ({ name, low, high, default: 0 }));
-      } catch (e) {
-        this.box.replaceChildren(h("h2", {}, "Live"), h("p", { class: "error" }, e.message));
-        return;
-      }
-      this.values = Object.fromEntries(this.pots.map((p) => [p.name, p.default]));
-      this.build();
+      this.built = false;
     }
     this.fromTracks();
   }
 
-  /** The sliders show the tracks' values at the current frame (keys hold until the next). */
-  fromTracks() {
+  /** The sliders show the shot's tracks at the current frame, read by the core. */
+  async fromTracks() {
     const shot = store.shot;
-    if (!this.kind || !shot) return;
-    const f = this.local();
-    for (const p of this.pots) {
-      const keys = shot.tracks?.[p.name]?.keys;
-      if (keys && keys.length) {
-        let v = keys[0][1];
-        for (const [k, val] of keys) if (k <= f) v = val;
-        this.values[p.name] = v;
-      }
+    if (!this.kind || !shot || this.dragging) return;
+    const ask = { doc: store.doc, layer: store.sel.layer, shot: store.sel.shot, frame: this.local() };
+    let answer;
+    try {
+      answer = await this.potsLane.run(ask);
+    } catch (e) {
+      this.box.replaceChildren(h("h2", {}, "Live"), h("p", { class: "error" }, e.message));
+      this.built = false;
+      return;
     }
+    if (!answer || this.dragging) return;
+    if (!this.built) {
+      this.pots = answer.pots;
+      this.values = Object.fromEntries(this.pots.map((p) => [p.name, p.default]));
+      this.build();
+      this.built = true;
+    }
+    Object.assign(this.values, answer.values);
     this.syncSliders();
     this.request();
-    this.pump();
   }
 
   build() {
@@ -127,7 +127,6 @@ class Live {
       h("div", { class: "form" }, rows),
       h("p", { class: "hint" }, "◆ keys the value at the current frame into the shot's track."),
     );
-    window.addEventListener("pointerup", () => this.endDrag());
   }
 
   /** The screen's pixels: its size on the page times the device's pixel ratio. */
