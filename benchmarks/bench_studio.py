@@ -5,7 +5,8 @@ Run:  python benchmarks/bench_studio.py
 Needs Playwright and Debian's chromium (as the browser tests). The real ``inbetweener
 studio`` serves a 1,000-point scene of 48 frames (two keys of ten closed strokes, one part
 moving along curved paths); the page shows frame 24 in the preview. Each edit moves one
-point of the second key; the time is measured in the browser, from the edit to the end of
+point of the second key (as the arrow key does); the time is measured in the browser,
+from the edit to the end of
 the preview's redraw of the recomputed frame (the server's validation, compilation and
 frame, the transfer, the page's decoding and drawing). Target: within 50 ms.
 Then the slider of an analog figure (Oba-Q) is moved once per display frame for 1.5 s, as
@@ -86,10 +87,11 @@ def preview_latency(b: Any, folder: Path) -> list[float]:
         for k in range(EDITS):
             ms = page.evaluate(
                 """(k) => new Promise((done) => {
-                    const {store, preview} = window.studio;
+                    const {store, preview, reader} = window.studio;
+                    store.select({target: {type: 'drawing', name: 'b'}, point: k * 7});
                     const version = store.version + 1;
                     const t0 = performance.now();
-                    store.change('move a point', (d) => { d.drawings.b.points[k * 7][0] += 1; });
+                    reader.nudge(1, 0);  // the arrow key's edit: one point, one pixel
                     const wait = () => preview.version === version && preview.frame(24)
                         ? done(preview.lastLatency ?? performance.now() - t0)
                         : requestAnimationFrame(wait);

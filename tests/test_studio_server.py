@@ -11,6 +11,7 @@ import warnings
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 pytest.importorskip("starlette")
@@ -369,3 +370,20 @@ def test_the_command_is_registered_and_light() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_a_slider_sweep_draws_what_the_figure_draws() -> None:
+    from inbetweener.studio.live import LiveFigures
+
+    doc = json.loads((EXAMPLES / "obaq.json").read_text())
+    live = LiveFigures()
+    values = {"wave": 0.25, "look": -0.5}
+    direct = live._analog(doc, 0, 0, values)
+    live._analog(doc, 0, 0, {**values, "sweep": "wave"})  # starts the sweep of "wave"
+    for _ in range(100):
+        if live._sweeps and None not in live._sweeps.values():
+            break
+        time.sleep(0.05)
+    swept = live._analog(doc, 0, 0, {**values, "sweep": "wave"})
+    assert np.allclose(swept.drawing.points, direct.drawing.points, atol=1e-9)
+    assert swept.styles == direct.styles and swept.drawing.closed == direct.drawing.closed

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
@@ -192,11 +193,14 @@ class Api:
 
     async def preview(self, request: Request) -> Response:
         """Compile a document; answer its frames ``frames`` and the ticks of one shot."""
+        started = time.perf_counter()
         data = await _body(request)
         token, compiled, err = await run_in_threadpool(self.previewer.compile, data.get("doc"))
         if compiled is None:
             return JSONResponse({"token": token, "error": err})
-        return JSONResponse(await run_in_threadpool(self._frames_of, token, compiled, data))
+        out = await run_in_threadpool(self._frames_of, token, compiled, data)
+        out["server_ms"] = round((time.perf_counter() - started) * 1000, 2)
+        return JSONResponse(out)
 
     async def frames(self, request: Request) -> Response:
         data = await _body(request)

@@ -11,9 +11,13 @@ from __future__ import annotations
 
 import copy
 import json
+import threading
 from collections import OrderedDict
 from typing import Any
 
+import numpy as np
+
+from ..core.drawing import Drawing
 from ..errors import InbetweenerError
 from ..frame import Layer
 from ..scene import scene_from_json
@@ -23,6 +27,10 @@ __all__ = ["TURN_AXES", "LiveFigures", "track_values"]
 
 TURN_AXES = {"yaw": (-90.0, 90.0), "pitch": (-60.0, 60.0), "roll": (-45.0, 45.0)}
 LIVE_TOLERANCE = 0.5
+# A slider's positions. When a drag begins, the figure is evaluated at every one of them at
+# once (one matrix product per curve, as for the frames of a shot), so each redraw while
+# dragging only looks its row up: the pots turn, the equations stay.
+SWEEP_STEPS = 200
 
 
 class LiveError(InbetweenerError):
@@ -45,6 +53,8 @@ class LiveFigures:
     def __init__(self, keep: int = 8) -> None:
         self._figures: OrderedDict[str, Any] = OrderedDict()
         self.keep = keep
+        self._sweeps: OrderedDict[str, Any] = OrderedDict()  # key -> curves, or None: computing
+        self._lock = threading.Lock()
 
     def figure(self, doc: Any, layer: int, shot: int) -> Any:
         """The figure of an analog shot (bundled or the scene's own), placed as the shot
@@ -106,8 +116,55 @@ class LiveFigures:
             for k, v in values.items()
             if k in fig.pot_names and isinstance(v, (int, float)) and not isinstance(v, bool)
         }
+        sweep = values.get("sweep")
+        if isinstance(sweep, str) and sweep in fig.pot_names:
+            row = self._swept(fig, sweep, clean)
+            if row is not None:
+                drawing = Drawing.from_polylines(
+                    [np.stack([z.real, z.imag], axis=1) for z in row],
+                    closed=[c.closed for c in fig.curves],
+                )
+                return Layer(drawing, tuple(c.style for c in fig.curves))
         drawn = fig.draw(clean)
         return Layer(drawn.drawing, drawn.styles)
+
+    def _swept(self, fig: Any, pot: str, values: dict[str, float]) -> list[Any] | None:
+        """The figure's curves at ``values`` from the sweep of ``pot`` (the other pots as
+        they are), when that value is one of the slider's positions; the sweep is computed
+        in the background the first time it is asked for."""
+        p = next(q for q in fig.pots if q.name == pot)
+        v = values.get(pot, p.default)
+        span = p.high - p.low
+        if span <= 0:
+            return None
+        k = round((v - p.low) / span * SWEEP_STEPS)
+        if not 0 <= k <= SWEEP_STEPS or abs(p.low + k * span / SWEEP_STEPS - v) > 1e-9 * span:
+            return None
+        others = sorted((n, x) for n, x in values.items() if n != pot)
+        key = json.dumps([id(fig), pot, others])
+        with self._lock:
+            if key in self._sweeps:
+                table = self._sweeps[key]
+                return None if table is None else [c[k] for c in table]
+            self._sweeps[key] = None
+            while len(self._sweeps) > 2:  # a sweep is a few MB; keep the last ones
+                self._sweeps.popitem(last=False)
+
+        def compute() -> None:
+            grid = p.low + np.arange(SWEEP_STEPS + 1) * (span / SWEEP_STEPS)
+            try:
+                # At t = 0 and frame 0, as ``Figure.draw`` draws a single setting.
+                curves = fig.evaluate({**values, pot: grid}, frames=len(grid), t=0.0, f=0.0)
+            except InbetweenerError:
+                curves = None
+            with self._lock:
+                if curves is None:
+                    self._sweeps.pop(key, None)
+                elif key in self._sweeps:
+                    self._sweeps[key] = curves
+
+        threading.Thread(target=compute, name="sweep", daemon=True).start()
+        return None
 
     def turn_binary(
         self, doc: Any, layer: int, shot: int, values: dict[str, Any], extra: dict[str, Any]

@@ -10,6 +10,7 @@ import { store } from "./store.js";
 import { $, clamp, decodeLines, h } from "./util.js";
 
 const GLOW = "rgba(60, 255, 130, 0.28)";
+const SWEEP_STEPS = 200; // the slider's positions (the server sweeps them all at once)
 const BEAM = [
   [-0.8, -0.8, GLOW],
   [0.8, 0.8, GLOW],
@@ -41,7 +42,7 @@ class Live {
   mount() {
     this.box = $("#live-panel");
     store.on("sel", () => this.refresh());
-    store.on("doc", (d) => !d?.live && this.refresh());
+    store.on("doc", (d) => !d?.live && !d?.pointsOnly && this.refresh());
     store.on("frame", () => this.fromTracks());
     window.addEventListener("pointerup", () => this.endDrag());
   }
@@ -101,7 +102,7 @@ class Live {
     requestAnimationFrame(() => this.fitCrt());
     this.rateLabel = h("span", { class: "rate", id: "redraw-rate" }, "drag a slider");
     const rows = this.pots.map((p) => {
-      const step = (p.high - p.low) / 1000 || 0.001;
+      const step = (p.high - p.low) / SWEEP_STEPS || 0.001;
       const input = h("input", {
         type: "range",
         min: p.low,
@@ -117,7 +118,7 @@ class Live {
         out.textContent = fmt(input.value);
         this.request();
       });
-      input.addEventListener("pointerdown", () => this.startDrag());
+      input.addEventListener("pointerdown", () => this.startDrag(p.name));
       const key = h("button", { title: `Key ${p.name} at this frame`, dataset: { keyPot: p.name }, onclick: () => this.keyframe(p.name) }, "◆");
       return h("div", { class: "pot", dataset: { potRow: p.name } }, h("span", { class: "name", title: `${p.name}: ${p.low} … ${p.high}` }, p.name), input, out, key);
     });
@@ -177,6 +178,7 @@ class Live {
     this.sentKey = this.wantKey;
     const seq = ++this.seq;
     const values = { ...this.values, frame: this.local() };
+    if (this.dragging && this.dragPot) values.sweep = this.dragPot;
     try {
       const enc = await this.socket.request(this.kind, store.doc, store.version, store.sel.layer, store.sel.shot, values);
       if (seq > this.freshSeq) {
@@ -192,8 +194,9 @@ class Live {
     }
   }
 
-  startDrag() {
+  startDrag(pot = null) {
     this.dragging = true;
+    this.dragPot = pot;
     this.dragStart = performance.now();
     this.dragRedraws = 0;
     const frame = () => {

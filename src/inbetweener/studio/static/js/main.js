@@ -11,6 +11,7 @@ import { clear, coreError, goTo, say } from "./messages.js";
 import { editTarget, mountPanels } from "./panels.js";
 import { preview } from "./preview.js";
 import { mountShots } from "./shot.js";
+import * as reader from "./reader.js";
 import { loadReference, stage } from "./stage.js";
 import { store } from "./store.js";
 import { timeline } from "./timeline.js";
@@ -195,7 +196,7 @@ async function boot() {
   };
   showSwitches();
   showMode();
-  window.studio = { store, preview, stage, live, timeline, files, ready: false };
+  window.studio = { store, preview, stage, live, timeline, files, reader, ready: false };
   try {
     await files.start();
   } catch (e) {

@@ -358,6 +358,6 @@ export function mountPanels() {
     renderLayers();
     renderDrawings();
   };
-  store.on("doc", (d) => !d?.live && all());
+  store.on("doc", (d) => !d?.live && !d?.pointsOnly && all());
   store.on("sel", all);
 }

@@ -85,10 +85,14 @@ export function nudge(dx, dy) {
   const i = store.sel.point;
   const pts = store.targetPoints();
   if (!pts || !pts[i]) return;
-  store.change(`move point ${i}`, () => {
-    pts[i][0] = round2(pts[i][0] + dx);
-    pts[i][1] = round2(pts[i][1] + dy);
-  });
+  store.change(
+    `move point ${i}`,
+    () => {
+      pts[i][0] = round2(pts[i][0] + dx);
+      pts[i][1] = round2(pts[i][1] + dy);
+    },
+    { pointsOnly: true },
+  );
 }
 
 /** The stroke (index) holding point i: strokes are counted by their starts. */

@@ -348,7 +348,7 @@ export function mountShots() {
     renderShots();
     renderShot();
   };
-  store.on("doc", (d) => !d?.live && all());
+  store.on("doc", (d) => !d?.live && !d?.pointsOnly && all());
   store.on("sel", all);
   store.on("pick", renderShot);
 }

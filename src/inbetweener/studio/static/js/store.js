@@ -61,15 +61,16 @@ class Store {
     this.emit("saved");
   }
 
-  /** One undoable edit: `fn(doc)` changes the document in place. */
-  change(label, fn) {
+  /** One undoable edit: `fn(doc)` changes the document in place. `pointsOnly`: it only
+   * moved points (the panels, which show no coordinates, need not be redrawn). */
+  change(label, fn, { pointsOnly = false } = {}) {
     const before = JSON.stringify(this.doc);
     const result = fn(this.doc);
     if (JSON.stringify(this.doc) === before) return result;
     this._push(before, label);
     this.version++;
     this.fixSelection();
-    this.emit("doc", { label });
+    this.emit("doc", { label, pointsOnly });
     return result;
   }
 
