@@ -3,7 +3,7 @@
 // recover unsaved edits after the browser or the server was killed.
 
 import { ApiError, del, get, post, put } from "./api.js";
-import { ask } from "./dialog.js";
+import { ask, askName } from "./dialog.js";
 import { clear, say } from "./messages.js";
 import { store } from "./store.js";
 import { $ } from "./util.js";
@@ -51,7 +51,9 @@ class Files {
     }
     clear("load");
     store.load(s.doc, { path: s.path, revision: s.revision });
-    if (s.example) say("info", { level: "info", text: "This is a bundled example. Save it under a name of your own to keep your changes." });
+    if (s.example) say("info", { level: "info", text: "This is a bundled example: save it under a name of your own to keep your changes, or start a new scene (Open… › New scene)." });
+    else if (!s.revision && !Object.values(s.doc.drawings || {}).some((d) => d.points.length))
+      say("info", { level: "info", text: "A new scene: pick the Start switch (1) and click to draw the first key." });
     if (s.journal) await this.offerRecovery(s.journal);
     return true;
   }
@@ -179,10 +181,15 @@ class Files {
       input: { value: files[0] || "", label: "file name" },
       choices: [
         { label: "Cancel", value: "cancel" },
+        { label: "New scene…", value: "new", id: "open-new" },
         { label: "Open", value: "open", primary: true },
       ],
     });
-    if (r?.input) this.open(r.input);
+    if (r?.value === "new") {
+      const name = await askName("A new scene", "my-scene.json", "file name");
+      // A file that does not exist yet opens as an empty scene, saved there on the first save.
+      if (name) this.open(name.endsWith(".json") ? name : `${name}.json`);
+    } else if (r?.input) this.open(r.input);
   }
 
   async open(path) {

@@ -5,7 +5,7 @@ import { post } from "./api.js";
 import { ask } from "./dialog.js";
 import { exporter } from "./exporter.js";
 import { files } from "./files.js";
-import { mountKeys, redo, toggleMode, undo } from "./keys.js";
+import { mountKeys, redo, undo } from "./keys.js";
 import { live } from "./live.js";
 import { clear, coreError, goTo, say } from "./messages.js";
 import { editTarget, mountPanels } from "./panels.js";
