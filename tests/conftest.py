@@ -39,3 +39,23 @@ EXAMPLES = Path(__file__).parent.parent / "examples"
 @pytest.fixture
 def examples_dir() -> Path:
     return EXAMPLES
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """In CI, what the browser tests need must be there: a skip there would hide a failure."""
+    if not os.environ.get("CI"):
+        return
+    import importlib.util
+
+    cache = Path(os.environ.get("INBETWEENER_TEST_CACHE", Path.home() / ".cache/inbetweener-tests"))
+    missing = [
+        what
+        for what, ok in (
+            ("/usr/bin/chromium", Path("/usr/bin/chromium").exists()),
+            ("playwright", importlib.util.find_spec("playwright") is not None),
+            ("lottie-web", (cache / "lottie/node_modules/lottie-web").exists()),
+        )
+        if not ok
+    ]
+    if missing:
+        raise pytest.UsageError(f"CI needs {', '.join(missing)} (see .ci/run)")
