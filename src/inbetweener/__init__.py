@@ -10,7 +10,9 @@ The core API (numpy only):
 - :func:`type1`, :func:`type2`, :func:`inbetween`, :class:`Part`, :class:`MotionPath` and
   the timings (:class:`Linear`, :class:`Ease`, :class:`SpacingChart`, :class:`ReadPoints`):
   inbetween frames (SPEC section 4); :func:`align` makes two keys correspond;
-- :func:`load_drawing`, :func:`save_drawing`, :func:`load_scene`: the file formats.
+- :func:`load_drawing`, :func:`save_drawing`, :func:`load_scene`: the file formats;
+  :func:`import_svg`, :func:`svg_scene`, :func:`write_import`: drawings from SVG files (the
+  SVG parser, svgelements, is imported only when a file is read).
 """
 
 from .core.align import Alignment, align
@@ -23,6 +25,7 @@ from .core.tangents import closing_controls, tangent_controls
 from .core.timing import Ease, Linear, ReadPoints, SpacingChart, Timing, TimingError
 from .formats.drawing_json import load_drawing, save_drawing
 from .formats.jsonio import FormatError
+from .formats.svg_import import ImportSummary, SvgImport, import_svg, svg_scene, write_import
 
 __version__ = "0.1.0"
 
@@ -42,25 +45,30 @@ __all__ = [
     "Ease",
     "FormatError",
     "Frames",
+    "ImportSummary",
     "Linear",
     "MotionPath",
     "Part",
     "PointKind",
     "ReadPoints",
     "SpacingChart",
+    "SvgImport",
     "Timing",
     "TimingError",
     "align",
     "analog_curve",
     "analog_weights",
     "closing_controls",
+    "import_svg",
     "inbetween",
     "load_drawing",
     "load_scene",
     "save_drawing",
     "simulate_analog_circuit",
     "smooth",
+    "svg_scene",
     "tangent_controls",
     "type1",
     "type2",
+    "write_import",
 ]

@@ -2,14 +2,18 @@
 
 Type I needs S_i and e_i for the same i. When two keys were drawn with different numbers
 of points, :func:`align` resamples them stroke by stroke along arc length, keeping every
-corner, stroke end and the points named in ``keep`` (the representative points) as anchors
-that correspond one to one. It is an explicit step: the user sees the new drawings.
+corner, stroke end, the points named in ``keep`` and the named correspondences ``pairs``
+(representative points) as anchors that correspond one to one. With ``auto`` it first finds
+which strokes correspond (:mod:`inbetweener.core.correspond`): keys drawn separately, with
+strokes in another order, loops started elsewhere or running the other way. It is an
+explicit step: the user sees the new drawings and where every original point went.
 """
 
 from __future__ import annotations
 
 import itertools
-from typing import NamedTuple
+from collections.abc import Iterable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,20 +27,38 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
-class Alignment(NamedTuple):
-    """The two resampled keys, and where each original point went (-1: not kept)."""
+@dataclass(frozen=True, eq=False)
+class Alignment:
+    """The two resampled keys, and where each original point went (-1: not kept).
+
+    ``start_index[i]`` is the new index of point i of the first drawing, ``end_index[i]``
+    that of point i of the second, both in each input's own numbering. The first drawing's
+    strokes keep their order; the second's follow them: stroke s of the result comes from
+    stroke ``end_strokes[s]`` of the second drawing, run backwards if ``end_reversed[s]``
+    (without ``auto``, stroke s and not reversed).
+    """
 
     start: Drawing
     end: Drawing
     start_index: IntArray
     end_index: IntArray
+    end_strokes: tuple[int, ...] = ()
+    end_reversed: tuple[bool, ...] = ()
 
 
 def _anchors(d: Drawing, stroke: range, keep: set[int]) -> list[int]:
+    """A stroke's anchors: its ends, its corners and the points in ``keep``."""
     return [
         i for i in stroke
         if i in (stroke.start, stroke[-1]) or d.codes[i] == CORNER or i in keep
     ]  # fmt: skip
+
+
+def _section_points(d: Drawing, stroke: range, lo: int, hi: int | None) -> FloatArray:
+    """The drawing's own points from anchor ``lo`` to ``hi`` (None: round to the start)."""
+    if hi is not None:
+        return d.points[lo : hi + 1].copy()
+    return np.concatenate([d.points[lo : stroke.stop], d.points[stroke.start : stroke.start + 1]])
 
 
 def _resample(line: FloatArray, count: int) -> FloatArray:
@@ -56,22 +78,106 @@ def _section_lines(d: Drawing, stroke: range, anchors: list[int], tol: float) ->
     return [line[a : b + 1] for a, b in itertools.pairwise(cuts)]
 
 
+def _check_index(i: object, n: int, *, what: str) -> int:
+    if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)):
+        raise DrawingError(f"{what}: expected a point index, got {i!r}")
+    if not 0 <= int(i) < n:
+        raise DrawingError(f"{what}: point {i} does not exist; the drawing has {n} points")
+    return int(i)
+
+
+def _stroke_of(d: Drawing, i: int) -> int:
+    return int(np.searchsorted(d.stroke_bounds[:, 1], i))
+
+
+def _check_pairs(a: Drawing, b: Drawing, pairs: list[tuple[int, int]]) -> None:
+    """Pairs must join corresponding strokes, in the same order along them."""
+    for k, (ia, ib) in enumerate(pairs):
+        sa, sb = _stroke_of(a, ia), _stroke_of(b, ib)
+        if sa != sb:
+            raise DrawingError(
+                f"pairs[{k}]: point {ia} is in stroke {sa} of the first drawing but its pair, "
+                f"point {ib}, is in stroke {sb} of the second"
+            )
+
+
 def align(
-    a: Drawing, b: Drawing, *, keep: tuple[int, ...] | list[int] = (), tolerance: float = 0.05
+    a: Drawing,
+    b: Drawing,
+    *,
+    keep: Iterable[int] = (),
+    pairs: Iterable[tuple[int, int]] = (),
+    auto: bool = False,
+    tolerance: float = 0.05,
 ) -> Alignment:
     """Resample ``a`` and ``b`` so that they correspond point by point.
 
-    Each stroke is cut at its anchors (its ends, its corners and the ``keep`` indices, which
-    are in both drawings' own numbering); the k-th section of ``a`` is matched with the k-th
-    section of ``b`` and both get the larger of their point counts, evenly spaced along the
-    smoothed curve. The strokes and their anchors must match in number.
+    Each stroke is cut at its anchors: its ends, its corners, the ``keep`` indices (in both
+    drawings' own numbering) and the named correspondences ``pairs`` — (i_a, i_b) with i_a a
+    point of ``a`` and i_b one of ``b``, each in its own drawing's numbering — which both
+    land on the same new index. The k-th section of ``a`` is matched with the k-th section of
+    ``b``, and both get the larger of their point counts, evenly spaced along the smoothed
+    curve; a section that already has that count keeps its points, so aligning two keys that
+    correspond changes neither. The strokes and their anchors must match in number.
+
+    With ``auto``, the strokes of ``b`` are first paired with those of ``a`` up to a
+    similarity (a turned, moved or scaled key still pairs right), reordered, reversed and
+    (loops) restarted to match (see :mod:`inbetweener.core.correspond`); ``keep`` and
+    ``pairs`` stay in the original numbering, and the result says where each stroke went.
+    Different stroke counts raise a DrawingError naming the strokes left unmatched.
     """
+    keep_list = [_check_index(k, min(len(a), len(b)), what="keep") for k in keep]
+    pair_list = [
+        (
+            _check_index(ia, len(a), what=f"pairs[{k}] (first drawing)"),
+            _check_index(ib, len(b), what=f"pairs[{k}] (second drawing)"),
+        )
+        for k, (ia, ib) in enumerate(pairs)
+    ]
+    origin = np.arange(len(b))
+    strokes = tuple(range(len(b.strokes)))
+    reversed_ = (False,) * len(b.strokes)
+    keep_b = list(keep_list)
+    if auto:
+        from .correspond import match_strokes, reorder
+
+        match = match_strokes(a, b, tolerance=tolerance)
+        b, origin = reorder(b, match, a)
+        strokes, reversed_ = match.partner, match.reverse
+        first_at = {int(o): j for j, o in reversed(list(enumerate(origin.tolist())))}
+        keep_b = [first_at[k] for k in keep_list]
+        pair_list = [(ia, first_at[ib]) for ia, ib in pair_list]
+    _check_pairs(a, b, pair_list)
+    al = _align_by_index(
+        a,
+        b,
+        keep_a=set(keep_list) | {ia for ia, _ in pair_list},
+        keep_b=set(keep_b) | {ib for _, ib in pair_list},
+        tolerance=tolerance,
+    )
+    for k, (ia, ib) in enumerate(pair_list):
+        if al.start_index[ia] != al.end_index[ib]:
+            raise DrawingError(
+                f"pairs[{k}]: point {ia} of the first drawing and its pair in the second come "
+                "in a different order along their stroke than the other anchors (ends, "
+                "corners, kept and paired points); pairs must keep the order of the strokes"
+            )
+    end_index = np.full(len(origin) and int(origin.max()) + 1, -1, dtype=np.int64)
+    for j in range(len(origin) - 1, -1, -1):  # the first copy of a repeated point wins
+        if al.end_index[j] >= 0:
+            end_index[origin[j]] = al.end_index[j]
+    return Alignment(al.start, al.end, al.start_index, end_index, strokes, reversed_)
+
+
+def _align_by_index(
+    a: Drawing, b: Drawing, *, keep_a: set[int], keep_b: set[int], tolerance: float
+) -> Alignment:
+    """:func:`align` for strokes that already correspond by index."""
     if len(a.strokes) != len(b.strokes):
         raise DrawingError(
             f"cannot align: the first drawing has {len(a.strokes)} strokes, "
             f"the second {len(b.strokes)}"
         )
-    keep_set = {int(k) for k in keep}
     pts_a: list[FloatArray] = []
     pts_b: list[FloatArray] = []
     codes: list[int] = []
@@ -80,11 +186,11 @@ def align(
     for s, (ra, rb) in enumerate(zip(a.strokes, b.strokes, strict=True)):
         if a.closed[s] != b.closed[s]:
             raise DrawingError(f"cannot align: stroke {s} is closed in one drawing only")
-        anc_a, anc_b = _anchors(a, ra, keep_set), _anchors(b, rb, keep_set)
+        anc_a, anc_b = _anchors(a, ra, keep_a), _anchors(b, rb, keep_b)
         if len(anc_a) != len(anc_b):
             raise DrawingError(
                 f"cannot align stroke {s}: it has {len(anc_a)} anchors (ends, corners, kept "
-                f"points) in the first drawing and {len(anc_b)} in the second"
+                f"and paired points) in the first drawing and {len(anc_b)} in the second"
             )
         sec_a = _section_lines(a, ra, anc_a, tolerance)
         sec_b = _section_lines(b, rb, anc_b, tolerance)
@@ -92,17 +198,28 @@ def align(
         offset = len(codes)
         n_out = 0
         for k, (la, lb) in enumerate(zip(sec_a, sec_b, strict=True)):
-            if k < len(anc_a) - 1:
-                count = max(int(pos_a[k + 1] - pos_a[k]), int(pos_b[k + 1] - pos_b[k])) + 1
+            inner = k < len(anc_a) - 1
+            if inner:
+                na = int(pos_a[k + 1] - pos_a[k]) + 1
+                nb = int(pos_b[k + 1] - pos_b[k]) + 1
             else:  # closing section of a closed stroke: back to the start, exclusive
-                count = max(len(ra) - int(pos_a[k]), len(rb) - int(pos_b[k])) + 1
-            ra_pts, rb_pts = _resample(la, count), _resample(lb, count)
+                na, nb = len(ra) - int(pos_a[k]) + 1, len(rb) - int(pos_b[k]) + 1
+            count = max(na, nb)
+            hi_a = anc_a[k + 1] if inner else None
+            hi_b = anc_b[k + 1] if inner else None
+            ra_pts = _section_points(a, ra, anc_a[k], hi_a) if na == count else _resample(la, count)
+            rb_pts = _section_points(b, rb, anc_b[k], hi_b) if nb == count else _resample(lb, count)
             # Anchors land exactly on the original points.
             ra_pts[0], rb_pts[0] = a.points[anc_a[k]], b.points[anc_b[k]]
             idx_a[anc_a[k]] = offset + n_out
             idx_b[anc_b[k]] = offset + n_out
+            if na == count:  # kept points keep their indices too
+                idx_a[anc_a[k] : anc_a[k] + count - 1] = offset + n_out + np.arange(count - 1)
+            if nb == count:
+                idx_b[anc_b[k] : anc_b[k] + count - 1] = offset + n_out + np.arange(count - 1)
             pts_a.append(ra_pts[:-1])
             pts_b.append(rb_pts[:-1])
+            # Inner points of a section are smooth: corners are anchors.
             kinds = [CORNER if a.codes[anc_a[k]] == CORNER else SMOOTH] + [SMOOTH] * (count - 2)
             codes.extend(kinds)
             n_out += count - 1

@@ -10,7 +10,7 @@ from typing import Any
 
 from ..errors import InbetweenerError
 
-__all__ = ["FormatError", "read_json", "where"]
+__all__ = ["FormatError", "dumps_readable", "read_json", "where"]
 
 
 class FormatError(InbetweenerError):
@@ -56,3 +56,33 @@ def finite_number(value: Any) -> bool:
         and not isinstance(value, bool)
         and math.isfinite(float(value))
     )
+
+
+def _flat(value: Any) -> bool:
+    return isinstance(value, (list, tuple)) and not any(
+        isinstance(v, (list, tuple, dict)) for v in value
+    )
+
+
+def dumps_readable(obj: Any, *, indent: int = 1) -> str:
+    """JSON for people: nested objects indented by ``indent`` spaces, but every list of plain
+    values (a point ``[x, y, "kind"]``, a list of indices) on one line, so that a drawing
+    reads and diffs one point per line. Non-finite numbers are refused (ValueError)."""
+
+    def encode(value: Any, level: int) -> str:
+        pad, inner = " " * (indent * level), " " * (indent * (level + 1))
+        if isinstance(value, dict):
+            if not value:
+                return "{}"
+            items = [
+                f"{inner}{json.dumps(str(k))}: {encode(v, level + 1)}" for k, v in value.items()
+            ]
+            return "{\n" + ",\n".join(items) + "\n" + pad + "}"
+        if isinstance(value, (list, tuple)):
+            if _flat(value):
+                return json.dumps(list(value), allow_nan=False)
+            items = [inner + encode(v, level + 1) for v in value]
+            return "[\n" + ",\n".join(items) + "\n" + pad + "]"
+        return json.dumps(value, allow_nan=False)
+
+    return encode(obj, 0) + "\n"

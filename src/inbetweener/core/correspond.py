@@ -1,0 +1,231 @@
+"""Finding which strokes of two keys correspond (beyond the paper; SPEC section 4 assumes it).
+
+Two keys drawn separately rarely correspond by index: strokes come in another order, a
+closed stroke starts elsewhere or runs the other way, an open one is drawn from its other
+end. :func:`match_strokes` finds a similarity T (z ↦ w·z + t, complex) carrying the second
+key onto the first and an assignment of strokes minimising
+
+    cost(p, q) = mean_k |P_p(k) − T(Q_q(k))|
+
+over each stroke's M points evenly spaced along its smoothed curve, taken in the best of the
+admissible orders (open: forwards or reversed; closed: any cyclic shift, either direction).
+T is searched over a ring of rotations (each key first normalised by its centroid and size,
+so translation and scale do not matter) and refined by least squares on the matched points,
+as in the iterative closest point method; the assignment is scipy's
+``linear_sum_assignment``. :func:`reorder` then rewrites the second key so that its
+strokes follow the first's, each started and directed like its partner.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError
+from .smooth import smooth
+
+__all__ = ["StrokeMatch", "match_strokes", "reorder"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+ComplexArray = NDArray[np.complex128]
+
+_SEARCH_POINTS = 16
+_FINE_POINTS = 48
+_ROTATIONS = 24
+_REFINE = 4
+# A stroke paired with one of the other kind (open with closed) costs this many sizes.
+_MISMATCH = 1e3
+
+
+@dataclass(frozen=True)
+class StrokeMatch:
+    """For each stroke s of the first key: its partner ``partner[s]`` in the second, whether
+    that one runs the other way, and (closed strokes) the partner's point closest to the
+    first key's start under ``similarity`` (w, t): T(z) = w·z + t carries the second key
+    onto the first."""
+
+    partner: tuple[int, ...]
+    reverse: tuple[bool, ...]
+    start: tuple[int, ...]
+    similarity: tuple[complex, complex]
+    cost: float
+
+
+def _profiles(d: Drawing, m: int, tol: float) -> ComplexArray:
+    """(strokes, m) points evenly spaced by arc length along each smoothed stroke (a closed
+    stroke's last one short of its start, so that cyclic shifts are meaningful)."""
+    out = np.empty((len(d.strokes), m), dtype=np.complex128)
+    for s, line in enumerate(smooth(d, tolerance=tol)):
+        z = line[:, 0] + 1j * line[:, 1]
+        arc = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z)))])
+        closed = d.closed[s]
+        at = np.linspace(0.0, arc[-1], m + 1 if closed else m)[:m]
+        out[s] = np.interp(at, arc, z.real) + 1j * np.interp(at, arc, z.imag)
+    return out
+
+
+def _costs(
+    pa: ComplexArray, pb: ComplexArray, ca: NDArray[np.bool_], cb: NDArray[np.bool_]
+) -> tuple[FloatArray, IntArray]:
+    """cost[p, q] and the best order code of q for p: 0..m-1 forward shift, m..2m-1 reversed
+    shift (open strokes: shift 0 only)."""
+    m = pa.shape[1]
+    rev = pb[:, ::-1]
+    shifts = np.arange(m)
+    idx = (np.arange(m)[None, :] + shifts[:, None]) % m  # (shift, k)
+    # (q, 2m, k): every admissible order of every stroke of b
+    orders = np.concatenate([pb[:, idx], rev[:, idx]], axis=1)
+    # (p, q, 2m), one stroke of a at a time (the full array would be large)
+    diff = np.stack([np.abs(orders - row[None, None, :]).mean(axis=2) for row in pa])
+    allowed = np.zeros((len(cb), 2 * m), dtype=bool)
+    allowed[cb] = True
+    allowed[~cb, 0] = True
+    allowed[~cb, m] = True
+    diff = np.where(allowed[None, :, :], diff, np.inf)
+    best = np.argmin(diff, axis=2)
+    cost = np.take_along_axis(diff, best[..., None], axis=2)[..., 0]
+    cost = np.where(ca[:, None] == cb[None, :], cost, cost + _MISMATCH)
+    return cost, best
+
+
+def _fit_similarity(src: ComplexArray, dst: ComplexArray) -> tuple[complex, complex]:
+    """Least-squares w, t with w·src + t ≈ dst (complex Procrustes, no reflection)."""
+    ms, md = src.mean(), dst.mean()
+    s0, d0 = src - ms, dst - md
+    den = float(np.vdot(s0, s0).real)
+    w = complex(np.vdot(s0, d0) / den) if den > 0 else 1.0 + 0j
+    return w, complex(md - w * ms)
+
+
+def _ordered(pb: ComplexArray, code: IntArray, m: int) -> ComplexArray:
+    shift, rev = code % m, code >= m
+    base = np.where(rev[:, None], pb[:, ::-1], pb)
+    idx = (np.arange(m)[None, :] + shift[:, None]) % m
+    out: ComplexArray = np.take_along_axis(base, idx, axis=1)
+    return out
+
+
+def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeMatch:
+    """Pair the strokes of ``b`` with those of ``a`` up to a similarity (module docstring).
+
+    Raises DrawingError, naming the strokes left over, when the counts differ.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    na, nb = len(a.strokes), len(b.strokes)
+    ca, cb = np.array(a.closed), np.array(b.closed)
+    pa_f, pb_f = _profiles(a, _FINE_POINTS, tolerance), _profiles(b, _FINE_POINTS, tolerance)
+    step = _FINE_POINTS // _SEARCH_POINTS
+    pa_s, pb_s = pa_f[:, ::step], pb_f[:, ::step]
+    # Normalise each key by its own centroid and size; then try a ring of rotations.
+    ma, mb = pa_f.mean(), pb_f.mean()
+    sa = float(np.sqrt(np.mean(np.abs(pa_f - ma) ** 2))) or 1.0
+    sb = float(np.sqrt(np.mean(np.abs(pb_f - mb) ** 2))) or 1.0
+    best: tuple[float, complex, complex] | None = None
+    for k in range(_ROTATIONS):
+        w = (sa / sb) * np.exp(2j * np.pi * k / _ROTATIONS)
+        t = ma - w * mb
+        cost, _ = _costs(pa_s, w * pb_s + t, ca, cb)
+        rows, cols = linear_sum_assignment(cost)
+        total = float(cost[rows, cols].sum())
+        if best is None or total < best[0]:
+            best = (total, complex(w), complex(t))
+    assert best is not None
+    _, w, t = best
+    for _ in range(_REFINE):
+        cost, code = _costs(pa_f, w * pb_f + t, ca, cb)
+        rows, cols = linear_sum_assignment(cost)
+        matched = _ordered(pb_f[cols], code[rows, cols], _FINE_POINTS)
+        w, t = _fit_similarity(matched.ravel(), pa_f[rows].ravel())
+    cost, code = _costs(pa_f, w * pb_f + t, ca, cb)
+    rows, cols = linear_sum_assignment(cost)
+    if na != nb:
+        left_a = sorted(set(range(na)) - set(rows.tolist()))
+        left_b = sorted(set(range(nb)) - set(cols.tolist()))
+        which = (
+            f"strokes {left_a} of the first have no partner"
+            if left_a
+            else f"strokes {left_b} of the second have no partner"
+        )
+        raise DrawingError(
+            f"cannot match strokes: the first drawing has {na} strokes, the second {nb}; "
+            f"{which} (pairs found: "
+            + ", ".join(f"{r}-{c}" for r, c in zip(rows.tolist(), cols.tolist(), strict=True))
+            + ")"
+        )
+    for r, c in zip(rows.tolist(), cols.tolist(), strict=True):
+        if ca[r] != cb[c]:
+            kind = "closed" if ca[r] else "open"
+            raise DrawingError(
+                f"cannot match strokes: stroke {r} of the first drawing is {kind} but its "
+                f"nearest partner, stroke {c} of the second, is not"
+            )
+    partner = [0] * na
+    reverse = [False] * na
+    start = [0] * na
+    for r, c in zip(rows.tolist(), cols.tolist(), strict=True):
+        partner[r] = c
+        reverse[r] = bool(code[r, c] >= _FINE_POINTS)
+        rng = b.strokes[c]
+        zb = w * (b.points[rng.start : rng.stop] @ np.array([1.0, 1j])) + t
+        za = complex(*a.points[a.strokes[r].start])
+        start[r] = rng.start + int(np.argmin(np.abs(zb - za)))
+    return StrokeMatch(
+        tuple(partner), tuple(reverse), tuple(start), (w, t), float(cost[rows, cols].sum())
+    )
+
+
+def _repeats(d: Drawing, rng: range) -> bool:
+    """A closed stroke whose end repeats its start: a loop with a corner at its start."""
+    return bool(np.array_equal(d.points[rng.start], d.points[rng[-1]]))
+
+
+def reorder(b: Drawing, match: StrokeMatch, a: Drawing) -> tuple[Drawing, IntArray]:
+    """``b`` with its strokes in ``a``'s order, each reversed and (closed) restarted as
+    ``match`` says; returns it and, for each of its points, the index of the point of ``b``
+    it is (a loop restarted at a corner repeats that point as its end, so both map there).
+
+    A closed stroke starts at a smooth joint; one restarted at a corner, or partnered with a
+    loop of ``a`` that repeats its start, repeats its start point as its end (which keeps a
+    corner there). The old start of a loop that repeated it becomes a corner.
+    """
+    points: list[FloatArray] = []
+    codes: list[IntArray] = []
+    origin: list[IntArray] = []
+    for s, c in enumerate(match.partner):
+        rng = b.strokes[c]
+        idx = np.arange(rng.start, rng.stop)
+        kinds = b.codes[idx].astype(np.int64)
+        if not b.closed[c]:
+            if match.reverse[s]:
+                idx, kinds = idx[::-1], kinds[::-1]
+            kinds = kinds.copy()
+            kinds[0], kinds[-1] = START, END
+        else:
+            if _repeats(b, rng):  # drop the repeated end: its start was a corner
+                idx, kinds = idx[:-1], kinds[:-1].copy()
+                kinds[0] = CORNER
+            else:
+                kinds = kinds.copy()
+                kinds[0] = SMOOTH
+                kinds[-1] = SMOOTH
+            if match.reverse[s]:
+                idx, kinds = idx[::-1], kinds[::-1]
+            at = int(np.flatnonzero(idx == match.start[s])[0]) if match.start[s] in idx else 0
+            idx, kinds = np.roll(idx, -at), np.roll(kinds, -at)
+            if kinds[0] == CORNER or _repeats(a, a.strokes[s]):
+                idx, kinds = np.append(idx, idx[0]), np.append(kinds, END)
+            kinds = kinds.copy()
+            kinds[0], kinds[-1] = START, END
+        points.append(b.points[idx])
+        codes.append(kinds)
+        origin.append(idx)
+    out = Drawing.from_arrays(
+        np.concatenate(points),
+        np.concatenate(codes).astype(np.int8),
+        closed=[b.closed[c] for c in match.partner],
+    )
+    return out, np.concatenate(origin)

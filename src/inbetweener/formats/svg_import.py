@@ -1,0 +1,388 @@
+"""SVG import: drawings of typed points from vector drawings (SPEC section 1, beyond the paper).
+
+:func:`import_svg` reads a file safely (:mod:`inbetweener.formats.svg_read`), turns every
+subpath into a stroke and fits the fewest typed points that redraw it within a tolerance
+(:mod:`inbetweener.formats.svg_fit`). Inkscape layers become separate named drawings (an
+animator draws key 1 and key 2 as two layers); the paint becomes styles. :func:`svg_scene`
+writes a scene document from an import (the layers held, or drawn as keys and inbetweened),
+and :func:`write_import` does both for the command line, writing atomically.
+
+Units: coordinates, widths and the tolerance are in the user units of the outermost
+viewport (CSS pixels, 96 per inch), the units of the canvas; they are the file's own user
+units when it has no ``viewBox`` or one of the same size as its ``width``/``height``.
+
+What does not carry over: clipping, masks, patterns and text are left out (text and images
+are counted in :attr:`SvgImport.skipped`); a gradient paints in the mean of its stops; the
+holes of a compound path are filled (every closed stroke is filled on its own); an open
+subpath that is filled becomes a closed fill-only stroke plus the open stroke.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core.drawing import Drawing
+from ..core.smooth import METHODS, Method
+from ..errors import OptionError
+from ..style import RGBA, Style
+from .atomic import write_text_atomic
+from .drawing_json import drawing_to_json
+from .jsonio import FormatError, dumps_readable
+from .svg_read import SvgDocument, SvgShape, read_svg
+
+__all__ = ["ImportSummary", "SvgImport", "import_svg", "svg_scene", "write_import"]
+
+ComplexArray = NDArray[np.complex128]
+
+SCENE_FORMAT = "inbetweener/scene"
+SCENE_VERSION = 2
+DEFAULT_TOLERANCE = 0.5
+# Decimals of the coordinates written to files (well below any useful tolerance).
+_DECIMALS = 3
+
+
+@dataclass(frozen=True)
+class SvgImport:
+    """What an SVG file became: named drawings, one style per stroke of each, the canvas
+    (width, height) and, per drawing, the achieved error of the fit (the largest distance
+    between the file's curves and our redraw, in canvas units) and of each stroke."""
+
+    source: str
+    canvas: tuple[float, float]
+    drawings: dict[str, Drawing]
+    styles: dict[str, tuple[Style, ...]]
+    errors: dict[str, float]
+    stroke_errors: dict[str, tuple[float, ...]]
+    tolerance: float
+    method: str
+    skipped: dict[str, int]
+
+    @property
+    def error(self) -> float:
+        """The largest achieved error over all drawings."""
+        return max(self.errors.values(), default=0.0)
+
+
+def _check_options(tolerance: float, method: str, corner_angle: float) -> Method:
+    tol = float(tolerance)
+    if not (math.isfinite(tol) and tol > 0):
+        raise OptionError(f"tolerance: expected a positive number of units, got {tolerance!r}")
+    if method not in METHODS:
+        raise OptionError(f"method: unknown curve {method!r}; expected one of {', '.join(METHODS)}")
+    if not (math.isfinite(corner_angle) and 0 < corner_angle < 180):
+        raise OptionError(f"corner_angle: expected degrees in (0, 180), got {corner_angle!r}")
+    return method
+
+
+def _area(ctrl: ComplexArray) -> float:
+    """Area enclosed by an outline's nodes (closing it straight), by the shoelace formula."""
+    z = np.append(ctrl[:, 0], ctrl[-1, 3])
+    return float(abs((z.conjugate() * np.roll(z, -1)).imag.sum()) / 2)
+
+
+def _outlines(
+    shape: SvgShape, method: Method, tol: float
+) -> list[tuple[ComplexArray, bool, Style]]:
+    """The strokes of one shape with their styles (see the module docstring for fills)."""
+    out: list[tuple[ComplexArray, bool, Style]] = []
+    ink = shape.stroke or (0.0, 0.0, 0.0, 1.0)
+    for ctrl, closed in shape.subpaths:
+        fill = shape.fill if (closed or _area(ctrl) > tol * tol) else None
+        if closed:
+            if shape.stroke is not None or fill is not None:
+                out.append((ctrl, True, Style(shape.width, ink, fill, method)))
+            continue
+        if fill is not None:
+            out.append((ctrl, True, Style(0.0, ink, fill, method)))
+        if shape.stroke is not None:
+            out.append((ctrl, False, Style(shape.width, ink, None, method)))
+    return out
+
+
+def _names(doc: SvgDocument) -> list[str]:
+    stem = Path(doc.source).stem or "drawing"
+    names = list(doc.layers)
+    if any(s.layer is None for s in doc.shapes):
+        name, n = stem, 2
+        while name in names:
+            name, n = f"{stem} {n}", n + 1
+        names.insert(0, name)
+    return names
+
+
+def import_svg(
+    path: str | os.PathLike[str],
+    *,
+    tolerance: float = DEFAULT_TOLERANCE,
+    method: str = "analog",
+    corner_angle: float = 10.0,
+) -> SvgImport:
+    """Read an SVG file into drawings of typed points (one per Inkscape layer, or one).
+
+    Each subpath becomes a stroke (a closed subpath a closed stroke); nodes where the
+    tangent turns by more than ``corner_angle`` degrees become ``corner`` points. The points
+    are the fewest we find such that the parabolic tangents and the curve generator
+    ``method`` (a name in :data:`inbetweener.core.smooth.METHODS`) redraw every curve within
+    ``tolerance`` canvas units; :attr:`SvgImport.errors` reports what was achieved.
+
+    Raises :class:`FormatError` for files that cannot be read safely (naming the file and the
+    element) and :class:`OptionError` for bad options.
+    """
+    from .svg_fit import fit_outlines
+
+    curve = _check_options(tolerance, method, corner_angle)
+    doc = read_svg(path)
+    names = _names(doc)
+    default = names[0] if len(names) > len(doc.layers) else None
+    drawings: dict[str, Drawing] = {}
+    styles: dict[str, tuple[Style, ...]] = {}
+    errors: dict[str, float] = {}
+    stroke_errors: dict[str, tuple[float, ...]] = {}
+    for name in names:
+        parts = [
+            o
+            for s in doc.shapes
+            if (s.layer if s.layer is not None else default) == name
+            for o in _outlines(s, curve, float(tolerance))
+        ]
+        if not parts:
+            continue
+        try:
+            fit = fit_outlines(
+                [(c, closed) for c, closed, _ in parts],
+                tolerance=float(tolerance),
+                method=curve,
+                corner_angle=corner_angle,
+            )
+        except ValueError:  # every outline of this layer has zero length
+            continue
+        drawings[name] = fit.drawing
+        styles[name] = tuple(parts[k][2] for k in fit.kept)
+        errors[name] = fit.error
+        stroke_errors[name] = tuple(float(e) for e in fit.errors)
+    if not drawings:
+        raise FormatError(
+            f"{doc.source}: nothing to import: no visible path or shape with a stroke or a "
+            "fill (text and images are not imported)"
+        )
+    return SvgImport(
+        source=doc.source,
+        canvas=doc.canvas,
+        drawings=drawings,
+        styles=styles,
+        errors=errors,
+        stroke_errors=stroke_errors,
+        tolerance=float(tolerance),
+        method=method,
+        skipped=dict(doc.skipped),
+    )
+
+
+# -- scene documents ------------------------------------------------------------------------
+
+
+def _hex(rgba: RGBA) -> str:
+    r, g, b, a = (min(max(round(c * 255), 0), 255) for c in rgba)
+    return f"#{r:02x}{g:02x}{b:02x}" + (f"{a:02x}" if a < 255 else "")
+
+
+def _style_json(style: Style) -> dict[str, Any]:
+    return {
+        "width": round(style.width, _DECIMALS),
+        "color": _hex(style.color),
+        "fill": _hex(style.fill) if style.fill is not None else None,
+        "curve": style.curve,
+    }
+
+
+def _rows(drawing: Drawing) -> list[list[Any]]:
+    return [[round(x, _DECIMALS), round(y, _DECIMALS), k] for x, y, k in drawing.rows()]
+
+
+def _drawing_json(
+    drawing: Drawing, styles: tuple[Style, ...], names: dict[Style, str]
+) -> dict[str, Any]:
+    own = [names[s] for s in styles]
+    common = Counter(own).most_common(1)[0][0] if own else None
+    return {
+        "points": _rows(drawing),
+        "closed": [i for i, c in enumerate(drawing.closed) if c],
+        "style": common,
+        "stroke_styles": {str(i): n for i, n in enumerate(own) if n != common},
+    }
+
+
+def _key_paths(keys: list[Drawing]) -> tuple[int, int, dict[str, Any], list[str], list[str]]:
+    """Base (point 0) and tip (the point farthest from it in the first key), and straight
+    two-point paths for both from each key to the next."""
+    first = keys[0].points
+    tip = int(np.argmax(np.hypot(*(first - first[0]).T)))
+    paths: dict[str, Any] = {}
+    tip_paths: list[str] = []
+    base_paths: list[str] = []
+    for j in range(len(keys) - 1):
+        for label, index, bucket in (("tip", tip, tip_paths), ("base", 0, base_paths)):
+            name = f"{label}_{j + 1}"
+            (x0, y0), (x1, y1) = keys[j].points[index], keys[j + 1].points[index]
+            paths[name] = {
+                "points": [
+                    [round(float(x0), _DECIMALS), round(float(y0), _DECIMALS), "start"],
+                    [round(float(x1), _DECIMALS), round(float(y1), _DECIMALS), "end"],
+                ]
+            }
+            bucket.append(name)
+    return tip, 0, paths, tip_paths, base_paths
+
+
+def aligned_keys(imported: SvgImport) -> tuple[list[str], list[Drawing], list[tuple[Style, ...]]]:
+    """The drawings in order, made to correspond point by point (automatic correspondence:
+    strokes paired, loops turned to match, then resampled), with their styles reordered."""
+    from ..core.align import align
+
+    names = list(imported.drawings)
+    if len(names) < 2:
+        raise FormatError(
+            f"{imported.source}: drawing keys needs two or more layers; the file has "
+            f"{len(names)} drawing ({', '.join(names)})"
+        )
+    ref = imported.drawings[names[0]]
+    keys: list[Drawing] = []
+    orders: list[list[int]] = []
+    for name in names[1:]:
+        al = align(ref, imported.drawings[name], auto=True, tolerance=imported.tolerance / 4)
+        ref = al.start
+        keys.append(al.end)
+        orders.append(list(al.end_strokes))
+    # Keys aligned early are aligned again with the final reference (which kept their
+    # points where the counts already agreed), so that every key corresponds to every other.
+    final = [ref] + [align(ref, k, tolerance=imported.tolerance / 4).end for k in keys]
+    first_styles = imported.styles[names[0]]
+    styles = [first_styles] + [
+        tuple(imported.styles[n][s] for s in order)
+        for n, order in zip(names[1:], orders, strict=True)
+    ]
+    return names, final, styles
+
+
+def svg_scene(imported: SvgImport, *, keys: bool = False, frames: int = 12) -> dict[str, Any]:
+    """A scene document (format version 2) from an import.
+
+    Without ``keys``, every drawing is a layer of its own, held for ``frames`` frames (the
+    layers composite like the file's). With ``keys``, the drawings (two or more layers) are
+    key drawings in layer order: they are aligned so that they correspond, and one layer
+    holds a Type I shot through them, moving the whole picture with its base (point 0) and
+    tip (the point farthest from it) on straight paths from each key to the next.
+    """
+    width, height = (math.ceil(v) for v in imported.canvas)
+    if width > 16384 or height > 16384:
+        raise FormatError(
+            f"{imported.source}: <svg>: canvas {width} × {height}; scenes allow up to "
+            "16384 × 16384 pixels"
+        )
+    if keys:
+        names, drawings, per_stroke = aligned_keys(imported)
+    else:
+        names = list(imported.drawings)
+        drawings = [imported.drawings[n] for n in names]
+        per_stroke = [imported.styles[n] for n in names]
+    style_names: dict[Style, str] = {}
+    for styles in per_stroke:
+        for st in styles:
+            style_names.setdefault(st, f"style{len(style_names) + 1}")
+    doc: dict[str, Any] = {
+        "format": SCENE_FORMAT,
+        "version": SCENE_VERSION,
+        "canvas": {"width": width, "height": height, "fps": 12, "background": "#ffffff"},
+        "styles": {n: _style_json(st) for st, n in style_names.items()},
+        "drawings": {
+            n: _drawing_json(d, st, style_names)
+            for n, d, st in zip(names, drawings, per_stroke, strict=True)
+        },
+        "paths": {},
+    }
+    if not keys:
+        doc["layers"] = [
+            {"name": n, "shots": [{"kind": "hold", "drawing": n, "frames": frames}]} for n in names
+        ]
+        return doc
+    tip, base, paths, tip_paths, base_paths = _key_paths(drawings)
+    doc["paths"] = paths
+    part = {
+        "first": 0,
+        "last": len(drawings[0]) - 1,
+        "tip": tip,
+        "base": base,
+        "tip_path": tip_paths[0] if len(tip_paths) == 1 else tip_paths,
+        "base_path": base_paths[0] if len(base_paths) == 1 else base_paths,
+    }
+    shot = {"kind": "type1", "keys": names, "frames": frames, "parts": [part]}
+    doc["layers"] = [{"name": "keys", "shots": [shot]}]
+    return doc
+
+
+# -- for the command line -------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ImportSummary:
+    """What :func:`write_import` wrote: the output file, and per drawing its points,
+    strokes and achieved error (canvas units)."""
+
+    source: str
+    output: str
+    scene: bool
+    tolerance: float
+    drawings: dict[str, tuple[int, int, float]]
+
+    def lines(self) -> list[str]:
+        """One line per drawing, for a command to print."""
+        return [
+            f"{name}: {pts} points in {strokes} strokes, error {err:.3g} "
+            f"(tolerance {self.tolerance:g})"
+            for name, (pts, strokes, err) in self.drawings.items()
+        ]
+
+
+def write_import(
+    path: str | os.PathLike[str],
+    out: str | os.PathLike[str],
+    *,
+    scene: bool = False,
+    keys: bool = False,
+    tolerance: float = DEFAULT_TOLERANCE,
+    method: str = "analog",
+) -> ImportSummary:
+    """Import ``path`` and write ``out`` atomically: a drawing file (a file with a single
+    drawing), or with ``scene`` a scene file (``keys``: the layers as keys, see
+    :func:`svg_scene`). Returns what was written, with the achieved errors."""
+    imported = import_svg(path, tolerance=tolerance, method=method)
+    if scene or keys:
+        text = dumps_readable(svg_scene(imported, keys=keys))
+    else:
+        if len(imported.drawings) != 1:
+            raise OptionError(
+                f"{imported.source} has {len(imported.drawings)} layers "
+                f"({', '.join(imported.drawings)}); a drawing file holds one: write a scene"
+            )
+        (drawing,) = imported.drawings.values()
+        obj = drawing_to_json(drawing)
+        obj["points"] = _rows(drawing)
+        text = dumps_readable(obj)
+    write_text_atomic(out, text)
+    return ImportSummary(
+        source=imported.source,
+        output=str(out),
+        scene=scene or keys,
+        tolerance=imported.tolerance,
+        drawings={
+            n: (len(d), len(d.strokes), imported.errors[n]) for n, d in imported.drawings.items()
+        },
+    )

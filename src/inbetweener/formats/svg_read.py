@@ -1,0 +1,532 @@
+"""Reading SVG files safely into shapes: cubic segments, colours, widths, layers.
+
+This is the first half of the SVG import (:mod:`inbetweener.formats.svg_import` fits typed
+points to what it returns). Files come from anywhere, so everything here is bounded:
+
+- at most :data:`MAX_BYTES` of file (gzip-compressed ``.svgz`` files are inflated up to the
+  same limit), parsed by defusedxml: entity declarations (the "billion laughs"), external
+  entities and external DTDs are refused; a ``<!DOCTYPE>`` that only names the standard SVG
+  DTD is accepted and ignored (never fetched);
+- at most :data:`MAX_DEPTH` levels of nesting and :data:`MAX_ELEMENTS` elements once every
+  ``<use>`` is expanded (a ``<use>`` that refers to itself, directly or through others, is
+  refused before anything is expanded);
+- at most :data:`MAX_SEGMENTS` path segments; every coordinate must be a finite number
+  within ±:data:`MAX_COORDINATE` after the transforms.
+
+Geometry and styles are then read by svgelements (imported only here, only when needed),
+with transforms, ``<use>``, arcs and basic shapes applied. Every segment comes out as a
+cubic Bézier (lines and quadratics exactly, arcs as svgelements' cubic approximation).
+Every refusal is a :class:`FormatError` naming the file and the element.
+"""
+
+from __future__ import annotations
+
+import gzip
+import io
+import math
+import os
+import re
+import zlib
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+from xml.etree import ElementTree as ET
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..style import RGBA
+from .jsonio import FormatError
+
+__all__ = [
+    "MAX_BYTES",
+    "MAX_COORDINATE",
+    "MAX_DEPTH",
+    "MAX_ELEMENTS",
+    "MAX_SEGMENTS",
+    "SvgDocument",
+    "SvgShape",
+    "read_svg",
+]
+
+ComplexArray = NDArray[np.complex128]
+
+MAX_BYTES = 20 * 1024 * 1024
+MAX_DEPTH = 200
+MAX_ELEMENTS = 200_000
+MAX_SEGMENTS = 500_000
+MAX_COORDINATE = 1e6
+
+_SVG_NS = "{http://www.w3.org/2000/svg}"
+_INKSCAPE_NS = "{http://www.inkscape.org/namespaces/inkscape}"
+_HREFS = ("{http://www.w3.org/1999/xlink}href", "href")
+# Elements whose content is never drawn as such (we do not clip, mask or fill with patterns).
+_NOT_DRAWN = {"clipPath", "mask", "pattern", "marker", "metadata", "title", "desc"}
+_GRADIENTS = {"linearGradient", "radialGradient"}
+_LAYER_ID = "__inbetweener_layer_{}"
+
+
+@dataclass(frozen=True)
+class SvgShape:
+    """One drawn element: its subpaths as (k, 4) complex arrays of cubic Bézier controls
+    (P0, C1, C2, P3 per row) with a closed flag each, and its paint.
+
+    ``stroke`` and ``fill`` are RGBA in 0..1 (alpha includes the opacities) or None;
+    ``width`` is the stroke width in user units of the outermost viewport.
+    """
+
+    element: str
+    layer: str | None
+    subpaths: tuple[tuple[ComplexArray, bool], ...]
+    stroke: RGBA | None
+    width: float
+    fill: RGBA | None
+
+
+@dataclass(frozen=True)
+class SvgDocument:
+    """What the file draws: its shapes in document order, the canvas, and the layers
+    (Inkscape layer names in document order; empty without layers)."""
+
+    source: str
+    canvas: tuple[float, float]
+    shapes: tuple[SvgShape, ...]
+    layers: tuple[str, ...]
+    skipped: dict[str, int]
+
+
+def _local(tag: object) -> str:
+    text = tag if isinstance(tag, str) else ""
+    return text.rsplit("}", 1)[-1]
+
+
+def _describe(elem: ET.Element, position: int | None = None) -> str:
+    name = _local(elem.tag)
+    ident = elem.get("id")
+    if ident:
+        return f"<{name} id={ident!r}>"
+    return f"<{name}> (element {position})" if position is not None else f"<{name}>"
+
+
+def _read_bytes(path: Path, source: str) -> bytes:
+    try:
+        size = path.stat().st_size
+        if path.is_dir():
+            raise FormatError(f"{source}: is a folder, not an SVG file")
+        if size > MAX_BYTES:
+            raise FormatError(
+                f"{source}: the file has {size:,} bytes; SVG files are read up to "
+                f"{MAX_BYTES // (1024 * 1024)} MB"
+            )
+        with path.open("rb") as fh:
+            data = fh.read(MAX_BYTES + 1)
+    except FileNotFoundError:
+        raise FormatError(f"{source}: no such file") from None
+    except OSError as exc:
+        raise FormatError(f"{source}: cannot read ({exc.strerror})") from None
+    if data[:2] == b"\x1f\x8b":  # .svgz
+        try:
+            with gzip.GzipFile(fileobj=io.BytesIO(data)) as gz:
+                data = gz.read(MAX_BYTES + 1)
+        except (OSError, EOFError, zlib.error) as exc:
+            raise FormatError(f"{source}: broken gzip data ({exc})") from None
+        if len(data) > MAX_BYTES:
+            raise FormatError(
+                f"{source}: the compressed file inflates to more than "
+                f"{MAX_BYTES // (1024 * 1024)} MB; SVG files are read up to that size"
+            )
+    if len(data) > MAX_BYTES:  # pragma: no cover - the file grew while being read
+        raise FormatError(f"{source}: SVG files are read up to {MAX_BYTES // (1024 * 1024)} MB")
+    if not data.strip():
+        raise FormatError(f"{source}: the file is empty; expected an SVG document")
+    return data
+
+
+def _parse_xml(data: bytes, source: str) -> ET.Element:
+    import defusedxml
+    import defusedxml.ElementTree as SafeET
+
+    try:
+        root = SafeET.fromstring(data, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+    except defusedxml.EntitiesForbidden as exc:
+        raise FormatError(
+            f"{source}: <!ENTITY {exc.name}> in the document type: XML entity declarations "
+            "are refused (they can expand without bound); expected plain SVG"
+        ) from None
+    except defusedxml.ExternalReferenceForbidden as exc:
+        raise FormatError(
+            f"{source}: a reference to the external resource {exc.sysid!r}: external "
+            "entities and DTDs are never loaded; expected a self-contained SVG"
+        ) from None
+    except defusedxml.DefusedXmlException as exc:
+        raise FormatError(f"{source}: refused XML feature ({exc}); expected plain SVG") from None
+    except ET.ParseError as exc:
+        line, col = exc.position
+        reason = str(exc).split(":")[0]
+        raise FormatError(
+            f"{source}:{line}:{col}: not well-formed XML ({reason}); expected an SVG document"
+        ) from None
+    if not isinstance(root, ET.Element):  # pragma: no cover - defusedxml returns elements
+        raise FormatError(f"{source}: expected an SVG document")
+    tag = root.tag if isinstance(root.tag, str) else ""
+    if tag not in (f"{_SVG_NS}svg", "svg"):
+        raise FormatError(
+            f"{source}: the root element is <{_local(tag)}>, expected <svg> (an SVG document)"
+        )
+    return root
+
+
+def _href(elem: ET.Element) -> str | None:
+    for key in _HREFS:
+        value = elem.get(key)
+        if value is not None:
+            return value.strip()
+    return None
+
+
+def _check_structure(root: ET.Element, source: str) -> None:
+    """Refuse recursive ``<use>`` and documents too deep or too large once expanded.
+
+    The expanded size of an element is 1 + its children's + its ``<use>`` target's, so it
+    is computed once per element (depth-first, without recursion in Python) and a cycle is
+    found as a back edge, before svgelements expands anything.
+    """
+    ids: dict[str, ET.Element] = {}
+    order: dict[int, int] = {}
+    for k, elem in enumerate(root.iter()):
+        order[id(elem)] = k
+        ident = elem.get("id")
+        if ident is not None:
+            ids.setdefault(ident, elem)
+
+    def edges(elem: ET.Element) -> list[ET.Element]:
+        out = list(elem)
+        if _local(elem.tag) == "use":
+            ref = _href(elem)
+            if ref and ref.startswith("#") and ref[1:] in ids:
+                out.append(ids[ref[1:]])
+        return out
+
+    size: dict[int, int] = {}
+    depth: dict[int, int] = {}
+    on_path: set[int] = set()
+    stack: list[tuple[ET.Element, Iterator[ET.Element]]] = [(root, iter(edges(root)))]
+    on_path.add(id(root))
+    while stack:
+        elem, it = stack[-1]
+        child = next(it, None)
+        if child is None:
+            stack.pop()
+            on_path.discard(id(elem))
+            kids = edges(elem)
+            size[id(elem)] = 1 + sum(size[id(c)] for c in kids)
+            depth[id(elem)] = 1 + max((depth[id(c)] for c in kids), default=0)
+            where = _describe(elem, order.get(id(elem)))
+            if size[id(elem)] > MAX_ELEMENTS:
+                raise FormatError(
+                    f"{source}: {where}: more than {MAX_ELEMENTS:,} elements once every "
+                    "<use> is expanded; expected a drawing of reasonable size"
+                )
+            if depth[id(elem)] > MAX_DEPTH:
+                raise FormatError(
+                    f"{source}: {where}: elements nested more than {MAX_DEPTH} deep "
+                    "(counting <use> references); expected a shallower document"
+                )
+            continue
+        if id(child) in on_path:
+            use = elem if _local(elem.tag) == "use" else child
+            raise FormatError(
+                f"{source}: {_describe(use, order.get(id(use)))} refers to "
+                f"{_describe(child, order.get(id(child)))}, which contains it: a recursive "
+                "<use> reference; expected references to elements outside the <use>"
+            )
+        if id(child) in size:
+            continue
+        on_path.add(id(child))
+        stack.append((child, iter(edges(child))))
+
+
+def _prepare(root: ET.Element) -> tuple[dict[str, str], list[str]]:
+    """Drop what is never drawn, and give every Inkscape layer an id.
+
+    Returns layer id -> drawing name (a sublayer is named ``outer/inner``; repeated names
+    get `` 2``, `` 3``) and the names in document order.
+    """
+    parents = {id(c): p for p in root.iter() for c in p}
+    for elem in list(root.iter()):
+        for child in list(elem):
+            if _local(child.tag) in _NOT_DRAWN:
+                elem.remove(child)
+    names: dict[int, str] = {}
+    layer_ids: dict[str, str] = {}
+    order: list[str] = []
+    used: set[str] = set()
+    for k, elem in enumerate(root.iter()):
+        if _local(elem.tag) != "g" or elem.get(f"{_INKSCAPE_NS}groupmode") != "layer":
+            continue
+        label = (elem.get(f"{_INKSCAPE_NS}label") or elem.get("id") or f"layer {k}").strip()
+        label = label or f"layer {k}"
+        parent = parents.get(id(elem))
+        while parent is not None and id(parent) not in names:
+            parent = parents.get(id(parent))
+        name = f"{names[id(parent)]}/{label}" if parent is not None else label
+        base, n = name, 2
+        while name in used:
+            name, n = f"{base} {n}", n + 1
+        used.add(name)
+        names[id(elem)] = name
+        ident = _LAYER_ID.format(k)
+        elem.set("id", ident)  # the layer's own id is not needed: only <use> refers by id
+        layer_ids[ident] = name
+        order.append(name)
+    return layer_ids, order
+
+
+def _canvas_args(root: ET.Element) -> tuple[dict[str, float], bool]:
+    """svgelements' viewport options, and whether the file states its size at all."""
+    width, height = root.get("width"), root.get("height")
+    absolute = all(v is not None and "%" not in v for v in (width, height))
+    view = root.get("viewBox")
+    nums = [float(v) for v in re.split(r"[\s,]+", view.strip())] if view else []
+    if absolute:
+        return {}, True
+    if len(nums) == 4 and all(math.isfinite(v) and v > 0 for v in nums[2:]):
+        return {"width": nums[2], "height": nums[3]}, True
+    return {}, False
+
+
+def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
+    """Read an SVG file into shapes (see the module docstring for the limits)."""
+    source = str(path)
+    data = _read_bytes(Path(path), source)
+    root = _parse_xml(data, source)
+    _check_structure(root, source)
+    gradients = _gradient_colours(root)
+    layer_ids, layer_order = _prepare(root)
+    try:
+        options, sized = _canvas_args(root)
+    except ValueError:
+        raise FormatError(f"{source}: <svg>: viewBox must be four numbers") from None
+    return _read_shapes(
+        ET.tostring(root), source, options, sized, layer_ids, tuple(layer_order), gradients
+    )
+
+
+def _gradient_colours(root: ET.Element) -> dict[str, RGBA]:
+    """The mean colour of each gradient's stops (following href chains, as Inkscape writes)."""
+    from svgelements import Color
+
+    by_id = {e.get("id"): e for e in root.iter() if _local(e.tag) in _GRADIENTS and e.get("id")}
+    out: dict[str, RGBA] = {}
+    for ident, grad in by_id.items():
+        elem: ET.Element | None = grad
+        for _ in range(8):
+            if elem is None or any(_local(s.tag) == "stop" for s in elem):
+                break
+            ref = _href(elem)
+            elem = by_id.get(ref[1:]) if ref and ref.startswith("#") else None
+        stops = [s for s in elem if _local(s.tag) == "stop"] if elem is not None else []
+        rgba: list[RGBA] = []
+        for stop in stops:
+            style = dict(
+                item.split(":", 1) for item in (stop.get("style") or "").split(";") if ":" in item
+            )
+            style = {k.strip(): v.strip() for k, v in style.items()}
+            colour = style.get("stop-color", stop.get("stop-color", "black"))
+            opacity = style.get("stop-opacity", stop.get("stop-opacity", "1"))
+            try:
+                c = Color(colour)
+                a = float(opacity) if opacity else 1.0
+            except (ValueError, TypeError):
+                continue
+            if c.value is None or not math.isfinite(a):
+                continue
+            rgba.append((c.red / 255, c.green / 255, c.blue / 255, c.alpha / 255 * a))
+        if ident is not None and rgba:
+            mean = np.mean(np.array(rgba), axis=0)
+            out[ident] = (float(mean[0]), float(mean[1]), float(mean[2]), float(mean[3]))
+    return out
+
+
+def _paint(shape: Any, key: str, gradients: dict[str, RGBA], opacity: float) -> RGBA | None:
+    raw = str(shape.values.get(key, "")).strip()
+    if raw.startswith("url("):
+        ref = raw[4:].split(")", 1)[0].strip().strip("'\"").lstrip("#")
+        found = gradients.get(ref)
+        if found is None:
+            return (0.5, 0.5, 0.5, opacity) if key == "fill" else None
+        r, g, b, a = found
+        return (r, g, b, a * opacity * _opacity(shape, f"{key}-opacity"))
+    colour = shape.fill if key == "fill" else shape.stroke
+    if colour is None or colour.value is None:
+        return None
+    a = colour.alpha / 255 * opacity
+    return (colour.red / 255, colour.green / 255, colour.blue / 255, a) if a > 0 else None
+
+
+def _opacity(shape: Any, key: str) -> float:
+    try:
+        value = float(shape.values.get(key, 1.0))
+    except (TypeError, ValueError):
+        return 1.0
+    return min(max(value, 0.0), 1.0) if math.isfinite(value) else 1.0
+
+
+def _segments(path: Any, where: str, budget: list[int]) -> list[tuple[ComplexArray, bool]]:
+    """The subpaths of a reified svgelements Path as cubic control rows."""
+    from svgelements import Arc, Close, CubicBezier, Line, Move, QuadraticBezier
+
+    out: list[tuple[ComplexArray, bool]] = []
+    rows: list[tuple[complex, complex, complex, complex]] = []
+    closed = False
+
+    def flush() -> None:
+        if rows:
+            out.append((np.array(rows, dtype=np.complex128), closed))
+
+    def z(p: Any) -> complex:
+        return complex(float(p[0]), float(p[1]))
+
+    for seg in path:
+        if isinstance(seg, Move):
+            flush()
+            rows, closed = [], False
+            continue
+        if seg.start is None or seg.end is None:
+            continue
+        a, b = z(seg.start), z(seg.end)
+        if isinstance(seg, (Line, Close)):
+            if isinstance(seg, Close):
+                closed = True
+            if a != b or not isinstance(seg, Close):
+                rows.append((a, a + (b - a) / 3, a + 2 * (b - a) / 3, b))
+        elif isinstance(seg, CubicBezier):
+            rows.append((a, z(seg.control1), z(seg.control2), b))
+        elif isinstance(seg, QuadraticBezier):
+            c = z(seg.control)
+            rows.append((a, a + 2 * (c - a) / 3, b + 2 * (c - b) / 3, b))
+        elif isinstance(seg, Arc):
+            if a == b:
+                continue
+            for cub in seg.as_cubic_curves():
+                rows.append((z(cub.start), z(cub.control1), z(cub.control2), z(cub.end)))
+        budget[0] += 1
+        if budget[0] > MAX_SEGMENTS:
+            raise FormatError(
+                f"{where}: the file has more than {MAX_SEGMENTS:,} path segments; "
+                "expected a drawing of reasonable size"
+            )
+        if isinstance(seg, Close):
+            flush()
+            rows, closed = [], False
+    flush()
+    for ctrl, _ in out:
+        bad = ~(np.isfinite(ctrl) & (np.abs(ctrl.real) <= MAX_COORDINATE))
+        bad |= ~(np.abs(ctrl.imag) <= MAX_COORDINATE)
+        if bad.any():
+            v = ctrl[np.unravel_index(int(np.argmax(bad)), ctrl.shape)]
+            raise FormatError(
+                f"{where}: coordinate ({v.real:g}, {v.imag:g}) after transforms; expected "
+                f"finite numbers within ±{MAX_COORDINATE:g}"
+            )
+    return out
+
+
+def _read_shapes(
+    data: bytes,
+    source: str,
+    options: dict[str, float],
+    sized: bool,
+    layer_ids: dict[str, str],
+    layer_order: tuple[str, ...],
+    gradients: dict[str, RGBA],
+) -> SvgDocument:
+    import svgelements as se
+
+    try:
+        svg = se.SVG.parse(io.BytesIO(data), **options)
+    except FormatError:  # pragma: no cover - svgelements raises its own errors only
+        raise
+    except Exception as exc:  # svgelements on hostile input: any error is the file's fault
+        msg = " ".join(str(exc).split())[:120]
+        raise FormatError(
+            f"{source}: the SVG structure cannot be read ({type(exc).__name__}: {msg})"
+        ) from None
+    shapes: list[SvgShape] = []
+    skipped: dict[str, int] = {}
+    budget = [0]
+    stack: list[tuple[Any, str | None]] = [(svg, None)]
+    count = 0
+    while stack:
+        elem, layer = stack.pop()
+        if isinstance(elem, se.Shape):
+            count += 1
+            shape = _read_shape(elem, layer, source, count, budget, gradients)
+            if shape is not None:
+                shapes.append(shape)
+            continue
+        if isinstance(elem, (se.Text, se.Image)):
+            tag = "text" if isinstance(elem, se.Text) else "image"
+            skipped[tag] = skipped.get(tag, 0) + 1
+            continue
+        if isinstance(elem, (se.Group, se.Use)):  # SVG and Group are groups; Use holds its copy
+            here = layer_ids.get(str(elem.id), layer) if elem.id is not None else layer
+            stack.extend((child, here) for child in reversed(elem))
+    canvas = _canvas(svg, sized, shapes, source)
+    return SvgDocument(source, canvas, tuple(shapes), layer_order, skipped)
+
+
+def _read_shape(
+    elem: Any,
+    layer: str | None,
+    source: str,
+    count: int,
+    budget: list[int],
+    gradients: dict[str, RGBA],
+) -> SvgShape | None:
+    import svgelements as se
+
+    tag = str(elem.values.get("tag", type(elem).__name__.lower()))
+    where = f"{source}: <{tag} id={elem.id!r}>" if elem.id else f"{source}: <{tag}> (shape {count})"
+    try:
+        path = abs(se.Path(elem))
+        width = float(elem.implicit_stroke_width) if elem.stroke is not None else 0.0
+    except Exception as exc:  # svgelements on hostile input
+        msg = " ".join(str(exc).split())[:120]
+        raise FormatError(
+            f"{where}: cannot read its geometry ({type(exc).__name__}: {msg})"
+        ) from None
+    subpaths = _segments(path, where, budget)
+    if not math.isfinite(width) or width > MAX_COORDINATE:
+        raise FormatError(
+            f"{where}: stroke width {width:g} after transforms; expected a finite width "
+            f"within {MAX_COORDINATE:g}"
+        )
+    opacity = _opacity(elem, "opacity")
+    stroke = _paint(elem, "stroke", gradients, opacity) if width > 0 else None
+    fill = _paint(elem, "fill", gradients, opacity)
+    if not subpaths or (stroke is None and fill is None):
+        return None
+    return SvgShape(
+        element=where.split(": ", 1)[1],
+        layer=layer,
+        subpaths=tuple(subpaths),
+        stroke=stroke,
+        width=width if stroke is not None else 0.0,
+        fill=fill,
+    )
+
+
+def _canvas(svg: Any, sized: bool, shapes: list[SvgShape], source: str) -> tuple[float, float]:
+    if sized:
+        w, h = float(svg.width), float(svg.height)
+    else:  # no size in the file: the content's extent from the origin
+        ends = [c for s in shapes for c, _ in s.subpaths]
+        w = max((float(c.real.max()) for c in ends), default=1.0)
+        h = max((float(c.imag.max()) for c in ends), default=1.0)
+    if not (math.isfinite(w) and math.isfinite(h)) or w > MAX_COORDINATE or h > MAX_COORDINATE:
+        raise FormatError(
+            f"{source}: <svg>: size {w:g} × {h:g}; expected a finite size within {MAX_COORDINATE:g}"
+        )
+    return (max(w, 1.0), max(h, 1.0))
