@@ -161,6 +161,8 @@ def _parse_xml(data: bytes, source: str) -> ET.Element:
         ) from None
     except defusedxml.DefusedXmlException as exc:
         raise FormatError(f"{source}: refused XML feature ({exc}); expected plain SVG") from None
+    except LookupError as exc:  # an encoding Python does not know
+        raise FormatError(f"{source}: {exc}; expected UTF-8 (or another known encoding)") from None
     except ET.ParseError as exc:
         line, col = exc.position
         reason = str(exc).split(":")[0]
@@ -175,6 +177,36 @@ def _parse_xml(data: bytes, source: str) -> ET.Element:
             f"{source}: the root element is <{_local(tag)}>, expected <svg> (an SVG document)"
         )
     return root
+
+
+_GEOMETRY = (
+    "d", "points", "x", "y", "x1", "y1", "x2", "y2", "cx", "cy", "r", "rx", "ry",
+    "width", "height", "transform", "viewBox", "stroke-width", "style", "opacity",
+)  # fmt: skip
+_NOT_A_NUMBER = re.compile(r"(?<![\w.#-])[-+]?(nan|inf|infinity)(?![\w])", re.IGNORECASE)
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def _check_numbers(elem: ET.Element, where: str) -> None:
+    """Refuse NaN, infinities and numbers beyond the float range in geometry attributes
+    (svgelements would silently stop reading a path there, or compute with them)."""
+    for key in _GEOMETRY:
+        value = elem.get(key)
+        if not value:
+            continue
+        bad = _NOT_A_NUMBER.search(value)
+        if bad:
+            raise FormatError(
+                f"{where}: {key}={value[:40]!r}: {bad.group(0)!r} is not a number; "
+                "expected finite numbers"
+            )
+        if "e" in value.lower() or len(value) > 300:
+            for m in _NUMBER.finditer(value):
+                if math.isinf(float(m.group(0))):
+                    raise FormatError(
+                        f"{where}: {key}: {m.group(0)[:20]!r} is beyond the range of numbers; "
+                        "expected finite numbers"
+                    )
 
 
 def _href(elem: ET.Element) -> str | None:
@@ -196,6 +228,7 @@ def _check_structure(root: ET.Element, source: str) -> None:
     order: dict[int, int] = {}
     for k, elem in enumerate(root.iter()):
         order[id(elem)] = k
+        _check_numbers(elem, f"{source}: {_describe(elem, k)}")
         ident = elem.get("id")
         if ident is not None:
             ids.setdefault(ident, elem)
@@ -291,7 +324,9 @@ def _canvas_args(root: ET.Element) -> tuple[dict[str, float], bool]:
     nums = [float(v) for v in re.split(r"[\s,]+", view.strip())] if view else []
     if absolute:
         return {}, True
-    if len(nums) == 4 and all(math.isfinite(v) and v > 0 for v in nums[2:]):
+    if nums and (len(nums) != 4 or not all(v > 0 for v in nums[2:])):
+        raise ValueError(view)
+    if nums:
         return {"width": nums[2], "height": nums[3]}, True
     return {}, False
 
@@ -307,10 +342,35 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
     try:
         options, sized = _canvas_args(root)
     except ValueError:
-        raise FormatError(f"{source}: <svg>: viewBox must be four numbers") from None
-    return _read_shapes(
-        ET.tostring(root), source, options, sized, layer_ids, tuple(layer_order), gradients
-    )
+        raise FormatError(
+            f"{source}: <svg>: viewBox={root.get('viewBox')!r}; expected four numbers "
+            "min-x min-y width height, with a positive width and height"
+        ) from None
+    try:
+        return _read_shapes(
+            ET.tostring(root), source, options, sized, layer_ids, tuple(layer_order), gradients
+        )
+    except _ParseFailure as failure:
+        raise FormatError(f"{source}: {_culprit(root)}{failure}") from None
+
+
+class _ParseFailure(Exception):
+    """svgelements failed on the whole document; :func:`_culprit` looks for the element."""
+
+
+def _culprit(root: ET.Element) -> str:
+    """The first element whose path or transform svgelements cannot read on its own."""
+    from svgelements import Matrix, Path
+
+    for k, elem in enumerate(root.iter()):
+        try:
+            if elem.get("d"):
+                abs(Path(elem.get("d")))
+            if elem.get("transform"):
+                Matrix(elem.get("transform"))
+        except Exception:  # svgelements on hostile input
+            return f"{_describe(elem, k)}: "
+    return ""
 
 
 def _gradient_colours(root: ET.Element) -> dict[str, RGBA]:
@@ -409,8 +469,14 @@ def _segments(path: Any, where: str, budget: list[int]) -> list[tuple[ComplexArr
         elif isinstance(seg, Arc):
             if a == b:
                 continue
-            for cub in seg.as_cubic_curves():
+            try:
+                cubics = list(seg.as_cubic_curves())
+            except (ZeroDivisionError, ValueError, ArithmeticError):
+                cubics = []
+            for cub in cubics:
                 rows.append((z(cub.start), z(cub.control1), z(cub.control2), z(cub.end)))
+            if not cubics:  # a zero radius: SVG draws a straight line
+                rows.append((a, a + (b - a) / 3, a + 2 * (b - a) / 3, b))
         budget[0] += 1
         if budget[0] > MAX_SEGMENTS:
             raise FormatError(
@@ -422,10 +488,12 @@ def _segments(path: Any, where: str, budget: list[int]) -> list[tuple[ComplexArr
             rows, closed = [], False
     flush()
     for ctrl, _ in out:
-        bad = ~(np.isfinite(ctrl) & (np.abs(ctrl.real) <= MAX_COORDINATE))
-        bad |= ~(np.abs(ctrl.imag) <= MAX_COORDINATE)
-        if bad.any():
-            v = ctrl[np.unravel_index(int(np.argmax(bad)), ctrl.shape)]
+        # Nodes first, then the controls between them (which a node far off drags along).
+        values = np.concatenate([ctrl[:, [0, 3]].ravel(), ctrl[:, [1, 2]].ravel()])
+        ok = np.isfinite(values) & (np.abs(values.real) <= MAX_COORDINATE)
+        ok &= np.abs(values.imag) <= MAX_COORDINATE
+        if not ok.all():
+            v = values[int(np.argmin(ok))]
             raise FormatError(
                 f"{where}: coordinate ({v.real:g}, {v.imag:g}) after transforms; expected "
                 f"finite numbers within ±{MAX_COORDINATE:g}"
@@ -450,8 +518,8 @@ def _read_shapes(
         raise
     except Exception as exc:  # svgelements on hostile input: any error is the file's fault
         msg = " ".join(str(exc).split())[:120]
-        raise FormatError(
-            f"{source}: the SVG structure cannot be read ({type(exc).__name__}: {msg})"
+        raise _ParseFailure(
+            f"svgelements cannot read this ({type(exc).__name__}: {msg}); expected valid SVG"
         ) from None
     shapes: list[SvgShape] = []
     skipped: dict[str, int] = {}

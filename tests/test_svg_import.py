@@ -1,0 +1,264 @@
+"""SVG import: typed points within the tolerance, layers, styles, scenes (formats/svg_import)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from inbetweener import METHODS, FormatError, import_svg, smooth, svg_scene, write_import
+from inbetweener.errors import OptionError
+from inbetweener.formats.jsonio import dumps_readable
+from inbetweener.formats.scene import scene_from_json
+
+from helpers import hausdorff
+
+SVG_DIR = Path(__file__).parent / "svg"
+HEAD = (
+    '<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" '
+    'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="300" height="200">'
+)
+
+
+def write(tmp_path: Path, body: str, name: str = "d.svg") -> Path:
+    path = tmp_path / name
+    path.write_text(HEAD + body + "</svg>", encoding="utf-8")
+    return path
+
+
+def dense_svg(path: Path) -> list[np.ndarray]:
+    """Each subpath of the file densely sampled by svgelements itself (the reference)."""
+    import svgelements as se
+
+    out = []
+    for elem in se.SVG.parse(str(path)).elements():
+        if isinstance(elem, se.Shape):
+            for sub in abs(se.Path(elem)).as_subpaths():
+                p = se.Path(sub)
+                if p.length() > 0:
+                    t = np.linspace(0, 1, 4000)
+                    out.append(np.array([[q[0], q[1]] for q in (p.point(float(x)) for x in t)]))
+    return out
+
+
+def test_point_kinds_follow_the_nodes(tmp_path: Path) -> None:
+    path = write(
+        tmp_path,
+        '<path d="M 10 10 L 110 10 L 110 110" fill="none" stroke="black"/>'
+        '<rect x="150" y="20" width="80" height="50" fill="red"/>'
+        '<circle cx="60" cy="150" r="40" fill="none" stroke="blue"/>',
+    )
+    imp = import_svg(path, tolerance=0.1)
+    (d,) = imp.drawings.values()
+    assert len(d.strokes) == 3
+    assert d.closed == (False, True, True)
+    line, rect, circle = (d.kinds[r.start : r.stop] for r in d.strokes)
+    assert [k.value for k in line] == ["start", "corner", "end"]
+    # A loop of corners repeats its first point as its end, which keeps the corner there.
+    assert [k.value for k in rect] == ["start", "corner", "corner", "corner", "end"]
+    rr = d.strokes[1]
+    np.testing.assert_array_equal(d.points[rr.start], d.points[rr[-1]])
+    assert {k.value for k in circle[1:-1]} == {"smooth"}
+    assert imp.error <= 0.1
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_every_curve_redraws_the_file_within_the_tolerance(method: str) -> None:
+    path = SVG_DIR / "beziers.svg"
+    tol = 0.3
+    imp = import_svg(path, tolerance=tol, method=method)
+    (d,) = imp.drawings.values()
+    assert imp.error <= tol
+    assert all(s.curve == method for s in imp.styles["beziers"])
+    # Checked independently: svgelements' own samples against our redraw.
+    ours = smooth(d, method=method, tolerance=0.01)  # type: ignore[arg-type]
+    for theirs, mine in zip(dense_svg(path), ours, strict=True):
+        assert hausdorff(theirs, mine) <= tol * 1.05
+
+
+def test_few_points_for_a_circle(tmp_path: Path) -> None:
+    path = write(tmp_path, '<circle cx="150" cy="100" r="90" fill="none" stroke="black"/>')
+    imp = import_svg(path, tolerance=0.5)
+    (d,) = imp.drawings.values()
+    # 12 evenly spaced points are the fewest that redraw a circle of radius 90 this well.
+    assert len(d) <= 14
+    assert imp.error <= 0.5
+
+
+def test_layers_become_named_drawings_and_other_shapes_one_more(tmp_path: Path) -> None:
+    path = write(
+        tmp_path,
+        '<path d="M 0 0 L 10 10" stroke="black"/>'
+        '<g inkscape:groupmode="layer" inkscape:label="Key A">'
+        '<path d="M 10 10 L 90 10" stroke="black"/>'
+        '<g inkscape:groupmode="layer" inkscape:label="arm">'
+        '<path d="M 1 1 L 9 9" stroke="red"/></g>'
+        "</g>"
+        '<g inkscape:groupmode="layer" inkscape:label="Key A">'
+        '<path d="M 5 5 L 50 5" stroke="black"/></g>'
+        '<g inkscape:groupmode="layer" inkscape:label="empty"/>',
+        name="keys.svg",
+    )
+    imp = import_svg(path)
+    assert list(imp.drawings) == ["keys", "Key A", "Key A/arm", "Key A 2"]
+    assert all(len(d.strokes) == 1 for d in imp.drawings.values())
+
+
+def test_styles_carry_colour_width_fill_and_opacity(tmp_path: Path) -> None:
+    path = write(
+        tmp_path,
+        '<g transform="scale(2)"><path d="M 10 10 L 60 10 L 60 60 Z" stroke="#ff0000" '
+        'stroke-width="3" fill="#0000ff" fill-opacity="0.5" opacity="0.5"/></g>'
+        '<path d="M 10 100 Q 50 50 90 100" fill="none" stroke="rgb(0, 128, 0)"/>'
+        '<path d="M 100 100 L 150 100 L 150 150" fill="#00ff00"/>',
+    )
+    imp = import_svg(path)
+    (styles,) = imp.styles.values()
+    tri, curve, open_fill = styles
+    assert tri.width == pytest.approx(6.0)
+    assert tri.color == pytest.approx((1.0, 0.0, 0.0, 0.5))
+    assert tri.fill == pytest.approx((0.0, 0.0, 1.0, 0.25), abs=0.01)
+    assert curve.fill is None and curve.width == pytest.approx(1.0)
+    assert curve.color[:3] == pytest.approx((0.0, 128 / 255, 0.0))
+    # An open filled subpath without a stroke is closed for the fill, drawn with no ink.
+    assert open_fill.width == 0 and open_fill.fill == pytest.approx((0.0, 1.0, 0.0, 1.0))
+    assert imp.drawings["d"].closed == (True, False, True)
+
+
+def test_canvas_from_viewbox_width_and_height(tmp_path: Path) -> None:
+    p1 = tmp_path / "a.svg"
+    p1.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" width="100mm" height="50mm" viewBox="0 0 100 50">'
+        '<path d="M 0 0 L 100 50" stroke="black"/></svg>'
+    )
+    imp = import_svg(p1)
+    w, h = imp.canvas
+    assert w == pytest.approx(100 * 96 / 25.4) and h == pytest.approx(50 * 96 / 25.4)
+    assert imp.drawings["a"].points[-1] == pytest.approx([w, h])
+    p2 = tmp_path / "b.svg"
+    p2.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" viewBox="-10 -10 40 20">'
+        '<path d="M -10 -10 L 30 10" stroke="black"/></svg>'
+    )
+    assert import_svg(p2).canvas == (40.0, 20.0)
+    p3 = tmp_path / "c.svg"
+    p3.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg"><path d="M 5 5 L 70 30" stroke="black"/></svg>'
+    )
+    assert import_svg(p3).canvas == (70.0, 30.0)
+
+
+def test_use_with_plain_href_and_text_is_counted(tmp_path: Path) -> None:
+    path = write(
+        tmp_path,
+        '<defs><path id="p" d="M 0 0 L 10 0" stroke="black"/></defs>'
+        '<use href="#p" x="20"/><use xlink:href="#p" y="20"/><text x="5" y="5">hello</text>',
+    )
+    imp = import_svg(path)
+    d = imp.drawings["d"]
+    assert len(d.strokes) == 2
+    assert d.points[0] == pytest.approx([20, 0]) and d.points[2] == pytest.approx([0, 20])
+    assert imp.skipped == {"text": 1}
+
+
+def test_bad_options_are_option_errors(tmp_path: Path) -> None:
+    path = write(tmp_path, '<path d="M 0 0 L 10 0" stroke="black"/>')
+    with pytest.raises(OptionError, match="tolerance"):
+        import_svg(path, tolerance=0)
+    with pytest.raises(OptionError, match="method: unknown curve 'bezier'"):
+        import_svg(path, method="bezier")
+
+
+def as_version1(doc: dict[str, Any], layer: int = 0) -> dict[str, Any]:
+    """The same scene in version 1 (one layer's shots), which this branch's loader reads."""
+    v1 = {k: v for k, v in doc.items() if k not in ("layers", "version")}
+    v1["version"] = 1
+    v1["shots"] = doc["layers"][layer]["shots"]
+    return v1
+
+
+def test_scene_holds_each_layer() -> None:
+    imp = import_svg(SVG_DIR / "fills.svg")
+    doc = svg_scene(imp, keys=False)
+    assert doc["format"] == "inbetweener/scene" and doc["version"] == 2
+    assert doc["canvas"] == {"width": 200, "height": 200, "fps": 12, "background": "#ffffff"}
+    assert [layer["name"] for layer in doc["layers"]] == ["fills"]
+    d = doc["drawings"]["fills"]
+    assert d["style"] in doc["styles"]
+    assert all(s in doc["styles"] for s in d["stroke_styles"].values())
+    assert doc["styles"][d["stroke_styles"].get("1", d["style"])]["fill"] == "#e67e2299"
+    scene = scene_from_json(as_version1(doc), source="fills.json")
+    assert scene.frame_count == 12
+    # Coordinates are written to 1/1000 of a unit.
+    np.testing.assert_allclose(
+        scene.drawings["fills"].points, imp.drawings["fills"].points, atol=6e-4
+    )
+
+
+def test_scene_with_layers_as_keys_inbetweens_them() -> None:
+    imp = import_svg(SVG_DIR / "keys.svg", tolerance=0.25)
+    doc = svg_scene(imp, keys=True)
+    (layer,) = doc["layers"]
+    (shot,) = layer["shots"]
+    assert shot["kind"] == "type1" and shot["keys"] == ["key 1", "key 2"]
+    a, b = (doc["drawings"][k]["points"] for k in shot["keys"])
+    assert len(a) == len(b)
+    assert [p[2] for p in a] == [p[2] for p in b]
+    part = shot["parts"][0]
+    tip_path = doc["paths"][part["tip_path"]]["points"]
+    assert tip_path[0][:2] == a[part["tip"]][:2] and tip_path[1][:2] == b[part["tip"]][:2]
+    # The second key's strokes were drawn in the other order: the circle still meets the
+    # ellipse (first stroke with first stroke), the mouth the mouth.
+    first_a = np.array([p[:2] for p in a[: len(a) // 2]])
+    assert first_a[:, 1].max() < 150  # stroke 0 of key 1 is the circle (upper half)
+    scene = scene_from_json(as_version1(doc), source="keys.json")
+    assert scene.frame_count == 12
+    mid = scene.frame(6).layers[0].drawing.points
+    assert np.isfinite(mid).all()
+
+
+def test_readable_json_keeps_one_point_per_line() -> None:
+    imp = import_svg(SVG_DIR / "lines.svg")
+    text = dumps_readable(svg_scene(imp, keys=False))
+    assert json.loads(text)["version"] == 2
+    rows = [line.strip() for line in text.splitlines() if '"start"' in line or '"end"' in line]
+    assert rows and all(r.startswith("[") and r.rstrip(",").endswith("]") for r in rows)
+    assert all(line.startswith(" ") or line in "{}" for line in text.splitlines())
+    with pytest.raises(ValueError):
+        dumps_readable({"x": float("nan")})
+
+
+def test_write_import_writes_a_drawing_or_a_scene(tmp_path: Path) -> None:
+    out = tmp_path / "lines.json"
+    summary = write_import(SVG_DIR / "lines.svg", out, tolerance=0.5)
+    assert json.loads(out.read_text())["format"] == "inbetweener/drawing"
+    assert summary.drawings["lines"][2] <= 0.5 and "lines:" in summary.lines()[0]
+    from inbetweener import load_drawing
+
+    assert len(load_drawing(out).strokes) == 3
+    scene_out = tmp_path / "keys.json"
+    summary = write_import(SVG_DIR / "keys.svg", scene_out, keys=True)
+    assert summary.scene and set(summary.drawings) == {"key 1", "key 2"}
+    assert json.loads(scene_out.read_text())["layers"][0]["shots"][0]["kind"] == "type1"
+    with pytest.raises(OptionError, match=r"has 2 layers .* write a scene"):
+        write_import(SVG_DIR / "keys.svg", tmp_path / "x.json")
+    assert not (tmp_path / "x.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["keys.json", "lines.json"]
+
+
+def test_keys_need_two_layers() -> None:
+    with pytest.raises(FormatError, match="two or more layers; the file has 1"):
+        svg_scene(import_svg(SVG_DIR / "lines.svg"), keys=True)
+
+
+def test_importing_the_package_does_not_import_the_svg_parser() -> None:
+    code = (
+        "import sys, inbetweener; print('svgelements' in sys.modules, 'defusedxml' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "False"]
