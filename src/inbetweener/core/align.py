@@ -47,10 +47,18 @@ class Alignment:
 
 
 def _anchors(d: Drawing, stroke: range, keep: set[int]) -> list[int]:
-    """A stroke's anchors: its ends, its corners and the points in ``keep``."""
+    """A stroke's anchors: its ends, its corners and the points in ``keep``.
+
+    A loop's end point is no anchor (the loop is cut at its start only), unless it repeats
+    the start point (a loop with a corner at its start), which it then must keep doing.
+    """
+    s = list(d.strokes).index(stroke)
+    last = stroke[-1]
+    if d.closed[s] and not np.array_equal(d.points[last], d.points[stroke.start]):
+        last = stroke.start
     return [
         i for i in stroke
-        if i in (stroke.start, stroke[-1]) or d.codes[i] == CORNER or i in keep
+        if i in (stroke.start, last) or d.codes[i] == CORNER or i in keep
     ]  # fmt: skip
 
 
@@ -117,8 +125,8 @@ def align(
     point of ``a`` and i_b one of ``b``, each in its own drawing's numbering — which both
     land on the same new index. The k-th section of ``a`` is matched with the k-th section of
     ``b``, and both get the larger of their point counts, evenly spaced along the smoothed
-    curve; a section that already has that count keeps its points, so aligning two keys that
-    correspond changes neither. The strokes and their anchors must match in number.
+    curve; sections with equal counts already correspond and keep their points, so aligning
+    two keys that correspond changes neither. The strokes and their anchors must match in number.
 
     With ``auto``, the strokes of ``b`` are first paired with those of ``a`` up to a
     similarity (a turned, moved or scaled key still pairs right), reordered, reversed and
@@ -134,7 +142,8 @@ def align(
         )
         for k, (ia, ib) in enumerate(pairs)
     ]
-    origin = np.arange(len(b))
+    n_b = len(b)
+    origin = np.arange(n_b)
     strokes = tuple(range(len(b.strokes)))
     reversed_ = (False,) * len(b.strokes)
     keep_b = list(keep_list)
@@ -144,7 +153,7 @@ def align(
         match = match_strokes(a, b, tolerance=tolerance)
         b, origin = reorder(b, match, a)
         strokes, reversed_ = match.partner, match.reverse
-        first_at = {int(o): j for j, o in reversed(list(enumerate(origin.tolist())))}
+        first_at = {int(o): j for j, o in reversed(list(enumerate(origin.tolist()))) if o >= 0}
         keep_b = [first_at[k] for k in keep_list]
         pair_list = [(ia, first_at[ib]) for ia, ib in pair_list]
     _check_pairs(a, b, pair_list)
@@ -162,9 +171,9 @@ def align(
                 "in a different order along their stroke than the other anchors (ends, "
                 "corners, kept and paired points); pairs must keep the order of the strokes"
             )
-    end_index = np.full(len(origin) and int(origin.max()) + 1, -1, dtype=np.int64)
+    end_index = np.full(n_b, -1, dtype=np.int64)
     for j in range(len(origin) - 1, -1, -1):  # the first copy of a repeated point wins
-        if al.end_index[j] >= 0:
+        if al.end_index[j] >= 0 and origin[j] >= 0:
             end_index[origin[j]] = al.end_index[j]
     return Alignment(al.start, al.end, al.start_index, end_index, strokes, reversed_)
 
@@ -207,15 +216,15 @@ def _align_by_index(
             count = max(na, nb)
             hi_a = anc_a[k + 1] if inner else None
             hi_b = anc_b[k + 1] if inner else None
-            ra_pts = _section_points(a, ra, anc_a[k], hi_a) if na == count else _resample(la, count)
-            rb_pts = _section_points(b, rb, anc_b[k], hi_b) if nb == count else _resample(lb, count)
+            same = na == nb  # sections that already correspond keep their points
+            ra_pts = _section_points(a, ra, anc_a[k], hi_a) if same else _resample(la, count)
+            rb_pts = _section_points(b, rb, anc_b[k], hi_b) if same else _resample(lb, count)
             # Anchors land exactly on the original points.
             ra_pts[0], rb_pts[0] = a.points[anc_a[k]], b.points[anc_b[k]]
             idx_a[anc_a[k]] = offset + n_out
             idx_b[anc_b[k]] = offset + n_out
-            if na == count:  # kept points keep their indices too
+            if same:  # kept points keep their indices too
                 idx_a[anc_a[k] : anc_a[k] + count - 1] = offset + n_out + np.arange(count - 1)
-            if nb == count:
                 idx_b[anc_b[k] : anc_b[k] + count - 1] = offset + n_out + np.arange(count - 1)
             pts_a.append(ra_pts[:-1])
             pts_b.append(rb_pts[:-1])

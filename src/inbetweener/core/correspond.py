@@ -43,15 +43,18 @@ _MISMATCH = 1e3
 @dataclass(frozen=True)
 class StrokeMatch:
     """For each stroke s of the first key: its partner ``partner[s]`` in the second, whether
-    that one runs the other way, and (closed strokes) the partner's point closest to the
-    first key's start under ``similarity`` (w, t): T(z) = w·z + t carries the second key
-    onto the first."""
+    that one runs the other way, and (closed strokes) where the partner must start: the
+    point of its smoothed curve closest to the first key's start under ``similarity``
+    (w, t; T(z) = w·z + t carries the second key onto the first). That is the point
+    ``start[s]`` itself when ``insert[s]`` is None, else the position ``insert[s]`` on the
+    curve just after point ``start[s]`` (in the second key's own order)."""
 
     partner: tuple[int, ...]
     reverse: tuple[bool, ...]
     start: tuple[int, ...]
     similarity: tuple[complex, complex]
     cost: float
+    insert: tuple[tuple[float, float] | None, ...] = ()
 
 
 def _profiles(d: Drawing, m: int, tol: float) -> ComplexArray:
@@ -166,16 +169,40 @@ def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeM
     partner = [0] * na
     reverse = [False] * na
     start = [0] * na
+    insert: list[tuple[float, float] | None] = [None] * na
+    lines = smooth(b, tolerance=tolerance)
     for r, c in zip(rows.tolist(), cols.tolist(), strict=True):
         partner[r] = c
         reverse[r] = bool(code[r, c] >= _FINE_POINTS)
-        rng = b.strokes[c]
-        zb = w * (b.points[rng.start : rng.stop] @ np.array([1.0, 1j])) + t
-        za = complex(*a.points[a.strokes[r].start])
-        start[r] = rng.start + int(np.argmin(np.abs(zb - za)))
+        if b.closed[c]:
+            za = complex(*a.points[a.strokes[r].start])
+            start[r], insert[r] = _start_on(b, c, lines[c], (za - t) / w, tolerance)
     return StrokeMatch(
-        tuple(partner), tuple(reverse), tuple(start), (w, t), float(cost[rows, cols].sum())
+        tuple(partner),
+        tuple(reverse),
+        tuple(start),
+        (w, t),
+        float(cost[rows, cols].sum()),
+        tuple(insert),
     )
+
+
+def _start_on(
+    b: Drawing, c: int, line: FloatArray, target: complex, tol: float
+) -> tuple[int, tuple[float, float] | None]:
+    """Where loop ``c`` of ``b`` comes closest to ``target``: a point of it, or a position
+    on its curve after a point (a new point there changes the curve by less than ``tol``)."""
+    rng = b.strokes[c]
+    z = line[:, 0] + 1j * line[:, 1]
+    k = int(np.argmin(np.abs(z - target)))
+    pts = b.points[rng.start : rng.stop] @ np.array([1.0, 1j])
+    near = np.abs(pts - z[k])
+    if near.min() <= tol:
+        return rng.start + int(np.argmin(near)), None
+    # The point before sample k along the stroke: the last point the line passed exactly.
+    passed = [i for i in range(len(pts)) if np.any(z[: k + 1] == pts[i])]
+    after = rng.start + (max(passed) if passed else 0)
+    return after, (float(z[k].real), float(z[k].imag))
 
 
 def _repeats(d: Drawing, rng: range) -> bool:
@@ -186,7 +213,8 @@ def _repeats(d: Drawing, rng: range) -> bool:
 def reorder(b: Drawing, match: StrokeMatch, a: Drawing) -> tuple[Drawing, IntArray]:
     """``b`` with its strokes in ``a``'s order, each reversed and (closed) restarted as
     ``match`` says; returns it and, for each of its points, the index of the point of ``b``
-    it is (a loop restarted at a corner repeats that point as its end, so both map there).
+    it is (a loop restarted at a corner repeats that point as its end, so both map there;
+    a new start put on a loop's curve between two points has -1).
 
     A closed stroke starts at a smooth joint; one restarted at a corner, or partnered with a
     loop of ``a`` that repeats its start, repeats its start point as its end (which keeps a
@@ -212,14 +240,27 @@ def reorder(b: Drawing, match: StrokeMatch, a: Drawing) -> tuple[Drawing, IntArr
                 kinds = kinds.copy()
                 kinds[0] = SMOOTH
                 kinds[-1] = SMOOTH
+            pts = b.points[idx]
+            new_at = match.insert[s] if match.insert else None
+            if new_at is not None:  # the loop starts between two of its points
+                k = int(np.flatnonzero(idx == match.start[s])[0]) + 1
+                idx = np.insert(idx, k, -1)
+                kinds = np.insert(kinds, k, SMOOTH)
+                pts = np.insert(pts, k, new_at, axis=0)
             if match.reverse[s]:
-                idx, kinds = idx[::-1], kinds[::-1]
-            at = int(np.flatnonzero(idx == match.start[s])[0]) if match.start[s] in idx else 0
-            idx, kinds = np.roll(idx, -at), np.roll(kinds, -at)
+                idx, kinds, pts = idx[::-1], kinds[::-1], pts[::-1]
+            first = -1 if new_at is not None else match.start[s]
+            at = int(np.flatnonzero(idx == first)[0]) if first in idx else 0
+            idx, kinds, pts = np.roll(idx, -at), np.roll(kinds, -at), np.roll(pts, -at, axis=0)
             if kinds[0] == CORNER or _repeats(a, a.strokes[s]):
                 idx, kinds = np.append(idx, idx[0]), np.append(kinds, END)
+                pts = np.concatenate([pts, pts[:1]])
             kinds = kinds.copy()
             kinds[0], kinds[-1] = START, END
+            points.append(pts)
+            codes.append(kinds)
+            origin.append(idx)
+            continue
         points.append(b.points[idx])
         codes.append(kinds)
         origin.append(idx)

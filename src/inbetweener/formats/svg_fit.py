@@ -5,7 +5,7 @@ of cubic Béziers; we look for points on it, typed ``start``/``smooth``/``corner
 whose parabolic tangents (SPEC section 2) and curve generator (SPEC section 3) draw it again
 within ``tolerance``:
 
-1. sample every outline densely (spacing h ≤ tolerance/4, bounded in total);
+1. sample every outline densely (spacing h ≤ tolerance/2, bounded in total);
 2. nodes where the tangent turns by more than ``corner_angle`` become ``corner`` points; the
    first points are the stroke ends and the corners (a closed stroke starts at a smooth node
    when it has one; a closed stroke of corners only repeats its first point as its ``end``,
@@ -40,11 +40,11 @@ ComplexArray = NDArray[np.complex128]
 BoolArray = NDArray[np.bool_]
 
 # Dense samples per drawing at most; past it the spacing grows (and so does the error bound).
-MAX_SAMPLES = 2_000_000
-_MAX_ROUNDS = 60
+MAX_SAMPLES = 250_000
+_MAX_ROUNDS = 30
 # The redraw's own flatness tolerance, as a share of the fitting tolerance.
 _REDRAW_SHARE = 0.125
-_SPACING_SHARE = 0.25
+_SPACING_SHARE = 0.5
 # Samples of a closed outline at least (however small), so that it has room for its points.
 _LOOP_SAMPLES = 12
 # Errors are measured up to this many tolerances (beyond, a span is simply far off).
@@ -55,6 +55,8 @@ _DAMPING = 0.9
 # Pruning: removals this many points apart do not share a tangent; spans need this slack.
 _PRUNE_STRIDE = 7
 _PRUNE_SLACK = 0.8
+# Drawings with more samples than this are not pruned (each pruning phase measures again).
+_PRUNE_SAMPLES = 150_000
 
 
 @dataclass(frozen=True)
@@ -268,7 +270,10 @@ def _span_errors(
     edge = _ranges(starts, stops)
     edge_span = np.repeat(np.arange(n_spans), stops - starts)
     d = redraw[edge + 1] - redraw[edge]
-    sub = np.maximum(np.ceil(np.abs(d) / h), 1).astype(np.int64)
+    # A redraw far off (early rounds) can be much longer than the outline: it is then
+    # measured at a coarser spacing (its spans fail by far whatever the spacing).
+    h_redraw = max(h, float(np.abs(d).sum()) / (2 * MAX_SAMPLES))
+    sub = np.maximum(np.ceil(np.abs(d) / h_redraw), 1).astype(np.int64)
     e_of = np.repeat(np.arange(len(edge)), sub)
     frac = (np.arange(int(sub.sum())) - (np.cumsum(sub) - sub)[e_of]) / sub[e_of]
     r_pts = np.concatenate([redraw[edge[e_of]] + d[e_of] * frac, redraw[stops]])
@@ -454,7 +459,7 @@ def fit_outlines(
     errs: list[FloatArray] = [np.empty(0)] * len(strokes)
     _measure(strokes, range(len(strokes)), errs, ctx)
     _refine(strokes, errs, ctx)
-    if prune:
+    if prune and sum(len(st.samples) for st in strokes) <= _PRUNE_SAMPLES:
         _prune(strokes, errs, ctx)
         _refine(strokes, errs, ctx)
     per_stroke = np.array([float(e.max()) if len(e) else 0.0 for e in errs])

@@ -1,0 +1,167 @@
+"""align(): named correspondences (pairs=) and automatic correspondence (auto=True)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from inbetweener import Drawing, DrawingError, align, type1
+
+from align_scenario import Motion, chamfer, dense, keys
+from helpers import drawings, hausdorff
+
+
+def test_pairs_match_points_in_each_drawings_own_numbering() -> None:
+    a = Drawing.from_rows(
+        [
+            (0, 0, "start"),
+            (10, 10, "smooth"),
+            (20, 12, "smooth"),
+            (30, 10, "smooth"),
+            (40, 0, "end"),
+        ]
+    )
+    b = Drawing.from_rows(
+        [(0, 0, "start"), (8, 9, "smooth"), (15, 12, "smooth"), (22, 12, "smooth"),
+         (28, 11, "smooth"), (34, 8, "smooth"), (40, 0, "end")]
+    )  # fmt: skip
+    al = align(a, b, pairs=[(2, 3)])
+    assert al.start_index[2] == al.end_index[3] >= 0
+    np.testing.assert_array_equal(al.start.points[al.start_index[2]], a.points[2])
+    np.testing.assert_array_equal(al.end.points[al.end_index[3]], b.points[3])
+    assert al.start.same_structure(al.end)
+    # Without the pair, the points at index 2 are merely resampled.
+    plain = align(a, b)
+    assert plain.start_index[2] == -1
+
+
+def test_bad_pairs_are_refused_with_the_reason() -> None:
+    a = Drawing.from_rows(
+        [(0, 0, "start"), (5, 5, "smooth"), (9, 0, "end"), (20, 0, "start"), (30, 0, "end")]
+    )
+    with pytest.raises(DrawingError, match=r"pairs\[0\] \(second drawing\): point 9 does not"):
+        align(a, a, pairs=[(1, 9)])
+    with pytest.raises(DrawingError, match=r"pairs\[0\]: point 1 is in stroke 0 .* stroke 1"):
+        align(a, a, pairs=[(1, 3)])
+
+
+def test_aligning_corresponding_keys_changes_nothing() -> None:
+    a, _, _ = keys(Motion(), np.random.default_rng(1))
+    al = align(a, a)
+    assert al.start == a and al.end == a
+    np.testing.assert_array_equal(al.start_index, np.arange(len(a)))
+
+
+def test_auto_finds_shuffled_reversed_restarted_strokes() -> None:
+    motion = Motion()
+    a, b, _ = keys(motion, np.random.default_rng(7))
+    al = align(a, b, auto=True)
+    assert al.start.same_structure(al.end)
+    # Every stroke of the result is the moved stroke of the first key.
+    for s, (ra, rb) in enumerate(zip(al.start.strokes, al.end.strokes, strict=True)):
+        moved = motion(al.start.points[ra.start : ra.stop], 1.0)
+        assert hausdorff(moved, al.end.points[rb.start : rb.stop]) < 3.0, s
+    # The result says which stroke of the second key went where, in its own numbering.
+    for s, c in enumerate(al.end_strokes):
+        rb, out = b.strokes[c], al.end.strokes[s]
+        if not b.closed[c]:  # open strokes keep their ends (a loop is restarted)
+            ends = [int(al.end_index[rb.start]), int(al.end_index[rb[-1]])]
+            assert ends == ([out[-1], out.start] if al.end_reversed[s] else [out.start, out[-1]])
+
+
+def test_auto_names_unmatched_strokes() -> None:
+    a, b, _ = keys(Motion(), np.random.default_rng(3))
+    fewer = Drawing.from_polylines(
+        [b.points[r.start : r.stop] for r in b.strokes[:-1]],
+        closed=[s for s in range(len(b.strokes) - 1) if b.closed[s]],
+    )
+    with pytest.raises(DrawingError, match=r"first drawing has 6 strokes, the second 5; "
+                       r"strokes \[\d\] of the first have no partner"):  # fmt: skip
+        align(a, fewer, auto=True)
+
+
+def test_auto_with_pairs_in_the_original_numbering() -> None:
+    a, b, motion = keys(Motion(), np.random.default_rng(11))
+    al0 = align(a, b, auto=True)
+    # Name a point of the second key in its own numbering: a smooth point of the head.
+    head_b = b.strokes[al0.end_strokes[0]]
+    ib = head_b.start + 3
+    target = b.points[ib]
+    za = motion(a.points[list(a.strokes[0])], 1.0)
+    ia = int(np.argmin(np.hypot(*(za - target).T)))
+    al = align(a, b, auto=True, pairs=[(ia, ib)])
+    assert al.start_index[ia] == al.end_index[ib] >= 0
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4])
+def test_type1_along_true_paths_stays_within_1_percent(seed: int) -> None:
+    motion = Motion()
+    a, b, _ = keys(motion, np.random.default_rng(seed))
+    al = align(a, b, auto=True)
+    start, end = al.start, al.end
+    base = 0
+    tip = int(np.argmax(np.hypot(*(start.points - start.points[0]).T)))
+    m = 12
+    lams = np.arange(m + 1) / m
+    tip_path = np.array([motion(start.points[[tip]], lam)[0] for lam in lams])
+    base_path = np.array([motion(start.points[[base]], lam)[0] for lam in lams])
+    frames = type1(start, end, tip=tip, base=base, tip_path=tip_path, base_path=base_path)
+    linear = type1(
+        start, end, tip=tip, base=base, tip_path=tip_path, base_path=base_path, method="linear"
+    )
+    size = 200.0  # the head's diameter
+    worst, worst_linear = 0.0, 0.0
+    for j, lam in enumerate(lams):
+        truth = dense(start.with_points(motion(start.points, lam)))
+        worst = max(worst, chamfer(dense(frames[j]), truth)[0] / (size * motion.scale**lam))
+        worst_linear = max(worst_linear, chamfer(dense(linear[j]), truth)[0] / size)
+    assert worst < 0.01
+    assert worst_linear > 5 * worst  # a linear blend shrinks the turning face
+
+
+@st.composite
+def moved_copies(draw: st.DrawFn) -> tuple[Drawing, Drawing, complex, complex]:
+    d = draw(drawings(max_strokes=3, max_points=7))
+    angle = draw(st.floats(0, 2 * np.pi))
+    scale = draw(st.floats(0.5, 2.0))
+    w = scale * np.exp(1j * angle)
+    t = complex(draw(st.floats(-200, 200)), draw(st.floats(-200, 200)))
+    order = draw(st.permutations(range(len(d.strokes))))
+    parts, closed = [], []
+    for new, s in enumerate(order):
+        r = d.strokes[s]
+        z = (d.points[r.start : r.stop] @ np.array([1, 1j])) * w + t
+        if draw(st.booleans()):
+            z = z[::-1]
+        if d.closed[s]:
+            z = np.roll(z, draw(st.integers(0, len(z) - 1)))
+            closed.append(new)
+        parts.append(np.c_[z.real, z.imag])
+    return d, Drawing.from_polylines(parts, closed=closed), w, t
+
+
+def spread(d: Drawing) -> float:
+    return float(np.ptp(d.points, axis=0).max())
+
+
+@settings(max_examples=40, deadline=None)
+@given(moved_copies())
+def test_auto_alignment_of_a_moved_copy_reproduces_the_copy(
+    case: tuple[Drawing, Drawing, complex, complex],
+) -> None:
+    a, b, w, t = case
+    # Every point of a moved copy is smooth: give a the same kinds, so the anchors agree.
+    a = Drawing.from_polylines([a.points[r.start : r.stop] for r in a.strokes], closed=a.closed)
+    try:
+        al = align(a, b, auto=True)
+    except DrawingError as exc:  # strokes of zero length, or loops of coincident points
+        assert "cannot" in str(exc)
+        return
+    assert al.start.same_structure(al.end)
+    moved = al.start.points @ np.array([1, 1j]) * w + t
+    # The copy is found up to the drawing's own symmetries: as a whole picture it is there.
+    got = dense(al.end)
+    want = dense(al.end.with_points(np.c_[moved.real, moved.imag]))
+    assert chamfer(got, want)[1] <= 0.02 * max(spread(a) * abs(w), 1.0)
