@@ -169,9 +169,10 @@ def import_svg(
         errors[name] = fit.error
         stroke_errors[name] = tuple(float(e) for e in fit.errors)
     if not drawings:
+        found = ", ".join(f"{n} {tag}" for tag, n in sorted(doc.skipped.items()))
         raise FormatError(
             f"{doc.source}: nothing to import: no visible path or shape with a stroke or a "
-            "fill (text and images are not imported)"
+            f"fill (text and images are not imported{'; the file has ' + found if found else ''})"
         )
     return SvgImport(
         source=doc.source,

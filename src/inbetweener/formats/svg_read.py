@@ -1,33 +1,22 @@
-"""Reading SVG files safely into shapes: cubic segments, colours, widths, layers.
+"""Reading SVG files into shapes: cubic segments, colours, widths, layers.
 
 This is the first half of the SVG import (:mod:`inbetweener.formats.svg_import` fits typed
-points to what it returns). Files come from anywhere, so everything here is bounded:
-
-- at most :data:`MAX_BYTES` of file (gzip-compressed ``.svgz`` files are inflated up to the
-  same limit), parsed by defusedxml: entity declarations (the "billion laughs"), external
-  entities and external DTDs are refused; a ``<!DOCTYPE>`` that only names the standard SVG
-  DTD is accepted and ignored (never fetched);
-- at most :data:`MAX_DEPTH` levels of nesting and :data:`MAX_ELEMENTS` elements once every
-  ``<use>`` is expanded (a ``<use>`` that refers to itself, directly or through others, is
-  refused before anything is expanded);
-- at most :data:`MAX_SEGMENTS` path segments; every coordinate must be a finite number
-  within ±:data:`MAX_COORDINATE` after the transforms.
-
-Geometry and styles are then read by svgelements (imported only here, only when needed),
-with transforms, ``<use>``, arcs and basic shapes applied. Every segment comes out as a
-cubic Bézier (lines and quadratics exactly, arcs as svgelements' cubic approximation).
-Every refusal is a :class:`FormatError` naming the file and the element.
+points to what it returns). The bytes, the XML and its structure are checked first by
+:mod:`inbetweener.formats.svg_guard` (size, entities, DTDs, depth, recursive ``<use>``,
+non-finite numbers); then geometry and styles are read by svgelements (imported only here,
+only when needed), with transforms, ``<use>``, arcs and basic shapes applied, bounded too:
+at most :data:`MAX_SEGMENTS` path segments, and every coordinate a finite number within
+±:data:`MAX_COORDINATE` after the transforms. Every segment comes out as a cubic Bézier
+(lines and quadratics exactly, arcs as svgelements' cubic approximation). Every refusal is a
+:class:`FormatError` naming the file and the element.
 """
 
 from __future__ import annotations
 
-import gzip
 import io
 import math
 import os
 import re
-import zlib
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -38,12 +27,10 @@ from numpy.typing import NDArray
 
 from ..style import RGBA
 from .jsonio import FormatError
+from .svg_guard import check_structure, describe, href, local_name, parse_xml, read_bytes
 
 __all__ = [
-    "MAX_BYTES",
     "MAX_COORDINATE",
-    "MAX_DEPTH",
-    "MAX_ELEMENTS",
     "MAX_SEGMENTS",
     "SvgDocument",
     "SvgShape",
@@ -52,15 +39,10 @@ __all__ = [
 
 ComplexArray = NDArray[np.complex128]
 
-MAX_BYTES = 20 * 1024 * 1024
-MAX_DEPTH = 200
-MAX_ELEMENTS = 200_000
 MAX_SEGMENTS = 500_000
 MAX_COORDINATE = 1e6
 
-_SVG_NS = "{http://www.w3.org/2000/svg}"
 _INKSCAPE_NS = "{http://www.inkscape.org/namespaces/inkscape}"
-_HREFS = ("{http://www.w3.org/1999/xlink}href", "href")
 # Elements whose content is never drawn as such (we do not clip, mask or fill with patterns).
 _NOT_DRAWN = {"clipPath", "mask", "pattern", "marker", "metadata", "title", "desc"}
 _GRADIENTS = {"linearGradient", "radialGradient"}
@@ -96,190 +78,6 @@ class SvgDocument:
     skipped: dict[str, int]
 
 
-def _local(tag: object) -> str:
-    text = tag if isinstance(tag, str) else ""
-    return text.rsplit("}", 1)[-1]
-
-
-def _describe(elem: ET.Element, position: int | None = None) -> str:
-    name = _local(elem.tag)
-    ident = elem.get("id")
-    if ident:
-        return f"<{name} id={ident!r}>"
-    return f"<{name}> (element {position})" if position is not None else f"<{name}>"
-
-
-def _read_bytes(path: Path, source: str) -> bytes:
-    try:
-        size = path.stat().st_size
-        if path.is_dir():
-            raise FormatError(f"{source}: is a folder, not an SVG file")
-        if size > MAX_BYTES:
-            raise FormatError(
-                f"{source}: the file has {size:,} bytes; SVG files are read up to "
-                f"{MAX_BYTES // (1024 * 1024)} MB"
-            )
-        with path.open("rb") as fh:
-            data = fh.read(MAX_BYTES + 1)
-    except FileNotFoundError:
-        raise FormatError(f"{source}: no such file") from None
-    except OSError as exc:
-        raise FormatError(f"{source}: cannot read ({exc.strerror})") from None
-    if data[:2] == b"\x1f\x8b":  # .svgz
-        try:
-            with gzip.GzipFile(fileobj=io.BytesIO(data)) as gz:
-                data = gz.read(MAX_BYTES + 1)
-        except (OSError, EOFError, zlib.error) as exc:
-            raise FormatError(f"{source}: broken gzip data ({exc})") from None
-        if len(data) > MAX_BYTES:
-            raise FormatError(
-                f"{source}: the compressed file inflates to more than "
-                f"{MAX_BYTES // (1024 * 1024)} MB; SVG files are read up to that size"
-            )
-    if len(data) > MAX_BYTES:  # pragma: no cover - the file grew while being read
-        raise FormatError(f"{source}: SVG files are read up to {MAX_BYTES // (1024 * 1024)} MB")
-    if not data.strip():
-        raise FormatError(f"{source}: the file is empty; expected an SVG document")
-    return data
-
-
-def _parse_xml(data: bytes, source: str) -> ET.Element:
-    import defusedxml
-    import defusedxml.ElementTree as SafeET
-
-    try:
-        root = SafeET.fromstring(data, forbid_dtd=False, forbid_entities=True, forbid_external=True)
-    except defusedxml.EntitiesForbidden as exc:
-        raise FormatError(
-            f"{source}: <!ENTITY {exc.name}> in the document type: XML entity declarations "
-            "are refused (they can expand without bound); expected plain SVG"
-        ) from None
-    except defusedxml.ExternalReferenceForbidden as exc:
-        raise FormatError(
-            f"{source}: a reference to the external resource {exc.sysid!r}: external "
-            "entities and DTDs are never loaded; expected a self-contained SVG"
-        ) from None
-    except defusedxml.DefusedXmlException as exc:
-        raise FormatError(f"{source}: refused XML feature ({exc}); expected plain SVG") from None
-    except LookupError as exc:  # an encoding Python does not know
-        raise FormatError(f"{source}: {exc}; expected UTF-8 (or another known encoding)") from None
-    except ET.ParseError as exc:
-        line, col = exc.position
-        reason = str(exc).split(":")[0]
-        raise FormatError(
-            f"{source}:{line}:{col}: not well-formed XML ({reason}); expected an SVG document"
-        ) from None
-    if not isinstance(root, ET.Element):  # pragma: no cover - defusedxml returns elements
-        raise FormatError(f"{source}: expected an SVG document")
-    tag = root.tag if isinstance(root.tag, str) else ""
-    if tag not in (f"{_SVG_NS}svg", "svg"):
-        raise FormatError(
-            f"{source}: the root element is <{_local(tag)}>, expected <svg> (an SVG document)"
-        )
-    return root
-
-
-_GEOMETRY = (
-    "d", "points", "x", "y", "x1", "y1", "x2", "y2", "cx", "cy", "r", "rx", "ry",
-    "width", "height", "transform", "viewBox", "stroke-width", "style", "opacity",
-)  # fmt: skip
-_NOT_A_NUMBER = re.compile(r"(?<![\w.#-])[-+]?(nan|inf|infinity)(?![\w])", re.IGNORECASE)
-_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
-
-
-def _check_numbers(elem: ET.Element, where: str) -> None:
-    """Refuse NaN, infinities and numbers beyond the float range in geometry attributes
-    (svgelements would silently stop reading a path there, or compute with them)."""
-    for key in _GEOMETRY:
-        value = elem.get(key)
-        if not value:
-            continue
-        bad = _NOT_A_NUMBER.search(value)
-        if bad:
-            raise FormatError(
-                f"{where}: {key}={value[:40]!r}: {bad.group(0)!r} is not a number; "
-                "expected finite numbers"
-            )
-        if "e" in value.lower() or len(value) > 300:
-            for m in _NUMBER.finditer(value):
-                if math.isinf(float(m.group(0))):
-                    raise FormatError(
-                        f"{where}: {key}: {m.group(0)[:20]!r} is beyond the range of numbers; "
-                        "expected finite numbers"
-                    )
-
-
-def _href(elem: ET.Element) -> str | None:
-    for key in _HREFS:
-        value = elem.get(key)
-        if value is not None:
-            return value.strip()
-    return None
-
-
-def _check_structure(root: ET.Element, source: str) -> None:
-    """Refuse recursive ``<use>`` and documents too deep or too large once expanded.
-
-    The expanded size of an element is 1 + its children's + its ``<use>`` target's, so it
-    is computed once per element (depth-first, without recursion in Python) and a cycle is
-    found as a back edge, before svgelements expands anything.
-    """
-    ids: dict[str, ET.Element] = {}
-    order: dict[int, int] = {}
-    for k, elem in enumerate(root.iter()):
-        order[id(elem)] = k
-        _check_numbers(elem, f"{source}: {_describe(elem, k)}")
-        ident = elem.get("id")
-        if ident is not None:
-            ids.setdefault(ident, elem)
-
-    def edges(elem: ET.Element) -> list[ET.Element]:
-        out = list(elem)
-        if _local(elem.tag) == "use":
-            ref = _href(elem)
-            if ref and ref.startswith("#") and ref[1:] in ids:
-                out.append(ids[ref[1:]])
-        return out
-
-    size: dict[int, int] = {}
-    depth: dict[int, int] = {}
-    on_path: set[int] = set()
-    stack: list[tuple[ET.Element, Iterator[ET.Element]]] = [(root, iter(edges(root)))]
-    on_path.add(id(root))
-    while stack:
-        elem, it = stack[-1]
-        child = next(it, None)
-        if child is None:
-            stack.pop()
-            on_path.discard(id(elem))
-            kids = edges(elem)
-            size[id(elem)] = 1 + sum(size[id(c)] for c in kids)
-            depth[id(elem)] = 1 + max((depth[id(c)] for c in kids), default=0)
-            where = _describe(elem, order.get(id(elem)))
-            if size[id(elem)] > MAX_ELEMENTS:
-                raise FormatError(
-                    f"{source}: {where}: more than {MAX_ELEMENTS:,} elements once every "
-                    "<use> is expanded; expected a drawing of reasonable size"
-                )
-            if depth[id(elem)] > MAX_DEPTH:
-                raise FormatError(
-                    f"{source}: {where}: elements nested more than {MAX_DEPTH} deep "
-                    "(counting <use> references); expected a shallower document"
-                )
-            continue
-        if id(child) in on_path:
-            use = elem if _local(elem.tag) == "use" else child
-            raise FormatError(
-                f"{source}: {_describe(use, order.get(id(use)))} refers to "
-                f"{_describe(child, order.get(id(child)))}, which contains it: a recursive "
-                "<use> reference; expected references to elements outside the <use>"
-            )
-        if id(child) in size:
-            continue
-        on_path.add(id(child))
-        stack.append((child, iter(edges(child))))
-
-
 def _prepare(root: ET.Element) -> tuple[dict[str, str], list[str]]:
     """Drop what is never drawn, and give every Inkscape layer an id.
 
@@ -289,14 +87,14 @@ def _prepare(root: ET.Element) -> tuple[dict[str, str], list[str]]:
     parents = {id(c): p for p in root.iter() for c in p}
     for elem in list(root.iter()):
         for child in list(elem):
-            if _local(child.tag) in _NOT_DRAWN:
+            if local_name(child.tag) in _NOT_DRAWN:
                 elem.remove(child)
     names: dict[int, str] = {}
     layer_ids: dict[str, str] = {}
     order: list[str] = []
     used: set[str] = set()
     for k, elem in enumerate(root.iter()):
-        if _local(elem.tag) != "g" or elem.get(f"{_INKSCAPE_NS}groupmode") != "layer":
+        if local_name(elem.tag) != "g" or elem.get(f"{_INKSCAPE_NS}groupmode") != "layer":
             continue
         label = (elem.get(f"{_INKSCAPE_NS}label") or elem.get("id") or f"layer {k}").strip()
         label = label or f"layer {k}"
@@ -334,9 +132,9 @@ def _canvas_args(root: ET.Element) -> tuple[dict[str, float], bool]:
 def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
     """Read an SVG file into shapes (see the module docstring for the limits)."""
     source = str(path)
-    data = _read_bytes(Path(path), source)
-    root = _parse_xml(data, source)
-    _check_structure(root, source)
+    data = read_bytes(Path(path), source)
+    root = parse_xml(data, source)
+    check_structure(root, source)
     gradients = _gradient_colours(root)
     layer_ids, layer_order = _prepare(root)
     try:
@@ -369,7 +167,7 @@ def _culprit(root: ET.Element) -> str:
             if elem.get("transform"):
                 Matrix(elem.get("transform"))
         except Exception:  # svgelements on hostile input
-            return f"{_describe(elem, k)}: "
+            return f"{describe(elem, k)}: "
     return ""
 
 
@@ -377,16 +175,16 @@ def _gradient_colours(root: ET.Element) -> dict[str, RGBA]:
     """The mean colour of each gradient's stops (following href chains, as Inkscape writes)."""
     from svgelements import Color
 
-    by_id = {e.get("id"): e for e in root.iter() if _local(e.tag) in _GRADIENTS and e.get("id")}
+    by_id = {e.get("id"): e for e in root.iter() if local_name(e.tag) in _GRADIENTS and e.get("id")}
     out: dict[str, RGBA] = {}
     for ident, grad in by_id.items():
         elem: ET.Element | None = grad
         for _ in range(8):
-            if elem is None or any(_local(s.tag) == "stop" for s in elem):
+            if elem is None or any(local_name(s.tag) == "stop" for s in elem):
                 break
-            ref = _href(elem)
+            ref = href(elem)
             elem = by_id.get(ref[1:]) if ref and ref.startswith("#") else None
-        stops = [s for s in elem if _local(s.tag) == "stop"] if elem is not None else []
+        stops = [s for s in elem if local_name(s.tag) == "stop"] if elem is not None else []
         rgba: list[RGBA] = []
         for stop in stops:
             style = dict(
