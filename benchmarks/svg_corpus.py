@@ -107,9 +107,8 @@ def run(
                 done[p] = result.get(timeout=max(wait, 1.0))
                 if verbose:
                     o = done[p]
-                    print(
-                        f"{o.seconds:6.2f} s {o.status:8s} {o.points:7d} pts {p} {o.message[:80]}"
-                    )
+                    head = f"{o.seconds:6.2f} s {o.status:8s} {o.points:7d} pts err {o.error:.3f}"
+                    print(head, p, o.message[:80])
                     sys.stdout.flush()
             except mp.TimeoutError:
                 hung = p

@@ -262,3 +262,19 @@ def test_importing_the_package_does_not_import_the_svg_parser() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "False"]
+
+
+def test_round_off_segments_and_tiny_closing_lines(tmp_path: Path) -> None:
+    # Drawn by other programs: a last line of 0.001 before Z, segments of round-off length.
+    path = write(
+        tmp_path,
+        '<path d="M 10 10.001 L 10 1 L 20 1 L 20 10 L 10.000000000001 10 L 10 10.001 Z" '
+        'fill="#888"/>'
+        '<path d="M 50 50 C 60 40 70 40 80 50 L 80.0000000000001 50 C 90 60 100 60 110 50" '
+        'fill="none" stroke="black"/>',
+    )
+    imp = import_svg(path, tolerance=0.25)
+    assert imp.error <= 0.25
+    d = imp.drawings["d"]
+    square = d.kinds[d.strokes[0].start : d.strokes[0].stop]
+    assert [k.value for k in square] == ["start", "corner", "corner", "corner", "end"]

@@ -49,6 +49,8 @@ _SPACING_SHARE = 0.5
 _LOOP_SAMPLES = 12
 # Errors are measured up to this many tolerances (beyond, a span is simply far off).
 _DISTANCE_CAP = 16.0
+# Segments shorter than this share of the coordinates' size are round-off, not drawing.
+_NEGLIGIBLE = 1e-9
 # How a span's error falls with the number of points put into it (see _split).
 _ORDER = 3.0
 _DAMPING = 0.9
@@ -106,7 +108,8 @@ def _directions(ctrl: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
 
 def _prepare(ctrl: ComplexArray, closed: bool, h: float, cos_corner: float) -> _Stroke | None:
     span = np.abs(np.diff(ctrl, axis=1)).max(axis=1)
-    ctrl = ctrl[span > 0]
+    # Segments of no length (or of round-off length) are left out.
+    ctrl = ctrl[span > _NEGLIGIBLE * (1.0 + np.abs(ctrl).max(initial=0.0))]
     if len(ctrl) == 0:
         return None
     least = -(-_LOOP_SAMPLES // len(ctrl)) if closed else 1  # room for a loop's points
@@ -123,6 +126,8 @@ def _prepare(ctrl: ComplexArray, closed: bool, h: float, cos_corner: float) -> _
     inner = (arrive[:-1].conjugate() * leave[1:]).real < cos_corner
     turn[1:-1] = inner
     if closed:
+        if abs(samples[-1] - samples[0]) < 0.5 * h:  # closed up to round-off: exactly
+            samples[-1] = samples[0]
         if samples[-1] != samples[0]:  # close the loop with a straight line
             a, b = samples[-1], samples[0]
             n = max(int(np.ceil(abs(b - a) / h)), 1)
@@ -136,6 +141,7 @@ def _prepare(ctrl: ComplexArray, closed: bool, h: float, cos_corner: float) -> _
             turn[0] = turn[-1] = (arrive[-1].conjugate() * leave[0]).real < cos_corner
         if len(samples) < 4:
             return None
+    nodes, turn = _merge_close_nodes(samples, nodes, turn, h)
     stroke = _Stroke(samples, nodes, turn, closed, False, np.empty(0, np.int64))
     if closed:
         _restart_at_smooth_node(stroke)
@@ -145,6 +151,32 @@ def _prepare(ctrl: ComplexArray, closed: bool, h: float, cos_corner: float) -> _
     stroke.chosen = np.union1d(chosen, [0, len(stroke.samples) - 1]).astype(np.int64)
     _ensure_minimum(stroke)
     return stroke
+
+
+def _merge_close_nodes(
+    samples: ComplexArray, nodes: IntArray, turn: BoolArray, h: float
+) -> tuple[IntArray, BoolArray]:
+    """Nodes closer than the spacing h (a segment of a fraction of it, as a tiny closing
+    line) are one node, a corner if either was: a point between them would be noise."""
+    near = np.abs(np.diff(samples[nodes])) < h
+    if not near.any():
+        return nodes, turn
+    keep = [0]
+    corner = [bool(turn[0])]
+    for k in range(1, len(nodes)):
+        if abs(samples[nodes[k]] - samples[nodes[keep[-1]]]) >= h:
+            keep.append(k)
+            corner.append(bool(turn[k]))
+        elif k == len(nodes) - 1 and len(keep) > 1:  # the last node stays: it ends the line
+            keep[-1] = k
+            corner[-1] = corner[-1] or bool(turn[k])
+        else:
+            corner[-1] = corner[-1] or bool(turn[k])
+    merged = nodes[keep]
+    flags = np.array(corner, dtype=bool)
+    # A loop's first and last nodes are one point (an open line's ends are corners anyway).
+    flags[0] = flags[-1] = bool(flags[0] or flags[-1])
+    return merged, flags
 
 
 def _restart_at_smooth_node(stroke: _Stroke) -> None:
