@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from inbetweener import Drawing, DrawingError, align, type1
@@ -152,10 +152,15 @@ def test_auto_alignment_of_a_moved_copy_reproduces_the_copy(
     case: tuple[Drawing, Drawing, complex, complex],
 ) -> None:
     a, b, w, t = case
+    # Well-conditioned drawings: no repeated points, not vanishingly small (a loop of
+    # coincident points on the 0.01 grid has no shape to match).
+    pts = a.points
+    assume(spread(a) >= 1.0)
+    assume(all(len(np.unique(pts[r.start : r.stop], axis=0)) == len(r) for r in a.strokes))
     # Every point of a moved copy is smooth: give a the same kinds, so the anchors agree.
     a = Drawing.from_polylines([a.points[r.start : r.stop] for r in a.strokes], closed=a.closed)
-    try:
-        al = align(a, b, auto=True)
+    try:  # the curve tolerance is in the drawing's units: a small share of its size
+        al = align(a, b, auto=True, tolerance=max(spread(a), 0.01) * 1e-3)
     except DrawingError as exc:  # strokes of zero length, or loops of coincident points
         assert "cannot" in str(exc)
         return

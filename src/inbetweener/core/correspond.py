@@ -36,6 +36,7 @@ _SEARCH_POINTS = 16
 _FINE_POINTS = 48
 _ROTATIONS = 24
 _REFINE = 4
+_CANDIDATES = 3
 # A stroke paired with one of the other kind (open with closed) costs this many sizes.
 _MISMATCH = 1e3
 
@@ -121,28 +122,35 @@ def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeM
     na, nb = len(a.strokes), len(b.strokes)
     ca, cb = np.array(a.closed), np.array(b.closed)
     pa_f, pb_f = _profiles(a, _FINE_POINTS, tolerance), _profiles(b, _FINE_POINTS, tolerance)
-    step = _FINE_POINTS // _SEARCH_POINTS
-    pa_s, pb_s = pa_f[:, ::step], pb_f[:, ::step]
+    # Coarse profiles: every k-th fine point, symmetric under reversal (both ends kept).
+    pick = np.rint(np.linspace(0, _FINE_POINTS - 1, _SEARCH_POINTS)).astype(np.int64)
+    pa_s, pb_s = pa_f[:, pick], pb_f[:, pick]
     # Normalise each key by its own centroid and size; then try a ring of rotations.
     ma, mb = pa_f.mean(), pb_f.mean()
     sa = float(np.sqrt(np.mean(np.abs(pa_f - ma) ** 2))) or 1.0
     sb = float(np.sqrt(np.mean(np.abs(pb_f - mb) ** 2))) or 1.0
-    best: tuple[float, complex, complex] | None = None
+    coarse: list[tuple[float, complex, complex]] = []
     for k in range(_ROTATIONS):
         w = (sa / sb) * np.exp(2j * np.pi * k / _ROTATIONS)
         t = ma - w * mb
         cost, _ = _costs(pa_s, w * pb_s + t, ca, cb)
         rows, cols = linear_sum_assignment(cost)
+        coarse.append((float(cost[rows, cols].sum()), complex(w), complex(t)))
+    # Refine the best few (a near-symmetric key has rival rotations), keep the best.
+    best: tuple[float, complex, complex] | None = None
+    for _, w, t in sorted(coarse, key=lambda c: c[0])[:_CANDIDATES]:
+        for _ in range(_REFINE):
+            cost, code = _costs(pa_f, w * pb_f + t, ca, cb)
+            rows, cols = linear_sum_assignment(cost)
+            matched = _ordered(pb_f[cols], code[rows, cols], _FINE_POINTS)
+            w, t = _fit_similarity(matched.ravel(), pa_f[rows].ravel())
+        cost, _ = _costs(pa_f, w * pb_f + t, ca, cb)
+        rows, cols = linear_sum_assignment(cost)
         total = float(cost[rows, cols].sum())
         if best is None or total < best[0]:
-            best = (total, complex(w), complex(t))
+            best = (total, w, t)
     assert best is not None
     _, w, t = best
-    for _ in range(_REFINE):
-        cost, code = _costs(pa_f, w * pb_f + t, ca, cb)
-        rows, cols = linear_sum_assignment(cost)
-        matched = _ordered(pb_f[cols], code[rows, cols], _FINE_POINTS)
-        w, t = _fit_similarity(matched.ravel(), pa_f[rows].ravel())
     cost, code = _costs(pa_f, w * pb_f + t, ca, cb)
     rows, cols = linear_sum_assignment(cost)
     if na != nb:
