@@ -10,7 +10,9 @@ The core API (numpy only):
 - :func:`type1`, :func:`type2`, :func:`inbetween`, :class:`Part`, :class:`MotionPath` and
   the timings (:class:`Linear`, :class:`Ease`, :class:`SpacingChart`, :class:`ReadPoints`):
   inbetween frames (SPEC section 4); :func:`align` makes two keys correspond;
-- :func:`load_drawing`, :func:`save_drawing`, :func:`load_scene`: the file formats.
+- :func:`load_drawing`, :func:`save_drawing`, :func:`load_scene`: the file formats;
+  :func:`import_svg`, :func:`svg_scene`, :func:`write_import`: drawings from SVG files (the
+  SVG parser, svgelements, is imported only when a file is read).
 
 Names are imported when first used, so ``import inbetweener`` (and the command line's
 start-up) costs almost nothing. Under IPython (a Jupyter notebook), importing the package
@@ -57,6 +59,11 @@ _WHERE = {
     "FormatError": "formats.jsonio",
     "load_scene": "scene",
     "Scene": "scene",
+    "ImportSummary": "formats.svg_import",
+    "SvgImport": "formats.svg_import",
+    "import_svg": "formats.svg_import",
+    "svg_scene": "formats.svg_import",
+    "write_import": "formats.svg_import",
 }
 
 __all__ = [
@@ -68,6 +75,7 @@ __all__ = [
     "FormatError",
     "Frames",
     "InbetweenerError",
+    "ImportSummary",
     "Linear",
     "MotionPath",
     "Part",
@@ -75,21 +83,25 @@ __all__ = [
     "ReadPoints",
     "Scene",
     "SpacingChart",
+    "SvgImport",
     "Timing",
     "TimingError",
     "align",
     "analog_curve",
     "analog_weights",
     "closing_controls",
+    "import_svg",
     "inbetween",
     "load_drawing",
     "load_scene",
     "save_drawing",
     "simulate_analog_circuit",
     "smooth",
+    "svg_scene",
     "tangent_controls",
     "type1",
     "type2",
+    "write_import",
 ]
 
 
@@ -131,4 +143,5 @@ if TYPE_CHECKING:
     from .errors import InbetweenerError
     from .formats.drawing_json import load_drawing, save_drawing
     from .formats.jsonio import FormatError
+    from .formats.svg_import import ImportSummary, SvgImport, import_svg, svg_scene, write_import
     from .scene import Scene, load_scene
