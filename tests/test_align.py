@@ -157,6 +157,10 @@ def test_auto_alignment_of_a_moved_copy_reproduces_the_copy(
     pts = a.points
     assume(spread(a) >= 1.0)
     assume(all(len(np.unique(pts[r.start : r.stop], axis=0)) == len(r) for r in a.strokes))
+    # ... and not nearly degenerate (points bunched in a corner make shapes with many
+    # near-symmetries, where several correspondences fit as well).
+    gaps = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1))
+    assume(gaps[~np.eye(len(pts), dtype=bool)].min() >= 0.05 * spread(a))
     # Every point of a moved copy is smooth: give a the same kinds, so the anchors agree.
     a = Drawing.from_polylines([a.points[r.start : r.stop] for r in a.strokes], closed=a.closed)
     try:  # the curve tolerance is in the drawing's units: a small share of its size

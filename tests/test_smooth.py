@@ -39,9 +39,13 @@ def test_every_curve_passes_through_every_point(d: Drawing, method: str) -> None
         pts = d.points[list(stroke)]
         np.testing.assert_array_equal(line[0], pts[0])
         np.testing.assert_array_equal(line[-1], pts[0] if closed else pts[-1])
-        # Every point appears, exactly, in order along the polyline.
-        pos = [int(np.flatnonzero((line == p).all(axis=1))[0]) for p in pts]
-        assert pos == sorted(pos)
+        # Every point appears, exactly, in order along the polyline (a point drawn twice
+        # appears twice: each is looked for after the one before).
+        at = 0
+        for p in pts:
+            found = np.flatnonzero((line[at:] == p).all(axis=1))
+            assert len(found), f"point {p} is not on the polyline after sample {at}"
+            at += int(found[0])
 
 
 @given(

@@ -14,7 +14,7 @@ import pytest
 from inbetweener import METHODS, FormatError, import_svg, smooth, svg_scene, write_import
 from inbetweener.errors import OptionError
 from inbetweener.formats.jsonio import dumps_readable
-from inbetweener.formats.scene import scene_from_json
+from inbetweener.scene import scene_from_json
 
 from helpers import hausdorff
 
@@ -174,14 +174,6 @@ def test_bad_options_are_option_errors(tmp_path: Path) -> None:
         import_svg(path, method="bezier")
 
 
-def as_version1(doc: dict[str, Any], layer: int = 0) -> dict[str, Any]:
-    """The same scene in version 1 (one layer's shots), which this branch's loader reads."""
-    v1 = {k: v for k, v in doc.items() if k not in ("layers", "version")}
-    v1["version"] = 1
-    v1["shots"] = doc["layers"][layer]["shots"]
-    return v1
-
-
 def test_scene_holds_each_layer() -> None:
     imp = import_svg(SVG_DIR / "fills.svg")
     doc = svg_scene(imp, keys=False)
@@ -192,7 +184,7 @@ def test_scene_holds_each_layer() -> None:
     assert d["style"] in doc["styles"]
     assert all(s in doc["styles"] for s in d["stroke_styles"].values())
     assert doc["styles"][d["stroke_styles"].get("1", d["style"])]["fill"] == "#e67e2299"
-    scene = scene_from_json(as_version1(doc), source="fills.json")
+    scene = scene_from_json(doc, source="fills.json")
     assert scene.frame_count == 12
     # Coordinates are written to 1/1000 of a unit.
     np.testing.assert_allclose(
@@ -216,7 +208,7 @@ def test_scene_with_layers_as_keys_inbetweens_them() -> None:
     # ellipse (first stroke with first stroke), the mouth the mouth.
     first_a = np.array([p[:2] for p in a[: len(a) // 2]])
     assert first_a[:, 1].max() < 150  # stroke 0 of key 1 is the circle (upper half)
-    scene = scene_from_json(as_version1(doc), source="keys.json")
+    scene = scene_from_json(doc, source="keys.json")
     assert scene.frame_count == 12
     mid = scene.frame(6).layers[0].drawing.points
     assert np.isfinite(mid).all()

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 from inbetweener import import_svg
 from inbetweener.backends.raster import RasterCanvas
-from inbetweener.formats.scene import Frame, Layer
+from inbetweener.frame import Frame, Layer
 
 SVG_DIR = Path(__file__).parent / "svg"
 

@@ -45,10 +45,14 @@ def _methods() -> list[str]:
 def smooth_command(drawing: Path, method: str, tolerance: float) -> None:
     """Print the smoothed polylines of a DRAWING file as JSON."""
     from ..core.smooth import smooth
+    from ..errors import InbetweenerError, OptionError
     from ..formats.drawing_json import load_drawing
 
     d = load_drawing(drawing)
-    lines = smooth(d, method=method, tolerance=tolerance)  # type: ignore[arg-type]
+    try:
+        lines = smooth(d, method=method, tolerance=tolerance)  # type: ignore[arg-type]
+    except InbetweenerError as exc:
+        raise OptionError(f"{drawing}: {exc}") from None
     json.dump({"strokes": [line.tolist() for line in lines]}, sys.stdout)
     sys.stdout.write("\n")
 
@@ -91,6 +95,7 @@ def align_command(
     Each stroke is resampled along its curve, keeping ends, corners and the named points
     as anchors that correspond one to one."""
     from ..core.align import align
+    from ..core.drawing import DrawingError
     from ..errors import OptionError
     from ..formats.drawing_json import load_drawing, save_drawing
 
@@ -106,7 +111,10 @@ def align_command(
         raise click.BadParameter(f"expected indices such as 3,17, got {keep!r}",
                                  param_hint="'--keep'") from None  # fmt: skip
     a, b = load_drawing(first), load_drawing(second)
-    result = align(a, b, keep=kept, pairs=_pairs(pairs))
+    try:
+        result = align(a, b, keep=kept, pairs=_pairs(pairs))
+    except DrawingError as exc:
+        raise OptionError(f"{first} and {second}: {exc}") from None
     save_drawing(result.start, output[0])
     save_drawing(result.end, output[1])
     click.echo(
