@@ -47,6 +47,7 @@ def test_every_example_is_declared_here() -> None:
 )
 def test_examples_match_their_goldens(name: str, frame: int, update_goldens: bool) -> None:
     from inbetweener.backends.raster import RasterCanvas
+
     from test_render import compare_golden
 
     scene = load_scene(EXAMPLES / name)
