@@ -269,3 +269,25 @@ def test_round_off_segments_and_tiny_closing_lines(tmp_path: Path) -> None:
     d = imp.drawings["d"]
     square = d.kinds[d.strokes[0].start : d.strokes[0].stop]
     assert [k.value for k in square] == ["start", "corner", "corner", "corner", "end"]
+
+
+def test_the_import_command_writes_a_drawing_or_a_scene(tmp_path: Path) -> None:
+    from helpers import run_cli
+
+    done = run_cli("import", str(SVG_DIR / "beziers.svg"), "-o", str(tmp_path / "b.json"))
+    assert done.returncode == 0, done.stderr
+    assert "error" in done.stderr and "(tolerance 0.5)" in done.stderr
+    from inbetweener import load_drawing
+
+    assert len(load_drawing(tmp_path / "b.json")) > 3
+    keys = run_cli("import", str(SVG_DIR / "keys.svg"), "--scene", "-o", str(tmp_path / "k.json"))
+    assert keys.returncode == 0 and "(scene, keys)" in keys.stderr
+    scene = scene_from_json(json.loads((tmp_path / "k.json").read_text()))
+    assert [s.kind for s in scene.model.layers[0].shots] == ["type1"]
+    apart = run_cli("import", str(SVG_DIR / "keys.svg"), "--scene", "--layers", "-o",
+                    str(tmp_path / "l.json"))  # fmt: skip
+    assert apart.returncode == 0
+    assert len(json.loads((tmp_path / "l.json").read_text())["layers"]) == 2
+    two = run_cli("import", str(SVG_DIR / "keys.svg"), "-o", str(tmp_path / "x.json"))
+    assert two.returncode == 2 and "write a scene" in two.stderr and "Traceback" not in two.stderr
+    assert not (tmp_path / "x.json").exists()

@@ -63,8 +63,20 @@ def main() -> None:
     """
 
 
-from . import drawing_commands, render_commands, scene_commands, studio_commands  # noqa: E402
+from . import (  # noqa: E402
+    drawing_commands,
+    import_commands,
+    render_commands,
+    scene_commands,
+    studio_commands,
+)
 
-for _module in (render_commands, scene_commands, drawing_commands, studio_commands):
+for _module in (
+    render_commands,
+    scene_commands,
+    drawing_commands,
+    import_commands,
+    studio_commands,
+):
     for _command in _module.COMMANDS:
         main.add_command(_command)

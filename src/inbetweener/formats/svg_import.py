@@ -341,6 +341,7 @@ class ImportSummary:
     output: str
     scene: bool
     tolerance: float
+    keys: bool
     drawings: dict[str, tuple[int, int, float]]
 
     def lines(self) -> list[str]:
@@ -357,14 +358,17 @@ def write_import(
     out: str | os.PathLike[str],
     *,
     scene: bool = False,
-    keys: bool = False,
+    keys: bool | None = False,
     tolerance: float = DEFAULT_TOLERANCE,
     method: str = "analog",
 ) -> ImportSummary:
     """Import ``path`` and write ``out`` atomically: a drawing file (a file with a single
     drawing), or with ``scene`` a scene file (``keys``: the layers as keys, see
-    :func:`svg_scene`). Returns what was written, with the achieved errors."""
+    :func:`svg_scene`; None: keys when there are two layers or more). Returns what was
+    written, with the achieved errors."""
     imported = import_svg(path, tolerance=tolerance, method=method)
+    if keys is None:
+        keys = scene and len(imported.drawings) >= 2
     if scene or keys:
         text = dumps_readable(svg_scene(imported, keys=keys))
     else:
@@ -382,6 +386,7 @@ def write_import(
         source=imported.source,
         output=str(out),
         scene=scene or keys,
+        keys=keys,
         tolerance=imported.tolerance,
         drawings={
             n: (len(d), len(d.strokes), imported.errors[n]) for n, d in imported.drawings.items()

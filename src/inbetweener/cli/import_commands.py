@@ -1,0 +1,62 @@
+"""``import``: drawings from SVG files made by vector programs (Inkscape, Illustrator, …)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from .drawing_commands import _methods
+from .types import tolerance_type
+
+__all__ = ["COMMANDS"]
+
+
+@click.command("import")
+@click.argument("svg", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "-o", "--output", type=click.Path(dir_okay=False, path_type=Path),
+    help="Where to write (default: the SVG's name with .json).",
+)  # fmt: skip
+@click.option(
+    "--scene", is_flag=True,
+    help="Write a scene: with two or more Inkscape layers, they are the keys of one Type I "
+    "shot, made to correspond (strokes paired, loops turned to match); else one layer.",
+)  # fmt: skip
+@click.option(
+    "--layers", is_flag=True,
+    help="With --scene: keep each Inkscape layer a layer of its own (held), not a key.",
+)  # fmt: skip
+@click.option(
+    "--tolerance", type=tolerance_type(1e-3, 1e4), default=0.5, show_default=True,
+    help="Largest distance between the original and our redraw, in SVG user units.",
+)  # fmt: skip
+@click.option(
+    "--method", type=click.Choice(_methods()), default=_methods()[0], show_default=True,
+    help="The curve generator the points are fitted for.",
+)  # fmt: skip
+def import_command(
+    svg: Path, output: Path | None, scene: bool, layers: bool, tolerance: float, method: str
+) -> None:
+    """Turn the paths, lines, polygons, rects, circles and ellipses of SVG into typed points:
+    the fewest points whose curves redraw the original within --tolerance. Colours, widths
+    and fills become styles."""
+    from ..errors import OptionError
+    from ..formats.svg_import import write_import
+
+    out = output or svg.with_suffix(".json")
+    if out.resolve() == svg.resolve():
+        raise OptionError(f"{out}: is the SVG itself; choose another output")
+    if not (out.parent if str(out.parent) else Path(".")).is_dir():
+        raise OptionError(f"{out}: the folder {out.parent} does not exist")
+    summary = write_import(
+        svg, out, scene=scene, keys=None if scene and not layers else False,
+        tolerance=tolerance, method=method,
+    )  # fmt: skip
+    for line in summary.lines():
+        click.echo(line, err=True)
+    what = "scene" if summary.scene else "drawing"
+    click.echo(f"wrote {out} ({what}{', keys' if summary.keys else ''})", err=True)
+
+
+COMMANDS = [import_command]
