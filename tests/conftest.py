@@ -54,6 +54,10 @@ def pytest_sessionstart(session: pytest.Session) -> None:
             ("/usr/bin/chromium", Path("/usr/bin/chromium").exists()),
             ("playwright", importlib.util.find_spec("playwright") is not None),
             ("lottie-web", (cache / "lottie/node_modules/lottie-web").exists()),
+            (
+                "the SVG corpus",
+                Path(os.environ.get("INBETWEENER_SVG_CORPUS", "/nonexistent")).is_dir(),
+            ),
         )
         if not ok
     ]
