@@ -161,6 +161,8 @@ def test_auto_alignment_of_a_moved_copy_reproduces_the_copy(
     # near-symmetries, where several correspondences fit as well).
     gaps = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1))
     assume(gaps[~np.eye(len(pts), dtype=bool)].min() >= 0.05 * spread(a))
+    # A loop of three points smooths into a lens with near-symmetries of its own.
+    assume(all(len(r) >= 4 for s, r in enumerate(a.strokes) if a.closed[s]))
     # Every point of a moved copy is smooth: give a the same kinds, so the anchors agree.
     a = Drawing.from_polylines([a.points[r.start : r.stop] for r in a.strokes], closed=a.closed)
     try:  # the curve tolerance is in the drawing's units: a small share of its size
@@ -174,3 +176,31 @@ def test_auto_alignment_of_a_moved_copy_reproduces_the_copy(
     got = dense(al.end)
     want = dense(al.end.with_points(np.c_[moved.real, moved.imag]))
     assert chamfer(got, want)[1] <= 0.02 * max(spread(a) * abs(w), 1.0)
+
+
+def test_a_corner_drawn_in_one_key_only_becomes_smooth() -> None:
+    """Keys drawn separately may break at different numbers of places: the corners pair up
+    by where they lie along the stroke, and the one left over turns smooth."""
+    a = Drawing.from_rows([(0, 0, "start"), (10, 8, "corner"), (20, 0, "smooth"), (30, 8, "end")])
+    b = Drawing.from_rows([(0, 1, "start"), (9, 9, "corner"), (21, 1, "corner"), (30, 9, "end")])
+    with pytest.raises(DrawingError, match="anchors"):
+        align(a, b)
+    al = align(a, b, auto=True)
+    assert al.start.same_structure(al.end)
+    corners = [i for i, k in enumerate(al.start.kinds) if k.value == "corner"]
+    assert len(corners) == 1
+    np.testing.assert_array_equal(al.start.points[corners[0]], [10, 8])
+    np.testing.assert_array_equal(al.end.points[corners[0]], [9, 9])
+
+
+def test_the_example_flower_keys_import_and_inbetween() -> None:
+    from pathlib import Path
+
+    from inbetweener import import_svg, svg_scene
+    from inbetweener.scene import scene_from_json
+
+    keys = Path(__file__).parent.parent / "examples" / "keys.svg"
+    scene = scene_from_json(svg_scene(import_svg(keys), keys=True))
+    assert scene.frame_count == 12
+    for j in range(12):
+        assert np.isfinite(scene.frame(j).layers[0].drawing.points).all()

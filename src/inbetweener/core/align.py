@@ -81,7 +81,12 @@ def _resample(line: FloatArray, count: int) -> FloatArray:
 def _section_lines(d: Drawing, stroke: range, anchors: list[int], tol: float) -> list[FloatArray]:
     """The smoothed curve of a stroke cut at its anchors (closing part appended if closed)."""
     line = smooth(d, tolerance=tol)[list(d.strokes).index(stroke)]
-    at = [int(np.flatnonzero((line == d.points[i]).all(axis=1))[0]) for i in anchors]
+    # Each anchor is looked for after the one before: a loop that repeats its start point
+    # as its end has that point twice on its line.
+    at: list[int] = []
+    for i in anchors:
+        after = at[-1] + 1 if at else 0
+        at.append(after + int(np.flatnonzero((line[after:] == d.points[i]).all(axis=1))[0]))
     cuts = [*at, len(line) - 1] if d.closed[list(d.strokes).index(stroke)] else at
     return [line[a : b + 1] for a, b in itertools.pairwise(cuts)]
 
@@ -157,6 +162,10 @@ def align(
         keep_b = [first_at[k] for k in keep_list]
         pair_list = [(ia, first_at[ib]) for ia, ib in pair_list]
     _check_pairs(a, b, pair_list)
+    if auto:
+        a, b = _reconcile_corners(
+            a, b, {*keep_list, *(i for i, _ in pair_list)}, {*keep_b, *(j for _, j in pair_list)}
+        )
     al = _align_by_index(
         a,
         b,
@@ -176,6 +185,68 @@ def align(
         if al.end_index[j] >= 0 and origin[j] >= 0:
             end_index[origin[j]] = al.end_index[j]
     return Alignment(al.start, al.end, al.start_index, end_index, strokes, reversed_)
+
+
+def _arc_fractions(d: Drawing, stroke: range) -> FloatArray:
+    """How far along its stroke each point is (by the polygon of its points), from 0 to 1."""
+    pts = d.points[stroke.start : stroke.stop]
+    s = list(d.strokes).index(stroke)
+    if d.closed[s]:
+        pts = np.concatenate([pts, pts[:1]])
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+    return arc[: len(stroke)] / arc[-1] if arc[-1] > 0 else np.linspace(0, 1, len(stroke))
+
+
+def _pair_in_order(pa: FloatArray, pb: FloatArray) -> list[tuple[int, int]]:
+    """The order-keeping pairing of min(len) items of ``pa`` with ``pb`` whose positions
+    differ least in total (dynamic programming; corners are few)."""
+    m, n = len(pa), len(pb)
+    if m > n:
+        return [(i, j) for j, i in _pair_in_order(pb, pa)]
+    inf = float("inf")
+    cost = np.full((m + 1, n + 1), inf)
+    cost[0, :] = 0.0
+    for i in range(1, m + 1):
+        for j in range(i, n + 1):
+            cost[i, j] = min(cost[i, j - 1], cost[i - 1, j - 1] + abs(pa[i - 1] - pb[j - 1]))
+    out, i, j = [], m, n
+    while i > 0:
+        if cost[i, j] == cost[i, j - 1] and j > i:
+            j -= 1
+        else:
+            out.append((i - 1, j - 1))
+            i, j = i - 1, j - 1
+    return out[::-1]
+
+
+def _reconcile_corners(
+    a: Drawing, b: Drawing, keep_a: set[int], keep_b: set[int]
+) -> tuple[Drawing, Drawing]:
+    """Keys drawn separately rarely break at the same number of places: where a stroke has
+    more corners in one key than in the other, each corner of the fewer is paired with the
+    corner of the more that lies nearest along the stroke (in order), and the corners left
+    over become smooth points (ours: a corner drawn in one key only cannot correspond)."""
+    codes_a, codes_b = a.codes.copy(), b.codes.copy()
+    for ra, rb in zip(a.strokes, b.strokes, strict=False):
+        ca = [i for i in ra if a.codes[i] == CORNER and i not in keep_a]
+        cb = [i for i in rb if b.codes[i] == CORNER and i not in keep_b]
+        if len(ca) == len(cb):
+            continue
+        fa, fb = _arc_fractions(a, ra), _arc_fractions(b, rb)
+        pairs = _pair_in_order(fa[np.array(ca) - ra.start], fb[np.array(cb) - rb.start])
+        used_a, used_b = {ca[i] for i, _ in pairs}, {cb[j] for _, j in pairs}
+        for i in ca:
+            if i not in used_a:
+                codes_a[i] = SMOOTH
+        for j in cb:
+            if j not in used_b:
+                codes_b[j] = SMOOTH
+    if np.array_equal(codes_a, a.codes) and np.array_equal(codes_b, b.codes):
+        return a, b
+    return (
+        Drawing.from_arrays(a.points, codes_a, closed=a.closed),
+        Drawing.from_arrays(b.points, codes_b, closed=b.closed),
+    )
 
 
 def _align_by_index(

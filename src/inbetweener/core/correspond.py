@@ -241,9 +241,12 @@ def reorder(b: Drawing, match: StrokeMatch, a: Drawing) -> tuple[Drawing, IntArr
             kinds = kinds.copy()
             kinds[0], kinds[-1] = START, END
         else:
+            start = int(match.start[s])
             if _repeats(b, rng):  # drop the repeated end: its start was a corner
                 idx, kinds = idx[:-1], kinds[:-1].copy()
                 kinds[0] = CORNER
+                if start == rng[-1]:  # the repeated end is the start point itself
+                    start = rng.start
             else:
                 kinds = kinds.copy()
                 kinds[0] = SMOOTH
@@ -251,13 +254,13 @@ def reorder(b: Drawing, match: StrokeMatch, a: Drawing) -> tuple[Drawing, IntArr
             pts = b.points[idx]
             new_at = match.insert[s] if match.insert else None
             if new_at is not None:  # the loop starts between two of its points
-                k = int(np.flatnonzero(idx == match.start[s])[0]) + 1
+                k = int(np.flatnonzero(idx == start)[0]) + 1
                 idx = np.insert(idx, k, -1)
                 kinds = np.insert(kinds, k, SMOOTH)
                 pts = np.insert(pts, k, new_at, axis=0)
             if match.reverse[s]:
                 idx, kinds, pts = idx[::-1], kinds[::-1], pts[::-1]
-            first = -1 if new_at is not None else match.start[s]
+            first = -1 if new_at is not None else start
             at = int(np.flatnonzero(idx == first)[0]) if first in idx else 0
             idx, kinds, pts = np.roll(idx, -at), np.roll(kinds, -at), np.roll(pts, -at, axis=0)
             if kinds[0] == CORNER or _repeats(a, a.strokes[s]):
