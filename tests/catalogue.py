@@ -36,6 +36,21 @@ CATALOGUE: dict[str, Drawing] = {
     "projects_onto_chord_end": Drawing.from_rows(
         [(0, 0, "start"), (2, 1, "smooth"), (2, 0, "end")]
     ),
+    "projects_beyond_chord_end": Drawing.from_rows(
+        [(0, 0, "start"), (2.5, 1, "smooth"), (2, 0, "smooth"), (4, 0.5, "end")]
+    ),
+    # A middle point projecting just short of its chord's end: the paper's tangent meets run
+    # thousands of segment lengths away (|Q| ≈ 2,500 and 5,000 in drawings 20 units across).
+    "nearly_collinear": Drawing.from_rows(
+        [(0, 0, "start"), (10, 0.05, "smooth"), (10.0001, 0, "smooth"), (20, 0.03, "end")]
+    ),
+    "nearly_doubled_back": Drawing.from_rows(
+        [(0, 0, "start"), (10, 0, "smooth"), (0.00005, 1, "smooth"), (-10, 1.2, "end")]
+    ),
+    "nearly_collinear_closed": Drawing.from_rows(
+        [(0, 0, "start"), (10, 0.05, "smooth"), (10.0001, 0, "smooth"), (20, 0.03, "end")],
+        closed=[0],
+    ),
     "adjacent_corners": Drawing.from_rows(
         [(0, 0, "start"), (1, 1, "corner"), (2, 1, "corner"), (3, 0, "smooth"), (4, 1, "end")]
     ),

@@ -10,6 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from inbetweener import Drawing, closing_controls, tangent_controls
+from inbetweener.core.tangents import REACH, drawn_segments
 
 from catalogue import CATALOGUE
 from helpers import drawings
@@ -101,9 +102,19 @@ def test_degenerate_catalogue_gives_no_nan_or_error(name: str) -> None:
     assert np.isfinite(closing[np.array(d.closed)]).all()
 
 
-@pytest.mark.parametrize(
-    "name", ["collinear", "collinear_backtrack", "hairpin", "projects_onto_chord_end"]
-)
+DEGENERATE = [
+    "collinear",
+    "collinear_backtrack",
+    "hairpin",
+    "projects_onto_chord_end",
+    "projects_beyond_chord_end",
+    "nearly_collinear",
+    "nearly_doubled_back",
+    "nearly_collinear_closed",
+]
+
+
+@pytest.mark.parametrize("name", DEGENERATE)
 def test_degenerate_parabolas_fall_back_to_straight_or_the_other(name: str) -> None:
     d = CATALOGUE[name]
     q = tangent_controls(d)
@@ -143,3 +154,86 @@ def test_tangents_commute_with_similarities(
     # Round-off grows with the size of the picture and of the controls themselves.
     scale = (np.abs(d.points).max() + np.abs(q[ok]).max() + 1) * k + abs(dx) + abs(dy)
     assert np.all(np.hypot(*(q_moved[ok] - expected).T) <= 1e-7 * scale)
+
+
+def meet(left: complex, mid: complex, right: complex, *, into: bool) -> complex | None:
+    """The paper's tangent meet of the parabola through left, mid, right (SPEC section 2),
+    for the segment into ``mid`` or out of it; None where the parabola is not used."""
+    chord = right - left
+    if chord == 0:
+        return None
+    w = (mid - left) / chord
+    s, h = w.real, w.imag
+    if not 1e-9 < s < 1 - 1e-9:
+        return None  # on or beyond a chord end
+    u = complex(0.5 * s, h / (2 * (1 - s))) if into else complex(0.5 * (s + 1), h / (2 * s))
+    return left + chord * u
+
+
+def reference_controls(d: Drawing) -> list[complex]:
+    """The rule segment by segment, written plainly: the parabolas' meets, each faded out
+    between REACH and 2·REACH segment lengths from the midpoint, then combined."""
+    z = d.points[:, 0] + 1j * d.points[:, 1]
+    out = []
+    for k in range(len(z) - 1):
+        if d.codes[k] == 3:
+            continue
+        a, b = z[k], z[k + 1]
+        mid, length = 0.5 * (a + b), abs(b - a)
+        pull, weights = 0j, 0.0
+        for ok, m in (
+            (d.codes[k] == 1, meet(z[k - 1], a, b, into=False) if k else None),
+            (d.codes[k + 1] == 1, meet(a, b, z[k + 2], into=True) if k + 2 < len(z) else None),
+        ):
+            if ok and m is not None and length > 0:
+                w = min(max(2.0 - abs(m - mid) / (REACH * length), 0.0), 1.0)
+                pull, weights = pull + w * (m - mid), weights + w
+        out.append(mid + pull / max(weights, 1.0))
+    return out
+
+
+@given(drawings())
+def test_controls_follow_the_rule_written_plainly(d: Drawing) -> None:
+    open_strokes = Drawing.from_arrays(d.points, d.codes)
+    q = tangent_controls(open_strokes)
+    q = q[np.isfinite(q).all(axis=1)]
+    expected = np.array(reference_controls(open_strokes))
+    scale = np.abs(d.points).max() + 1
+    np.testing.assert_allclose(q[:, 0] + 1j * q[:, 1], expected, rtol=0, atol=1e-9 * scale)
+
+
+@pytest.mark.parametrize("name", ["nearly_collinear", "nearly_doubled_back"])
+def test_runaway_meets_are_bounded(name: str) -> None:
+    """The paper's meets for these are thousands of segment lengths away: a spike."""
+    d = CATALOGUE[name]
+    z = d.points[:, 0] + 1j * d.points[:, 1]
+    raw = [meet(z[k - 1], z[k], z[k + 1], into=into) for k in (1, 2) for into in (True, False)]
+    seg_len = np.abs(np.diff(z)).max()
+    assert max(abs(m) for m in raw if m is not None) > 100 * seg_len
+    seg = drawn_segments(d)
+    lengths = np.abs(seg.p2 - seg.p1)
+    assert np.all(np.abs(seg.q - 0.5 * (seg.p1 + seg.p2)) <= 2 * REACH * lengths + 1e-12)
+
+
+@given(drawings())
+def test_every_control_is_within_twice_the_reach_of_its_segment(d: Drawing) -> None:
+    seg = drawn_segments(d)
+    lengths = np.abs(seg.p2 - seg.p1)
+    far = np.abs(seg.q - 0.5 * (seg.p1 + seg.p2))
+    assert np.all(far <= 2 * REACH * lengths * (1 + 1e-12) + 1e-12)
+
+
+def test_the_bound_fades_continuously() -> None:
+    """As a middle point slides towards its chord's end, its meet runs away; Q follows it out
+    to REACH segment lengths, then comes back smoothly to the straight segment's midpoint."""
+    qs = []
+    for x in np.linspace(9.0, 10.0 - 1e-7, 4001):
+        d = Drawing.from_rows([(0, 0, "start"), (x, 1.0, "smooth"), (10.0, 0, "end")])
+        qs.append(complex(*tangent_controls(d)[0]))
+    q = np.array(qs)
+    steps = np.abs(np.diff(q))
+    length = math.hypot(9.5, 1.0)
+    assert steps.max() < 0.01 * length  # no jump anywhere
+    far = np.abs(q - np.array([complex(x / 2, 0.5) for x in np.linspace(9.0, 10.0 - 1e-7, 4001)]))
+    assert far.max() == pytest.approx(REACH * length, rel=0.02)
+    assert far[-1] < 1e-3 * length  # faded out: the midpoint, a straight segment

@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from .curves import analog_tail_parameter
 from .drawing import Drawing
-from .tangents import Segments, drawn_segments
+from .tangents import Segments, drawn_segments, unit_vectors
 
 __all__ = ["METHODS", "Method", "smooth", "smooth_segments"]
 
@@ -115,8 +115,8 @@ def _cubic_controls(method: Method, seg: Segments) -> tuple[ComplexArray, Comple
         return p1 + (p2 - p0) / 6.0, p2 - (p3 - p1) / 6.0
     # Cubic Hermite on Q: at each smooth joint the unit tangents of the segments arriving and
     # leaving are averaged, so both segments share one tangent there (G1 continuity).
-    leave = _unit(q - p1)
-    arrive = _unit(p2 - q)
+    leave = unit_vectors(q - p1)
+    arrive = unit_vectors(p2 - q)
     n = len(p1)
     prev_seg = np.roll(np.arange(n), 1)
     next_seg = np.roll(np.arange(n), -1)
@@ -129,17 +129,9 @@ def _cubic_controls(method: Method, seg: Segments) -> tuple[ComplexArray, Comple
     # A joint whose two unit tangents (nearly) cancel is a hairpin: each segment keeps its
     # own direction there. The threshold is on unit vectors, so it does not depend on scale.
     sum1, sum2 = leave + arrive[prev_seg], arrive + leave[next_seg]
-    d1 = np.where(seg.back_ok & (np.abs(sum1) > 1e-6), _unit(sum1), leave)
-    d2 = np.where(seg.fwd_ok & (np.abs(sum2) > 1e-6), _unit(sum2), arrive)
+    d1 = np.where(seg.back_ok & (np.abs(sum1) > 1e-6), unit_vectors(sum1), leave)
+    d2 = np.where(seg.fwd_ok & (np.abs(sum2) > 1e-6), unit_vectors(sum2), arrive)
     return p1 + d1 * (np.abs(q - p1) * (2.0 / 3.0)), p2 - d2 * (np.abs(p2 - q) * (2.0 / 3.0))
-
-
-def _unit(v: ComplexArray) -> ComplexArray:
-    """Unit vectors (0 for 0); real divisions, which stay exact for subnormal inputs."""
-    norm = np.abs(v)
-    safe = np.where(norm > 0, norm, 1.0)
-    out = (v.real / safe) + 1j * (v.imag / safe)
-    return np.where(norm > 0, out, 0.0)
 
 
 def smooth_segments(

@@ -4,18 +4,35 @@ For the segment P_{i-1} -> P_i the backward parabola through P_{i-2}, P_{i-1}, P
 forward parabola through P_{i-1}, P_i, P_{i+1} (each with its axis perpendicular to its outer
 chord) each give the intersection of their tangents at P_{i-1} and P_i; Q_i is the midpoint of
 the two. Points are complex numbers x + iy here, and all segments are computed at once.
+
+Two rules here are ours, not the paper's (SPEC section 2 lists them):
+
+- A middle point projecting outside its chord (a hairpin) gives a parabola that visits the
+  three points out of order along its axis; it is not used.
+- A tangent meet far from its segment is faded out: a parabola's point counts fully while it
+  is within ``REACH`` segment lengths of the segment's midpoint, less and less up to twice
+  that, and not at all beyond (the other parabola or the midpoint serves). Nearly collinear
+  or nearly doubled-back points otherwise put Q thousands of lengths away: a spike.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .drawing import END, SMOOTH, Drawing
 
-__all__ = ["Segments", "closing_controls", "drawn_segments", "tangent_controls"]
+__all__ = [
+    "REACH",
+    "Segments",
+    "closing_controls",
+    "drawn_segments",
+    "tangent_controls",
+    "unit_vectors",
+]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -23,8 +40,22 @@ BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int64]
 
 # A middle point whose projection falls within this fraction of a chord end (or outside the
-# chord) makes its parabola degenerate: the tangents meet at infinity or behind the points.
+# chord) makes its parabola degenerate: one tangent meet is at infinity (on the end) or the
+# parabola visits the points out of order (beyond it).
 _EDGE = 1e-9
+# How far from its segment's midpoint, in segment lengths, a parabola's tangent meet counts
+# fully (it fades out up to twice as far). A circular arc of angle θ drawn as one segment of
+# length L has its tangents meet (L/2)·tan(θ/2) from the midpoint: 1.5 lengths is an arc of
+# 2·atan(3) ≈ 143°, more than a smooth run turns between two read points (the coarsest
+# segment of the bundled examples reaches 1.03). The paper's parabolas go past it when a
+# middle point projects near an end of its chord, where the parabola becomes a narrow spike
+# and its meet runs off to infinity (thousands of lengths for nearly collinear points).
+REACH = 1.5
+# Middle points projecting inside this part of the chord give both meets within REACH
+# (|off| ≤ (ρ/2)·|segment| for L -> M and ≤ |segment|/(2ρ) for M -> R, ρ = s/(1 − s)): the
+# fast path needs no distances there.
+_TAME_LO = 1.0 / (1.0 + 2.0 * REACH)
+_TAME_HI = 2.0 * REACH / (1.0 + 2.0 * REACH)
 # Points per block: a block's temporaries (a few hundred kB) stay in the cache.
 _BLOCK = 8192
 
@@ -34,14 +65,23 @@ def as_complex(points: FloatArray) -> ComplexArray:
     return np.ascontiguousarray(points, dtype=np.float64).view(np.complex128)[:, 0]
 
 
+class _ParabolaArrays(NamedTuple):
+    """Per middle point: the offsets of its parabola's two meets, and the flags."""
+
+    off_in: ComplexArray
+    off_out: ComplexArray
+    ok: BoolArray
+    tame: BoolArray
+
+
 def _parabolas(
     z_l: ComplexArray,
     z_m: ComplexArray,
     z_r: ComplexArray,
     usable: BoolArray,
     *,
-    out: tuple[ComplexArray, ComplexArray, BoolArray] | None = None,
-) -> tuple[ComplexArray, ComplexArray, BoolArray]:
+    out: _ParabolaArrays | None = None,
+) -> _ParabolaArrays:
     """The parabola through L, M, R (axis perpendicular to LR) for each middle point M.
 
     It serves two segments (SPEC section 2): it is the forward parabola of L -> M and the
@@ -55,13 +95,30 @@ def _parabolas(
     Since M = L + (R − L)(s + ih), these points are the segments' midpoints plus
     k·ρ and k/ρ, with k = i·h·(R − L)/2 and ρ = s/(1 − s). The two offsets are returned
     (``off_in`` for L -> M, ``off_out`` for M -> R), with ``ok`` False where the parabola may
-    not be used or is degenerate (L = R, or M projecting onto or beyond a chord end, which
-    puts a tangent intersection at infinity). Results go into ``out`` when given.
+    not be used or is degenerate:
+
+    - L = R: there is no chord;
+    - M projects onto a chord end (s = 0 or 1, within ``_EDGE``): one of the two meets is
+      at infinity (the parabola is a vertical line there);
+    - M projects beyond a chord end (s < 0 or s > 1, a hairpin): both meets are finite,
+      but the parabola visits the points out of order along its axis (L, R, M for s > 1:
+      it passes R before reaching M), so the arc it gives L -> M runs through R and swings
+      across the chord LR. Our rule, not the paper's: such a parabola is not used.
+
+    Close to a chord end (s → 0 or 1) one meet runs off towards infinity: the parabola is a
+    narrow spike. :func:`_combine` bounds that (``REACH``). ``tame`` marks the usable
+    parabolas whose two meets are certainly within ``REACH`` (``_TAME_LO ≤ s ≤ _TAME_HI``).
+    Results go into ``out`` when given.
     """
     if out is None:
         n = len(z_m)
-        out = (np.empty(n, np.complex128), np.empty(n, np.complex128), np.empty(n, bool))
-    off_in, off_out, ok = out
+        out = _ParabolaArrays(
+            np.empty(n, np.complex128),
+            np.empty(n, np.complex128),
+            np.empty(n, bool),
+            np.empty(n, bool),
+        )
+    off_in, off_out, ok, tame = out
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # Written with out= into a few buffers: at 100,000 points, fresh temporaries cost
         # as much as the arithmetic.
@@ -82,36 +139,65 @@ def _parabolas(
         # near the float range's end) is left to catch.
         ok &= np.isfinite(k)
         ok &= np.isfinite(ratio)
-    return off_in, off_out, ok
+        np.greater_equal(s, _TAME_LO, out=tame)
+        tame &= s <= _TAME_HI
+        tame &= ok
+    return out
+
+
+def _fade(off: ComplexArray, length: FloatArray, ok: BoolArray) -> FloatArray:
+    """How much a parabola's point (``off`` from its segment's midpoint) counts: 1 within
+    ``REACH`` segment lengths, falling linearly to 0 at twice that; 0 where not ``ok``.
+
+    Our rule, not the paper's (SPEC section 2: "Q is bounded relative to the segment's
+    length"). It is continuous in the points, so a curve does not jump between frames when
+    a meet drifts past the bound; and the faded offset w·|off| never exceeds REACH·length.
+    """
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        reach = np.abs(off) / (REACH * length)
+        weight = np.clip(2.0 - reach, 0.0, 1.0)
+    return np.where(ok & (length > 0) & np.isfinite(weight), weight, 0.0)
 
 
 def _combine(
     z_a: ComplexArray,
     z_b: ComplexArray,
-    off_back: ComplexArray,
-    ok_back: BoolArray,
-    off_fwd: ComplexArray,
-    ok_fwd: BoolArray,
+    back: tuple[ComplexArray, BoolArray, BoolArray],
+    fwd: tuple[ComplexArray, BoolArray, BoolArray],
 ) -> ComplexArray:
     """Q_i: the mean of the two parabolas' points, the one usable point, or the midpoint.
 
-    The parabolas' points are given as offsets from the segment's midpoint. A zero-length
-    segment (a repeated point) makes both its parabolas degenerate (s = 0 or 1), so its
-    control is its midpoint: the point itself.
+    ``back`` and ``fwd`` are (offset, ok, tame) of the backward and forward parabola, the
+    offsets taken from the segment's midpoint. A zero-length segment (a repeated point)
+    makes both its parabolas degenerate (s = 0 or 1), so its control is its midpoint: the
+    point itself. A point far from the segment is faded out (:func:`_fade`); in general
+
+        Q = midpoint + (w_b·off_b + w_f·off_f) / max(w_b + w_f, 1),
+
+    which for weights 0 or 1 is exactly the paper's rule (both: the mean; one: its point;
+    none: the midpoint), and keeps |Q − midpoint| ≤ 2·REACH·|segment| in every case.
     """
+    off_back, ok_back, tame_back = back
+    off_fwd, ok_fwd, tame_fwd = fwd
     with np.errstate(invalid="ignore", over="ignore"):
         # Q = (P_a + P_b + off_back + off_fwd) / 2, in four passes without temporaries.
         q = z_a + z_b
         q += off_back
         q += off_fwd
         q *= 0.5
-    # Most segments have both parabolas; mend the others one by one.
-    odd = np.flatnonzero(~(ok_back & ok_fwd))
+    # Most segments have two tame parabolas; mend the others one by one.
+    odd = np.flatnonzero(~(tame_back & tame_fwd))
     if len(odd):
-        ob, of = ok_back[odd], ok_fwd[odd]
-        mid = 0.5 * (z_a[odd] + z_b[odd])
-        fix = np.where(ob, mid + off_back[odd], mid)
-        q[odd] = np.where(of, mid + off_fwd[odd], fix)
+        za, zb = z_a[odd], z_b[odd]
+        ob, of = off_back[odd], off_fwd[odd]
+        length = np.abs(zb - za)
+        wb, wf = _fade(ob, length, ok_back[odd]), _fade(of, length, ok_fwd[odd])
+        mid = 0.5 * (za + zb)
+        with np.errstate(invalid="ignore", over="ignore"):
+            pull = np.where(wb > 0, wb * ob, 0.0) + np.where(wf > 0, wf * of, 0.0)
+            mended = mid + pull / np.maximum(wb + wf, 1.0)
+        # Both parabolas fully counted: the paper's mean, bit for bit as computed above.
+        q[odd] = np.where((wb == 1.0) & (wf == 1.0), q[odd], mended)
     return q
 
 
@@ -122,7 +208,8 @@ class Segments:
     Each closing segment (end -> start of a closed stroke) follows its stroke's last open
     segment. ``prev`` and ``next`` are the points before P1 and after P2 along the stroke;
     they mean something only where ``back_ok`` / ``fwd_ok`` say P1 / P2 is a smooth joint
-    (a ``smooth`` point, or the ``start``/``end`` of a closed stroke).
+    (a ``smooth`` point, or the ``start``/``end`` of a closed stroke). ``a`` and ``b`` are
+    the indices of P1 and P2 in the drawing.
     """
 
     p1: ComplexArray
@@ -133,10 +220,12 @@ class Segments:
     back_ok: BoolArray
     fwd_ok: BoolArray
     last_in_stroke: BoolArray
+    a: IntArray
+    b: IntArray
 
 
-def _point_parabolas(drawing: Drawing) -> tuple[ComplexArray, ComplexArray, BoolArray]:
-    """off_in, off_out and ok of the parabola centred on each point (n entries each).
+def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
+    """off_in, off_out, ok and tame of the parabola centred on each point (n entries each).
 
     A parabola is used only where its middle point is a smooth joint: a ``smooth`` point, or
     the ``start``/``end`` of a closed stroke, whose neighbours wrap around the loop.
@@ -144,11 +233,14 @@ def _point_parabolas(drawing: Drawing) -> tuple[ComplexArray, ComplexArray, Bool
     z = as_complex(drawing.points)
     codes = drawing.codes
     n = len(z)
-    off_in = np.empty(n, dtype=np.complex128)
-    off_out = np.empty(n, dtype=np.complex128)
-    ok = np.empty(n, dtype=bool)
-    off_in[[0, -1]] = off_out[[0, -1]] = 0.0
-    ok[[0, -1]] = False
+    par = _ParabolaArrays(
+        np.empty(n, dtype=np.complex128),
+        np.empty(n, dtype=np.complex128),
+        np.empty(n, dtype=bool),
+        np.empty(n, dtype=bool),
+    )
+    for arr, empty in zip(par, (0.0, 0.0, False, False), strict=True):
+        arr[[0, -1]] = empty
     if n >= 3:
         smooth_mid = codes[1:-1] == SMOOTH
         # In blocks that keep the temporaries in the cache (see _BLOCK).
@@ -159,7 +251,9 @@ def _point_parabolas(drawing: Drawing) -> tuple[ComplexArray, ComplexArray, Bool
                 z[lo:hi],
                 z[lo + 1 : hi + 1],
                 smooth_mid[lo - 1 : hi - 1],
-                out=(off_in[lo:hi], off_out[lo:hi], ok[lo:hi]),
+                out=_ParabolaArrays(
+                    par.off_in[lo:hi], par.off_out[lo:hi], par.ok[lo:hi], par.tame[lo:hi]
+                ),
             )
     if any(drawing.closed):
         bounds = drawing.stroke_bounds[np.array(drawing.closed)]
@@ -167,10 +261,20 @@ def _point_parabolas(drawing: Drawing) -> tuple[ComplexArray, ComplexArray, Bool
         mids = np.concatenate([first, last])
         left = np.concatenate([last, last - 1])
         right = np.concatenate([first + 1, first])
-        off_in[mids], off_out[mids], ok[mids] = _parabolas(
-            z[left], z[mids], z[right], np.ones(len(mids), dtype=bool)
-        )
-    return off_in, off_out, ok
+        ends = _parabolas(z[left], z[mids], z[right], np.ones(len(mids), dtype=bool))
+        for arr, value in zip(par, ends, strict=True):
+            arr[mids] = value
+    return par
+
+
+def _back(par: _ParabolaArrays, at: IntArray) -> tuple[ComplexArray, BoolArray, BoolArray]:
+    """The backward parabolas of the segments starting at points ``at``."""
+    return par.off_out[at], par.ok[at], par.tame[at]
+
+
+def _fwd(par: _ParabolaArrays, at: IntArray) -> tuple[ComplexArray, BoolArray, BoolArray]:
+    """The forward parabolas of the segments ending at points ``at``."""
+    return par.off_in[at], par.ok[at], par.tame[at]
 
 
 def tangent_controls(drawing: Drawing) -> FloatArray:
@@ -180,11 +284,16 @@ def tangent_controls(drawing: Drawing) -> FloatArray:
     ``end`` to the next ``start``) are NaN. Corners and stroke ends cut the smooth runs:
     only parabolas whose middle point is a smooth joint are used; with one parabola Q is its
     tangent intersection, with none (or only degenerate ones) Q is the segment's midpoint,
-    a straight line. The closing segments of closed strokes are in :func:`closing_controls`.
+    a straight line. A meet far from its segment is faded out (our rule: see
+    :func:`_combine`). The closing segments of closed strokes are in :func:`closing_controls`.
     """
     z = as_complex(drawing.points)
-    off_in, off_out, ok = _point_parabolas(drawing)
-    q = _combine(z[:-1], z[1:], off_out[:-1], ok[:-1], off_in[1:], ok[1:])
+    par = _point_parabolas(drawing)
+    n = len(z)
+    # Slices, not index arrays: views cost nothing on the hot path.
+    back = (par.off_out[:-1], par.ok[:-1], par.tame[:-1])
+    fwd = (par.off_in[1:], par.ok[1:], par.tame[1:])
+    q = _combine(z[: n - 1], z[1:], back, fwd)
     q[drawing.codes[:-1] == END] = complex(np.nan, np.nan)
     return q.view(np.float64).reshape(-1, 2)
 
@@ -195,11 +304,9 @@ def closing_controls(drawing: Drawing) -> FloatArray:
     strokes = np.flatnonzero(drawing.closed)
     if len(strokes):
         z = as_complex(drawing.points)
-        off_in, off_out, ok = _point_parabolas(drawing)
+        par = _point_parabolas(drawing)
         first, last = drawing.stroke_bounds[strokes, 0], drawing.stroke_bounds[strokes, 1]
-        out[strokes] = _combine(
-            z[last], z[first], off_out[last], ok[last], off_in[first], ok[first]
-        )
+        out[strokes] = _combine(z[last], z[first], _back(par, last), _fwd(par, first))
     return out.view(np.float64).reshape(-1, 2)
 
 
@@ -207,7 +314,7 @@ def drawn_segments(drawing: Drawing) -> Segments:
     """Every drawn segment with its control Q, in drawing order (SPEC sections 2-3)."""
     z = as_complex(drawing.points)
     codes = drawing.codes
-    off_in, off_out, ok = _point_parabolas(drawing)
+    par = _point_parabolas(drawing)
     a = np.flatnonzero(codes[:-1] != END)
     closed = np.flatnonzero(drawing.closed)
     last_in_stroke = codes[a + 1] == END
@@ -232,7 +339,7 @@ def drawn_segments(drawing: Drawing) -> Segments:
         after[last] = first
         joint[first] = joint[last] = True
     z_a, z_b = z[a], z[b]
-    q = _combine(z_a, z_b, off_out[a], ok[a], off_in[b], ok[b])
+    q = _combine(z_a, z_b, _back(par, a), _fwd(par, b))
     return Segments(
         p1=z_a,
         q=q,
@@ -242,4 +349,14 @@ def drawn_segments(drawing: Drawing) -> Segments:
         back_ok=joint[a],
         fwd_ok=joint[b],
         last_in_stroke=last_in_stroke,
+        a=a,
+        b=b,
     )
+
+
+def unit_vectors(v: ComplexArray) -> ComplexArray:
+    """Unit vectors (0 for 0); real divisions, which stay exact for subnormal inputs."""
+    norm = np.abs(v)
+    safe = np.where(norm > 0, norm, 1.0)
+    out = (v.real / safe) + 1j * (v.imag / safe)
+    return np.where(norm > 0, out, 0.0)
