@@ -10,6 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from inbetweener import METHODS, Drawing, analog_curve, smooth
+from inbetweener.core.joints import shared_tangent_triangles
 from inbetweener.core.tangents import drawn_segments
 
 from catalogue import CATALOGUE
@@ -17,12 +18,12 @@ from helpers import drawings, hausdorff, point_to_polyline
 
 
 def exact_curve(d: Drawing, method: str) -> np.ndarray:
-    """A dense reference sampling of the exact curve (analog and quadratic methods)."""
-    seg = drawn_segments(d)
+    """A dense reference sampling of the exact curve (analog, analog_smooth, quadratic)."""
+    tri = shared_tangent_triangles(d) if method == "analog_smooth" else drawn_segments(d)
     parts = []
-    for z1, zq, z2 in zip(seg.p1, seg.q, seg.p2, strict=True):
+    for z1, zq, z2 in zip(tri.p1, tri.q, tri.p2, strict=True):
         p1, q, p2 = (np.array([z.real, z.imag]) for z in (z1, zq, z2))
-        if method == "analog":
+        if method in ("analog", "analog_smooth"):
             # Dense where the response moves fast (small t), reaching far into its tail.
             parts.append(analog_curve(p1, q, p2, 60.0 * np.linspace(0, 1, 6000) ** 2))
         else:
@@ -46,7 +47,7 @@ def test_every_curve_passes_through_every_point(d: Drawing, method: str) -> None
 
 @given(
     drawings(max_strokes=2, max_points=5),
-    st.sampled_from(["analog", "quadratic"]),
+    st.sampled_from(["analog", "analog_smooth", "quadratic"]),
     st.floats(1e-3, 1.0),
 )
 def test_polyline_is_within_tolerance_of_the_exact_curve(
@@ -168,3 +169,130 @@ def test_bad_options_are_clear_errors() -> None:
     for bad in (0.0, -1.0, float("nan")):
         with pytest.raises(ValueError, match="tolerance: must be a positive number"):
             smooth(d, tolerance=bad)
+
+
+def _unit(z: complex) -> complex:
+    return z / abs(z) if z != 0 else 0j
+
+
+def joint_turns(d: Drawing) -> list[float]:
+    """The turn (radians) of the analog_smooth curve at every smooth joint and at every joint
+    inside a split segment, from its control triangles: the analog response leaves P1 along
+    P1 -> Q and arrives at P2 along Q -> P2 (SPEC section 3), so the turn at a joint is the
+    angle from the arriving triangle's Q -> P2 to the leaving triangle's P1 -> Q. Skipped:
+    corners and stroke ends, hairpins (the paper's two tangents there cancel) and repeated
+    points (no direction on one side)."""
+    seg = drawn_segments(d)
+    tri = shared_tangent_triangles(d)
+    # Map the triangles back onto the segments: one each, or two for a split segment.
+    rows: list[list[int]] = []
+    k = 0
+    for i in range(len(seg.p1)):
+        assert tri.p1[k] == seg.p1[i]
+        if tri.p2[k] == seg.p2[i]:
+            rows.append([k])
+            k += 1
+        else:
+            assert tri.p2[k + 1] == seg.p2[i] and tri.p1[k + 1] == tri.p2[k]
+            rows.append([k, k + 1])
+            k += 2
+    assert k == len(tri.p1)
+    arrive = [_unit(tri.p2[r] - tri.q[r]) for r in range(k)]
+    leave = [_unit(tri.q[r] - tri.p1[r]) for r in range(k)]
+    turns: list[float] = []
+    firsts = [0, *(np.flatnonzero(seg.last_in_stroke)[:-1] + 1)]
+    for i, r in enumerate(rows):
+        if len(r) == 2 and arrive[r[0]] != 0 and leave[r[1]] != 0:
+            turns.append(abs(float(np.angle(leave[r[1]] / arrive[r[0]]))))
+        if seg.last_in_stroke[i]:
+            if not seg.fwd_ok[i]:
+                continue  # an open stroke's end
+            nxt = max(f for f in firsts if f <= i)  # a closed stroke wraps to its start
+        else:
+            nxt = i + 1
+        if not seg.fwd_ok[i]:
+            continue  # a corner
+        u = _unit(seg.p2[i] - seg.q[i]) + _unit(seg.q[nxt] - seg.p1[nxt])
+        a, b = arrive[r[-1]], leave[rows[nxt][0]]
+        if abs(u) <= 1e-6 or a == 0 or b == 0:
+            continue
+        turns.append(abs(float(np.angle(b / a))))
+    return turns
+
+
+@given(drawings())
+def test_analog_smooth_does_not_turn_at_smooth_joints(d: Drawing) -> None:
+    turns = joint_turns(d)
+    assert max(turns, default=0.0) < 1e-6
+
+
+def polyline_turns(d: Drawing, method: str, tol: float) -> list[float]:
+    """The turn (degrees) at each smooth point of a one-stroke closed drawing, read off the
+    polylines: the direction leaving each point, on the stroke and on the stroke drawn
+    backwards (the analog response converges fast where it leaves a point, slowly where it
+    arrives; a stroke and its reverse have the same tangent lines at the points)."""
+    back = Drawing.from_rows(
+        [(x, y, {"start": "end", "end": "start"}.get(k, k)) for x, y, k in d.rows()[::-1]],
+        closed=[0],
+    )
+    fwd_line = smooth(d, method=method, tolerance=tol)[0]  # type: ignore[arg-type]
+    back_line = smooth(back, method=method, tolerance=tol)[0]  # type: ignore[arg-type]
+
+    def leaving(line: np.ndarray, p: np.ndarray) -> complex:
+        k = int(np.flatnonzero((line == p).all(axis=1))[0])
+        return _unit(complex(*(line[k + 1] - line[k])))
+
+    return [
+        abs(math.degrees(np.angle(leaving(fwd_line, p) / -leaving(back_line, p)))) for p in d.points
+    ]
+
+
+def test_a_regular_octagon_read_smooth_turns_nowhere() -> None:
+    d = CATALOGUE["circle_closed"]
+    assert max(polyline_turns(d, "analog_smooth", 1e-9)) < 1.0
+    assert max(joint_turns(d)) < 1e-12
+    # The paper's rule turns by about 6° at every point of it (issue 12).
+    assert min(polyline_turns(d, "analog", 1e-9)) > 5.5
+    # The shared tangents of a regular polygon are the circle's: Q sits where the exact
+    # circle tangents meet, 1/cos(22.5°) from the centre.
+    tri = shared_tangent_triangles(d)
+    np.testing.assert_allclose(np.abs(tri.q), 1 / math.cos(math.radians(22.5)), rtol=1e-12)
+
+
+def test_analog_smooth_is_analog_where_the_papers_tangents_agree() -> None:
+    """Three points: both segments use the one parabola, whose tangent at the middle is
+    shared already; the paper's curve has no kink there and is kept."""
+    d = Drawing.from_rows([(0, 0, "start"), (3, 2, "smooth"), (7, 1, "end")])
+    a = smooth(d, method="analog", tolerance=1e-3)[0]
+    b = smooth(d, method="analog_smooth", tolerance=1e-3)[0]
+    assert a.shape == b.shape
+    np.testing.assert_allclose(a, b, atol=1e-12)
+
+
+def test_an_s_shaped_segment_is_drawn_as_two_triangles() -> None:
+    """Tangents to the same side of the chord at both ends (an inflection between two
+    smooth points) cannot share one Q: the segment is split, smoothly."""
+    d = Drawing.from_rows([(0, 0, "start"), (2, 2, "smooth"), (6, -2, "smooth"), (8, 0, "end")])
+    tri = shared_tangent_triangles(d)
+    assert len(tri.p1) == len(drawn_segments(d).p1) + 1
+    assert max(joint_turns(d)) < 1e-12
+    line = smooth(d, method="analog_smooth", tolerance=1e-4)[0]
+    # The curve stays between the drawing's extremes (no loop, no spike).
+    assert np.abs(line[:, 1]).max() < 2.5
+
+
+@pytest.mark.parametrize(
+    "name",
+    [n for n in CATALOGUE if n.startswith(("nearly", "project"))]
+    + ["hairpin", "collinear_backtrack"],
+)
+@pytest.mark.parametrize("method", METHODS)
+def test_degenerate_points_draw_no_spike(name: str, method: str) -> None:
+    """Nearly collinear or doubled-back points and hairpins: every sample stays within the
+    drawing's bounding box grown by its size (the paper's meets are up to 125 sizes away)."""
+    d = CATALOGUE[name]
+    lo, hi = d.points.min(axis=0), d.points.max(axis=0)
+    size = float((hi - lo).max())
+    pts = np.concatenate(smooth(d, method=method, tolerance=1e-3 * size))  # type: ignore[arg-type]
+    outside = np.maximum(np.maximum(lo - pts, pts - hi), 0.0).max()
+    assert outside <= size

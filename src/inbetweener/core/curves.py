@@ -5,7 +5,15 @@ The paper's analog circuit responds with
     B(t) = a(t)·P1 + b(t)·Q + c(t)·P2,   a = (1+t)e^{-t},  b = (t²/2 + t³/6)e^{-t},  c = 1-a-b
 
 for t in [0, ∞). Beyond the paper, the same Q feeds a quadratic Bézier (the parabola itself);
-cubic generators with tangent continuity live in :mod:`inbetweener.core.smooth`.
+cubic generators with tangent continuity live in :mod:`inbetweener.core.smooth`, and the
+control triangles of ``"analog_smooth"`` (this response, with one tangent shared at each
+smooth point) in :mod:`inbetweener.core.joints`.
+
+The response approaches P2 only as t → ∞: B(t) − P2 ∝ (1 + t)(P1 − P2) + (t²/2 + t³/6)(Q − P2),
+so its direction tends to Q -> P2 like 6/t², and its curvature grows without bound on the
+way in. The curve is tangent to QP2 at P2 in the limit, but most of its last few degrees of
+turning happen in the last 1% of the segment (within 1% of P2 it is still about 3° off QP2
+on a regular octagon).
 """
 
 from __future__ import annotations

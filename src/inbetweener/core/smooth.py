@@ -3,6 +3,11 @@
 Every method draws each segment P1 -> P2 on the tangent control Q of SPEC section 2:
 
 - ``"analog"``: the paper's circuit response (:func:`inbetweener.core.curves.analog_curve`);
+- ``"analog_smooth"`` (ours): the same response on control triangles that share one tangent
+  direction at every smooth joint
+  (:func:`inbetweener.core.joints.shared_tangent_triangles`), so the curve does not turn
+  at a smooth point; a segment that one triangle cannot draw so (an S-shape, a near U-turn)
+  is drawn as two;
 - ``"quadratic"``: the parabola itself, a quadratic Bézier P1 Q P2;
 - ``"cubic"``: a cubic Hermite curve on the same Q whose tangent at each smooth point is the
   mean of the two segments' tangents there, so the curve is tangent-continuous (G1);
@@ -25,17 +30,18 @@ from numpy.typing import NDArray
 
 from .curves import analog_tail_parameter
 from .drawing import Drawing
-from .tangents import Segments, drawn_segments, unit_vectors
+from .joints import shared_tangent_triangles
+from .tangents import Segments, Triangles, drawn_segments, unit_vectors
 
 __all__ = ["METHODS", "Method", "smooth", "smooth_segments"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 ComplexArray = NDArray[np.complex128]
-Method = Literal["analog", "quadratic", "cubic", "catmull_rom", "polyline"]
+Method = Literal["analog", "analog_smooth", "quadratic", "cubic", "catmull_rom", "polyline"]
 # The curve generators; "polyline" (straight lines between the points, for drawings that are
 # already dense samples of a curve, like analog figures and turned heads) is accepted too.
-METHODS: tuple[Method, ...] = ("analog", "quadratic", "cubic", "catmull_rom")
+METHODS: tuple[Method, ...] = ("analog", "analog_smooth", "quadratic", "cubic", "catmull_rom")
 
 # Share of the tolerance for the chords; the rest is for stopping the analog response early.
 _CHORD_SHARE = 0.75
@@ -149,13 +155,17 @@ def smooth_segments(
     tol = float(tolerance)
     if not (np.isfinite(tol) and tol > 0):
         raise ValueError(f"tolerance: must be a positive number, got {tolerance!r}")
-    seg = drawn_segments(drawing)
-    p1, q, p2 = seg.p1, seg.q, seg.p2
     chord_tol = _CHORD_SHARE * tol
+    seg = drawn_segments(drawing)
+    p1, q, p2, last_in_stroke = (
+        shared_tangent_triangles(drawing, segments=seg)
+        if method == "analog_smooth"
+        else Triangles(seg.p1, seg.q, seg.p2, seg.last_in_stroke)
+    )
 
     # Each method is a weighted sum of per-segment control points: base + Σ w_k(t)·offset_k.
     weights: Callable[[FloatArray], list[FloatArray]]
-    if method == "analog":
+    if method in ("analog", "analog_smooth"):
         d1, d2 = np.abs(p1 - p2), np.abs(q - p2)
         with np.errstate(divide="ignore"):
             t_end = analog_tail_parameter((1.0 - _CHORD_SHARE) * tol / np.maximum(d1, d2))
@@ -214,9 +224,7 @@ def smooth_segments(
 
     rate = np.sqrt(_SAFETY * bound / (8.0 * chord_tol))
     rate[straight] = 0.0
-    t, seg_of, seg_counts = _equidistribute(
-        warp_t, warp_phi, choice, t_end, rate, seg.last_in_stroke
-    )
+    t, seg_of, seg_counts = _equidistribute(warp_t, warp_phi, choice, t_end, rate, last_in_stroke)
     samples = np.empty(len(t), dtype=np.complex128)
     # Evaluated in blocks that stay in the cache: whole-length temporaries would each cost
     # fresh memory (page faults) as much as the arithmetic itself.
@@ -232,9 +240,9 @@ def smooth_segments(
     seg_start = np.cumsum(seg_counts) - seg_counts
     # Land exactly on every point: each segment's first sample is P1, a stroke's last is P2.
     samples[seg_start] = p1
-    ends = np.flatnonzero(seg.last_in_stroke)
+    ends = np.flatnonzero(last_in_stroke)
     samples[seg_start[ends] + seg_counts[ends] - 1] = p2[ends]
-    first_seg = np.flatnonzero(np.concatenate([[True], seg.last_in_stroke[:-1]]))
+    first_seg = np.flatnonzero(np.concatenate([[True], last_in_stroke[:-1]]))
     return _as_xy(samples), seg_start[first_seg]
 
 

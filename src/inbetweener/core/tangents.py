@@ -13,6 +13,9 @@ Two rules here are ours, not the paper's (SPEC section 2 lists them):
   is within ``REACH`` segment lengths of the segment's midpoint, less and less up to twice
   that, and not at all beyond (the other parabola or the midpoint serves). Nearly collinear
   or nearly doubled-back points otherwise put Q thousands of lengths away: a spike.
+
+:mod:`inbetweener.core.joints` builds, on these Q, the control triangles of the
+``"analog_smooth"`` generator: one tangent direction shared at each smooth joint.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from .drawing import END, SMOOTH, Drawing
 __all__ = [
     "REACH",
     "Segments",
+    "Triangles",
     "closing_controls",
     "drawn_segments",
     "tangent_controls",
@@ -222,6 +226,15 @@ class Segments:
     last_in_stroke: BoolArray
     a: IntArray
     b: IntArray
+
+
+class Triangles(NamedTuple):
+    """Control triangles P1 Q P2 in drawing order; ``last_in_stroke`` ends each stroke."""
+
+    p1: ComplexArray
+    q: ComplexArray
+    p2: ComplexArray
+    last_in_stroke: BoolArray
 
 
 def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
