@@ -14,40 +14,46 @@ import common  # noqa: F401  (sets one thread before numpy loads)
 from common import best_time, report, wiggly_drawing
 from inbetweener import Drawing, smooth, tangent_controls
 from inbetweener.core.curves import analog_tail_parameter
+from inbetweener.core.tangents import REACH
 
 TOL = 0.01
 
 
 def loop_tangent_controls(d: Drawing) -> np.ndarray:
-    """SPEC section 2 written the plain way: one segment at a time."""
-    p, codes = d.points, d.codes
-    out = np.full((len(p) - 1, 2), np.nan)
+    """SPEC section 2 written the plain way: one segment at a time (with our bound: a meet
+    is faded out between REACH and 2·REACH segment lengths from the midpoint)."""
+    z = [complex(x, y) for x, y in d.points.tolist()]
+    codes = d.codes.tolist()
+    out = np.full((len(z) - 1, 2), np.nan)
 
-    def parabola(left: np.ndarray, m: np.ndarray, r: np.ndarray, into: bool) -> np.ndarray | None:
-        d = complex(*(r - left))
-        if d == 0:
+    def parabola(left: complex, m: complex, r: complex, into: bool) -> complex | None:
+        chord = r - left
+        if chord == 0:
             return None
-        w = complex(*(m - left)) / d
+        w = (m - left) / chord
         s, h = w.real, w.imag
         if not 1e-9 < s < 1 - 1e-9:
             return None
         u = complex(0.5 * s, h / (2 * (1 - s))) if into else complex(0.5 * (s + 1), h / (2 * s))
-        z = complex(*left) + d * u
-        return np.array([z.real, z.imag])
+        return left + chord * u
 
-    for i in range(len(p) - 1):
+    for i in range(len(z) - 1):
         if codes[i] == 3:
             continue
-        cands = []
+        mid, length = 0.5 * (z[i] + z[i + 1]), abs(z[i + 1] - z[i])
+        pull, weights = 0j, 0.0
         if codes[i] == 1:
-            q = parabola(p[i - 1], p[i], p[i + 1], into=False)
-            if q is not None:
-                cands.append(q)
+            q = parabola(z[i - 1], z[i], z[i + 1], into=False)
+            if q is not None and length > 0:
+                w = min(max(2.0 - abs(q - mid) / (REACH * length), 0.0), 1.0)
+                pull, weights = pull + w * (q - mid), weights + w
         if codes[i + 1] == 1:
-            q = parabola(p[i], p[i + 1], p[i + 2], into=True)
-            if q is not None:
-                cands.append(q)
-        out[i] = sum(cands) / len(cands) if cands else 0.5 * (p[i] + p[i + 1])
+            q = parabola(z[i], z[i + 1], z[i + 2], into=True)
+            if q is not None and length > 0:
+                w = min(max(2.0 - abs(q - mid) / (REACH * length), 0.0), 1.0)
+                pull, weights = pull + w * (q - mid), weights + w
+        c = mid + pull / max(weights, 1.0)
+        out[i] = c.real, c.imag
     return out
 
 
@@ -125,10 +131,10 @@ def main() -> None:
             ("ratio", (samples / s_vec) / (loop_samples / s_loop), "x"),
         ],
     )
-    for method in ("quadratic", "cubic", "catmull_rom"):
+    for method in ("analog_smooth", "quadratic", "cubic", "catmull_rom"):
         m_samples = sum(len(line) for line in smooth(d, method=method, tolerance=TOL))
         m_time = best_time(lambda m=method: smooth(d, method=m, tolerance=TOL))  # type: ignore[misc]
-        print(f"  {method:<12} {m_samples:>10,} samples  {m_samples / m_time / 1e6:8.2f} M/s")
+        print(f"  {method:<13} {m_samples:>10,} samples  {m_samples / m_time / 1e6:8.2f} M/s")
 
 
 if __name__ == "__main__":
