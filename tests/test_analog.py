@@ -47,16 +47,28 @@ def test_damped_oscillator_circuit_agrees_with_the_spiral(zeta: float) -> None:
     np.testing.assert_allclose(-sim["v"], z.imag, atol=1e-6)
 
 
+@pytest.mark.parametrize(
+    ("a", "b", "s0", "s1"), [(2.0, 0.5, 0.0, 1.2), (0.7, 1.5, -1.0, 1.0), (-1.0, 2.0, 0.3, 1.1)]
+)
+def test_hyperbola_circuit_honours_its_constants(a: float, b: float, s0: float, s1: float) -> None:
+    """The outputs are a·cosh s and b·sinh s themselves (nothing rescaled afterwards)."""
+    u = np.linspace(0, 1, 21)
+    hyp = circuit.hyperbola_circuit(a, b, s0).run((s1 - s0) * u)
+    zh = primitives.hyperbola(params(a=a, b=b, s0=s0, s1=s1), u)[0]
+    np.testing.assert_allclose(hyp["X"] + 1j * hyp["Y"], zh, atol=1e-6 * max(abs(a), abs(b)))
+    s = s0 + (s1 - s0) * u
+    np.testing.assert_allclose(hyp["X"], a * np.cosh(s), atol=1e-6 * abs(a))
+    np.testing.assert_allclose(hyp["Y"], b * np.sinh(s), atol=1e-6 * abs(b))
+    with pytest.raises(ValueError, match="a and b must be finite and non-zero"):
+        circuit.hyperbola_circuit(a, 0.0)
+
+
 def test_conic_and_line_circuits_agree_with_their_closed_forms() -> None:
     u = np.linspace(0, 1, 21)
     x0, x1, a = -1.0, 1.5, 0.7
     sim = circuit.parabola_circuit(a, x0).run((x1 - x0) * u)
     z = primitives.parabola(params(a=a, x0=x0, x1=x1), u)[0]
     np.testing.assert_allclose(sim["x"] + 1j * sim["y"], z, atol=1e-6)
-    s0, s1 = 0.0, 1.2
-    hyp = circuit.hyperbola_circuit(2.0, 0.5).run(s0 + (s1 - s0) * u)
-    zh = primitives.hyperbola(params(a=2.0, b=0.5, s0=s0, s1=s1), u)[0]
-    np.testing.assert_allclose(2.0 * hyp["X"] + 0.5j * hyp["Y"], zh, atol=1e-6)
     ramp = circuit.ramp_circuit(1, 2, 3, -1).run(u)
     zl = primitives.line(params(x0=1, y0=2, x1=4, y1=1), u)[0]
     np.testing.assert_allclose(ramp["x"] + 1j * ramp["y"], zl, atol=1e-9)

@@ -101,13 +101,21 @@ def parabola_circuit(a: float, x0: float) -> Patch:
     return p
 
 
-def hyperbola_circuit(a: float, b: float) -> Patch:
-    """X' = Y, Y' = X from (1, 0): X = cosh s, Y = sinh s, scaled to (a·X, b·Y)."""
+def hyperbola_circuit(a: float, b: float, s0: float = 0.0) -> Patch:
+    """X = a·cosh s, Y = b·sinh s, traced from s = s0 (the patch's time is s − s0).
+
+    Two integrators in a loop: X' = (a/b)·Y, Y' = (b/a)·X, so X'' = X and Y'' = Y, with the
+    initial conditions X = a·cosh s0, Y = b·sinh s0. The two pots are gains a/b and b/a (an
+    amplifier where above 1, an inverter where negative). a = 0 or b = 0 is a degenerate
+    hyperbola (a line) that this loop cannot draw: refused.
+    """
+    if a == 0 or b == 0 or not (np.isfinite(a) and np.isfinite(b)):
+        raise ValueError(f"hyperbola: a and b must be finite and non-zero, got a={a}, b={b}")
     p = Patch()
-    p.integrator("X", 1.0)
-    p.integrator("Y", 0.0)
-    p.connect("X", "Y", pot=1.0)
-    p.connect("Y", "X", pot=1.0)
+    p.integrator("X", a * np.cosh(s0))
+    p.integrator("Y", b * np.sinh(s0))
+    p.connect("X", "Y", pot=abs(a / b), invert=a / b < 0)
+    p.connect("Y", "X", pot=abs(b / a), invert=b / a < 0)
     return p
 
 
