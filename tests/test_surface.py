@@ -14,7 +14,15 @@ from inbetweener import Drawing, smooth
 from inbetweener.backends.raster import RasterCanvas
 from inbetweener.formats.jsonio import FormatError
 from inbetweener.formats.scene import load_scene, scene_from_json
-from inbetweener.surface import Surface, SurfaceError, View, project_features, rotation
+from inbetweener.surface import (
+    Surface,
+    SurfaceError,
+    View,
+    project_features,
+    rotation,
+    silhouette,
+)
+from inbetweener.surface.contours import signed_area
 
 from helpers import point_to_polyline
 
@@ -185,3 +193,71 @@ def test_a_nose_hides_what_is_behind_it() -> None:
     # Turned the other way, nothing is in front of the cheek.
     other = View((320.0, 240.0), 100.0, yaw=-50.0)
     assert len(project_features(cheek, nose, other, frontal=FRONT, outline=False).runs) == 1
+
+
+@pytest.mark.parametrize(
+    ("yaw", "pitch", "projection"),
+    [
+        (0, 0, "orthographic"),
+        (50, 20, "orthographic"),
+        (90, -40, "orthographic"),
+        (5, 0, "orthographic"),
+        (160, 70, "orthographic"),
+        (0, 0, "perspective"),
+        (30, 10, "perspective"),
+        (89, 0, "perspective"),
+        (-120, -35, "perspective"),
+    ],
+)
+def test_a_spheres_outline_is_its_true_rim_within_a_thousandth(
+    yaw: float, pitch: float, projection: str
+) -> None:
+    """The contour generator, not a hull of samples: every point of the outline, and the
+    middle of every chord between two, within 0.1% of the sphere's projected radius."""
+    view = View((320.0, 240.0), 100.0, yaw=yaw, pitch=pitch, projection=projection, distance=4.0)  # type: ignore[arg-type]
+    outline = silhouette(Surface.ellipsoid(1, 1, 1), view).outline
+    assert outline is not None
+    # In perspective from a distance D the rim seen is the tangent cone's: r·D/√(D² − r²).
+    radius = 100.0 if projection == "orthographic" else 100.0 * 4.0 / math.sqrt(15.0)
+    middles = 0.5 * (outline[1:] + outline[:-1])
+    for pts in (outline, middles):
+        r = np.hypot(pts[:, 0] - 320.0, pts[:, 1] - 240.0)
+        np.testing.assert_allclose(r, radius, rtol=1e-3)
+    # It goes round once.
+    assert abs(signed_area(outline)) == pytest.approx(math.pi * radius**2, rel=2e-3)
+
+
+NOSE = "sqrt(max(1 - x*x - y*y, 0)) + 0.6*exp(-(x*x + y*y)/0.0288)"
+
+
+def test_a_nose_shows_in_profile() -> None:
+    """Turned by 90°, the outline follows the nose out and back: 1.6 radii at its tip, and
+    close to the sphere just beside it (a convex hull would bridge from the tip to the
+    sphere, over the hollow)."""
+    nose = Surface.expression(NOSE, extent=(1, 1))
+    view = View((320.0, 240.0), 100.0, yaw=90.0)
+    outline = silhouette(nose, view).outline
+    plain = silhouette(Surface.ellipsoid(1, 1, 1), view).outline
+    assert outline is not None and plain is not None
+    x, y = (outline[:, 0] - 320.0) / 100.0, (240.0 - outline[:, 1]) / 100.0
+    # Seen from −x, the nose (towards +z) is on the picture's left.
+    tip = x[np.abs(y) < 0.02].min()
+    assert tip == pytest.approx(-1.6, abs=0.01)
+    beside = np.abs(np.abs(y) - 0.3) < 0.02
+    assert -1.1 < x[beside & (x < 0)].min() < -0.95
+    # The plain sphere has no bump: its outline is the unit circle there.
+    px = (plain[:, 0] - 320.0) / 100.0
+    assert px.min() == pytest.approx(-1.0, abs=1e-3)
+
+
+def test_the_outline_of_a_turned_head_is_smooth() -> None:
+    """No corners where the contour runs into the rim (the crown and the chin): the outline
+    of the egg-shaped head turns by little from one point to the next."""
+    head = Surface.head()
+    for yaw in (-75.0, -22.0, 5.0, 40.0):
+        outline = silhouette(head, View((320.0, 250.0), 160.0, yaw=yaw, pitch=-6.0)).outline
+        assert outline is not None
+        d = np.diff(outline, axis=0)
+        d = d[np.hypot(*d.T) > 1e-6]
+        turn = np.angle((d[1:, 0] + 1j * d[1:, 1]) / (d[:-1, 0] + 1j * d[:-1, 1]))
+        assert np.abs(np.degrees(turn)).max() < 12.0, yaw

@@ -1,0 +1,103 @@
+"""Features drawn frontally, lifted onto the clay model, turned and projected (SPEC section 6,
+the paper's Figure 14); what the head hides is cut (beyond the paper)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core.drawing import Drawing
+from ..core.smooth import Method, smooth
+from .contours import densify, visible_runs
+from .model import Surface
+from .outline import silhouette
+from .view import View
+
+__all__ = ["Projected", "as_drawing", "project_features"]
+
+Arr = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Projected:
+    """One frame of a turning head: visible runs of the features, the outline, the grid.
+
+    A run is a polyline of canvas pixels; ``run_feature`` is its stroke in the features,
+    ``run_closed`` whether it is a closed stroke seen whole.
+    """
+
+    runs: list[Arr] = field(default_factory=list)
+    run_feature: list[int] = field(default_factory=list)
+    run_closed: list[bool] = field(default_factory=list)
+    outline: Arr | None = None
+    grid: list[Arr] = field(default_factory=list)
+
+
+def _seen(surface: Surface, view: View, xy: Arr, *, what: str) -> list[Arr]:
+    """The visible runs of a frontal curve (model units) lifted onto the surface."""
+    p = surface.lift(xy, what=what)
+    facing = view.facing(p, surface.normals(xy))
+    towards, reach = view.towards_eye(p)
+    hidden = surface.occluded(p, towards, reach)
+    return visible_runs(view.project(p), facing, hidden)
+
+
+def _grid_lines(surface: Surface, count: int = 9, samples: int = 80) -> list[Arr]:
+    ax, ay = surface.extent
+    lines = []
+    for k in np.linspace(-1, 1, count + 2)[1:-1]:
+        xs = np.linspace(-ax, ax, samples)
+        lines.append(np.c_[xs, np.full(samples, k * ay)])
+        ys = np.linspace(-ay, ay, samples)
+        lines.append(np.c_[np.full(samples, k * ax), ys])
+    out = []
+    for line in lines:
+        z = surface.height(line[:, 0], line[:, 1])
+        keep = np.isfinite(z)
+        if keep.sum() >= 2:
+            out.append(line[keep])
+    return out
+
+
+def project_features(
+    features: Drawing,
+    surface: Surface,
+    view: View,
+    *,
+    frontal: View,
+    method: Method = "analog",
+    tolerance: float = 0.25,
+    outline: bool = True,
+    wireframe: bool = False,
+    step: float = 1.5,
+) -> Projected:
+    """Smooth the frontal ``features`` (canvas pixels, seen by ``frontal``), lift them onto
+    ``surface``, turn and project them by ``view``; cut what the head hides."""
+    # Straight in the frontal drawing is curved on the head: sample finely before lifting.
+    lines = [densify(line, step) for line in smooth(features, method=method, tolerance=tolerance)]
+    runs: list[Arr] = []
+    owner: list[int] = []
+    whole: list[bool] = []
+    for s, line in enumerate(lines):
+        seen = _seen(surface, view, frontal.to_model(line), what=f"features, stroke {s}")
+        for run in seen:
+            runs.append(run)
+            owner.append(s)
+            whole.append(bool(features.closed[s] and len(seen) == 1 and len(run) == len(line)))
+    grid: list[Arr] = []
+    if wireframe:
+        for line in _grid_lines(surface):
+            grid += _seen(surface, view, line, what="grid")
+    ring = silhouette(surface, view).outline if outline else None
+    return Projected(runs, owner, whole, ring, grid)
+
+
+def as_drawing(parts: Sequence[Arr], *, closed: Sequence[int] = ()) -> Drawing:
+    """Polylines (each ≥ 2 points) as strokes of one Drawing; pen up between them. The
+    ``closed`` ones are loops whose last point repeats the first (it is dropped)."""
+    loops = set(closed)
+    parts = [p[:-1] if k in loops else p for k, p in enumerate(parts)]
+    return Drawing.from_polylines(parts, closed=sorted(loops))
