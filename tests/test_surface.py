@@ -15,6 +15,7 @@ from inbetweener.backends.raster import RasterCanvas
 from inbetweener.formats.jsonio import FormatError
 from inbetweener.formats.scene import load_scene, scene_from_json
 from inbetweener.surface import (
+    Projected,
     Surface,
     SurfaceError,
     View,
@@ -169,7 +170,12 @@ def test_head_turn_example_hides_and_shows_the_eyes(update_goldens: bool) -> Non
 
     scene = load_scene(EXAMPLES / "head_turn.json")
     assert scene.frame_count == 48
-    whole = [sum(scene.frame(j).layers[0].drawing.closed) for j in range(36)]
+    layers = [scene.frame(j).layers[0] for j in range(36)]
+    # Closed strokes with ink: a closed feature partly hidden adds a closed fill without ink.
+    whole = [
+        sum(c and st.width > 0 for c, st in zip(la.drawing.closed, la.styles, strict=True))
+        for la in layers
+    ]
     # Facing us, the outline and all five closed features (eyes, pupils, lips) are whole;
     # turned away, the far eye and pupil are hidden or cut.
     assert whole[18] == 6
@@ -261,3 +267,61 @@ def test_the_outline_of_a_turned_head_is_smooth() -> None:
         d = d[np.hypot(*d.T) > 1e-6]
         turn = np.angle((d[1:, 0] + 1j * d[1:, 1]) / (d[:-1, 0] + 1j * d[:-1, 1]))
         assert np.abs(np.degrees(turn)).max() < 12.0, yaw
+
+
+def lips() -> Drawing:
+    rows = []
+    for i in range(12):
+        a = 2 * math.pi * i / 12
+        x, y = 320 + 100 * (-0.1 + 0.45 * math.cos(a)), 240 - 100 * (-0.45 + 0.15 * math.sin(a))
+        rows.append((x, y, "start" if i == 0 else "end" if i == 11 else "smooth"))
+    return Drawing.from_rows(rows, closed=[0])
+
+
+def filled_area(proj: Projected) -> float:
+    """The area filled for stroke 0: its closed run (the fill-only ring of its visible
+    part, or the stroke itself seen whole)."""
+    rings = [r for r, c in zip(proj.runs, proj.run_closed, strict=True) if c]
+    assert len(rings) <= 1
+    return abs(signed_area(rings[0])) if rings else 0.0
+
+
+def test_a_partly_hidden_closed_feature_fills_its_visible_part() -> None:
+    """Lips turning away over the limb: in every view part of them shows, their visible
+    part is filled (a ring without ink, before the inked runs), inside the head's outline;
+    and the filled area shrinks smoothly, with no jump, as the head turns."""
+    sphere = Surface.ellipsoid(1, 1, 1)
+    areas = []
+    for yaw in np.arange(0.0, 170.0, 1.0):
+        proj = project_features(lips(), sphere, View((320.0, 240.0), 100.0, yaw=yaw), frontal=FRONT)
+        areas.append(filled_area(proj))
+        visible = [r for r, ink in zip(proj.runs, proj.run_ink, strict=True) if ink]
+        if visible and not proj.run_closed[-1]:
+            # Partly hidden: one fill ring, first, without ink.
+            assert proj.run_ink[0] is False and proj.run_closed[0] is True
+            assert proj.outline is not None
+            ring = proj.runs[0]
+            r = np.hypot(ring[:, 0] - 320.0, ring[:, 1] - 240.0)
+            assert r.max() <= 100.0 * (1 + 1e-3)
+    a = np.array(areas)
+    assert a[0] > 0 and a[-1] == 0
+    jumps = np.abs(np.diff(a))
+    # A degree of turn changes the area by a few percent at most, and steadily: no step
+    # where the lips would flash between filled and empty.
+    assert jumps.max() < 0.05 * a.max()
+    assert np.all(np.diff(a) <= 0.01 * a.max())  # it only shrinks (up to a hair)
+    second = np.abs(np.diff(a, 2))
+    assert second.max() < 0.02 * a.max()
+
+
+def test_a_turn_shot_renders_the_fill_of_a_partly_hidden_feature() -> None:
+    """Through the scene compiler: the fill ring becomes a closed stroke with the
+    feature's fill and no ink."""
+    scene = load_scene(EXAMPLES / "head_turn.json")
+    layer = scene.frame(0).layers[0]  # turned far: the lips are cut by the limb
+    fills = [
+        st
+        for closed, st in zip(layer.drawing.closed, layer.styles, strict=True)
+        if closed and st.width == 0
+    ]
+    assert fills and all(st.fill is not None for st in fills)

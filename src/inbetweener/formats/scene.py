@@ -568,7 +568,11 @@ class _Compiler:
                 flat(grid_style, curve="polyline")
             ] * len(proj.grid)
             parts += proj.runs
-            styles += [flat(feature_styles[s], curve="polyline") for s in proj.run_feature]
+            # A run without ink is the fill of a closed feature's visible part.
+            styles += [
+                flat(feature_styles[s], curve="polyline", width=feature_styles[s].width * ink)
+                for s, ink in zip(proj.run_feature, proj.run_ink, strict=True)
+            ]
             if not parts:
                 raise self.fail(loc, f"frame {j}: nothing of the head is in view")
             closed = [0] if has_outline else []

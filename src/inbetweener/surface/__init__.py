@@ -15,10 +15,13 @@ generator (where the surface turns away from the view ray, normal · view = 0, o
 and on the mirrored back) and the rim (where the body ends, f = 0 for a head), found by
 marching squares over the (x, y) domain and refined onto the exact curves by bisection
 (:mod:`.contours`); of these, the points whose view line touches the body nowhere else are
-the silhouette, joined into one closed outline (:mod:`.outline`).
+the silhouette, joined into one closed outline (:mod:`.outline`). A closed feature partly
+hidden is filled over its visible part only: its visible runs, closed along the visible
+contour (the outline, or the edge of a nose in front of it) between the cuts
+(:mod:`.project`).
 
 Modules: :mod:`.model` (the surface and its body), :mod:`.view` (turn and projection),
-:mod:`.outline`, :mod:`.project` (features turned and cut), :mod:`.contours`
+:mod:`.outline`, :mod:`.project` (features turned, cut and filled), :mod:`.contours`
 (level curves on a grid).
 """
 
