@@ -34,7 +34,7 @@ Arr = NDArray[np.float64]
 # body's edge in the picture; and how closely that edge is found (a fraction of the extent).
 _LINE_SAMPLES = 24
 _EDGE_SAMPLES = 32
-_EDGE_TOLERANCE = 5e-5
+_EDGE_TOLERANCE = 2e-4
 
 
 @dataclass(frozen=True)
@@ -91,9 +91,11 @@ def silhouette(surface: Surface, view: View, *, steps: int = _LINE_SAMPLES) -> S
     # The line is tangent at the point itself: on the outline it goes in nowhere else.
     shallow = 1e-6 * surface.span**2
     ahead = surface.depth(points, towards, start=0.0, stop=reach, samples=steps)
-    behind = surface.depth(points, towards, start=-np.inf, stop=0.0, samples=steps)
     visible = np.asarray(ahead <= shallow, dtype=bool)
-    on_outline = np.asarray(visible & (behind <= shallow), dtype=bool)
+    on_outline = visible.copy()
+    seen = np.flatnonzero(visible)
+    behind = surface.depth(points[seen], towards[seen], start=-np.inf, stop=0.0, samples=steps)
+    on_outline[seen] = behind <= shallow
     pieces: list[Arr] = []
     contour: list[tuple[Arr, bool]] = []
     at = 0
@@ -149,11 +151,13 @@ def _close_outline(pieces: list[Arr], surface: Surface, view: View) -> Arr | Non
 
 
 def _to_edge(base: Arr, normal: Arr, reach: Arr, surface: Surface, view: View) -> Arr:
-    """Move each canvas point along its unit ``normal`` (by at most ``reach``, either way)
-    to the edge of the body's picture, where the view line through it starts to go into the
-    body (:meth:`Surface.depth` > 0): the outermost change among a few probes, then
-    bisection. Points with no such change stay where they are."""
-    offsets = np.linspace(-1.0, 1.0, 9)
+    """Move each canvas point along its unit ``normal`` (by at most ``reach`` out, half that
+    in) to the edge of the body's picture, where the view line through it starts to go into
+    the body (:meth:`Surface.depth` > 0): the outermost change among probes spaced
+    geometrically (the edge is usually near a chord between two of its points, sometimes a
+    corner's depth away), then bisection, each point until its bracket is within the
+    tolerance. Points with no such change stay where they are."""
+    offsets = np.array([-0.5, -0.125, -1 / 32, 0.0, 1 / 32, 0.125, 0.5, 1.0])
     n, k = len(base), len(offsets)
 
     def deep(px: Arr) -> NDArray[np.bool_]:
@@ -168,9 +172,12 @@ def _to_edge(base: Arr, normal: Arr, reach: Arr, surface: Surface, view: View) -
     j = k - 2 - np.argmax(edge[:, ::-1], axis=1)
     lo, hi = offsets[j] * reach, offsets[j + 1] * reach
     tol = _EDGE_TOLERANCE * view.scale * max(surface.extent)
-    for _ in range(max(int(np.ceil(np.log2(max(float((hi - lo).max()) / tol, 2.0)))), 1)):
-        mid = 0.5 * (lo + hi)
-        inside = deep(base + mid[:, None] * normal)
-        lo, hi = np.where(inside, mid, lo), np.where(inside, hi, mid)
+    active = np.flatnonzero(found & (hi - lo > tol))
+    while len(active):
+        mid = 0.5 * (lo[active] + hi[active])
+        inside = deep(base[active] + mid[:, None] * normal[active])
+        lo[active] = np.where(inside, mid, lo[active])
+        hi[active] = np.where(inside, hi[active], mid)
+        active = active[hi[active] - lo[active] > tol]
     moved = base + (0.5 * (lo + hi))[:, None] * normal
     return np.where(found[:, None], moved, base)
