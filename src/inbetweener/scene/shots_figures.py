@@ -225,7 +225,11 @@ def turned_layer(
         flat(grid_style, curve="polyline")
     ] * len(proj.grid)
     parts += proj.runs
-    styles += [flat(feature_styles[s], curve="polyline") for s in proj.run_feature]
+    # A partly hidden closed feature comes as a fill ring without ink, then its inked runs.
+    styles += [
+        flat(feature_styles[s], curve="polyline", width=feature_styles[s].width * ink)
+        for s, ink in zip(proj.run_feature, proj.run_ink, strict=True)
+    ]
     if not parts:
         return None
     closed = [0] if has_outline else []
