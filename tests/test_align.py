@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from inbetweener import Drawing, DrawingError, align, type1
 
 from align_scenario import Motion, chamfer, dense, keys
-from helpers import drawings, hausdorff
+from helpers import hausdorff
 
 
 def test_pairs_match_points_in_each_drawings_own_numbering() -> None:
@@ -122,8 +122,38 @@ def test_type1_along_true_paths_stays_within_1_percent(seed: int) -> None:
 
 
 @st.composite
+def tame_drawings(draw: st.DrawFn) -> Drawing:
+    """Drawings a person would draw: loops that are star-shaped polygons around a centre
+    (no slivers, no figure eights, no symmetry of turns), open strokes that wander with
+    bounded turns."""
+    parts, closed = [], []
+    for s in range(draw(st.integers(1, 3))):
+        n = draw(st.integers(4, 7))
+        centre = np.array([draw(st.integers(-300, 300)), draw(st.integers(-300, 300))], float)
+        size = float(draw(st.integers(20, 120)))
+        if draw(st.booleans()):
+            gaps = np.array([draw(st.floats(0.5, 1.5)) for _ in range(n)])
+            angles = 2 * np.pi * np.cumsum(gaps) / gaps.sum()
+            radii = size * np.array([draw(st.floats(0.6, 1.4)) for _ in range(n)])
+            # One spike: no loop turns into itself (a square matches itself four ways).
+            radii[0] = 1.8 * size
+            pts = centre + np.c_[radii * np.cos(angles), radii * np.sin(angles)]
+            closed.append(s)
+        else:
+            heading = draw(st.floats(0, 2 * np.pi))
+            pts = [centre]
+            for _ in range(n - 1):
+                heading += np.radians(draw(st.floats(-100, 100)))
+                step = size * draw(st.floats(0.3, 1.0))
+                pts.append(pts[-1] + step * np.array([np.cos(heading), np.sin(heading)]))
+            pts = np.array(pts)
+        parts.append(np.round(pts, 2))
+    return Drawing.from_polylines(parts, closed=closed)
+
+
+@st.composite
 def moved_copies(draw: st.DrawFn) -> tuple[Drawing, Drawing, complex, complex]:
-    d = draw(drawings(max_strokes=3, max_points=7))
+    d = draw(tame_drawings())
     angle = draw(st.floats(0, 2 * np.pi))
     scale = draw(st.floats(0.5, 2.0))
     w = scale * np.exp(1j * angle)
@@ -157,12 +187,6 @@ def test_auto_alignment_of_a_moved_copy_reproduces_the_copy(
     pts = a.points
     assume(spread(a) >= 1.0)
     assume(all(len(np.unique(pts[r.start : r.stop], axis=0)) == len(r) for r in a.strokes))
-    # ... and not nearly degenerate (points bunched in a corner make shapes with many
-    # near-symmetries, where several correspondences fit as well).
-    gaps = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1))
-    assume(gaps[~np.eye(len(pts), dtype=bool)].min() >= 0.05 * spread(a))
-    # A loop of three points smooths into a lens with near-symmetries of its own.
-    assume(all(len(r) >= 4 for s, r in enumerate(a.strokes) if a.closed[s]))
     # Every point of a moved copy is smooth: give a the same kinds, so the anchors agree.
     a = Drawing.from_polylines([a.points[r.start : r.stop] for r in a.strokes], closed=a.closed)
     try:  # the curve tolerance is in the drawing's units: a small share of its size

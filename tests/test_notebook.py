@@ -398,10 +398,14 @@ def test_head_sliders_turn_the_head() -> None:
     yaw, pitch, roll = column.children[1:4]
     assert [s.description for s in (yaw, pitch, roll)] == ["yaw", "pitch", "roll"]
     front = picture.value
-    front_paths = len(paths(parse(front)))
+
+    def inked(svg: str) -> int:  # a partly hidden feature adds a fill without ink
+        return sum(1 for p in paths(parse(svg)) if p.get("stroke") not in (None, "none"))
+
+    front_paths = inked(front)
     yaw.value = 80.0  # most of the face turns away: fewer runs are drawn
     assert picture.value != front and _box(picture.value) == _box(front)
-    assert len(paths(parse(picture.value))) < front_paths
+    assert inked(picture.value) < front_paths
     roll.value = 20.0
     assert len(paths(parse(picture.value))) >= 1
     with pytest.raises(OptionError, match="1 given for 9 strokes"):

@@ -199,13 +199,16 @@ def _start_on(
     b: Drawing, c: int, line: FloatArray, target: complex, tol: float
 ) -> tuple[int, tuple[float, float] | None]:
     """Where loop ``c`` of ``b`` comes closest to ``target``: a point of it, or a position
-    on its curve after a point (a new point there changes the curve by less than ``tol``)."""
+    on its curve after a point. A point of the loop within a fifth of its mean spacing is
+    taken (the similarity that found ``target`` is an estimate, and a new point, though on
+    the curve, changes the curve a little); farther, a new point goes on the curve."""
     rng = b.strokes[c]
     z = line[:, 0] + 1j * line[:, 1]
     k = int(np.argmin(np.abs(z - target)))
     pts = b.points[rng.start : rng.stop] @ np.array([1.0, 1j])
     near = np.abs(pts - z[k])
-    if near.min() <= tol:
+    spacing = float(np.abs(np.diff(np.append(pts, pts[:1]))).mean())
+    if near.min() <= max(tol, 0.2 * spacing):
         return rng.start + int(np.argmin(near)), None
     # The point before sample k along the stroke: the last point the line passed exactly.
     passed = [i for i in range(len(pts)) if np.any(z[: k + 1] == pts[i])]

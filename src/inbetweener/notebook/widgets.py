@@ -143,8 +143,8 @@ def interact_head(
         if len(per_stroke) != n:
             raise OptionError(f"styles: {len(per_stroke)} given for {n} strokes of features")
     frontal = View(view.centre, view.scale)
-    # Every view of the body stays within its largest radius of the centre.
-    radius = float(np.linalg.norm(surface.body_points, axis=1).max())
+    # Every view of the body stays within the radius of its bounding box about the centre.
+    radius = float(np.linalg.norm(surface.box[:, 1]))
     if view.projection == "perspective":
         radius *= view.distance / (view.distance - radius)
     reach = radius * view.scale * 1.02
