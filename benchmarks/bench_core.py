@@ -108,7 +108,7 @@ def main() -> None:
     t_loop = best_time(lambda: loop_tangent_controls(d), repeat=2)
     np.testing.assert_allclose(loop_tangent_controls(d), tangent_controls(d), rtol=1e-9, atol=1e-9)
 
-    samples = sum(len(line) for line in smooth(d, tolerance=TOL))
+    samples = sum(len(line) for line in smooth(d, method="analog", tolerance=TOL))
     s_vec = best_time(lambda: smooth(d, method="analog", tolerance=TOL), repeat=20)
     loop_samples = loop_smooth(d)
     assert loop_samples == samples, (loop_samples, samples)

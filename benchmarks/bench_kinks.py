@@ -46,7 +46,7 @@ from numpy.typing import NDArray
 import common  # noqa: F401  (sets one thread before numpy loads)
 from inbetweener import METHODS, Drawing, smooth
 from inbetweener.core.smooth import Method
-from inbetweener.formats.scene import load_scene
+from inbetweener.scene import load_scene
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]

@@ -22,7 +22,7 @@ EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "head_turn.json"
 
 
 def main() -> None:
-    from inbetweener.formats.scene import load_scene
+    from inbetweener.scene import load_scene
 
     scene = load_scene(str(EXAMPLE))
     features = scene.drawings["face"]

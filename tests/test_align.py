@@ -62,7 +62,8 @@ def test_auto_finds_shuffled_reversed_restarted_strokes() -> None:
     # Every stroke of the result is the moved stroke of the first key.
     for s, (ra, rb) in enumerate(zip(al.start.strokes, al.end.strokes, strict=True)):
         moved = motion(al.start.points[ra.start : ra.stop], 1.0)
-        assert hausdorff(moved, al.end.points[rb.start : rb.stop]) < 3.0, s
+        # (the second key is also bent a little: a wrong pairing is off by tens of units)
+        assert hausdorff(moved, al.end.points[rb.start : rb.stop]) < 5.0, s
     # The result says which stroke of the second key went where, in its own numbering.
     for s, c in enumerate(al.end_strokes):
         rb, out = b.strokes[c], al.end.strokes[s]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .core.smooth import Method
+from .core.smooth import DEFAULT_METHOD, Method
 
 __all__ = [
     "DEFAULT_BACKGROUND",
@@ -24,7 +24,7 @@ RGBA = tuple[float, float, float, float]
 DEFAULT_WIDTH = 2.0
 DEFAULT_COLOUR = "#1a1a1a"
 DEFAULT_BACKGROUND = "#ffffff"
-DEFAULT_CURVE: Method = "analog"
+DEFAULT_CURVE: Method = DEFAULT_METHOD
 
 
 def parse_colour(text: str) -> RGBA:

@@ -13,17 +13,25 @@ from .types import tolerance_type
 __all__ = ["COMMANDS"]
 
 
-def _methods() -> list[str]:
-    # The choices come from the library's own list (one owner for that fact), read without
-    # importing numpy at start-up.
+def _smooth_constant(name: str) -> object:
+    # The choices and the default come from the library (one owner for those facts), read
+    # without importing numpy at start-up.
     import ast
     from importlib import resources
 
     text = resources.files("inbetweener").joinpath("core/smooth.py").read_text("utf-8")
     for node in ast.parse(text).body:
-        if isinstance(node, ast.AnnAssign) and getattr(node.target, "id", "") == "METHODS":
-            return [str(ast.literal_eval(e)) for e in node.value.elts]  # type: ignore[union-attr]
-    raise RuntimeError("core/smooth.py defines no METHODS")  # pragma: no cover
+        if isinstance(node, ast.AnnAssign) and getattr(node.target, "id", "") == name:
+            return ast.literal_eval(node.value)  # type: ignore[arg-type]
+    raise RuntimeError(f"core/smooth.py defines no {name}")  # pragma: no cover
+
+
+def _methods() -> list[str]:
+    return [str(m) for m in _smooth_constant("METHODS")]  # type: ignore[attr-defined]
+
+
+def default_method() -> str:
+    return str(_smooth_constant("DEFAULT_METHOD"))
 
 
 @click.command("smooth")
@@ -31,9 +39,9 @@ def _methods() -> list[str]:
 @click.option(
     "--method",
     type=click.Choice(_methods()),
-    default=_methods()[0],
+    default=default_method(),
     show_default=True,
-    help="Curve generator.",
+    help="Curve generator (analog is the paper's own).",
 )
 @click.option(
     "--tolerance",

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from .drawing_commands import _methods
+from .drawing_commands import _methods, default_method
 from .types import tolerance_type
 
 __all__ = ["COMMANDS"]
@@ -32,7 +32,7 @@ __all__ = ["COMMANDS"]
     help="Largest distance between the original and our redraw, in SVG user units.",
 )  # fmt: skip
 @click.option(
-    "--method", type=click.Choice(_methods()), default=_methods()[0], show_default=True,
+    "--method", type=click.Choice(_methods()), default=default_method(), show_default=True,
     help="The curve generator the points are fitted for.",
 )  # fmt: skip
 def import_command(

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .drawing import Drawing, DrawingError
-from .smooth import Method, smooth
+from .smooth import DEFAULT_METHOD, Method, smooth
 from .timing import Linear, ReadPoints, Timing, TimingError
 
 __all__ = ["Motion", "MotionPath", "motion", "path_positions"]
@@ -28,7 +28,7 @@ class MotionPath:
     """A one-stroke drawing used as a path, smoothed once (``method``, ``tolerance``)."""
 
     drawing: Drawing
-    method: Method = "analog"
+    method: Method = DEFAULT_METHOD
     tolerance: float = 0.05
     _line: FloatArray = field(init=False, repr=False)
     _arc: FloatArray = field(init=False, repr=False)

@@ -33,7 +33,7 @@ from .drawing import Drawing
 from .joints import shared_tangent_triangles
 from .tangents import Segments, Triangles, drawn_segments, unit_vectors
 
-__all__ = ["METHODS", "Method", "smooth", "smooth_segments"]
+__all__ = ["DEFAULT_METHOD", "METHODS", "Method", "smooth", "smooth_segments"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -42,6 +42,10 @@ Method = Literal["analog", "analog_smooth", "quadratic", "cubic", "catmull_rom",
 # The curve generators; "polyline" (straight lines between the points, for drawings that are
 # already dense samples of a curve, like analog figures and turned heads) is accepted too.
 METHODS: tuple[Method, ...] = ("analog", "analog_smooth", "quadratic", "cubic", "catmull_rom")
+# The generator used where none is named: the paper's analog response with one tangent
+# shared at every smooth point (no kink where the animator marked a point smooth); the
+# paper's own is one word away, "analog".
+DEFAULT_METHOD: Method = "analog_smooth"
 
 # Share of the tolerance for the chords; the rest is for stopping the analog response early.
 _CHORD_SHARE = 0.75
@@ -141,7 +145,7 @@ def _cubic_controls(method: Method, seg: Segments) -> tuple[ComplexArray, Comple
 
 
 def smooth_segments(
-    drawing: Drawing, *, method: Method = "analog", tolerance: float = 0.05
+    drawing: Drawing, *, method: Method = DEFAULT_METHOD, tolerance: float = 0.05
 ) -> tuple[FloatArray, IntArray]:
     """All strokes' samples as one (N, 2) array and the start offset of each stroke.
 
@@ -308,7 +312,7 @@ def _equidistribute(
 
 
 def smooth(
-    drawing: Drawing, *, method: Method = "analog", tolerance: float = 0.05
+    drawing: Drawing, *, method: Method = DEFAULT_METHOD, tolerance: float = 0.05
 ) -> list[FloatArray]:
     """One polyline per stroke, through every point, within ``tolerance`` of the exact curve.
 

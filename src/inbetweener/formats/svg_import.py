@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.drawing import Drawing
-from ..core.smooth import METHODS, Method
+from ..core.smooth import DEFAULT_METHOD, METHODS, Method
 from ..errors import OptionError
 from ..style import RGBA, Style
 from .atomic import write_text_atomic
@@ -122,7 +122,7 @@ def import_svg(
     path: str | os.PathLike[str],
     *,
     tolerance: float = DEFAULT_TOLERANCE,
-    method: str = "analog",
+    method: str = DEFAULT_METHOD,
     corner_angle: float = 10.0,
 ) -> SvgImport:
     """Read an SVG file into drawings of typed points (one per Inkscape layer, or one).
@@ -360,7 +360,7 @@ def write_import(
     scene: bool = False,
     keys: bool | None = False,
     tolerance: float = DEFAULT_TOLERANCE,
-    method: str = "analog",
+    method: str = DEFAULT_METHOD,
 ) -> ImportSummary:
     """Import ``path`` and write ``out`` atomically: a drawing file (a file with a single
     drawing), or with ``scene`` a scene file (``keys``: the layers as keys, see

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.drawing import DrawingError
+from ..core.smooth import Method
 from ..core.timing import TimingError
 from ..errors import InbetweenerError
 from ..frame import Layer
@@ -160,6 +161,7 @@ def compile_turn(ctx: Context, shot: TurnShot, loc: Loc) -> TurnClip:
     tracks = _tracks(ctx, shot.tracks, shot.frames, loc)
     v = shot.view
     frontal = View((v.x, v.y), v.scale)
+    curve: Method = "analog" if ctx.model.curve == "polyline" else ctx.model.curve
 
     def at(name: str, w: float, default: float) -> float:
         fn = tracks.get(name)
@@ -186,6 +188,8 @@ def compile_turn(ctx: Context, shot: TurnShot, loc: Loc) -> TurnClip:
                 surface,
                 view,
                 frontal=frontal,
+                # The features' curves as the scene draws them where no style says otherwise.
+                method=curve,
                 outline=shot.outline,
                 wireframe=shot.wireframe,
             )

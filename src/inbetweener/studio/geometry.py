@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from ..backends.pen import stroke_polylines
 from ..core.drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError
-from ..core.smooth import METHODS, smooth
+from ..core.smooth import DEFAULT_METHOD, METHODS, smooth
 from ..errors import InbetweenerError
 from ..frame import Frame, Layer
 from ..style import Style
@@ -139,7 +139,7 @@ def smooth_rows(
     rows: Sequence[Any],
     *,
     closed: Iterable[int] = (),
-    method: str = "analog",
+    method: str = DEFAULT_METHOD,
     tolerance: float = 0.25,
 ) -> dict[str, Any]:
     """The smoothed strokes of a drawing that may still be being drawn.

@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core.drawing import Drawing
-from ..core.smooth import Method, smooth
+from ..core.smooth import DEFAULT_METHOD, Method, smooth
 from .contours import contour_path, densify, visible_runs
 from .model import Surface
 from .outline import Silhouette, silhouette
@@ -98,7 +98,7 @@ def project_features(
     view: View,
     *,
     frontal: View,
-    method: Method = "analog",
+    method: Method = DEFAULT_METHOD,
     tolerance: float = 0.25,
     outline: bool = True,
     wireframe: bool = False,
