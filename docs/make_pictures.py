@@ -67,6 +67,35 @@ def rotation_strip() -> None:
     Image.fromarray(np.concatenate(strips, axis=0)).save(OUT / "rotation.png", optimize=True)
 
 
+def kinks_picture() -> None:
+    """Pip's waving arm through the paper's generator (red) and ours (blue), overlaid and
+    enlarged: ``analog`` turns at the elbow, a point marked smooth; ``analog_smooth`` does not."""
+    import dataclasses
+
+    from inbetweener.scene import load_scene
+
+    scene = load_scene(ROOT / "examples" / "wave.json")
+    key = scene.drawings["up_left"]
+    styles = scene.drawing_styles["up_left"]
+    shifted = key.with_points(key.points - (359, 250))  # the elbow is point 53, at (374, 268)
+    layers = tuple(
+        Layer(
+            shifted,
+            tuple(
+                dataclasses.replace(s, curve=curve, fill=None, width=0.25, color=colour)
+                for s in styles
+            ),
+        )  # fmt: skip
+        for curve, colour in (
+            ("analog", (0.84, 0.16, 0.16, 1)),
+            ("analog_smooth", (0.1, 0.3, 0.8, 1)),
+        )
+    )
+    canvas = RasterCanvas((24, 24), (420, 420), background=(1, 1, 1, 1))
+    pixels = canvas.render(Frame(0, layers))[:, :, :3].copy()
+    Image.fromarray(pixels).save(OUT / "kinks.png", optimize=True)
+
+
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     cli("render", "examples/walk.json", "-o", str(OUT / "walk.gif"), "--size", "480x270")
@@ -116,6 +145,7 @@ def main() -> None:
         "320x240",
     )
     rotation_strip()
+    kinks_picture()
     for p in sorted(OUT.iterdir()):
         print(p.relative_to(ROOT), p.stat().st_size // 1024, "KB")
 

@@ -30,14 +30,17 @@ def blocks(lang: str) -> list[str]:
     return [body for kind, body in FENCE.findall(README.read_text()) if kind == lang]
 
 
-def shell_commands() -> list[str]:
+def shell_blocks() -> list[list[str]]:
+    """The commands of each ``sh`` block, in order (a block's commands build on each other)."""
     out = []
     for body in blocks("sh"):
-        for line in body.replace("\\\n", " ").splitlines():
-            line = line.strip()
-            if line and not line.startswith("#"):
-                out.append(line)
+        lines = [line.strip() for line in body.replace("\\\n", " ").splitlines()]
+        out.append([line for line in lines if line and not line.startswith("#")])
     return out
+
+
+def shell_commands() -> list[str]:
+    return [c for block in shell_blocks() for c in block]
 
 
 def test_the_two_setup_commands_are_the_ones_ci_runs() -> None:
@@ -75,15 +78,40 @@ def _shorten(words: list[str], tmp: Path) -> list[str]:
     return out
 
 
+def _serves(words: list[str], cwd: Path, env: dict[str, str]) -> None:
+    """A server command (the studio): it must come up and print its address; then stop it."""
+    proc = subprocess.Popen(words, cwd=cwd, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)  # fmt: skip
+    try:
+        assert proc.stdout is not None
+        for _ in range(50):
+            line = proc.stdout.readline()
+            if "http://127.0.0.1:" in line:
+                return
+            assert line or proc.poll() is None, "the studio stopped before printing its address"
+        raise AssertionError("the studio printed no address")
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+
+
 @pytest.mark.parametrize(
-    "command", [c for c in shell_commands() if c not in (INSTALL, TEST)] or ["none"]
+    "block",
+    [b for b in ([c for c in block if c not in (INSTALL, TEST)] for block in shell_blocks()) if b],
+    ids=lambda b: b[0][:60],
 )
-def test_every_shell_command_in_the_readme_runs(command: str, tmp_path: Path) -> None:
-    if command == "none":
-        pytest.skip("the README shows no other command")
+def test_every_shell_command_in_the_readme_runs(block: list[str], tmp_path: Path) -> None:
     env = _prepare(tmp_path)
+    for command in block:
+        _run(command, tmp_path, env)
+
+
+def _run(command: str, tmp_path: Path, env: dict[str, str]) -> None:
     for part in command.split("&&"):
         words = shlex.split(part.split(" #")[0])
+        if words[:2] == ["inbetweener", "studio"]:
+            _serves(_shorten(words, tmp_path), tmp_path, env)
+            continue
         done = subprocess.run(
             _shorten(words, tmp_path), cwd=tmp_path, env=env, capture_output=True, text=True,
             timeout=600,
@@ -110,3 +138,12 @@ def test_the_demo_part_of_the_first_command_runs(tmp_path: Path) -> None:
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "demo.mp4").stat().st_size > 10_000
+
+
+def test_every_picture_and_link_in_the_readme_exists() -> None:
+    text = README.read_text()
+    targets = re.findall(r"\]\(([^)#\s]+)\)", text)
+    assert targets
+    local = [t for t in targets if not t.startswith(("http://", "https://"))]
+    missing = [t for t in local if not (ROOT / t).exists()]
+    assert missing == []
