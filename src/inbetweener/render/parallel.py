@@ -15,7 +15,7 @@ import os
 import signal
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +29,10 @@ from .pixels import FrameRenderer, RasterOptions, encode_png
 __all__ = ["chunks", "dask_client", "pixel_stream", "process_pool", "scene_source"]
 
 SceneSource = str | dict[str, Any]
-FrameWriter = Callable[[FrameRenderer, int], None]
+# Writes frame ``index``: what needs the renderer is done at once, and what is left (e.g.
+# compressing and writing the file) may be returned, to run while the next frame is drawn.
+Finish = Callable[[], None]
+FrameWriter = Callable[[FrameRenderer, int], Finish | None]
 
 # One renderer per worker process, made by _init_worker (never used in the main process).
 _WORKER: dict[str, Any] = {}
@@ -65,10 +68,34 @@ def _chunk_pixels(indices: Sequence[int]) -> list[NDArray[np.uint8]]:
 
 
 def _chunk_files(indices: Sequence[int], write: FrameWriter) -> int:
-    r: FrameRenderer = _WORKER["renderer"]
-    for j in indices:
-        write(r, j)
+    write_frames(_WORKER["renderer"], indices, write, lambda n: None)
     return len(indices)
+
+
+def write_frames(
+    r: FrameRenderer, indices: Sequence[int], write: FrameWriter, advance: Callable[[int], None]
+) -> None:
+    """Write frames in order; each one's finishing step runs on a background thread while
+    the next frame is drawn (deflate and file writes let go of the interpreter)."""
+    with ThreadPoolExecutor(1, thread_name_prefix="inbetweener-write") as background:
+        pending: deque[Future[None]] = deque()
+        try:
+            for j in indices:
+                finish = write(r, j)
+                if finish is None:
+                    advance(1)
+                    continue
+                pending.append(background.submit(finish))
+                # Two frames in flight at most: memory stays flat on long sequences.
+                while len(pending) > 2 or (pending and pending[0].done()):
+                    pending.popleft().result()
+                    advance(1)
+            while pending:
+                pending.popleft().result()
+                advance(1)
+        finally:
+            for fut in pending:
+                fut.cancel()
 
 
 def scene_source(scene: Scene, scene_path: Path | None) -> SceneSource:
@@ -157,10 +184,7 @@ def write_files(
                 for fut in futures:
                     fut.cancel()
         return
-    r = FrameRenderer(scene, options, fps=fps)
-    for j in indices:
-        write(r, j)
-        advance(1)
+    write_frames(FrameRenderer(scene, options, fps=fps), indices, write, advance)
 
 
 def render_chunk(

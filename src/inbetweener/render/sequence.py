@@ -19,7 +19,7 @@ from typing import Any
 from ..backends.plotter import PlotterSetup
 from ..errors import OptionError
 from ..formats.atomic import atomic_path, remove_stale_parts, write_text_atomic
-from .parallel import scene_source, write_files
+from .parallel import Finish, scene_source, write_files
 from .pixels import FrameRenderer
 
 __all__ = ["MANIFEST", "sequence_name", "write_sequence"]
@@ -39,13 +39,18 @@ class SequenceFrame:
     fmt: str
     plotter: PlotterSetup
 
-    def __call__(self, r: FrameRenderer, index: int) -> None:
+    def __call__(self, r: FrameRenderer, index: int) -> Finish | None:
         target = Path(self.folder) / sequence_name(index, self.fmt)
         if self.fmt == "png":
-            data = r.png(index)
-            with atomic_path(target) as tmp:
-                tmp.write_bytes(data)
-        elif self.fmt == "svg":
+            rows = r.png_rows(index)  # a copy: the renderer may draw the next frame now
+
+            def finish() -> None:
+                data = r.png_of_rows(rows)
+                with atomic_path(target) as tmp:
+                    tmp.write_bytes(data)
+
+            return finish
+        if self.fmt == "svg":
             write_text_atomic(target, r.svg(index))
         else:
             from ..backends.plotter import gcode, hpgl
@@ -53,6 +58,7 @@ class SequenceFrame:
             make = hpgl if self.fmt == "hpgl" else gcode
             canvas = (r.scene.width, r.scene.height)
             write_text_atomic(target, make([r.frame(index)], canvas=canvas, setup=self.plotter))
+        return None
 
 
 def _complete(path: Path, fmt: str) -> bool:
