@@ -1,14 +1,23 @@
-"""Shared benchmark helpers: one core, best-of-N timing, and a plain report."""
+"""Shared benchmark helpers: one core for numpy, best-of-N timing, whole processes timed,
+and a plain report."""
 
 from __future__ import annotations
 
 import os
 
+# Child processes (ours and the peers) run in the environment this one was started in.
+ORIGINAL_ENV = dict(os.environ)
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import time  # noqa: E402  (threads are set above, before numpy loads)
-from collections.abc import Callable  # noqa: E402
+import resource  # noqa: E402  (threads are set above, before numpy loads)
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable, Sequence  # noqa: E402
+from dataclasses import dataclass, field  # noqa: E402
+from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -44,3 +53,51 @@ def report(title: str, rows: list[tuple[str, float, str]]) -> None:
     width = max(len(name) for name, _, _ in rows)
     for name, value, unit in rows:
         print(f"  {name:<{width}}  {value:>14,.3f}  {unit}")
+
+
+@dataclass
+class Runs:
+    """Wall and CPU seconds (user + system) of repeated runs of one command."""
+
+    name: str
+    wall: list[float] = field(default_factory=list)
+    cpu: list[float] = field(default_factory=list)
+
+    @property
+    def best(self) -> float:
+        return min(self.wall)
+
+    @property
+    def median(self) -> float:
+        return statistics.median(self.wall)
+
+    @property
+    def best_cpu(self) -> float:
+        return min(self.cpu)
+
+
+def run_process(cmd: Sequence[str], runs: Runs, **kwargs: Any) -> subprocess.CompletedProcess[str]:
+    """Run a whole process to its end; add its wall and CPU time (its children's too) to
+    ``runs``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    kwargs.setdefault("env", ORIGINAL_ENV)
+    done = subprocess.run(list(cmd), check=True, capture_output=True, text=True, **kwargs)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    runs.wall.append(wall)
+    runs.cpu.append(
+        after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime,
+    )
+    return done
+
+
+def load() -> str:
+    """The machine's load: 1-minute load average over its cores."""
+    one, _, _ = os.getloadavg()
+    return f"load average {one:.2f} on {os.cpu_count()} cores"
+
+
+def inbetweener_command() -> list[str]:
+    """How this interpreter starts the command line (a venv's interpreter is a user's)."""
+    return [sys.executable, "-m", "inbetweener"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -22,20 +23,33 @@ def _colour(rgba: tuple[float, float, float, float], alpha: float = 1.0) -> Any:
     return skia.Color4f(r, g, b, a * alpha)
 
 
+# Antialiasing touches at most one pixel beyond the geometry; two keep a margin.
+_AA_MARGIN = 2.0
+
+
 class SkiaPen(BasePen):
-    """Draws strokes (and fills of closed strokes) onto a skia canvas, in pixels."""
+    """Draws strokes (and fills of closed strokes) onto a skia canvas, in pixels.
+
+    ``top`` and ``bottom`` bound the rows it may have touched (ink, its round joins and
+    antialiasing included), so a canvas can clear and encode only those rows.
+    """
 
     def __init__(self, canvas: Any) -> None:
         self.canvas = canvas
         self.style = Style()
         self._path = skia.Path()
+        self.top = math.inf
+        self.bottom = -math.inf
+
+    def _touch(self, top: float, bottom: float, reach: float) -> None:
+        self.top = min(self.top, top - reach - _AA_MARGIN)
+        self.bottom = max(self.bottom, bottom + reach + _AA_MARGIN)
 
     def begin(self, style: Style) -> None:
         self.style = style
 
     def polyline(self, points: FloatArray, closed: bool) -> None:
-        path = skia.Path()
-        path.addPoly([skia.Point(x, y) for x, y in points.tolist()], closed)
+        path = skia.Path.Polygon([skia.Point(x, y) for x, y in points.tolist()], closed)
         self._draw(path, closed)
 
     def move_to(self, x: float, y: float) -> None:
@@ -59,6 +73,8 @@ class SkiaPen(BasePen):
 
     def _draw(self, path: Any, closed: bool) -> None:
         style = self.style
+        bounds = path.getBounds()
+        self._touch(bounds.fTop, bounds.fBottom, max(style.width, 0.0) / 2)
         if closed and style.fill is not None:
             fill = skia.Paint(
                 AntiAlias=True,
@@ -86,6 +102,7 @@ class SkiaPen(BasePen):
 
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         r = mark.radius
+        self._touch(y - r, y + r, mark.line_width / 2)
         paint = skia.Paint(AntiAlias=True, Color4f=_colour(mark.color))
         if kind == 2:  # corners are squares, as break points
             self.canvas.drawRect(skia.Rect.MakeXYWH(x - r, y - r, 2 * r, 2 * r), paint)
@@ -103,7 +120,12 @@ class SkiaPen(BasePen):
 
 
 class RasterCanvas:
-    """A reusable RGBA pixel buffer of the output size that frames are drawn into."""
+    """A reusable RGBA pixel buffer of the output size that frames are drawn into.
+
+    ``rows`` is the range of rows the last frame may have drawn on: every other row is the
+    background. The next frame clears only those rows, unless the buffer was changed from
+    outside (a look drawn over it): then call :meth:`invalidate` first.
+    """
 
     def __init__(
         self,
@@ -119,15 +141,34 @@ class RasterCanvas:
         self.transform: Transform = fit_transform(scene_size, (self.width, self.height))
         self.background = background
         self.tolerance_px = tolerance_px
+        self.rows = (0, self.height)
+        self._clean = False  # whether the rows outside ``rows`` are the background
+
+    def invalidate(self) -> None:
+        """The buffer was drawn on from outside: the next frame clears all of it."""
+        self._clean = False
 
     def clear(self) -> Any:
         canvas = self.surface.getCanvas()
-        canvas.clear(_colour(self.background))
+        top, bottom = self.rows if self._clean else (0, self.height)
+        if bottom - top == self.height:
+            canvas.clear(_colour(self.background))
+        elif bottom > top:
+            canvas.save()
+            canvas.clipRect(skia.Rect.MakeLTRB(0, top, self.width, bottom))
+            canvas.clear(_colour(self.background))
+            canvas.restore()
+        self._clean = False
         return canvas
 
     def render(self, frame: Frame) -> NDArray[np.uint8]:
         """Draw ``frame``; returns the (h, w, 4) RGBA buffer (reused by the next call)."""
         canvas = self.clear()
-        draw_frame(frame, SkiaPen(canvas), tolerance=self.tolerance_px, transform=self.transform)
+        pen = SkiaPen(canvas)
+        draw_frame(frame, pen, tolerance=self.tolerance_px, transform=self.transform)
         self.surface.flushAndSubmit()
+        top = min(max(math.floor(pen.top), 0), self.height)
+        bottom = max(min(math.ceil(pen.bottom), self.height), top)
+        self.rows = (top, bottom)
+        self._clean = True
         return self.pixels

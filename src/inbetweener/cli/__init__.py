@@ -2,26 +2,56 @@
 
 Bad input ends with one line naming the file and the place, and exit code 2; the project's
 errors (:class:`inbetweener.errors.InbetweenerError`) are caught here, once. Start-up
-imports only click: each command imports what it uses when it runs.
+imports only click: a command's module is imported when that command runs (``--help``
+imports them all, to list them), and each command imports what it uses when it runs.
 """
 
 from __future__ import annotations
 
 import errno
+import importlib
+import os
 import signal
 import sys
 from typing import Any
+
+# The commands' arrays are small and the render workers are processes: BLAS threads only
+# cost start-up time (about 50 ms of CPU to start them with numpy). A user's setting wins.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import click
 
 from .. import __version__
 from ..errors import InbetweenerError
 
-__all__ = ["main"]
+__all__ = ["COMMAND_MODULES", "main"]
+
+# Where each command lives (the module's COMMANDS list holds it).
+COMMAND_MODULES = {
+    "render": "render_commands",
+    "demo": "render_commands",
+    "check": "scene_commands",
+    "upgrade": "scene_commands",
+    "frames": "scene_commands",
+    "smooth": "drawing_commands",
+    "align": "drawing_commands",
+}
 
 
 class Group(click.Group):
-    """Runs a command, turning bad input and a full disk into one line and exit code 2."""
+    """Runs a command, turning bad input and a full disk into one line and exit code 2.
+
+    Commands are found in :data:`COMMAND_MODULES` and imported when asked for."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted({*self.commands, *COMMAND_MODULES})
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name not in self.commands and name in COMMAND_MODULES:
+            module = importlib.import_module(f".{COMMAND_MODULES[name]}", __name__)
+            for command in module.COMMANDS:
+                self.add_command(command)
+        return self.commands.get(name)
 
     def invoke(self, ctx: click.Context) -> Any:
         signal.signal(signal.SIGTERM, _terminated)
@@ -61,10 +91,3 @@ def main() -> None:
     and makes every frame between two keys along hand-drawn motion paths. Scenes are layers
     of shots on a timeline: render them to films, images, sheets or plotter files.
     """
-
-
-from . import drawing_commands, render_commands, scene_commands  # noqa: E402
-
-for _module in (render_commands, scene_commands, drawing_commands):
-    for _command in _module.COMMANDS:
-        main.add_command(_command)

@@ -14,8 +14,26 @@ from .types import FPS, FRAMES, PAPER, SIZE, FrameRange, tolerance_type
 __all__ = ["COMMANDS"]
 
 
+class _Silent:
+    """What --quiet shows: nothing (and rich is not even imported)."""
+
+    def __enter__(self) -> _Silent:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def add_task(self, description: str, total: float | None = None) -> int:
+        return 0
+
+    def update(self, task: int, **fields: Any) -> None:
+        return None
+
+
 def progress_bar(quiet: bool, label: str) -> Any:
     """A rich progress bar with frames/s and time left (or nothing with --quiet)."""
+    if quiet:
+        return _Silent()
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -38,7 +56,6 @@ def progress_bar(quiet: bool, label: str) -> Any:
         MofNCompleteColumn(),
         Rate(),
         TimeRemainingColumn(),
-        disable=quiet,
         transient=False,
     )
 
@@ -56,8 +73,8 @@ def render_with_progress(scene: Any, output: Path, *, quiet: bool, **kwargs: Any
 
 
 def writer_options(writer: Any, **flags: Any) -> Any:
-    """The chosen writer's own options, from the command line's flags."""
-    from ..backends.plotter import PlotterSetup
+    """The chosen writer's own options, from the command line's flags (the plotter's are
+    checked when a plotter writer or a plotter flag asks for them)."""
     from ..render import (
         AnimationOptions,
         FilmOptions,
@@ -69,22 +86,39 @@ def writer_options(writer: Any, **flags: Any) -> Any:
     )
 
     raster = RasterOptions(size=flags["size"], tolerance_px=flags["tolerance"], crt=flags["crt"])
-    setup = PlotterSetup(
-        paper=flags["paper"],
-        portrait=flags["portrait"],
-        margin=flags["margin"],
-        device=flags["device"],
+    plotter = {k: flags[k] for k in PLOTTER_DEFAULTS}
+    needs_setup = writer.options is PlotterOptions or (
+        writer.options is SequenceOptions and flags["sequence_format"] in ("hpgl", "gcode")
     )
-    setup.check()
+    setup: Any = None
+    if needs_setup or plotter != PLOTTER_DEFAULTS:
+        from ..backends.plotter import PlotterSetup
+
+        setup = PlotterSetup(**plotter)
+        setup.check()
     make: dict[type, Callable[[], Any]] = {
         FilmOptions: lambda: FilmOptions(raster, crf=flags["crf"]),
         AnimationOptions: lambda: AnimationOptions(raster),
         ImageOptions: lambda: ImageOptions(raster),
         PlotterOptions: lambda: PlotterOptions(setup, layers=flags["plotter_layers"]),
         SheetOptions: lambda: SheetOptions(size=flags["size"], tolerance_px=flags["tolerance"]),
-        SequenceOptions: lambda: SequenceOptions(flags["sequence_format"], raster, setup),
+        SequenceOptions: lambda: (
+            SequenceOptions(flags["sequence_format"], raster, setup)
+            if setup is not None
+            else SequenceOptions(flags["sequence_format"], raster)
+        ),
     }
     return make[writer.options]()
+
+
+# The plotter flags' defaults, PlotterSetup's own (a test checks): when all are left as they
+# are, the other writers never import the plotter backend.
+PLOTTER_DEFAULTS: dict[str, Any] = {
+    "paper": "a4",
+    "portrait": False,
+    "margin": 10.0,
+    "device": "hpgl",
+}
 
 
 @click.command("render")
@@ -130,19 +164,25 @@ def writer_options(writer: Any, **flags: Any) -> Any:
     show_default=True,
     help="File type of a folder sequence.",
 )
-@click.option("--paper", type=PAPER, default="a4", show_default=True, help="Plotter paper.")
+@click.option(
+    "--paper",
+    type=PAPER,
+    default=PLOTTER_DEFAULTS["paper"],
+    show_default=True,
+    help="Plotter paper.",
+)
 @click.option("--portrait", is_flag=True, help="Plotter paper upright.")
 @click.option(
     "--margin",
     type=tolerance_type(0.0, 500.0),
-    default=10.0,
+    default=PLOTTER_DEFAULTS["margin"],
     show_default=True,
     help="Plotter margin in mm.",
 )
 @click.option(
     "--plotter",
     "device",
-    default="hpgl",
+    default=PLOTTER_DEFAULTS["device"],
     show_default=True,
     help="Plotter profile (hpgl, gcode-z, gcode-servo).",
 )

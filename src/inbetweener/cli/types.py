@@ -77,12 +77,16 @@ class PaperType(click.ParamType):  # type: ignore[type-arg]
     name = "PAPER"
 
     def convert(self, value: Any, param: Any, ctx: Any) -> str:
-        from ..backends.plotter import paper_size
+        # Read from the data file itself: the plotter backend is imported only to plot (and
+        # importlib.resources costs more start-up time than this plain path).
+        import json
+        import os
 
-        try:
-            paper_size(str(value))
-        except ValueError as exc:
-            self.fail(str(exc), param, ctx)
+        data = os.path.join(os.path.dirname(os.path.dirname(__file__)), "data", "plotters.json")
+        with open(data, encoding="utf-8") as f:
+            papers = json.load(f)["papers"]
+        if str(value).lower() not in papers:
+            self.fail(f"unknown paper {value!r}; expected one of {', '.join(papers)}", param, ctx)
         return str(value).lower()
 
 

@@ -8,16 +8,13 @@ each), so a killed render leaves no orphans writing frames.
 
 from __future__ import annotations
 
-import hashlib
-import io
-import json
 import os
 import signal
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,6 +22,9 @@ from numpy.typing import NDArray
 from ..errors import OptionError
 from ..scene import Scene, load_scene, scene_from_json
 from .pixels import FrameRenderer, RasterOptions, encode_png
+
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
 
 __all__ = ["chunks", "dask_client", "pixel_stream", "process_pool", "scene_source"]
 
@@ -111,6 +111,9 @@ def process_pool(
     source: SceneSource, options: RasterOptions, fps: float | None, workers: int
 ) -> ProcessPoolExecutor:
     """Worker processes that each load the scene once."""
+    # Imported here: one process never needs multiprocessing (20 ms of start-up).
+    from concurrent.futures import ProcessPoolExecutor
+
     return ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(source, options, fps))
 
 
@@ -195,6 +198,9 @@ def render_chunk(
     write: FrameWriter | None = None,
 ) -> list[bytes] | int:
     """A chunk of frames on a cluster worker: PNG bytes, or (with ``write``) files written."""
+    import hashlib
+    import json
+
     key = hashlib.sha1(json.dumps([document, fps], sort_keys=True).encode()).hexdigest()
     if _WORKER.get("key") != key:
         scene = scene_from_json(document, source="<scene>")
@@ -231,6 +237,8 @@ def _dask_pixels(
     fps: float | None,
     address: str,
 ) -> Iterator[NDArray[np.uint8]]:
+    import io
+
     from PIL import Image
 
     client = dask_client(address)

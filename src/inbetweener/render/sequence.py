@@ -14,13 +14,15 @@ import json
 import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..backends.plotter import PlotterSetup
 from ..errors import OptionError
 from ..formats.atomic import atomic_path, remove_stale_parts, write_text_atomic
 from .parallel import Finish, scene_source, write_files
 from .pixels import FrameRenderer
+
+if TYPE_CHECKING:
+    from ..backends.plotter import PlotterSetup
 
 __all__ = ["MANIFEST", "sequence_name", "write_sequence"]
 

@@ -11,17 +11,19 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..backends.plotter import PlotterSetup
 from ..errors import OptionError
 from ..formats.atomic import atomic_path, write_text_atomic
 from ..scene import Scene
 from .parallel import pixel_stream, scene_source
 from .pixels import FrameRenderer, RasterOptions
+
+if TYPE_CHECKING:
+    from ..backends.plotter import PlotterSetup
 
 __all__ = [
     "WRITERS",
@@ -35,6 +37,13 @@ __all__ = [
     "Writer",
     "writer_for",
 ]
+
+
+def _plotter_setup() -> PlotterSetup:
+    # Imported when asked for: the plotter backend is not needed to start other writers.
+    from ..backends.plotter import PlotterSetup
+
+    return PlotterSetup()
 
 
 @dataclass(frozen=True)
@@ -65,7 +74,7 @@ class PlotterOptions:
     """HPGL, G-code or plotter SVG: the paper and device, and (plotter SVG) one layer per
     frame or per pen colour."""
 
-    setup: PlotterSetup = field(default_factory=PlotterSetup)
+    setup: PlotterSetup = field(default_factory=_plotter_setup)
     layers: Literal["frame", "pen"] = "frame"
 
 
@@ -75,7 +84,7 @@ class SequenceOptions:
 
     format: Literal["png", "svg", "hpgl", "gcode"] = "png"
     raster: RasterOptions = field(default_factory=RasterOptions)
-    plotter: PlotterSetup = field(default_factory=PlotterSetup)
+    plotter: PlotterSetup = field(default_factory=_plotter_setup)
 
 
 @dataclass(frozen=True)

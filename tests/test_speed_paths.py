@@ -1,0 +1,158 @@
+"""The fast paths of issue 15 give exactly what the plain ones give.
+
+PNG files (ISA-L or zlib, the drawn rows only) decode to the very pixels; a canvas that
+clears only the rows it drew on draws what a fresh canvas draws; the command line starts
+without the modules its command does not use.
+"""
+
+from __future__ import annotations
+
+import io
+import subprocess
+import sys
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import inbetweener.render.png as png
+from inbetweener.backends.raster import RasterCanvas
+from inbetweener.render.png import encode_png, png_from_rows, png_rows
+from inbetweener.scene import load_scene
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+
+
+def decoded(data: bytes) -> np.ndarray:
+    with Image.open(io.BytesIO(data)) as im:
+        im.load()
+        return np.asarray(im)
+
+
+@pytest.mark.parametrize("deflater", ["isal", "zlib"])
+@pytest.mark.parametrize("shape", [(1, 1, 4), (7, 5, 3), (50, 31, 4), (64, 9, 4)])
+def test_png_rows_of_any_band_decode_to_the_pixels(
+    deflater: str, shape: tuple[int, int, int], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    if deflater == "zlib":
+        monkeypatch.setattr(png, "_deflater", lambda: zlib)
+    rng = np.random.default_rng(sum(shape))
+    h = shape[0]
+    background = rng.integers(0, 256, shape[2], dtype=np.uint8)
+    bands = {(0, h), (0, 0), (3, 3), (0, 1), (h - 1, h), (2, h), (0, h - 2), (h // 3, h // 2)}
+    for top, bottom in bands:
+        top, bottom = min(max(top, 0), h), min(max(bottom, 0), h)
+        pixels = np.broadcast_to(background, shape).copy()
+        if bottom > top:
+            pixels[top:bottom] = rng.integers(0, 256, (bottom - top, *shape[1:]), dtype=np.uint8)
+        for level in (0, 1, 6):
+            data = png_from_rows(png_rows(pixels, rows=(top, bottom)), level=level)
+            assert np.array_equal(decoded(data), pixels), (top, bottom, level)
+        assert np.array_equal(decoded(encode_png(pixels)), pixels)
+
+
+def test_adler32_of_pieces_combines_as_zlib_computes_it_whole() -> None:
+    rng = np.random.default_rng(3)
+    a, b = rng.bytes(1000), rng.bytes(70_000)
+    assert png._adler32_combine(zlib.adler32(a), zlib.adler32(b), len(b)) == zlib.adler32(a + b)
+    assert png._adler32_combine(1, zlib.adler32(b), len(b)) == zlib.adler32(b)
+
+
+@pytest.mark.parametrize("name", ["wave", "obaq", "head_turn", "figure10"])
+def test_canvas_clearing_only_drawn_rows_draws_what_a_fresh_canvas_draws(name: str) -> None:
+    scene = load_scene(EXAMPLES / f"{name}.json")
+    size = (320, 240)
+    reused = RasterCanvas((scene.width, scene.height), size, background=scene.background)
+    blank = RasterCanvas((scene.width, scene.height), size, background=scene.background)
+    blank.clear()
+    blank.surface.flushAndSubmit()
+    background = blank.pixels[0, 0]
+    step = max(1, scene.frame_count // 12)
+    for j in [*range(0, scene.frame_count, step), 0, scene.frame_count - 1]:
+        frame = scene.frame(j)
+        fresh = RasterCanvas((scene.width, scene.height), size, background=scene.background)
+        expected = fresh.render(frame).copy()
+        got = reused.render(frame)
+        assert np.array_equal(got, expected), f"{name} frame {j}"
+        top, bottom = reused.rows
+        assert np.all(got[:top] == background) and np.all(got[bottom:] == background)
+        data = png_from_rows(png_rows(got, rows=reused.rows))
+        assert np.array_equal(decoded(data), expected)
+
+
+def test_a_sequence_of_pngs_holds_the_canvas_pixels(tmp_path: Path) -> None:
+    from inbetweener.render import RasterOptions, SequenceOptions, render
+
+    scene = load_scene(EXAMPLES / "wave.json")
+    out = tmp_path / "seq"
+    render(scene, out, options=SequenceOptions(raster=RasterOptions(size=(160, 120))))
+    canvas = RasterCanvas((scene.width, scene.height), (160, 120), background=scene.background)
+    files = sorted(out.glob("*.png"))
+    assert len(files) == scene.frame_count
+    for j in (0, 7, scene.frame_count - 1):
+        assert np.array_equal(decoded(files[j].read_bytes()), canvas.render(scene.frame(j)))
+
+
+def imported_by(args: list[str]) -> set[str]:
+    """The top-level modules and inbetweener modules a command line run imports."""
+    probe = (
+        "import sys\n"
+        "from inbetweener.cli import main\n"
+        "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
+        "print(' '.join(sorted(sys.modules)))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", probe, *args], check=True, capture_output=True, text=True
+    )
+    return set(done.stdout.strip().splitlines()[-1].split())
+
+
+def test_version_imports_no_numpy_and_no_command() -> None:
+    mods = imported_by(["--version"])
+    assert "numpy" not in mods
+    assert not {m for m in mods if m.startswith("inbetweener.cli.") and m != "inbetweener.cli"}
+
+
+def test_quiet_render_of_one_png_imports_only_what_it_draws_with(tmp_path: Path) -> None:
+    out = tmp_path / "a.png"
+    mods = imported_by(
+        ["render", str(EXAMPLES / "wave.json"), "-o", str(out), "--frames", "3-3", "-q"]
+    )
+    assert out.exists()
+    assert {"numpy", "skia", "inbetweener.scene"} <= mods
+    unused = {
+        "rich",
+        "av",
+        "PIL",
+        "scipy",
+        "multiprocessing",
+        "xml.sax.saxutils",
+        "inbetweener.backends.plotter",
+        "inbetweener.backends.svg",
+        "inbetweener.cli.scene_commands",
+        "inbetweener.cli.drawing_commands",
+    }
+    assert not (unused & mods)
+
+
+def test_every_command_is_found_where_the_command_line_looks() -> None:
+    import importlib
+
+    from inbetweener.cli import COMMAND_MODULES
+
+    for module in set(COMMAND_MODULES.values()):
+        commands = importlib.import_module(f"inbetweener.cli.{module}").COMMANDS
+        names = {c.name for c in commands}
+        assert names == {n for n, m in COMMAND_MODULES.items() if m == module}
+
+
+def test_the_plotter_flags_defaults_are_the_setups() -> None:
+    import dataclasses
+
+    from inbetweener.backends.plotter import PlotterSetup
+    from inbetweener.cli.render_commands import PLOTTER_DEFAULTS
+
+    defaults = {f.name: f.default for f in dataclasses.fields(PlotterSetup)}
+    assert {k: defaults[k] for k in PLOTTER_DEFAULTS} == PLOTTER_DEFAULTS
