@@ -4,7 +4,9 @@ Run:  python benchmarks/bench_analog.py
 
 The whole Oba-Q figure, 256 samples per curve, for many settings of its pots at once
 (vectorised across frames, curves and samples), against a plain per-sample Python loop
-measured in the same run. The ALS-2000 redrew its figure 3,000 times a second.
+measured in the same run. The ALS-2000 redrew its figure 3,000 times a second: the live
+``figure.draw`` (one setting, as a slider gives) is measured against that rate and against
+the batched path with a Drawing checked from scratch (what it did before), in the same run.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import numpy as np
 
 import common  # noqa: F401  (one thread before numpy loads)
 from common import best_time, report
+from inbetweener import Drawing
 from inbetweener.analog import Figure, builtin
 
 
@@ -112,12 +115,26 @@ def main() -> None:
         if samples == 256:
             fast = batch / t
     t_loop = best_time(lambda: loop_figure(fig, one), repeat=3)
-    t_draw = best_time(lambda: fig.draw(one), repeat=20)
+    t_draw = best_time(lambda: fig.draw(one), repeat=200)
+
+    def general() -> object:
+        # One setting through the batched path and a Drawing checked from scratch: what
+        # figure.draw did before it had a path of its own.
+        curves = fig.evaluate({k: [v] for k, v in one.items()}, frames=1)
+        return Drawing.from_polylines(
+            [np.stack([z[0].real, z[0].imag], axis=1) for z in curves],
+            closed=[c.closed for c in fig.curves],
+        )
+
+    t_general = best_time(general, repeat=50)
     rows += [
-        ("live figure.draw(values), 256 samples", 1 / t_draw, "figures/s"),
+        ("live figure.draw(values), 256 samples", 1 / t_draw, "figures/s (goal >= 3,000)"),
+        ("one setting by evaluate + a checked Drawing", 1 / t_general, "figures/s"),
         ("per-sample Python loop, 256 samples", 1 / t_loop, "figures/s"),
         ("ratio batched / loop (256)", fast * t_loop, "x"),
-        ("ratio batched / ALS-2000 (3,000/s)", fast / 3000, "x"),
+        ("ratio batched / ALS-2000 (3,000/s)", fast / 3000, "x (goal: 30,000/s, 10x)"),
+        ("ratio draw / ALS-2000 (3,000/s)", 1 / t_draw / 3000, "x (goal >= 1x)"),
+        ("ratio draw / evaluate + checked Drawing", t_general / t_draw, "x"),
     ]
     report(f"Oba-Q, {len(fig.curves)} curves (one core)", rows)
 

@@ -290,3 +290,40 @@ def test_live_draw_is_fast_enough_for_a_slider() -> None:
     b = obaq.draw({"wave": 1.0}).drawing.points
     assert not np.allclose(a, b)
     assert all(isinstance(s, Style) for s in obaq.draw().styles)
+
+
+@pytest.mark.parametrize("name", builtin_names())
+def test_live_draw_gives_the_batched_curves(name: str) -> None:
+    """figure.draw has a path of its own for one setting: it draws what evaluate draws."""
+    fig = builtin(name)
+    rng = np.random.default_rng(5)
+    for _ in range(12):
+        setting = {p.name: float(rng.uniform(p.low - 0.3, p.high + 0.3)) for p in fig.pots}
+        t = float(rng.uniform(0.0, 4.0))
+        live = fig.draw(setting, t=t)
+        curves = fig.evaluate({k: [v] for k, v in setting.items()}, frames=1, t=t)
+        batched = Drawing.from_polylines(
+            [np.stack([z[0].real, z[0].imag], axis=1) for z in curves],
+            closed=[c.closed for c in fig.curves],
+        )
+        assert live.drawing.same_structure(batched)
+        np.testing.assert_allclose(live.drawing.points, batched.points, atol=1e-9, rtol=0)
+        assert live.styles == tuple(c.style for c in fig.curves)
+    # Numpy scalars and one-element arrays take the general path, to the same result.
+    one = {p.name: np.float64(p.default) for p in fig.pots}
+    np.testing.assert_allclose(fig.draw(one).drawing.points, fig.draw().drawing.points)
+
+
+def test_live_draw_refuses_what_evaluate_refuses() -> None:
+    obaq = builtin("obaq")
+    with pytest.raises(FigureError, match="unknown pot 'nope'"):
+        obaq.draw({"hop": 0.5, "nope": 1.0})
+    with pytest.raises(FigureError, match="pot 'hop' must be finite"):
+        obaq.draw({"hop": float("nan")})
+    spec = {
+        "name": "f",
+        "pots": {"k": {"range": [0, 1]}},
+        "curves": [{"name": "c", "kind": "circle", "params": {"r": "log(k)"}}],
+    }
+    with pytest.raises(FigureError, match="figure 'f', curve 'c', r: "):
+        figure_from_json(spec).draw({"k": 0.0})

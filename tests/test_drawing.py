@@ -98,3 +98,15 @@ def test_equality_is_by_value() -> None:
     rows = [(0, 0, "start"), (1, 1, "end")]
     assert Drawing.from_rows(rows) == Drawing.from_rows(rows)
     assert Drawing.from_rows(rows) != Drawing.from_rows([(0, 0, "start"), (1, 2, "end")])
+
+
+def test_with_points_keeps_the_strokes_and_checks_only_the_points() -> None:
+    d = Drawing.from_rows([(0, 0, "start"), (1, 0, "smooth"), (1, 1, "end")], closed=[0])
+    moved = d.with_points(d.points + 2.0)
+    assert moved.same_structure(d) and moved.strokes == d.strokes
+    np.testing.assert_array_equal(moved.points, d.points + 2.0)
+    assert not moved.points.flags.writeable
+    with pytest.raises(DrawingError, match=r"point 1: coordinates must be finite"):
+        d.with_points(np.array([[0, 0], [np.inf, 0], [1, 1]]))
+    with pytest.raises(DrawingError, match=r"expected shape \(3, 2\)"):
+        d.with_points([[0, 0], [1, 1]])

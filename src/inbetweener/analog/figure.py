@@ -10,6 +10,9 @@ a program through :class:`Track` s).
 
 from __future__ import annotations
 
+import cmath
+import functools
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
@@ -223,9 +226,57 @@ class Figure:
         return apply_affine(total, z)
 
     def draw(self, values: Mapping[str, float] | None = None, *, t: float = 0.0) -> FigureDrawing:
-        """The figure for one setting of the pots (missing ones take their defaults)."""
-        curves = self.evaluate(values, frames=1, t=t)
-        return self._to_drawing([c[0] for c in curves])
+        """The figure for one setting of the pots (missing ones take their defaults), as a
+        slider gives them: the same curves as :meth:`evaluate`, made for one setting.
+
+        Each distinct expression is evaluated once, the movements, rotations and expansions
+        of a curve compose into one map of plain numbers, shapes whose constants never
+        change are made once, and the points go into a Drawing made once (its strokes
+        checked then): thousands of figures a second.
+        """
+        live = self._live
+        env: dict[str, float] = {"t": float(t), "f": 0.0}
+        env |= self._pot_setting(values)
+        known: dict[str, float] = {}
+        for e, curve, what in live.exprs:
+            try:
+                known[e.text] = float(e(env))
+            except ExprError as exc:
+                raise FigureError(f"figure {self.name!r}, curve {curve!r}, {what}: {exc}") from None
+        points = np.empty(live.size, dtype=np.complex128)
+        for c in live.curves:
+            c.place(points, known, self.place)
+        xy = points.view(np.float64).reshape(-1, 2)
+        return FigureDrawing(live.template.with_points(xy), live.styles)
+
+    def _pot_setting(self, values: Mapping[str, float] | None) -> dict[str, float]:
+        """:meth:`_pot_values` for one setting of plain numbers (the same checks)."""
+        values = values or {}
+        plain = all(type(v) in (float, int) for v in values.values())
+        if not plain or not values.keys() <= set(self.pot_names):
+            # Arrays, or unknown names (which the general path names in its error).
+            return {k: float(v[0]) for k, v in self._pot_values(values, 1).items()}
+        out = {}
+        for pot in self.pots:
+            v = float(values.get(pot.name, pot.default))
+            if not math.isfinite(v):
+                raise FigureError(f"figure {self.name!r}: pot {pot.name!r} must be finite")
+            if self.clamp:
+                v = min(max(v, pot.low), pot.high)
+            elif not pot.low <= v <= pot.high:
+                pot.check(np.array([v]), clamp=False, figure=self.name)
+            out[pot.name] = v
+        return out
+
+    @property
+    def place(self) -> tuple[complex, complex, complex]:
+        """The last map of every curve: figure units (y up) to the canvas (y down), z ↦
+        scale·z̄ + (x + i·y) of the ``origin``."""
+        return 0j, complex(self.scale), complex(*self.origin)
+
+    @functools.cached_property
+    def _live(self) -> _Live:
+        return _Live.of(self)
 
     def _to_drawing(self, samples: Sequence[ComplexArr]) -> FigureDrawing:
         drawing = Drawing.from_polylines(
@@ -233,6 +284,116 @@ class Figure:
             closed=[c.closed for c in self.curves],
         )
         return FigureDrawing(drawing, tuple(c.style for c in self.curves))
+
+
+Scalar = tuple[complex, complex, complex]  # z ↦ a·z + b·z̄ + c, one setting
+_IDENTITY: Scalar = (1 + 0j, 0j, 0j)
+
+
+def _scalar_affine(name: str, v: Sequence[float]) -> Scalar:
+    """:func:`.transforms.affine_of` for one setting, in plain numbers."""
+    if name == "move":
+        return 1 + 0j, 0j, complex(v[0], v[1])
+    if name == "rotate":
+        return cmath.exp(1j * math.radians(v[0])), 0j, 0j
+    return complex(0.5 * (v[0] + v[1])), complex(0.5 * (v[0] - v[1])), 0j  # scale
+
+
+def _then(first: Scalar, then: Scalar) -> Scalar:
+    """:func:`.transforms.compose` for one setting: ``then ∘ first``."""
+    a1, b1, c1 = first
+    a2, b2, c2 = then
+    return (
+        a2 * a1 + b2 * b1.conjugate(),
+        a2 * b1 + b2 * a1.conjugate(),
+        a2 * c1 + b2 * c1.conjugate() + c2,
+    )
+
+
+def _apply(m: Scalar, z: ComplexArr) -> ComplexArr:
+    a, b, c = m
+    out: ComplexArr = z * a + c if b == 0 else z * a + np.conj(z) * b + c
+    return out
+
+
+@dataclass(frozen=True)
+class _LiveCurve:
+    """One curve made ready for single settings: its shape when its constants never change
+    (with the constant steps that open its chain applied), else its primitive; the steps
+    left; and where its points go."""
+
+    shape: ComplexArr | None
+    kind: str
+    params: tuple[tuple[str, Expr], ...]
+    u: Arr
+    steps: tuple[tuple[str, tuple[Expr, ...]], ...]
+    start: int
+    stop: int
+
+    def place(self, out: ComplexArr, known: Mapping[str, float], place: Scalar) -> None:
+        def value(e: Expr) -> float:
+            return e.constant if e.constant is not None else known[e.text]
+
+        if self.shape is not None:
+            z = self.shape
+        else:
+            params = {k: np.array([value(e)]) for k, e in self.params}
+            z = PRIMITIVES[self.kind][0](params, self.u)[0]
+        pending = _IDENTITY
+        for name, consts in self.steps:
+            values = [value(e) for e in consts]
+            if name in AFFINE:
+                pending = _then(pending, _scalar_affine(name, values))
+                continue
+            z = _apply(pending, z)
+            pending = _IDENTITY
+            z = TRANSFORMS[name][0](z[None], [np.array([v]) for v in values])[0]
+        out[self.start : self.stop] = _apply(_then(pending, place), z)
+
+
+@dataclass(frozen=True)
+class _Live:
+    """What :meth:`Figure.draw` makes once per figure."""
+
+    curves: tuple[_LiveCurve, ...]
+    exprs: tuple[tuple[Expr, str, str], ...]  # each distinct changing one, and where it is
+    template: Drawing
+    styles: tuple[Style, ...]
+    size: int
+
+    @classmethod
+    def of(cls, fig: Figure) -> _Live:
+        curves = []
+        exprs: dict[str, tuple[Expr, str, str]] = {}
+        start = 0
+        for curve in fig.curves:
+            for k, e in curve.params.items():
+                if e.constant is None:
+                    exprs.setdefault(e.text, (e, curve.name, k))
+            for name, consts in curve.transforms:
+                for e in consts:
+                    if e.constant is None:
+                        exprs.setdefault(e.text, (e, curve.name, name))
+            u = np.linspace(0.0, 1.0, curve.samples, endpoint=not curve.closed)
+            steps = list(curve.transforms)
+            shape = None
+            if all(e.constant is not None for e in curve.params.values()):
+                params = {k: np.array([e.constant]) for k, e in curve.params.items()}
+                z = PRIMITIVES[curve.kind][0](params, u)
+                while steps and all(c.constant is not None for c in steps[0][1]):
+                    name, consts = steps.pop(0)
+                    z = TRANSFORMS[name][0](z, [np.array([c.constant]) for c in consts])
+                shape = z[0]
+                shape.setflags(write=False)
+            stop = start + curve.samples
+            params_items = tuple(curve.params.items())
+            curves.append(_LiveCurve(shape, curve.kind, params_items, u, tuple(steps), start, stop))
+            start = stop
+        template = fig._to_drawing(
+            [np.zeros(c.samples, dtype=np.complex128) for c in fig.curves]
+        ).drawing
+        styles = tuple(c.style for c in fig.curves)
+        return cls(tuple(curves), tuple(exprs.values()), template, styles, start)
 
 
 def _per_frame(

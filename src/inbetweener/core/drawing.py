@@ -153,11 +153,23 @@ class Drawing:
         return cls.from_arrays(np.concatenate(arrays), codes, closed=closed)
 
     def with_points(self, points: ArrayLike) -> Drawing:
-        """The same kinds and strokes at new positions (used by the interpolations)."""
+        """The same kinds and strokes at new positions (used by the interpolations and the
+        figures, once a frame). The kinds and strokes were checked when this drawing was made
+        and stay as they are, so only the new points are checked: their shape, and that
+        they are finite."""
         pts = np.array(points, dtype=np.float64, copy=True)
         if pts.shape != self.points.shape:
             raise DrawingError(f"points: expected shape {self.points.shape}, got {pts.shape}")
-        return Drawing(_frozen(pts), self.codes, self.closed)
+        _check_finite(pts)
+        new = object.__new__(Drawing)
+        for name, value in (
+            ("points", _frozen(pts)),
+            ("codes", self.codes),
+            ("closed", self.closed),
+            ("stroke_bounds", self.stroke_bounds),
+        ):
+            object.__setattr__(new, name, value)
+        return new
 
     # -- views --------------------------------------------------------------------------
     @property
@@ -233,10 +245,7 @@ def _validate(points: FloatArray, codes: CodeArray) -> NDArray[np.int64]:
         raise DrawingError("empty drawing: at least one stroke of two points is needed")
     if points.shape != (n, 2) or codes.shape != (n,):
         raise DrawingError(f"points {points.shape} and kinds {codes.shape} do not match")
-    finite = np.isfinite(points).all(axis=1)
-    if not finite.all():
-        i = int(np.argmin(finite))
-        raise DrawingError(f"point {i}: coordinates must be finite, got {points[i].tolist()}")
+    _check_finite(points)
     is_start = codes == START
     is_end = codes == END
     markers = np.flatnonzero(is_start | is_end)
@@ -258,6 +267,13 @@ def _validate(points: FloatArray, codes: CodeArray) -> NDArray[np.int64]:
             return bounds
     _raise_first_grammar_error(codes)
     raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _check_finite(points: FloatArray) -> None:
+    if not np.isfinite(points).all():
+        finite = np.isfinite(points).all(axis=1)
+        i = int(np.argmin(finite))
+        raise DrawingError(f"point {i}: coordinates must be finite, got {points[i].tolist()}")
 
 
 def _raise_first_grammar_error(codes: CodeArray) -> None:
