@@ -1,10 +1,18 @@
 """Films through PyAV (it bundles FFmpeg): MP4 (H.264, yuv420p) and WebM (VP9).
 
-Frames are streamed one at a time: nothing but the encoder's own buffers is held.
+Frames are streamed: nothing but the encoder's own buffers and a couple of frames in flight
+is held, however long the film. The encoder runs on a thread of its own (FFmpeg lets go of
+the interpreter while it encodes), so the next frame is drawn meanwhile.
+
+A frame that says which rows it drew on (``rows``) is converted to YUV on those rows only:
+the rest is the background, converted once. Line art on a flat ground is what x264's
+defaults do not expect, and its settings here are tuned for it (see :data:`X264_LINE_ART`).
 """
 
 from __future__ import annotations
 
+import queue
+import threading
 from fractions import Fraction
 from pathlib import Path
 from types import TracebackType
@@ -12,11 +20,25 @@ from typing import Any
 
 import av
 import numpy as np
+from av.video.reformatter import VideoReformatter
 from numpy.typing import NDArray
 
-__all__ = ["VideoWriter", "even_size"]
+__all__ = ["CODECS", "X264_LINE_ART", "VideoWriter", "even_size"]
 
 CODECS = {".mp4": ("libx264", "yuv420p"), ".webm": ("libvpx-vp9", "yuv420p")}
+
+# x264 for flat colours and thin lines, measured in benchmarks/bench_mp4.py (RESULTS.md):
+# "superfast" analysis with the macroblock tree and a short lookahead back on (they cost
+# little and halve the file), no adaptive quantisation and no psychovisual tuning (both
+# spend bits on texture a cartoon does not have). At crf 32 an SSIM of about 0.995 against
+# the lossless frames, a smaller file than manim's, in half the CPU time of "veryfast".
+X264_LINE_ART = "mbtree=1:rc-lookahead=10:aq-mode=0:psy=0"
+X264_CRF = 32
+VP9_CRF = 32
+# Rows of background converted on each side of the drawn rows, twice over: wider than the
+# reach of the chroma filter, so converting only those rows gives the very YUV of the whole
+# frame (a test checks).
+_MARGIN = 8
 
 
 def even_size(size: tuple[int, int]) -> tuple[int, int]:
@@ -48,40 +70,129 @@ class VideoWriter:
         self.stream = stream
         if codec == "libx264":
             self.stream.options = {
-                "crf": str(20 if crf is None else crf),
-                "preset": "veryfast",
-                "tune": "animation",
+                "crf": str(X264_CRF if crf is None else crf),
+                "preset": "superfast",
+                "x264-params": X264_LINE_ART,
                 "movflags": "+faststart",
             }
         else:
             self.stream.options = {
-                "crf": str(32 if crf is None else crf),
+                "crf": str(VP9_CRF if crf is None else crf),
                 "b": "0",
                 "deadline": "realtime",
                 "cpu-used": "8",
                 "row-mt": "1",
             }
         self.frames = 0
+        self._bands = VideoReformatter()
+        self._background: tuple[bytes, list[NDArray[np.uint8]]] | None = None
+        # Frames waiting for the encoder thread; bounded, so memory stays flat.
+        self._queue: queue.Queue[Any] = queue.Queue(maxsize=2)
+        self._failed: BaseException | None = None
+        self._stop = False
+        self._thread = threading.Thread(target=self._encode, name="inbetweener-encode")
+        self._thread.daemon = True
+        self._thread.start()
 
-    def write(self, pixels: NDArray[np.uint8]) -> None:
-        """Encode one (h, w, 3 or 4) uint8 frame."""
+    def write(self, pixels: NDArray[np.uint8], *, rows: tuple[int, int] | None = None) -> None:
+        """Encode one (h, w, 3 or 4) uint8 frame. ``rows`` (top, bottom): every row outside
+        them holds the same background as the frames before (default: any row may differ)."""
         h, w, channels = pixels.shape
         if (w, h) != self.size:
             padded = np.zeros((self.size[1], self.size[0], channels), dtype=np.uint8)
             padded[:h, :w] = pixels
             padded[h:, :w] = pixels[-1:]
             padded[:, w:] = padded[:, w - 1 : w]
-            pixels = padded
-        # RGBA goes in as it is: FFmpeg's converter drops alpha faster than a numpy copy.
-        fmt = "rgba" if channels == 4 else "rgb24"
-        frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(pixels), format=fmt)
-        for packet in self.stream.encode(frame):
-            self.container.mux(packet)
+            pixels, rows = padded, None
+        if rows is None:
+            # RGBA goes in as it is: FFmpeg's converter drops alpha faster than a numpy copy.
+            fmt = "rgba" if channels == 4 else "rgb24"
+            frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(pixels), format=fmt)
+        else:
+            frame = self.yuv(pixels, rows=rows)
+        self._put(frame)
         self.frames += 1
 
+    def yuv(self, pixels: NDArray[np.uint8], *, rows: tuple[int, int]) -> Any:
+        """The yuv420p frame of ``pixels`` (of the film's size), converting only the drawn
+        rows (and a margin): the other rows are copied from a background frame converted
+        once. The very frame FFmpeg's converter makes of the whole picture."""
+        fmt = "rgba" if pixels.shape[2] == 4 else "rgb24"
+        h = pixels.shape[0]
+        top, bottom = rows
+        if top > 0:
+            background = self._background_planes(pixels[0], fmt)
+        elif bottom < h:
+            background = self._background_planes(pixels[h - 1], fmt)
+        else:  # every row was drawn on
+            return av.VideoFrame.from_ndarray(np.ascontiguousarray(pixels), format=fmt)
+        frame = av.VideoFrame(self.size[0], self.size[1], "yuv420p")
+        planes = [_plane_array(p) for p in frame.planes]
+        for out, bg in zip(planes, background, strict=True):
+            out[:] = bg
+        if bottom > top:
+            # Rows [lo, hi) are replaced; they are converted as inner rows of a taller block
+            # (swscale rounds a block's edge rows of chroma differently).
+            lo, hi = max(0, top - _MARGIN) & ~1, min(h, (bottom + _MARGIN + 1) & ~1)
+            clo, chi = max(0, lo - _MARGIN), min(h, hi + _MARGIN)
+            source = av.VideoFrame.from_ndarray(np.ascontiguousarray(pixels[clo:chi]), format=fmt)
+            band = self._bands.reformat(source, format="yuv420p")
+            for k, out in enumerate(planes):
+                sub = 1 if k == 0 else 2
+                inner = _plane_array(band.planes[k])[(lo - clo) // sub : (hi - clo) // sub]
+                out[lo // sub : hi // sub] = inner
+        return frame
+
+    def _background_planes(self, row: NDArray[np.uint8], fmt: str) -> list[NDArray[np.uint8]]:
+        """The Y, U and V planes of a frame all of background ``row``, made once."""
+        key = row.tobytes()
+        if self._background is None or self._background[0] != key:
+            h = self.size[1]
+            whole = np.ascontiguousarray(np.broadcast_to(row, (h, *row.shape)))
+            source = av.VideoFrame.from_ndarray(whole, format=fmt)
+            yuv = VideoReformatter().reformat(source, format="yuv420p")
+            self._background = (key, [_plane_array(p).copy() for p in yuv.planes])
+        return self._background[1]
+
+    def _put(self, frame: Any) -> None:
+        while True:
+            if self._failed is not None:
+                raise self._failed
+            try:
+                self._queue.put(frame, timeout=0.1)
+                return
+            except queue.Full:
+                continue
+
+    def _encode(self) -> None:
+        """The encoder thread: frames from the queue until None, then the encoder's tail."""
+        try:
+            while (frame := self._queue.get()) is not None:
+                if not self._stop:
+                    for packet in self.stream.encode(frame):
+                        self.container.mux(packet)
+            if not self._stop:
+                for packet in self.stream.encode():
+                    self.container.mux(packet)
+        except BaseException as exc:  # handed to the writing thread
+            self._failed = exc
+            while self._queue.get() is not None:  # until the writer closes or abandons
+                pass
+
     def close(self) -> None:
-        for packet in self.stream.encode():
-            self.container.mux(packet)
+        """Encode what is left and finish the file."""
+        self._put(None)
+        self._thread.join()
+        self.container.close()
+        if self._failed is not None:
+            raise self._failed
+
+    def abandon(self) -> None:
+        """Stop without finishing the film (after an error or an interruption)."""
+        self._stop = True
+        if self._thread.is_alive():
+            self._queue.put(None)  # the thread is taking frames off: there will be room
+            self._thread.join()
         self.container.close()
 
     def __enter__(self) -> VideoWriter:
@@ -93,4 +204,10 @@ class VideoWriter:
         if kind is None:
             self.close()
         else:
-            self.container.close()
+            self.abandon()
+
+
+def _plane_array(plane: Any) -> NDArray[np.uint8]:
+    """A writable (height, width) view of a frame plane (without its line padding)."""
+    full = np.frombuffer(plane, dtype=np.uint8).reshape(plane.height, plane.line_size)
+    return full[:, : plane.width]

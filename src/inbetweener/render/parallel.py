@@ -26,9 +26,19 @@ from .pixels import FrameRenderer, RasterOptions, encode_png
 if TYPE_CHECKING:
     from concurrent.futures import ProcessPoolExecutor
 
-__all__ = ["chunks", "dask_client", "pixel_stream", "process_pool", "scene_source"]
+__all__ = [
+    "Picture",
+    "chunks",
+    "dask_client",
+    "picture_stream",
+    "pixel_stream",
+    "process_pool",
+    "scene_source",
+]
 
 SceneSource = str | dict[str, Any]
+# A frame's pixels and the rows it drew on (None: any row may differ from the background).
+Picture = tuple[NDArray[np.uint8], tuple[int, int] | None]
 # Writes frame ``index``: what needs the renderer is done at once, and what is left (e.g.
 # compressing and writing the file) may be returned, to run while the next frame is drawn.
 Finish = Callable[[], None]
@@ -62,9 +72,9 @@ def _init_worker(source: SceneSource, options: RasterOptions, fps: float | None)
     _WORKER["renderer"] = FrameRenderer(scene, options, fps=fps)
 
 
-def _chunk_pixels(indices: Sequence[int]) -> list[NDArray[np.uint8]]:
+def _chunk_pixels(indices: Sequence[int]) -> list[Picture]:
     r: FrameRenderer = _WORKER["renderer"]
-    return [r.pixels(j).copy() for j in indices]
+    return [(r.pixels(j).copy(), r.drawn_rows) for j in indices]
 
 
 def _chunk_files(indices: Sequence[int], write: FrameWriter) -> int:
@@ -128,16 +138,35 @@ def pixel_stream(
     dask: str | None,
 ) -> Iterator[NDArray[np.uint8]]:
     """Frames' pixels in order: here, over a process pool, or over a Dask cluster."""
+    stream = picture_stream(scene, source, options, indices, fps=fps, workers=workers, dask=dask)
+    for pixels, _ in stream:
+        yield pixels
+
+
+def picture_stream(
+    scene: Scene,
+    source: SceneSource,
+    options: RasterOptions,
+    indices: Sequence[int],
+    *,
+    fps: float | None,
+    workers: int,
+    dask: str | None,
+) -> Iterator[Picture]:
+    """Frames' pixels in order, each with the rows it drew on (None: any row may differ
+    from the background): here, over a process pool, or over a Dask cluster. Pixels drawn
+    here are the renderer's buffer, drawn over by the next frame."""
     if dask:
-        yield from _dask_pixels(scene, options, indices, fps=fps, address=dask)
+        for pixels in _dask_pixels(scene, options, indices, fps=fps, address=dask):
+            yield pixels, None
         return
     if workers <= 1 or len(indices) < 4:
         r = FrameRenderer(scene, options, fps=fps)
         for j in indices:
-            yield r.pixels(j)
+            yield r.pixels(j), r.drawn_rows
         return
     with process_pool(source, options, fps, workers) as pool:
-        window: deque[Future[list[NDArray[np.uint8]]]] = deque()
+        window: deque[Future[list[Picture]]] = deque()
         pending = deque(chunks(indices, 4))
         try:
             # A bounded window of chunks in flight keeps memory flat on long films.

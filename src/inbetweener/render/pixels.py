@@ -66,6 +66,12 @@ class FrameRenderer:
             return px
         return self.canvas.render(self.frame(index))
 
+    @property
+    def drawn_rows(self) -> tuple[int, int] | None:
+        """The rows the last frame drew on (the others are the background), or None when
+        any row may differ (the CRT look glows and fades over the whole picture)."""
+        return None if self.crt is not None else self.canvas.rows
+
     def png(self, index: int) -> bytes:
         return self.png_of_rows(self.png_rows(index))
 
@@ -75,7 +81,7 @@ class FrameRenderer:
         while these are encoded by :meth:`png_of_rows`, which gives the buffer back for
         reuse (fresh buffers cost page faults)."""
         pixels = self.pixels(index)
-        rows = None if self.crt is not None else self.canvas.rows
+        rows = self.drawn_rows
         spare = self._spare_rows.pop() if self._spare_rows else None
         return png_rows(pixels, rows=rows, out=spare)
 

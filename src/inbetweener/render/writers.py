@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from ..errors import OptionError
 from ..formats.atomic import atomic_path, write_text_atomic
 from ..scene import Scene
-from .parallel import pixel_stream, scene_source
+from .parallel import Picture, picture_stream, pixel_stream, scene_source
 from .pixels import FrameRenderer, RasterOptions
 
 if TYPE_CHECKING:
@@ -49,7 +49,7 @@ def _plotter_setup() -> PlotterSetup:
 @dataclass(frozen=True)
 class FilmOptions:
     """MP4 (H.264) or WebM (VP9): pixels, and the encoder's constant quality (lower is
-    better; None: the codec's default for line art)."""
+    better and larger; None: the default tuned for line art, see backends/video.py)."""
 
     raster: RasterOptions = field(default_factory=RasterOptions)
     crf: int | None = None
@@ -114,6 +114,18 @@ class WriteJob:
     def rate(self) -> float:
         return self.fps or self.scene.fps
 
+    def pictures(self, raster: RasterOptions) -> Iterator[Picture]:
+        """Each frame's pixels and the rows it drew on (see :func:`.parallel.picture_stream`)."""
+        return picture_stream(
+            self.scene,
+            scene_source(self.scene, self.scene_path),
+            raster,
+            self.indices,
+            fps=self.fps,
+            workers=self.workers,
+            dask=self.dask,
+        )
+
     def pixels(self, raster: RasterOptions) -> Iterator[NDArray[np.uint8]]:
         return pixel_stream(
             self.scene,
@@ -147,8 +159,8 @@ def _film(job: WriteJob) -> None:
     with atomic_path(job.out) as tmp:
         kind = ".webm" if job.out.suffix.lower() == ".webm" else ".mp4"
         with VideoWriter(tmp, size=size, fps=job.rate, suffix=kind, crf=opts.crf) as video:
-            for px in job.pixels(opts.raster):
-                video.write(px)
+            for pixels, rows in job.pictures(opts.raster):
+                video.write(pixels, rows=rows)
                 job.advance(1)
 
 
