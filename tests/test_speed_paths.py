@@ -156,3 +156,25 @@ def test_the_plotter_flags_defaults_are_the_setups() -> None:
 
     defaults = {f.name: f.default for f in dataclasses.fields(PlotterSetup)}
     assert {k: defaults[k] for k in PLOTTER_DEFAULTS} == PLOTTER_DEFAULTS
+
+
+def test_workers_send_only_drawn_rows_and_the_parent_has_the_whole_frames() -> None:
+    from inbetweener.render import RasterOptions
+    from inbetweener.render.parallel import picture_stream, scene_source
+
+    path = EXAMPLES / "wave.json"
+    scene = load_scene(path)
+    raster = RasterOptions(size=(160, 120))
+    indices = list(range(0, scene.frame_count, 3))
+
+    def pictures(workers: int) -> list[tuple[np.ndarray, tuple[int, int] | None]]:
+        stream = picture_stream(
+            scene, scene_source(scene, path), raster, indices, fps=None, workers=workers, dask=None
+        )
+        return [(px.copy(), rows) for px, rows in stream]
+
+    here, there = pictures(1), pictures(2)
+    assert len(here) == len(there) == len(indices)
+    for (a, rows_a), (b, rows_b) in zip(here, there, strict=True):
+        assert rows_a == rows_b
+        assert np.array_equal(a, b)

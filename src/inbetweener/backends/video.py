@@ -67,6 +67,8 @@ class VideoWriter:
         stream: Any = self.container.add_stream(codec, rate=rate)
         stream.width, stream.height = self.size
         stream.pix_fmt = pix_fmt
+        # Frame threads, as the ffmpeg command has them (PyAV asks for slices by default).
+        stream.codec_context.thread_type = "AUTO"
         self.stream = stream
         if codec == "libx264":
             self.stream.options = {

@@ -72,9 +72,55 @@ def _init_worker(source: SceneSource, options: RasterOptions, fps: float | None)
     _WORKER["renderer"] = FrameRenderer(scene, options, fps=fps)
 
 
-def _chunk_pixels(indices: Sequence[int]) -> list[Picture]:
+# What a worker sends back for a frame: its pixels, or only the rows it drew on, with one
+# background row, the frame's shape and those rows (a 1080p frame is 8 MB; its drawn rows
+# are often a fifth of that).
+Sent = tuple[NDArray[np.uint8], NDArray[np.uint8] | None, tuple[int, ...], tuple[int, int] | None]
+
+
+def _chunk_pixels(indices: Sequence[int]) -> list[Sent]:
     r: FrameRenderer = _WORKER["renderer"]
-    return [(r.pixels(j).copy(), r.drawn_rows) for j in indices]
+    out: list[Sent] = []
+    for j in indices:
+        pixels, rows = r.pixels(j), r.drawn_rows
+        h = pixels.shape[0]
+        if rows is None or (rows[0] <= 0 and rows[1] >= h):
+            out.append((pixels.copy(), None, pixels.shape, rows))
+            continue
+        top, bottom = rows
+        background = pixels[0] if top > 0 else pixels[h - 1]
+        out.append((pixels[top:bottom].copy(), background.copy(), pixels.shape, rows))
+    return out
+
+
+class _Frames:
+    """Whole frames again from what the workers send, in one buffer reused frame after
+    frame (only the rows drawn on, now and before, are written)."""
+
+    def __init__(self) -> None:
+        self.buffer: NDArray[np.uint8] | None = None
+        self.background: NDArray[np.uint8] | None = None
+        self.rows = (0, 0)
+
+    def whole(self, sent: Sent) -> Picture:
+        data, background, shape, rows = sent
+        if background is None or rows is None:
+            return data, rows
+        buffer, known = self.buffer, self.background
+        if (
+            buffer is None
+            or known is None
+            or buffer.shape != shape
+            or not np.array_equal(background, known)
+        ):
+            buffer = self.buffer = np.empty(shape, dtype=np.uint8)
+            buffer[:] = background
+            self.background = background
+        else:
+            buffer[self.rows[0] : self.rows[1]] = background
+        buffer[rows[0] : rows[1]] = data
+        self.rows = rows
+        return buffer, rows
 
 
 def _chunk_files(indices: Sequence[int], write: FrameWriter) -> int:
@@ -154,8 +200,8 @@ def picture_stream(
     dask: str | None,
 ) -> Iterator[Picture]:
     """Frames' pixels in order, each with the rows it drew on (None: any row may differ
-    from the background): here, over a process pool, or over a Dask cluster. Pixels drawn
-    here are the renderer's buffer, drawn over by the next frame."""
+    from the background): here, over a process pool, or over a Dask cluster. The pixels are
+    a buffer that the next frame is drawn or written into: copy them to keep them."""
     if dask:
         for pixels in _dask_pixels(scene, options, indices, fps=fps, address=dask):
             yield pixels, None
@@ -165,15 +211,17 @@ def picture_stream(
         for j in indices:
             yield r.pixels(j), r.drawn_rows
         return
+    frames = _Frames()
     with process_pool(source, options, fps, workers) as pool:
-        window: deque[Future[list[Picture]]] = deque()
+        window: deque[Future[list[Sent]]] = deque()
         pending = deque(chunks(indices, 4))
         try:
             # A bounded window of chunks in flight keeps memory flat on long films.
             while pending or window:
                 while pending and len(window) < 2 * workers:
                     window.append(pool.submit(_chunk_pixels, pending.popleft()))
-                yield from window.popleft().result()
+                for sent in window.popleft().result():
+                    yield frames.whole(sent)
         finally:
             for fut in window:
                 fut.cancel()

@@ -1,0 +1,123 @@
+"""Goal 2 of issue 15: an MP4 film, whole processes, against manim.
+
+Run:  python benchmarks/bench_mp4.py [--frames 240] [--repeat 3]
+
+The whole ``inbetweener render SCENE -o FILM.mp4`` process (H.264, 1920x1080 at 24 fps),
+in one process and with ``--workers`` as many as the cores, against the whole ``manim
+render -qh --fps 24`` process (manim's Cairo renderer; it draws and encodes in one process)
+on the same outlines (benchmarks/blobs.py), the same number of frames. Each repeat runs them
+one after the other; the ratios are of frames per second, best and median, of the same run.
+The films' sizes are compared, and our film's SSIM against our own lossless frames.
+
+manim lives in a virtual environment of its own (``bash benchmarks/setup_manim.sh``; it
+needs Debian's libcairo2-dev, libpango1.0-dev and pkg-config): ``$MANIM_VENV`` or
+benchmarks/.manim-venv. Without it, ours is measured alone and the ratio is skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import av
+import numpy as np
+
+from blobs import H, W, manim_script, scene_doc
+from common import Runs, inbetweener_command, load, report, run_process, ssim
+
+
+def manim_exe() -> Path | None:
+    here = Path(__file__).parent
+    venv = Path(os.environ.get("MANIM_VENV", here / ".manim-venv"))
+    exe = venv / "bin" / "manim"
+    return exe if exe.exists() else None
+
+
+def decode(path: Path, every: int) -> list[np.ndarray]:
+    with av.open(str(path)) as container:
+        return [f.to_ndarray(format="rgb24") for k, f in enumerate(container.decode(video=0))
+                if k % every == 0]  # fmt: skip
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=240)
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    frames, cores = args.frames, os.cpu_count() or 1
+    manim = manim_exe()
+    started = load()
+    with tempfile.TemporaryDirectory() as tmp_name:
+        tmp = Path(tmp_name)
+        scene = tmp / "blobs.json"
+        scene.write_text(json.dumps(scene_doc(frames)))
+        script = tmp / "blobs_scene.py"
+        script.write_text(manim_script(frames))
+        one, many, peer = Runs("one"), Runs("many"), Runs("manim")
+        film = tmp / "ours.mp4"
+        manim_film = tmp / "media" / "videos" / "blobs_scene" / f"{H}p24" / "blobs.mp4"
+        for _ in range(args.repeat):
+            cmd = [*inbetweener_command(), "render", str(scene), "-o", str(film), "-q"]
+            run_process(cmd, one)
+            run_process([*cmd, "--workers", str(cores)], many)
+            if manim is not None:
+                shutil.rmtree(tmp / "media", ignore_errors=True)
+                run_process(
+                    [str(manim), "render", "-qh", "--fps", "24", "--format", "mp4",
+                     "--disable_caching", "--progress_bar", "none", "-v", "WARNING",
+                     "--media_dir", str(tmp / "media"), "-o", "blobs.mp4", str(script),
+                     "Blobs"],
+                    peer,
+                    cwd=tmp,
+                )  # fmt: skip
+        ours_size = film.stat().st_size
+        with av.open(str(film)) as c:
+            assert c.streams.video[0].frames == frames
+        from inbetweener.render import FrameRenderer, RasterOptions
+        from inbetweener.scene import load_scene
+
+        every = max(1, frames // 20)
+        r = FrameRenderer(load_scene(scene), RasterOptions())
+        scores = [ssim(f, r.pixels(k * every)[..., :3]) for k, f in enumerate(decode(film, every))]
+        rows = [
+            ("inbetweener, 1 process: best / median", frames / one.best,
+             f"frames/s / {frames / one.median:.1f}; CPU {one.best_cpu:.2f} s"),
+            (f"inbetweener, --workers {cores}: best / median", frames / many.best,
+             f"frames/s / {frames / many.median:.1f}; CPU {many.best_cpu:.2f} s"),
+            ("inbetweener film size", ours_size / 1024, "KiB"),
+            ("SSIM against our lossless frames, min", min(scores),
+             f"(mean {np.mean(scores):.4f}, {len(scores)} frames; goal >= 0.99)"),
+        ]  # fmt: skip
+        if manim is None:
+            print(
+                "manim is not installed (bash benchmarks/setup_manim.sh, after apt-get install "
+                "-y libcairo2-dev libpango1.0-dev pkg-config): no ratio measured"
+            )
+        else:
+            manim_size = manim_film.stat().st_size
+            best = min(one.best, many.best)
+            rows += [
+                ("manim (Cairo): best / median", frames / peer.best,
+                 f"frames/s / {frames / peer.median:.1f}; CPU {peer.best_cpu:.2f} s"),
+                ("manim film size", manim_size / 1024, "KiB"),
+                ("ratio of frames/s, 1 process / manim, best (median)", peer.best / one.best,
+                 f"x ({peer.median / one.median:.2f}x; goal >= 2x)"),
+                (f"ratio of frames/s, --workers {cores} / manim, best (median)",
+                 peer.best / many.best, f"x ({peer.median / many.median:.2f}x)"),
+                ("ratio of film sizes, ours / manim's", ours_size / manim_size, "(goal <= 1)"),
+                ("ratio of CPU time, manim / ours (fastest)", peer.best_cpu /
+                 (one.best_cpu if best == one.best else many.best_cpu), "x"),
+            ]  # fmt: skip
+    report(
+        f"MP4 H.264 {W}x{H} at 24 fps, 7 closed outlines x 20 points, {frames} frames, whole "
+        f"processes, {args.repeat} runs (started at {started}; ended at {load()})",
+        rows,
+    )
+
+
+if __name__ == "__main__":
+    main()
