@@ -49,7 +49,16 @@ class SkiaPen(BasePen):
         self.style = style
 
     def polyline(self, points: FloatArray, closed: bool) -> None:
-        path = skia.Path.Polygon([skia.Point(x, y) for x, y in points.tolist()], closed)
+        # moveTo/lineTo calls make the same path as addPoly, in half the time of building
+        # its list of skia.Point.
+        path = skia.Path()
+        xy = points.tolist()
+        path.moveTo(*xy[0])
+        line_to = path.lineTo
+        for x, y in xy[1:]:
+            line_to(x, y)
+        if closed:
+            path.close()
         self._draw(path, closed)
 
     def move_to(self, x: float, y: float) -> None:

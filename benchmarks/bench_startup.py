@@ -1,0 +1,76 @@
+"""Goal 4 of issue 15: start-up, whole processes.
+
+Run:  python benchmarks/bench_startup.py [--repeat 20]
+
+``inbetweener --version`` (goal: at most 150 ms) and ``inbetweener render`` of one 1080p
+frame of the benchmark shot to a PNG file (goal: at most 300 ms), against the floors measured
+in the same run: the interpreter starting (``python -c pass``) and importing only the
+libraries a render cannot do without (numpy, pydantic, skia; the scene's model is built by
+pydantic at import). Best and median of the repeats. Run it from a virtual environment
+(``python -m venv V && V/bin/pip install -e .``) to time what a user's installation does.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+from blobs import scene_doc
+from common import Runs, inbetweener_command, load, report, run_process
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=20)
+    args = parser.parse_args()
+    py = sys.executable
+    started = load()
+    with tempfile.TemporaryDirectory() as tmp_name:
+        tmp = Path(tmp_name)
+        scene = tmp / "blobs.json"
+        scene.write_text(json.dumps(scene_doc(241)))
+        png = tmp / "one.png"
+        commands = {
+            "python -c pass": [py, "-c", "pass"],
+            "import numpy, pydantic, skia": [py, "-c", "import numpy, pydantic, skia"],
+            "import inbetweener.scene (numpy, pydantic, the model)": [
+                py, "-c", "import inbetweener.scene"],
+            "inbetweener --version": [*inbetweener_command(), "--version"],
+            "inbetweener render, 1 frame to PNG, -q": [
+                *inbetweener_command(), "render", str(scene), "-o", str(png), "--frames",
+                "121-121", "-q"],
+            "inbetweener render, 1 frame to PNG, progress bar": [
+                *inbetweener_command(), "render", str(scene), "-o", str(png), "--frames",
+                "121-121"],
+        }  # fmt: skip
+        runs = {name: Runs(name) for name in commands}
+        for _ in range(2):  # warm the page cache
+            for cmd in commands.values():
+                run_process(cmd, Runs("warm-up"))
+        for _ in range(args.repeat):
+            for name, cmd in commands.items():
+                run_process(cmd, runs[name])
+        assert png.stat().st_size > 0
+    version = runs["inbetweener --version"]
+    one = runs["inbetweener render, 1 frame to PNG, -q"]
+    floor = runs["import numpy, pydantic, skia"]
+    rows = [
+        (name, 1e3 * r.best, f"ms best, {1e3 * r.median:.1f} median, CPU {1e3 * r.best_cpu:.0f}")
+        for name, r in runs.items()
+    ]
+    rows += [
+        ("--version: best / goal (150 ms)", version.best / 0.150, "(goal <= 1)"),
+        ("render 1 frame: best / goal (300 ms)", one.best / 0.300, "(goal <= 1)"),
+        ("render 1 frame / the libraries' import alone", one.best / floor.best, "x"),
+    ]
+    report(
+        f"Start-up, whole processes, {args.repeat} runs (started at {started}; ended at {load()})",
+        rows,
+    )
+
+
+if __name__ == "__main__":
+    main()
