@@ -178,3 +178,22 @@ def test_workers_send_only_drawn_rows_and_the_parent_has_the_whole_frames() -> N
     for (a, rows_a), (b, rows_b) in zip(here, there, strict=True):
         assert rows_a == rows_b
         assert np.array_equal(a, b)
+
+
+def test_frames_made_a_batch_at_a_time_are_the_frames_made_one_by_one() -> None:
+    from inbetweener.render import FrameRenderer, RasterOptions
+
+    scene = load_scene(EXAMPLES / "wave.json")
+    r = FrameRenderer(scene, RasterOptions(size=(160, 120)))
+    order = [*range(5, scene.frame_count), 0, 1, 2]
+    r.expect(order)
+    for j in [*order, 3]:  # and one frame outside the plan
+        batched, alone = r.frame(j), scene.frame(j)
+        assert (batched.index, batched.time, batched.is_key) == (
+            alone.index,
+            alone.time,
+            alone.is_key,
+        )
+        for a, b in zip(batched.layers, alone.layers, strict=True):
+            assert a.styles == b.styles and a.opacity == b.opacity
+            np.testing.assert_allclose(a.drawing.points, b.drawing.points, atol=1e-9, rtol=0)

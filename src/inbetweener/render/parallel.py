@@ -80,6 +80,7 @@ Sent = tuple[NDArray[np.uint8], NDArray[np.uint8] | None, tuple[int, ...], tuple
 
 def _chunk_pixels(indices: Sequence[int]) -> list[Sent]:
     r: FrameRenderer = _WORKER["renderer"]
+    r.expect(indices)
     out: list[Sent] = []
     for j in indices:
         pixels, rows = r.pixels(j), r.drawn_rows
@@ -133,6 +134,7 @@ def write_frames(
 ) -> None:
     """Write frames in order; each one's finishing step runs on a background thread while
     the next frame is drawn (deflate and file writes let go of the interpreter)."""
+    r.expect(indices)
     with ThreadPoolExecutor(1, thread_name_prefix="inbetweener-write") as background:
         pending: deque[Future[None]] = deque()
         try:
@@ -208,6 +210,7 @@ def picture_stream(
         return
     if workers <= 1 or len(indices) < 4:
         r = FrameRenderer(scene, options, fps=fps)
+        r.expect(indices)
         for j in indices:
             yield r.pixels(j), r.drawn_rows
         return
@@ -256,7 +259,7 @@ def write_files(
         return
     if workers > 1 and len(indices) >= 4:
         with process_pool(source, options, fps, workers) as pool:
-            futures = [pool.submit(_chunk_files, c, write) for c in chunks(indices, 4)]
+            futures = [pool.submit(_chunk_files, c, write) for c in chunks(indices, 8)]
             try:
                 for fut in futures:
                     advance(fut.result())

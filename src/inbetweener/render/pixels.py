@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -11,7 +12,9 @@ from numpy.typing import NDArray
 from ..scene import Scene
 from .png import PngRows, encode_png, png_from_rows, png_rows
 
-__all__ = ["FrameRenderer", "RasterOptions", "encode_png"]
+__all__ = ["FRAME_BATCH", "FrameRenderer", "RasterOptions", "encode_png"]
+
+FRAME_BATCH = 16
 
 
 @dataclass(frozen=True)
@@ -44,6 +47,9 @@ class FrameRenderer:
             background = CRT_BACKGROUND
             self.crt = CrtLook(self._crt_pixels)
         self._spare_rows: list[NDArray[np.uint8]] = []
+        self._plan: list[int] = []
+        self._place: dict[int, int] = {}
+        self._made: dict[int, Any] = {}
         self.canvas = RasterCanvas(
             (scene.width, scene.height),
             self.size,
@@ -57,8 +63,20 @@ class FrameRenderer:
         self.canvas.invalidate()  # the look draws its glow over the whole buffer
         return self.canvas.render(crt_frame(self.frame(index)))
 
+    def expect(self, indices: Sequence[int]) -> None:
+        """The frames about to be asked for, in this order: :meth:`frame` makes them a
+        batch at a time (a scene makes 16 frames in about the time of two)."""
+        self._plan = list(indices)
+        self._place = {j: k for k, j in enumerate(self._plan)}
+
     def frame(self, index: int) -> Any:
-        return self.scene.frame(index, fps=self.fps)
+        made = self._made.get(index)
+        if made is None:
+            k = self._place.get(index)
+            batch = [index] if k is None else self._plan[k : k + FRAME_BATCH]
+            self._made = dict(zip(batch, self.scene.frames(batch, fps=self.fps), strict=True))
+            made = self._made[index]
+        return made
 
     def pixels(self, index: int) -> NDArray[np.uint8]:
         if self.crt is not None:
