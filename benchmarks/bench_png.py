@@ -68,6 +68,7 @@ def breakdown(scene_path: Path, frames: int) -> None:
     t_pool = time.perf_counter() - t0
     r = FrameRenderer(scene, RasterOptions())
     r.pixels(0)  # first-call costs (skia's caches) belong to the start-up
+    r.expect(range(frames))  # as the writers do: frames made a batch at a time
     stage = dict.fromkeys(("frame", "smooth", "draw", "filter", "deflate", "write"), 0.0)
     size = 0
     with tempfile.TemporaryDirectory() as tmp:
@@ -102,7 +103,7 @@ def breakdown(scene_path: Path, frames: int) -> None:
             ("imports of the render command, best", 1e3 * (imports.best - start.best), "ms"),
             ("scene loading (JSON, validation, compiling)", 1e3 * t_load, "ms"),
             (f"worker pool start ({os.cpu_count()} processes, fork)", 1e3 * t_pool, "ms"),
-            ("per frame: the frame (inbetweens, timeline)", per["frame"], "ms"),
+            ("per frame: the frame (inbetweens, timeline; batches)", per["frame"], "ms"),
             ("per frame: smoothing (tangents, analog curves)", per["smooth"], "ms"),
             ("per frame: drawing (skia, rows it drew cleared)", per["draw"], "ms"),
             ("per frame: PNG filter (Up, drawn rows only)", per["filter"], "ms"),
