@@ -15,9 +15,13 @@ import signal
 import sys
 from typing import Any
 
+# Start-up costs the command line has no use for; a user's own setting of either wins.
 # The commands' arrays are small and the render workers are processes: BLAS threads only
-# cost start-up time (about 50 ms of CPU to start them with numpy). A user's setting wins.
+# cost time (about 50 ms of CPU to start them with numpy).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# pydantic looks for plugins in every installed distribution's entry points when it builds
+# the first model (importlib.metadata and email, about 25 ms); the scene files need none.
+os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 
 import click
 
