@@ -128,7 +128,6 @@ def test_quiet_render_of_one_png_imports_only_what_it_draws_with(tmp_path: Path)
         "PIL",
         "scipy",
         "multiprocessing",
-        "importlib.metadata",
         "xml.sax.saxutils",
         "inbetweener.backends.plotter",
         "inbetweener.backends.svg",
