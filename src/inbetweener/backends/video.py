@@ -11,6 +11,7 @@ defaults do not expect, and its settings here are tuned for it (see :data:`X264_
 
 from __future__ import annotations
 
+import os
 import queue
 import threading
 from fractions import Fraction
@@ -67,8 +68,11 @@ class VideoWriter:
         stream: Any = self.container.add_stream(codec, rate=rate)
         stream.width, stream.height = self.size
         stream.pix_fmt = pix_fmt
-        # Frame threads, as the ffmpeg command has them (PyAV asks for slices by default).
+        # Frame threads, as the ffmpeg command has them (PyAV asks for slices by default),
+        # as many as cores: x264's own choice (1.5 a core) competes with the drawing thread
+        # (measured: 8% less time with 2 than with 3 on 2 cores).
         stream.codec_context.thread_type = "AUTO"
+        stream.codec_context.thread_count = os.cpu_count() or 1
         self.stream = stream
         if codec == "libx264":
             self.stream.options = {
