@@ -102,7 +102,7 @@ class VideoWriter:
 
     def write(self, pixels: NDArray[np.uint8], *, rows: tuple[int, int] | None = None) -> None:
         """Encode one (h, w, 3 or 4) uint8 frame. ``rows`` (top, bottom): every row outside
-        them holds the same background as the frames before (default: any row may differ)."""
+        them is one and the same background row (default: any row may differ)."""
         h, w, channels = pixels.shape
         if (w, h) != self.size:
             padded = np.zeros((self.size[1], self.size[0], channels), dtype=np.uint8)
