@@ -197,3 +197,18 @@ def test_frames_made_a_batch_at_a_time_are_the_frames_made_one_by_one() -> None:
         for a, b in zip(batched.layers, alone.layers, strict=True):
             assert a.styles == b.styles and a.opacity == b.opacity
             np.testing.assert_allclose(a.drawing.points, b.drawing.points, atol=1e-9, rtol=0)
+
+
+def test_the_crt_look_draws_over_the_whole_buffer_and_its_files_hold_it(tmp_path: Path) -> None:
+    # The glow and the fading trace cover rows the frame did not draw on: the canvas must
+    # clear all of it, and its PNG files must hold every row.
+    from inbetweener.render import FrameRenderer, RasterOptions, SequenceOptions, render
+
+    scene = load_scene(EXAMPLES / "wave.json")
+    raster = RasterOptions(size=(160, 120), crt=True)
+    render(scene, tmp_path / "seq", options=SequenceOptions(raster=raster), frames=range(12))
+    r = FrameRenderer(scene, raster)
+    assert r.drawn_rows is None
+    for j in range(12):
+        got = decoded((tmp_path / "seq" / f"frame_{j + 1:05d}.png").read_bytes())
+        assert np.array_equal(got, r.pixels(j)), j
