@@ -2,7 +2,7 @@
 
 A cartoon frame is mostly flat colour, so PNG's "Up" filter (each byte minus the byte
 above it) turns nearly all of it into zeros, which ISA-L's deflate (the ``isal`` package)
-shrinks at gigabytes a second: about 2 ms a 1080p frame, against 8-12 ms for fpng and 17 ms
+shrinks at gigabytes a second: about 1 ms a 1080p frame, against 8-12 ms for fpng and 17 ms
 for zlib at its fastest level (benchmarks/RESULTS.md). zlib is the fallback where ISA-L is
 absent. Rows a frame did not draw on are the background: they are not even filtered, and
 their compressed form is made once per width.
@@ -92,7 +92,7 @@ def encode_png(pixels: NDArray[np.uint8], *, level: int = 1) -> bytes:
     """Lossless PNG bytes of an (h, w, 3 or 4) uint8 buffer, written as it is (RGB or RGBA).
 
     Rows are filtered with "Up" and deflated by ISA-L (the ``isal`` package): a 1080p
-    cartoon frame takes about 2 ms, four times less than fpng and ten times less than zlib
+    cartoon frame takes about 1 ms, a tenth of fpng's time and a twentieth of zlib's
     (see benchmarks/RESULTS.md); zlib is the fallback where ISA-L is absent.
     """
     return png_from_rows(png_rows(pixels), level=level)
