@@ -1,22 +1,32 @@
-"""Shared benchmark helpers: one core, best-of-N timing, and a plain report."""
+"""Shared benchmark helpers: one core for numpy, best-of-N timing, whole processes timed,
+and a plain report."""
 
 from __future__ import annotations
 
 import os
 
+# Child processes (ours and the peers) run in the environment this one was started in.
+ORIGINAL_ENV = dict(os.environ)
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import time  # noqa: E402  (threads are set above, before numpy loads)
+import resource  # noqa: E402  (threads are set above, before numpy loads)
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable, Sequence  # noqa: E402
+from dataclasses import dataclass, field  # noqa: E402
+from typing import Any  # noqa: E402
+
+import numpy as np  # noqa: E402
+from numpy.typing import NDArray  # noqa: E402
+
+from inbetweener import Drawing  # noqa: E402
 
 # INBETWEENER_QUICK=1 runs every benchmark on small sizes, once: the README test uses it to
 # check that the commands it shows still work. The figures are only meaningful without it.
 QUICK = bool(os.environ.get("INBETWEENER_QUICK"))
-from collections.abc import Callable  # noqa: E402
-
-import numpy as np  # noqa: E402
-
-from inbetweener import Drawing  # noqa: E402
 
 
 def best_time(fn: Callable[[], object], *, repeat: int = 7, min_time: float = 0.0) -> float:
@@ -53,3 +63,71 @@ def report(title: str, rows: list[tuple[str, float, str]]) -> None:
     width = max(len(name) for name, _, _ in rows)
     for name, value, unit in rows:
         print(f"  {name:<{width}}  {value:>14,.3f}  {unit}")
+
+
+@dataclass
+class Runs:
+    """Wall and CPU seconds (user + system) of repeated runs of one command."""
+
+    name: str
+    wall: list[float] = field(default_factory=list)
+    cpu: list[float] = field(default_factory=list)
+
+    @property
+    def best(self) -> float:
+        return min(self.wall)
+
+    @property
+    def median(self) -> float:
+        return statistics.median(self.wall)
+
+    @property
+    def best_cpu(self) -> float:
+        return min(self.cpu)
+
+
+def run_process(cmd: Sequence[str], runs: Runs, **kwargs: Any) -> subprocess.CompletedProcess[str]:
+    """Run a whole process to its end; add its wall and CPU time (its children's too) to
+    ``runs``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    kwargs.setdefault("env", ORIGINAL_ENV)
+    done = subprocess.run(list(cmd), check=True, capture_output=True, text=True, **kwargs)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    runs.wall.append(wall)
+    runs.cpu.append(
+        after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime,
+    )
+    return done
+
+
+def load() -> str:
+    """The machine's load: 1-minute load average over its cores."""
+    one, _, _ = os.getloadavg()
+    return f"load average {one:.2f} on {os.cpu_count()} cores"
+
+
+def inbetweener_command() -> list[str]:
+    """How this interpreter starts the command line (a venv's interpreter is a user's)."""
+    return [sys.executable, "-m", "inbetweener"]
+
+
+def ssim(a: NDArray[np.uint8], b: NDArray[np.uint8]) -> float:
+    """Mean SSIM of two (h, w, 3) pictures, channel by channel (Wang et al. 2004: a
+    Gaussian window of sigma 1.5, K1 = 0.01, K2 = 0.03), as tests/test_film.py has it."""
+    from scipy.ndimage import gaussian_filter
+
+    c1, c2 = (0.01 * 255) ** 2, (0.03 * 255) ** 2
+    out = []
+    for k in range(3):
+        x, y = a[..., k].astype(np.float64), b[..., k].astype(np.float64)
+
+        def blur(v: NDArray[np.float64]) -> NDArray[np.float64]:
+            return np.asarray(gaussian_filter(v, 1.5, truncate=3.5))
+
+        mx, my = blur(x), blur(y)
+        vx, vy, cxy = blur(x * x) - mx * mx, blur(y * y) - my * my, blur(x * y) - mx * my
+        s = ((2 * mx * my + c1) * (2 * cxy + c2)) / ((mx * mx + my * my + c1) * (vx + vy + c2))
+        out.append(float(s.mean()))
+    return float(np.mean(out))

@@ -2,26 +2,62 @@
 
 Bad input ends with one line naming the file and the place, and exit code 2; the project's
 errors (:class:`inbetweener.errors.InbetweenerError`) are caught here, once. Start-up
-imports only click: each command imports what it uses when it runs.
+imports only click: a command's module is imported when that command runs (``--help``
+imports them all, to list them), and each command imports what it uses when it runs.
 """
 
 from __future__ import annotations
 
 import errno
+import importlib
+import os
 import signal
 import sys
 from typing import Any
+
+# Start-up costs the command line has no use for; a user's own setting of either wins.
+# The commands' arrays are small and the render workers are processes: BLAS threads only
+# cost time (about 50 ms of CPU to start them with numpy).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# pydantic looks for plugins in every installed distribution's entry points when it builds
+# the first model (importlib.metadata and email, about 25 ms); the scene files need none.
+os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 
 import click
 
 from .. import __version__
 from ..errors import InbetweenerError
 
-__all__ = ["main"]
+__all__ = ["COMMAND_MODULES", "main"]
+
+# Where each command lives (the module's COMMANDS list holds it).
+COMMAND_MODULES = {
+    "render": "render_commands",
+    "demo": "render_commands",
+    "check": "scene_commands",
+    "upgrade": "scene_commands",
+    "frames": "scene_commands",
+    "smooth": "drawing_commands",
+    "align": "drawing_commands",
+    "import": "import_commands",
+    "studio": "studio_commands",
+}
 
 
 class Group(click.Group):
-    """Runs a command, turning bad input and a full disk into one line and exit code 2."""
+    """Runs a command, turning bad input and a full disk into one line and exit code 2.
+
+    Commands are found in :data:`COMMAND_MODULES` and imported when asked for."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted({*self.commands, *COMMAND_MODULES})
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name not in self.commands and name in COMMAND_MODULES:
+            module = importlib.import_module(f".{COMMAND_MODULES[name]}", __name__)
+            for command in module.COMMANDS:
+                self.add_command(command)
+        return self.commands.get(name)
 
     def invoke(self, ctx: click.Context) -> Any:
         signal.signal(signal.SIGTERM, _terminated)
@@ -61,22 +97,3 @@ def main() -> None:
     and makes every frame between two keys along hand-drawn motion paths. Scenes are layers
     of shots on a timeline: render them to films, images, sheets or plotter files.
     """
-
-
-from . import (  # noqa: E402
-    drawing_commands,
-    import_commands,
-    render_commands,
-    scene_commands,
-    studio_commands,
-)
-
-for _module in (
-    render_commands,
-    scene_commands,
-    drawing_commands,
-    import_commands,
-    studio_commands,
-):
-    for _command in _module.COMMANDS:
-        main.add_command(_command)

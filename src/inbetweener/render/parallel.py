@@ -8,16 +8,13 @@ each), so a killed render leaves no orphans writing frames.
 
 from __future__ import annotations
 
-import hashlib
-import io
-import json
 import os
 import signal
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -26,10 +23,26 @@ from ..errors import OptionError
 from ..scene import Scene, load_scene, scene_from_json
 from .pixels import FrameRenderer, RasterOptions, encode_png
 
-__all__ = ["chunks", "dask_client", "pixel_stream", "process_pool", "scene_source"]
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
+
+__all__ = [
+    "Picture",
+    "chunks",
+    "dask_client",
+    "picture_stream",
+    "pixel_stream",
+    "process_pool",
+    "scene_source",
+]
 
 SceneSource = str | dict[str, Any]
-FrameWriter = Callable[[FrameRenderer, int], None]
+# A frame's pixels and the rows it drew on (None: any row may differ from the background).
+Picture = tuple[NDArray[np.uint8], tuple[int, int] | None]
+# Writes frame ``index``: what needs the renderer is done at once, and what is left (e.g.
+# compressing and writing the file) may be returned, to run while the next frame is drawn.
+Finish = Callable[[], None]
+FrameWriter = Callable[[FrameRenderer, int], Finish | None]
 
 # One renderer per worker process, made by _init_worker (never used in the main process).
 _WORKER: dict[str, Any] = {}
@@ -62,15 +75,60 @@ def _init_worker(source: SceneSource, options: RasterOptions, fps: float | None)
     _WORKER["renderer"] = FrameRenderer(scene, options, fps=fps)
 
 
-def _chunk_pixels(indices: Sequence[int]) -> list[NDArray[np.uint8]]:
+# What a worker sends back for a frame: its pixels, or only the rows it drew on, with one
+# background row, the frame's shape and those rows (a 1080p frame is 8 MB; its drawn rows
+# are often a fifth of that).
+Sent = tuple[NDArray[np.uint8], NDArray[np.uint8] | None, tuple[int, ...], tuple[int, int] | None]
+
+
+def _chunk_pixels(indices: Sequence[int]) -> list[Sent]:
     r: FrameRenderer = _WORKER["renderer"]
-    return [r.pixels(j).copy() for j in indices]
+    r.expect(indices)
+    out: list[Sent] = []
+    for j in indices:
+        pixels, rows = r.pixels(j), r.drawn_rows
+        h = pixels.shape[0]
+        if rows is None or (rows[0] <= 0 and rows[1] >= h):
+            out.append((pixels.copy(), None, pixels.shape, rows))
+            continue
+        top, bottom = rows
+        background = pixels[0] if top > 0 else pixels[h - 1]
+        out.append((pixels[top:bottom].copy(), background.copy(), pixels.shape, rows))
+    return out
+
+
+class _Frames:
+    """Whole frames again from what the workers send, in one buffer reused frame after
+    frame (only the rows drawn on, now and before, are written)."""
+
+    def __init__(self) -> None:
+        self.buffer: NDArray[np.uint8] | None = None
+        self.background: NDArray[np.uint8] | None = None
+        self.rows = (0, 0)
+
+    def whole(self, sent: Sent) -> Picture:
+        data, background, shape, rows = sent
+        if background is None or rows is None:
+            return data, rows
+        buffer, known = self.buffer, self.background
+        if (
+            buffer is None
+            or known is None
+            or buffer.shape != shape
+            or not np.array_equal(background, known)
+        ):
+            buffer = self.buffer = np.empty(shape, dtype=np.uint8)
+            buffer[:] = background
+            self.background = background
+        else:
+            buffer[self.rows[0] : self.rows[1]] = background
+        buffer[rows[0] : rows[1]] = data
+        self.rows = rows
+        return buffer, rows
 
 
 def _chunk_files(indices: Sequence[int], write: FrameWriter) -> int:
-    r: FrameRenderer = _WORKER["renderer"]
-    for j in indices:
-        write(r, j)
+    write_frames(_WORKER["renderer"], indices, write, lambda n: None)
     return len(indices)
 
 
@@ -82,6 +140,33 @@ def stop(pool: ProcessPoolExecutor) -> None:
     for process in processes:
         if process.is_alive():
             process.terminate()
+
+
+def write_frames(
+    r: FrameRenderer, indices: Sequence[int], write: FrameWriter, advance: Callable[[int], None]
+) -> None:
+    """Write frames in order; each one's finishing step runs on a background thread while
+    the next frame is drawn (deflate and file writes let go of the interpreter)."""
+    r.expect(indices)
+    with ThreadPoolExecutor(1, thread_name_prefix="inbetweener-write") as background:
+        pending: deque[Future[None]] = deque()
+        try:
+            for j in indices:
+                finish = write(r, j)
+                if finish is None:
+                    advance(1)
+                    continue
+                pending.append(background.submit(finish))
+                # Two frames in flight at most: memory stays flat on long sequences.
+                while len(pending) > 2 or (pending and pending[0].done()):
+                    pending.popleft().result()
+                    advance(1)
+            while pending:
+                pending.popleft().result()
+                advance(1)
+        finally:
+            for fut in pending:
+                fut.cancel()
 
 
 def scene_source(scene: Scene, scene_path: Path | None) -> SceneSource:
@@ -97,6 +182,9 @@ def process_pool(
     source: SceneSource, options: RasterOptions, fps: float | None, workers: int
 ) -> ProcessPoolExecutor:
     """Worker processes that each load the scene once."""
+    # Imported here: one process never needs multiprocessing (20 ms of start-up).
+    from concurrent.futures import ProcessPoolExecutor
+
     return ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(source, options, fps))
 
 
@@ -111,23 +199,45 @@ def pixel_stream(
     dask: str | None,
 ) -> Iterator[NDArray[np.uint8]]:
     """Frames' pixels in order: here, over a process pool, or over a Dask cluster."""
+    stream = picture_stream(scene, source, options, indices, fps=fps, workers=workers, dask=dask)
+    for pixels, _ in stream:
+        yield pixels
+
+
+def picture_stream(
+    scene: Scene,
+    source: SceneSource,
+    options: RasterOptions,
+    indices: Sequence[int],
+    *,
+    fps: float | None,
+    workers: int,
+    dask: str | None,
+) -> Iterator[Picture]:
+    """Frames' pixels in order, each with the rows it drew on (None: any row may differ
+    from the background): here, over a process pool, or over a Dask cluster. The pixels are
+    a buffer that the next frame is drawn or written into: copy them to keep them."""
     if dask:
-        yield from _dask_pixels(scene, options, indices, fps=fps, address=dask)
+        for pixels in _dask_pixels(scene, options, indices, fps=fps, address=dask):
+            yield pixels, None
         return
     if workers <= 1 or len(indices) < 4:
         r = FrameRenderer(scene, options, fps=fps)
+        r.expect(indices)
         for j in indices:
-            yield r.pixels(j)
+            yield r.pixels(j), r.drawn_rows
         return
+    frames = _Frames()
     with process_pool(source, options, fps, workers) as pool:
-        window: deque[Future[list[NDArray[np.uint8]]]] = deque()
+        window: deque[Future[list[Sent]]] = deque()
         pending = deque(chunks(indices, 4))
         try:
             # A bounded window of chunks in flight keeps memory flat on long films.
             while pending or window:
                 while pending and len(window) < 2 * workers:
                     window.append(pool.submit(_chunk_pixels, pending.popleft()))
-                yield from window.popleft().result()
+                for sent in window.popleft().result():
+                    yield frames.whole(sent)
         except BaseException:
             stop(pool)
             raise
@@ -162,7 +272,7 @@ def write_files(
         return
     if workers > 1 and len(indices) >= 4:
         with process_pool(source, options, fps, workers) as pool:
-            futures = [pool.submit(_chunk_files, c, write) for c in chunks(indices, 4)]
+            futures = [pool.submit(_chunk_files, c, write) for c in chunks(indices, 8)]
             try:
                 for fut in futures:
                     advance(fut.result())
@@ -170,10 +280,7 @@ def write_files(
                 stop(pool)
                 raise
         return
-    r = FrameRenderer(scene, options, fps=fps)
-    for j in indices:
-        write(r, j)
-        advance(1)
+    write_frames(FrameRenderer(scene, options, fps=fps), indices, write, advance)
 
 
 def render_chunk(
@@ -184,6 +291,9 @@ def render_chunk(
     write: FrameWriter | None = None,
 ) -> list[bytes] | int:
     """A chunk of frames on a cluster worker: PNG bytes, or (with ``write``) files written."""
+    import hashlib
+    import json
+
     key = hashlib.sha1(json.dumps([document, fps], sort_keys=True).encode()).hexdigest()
     if _WORKER.get("key") != key:
         scene = scene_from_json(document, source="<scene>")
@@ -220,6 +330,8 @@ def _dask_pixels(
     fps: float | None,
     address: str,
 ) -> Iterator[NDArray[np.uint8]]:
+    import io
+
     from PIL import Image
 
     client = dask_client(address)

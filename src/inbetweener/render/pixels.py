@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import io
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -10,14 +10,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..scene import Scene
+from .png import PngRows, encode_png, png_from_rows, png_rows
 
-__all__ = ["FrameRenderer", "RasterOptions", "encode_png"]
+__all__ = ["FRAME_BATCH", "FrameRenderer", "RasterOptions", "encode_png"]
+
+FRAME_BATCH = 16
 
 
 @dataclass(frozen=True)
 class RasterOptions:
     """Pictures in pixels: the size (default the scene's canvas), the curve tolerance in
-    pixels, the CRT look, and the zlib level of PNG files where fpng is absent."""
+    pixels, the CRT look, and the deflate level of PNG files (0-9; ISA-L has 0-3 and
+    takes the nearest)."""
 
     size: tuple[int, int] | None = None
     tolerance_px: float = 0.2
@@ -38,10 +42,14 @@ class FrameRenderer:
         background = scene.background
         self.crt: Any = None
         if options.crt:
-            from ..backends.crt import CRT_BACKGROUND, CrtLook, crt_frame
+            from ..backends.crt import CRT_BACKGROUND, CrtLook
 
             background = CRT_BACKGROUND
-            self.crt = CrtLook(lambda j: self.canvas.render(crt_frame(self.frame(j))))
+            self.crt = CrtLook(self._crt_pixels)
+        self._spare_rows: list[NDArray[np.uint8]] = []
+        self._plan: list[int] = []
+        self._place: dict[int, int] = {}
+        self._made: dict[int, Any] = {}
         self.canvas = RasterCanvas(
             (scene.width, scene.height),
             self.size,
@@ -49,8 +57,26 @@ class FrameRenderer:
             tolerance_px=options.tolerance_px,
         )
 
+    def _crt_pixels(self, index: int) -> NDArray[np.uint8]:
+        from ..backends.crt import crt_frame
+
+        self.canvas.invalidate()  # the look draws its glow over the whole buffer
+        return self.canvas.render(crt_frame(self.frame(index)))
+
+    def expect(self, indices: Sequence[int]) -> None:
+        """The frames about to be asked for, in this order: :meth:`frame` makes them a
+        batch at a time (a scene makes 16 frames in about the time of two)."""
+        self._plan = list(indices)
+        self._place = {j: k for k, j in enumerate(self._plan)}
+
     def frame(self, index: int) -> Any:
-        return self.scene.frame(index, fps=self.fps)
+        made = self._made.get(index)
+        if made is None:
+            k = self._place.get(index)
+            batch = [index] if k is None else self._plan[k : k + FRAME_BATCH]
+            self._made = dict(zip(batch, self.scene.frames(batch, fps=self.fps), strict=True))
+            made = self._made[index]
+        return made
 
     def pixels(self, index: int) -> NDArray[np.uint8]:
         if self.crt is not None:
@@ -58,8 +84,30 @@ class FrameRenderer:
             return px
         return self.canvas.render(self.frame(index))
 
+    @property
+    def drawn_rows(self) -> tuple[int, int] | None:
+        """The rows the last frame drew on (the others are the background), or None when
+        any row may differ (the CRT look glows and fades over the whole picture)."""
+        return None if self.crt is not None else self.canvas.rows
+
     def png(self, index: int) -> bytes:
-        return encode_png(self.pixels(index), level=self.options.png_level)
+        return self.png_of_rows(self.png_rows(index))
+
+    def png_rows(self, index: int) -> PngRows:
+        """Frame ``index`` as filtered PNG rows (:func:`.png.png_rows`; only the rows it
+        drew on are stored) in a buffer of their own, so that the next frame can be drawn
+        while these are encoded by :meth:`png_of_rows`, which gives the buffer back for
+        reuse (fresh buffers cost page faults)."""
+        pixels = self.pixels(index)
+        rows = self.drawn_rows
+        spare = self._spare_rows.pop() if self._spare_rows else None
+        return png_rows(pixels, rows=rows, out=spare)
+
+    def png_of_rows(self, rows: PngRows) -> bytes:
+        """The PNG file of rows from :meth:`png_rows` (any thread may call this)."""
+        data = png_from_rows(rows, level=self.options.png_level)
+        self._spare_rows.append(rows.storage)
+        return data
 
     def svg(self, index: int) -> str:
         from ..backends.pen import fit_transform
@@ -73,27 +121,3 @@ class FrameRenderer:
             background=self.scene.background,
             tolerance=self.options.tolerance_px,
         )
-
-
-def encode_png(pixels: NDArray[np.uint8], *, level: int = 1) -> bytes:
-    """Lossless PNG bytes of an RGBA buffer.
-
-    fpng (where installed) writes a 1080p frame in about 8 ms, four times faster than zlib
-    at its fastest level (see the README's benchmarks); Pillow is the fallback, with zlib's
-    run-length strategy, which suits flat cartoon colours. The buffer is written as RGBA:
-    dropping the alpha channel first would cost a strided copy as long as the encoding.
-    """
-    try:
-        import fpng
-    except ImportError:
-        fpng = None
-    if fpng is not None:
-        data: bytes = fpng.from_ndarray(pixels)
-        return data
-    from PIL import Image
-
-    buf = io.BytesIO()
-    Image.fromarray(pixels, mode="RGBA").save(
-        buf, format="PNG", compress_level=level, compress_type=3
-    )
-    return buf.getvalue()

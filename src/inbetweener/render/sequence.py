@@ -14,13 +14,15 @@ import json
 import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..backends.plotter import PlotterSetup
 from ..errors import OptionError
 from ..formats.atomic import atomic_path, remove_stale_parts, write_text_atomic
-from .parallel import scene_source, write_files
+from .parallel import Finish, scene_source, write_files
 from .pixels import FrameRenderer
+
+if TYPE_CHECKING:
+    from ..backends.plotter import PlotterSetup
 
 __all__ = ["MANIFEST", "sequence_name", "write_sequence"]
 
@@ -39,13 +41,18 @@ class SequenceFrame:
     fmt: str
     plotter: PlotterSetup
 
-    def __call__(self, r: FrameRenderer, index: int) -> None:
+    def __call__(self, r: FrameRenderer, index: int) -> Finish | None:
         target = Path(self.folder) / sequence_name(index, self.fmt)
         if self.fmt == "png":
-            data = r.png(index)
-            with atomic_path(target) as tmp:
-                tmp.write_bytes(data)
-        elif self.fmt == "svg":
+            rows = r.png_rows(index)  # a copy: the renderer may draw the next frame now
+
+            def finish() -> None:
+                data = r.png_of_rows(rows)
+                with atomic_path(target) as tmp:
+                    tmp.write_bytes(data)
+
+            return finish
+        if self.fmt == "svg":
             write_text_atomic(target, r.svg(index))
         else:
             from ..backends.plotter import gcode, hpgl
@@ -53,6 +60,7 @@ class SequenceFrame:
             make = hpgl if self.fmt == "hpgl" else gcode
             canvas = (r.scene.width, r.scene.height)
             write_text_atomic(target, make([r.frame(index)], canvas=canvas, setup=self.plotter))
+        return None
 
 
 def _complete(path: Path, fmt: str) -> bool:

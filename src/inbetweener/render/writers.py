@@ -11,18 +11,20 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..backends.plotter import PlotterSetup
 from ..errors import OptionError
 from ..formats.atomic import atomic_path, write_text_atomic
 from ..scene import Scene
 from .lottie import LottieOptions
-from .parallel import pixel_stream, scene_source
+from .parallel import Picture, picture_stream, pixel_stream, scene_source
 from .pixels import FrameRenderer, RasterOptions
+
+if TYPE_CHECKING:
+    from ..backends.plotter import PlotterSetup
 
 __all__ = [
     "WRITERS",
@@ -38,10 +40,17 @@ __all__ = [
 ]
 
 
+def _plotter_setup() -> PlotterSetup:
+    # Imported when asked for: the plotter backend is not needed to start other writers.
+    from ..backends.plotter import PlotterSetup
+
+    return PlotterSetup()
+
+
 @dataclass(frozen=True)
 class FilmOptions:
     """MP4 (H.264) or WebM (VP9): pixels, and the encoder's constant quality (lower is
-    better; None: the codec's default for line art)."""
+    better and larger; None: the default tuned for line art, see backends/video.py)."""
 
     raster: RasterOptions = field(default_factory=RasterOptions)
     crf: int | None = None
@@ -66,7 +75,7 @@ class PlotterOptions:
     """HPGL, G-code or plotter SVG: the paper and device, and (plotter SVG) one layer per
     frame or per pen colour."""
 
-    setup: PlotterSetup = field(default_factory=PlotterSetup)
+    setup: PlotterSetup = field(default_factory=_plotter_setup)
     layers: Literal["frame", "pen"] = "frame"
 
 
@@ -76,7 +85,7 @@ class SequenceOptions:
 
     format: Literal["png", "svg", "hpgl", "gcode"] = "png"
     raster: RasterOptions = field(default_factory=RasterOptions)
-    plotter: PlotterSetup = field(default_factory=PlotterSetup)
+    plotter: PlotterSetup = field(default_factory=_plotter_setup)
 
 
 @dataclass(frozen=True)
@@ -105,6 +114,18 @@ class WriteJob:
     @property
     def rate(self) -> float:
         return self.fps or self.scene.fps
+
+    def pictures(self, raster: RasterOptions) -> Iterator[Picture]:
+        """Each frame's pixels and the rows it drew on (see :func:`.parallel.picture_stream`)."""
+        return picture_stream(
+            self.scene,
+            scene_source(self.scene, self.scene_path),
+            raster,
+            self.indices,
+            fps=self.fps,
+            workers=self.workers,
+            dask=self.dask,
+        )
 
     def pixels(self, raster: RasterOptions) -> Iterator[NDArray[np.uint8]]:
         return pixel_stream(
@@ -139,8 +160,8 @@ def _film(job: WriteJob) -> None:
     with atomic_path(job.out) as tmp:
         kind = ".webm" if job.out.suffix.lower() == ".webm" else ".mp4"
         with VideoWriter(tmp, size=size, fps=job.rate, suffix=kind, crf=opts.crf) as video:
-            for px in job.pixels(opts.raster):
-                video.write(px)
+            for pixels, rows in job.pictures(opts.raster):
+                video.write(pixels, rows=rows)
                 job.advance(1)
 
 
