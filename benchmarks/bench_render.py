@@ -9,9 +9,9 @@ Run:  python benchmarks/bench_render.py [--quick]
 - bench_memory.py: the peak memory of a 10,000-frame 1080p film (goal 5).
 
 ``--quick`` runs each with fewer repeats and a 1,000-frame film; INBETWEENER_QUICK=1 (the
-README test) runs each once on a few frames, to check that the commands still work. Run them from a virtual
-environment (``python -m venv V && V/bin/pip install -e .``) to time what a user's
-installation does; see benchmarks/RESULTS.md for the figures and the peers' setup.
+README test) runs each once on a few frames, to check that the commands still work. Run
+them from a virtual environment (``python -m venv V && V/bin/pip install -e .``) to time
+what a user's installation does; see benchmarks/RESULTS.md for the figures and the peers' setup.
 """
 
 from __future__ import annotations

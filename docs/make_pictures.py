@@ -85,7 +85,7 @@ def kinks_picture() -> None:
                 dataclasses.replace(s, curve=curve, fill=None, width=0.25, color=colour)
                 for s in styles
             ),
-        )  # fmt: skip
+        )
         for curve, colour in (
             ("analog", (0.84, 0.16, 0.16, 1)),
             ("analog_smooth", (0.1, 0.3, 0.8, 1)),

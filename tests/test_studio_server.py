@@ -359,9 +359,12 @@ def test_the_package_is_never_written(tmp_path: Path) -> None:
 
 
 def test_the_command_is_registered_and_light() -> None:
+    import click
+
     from inbetweener.cli import main
 
-    assert "studio" in main.commands
+    assert "studio" in main.list_commands(click.Context(main))
+    assert main.get_command(click.Context(main), "studio") is not None
     import subprocess
     import sys
 
