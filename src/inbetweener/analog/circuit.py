@@ -11,8 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from .._types import FloatArray
 from ..core.ode import rk4_samples
 
 __all__ = [
@@ -23,8 +24,6 @@ __all__ = [
     "parabola_circuit",
     "ramp_circuit",
 ]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass

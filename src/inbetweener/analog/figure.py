@@ -18,8 +18,9 @@ from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from .._types import ComplexArray, FloatArray
 from ..core.drawing import Drawing
 from ..core.timing import Linear, Timing, TimingError
 from ..expr import Expr, ExprError, compile_expr
@@ -27,10 +28,11 @@ from ..style import Style, parse_colour
 from .primitives import PRIMITIVES
 from .transforms import AFFINE, TRANSFORMS, Affine, affine_of, apply_affine, compose
 
+Arr = FloatArray
+ComplexArr = ComplexArray
+
 __all__ = ["Curve", "Figure", "FigureDrawing", "FigureError", "Pot", "Track", "figure_from_json"]
 
-Arr = NDArray[np.float64]
-ComplexArr = NDArray[np.complex128]
 TIME_NAMES = frozenset({"t", "f"})
 
 

@@ -11,12 +11,14 @@ from collections.abc import Callable, Mapping
 from typing import NamedTuple
 
 import numpy as np
-from numpy.typing import NDArray
+
+from .._types import ComplexArray, FloatArray
+
+Arr = FloatArray
+ComplexArr = ComplexArray
 
 __all__ = ["PRIMITIVES", "Primitive"]
 
-Arr = NDArray[np.float64]
-ComplexArr = NDArray[np.complex128]
 Params = Mapping[str, Arr]
 
 

@@ -11,12 +11,13 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from numpy.typing import NDArray
+
+from .._types import ComplexArray, FloatArray
+
+Arr = FloatArray
+ComplexArr = ComplexArray
 
 __all__ = ["AFFINE", "TRANSFORMS", "affine_of", "apply_affine", "apply_transform", "compose"]
-
-ComplexArr = NDArray[np.complex128]
-Arr = NDArray[np.float64]
 
 
 def _move(z: ComplexArr, a: list[Arr]) -> ComplexArr:

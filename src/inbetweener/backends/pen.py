@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..core.smooth import smooth
 from ..frame import Frame, Layer
 from ..style import Style
@@ -34,8 +34,6 @@ __all__ = [
     "fit_transform",
     "stroke_polylines",
 ]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

@@ -16,8 +16,8 @@ from importlib import resources
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..errors import OptionError
 from ..frame import Frame
 from ..style import Style
@@ -25,8 +25,6 @@ from .pen import BasePen, Transform, draw_frame, fit_transform
 from .svg import _num, svg_colour
 
 __all__ = ["PlotterSetup", "devices", "gcode", "hpgl", "paper_size", "plotter_svg"]
-
-FloatArray = NDArray[np.float64]
 
 
 @cache

@@ -9,13 +9,12 @@ import numpy as np
 import skia
 from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..frame import Frame
 from ..style import Style
 from .pen import BasePen, Mark, Transform, draw_frame, fit_transform
 
 __all__ = ["RasterCanvas", "SkiaPen"]
-
-FloatArray = NDArray[np.float64]
 
 
 def _colour(rgba: tuple[float, float, float, float], alpha: float = 1.0) -> Any:

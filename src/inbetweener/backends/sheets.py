@@ -12,15 +12,14 @@ import math
 from collections.abc import Iterable, Sequence
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..frame import Frame, restyle
 from ..style import Style
 from .pen import Pen, Transform, draw_frame
 
 __all__ = ["contact_layout", "draw_contact_sheet", "draw_onion_skin", "label_strokes"]
 
-FloatArray = NDArray[np.float64]
 
 # A seven-segment stroke font on a 4 × 6 grid (y down), one list of polylines per digit.
 _SEGMENTS: dict[str, list[list[tuple[int, int]]]] = {

@@ -4,16 +4,12 @@ from __future__ import annotations
 
 from xml.sax.saxutils import quoteattr
 
-import numpy as np
-from numpy.typing import NDArray
-
+from .._types import FloatArray
 from ..frame import Frame
 from ..style import RGBA, Style
 from .pen import BasePen, Mark, Transform, draw_frame
 
 __all__ = ["SvgPen", "frame_svg", "svg_colour"]
-
-FloatArray = NDArray[np.float64]
 
 
 def svg_colour(rgba: RGBA) -> tuple[str, float]:

@@ -16,15 +16,12 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
-from .drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError
+from .._types import FloatArray, IntArray
+from .drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError, point_index
 from .smooth import smooth
 
 __all__ = ["Alignment", "align"]
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,14 +88,6 @@ def _section_lines(d: Drawing, stroke: range, anchors: list[int], tol: float) ->
     return [line[a : b + 1] for a, b in itertools.pairwise(cuts)]
 
 
-def _check_index(i: object, n: int, *, what: str) -> int:
-    if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)):
-        raise DrawingError(f"{what}: expected a point index, got {i!r}")
-    if not 0 <= int(i) < n:
-        raise DrawingError(f"{what}: point {i} does not exist; the drawing has {n} points")
-    return int(i)
-
-
 def _stroke_of(d: Drawing, i: int) -> int:
     return int(np.searchsorted(d.stroke_bounds[:, 1], i))
 
@@ -139,11 +128,11 @@ def align(
     ``pairs`` stay in the original numbering, and the result says where each stroke went.
     Different stroke counts raise a DrawingError naming the strokes left unmatched.
     """
-    keep_list = [_check_index(k, min(len(a), len(b)), what="keep") for k in keep]
+    keep_list = [point_index(k, min(len(a), len(b)), what="keep") for k in keep]
     pair_list = [
         (
-            _check_index(ia, len(a), what=f"pairs[{k}] (first drawing)"),
-            _check_index(ib, len(b), what=f"pairs[{k}] (second drawing)"),
+            point_index(ia, len(a), what=f"pairs[{k}] (first drawing)"),
+            point_index(ib, len(b), what=f"pairs[{k}] (second drawing)"),
         )
         for k, (ia, ib) in enumerate(pairs)
     ]

@@ -23,14 +23,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .._types import ComplexArray, FloatArray, IntArray
 from .drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError
 from .smooth import smooth
 
 __all__ = ["StrokeMatch", "match_strokes", "reorder"]
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-ComplexArray = NDArray[np.complex128]
 
 _SEARCH_POINTS = 16
 _FINE_POINTS = 48

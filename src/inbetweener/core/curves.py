@@ -19,8 +19,9 @@ on a regular octagon).
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from .._types import FloatArray
 from .ode import rk4_samples
 
 __all__ = [
@@ -29,8 +30,6 @@ __all__ = [
     "analog_weights",
     "simulate_analog_circuit",
 ]
-
-FloatArray = NDArray[np.float64]
 
 
 def analog_weights(t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:

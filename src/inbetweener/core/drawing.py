@@ -16,16 +16,23 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._types import CodeArray, FloatArray
 from ..errors import InbetweenerError
 
-__all__ = ["Drawing", "DrawingError", "PointKind"]
-
-FloatArray = NDArray[np.float64]
-CodeArray = NDArray[np.int8]
+__all__ = ["Drawing", "DrawingError", "PointKind", "point_index"]
 
 
 class DrawingError(InbetweenerError):
     """A drawing (or a pair of drawings) breaks a rule; the message names the point and the rule."""
+
+
+def point_index(i: object, n: int, *, what: str) -> int:
+    """``i`` as the index of one of ``n`` points, or a DrawingError naming ``what``."""
+    if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)):
+        raise DrawingError(f"{what}: expected a point index, got {i!r}")
+    if not 0 <= int(i) < n:
+        raise DrawingError(f"{what}: point {i} does not exist; the drawing has {n} points")
+    return int(i)
 
 
 class PointKind(enum.StrEnum):

@@ -21,7 +21,8 @@ from typing import Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .drawing import Drawing, DrawingError
+from .._types import ComplexArray, FloatArray
+from .drawing import Drawing, DrawingError, point_index
 from .paths import MotionPath, motion
 from .similarity import to_complex
 from .timing import ReadPoints, Timing
@@ -35,8 +36,6 @@ __all__ = [
     "type2",
 ]
 
-ComplexArray = NDArray[np.complex128]
-FloatArray = NDArray[np.float64]
 PathLike = MotionPath | ArrayLike
 BlendMethod = Literal["similarity", "linear"]
 
@@ -141,17 +140,9 @@ def _require_correspondence(start: Drawing, end: Drawing) -> None:
         )
 
 
-def _index(point: int, n: int, *, what: str) -> int:
-    if isinstance(point, (bool, np.bool_)) or not isinstance(point, (int, np.integer)):
-        raise DrawingError(f"{what}: expected a point index, got {point!r}")
-    if not 0 <= int(point) < n:
-        raise DrawingError(f"{what}: point {point} does not exist; the drawing has {n} points")
-    return int(point)
-
-
 def _ref_point(z: ComplexArray, point: int | tuple[float, float], *, what: str) -> complex:
     if isinstance(point, (int, np.integer)) and not isinstance(point, bool):
-        return complex(z[_index(point, len(z), what=what)])
+        return complex(z[point_index(point, len(z), what=what)])
     xy = np.asarray(point, dtype=np.float64)
     if xy.shape != (2,) or not np.isfinite(xy).all():
         raise DrawingError(f"{what}: expected a point index or finite (x, y), got {point!r}")
@@ -534,13 +525,13 @@ def _check_parts(parts: Sequence[Part], n: int, type1: bool) -> NDArray[np.int64
     owner = np.full(n, -1, dtype=np.int64)
     for k, part in enumerate(parts):
         label = f"part {k}"
-        first = _index(part.first, n, what=f"{label}: first")
-        last = _index(part.last, n, what=f"{label}: last")
+        first = point_index(part.first, n, what=f"{label}: first")
+        last = point_index(part.last, n, what=f"{label}: last")
         if last < first:
             raise DrawingError(f"{label}: last point {last} comes before first point {first}")
         if type1:
-            _index(part.tip_point, n, what=f"{label}: tip")  # type: ignore[arg-type]
-            _index(part.base_point, n, what=f"{label}: base")  # type: ignore[arg-type]
+            point_index(part.tip_point, n, what=f"{label}: tip")
+            point_index(part.base_point, n, what=f"{label}: base")
         if part.parent is not None:
             if not (isinstance(part.parent, int) and 0 <= part.parent < len(parts)):
                 raise DrawingError(f"{label}: parent {part.parent} does not exist")
@@ -591,8 +582,8 @@ def _same_path(a: PathLike | None, b: PathLike | None) -> bool:
 
 def _pull_back(parent: Part, s: ComplexArray, e: ComplexArray, n: int) -> ComplexArray:
     """The second key seen from the parent's first-key position (undo the parent's move)."""
-    tip_i = _index(parent.tip_point, n, what="parent: tip")  # type: ignore[arg-type]
-    base_i = _index(parent.base_point, n, what="parent: base")  # type: ignore[arg-type]
+    tip_i = point_index(parent.tip_point, n, what="parent: tip")
+    base_i = point_index(parent.base_point, n, what="parent: base")
     ref_s = s[tip_i] - s[base_i]
     ref_e = e[tip_i] - e[base_i]
     if ref_s == 0 or ref_e == 0:

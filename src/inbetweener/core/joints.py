@@ -11,16 +11,13 @@ analog response on each triangle (SPEC section 3), sampled by the same machinery
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import BoolArray, ComplexArray, FloatArray
 from .drawing import Drawing
 from .tangents import REACH, Segments, Triangles, drawn_segments, unit_vectors
 
 __all__ = ["shared_directions", "shared_tangent_triangles"]
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
-BoolArray = NDArray[np.bool_]
 
 # A shared-tangent meet must lie at least this many segment lengths in front of each end: one
 # closer to an end bends the curve sharply there (at the limit, a tangent line through the

@@ -5,11 +5,10 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from numpy.typing import NDArray
+
+from .._types import FloatArray
 
 __all__ = ["rk4_samples"]
-
-FloatArray = NDArray[np.float64]
 
 
 def rk4_samples(

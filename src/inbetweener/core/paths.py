@@ -12,15 +12,14 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from .._types import FloatArray
 from .drawing import Drawing, DrawingError
 from .smooth import DEFAULT_METHOD, Method, smooth
 from .timing import Linear, ReadPoints, Timing, TimingError
 
 __all__ = ["Motion", "MotionPath", "motion", "path_positions"]
-
-FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)

@@ -7,12 +7,11 @@ m = (d − c)/(b − a). The paper writes m as the matrix k·W.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
+
+from .._types import ComplexArray, FloatArray
 
 __all__ = ["carry", "paper_matrix", "to_complex", "to_xy"]
-
-ComplexArray = NDArray[np.complex128]
-FloatArray = NDArray[np.float64]
 
 
 def to_complex(xy: ArrayLike) -> ComplexArray:

@@ -28,6 +28,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from .._types import ComplexArray, FloatArray, IntArray
 from .curves import analog_tail_parameter
 from .drawing import Drawing
 from .joints import shared_tangent_triangles
@@ -35,9 +36,6 @@ from .tangents import Segments, Triangles, drawn_segments, unit_vectors
 
 __all__ = ["DEFAULT_METHOD", "METHODS", "Method", "smooth", "smooth_segments"]
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-ComplexArray = NDArray[np.complex128]
 Method = Literal["analog", "analog_smooth", "quadratic", "cubic", "catmull_rom", "polyline"]
 # The curve generators; "polyline" (straight lines between the points, for drawings that are
 # already dense samples of a curve, like analog figures and turned heads) is accepted too.

@@ -24,8 +24,8 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import BoolArray, ComplexArray, FloatArray, IntArray
 from .drawing import END, SMOOTH, Drawing
 
 __all__ = [
@@ -38,10 +38,6 @@ __all__ = [
     "unit_vectors",
 ]
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
 
 # A middle point whose projection falls within this fraction of a chord end (or outside the
 # chord) makes its parabola degenerate: one tangent meet is at infinity (on the end) or the

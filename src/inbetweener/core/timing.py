@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from .._types import FloatArray
 from ..errors import InbetweenerError
 
 __all__ = [
@@ -28,8 +29,6 @@ __all__ = [
     "TimingError",
     "ease_function",
 ]
-
-FloatArray = NDArray[np.float64]
 
 
 class TimingError(InbetweenerError):

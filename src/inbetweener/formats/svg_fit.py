@@ -29,15 +29,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .._types import BoolArray, ComplexArray, FloatArray, IntArray
 from ..core.drawing import CORNER, END, SMOOTH, START, Drawing
 from ..core.smooth import Method, smooth_segments
 
 __all__ = ["MAX_SAMPLES", "Fit", "fit_outlines"]
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-ComplexArray = NDArray[np.complex128]
-BoolArray = NDArray[np.bool_]
 
 # Dense samples per drawing at most; past it the spacing grows (and so does the error bound).
 MAX_SAMPLES = 250_000

@@ -27,8 +27,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import ComplexArray
 from ..core.drawing import Drawing
 from ..core.smooth import DEFAULT_METHOD, METHODS, Method
 from ..errors import OptionError
@@ -40,7 +40,6 @@ from .svg_read import SvgDocument, SvgShape, read_svg
 
 __all__ = ["ImportSummary", "SvgImport", "import_svg", "svg_scene", "write_import"]
 
-ComplexArray = NDArray[np.complex128]
 
 SCENE_FORMAT = "inbetweener/scene"
 SCENE_VERSION = 2

@@ -23,8 +23,8 @@ from typing import Any
 from xml.etree import ElementTree as ET
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import ComplexArray
 from ..style import RGBA
 from .jsonio import FormatError
 from .svg_guard import check_structure, describe, href, local_name, parse_xml, read_bytes
@@ -37,7 +37,6 @@ __all__ = [
     "read_svg",
 ]
 
-ComplexArray = NDArray[np.complex128]
 
 MAX_SEGMENTS = 500_000
 MAX_COORDINATE = 1e6

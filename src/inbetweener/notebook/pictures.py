@@ -18,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..backends.pen import BasePen, Mark, Pen, Transform, draw_frame, stroke_polylines
 from ..backends.svg import SvgPen, svg_document
 from ..core.drawing import Drawing
@@ -42,7 +42,6 @@ __all__ = [
     "show",
 ]
 
-FloatArray = NDArray[np.float64]
 Box = tuple[float, float, float, float]  # x0, y0, x1, y1 in drawing units
 
 SIZE = (480, 360)  # the largest picture, in pixels

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..backends.pen import stroke_polylines
 from ..errors import OptionError
 from ..formats.atomic import atomic_path
@@ -28,7 +28,6 @@ from ..style import Style
 
 __all__ = ["LottieOptions", "lottie_document", "write_lottie"]
 
-FloatArray = NDArray[np.float64]
 LOTTIE_VERSION = "5.7.4"
 
 

@@ -20,7 +20,7 @@ from ..errors import OptionError
 from ..formats.atomic import atomic_path, write_text_atomic
 from ..scene import Scene
 from .lottie import LottieOptions
-from .parallel import Picture, picture_stream, pixel_stream, scene_source
+from .parallel import Picture, picture_stream, scene_source
 from .pixels import FrameRenderer, RasterOptions
 
 if TYPE_CHECKING:
@@ -128,15 +128,7 @@ class WriteJob:
         )
 
     def pixels(self, raster: RasterOptions) -> Iterator[NDArray[np.uint8]]:
-        return pixel_stream(
-            self.scene,
-            scene_source(self.scene, self.scene_path),
-            raster,
-            self.indices,
-            fps=self.fps,
-            workers=self.workers,
-            dask=self.dask,
-        )
+        return (pixels for pixels, _ in self.pictures(raster))
 
 
 @dataclass(frozen=True)

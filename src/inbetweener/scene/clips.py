@@ -16,6 +16,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from .._types import ComplexArray, FloatArray
 from ..core.drawing import Drawing
 from ..core.inbetween import BlendMethod, Part, inbetween
 from ..errors import InbetweenerError
@@ -25,8 +26,6 @@ from ..style import Style
 
 __all__ = ["Clip", "FigureClip", "MotionClip", "StillClip", "Transition", "TurnClip"]
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
 _POINTS_PER_PRODUCT = 2_000_000
 
 

@@ -12,8 +12,8 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..core.drawing import DrawingError
 from ..core.smooth import Method
 from ..core.timing import TimingError
@@ -34,8 +34,6 @@ if TYPE_CHECKING:
     from ..surface import Projected
 
 __all__ = ["compile_analog", "compile_turn", "turned_layer"]
-
-FloatArray = NDArray[np.float64]
 
 
 def _tracks(

@@ -20,6 +20,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from .._types import ComplexArray, FloatArray
 from ..core.drawing import Drawing
 from ..frame import Frame, Layer
 from ..style import RGBA, Style, parse_colour
@@ -28,8 +29,6 @@ from .model import SceneModel
 
 __all__ = ["Carry", "Scene", "SceneLayer"]
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
 _BATCH = 32  # frames made together: one matrix product per shot, memory kept flat
 
 

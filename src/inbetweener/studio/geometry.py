@@ -19,8 +19,8 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..backends.pen import stroke_polylines
 from ..core.drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError
 from ..core.smooth import DEFAULT_METHOD, METHODS, smooth
@@ -39,7 +39,6 @@ __all__ = [
     "style_css",
 ]
 
-FloatArray = NDArray[np.float64]
 KIND_CODES = {"start": START, "smooth": SMOOTH, "corner": CORNER, "end": END}
 _TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 

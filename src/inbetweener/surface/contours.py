@@ -18,6 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .._types import FloatArray, IntArray
+
+Arr = FloatArray
+
 __all__ = [
     "Chain",
     "contour_path",
@@ -30,9 +34,6 @@ __all__ = [
     "signed_area",
     "visible_runs",
 ]
-
-Arr = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 
 @dataclass(frozen=True)

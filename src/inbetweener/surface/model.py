@@ -11,13 +11,15 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._types import FloatArray
 from ..errors import InbetweenerError
 from ..expr import ExprError, compile_expr
 from .contours import edge_start_values, level_chains, refine_crossings
 
+Arr = FloatArray
+
 __all__ = ["Surface", "SurfaceError", "SurfaceGrid"]
 
-Arr = NDArray[np.float64]
 HeightFn = Callable[[Arr, Arr], Arr]
 
 # Grid nodes per axis for the contour generator and the rim (cells of about 1/40 of the

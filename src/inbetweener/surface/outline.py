@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .._types import FloatArray
 from .contours import (
     Chain,
     edge_start_values,
@@ -25,9 +26,10 @@ from .contours import (
 from .model import GRID_NODES, TOLERANCE, Surface
 from .view import View
 
+Arr = FloatArray
+
 __all__ = ["Silhouette", "silhouette"]
 
-Arr = NDArray[np.float64]
 
 # Samples each way along a view line: to tell whether a contour point is on the outline,
 # and (finer: a line grazing the rim may go into the body for only a short way) to find the

@@ -8,8 +8,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..core.drawing import Drawing
 from ..core.smooth import DEFAULT_METHOD, Method, smooth
 from .contours import contour_path, densify, visible_runs
@@ -17,9 +17,9 @@ from .model import Surface
 from .outline import Silhouette, silhouette
 from .view import View
 
-__all__ = ["Projected", "as_drawing", "project_features"]
+Arr = FloatArray
 
-Arr = NDArray[np.float64]
+__all__ = ["Projected", "as_drawing", "project_features"]
 
 
 @dataclass(frozen=True)

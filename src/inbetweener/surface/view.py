@@ -9,11 +9,12 @@ from functools import cached_property
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
+
+from .._types import FloatArray
+
+Arr = FloatArray
 
 __all__ = ["View", "rotation"]
-
-Arr = NDArray[np.float64]
 
 
 def rotation(yaw: float, pitch: float, roll: float) -> Arr:
