@@ -201,6 +201,9 @@ def test_auto_alignment_of_a_moved_copy_reproduces_the_copy(
     got = dense(al.end)
     want = dense(al.end.with_points(np.c_[moved.real, moved.imag]))
     assert chamfer(got, want)[1] <= 0.02 * max(spread(a) * abs(w), 1.0)
+    # These drawings have no symmetry of their own, so point by point too.
+    diff = np.abs(al.end.points @ np.array([1, 1j]) - moved)
+    assert diff.max() <= 0.02 * max(spread(a) * abs(w), 1.0)
 
 
 def test_a_corner_drawn_in_one_key_only_becomes_smooth() -> None:

@@ -32,9 +32,10 @@ __all__ = ["StrokeMatch", "match_strokes", "reorder"]
 
 _SEARCH_POINTS = 16
 _FINE_POINTS = 48
-_ROTATIONS = 24
+_ROTATIONS = 72
+_FINE_SEARCH_PAIRS = 64
 _REFINE = 4
-_CANDIDATES = 3
+_CANDIDATES = 5
 # A stroke paired with one of the other kind (open with closed) costs this many sizes.
 _MISMATCH = 1e3
 
@@ -120,9 +121,14 @@ def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeM
     na, nb = len(a.strokes), len(b.strokes)
     ca, cb = np.array(a.closed), np.array(b.closed)
     pa_f, pb_f = _profiles(a, _FINE_POINTS, tolerance), _profiles(b, _FINE_POINTS, tolerance)
-    # Coarse profiles: every k-th fine point, symmetric under reversal (both ends kept).
-    pick = np.rint(np.linspace(0, _FINE_POINTS - 1, _SEARCH_POINTS)).astype(np.int64)
-    pa_s, pb_s = pa_f[:, pick], pb_f[:, pick]
+    # Coarse profiles: every k-th fine point, symmetric under reversal (both ends kept). A
+    # loop's two starts lie anywhere along it: with few strokes the search takes the fine
+    # profiles, whose shifts are fine enough that the true turn always costs least.
+    if na * nb <= _FINE_SEARCH_PAIRS:
+        pa_s, pb_s = pa_f, pb_f
+    else:
+        pick = np.rint(np.linspace(0, _FINE_POINTS - 1, _SEARCH_POINTS)).astype(np.int64)
+        pa_s, pb_s = pa_f[:, pick], pb_f[:, pick]
     # Normalise each key by its own centroid and size; then try a ring of rotations.
     ma, mb = pa_f.mean(), pb_f.mean()
     sa = float(np.sqrt(np.mean(np.abs(pa_f - ma) ** 2))) or 1.0
