@@ -300,3 +300,24 @@ def test_degenerate_points_draw_no_spike(name: str, method: str) -> None:
     pts = np.concatenate(smooth(d, method=method, tolerance=1e-3 * size))  # type: ignore[arg-type]
     outside = np.maximum(np.maximum(lo - pts, pts - hi), 0.0).max()
     assert outside <= size
+
+
+def test_curves_at_the_float_range_end_and_runaway_tolerances() -> None:
+    """Coordinates near 1e308 smooth as they do at any scale (issue 13); a tolerance that
+    would take more samples than fit is refused, saying how many."""
+    from inbetweener.errors import OptionError
+
+    d = Drawing.from_rows(
+        [(0, 0, "start"), (40, 30, "smooth"), (90, 20, "corner"), (120, 60, "end")]
+    )
+    small = smooth(d, tolerance=0.05)
+    for k in (2.0**900, 2.0**1000):
+        big = smooth(d.with_points(d.points * k), tolerance=0.05 * k)
+        assert [len(b) for b in big] == [len(s) for s in small]
+        for b, s in zip(big, small, strict=True):
+            np.testing.assert_allclose(b / k, s, rtol=1e-12, atol=1e-12)
+    with pytest.raises(OptionError, match=r"would take [\d,]+ samples"):
+        smooth(Drawing.from_rows([(0, 0, "start"), (500, 900, "smooth"), (1000, 0, "end")]),
+               tolerance=1e-12)  # fmt: skip
+    with pytest.raises(OptionError, match="tolerance: must be a positive number"):
+        smooth(d, tolerance=float("nan"))

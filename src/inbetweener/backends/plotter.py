@@ -137,6 +137,12 @@ def hpgl(frames: Iterable[Frame], *, canvas: tuple[float, float], setup: Plotter
         if k:
             out.append("PG;")
         for _, line in _collect(frame, transform, setup.tolerance).strokes:
+            far = float(np.abs(line).max()) * units
+            if not far < 2**31:  # HPGL devices address 32-bit units at most
+                raise OptionError(
+                    f"frame {frame.index + 1}: a point lies {far / units:.3g} mm from the "
+                    "paper's corner, beyond what HPGL can address"
+                )
             dev = np.rint(line * units).astype(np.int64)
             # Drop repeated device points: the pen would only dwell.
             keep = np.concatenate([[True], np.any(dev[1:] != dev[:-1], axis=1)])

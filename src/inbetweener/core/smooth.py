@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._types import ComplexArray, FloatArray, IntArray
+from ..errors import OptionError
 from .curves import analog_tail_parameter
 from .drawing import Drawing
 from .joints import shared_tangent_triangles
@@ -45,6 +46,10 @@ METHODS: tuple[Method, ...] = ("analog", "analog_smooth", "quadratic", "cubic", 
 # paper's own is one word away, "analog".
 DEFAULT_METHOD: Method = "analog_smooth"
 
+# The most samples one call may give (16 bytes each): a tolerance asking for more is refused.
+MAX_SAMPLES = 20_000_000
+# Coordinates beyond this are brought down by a power of two before smoothing.
+_HUGE = 1e70  # (a fourth power of it stays finite)
 # Share of the tolerance for the chords; the rest is for stopping the analog response early.
 _CHORD_SHARE = 0.75
 # Samples evaluated per block (a few hundred kB of temporaries, cache-resident).
@@ -153,10 +158,22 @@ def smooth_segments(
     if method == "polyline":
         return _polylines(drawing)
     if method not in METHODS:
-        raise ValueError(f"method: unknown method {method!r}; expected one of {', '.join(METHODS)}")
+        raise OptionError(
+            f"method: unknown method {method!r}; expected one of {', '.join(METHODS)}"
+        )
     tol = float(tolerance)
     if not (np.isfinite(tol) and tol > 0):
-        raise ValueError(f"tolerance: must be a positive number, got {tolerance!r}")
+        raise OptionError(f"tolerance: must be a positive number, got {tolerance!r}")
+    span = float(np.abs(drawing.points).max())
+    if span > _HUGE:
+        # Coordinates near the float range's end: squares of their differences overflow. The
+        # same curves are drawn at a scale where they do not, then scaled back (exactly for
+        # powers of two).
+        k = 2.0 ** -int(np.ceil(np.log2(span / _HUGE)))
+        small, offsets = smooth_segments(
+            drawing.with_points(drawing.points * k), method=method, tolerance=tol * k
+        )
+        return small / k, offsets
     chord_tol = _CHORD_SHARE * tol
     seg = drawn_segments(drawing)
     p1, q, p2, last_in_stroke = (
@@ -293,7 +310,15 @@ def _equidistribute(
         if len(warp_phi) == 1
         else np.choose(choice, [np.interp(t_end, warp_t, w) for w in warp_phi])
     )
-    n_steps = np.maximum(np.ceil(rate * phi_end), 1.0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        n_steps = np.maximum(np.ceil(rate * phi_end), 1.0)
+    total = float(np.sum(n_steps))
+    if not np.isfinite(total) or total > MAX_SAMPLES:
+        much = "more than 10^300" if not np.isfinite(total) else f"{total:,.0f}"
+        raise OptionError(
+            f"tolerance: the curves would take {much} samples (at most {MAX_SAMPLES:,}); "
+            "choose a coarser tolerance"
+        )
     seg_counts = n_steps.astype(np.int64) + last_in_stroke
     seg_start = np.cumsum(seg_counts) - seg_counts
     seg_of = np.repeat(np.arange(len(seg_counts)), seg_counts)
