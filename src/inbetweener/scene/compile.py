@@ -7,6 +7,7 @@ name, its part by name or index, and carrying in a circle is refused.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from typing import Any
 
@@ -177,14 +178,11 @@ def compile_scene(
                 f"points {layer.carry.tip} and {layer.carry.base} of layer {carrier.name!r} "
                 "coincide in its first frame: the peg needs two distinct points",
             )
-        fixed[k] = SceneLayer(
-            layer.name, layer.clips, layer.start, layer.after, layer.opacity, layer.visible,
-            Carry(layer.carry.layer, layer.carry.tip, layer.carry.base, tip_z, base_z),
-        )  # fmt: skip
+        fixed[k] = dataclasses.replace(
+            layer, carry=dataclasses.replace(layer.carry, ref_tip=tip_z, ref_base=base_z)
+        )
     return _scene_with(scene, fixed)
 
 
 def _scene_with(scene: Scene, layers: list[SceneLayer]) -> Scene:
-    import dataclasses
-
     return dataclasses.replace(scene, layers=tuple(layers))
