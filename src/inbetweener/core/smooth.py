@@ -170,10 +170,10 @@ def smooth_segments(
         # same curves are drawn at a scale where they do not, then scaled back (exactly for
         # powers of two).
         k = 2.0 ** -int(np.ceil(np.log2(span / _HUGE)))
-        small, offsets = smooth_segments(
+        small, starts = smooth_segments(
             drawing.with_points(drawing.points * k), method=method, tolerance=tol * k
         )
-        return small / k, offsets
+        return small / k, starts
     chord_tol = _CHORD_SHARE * tol
     seg = drawn_segments(drawing)
     p1, q, p2, last_in_stroke = (
