@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given
 
 from inbetweener import Drawing, FormatError, load_drawing, save_drawing
+from inbetweener.formats.drawing_json import parse_point_rows
 
 from catalogue import CATALOGUE
 from helpers import drawings
@@ -67,6 +68,29 @@ def test_errors_name_the_file_and_the_place(tmp_path: Path, content: object, mes
     with pytest.raises(FormatError, match=message) as info:
         load_drawing(path)
     assert str(path) in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("row", "message"),
+    [
+        ([True, 0, "end"], r"p\[2\]\[0\]: expected a finite number .* got true"),
+        (["1", 0, "end"], r"p\[2\]\[0\]: expected a finite number .* got \"1\""),
+        ([1, float("inf"), "end"], r"p\[2\]\[1\]: expected a finite number .* got Infinity"),
+        ([1, 2e6, "end"], r"p\[2\]\[1\]: expected a finite number within 1e\+06"),
+        ([1, 0, ["end"]], r"p\[2\]\[2\]: unknown point kind \[\"end\"\]"),
+        ([1, 0, "end", 4], r"p\[2\]: expected \[x, y, kind\]"),
+        ({"x": 1}, r"p\[2\]: expected \[x, y, kind\]"),
+    ],
+)
+def test_rows_checked_a_column_at_a_time_still_name_the_first_bad_one(
+    row: object, message: str
+) -> None:
+    rows = [[0, 0, "start"], [0.5, 1, "smooth"], row, [3, 3, "end"]]
+    with pytest.raises(FormatError, match=message):
+        parse_point_rows(rows, [], source="s", path=["p"])
+    good = [[0, 0, "start"], [0.5, 1, "smooth"], (2, 1, "corner"), [3, 3, "end"]]
+    d = parse_point_rows(good, [], source="s", path=["p"])
+    assert d == Drawing.from_rows(good) and d.points.flags.c_contiguous
 
 
 def test_missing_file(tmp_path: Path) -> None:

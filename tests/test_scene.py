@@ -12,6 +12,7 @@ import pytest
 
 from inbetweener.formats.jsonio import FormatError
 from inbetweener.scene import load_scene, scene_from_json
+from inbetweener.scene.context import Parsed
 from inbetweener.scene.model import scene_json_schema
 
 from helpers import run_cli
@@ -186,6 +187,29 @@ def test_validation_errors_name_the_file_and_the_json_path(
     with pytest.raises(FormatError) as info:
         scene_from_json(minimal(**changes), source="s.json")
     assert message in str(info.value)
+
+
+def test_a_compile_reuses_the_drawings_and_paths_that_did_not_change() -> None:
+    parsed = Parsed()
+    first = scene_from_json(minimal(), source="s.json", parsed=parsed)
+    path = parsed.paths["p"][1]
+    edited = minimal(drawings__wave_b__points__1__1=4)
+    second = scene_from_json(edited, source="s.json", parsed=parsed)
+    assert second.drawings["a"] is first.drawings["a"]  # unchanged: not parsed again
+    assert second.drawings["wave_b"] is not first.drawings["wave_b"]
+    assert parsed.paths["p"][1] is path
+    fresh = scene_from_json(edited, source="s.json")
+    for f in range(fresh.frame_count):
+        a, b = fresh.frame(f).layers[0].drawing, second.frame(f).layers[0].drawing
+        assert np.array_equal(a.points, b.points) and np.array_equal(a.codes, b.codes)
+    # A drawing made wrong is parsed, and its error located, as without the reuse.
+    with pytest.raises(FormatError, match=r"drawings\.a\.points: point 0: 'smooth' outside"):
+        scene_from_json(minimal(drawings__a__points__0__2="smooth"), source="s.json", parsed=parsed)
+    renamed = minimal()
+    renamed["drawings"]["c"] = renamed["drawings"].pop("wave_b")
+    renamed["shots"][1]["keys"] = ["a", "c"]
+    scene_from_json(renamed, source="s.json", parsed=parsed)
+    assert set(parsed.drawings) == {"a", "c"}  # what the document no longer has is let go
 
 
 def test_keys_that_do_not_correspond_are_located() -> None:

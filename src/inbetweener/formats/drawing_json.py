@@ -19,7 +19,9 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
+from .._types import FloatArray
 from ..core.drawing import Drawing, DrawingError, PointKind
 from .atomic import write_text_atomic
 from .jsonio import COORD_LIMIT, FormatError, finite_number, read_json, where
@@ -46,15 +48,17 @@ def parse_point_rows(
     path: list[str | int],
     locate: Callable[[list[str | int]], str] = where,
 ) -> Drawing:
-    """Validate (x, y, kind) rows at ``path`` of ``source`` into a Drawing, or FormatError.
+    """Validate (x, y, kind) rows (lists, or tuples as a validated model holds them) at
+    ``path`` of ``source`` into a Drawing, or FormatError.
 
     ``locate`` writes a JSON path as the message shows it (``where`` by default)."""
     loc = f"{source}: {locate(path)}"
     if not isinstance(rows, list) or not rows:
         raise FormatError(f"{loc}: expected a non-empty list of [x, y, kind] rows")
+    checked = _well_formed(rows)
     kinds = {k.value for k in PointKind}
-    for i, row in enumerate(rows):
-        if not isinstance(row, list) or len(row) != 3:
+    for i, row in enumerate(rows if checked is None else ()):
+        if not isinstance(row, (list, tuple)) or len(row) != 3:
             here = f"{source}: {locate([*path, i])}"  # written only when it is needed
             raise FormatError(f"{here}: expected [x, y, kind], got {json.dumps(row)}")
         for axis in (0, 1):
@@ -63,7 +67,7 @@ def parse_point_rows(
                     f"{source}: {locate([*path, i, axis])}: expected a finite number within "
                     f"{COORD_LIMIT:g} of the origin, got {json.dumps(row[axis])}"
                 )
-        if row[2] not in kinds:
+        if not isinstance(row[2], str) or row[2] not in kinds:
             raise FormatError(
                 f"{source}: {locate([*path, i, 2])}: unknown point kind {json.dumps(row[2])}; "
                 f"expected one of {', '.join(sorted(kinds))}"
@@ -76,9 +80,38 @@ def parse_point_rows(
     ):
         raise FormatError(f"{source}: {locate(cpath)}: expected a list of stroke indices")
     try:
+        if checked is not None:
+            return Drawing.from_arrays(checked[0], checked[1], closed=closed)
         return Drawing.from_rows(rows, closed=closed)
     except DrawingError as exc:
         raise FormatError(f"{loc}: {exc}") from None
+
+
+_CODES = {k.value: k.code for k in PointKind}
+
+
+def _well_formed(rows: list[Any]) -> tuple[FloatArray, NDArray[np.int8]] | None:
+    """The coordinates and kind codes of rows that are all ``[x, y, kind]`` with finite
+    numbers within :data:`COORD_LIMIT` and known kinds, checked a column at a time (a
+    drawing of thousands of points in a fraction of a millisecond); None if any row is not,
+    and the row-by-row check then names the first one that is wrong."""
+    if not set(map(type, rows)) <= {list, tuple} or set(map(len, rows)) != {3}:
+        return None
+    xs, ys, names = zip(*rows, strict=True)
+    if not {type(v) for v in xs}.union(map(type, ys)) <= {int, float}:  # no bool, no text
+        return None
+    try:
+        xy = np.column_stack([np.array(xs, dtype=np.float64), np.array(ys, dtype=np.float64)])
+    except OverflowError:
+        return None
+    if not np.isfinite(xy).all() or np.abs(xy).max() > COORD_LIMIT:
+        return None
+    if not set(map(type, names)) <= {str}:
+        return None
+    codes = list(map(_CODES.get, names))
+    if None in codes:
+        return None
+    return xy, np.array(codes, dtype=np.int8)
 
 
 def drawing_from_json(obj: Any, *, source: str = "<data>") -> Drawing:

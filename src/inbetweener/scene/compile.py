@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from .clips import Clip, MotionClip, TurnClip
-from .context import Context, Loc
+from .context import Context, Loc, Parsed
 from .model import CarryModel, LayerModel, SceneModel
 from .shots_figures import compile_analog, compile_turn
 from .shots_keys import compile_hold, compile_type1, compile_type2
@@ -104,9 +104,16 @@ def _order(ctx: Context, layers: list[LayerModel]) -> list[int]:
 
 
 def compile_scene(
-    model: SceneModel, *, source: str, document: dict[str, Any], locate: Any = None
+    model: SceneModel,
+    *,
+    source: str,
+    document: dict[str, Any],
+    locate: Any = None,
+    parsed: Parsed | None = None,
 ) -> Scene:
-    ctx = Context(model, source, locate)
+    """The scene of a validated model; ``parsed`` keeps the drawings and paths parsed, to
+    be reused by the next compile where they did not change."""
+    ctx = Context(model, source, locate, parsed=parsed)
     ctx.build()
     layers_m = list(model.layers)
     order = _order(ctx, layers_m)

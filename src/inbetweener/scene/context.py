@@ -20,7 +20,7 @@ from ..style import Style, parse_colour
 from .fields import EaseModel, SpacingModel
 from .model import SceneModel, StyleModel
 
-__all__ = ["Context", "Loc"]
+__all__ = ["Context", "Loc", "Parsed"]
 
 Loc = list[str | int]
 PATH_TOLERANCE = 0.05  # pixels: motion paths are smoothed this finely
@@ -37,6 +37,23 @@ def style_from_model(model: StyleModel, *, curve: str) -> Style:
 
 
 @dataclass
+class Parsed:
+    """Drawings and motion paths parsed by earlier compiles, by name, each with the rows it
+    was parsed from. Given to :func:`~.compile.compile_scene` again, a document in which one
+    drawing changed parses only that drawing (the studio's preview after an edit); the
+    result is the same as a compile from nothing."""
+
+    drawings: dict[str, tuple[Any, Drawing]] = field(default_factory=dict)
+    paths: dict[str, tuple[Any, MotionPath]] = field(default_factory=dict)
+
+    def forget_all_but(self, drawings: Any, paths: Any) -> None:
+        for name in [n for n in self.drawings if n not in drawings]:
+            self.drawings.pop(name, None)
+        for name in [n for n in self.paths if n not in paths]:
+            self.paths.pop(name, None)
+
+
+@dataclass
 class Context:
     """The scene being compiled, its named styles, drawings and paths."""
 
@@ -48,6 +65,7 @@ class Context:
     drawing_styles: dict[str, tuple[Style, ...]] = field(default_factory=dict)
     paths: dict[str, MotionPath] = field(default_factory=dict)
     uses: dict[str, set[str]] = field(default_factory=dict)
+    parsed: Parsed | None = None  # what earlier compiles parsed, reused where unchanged
 
     @property
     def fps(self) -> float:
@@ -70,28 +88,42 @@ class Context:
     def build(self) -> None:
         m = self.model
         self.styles = {n: style_from_model(s, curve=m.curve) for n, s in m.styles.items()}
+        parsed = self.parsed
         for name, dm in m.drawings.items():
-            loc: Loc = ["drawings", name, "points"]
-            d = parse_point_rows(
-                [list(r) for r in dm.points],
-                list(dm.closed),
-                source=self.source,
-                path=loc,
-                locate=self.where,
-            )
+            rows = (dm.points, dm.closed)
+            hit = parsed.drawings.get(name) if parsed is not None else None
+            if hit is not None and hit[0] == rows:
+                d = hit[1]
+            else:
+                d = parse_point_rows(
+                    dm.points,
+                    list(dm.closed),
+                    source=self.source,
+                    path=["drawings", name, "points"],
+                    locate=self.where,
+                )
+                if parsed is not None:
+                    parsed.drawings[name] = (rows, d)
             self.drawings[name] = d
             self.drawing_styles[name] = self._stroke_styles(name, d)
         for name, pm in m.paths.items():
-            loc = ["paths", name, "points"]
-            d = parse_point_rows(
-                [list(r) for r in pm.points], [], source=self.source, path=loc, locate=self.where
-            )
-            if len(d.strokes) != 1:
-                raise self.fail(loc, f"a motion path is one stroke; this one has {len(d.strokes)}")
             curve = pm.curve or m.curve
             if curve == "polyline":
                 curve = "analog"
+            rows = (pm.points, curve)
+            hit_path = parsed.paths.get(name) if parsed is not None else None
+            if hit_path is not None and hit_path[0] == rows:
+                self.paths[name] = hit_path[1]
+                continue
+            loc: Loc = ["paths", name, "points"]
+            d = parse_point_rows(pm.points, [], source=self.source, path=loc, locate=self.where)
+            if len(d.strokes) != 1:
+                raise self.fail(loc, f"a motion path is one stroke; this one has {len(d.strokes)}")
             self.paths[name] = MotionPath(d, method=curve, tolerance=PATH_TOLERANCE)
+            if parsed is not None:
+                parsed.paths[name] = (rows, self.paths[name])
+        if parsed is not None:
+            parsed.forget_all_but(m.drawings, m.paths)
 
     def _stroke_styles(self, name: str, d: Drawing) -> tuple[Style, ...]:
         dm = self.model.drawings[name]

@@ -15,6 +15,7 @@ from pydantic import ValidationError
 
 from ..formats.jsonio import FormatError, read_json, where
 from .compile import compile_scene
+from .context import Parsed
 from .model import SCENE_FORMAT, SCENE_VERSION, SHOT_KINDS, SceneModel
 from .timeline import Scene
 from .upgrade import from_v1_location, is_v1, upgrade_v1
@@ -139,7 +140,8 @@ def validate_scene(doc: Any, *, source: str = "<scene>") -> tuple[SceneModel, di
     return model, doc, locate
 
 
-def scene_from_json(doc: Any, *, source: str = "<scene>") -> Scene:
-    """Validate and compile a parsed scene document."""
+def scene_from_json(doc: Any, *, source: str = "<scene>", parsed: Parsed | None = None) -> Scene:
+    """Validate and compile a parsed scene document (``parsed``: drawings and paths kept
+    from earlier compiles, reused where they did not change; see :class:`.context.Parsed`)."""
     model, v2, locate = validate_scene(doc, source=source)
-    return compile_scene(model, source=source, document=v2, locate=locate)
+    return compile_scene(model, source=source, document=v2, locate=locate, parsed=parsed)

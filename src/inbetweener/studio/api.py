@@ -195,10 +195,14 @@ class Api:
         """Compile a document; answer its frames ``frames`` and the ticks of one shot."""
         started = time.perf_counter()
         data = await _body(request)
-        token, compiled, err = await run_in_threadpool(self.previewer.compile, data.get("doc"))
-        if compiled is None:
-            return JSONResponse({"token": token, "error": err})
-        out = await run_in_threadpool(self._frames_of, token, compiled, data)
+
+        def run() -> dict[str, Any]:  # one trip to a worker thread: compile, draw, encode
+            token, compiled, err = self.previewer.compile(data.get("doc"))
+            if compiled is None:
+                return {"token": token, "error": err}
+            return self._frames_of(token, compiled, data)
+
+        out = await run_in_threadpool(run)
         out["server_ms"] = round((time.perf_counter() - started) * 1000, 2)
         return JSONResponse(out)
 

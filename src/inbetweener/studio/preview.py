@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import InbetweenerError
 from ..scene import Scene, scene_from_json
+from ..scene.context import Parsed
 from .geometry import encode_frame, located, motion_ticks
 
 __all__ = ["Compiled", "Previewer", "token_of"]
@@ -46,6 +47,9 @@ class Previewer:
     source: str = "scene"
     _scenes: OrderedDict[str, Compiled] = field(default_factory=OrderedDict)
     _lock: threading.Lock = field(default_factory=threading.Lock)
+    # The drawings and paths of the last documents, parsed: after an edit of one drawing,
+    # only that one is parsed again (the rest of the compile is a few shots).
+    _parsed: Parsed = field(default_factory=Parsed)
 
     def compile(self, doc: Any) -> tuple[str, Compiled | None, dict[str, Any] | None]:
         """(token, compiled scene or None, located error or None)."""
@@ -56,7 +60,7 @@ class Previewer:
                 self._scenes.move_to_end(token)
                 return token, hit, None
         try:
-            scene = scene_from_json(doc, source=self.source)
+            scene = scene_from_json(doc, source=self.source, parsed=self._parsed)
         except InbetweenerError as exc:
             return token, None, located(exc, source=self.source)
         except RecursionError:

@@ -6,7 +6,7 @@ import { ApiError, del, get, post, put } from "./api.js";
 import { ask, askName } from "./dialog.js";
 import { clear, say } from "./messages.js";
 import { store } from "./store.js";
-import { $ } from "./util.js";
+import { $, setText } from "./util.js";
 
 const JOURNAL_DELAY = 250; // ms after the last edit
 const tab = sessionStorage.getItem("inbetweener-tab") || Math.random().toString(36).slice(2, 10);
@@ -105,18 +105,22 @@ class Files {
 
   showState() {
     const name = store.path || (store.session.example ? "example (not saved)" : "untitled");
-    $("#file-name").textContent = name;
-    $("#file-name").title = store.session.folder ? `${store.session.folder}/${store.path || ""}` : "";
+    setText($("#file-name"), name);
+    const title = store.session.folder ? `${store.session.folder}/${store.path || ""}` : "";
+    if ($("#file-name").title !== title) $("#file-name").title = title;
     const el = $("#file-state");
+    let text, cls;
     if (!store.dirty) {
-      el.textContent = store.path ? "saved" : "";
-      el.className = "state saved";
+      text = store.path ? "saved" : "";
+      cls = "state saved";
     } else {
       const kept = this.journaledVersion === store.version && this.journalAt;
-      el.textContent = kept ? `unsaved · autosaved ${this.journalAt.toLocaleTimeString()}` : "unsaved";
-      el.className = "state dirty";
+      text = kept ? `unsaved · autosaved ${this.journalAt.toLocaleTimeString()}` : "unsaved";
+      cls = "state dirty";
     }
-    el.id = "file-state";
+    setText(el, text);
+    if (el.title !== text) el.title = text; // the bar may show only its beginning
+    if (el.className !== cls) el.className = cls;
   }
 
   async save({ path = store.path, force = false } = {}) {

@@ -15,7 +15,7 @@ import * as reader from "./reader.js";
 import { loadReference, stage } from "./stage.js";
 import { store } from "./store.js";
 import { timeline } from "./timeline.js";
-import { $, $$, h } from "./util.js";
+import { $, $$, h, setChildren, setText } from "./util.js";
 
 function showSwitches() {
   for (const b of $$(".switches button")) b.setAttribute("aria-checked", String(b.dataset.kind === store.kind));
@@ -35,16 +35,15 @@ function showTarget() {
   const el = $("#target-label");
   const t = store.sel.target;
   if (store.mode === "preview") {
-    el.replaceChildren("Preview of the scene · ", h("b", {}, `${preview.count} frames`));
+    const n = `${preview.count} frames`;
+    setChildren(el, `preview ${n}`, "Preview of the scene · ", h("b", {}, n));
     return;
   }
-  if (!t) return el.replaceChildren("Click to draw the first key");
+  if (!t) return setChildren(el, "empty", "Click to draw the first key");
   const pts = store.targetPoints() || [];
-  el.replaceChildren(
-    `Editing ${t.type === "drawing" ? "key drawing" : "motion path"} `,
-    h("b", { id: "target-name" }, t.name),
-    ` · ${pts.length} points · ${store.targetMethod()}`,
-  );
+  const what = `Editing ${t.type === "drawing" ? "key drawing" : "motion path"} `;
+  const tail = ` · ${pts.length} points · ${store.targetMethod()}`;
+  setChildren(el, JSON.stringify([what, t.name, tail]), what, h("b", { id: "target-name" }, t.name), tail);
 }
 
 function showStatus() {
@@ -52,11 +51,11 @@ function showStatus() {
   const pick = store.pick;
   if (pick) {
     const what = pick.what === "range" ? (pick.first === undefined ? "the first point of the part" : "its last point") : `the ${pick.what} point`;
-    el.textContent = `Click ${what} (Esc to stop picking)`;
+    setText(el, `Click ${what} (Esc to stop picking)`);
     return;
   }
   const a = stage.targetAnswer;
-  el.textContent = store.mode === "edit" ? a?.problem || a?.note || "" : "";
+  setText(el, store.mode === "edit" ? a?.problem || a?.note || "" : "");
 }
 
 /** Resample two keys of a shot so that they correspond (what the core asks for). */
@@ -171,7 +170,9 @@ async function boot() {
   store.on("sel", () => {
     showTarget();
     stage.invalidate();
-    preview.update();
+    // Selecting a point or a drawing changes nothing the server draws; another shot needs
+    // its ticks. (A needless request would delay the preview of the next edit.)
+    if (preview.ticksFor !== preview.shotKey()) preview.update();
   });
   store.on("doc", (d) => {
     if (d?.loaded) {
@@ -180,11 +181,13 @@ async function boot() {
       $("#curve").replaceChildren(...(store.session.methods || []).map((m) => h("option", { value: m }, m)));
       clear("core");
     }
-    $("#curve").value = store.doc.curve || "analog";
-    $("#undo").disabled = !store.undoStack.length;
-    $("#redo").disabled = !store.redoStack.length;
+    const curve = store.doc.curve || "analog";
+    if ($("#curve").value !== curve) $("#curve").value = curve;
+    if ($("#undo").disabled !== !store.undoStack.length) $("#undo").disabled = !store.undoStack.length;
+    if ($("#redo").disabled !== !store.redoStack.length) $("#redo").disabled = !store.redoStack.length;
     showTarget();
-    stage.invalidate();
+    // The preview shows what the server draws: its answer redraws the stage.
+    if (store.mode !== "preview") stage.invalidate();
     preview.update();
   });
   stage.afterDrawHook = showStatus;

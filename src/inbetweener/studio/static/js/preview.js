@@ -13,12 +13,15 @@ class Preview {
     this.token = null;
     this.summary = null; // {frame_count, fps, keys, layers, width, height}
     this.frames = new Map(); // index -> encoded frame (for this.token)
+    this.before = null; // the frames of the previous token (onion skins until the new come)
     this.ticks = [];
+    this.ticksFor = null; // the shot whose ticks were asked for last
     this.error = null;
     this.onion = false;
     this.editStarted = 0; // performance.now() of the edit being previewed
     this.lastLatency = null; // ms from an edit to its preview drawn
     this.lane = new Latest((body) => post("/api/preview", body));
+    this.onionLane = new Latest((body) => post("/api/frames", body));
     this.fetching = false;
     this.lastEdit = 0;
     this.quietTimer = null;
@@ -40,12 +43,14 @@ class Preview {
     return out.filter((i) => i >= 0);
   }
 
-  /** The document changed: compile it and fetch the frames on screen. */
+  /** The document changed: compile it and fetch the frame on screen; the onion skin's
+   * frames follow in a second request (their previous drawings are shown meanwhile). */
   async update() {
     const started = performance.now();
     this.lastEdit = started;
     const version = store.version;
-    const body = { doc: store.doc, frames: this.wanted(), ticks: [store.sel.layer, store.sel.shot] };
+    this.ticksFor = this.shotKey();
+    const body = { doc: store.doc, frames: [store.frame], ticks: [store.sel.layer, store.sel.shot] };
     let answer;
     try {
       answer = await this.lane.run(body);
@@ -64,6 +69,7 @@ class Preview {
   _apply(answer, version) {
     if (answer.token !== this.token) {
       this.token = answer.token;
+      if (this.frames.size) this.before = this.frames;
       this.frames = new Map();
     }
     this.error = answer.error || null;
@@ -76,7 +82,10 @@ class Preview {
     this.version = version;
     this._emit("frames");
     clearTimeout(this.quietTimer);
-    if (!this.error) this.quietTimer = setTimeout(() => this.prefetch(), QUIET);
+    if (!this.error) {
+      if (this.onion) this.onionFrames();
+      this.quietTimer = setTimeout(() => this.prefetch(), QUIET);
+    }
   }
 
   /** Frames around `index` and then the whole scene, a chunk at a time. */
@@ -115,6 +124,23 @@ class Preview {
     }
   }
 
+  /** The onion skin's frames of the document just previewed (none while the preview of a
+   * newer edit is on its way: they would be stale on arrival). */
+  async onionFrames() {
+    const token = this.token;
+    const missing = this.wanted().filter((i) => !this.frames.has(i));
+    if (!missing.length || !token || this.lane.busy) return;
+    let answer;
+    try {
+      answer = await this.onionLane.run({ token, frames: missing });
+    } catch (e) {
+      return; // the next edit or scrub asks again
+    }
+    if (!answer || token !== this.token) return;
+    for (const [k, v] of Object.entries(answer.frames || {})) this.frames.set(+k, v);
+    this._emit("frames");
+  }
+
   /** Ask for the frames on screen now (after scrubbing to a frame not fetched yet). */
   async ensure() {
     const missing = this.wanted().filter((i) => !this.frames.has(i));
@@ -130,12 +156,23 @@ class Preview {
     }
   }
 
+  /** The selected shot, whose spacing ticks the preview asks for. */
+  shotKey() {
+    return `${store.sel.layer}/${store.sel.shot}`;
+  }
+
   get count() {
     return this.summary ? this.summary.frame_count : 0;
   }
 
   frame(i) {
     return this.frames.get(i);
+  }
+
+  /** Frame i, or while it is being recomputed after an edit, its drawing before the edit
+   * (for the onion skin, which follows the frame on screen by one request). */
+  frameOrBefore(i) {
+    return this.frames.get(i) || this.before?.get(i);
   }
 
   isKey(i) {

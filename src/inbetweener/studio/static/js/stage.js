@@ -193,7 +193,7 @@ class Stage {
     const frame = preview.frame(f);
     if (preview.onion) {
       for (const [d, colour] of [[-2, ONION_BEFORE], [-1, ONION_BEFORE], [1, ONION_AFTER], [2, ONION_AFTER]]) {
-        const other = preview.frame(f + d);
+        const other = preview.frameOrBefore(f + d);
         if (!other) continue;
         for (const enc of other.layers) paint.layer(ctx, enc, { tint: colour, alpha: Math.abs(d) === 1 ? 0.45 : 0.22 });
       }

@@ -6,7 +6,7 @@ import { say } from "./messages.js";
 import { preview } from "./preview.js";
 import { stage } from "./stage.js";
 import { store } from "./store.js";
-import { $, h } from "./util.js";
+import { $, h, setChildren, setText } from "./util.js";
 
 class Timeline {
   constructor() {
@@ -98,24 +98,38 @@ class Timeline {
   render() {
     const n = preview.count;
     const f = store.frame;
-    $("#frame-label").textContent = n
-      ? `frame ${f + 1} / ${n}${preview.isKey(f) ? " · key" : ""} · ${(preview.summary.fps || 12).toFixed(4).replace(/\.?0+$/, "")} fps`
-      : "frame – / –";
-    if (!n) return this.ruler.replaceChildren();
+    setText(
+      $("#frame-label"),
+      n
+        ? `frame ${f + 1} / ${n}${preview.isKey(f) ? " · key" : ""} · ${(preview.summary.fps || 12).toFixed(4).replace(/\.?0+$/, "")} fps`
+        : "frame – / –",
+    );
+    if (!n) return setChildren(this.ruler, "");
+    const keys = new Set(preview.summary.keys);
+    const cls = (i) => `cell${keys.has(i) ? " key" : ""}${i === f ? " now" : ""}${preview.frames.has(i) ? " ready" : ""}`;
+    const span = preview.summary.layers?.[store.sel.layer];
+    const shape = JSON.stringify([n, preview.summary.keys, span, store.sel.shot, store.shot?.tracks]);
+    if (this.ruler.dataset.shows === shape) {
+      // The same ruler: only which frame is shown and which are fetched changed.
+      for (const el of this.ruler.children) {
+        if (el.dataset.frame === undefined) continue;
+        const c = cls(+el.dataset.frame);
+        if (el.className !== c) el.className = c;
+      }
+      return;
+    }
     const w = 100 / n;
     const cells = [];
-    const keys = new Set(preview.summary.keys);
     for (let i = 0; i < n; i++) {
       cells.push(
         h("div", {
-          class: `cell${keys.has(i) ? " key" : ""}${i === f ? " now" : ""}${preview.frames.has(i) ? " ready" : ""}`,
+          class: cls(i),
           style: `left:${i * w}%;width:${w}%`,
           dataset: { frame: i },
           title: `frame ${i + 1}${keys.has(i) ? " (key)" : ""}`,
         }),
       );
     }
-    const span = preview.summary.layers?.[store.sel.layer];
     if (span) {
       span.offsets.slice(0, -1).forEach((o, k) => {
         const start = span.start + o;
@@ -129,7 +143,7 @@ class Timeline {
       for (const track of Object.values(shot?.tracks || {}))
         for (const [frame] of track.keys || []) cells.push(h("div", { class: "track-key", style: `left:${((base + frame + 0.5) / n) * 100}%` }));
     }
-    this.ruler.replaceChildren(...cells);
+    setChildren(this.ruler, shape, ...cells);
   }
 
   /** The contact sheet, drawn by the renderer. */

@@ -20,6 +20,19 @@ export function h(tag, attrs = {}, ...children) {
   return el;
 }
 
+/** Set an element's text only when it differs: an unchanged page is not laid out and
+ * painted again (after an edit the browser's main thread should wait for the preview). */
+export function setText(el, text) {
+  if (el && el.textContent !== text) el.textContent = text;
+}
+
+/** Replace an element's children, only when `key` (what they show) changed. */
+export function setChildren(el, key, ...children) {
+  if (!el || el.dataset.shows === key) return;
+  el.dataset.shows = key;
+  el.replaceChildren(...children);
+}
+
 export const $ = (sel, root = document) => root.querySelector(sel);
 export const $$ = (sel, root = document) => [...root.querySelectorAll(sel)];
 
