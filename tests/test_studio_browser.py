@@ -217,6 +217,89 @@ def test_load_errors_and_refusals_are_located_in_the_page(chromium: Any, tmp_pat
         studio.stop()
 
 
+# A drag of a live slider: pressed with the mouse, then moved once per display frame from
+# inside the page (Playwright's own mouse moves arrive some 30 times a second, a real mouse
+# 125 to 1000 times); each move is a real input event through the page's handler. The page
+# logs what each display frame drew: [frame time, slider value, drawn value, from where].
+MOVE = """([index, ms]) => new Promise((done) => {
+    const input = document.querySelectorAll('#live-panel input[data-pot]')[index];
+    const live = window.studio.live;
+    const lo = Number(input.min), hi = Number(input.max);
+    const t0 = performance.now(), moves = [];
+    const move = (now) => {
+        const u = 0.5 + 0.5 * Math.sin(moves.length / 9);
+        input.value = String(lo + (hi - lo) * u);
+        input.dispatchEvent(new Event('input', {bubbles: true}));
+        moves.push([now, Number(input.value)]);
+        if (now - t0 < ms) requestAnimationFrame(move);
+        else done({moves, trace: live.trace});
+    };
+    requestAnimationFrame(move);
+})"""
+
+
+def display_rate(page: Any) -> float:
+    rate: float = page.evaluate(
+        """() => new Promise((done) => {
+            let n = 0; const t0 = performance.now();
+            const f = (now) => now - t0 < 500 ? (n++, requestAnimationFrame(f)) : done(n / 0.5);
+            requestAnimationFrame(f);
+        })"""
+    )
+    return rate
+
+
+def drag_slider(page: Any, index: int, *, warm: bool, ms: int = 1500) -> dict[str, Any]:
+    """Drag slider ``index``; ``warm``: first rest the pointer on it until its sweep is here."""
+    slider = page.locator("#live-panel input[data-pot]").nth(index)
+    box = slider.bounding_box()
+    assert box is not None
+    page.mouse.move(box["x"] + 4, box["y"] + box["height"] / 2)
+    if warm:  # as a hand does before it presses: the sweep is asked for on the way
+        pot = slider.get_attribute("data-pot")
+        page.wait_for_function(f"() => window.studio.live.sweep('{pot}')?.done", timeout=90_000)
+    page.mouse.down()
+    out: dict[str, Any] = page.evaluate(MOVE, [index, ms])
+    page.mouse.up()
+    return out
+
+
+def frame_shares(out: dict[str, Any]) -> tuple[float, float]:
+    """Of the drag's display frames: the share that drew anything, and the share that drew a
+    fresh picture of the slider's current position (from the sweep, or a live answer for
+    that very position; at the value the slider had, which is this frame's move or, when
+    the page drew before the move in the same frame, the last one)."""
+    drawn = {t[0]: t for t in out["trace"]}
+    moves = out["moves"]
+    some = fresh = 0
+    for n, (now, value) in enumerate(moves):
+        d = drawn.get(now)
+        if d is None:
+            continue
+        some += 1
+        # The first frame may draw before the first move: where the press put the slider.
+        now_or_before = n == 0 or d[1] in (value, moves[n - 1][1])
+        same = abs(d[2] - d[1]) < 1e-4  # a position's value, as the page computes it
+        fresh += d[3] in ("sweep", "live") and same and now_or_before
+    return some / len(moves), fresh / len(moves)
+
+
+def shown_matches_the_core(page: Any, doc: Any, kind: str) -> None:
+    """The lines on the screen are the core's figure at the values they were drawn for."""
+    from inbetweener.backends.pen import stroke_polylines
+    from inbetweener.studio.live import LIVE_TOLERANCE, LiveFigures
+
+    shown = page.evaluate("() => window.studio.live.shown")
+    lines = page.evaluate("() => window.studio.live.shownLines()")
+    values = shown["values"]
+    live = LiveFigures()
+    layer = live._analog(doc, 0, 0, values) if kind == "analog" else live._turn(doc, 0, 0, values)
+    core = stroke_polylines(layer, tolerance=LIVE_TOLERANCE)
+    assert len(lines) == len(core)
+    for a, b in zip(core, lines, strict=True):
+        np.testing.assert_allclose(np.reshape(b, (-1, 2)), a, atol=1e-3, rtol=0)
+
+
 def test_an_analog_slider_redraws_at_every_display_frame(chromium: Any, tmp_path: Path) -> None:
     scene = tmp_path / "obaq.json"
     scene.write_text((EXAMPLES / "obaq.json").read_text())
@@ -225,57 +308,60 @@ def test_an_analog_slider_redraws_at_every_display_frame(chromium: Any, tmp_path
         page = open_page(chromium, studio.url)
         page.click("#shots li[data-shot='0']")
         page.wait_for_selector("#live-panel input[data-pot]")
-        slider = page.locator("#live-panel input[data-pot]").first
-        box = slider.bounding_box()
-        assert box is not None
-        y = box["y"] + box["height"] / 2
-        # Press on the slider with the mouse, then move it once per display frame from inside
-        # the page: Playwright's own mouse moves arrive some 30 times a second, a real mouse
-        # 125 to 1000 times. Each move is a real input event through the page's handler.
-        idle = page.evaluate(
-            """() => new Promise((done) => {
-                let n = 0; const t0 = performance.now();
-                const f = (now) => now - t0 < 500 ? (n++, requestAnimationFrame(f)) : done(n / 0.5);
-                requestAnimationFrame(f);
-            })"""
-        )
+        idle = display_rate(page)
         if idle < 50:
             pytest.skip(f"the machine is too busy to judge: an idle page gets {idle:.0f} frames/s")
-        best = 0.0
-        for _ in range(3):  # the best of three drags: this machine may be shared and busy
-            page.mouse.move(box["x"] + 4, y)
-            page.mouse.down()
-            _, redraws, seconds = page.evaluate(
-                """() => new Promise((done) => {
-                    const input = document.querySelector('#live-panel input[data-pot]');
-                    const live = window.studio.live;
-                    const lo = Number(input.min), hi = Number(input.max);
-                    const r0 = live.redraws, t0 = performance.now();
-                    let frames = 0;
-                    const move = (now) => {
-                        frames++;
-                        const u = 0.5 + 0.5 * Math.sin(frames / 9);
-                        input.value = String(lo + (hi - lo) * u);
-                        input.dispatchEvent(new Event('input', {bubbles: true}));
-                        if (now - t0 < 1500) requestAnimationFrame(move);
-                        else done([frames, live.redraws - r0, (now - t0) / 1000]);
-                    };
-                    requestAnimationFrame(move);
-                })"""
-            )
-            page.mouse.up()
-            best = max(best, redraws / seconds)
-            if best >= 0.9 * idle:
-                break
-        rate = best
-        print(f"\nanalog slider: {rate:.0f} redraws/s while dragging, display {idle:.0f} frames/s")
-        assert rate >= 0.9 * idle  # a redraw at (nearly) every display frame
-        assert rate >= 54 or idle < 60  # at least 60 a second where the display runs at 60
+        # Slider 2 is "hop": every stroke of the figure moves, the largest sweep (8 MB).
+        out = drag_slider(page, 2, warm=True)
+        some, fresh = frame_shares(out)
+        rate = len(out["moves"]) / 1.5
+        print(f"\nanalog slider: {fresh:.3f} of {rate:.0f} display frames/s drew the slider's")
+        print(f"position afresh from its sweep ({some:.3f} drew anything)")
+        assert fresh >= 0.95  # one fresh redraw per display frame
+        assert rate * fresh >= 54 or idle < 60  # at least 60 a second where the display runs at 60
+        shown_matches_the_core(page, json.loads(scene.read_text()), "analog")
+        # A drag begun at once (no sweep yet): every frame still draws, from the live socket
+        # until the sweep is here; then from the sweep.
+        cold = drag_slider(page, 3, warm=False)
+        some, fresh = frame_shares(cold)
+        print(f"at once: {fresh:.3f} afresh ({some:.3f} drew anything)")
+        assert some >= 0.95
+        shown_matches_the_core(page, json.loads(scene.read_text()), "analog")
         # Keyframe the slider's value at the current frame into the shot's tracks.
+        slider = page.locator("#live-panel input[data-pot]").nth(3)
         name = slider.get_attribute("data-pot")
         page.click(f"#live-panel button[data-key-pot='{name}']")
         tracks = doc(page)["layers"][0]["shots"][0]["tracks"][name]["keys"]
         assert [0, pytest.approx(float(slider.input_value()), abs=1e-3)] in tracks
+        assert not page.errors
+    finally:
+        studio.stop()
+
+
+def test_a_head_slider_draws_at_every_display_frame(chromium: Any, tmp_path: Path) -> None:
+    scene = tmp_path / "head.json"
+    scene.write_text((EXAMPLES / "head_turn.json").read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        page.click("#shots li[data-shot='0']")
+        page.wait_for_selector("#live-panel input[data-pot='yaw']")
+        idle = display_rate(page)
+        if idle < 50:
+            pytest.skip(f"the machine is too busy to judge: an idle page gets {idle:.0f} frames/s")
+        # At once: the head's sweep is made in the background, a projection per position;
+        # every frame draws the nearest position made so far (or the live answer).
+        cold = drag_slider(page, 0, warm=False)
+        some, fresh = frame_shares(cold)
+        print(f"\nhead slider at once: {some:.3f} of the display frames drew, {fresh:.3f} afresh")
+        assert some >= 0.95
+        # Once the sweep is whole, every frame draws the slider's own position.
+        warm = drag_slider(page, 0, warm=True)
+        some, fresh = frame_shares(warm)
+        print(f"with its sweep: {fresh:.3f} afresh")
+        assert fresh >= 0.95
+        shown_matches_the_core(page, json.loads(scene.read_text()), "turn")
+        assert not page.errors
     finally:
         studio.stop()
 

@@ -375,18 +375,219 @@ def test_the_command_is_registered_and_light() -> None:
     assert out.stdout.strip() == "False"
 
 
-def test_a_slider_sweep_draws_what_the_figure_draws() -> None:
-    from inbetweener.studio.live import LiveFigures
+# -- sweeps: a slider's figure at every position ------------------------------------------
+
+
+class SweepTable:
+    """What the page keeps of a sweep: the answers merged, the lines of every position."""
+
+    def __init__(self) -> None:
+        self.shared: list[Any] = []
+        self.rows: dict[int, list[Any]] = {}
+        self.order: list[int] = []
+        self.head: dict[str, Any] = {}
+        self.bytes = 0
+
+    def merge(self, data: bytes) -> dict[str, Any]:
+        n = int.from_bytes(data[:4], "little")
+        head: dict[str, Any] = json.loads(data[4 : 4 + n])
+        xy = np.frombuffer(data[4 + n :], dtype="<f4").reshape(-1, 2)
+        at = 0
+
+        def take(c: int) -> Any:
+            nonlocal at
+            at += c
+            return xy[at - c : at]
+
+        if head["shared"] is not None:
+            self.shared = [None if c is None else take(c) for c in head["shared"]["counts"]]
+        for r in head["rows"]:
+            self.rows[r["k"]] = [
+                self.shared[s] if c is None else take(c) for s, c in enumerate(r["counts"])
+            ]
+            self.order.append(r["k"])
+        assert at == len(xy), "every float32 pair belongs to a stroke"
+        self.head = head
+        self.bytes += len(data)
+        return head
+
+
+def start_sweep(c: TestClient, doc: Any, pot: str, values: dict[str, Any]) -> Any:
+    body = {"doc": doc, "layer": 0, "shot": 0, "pot": pot, "values": values}
+    return c.post("/api/sweep", json=body, headers=ORIGIN)
+
+
+def finish(
+    c: TestClient, table: SweepTable, *, timeout: float = 60.0, at: float | None = None
+) -> None:
+    deadline = time.monotonic() + timeout
+    while not table.head["done"]:
+        assert time.monotonic() < deadline, f"the sweep is not done after {timeout} s"
+        more = {"sweep": table.head["id"], "since": table.head["next"], "at": at}
+        r = c.post("/api/sweep", json=more, headers=ORIGIN)
+        assert r.status_code == 200 and r.headers["content-type"] == "application/octet-stream"
+        table.merge(r.content)
+
+
+def analog_lines(doc: Any, values: dict[str, float]) -> list[Any]:
+    from inbetweener.backends.pen import stroke_polylines
+    from inbetweener.studio.live import LIVE_TOLERANCE, LiveFigures
+
+    return stroke_polylines(LiveFigures()._analog(doc, 0, 0, values), tolerance=LIVE_TOLERANCE)
+
+
+def test_a_sweep_draws_at_every_position_what_a_live_redraw_draws(tmp_path: Path) -> None:
+    from inbetweener.studio.sweep import SWEEP_STEPS
 
     doc = json.loads((EXAMPLES / "obaq.json").read_text())
-    live = LiveFigures()
-    values = {"wave": 0.25, "look": -0.5}
-    direct = live._analog(doc, 0, 0, values)
-    live._analog(doc, 0, 0, {**values, "sweep": "wave"})  # starts the sweep of "wave"
-    for _ in range(100):
-        if live._sweeps and None not in live._sweeps.values():
-            break
-        time.sleep(0.05)
-    swept = live._analog(doc, 0, 0, {**values, "sweep": "wave"})
-    assert np.allclose(swept.drawing.points, direct.drawing.points, atol=1e-9)
-    assert swept.styles == direct.styles and swept.drawing.closed == direct.drawing.closed
+    c = client_for(None, root=tmp_path)
+    r = start_sweep(c, doc, "wave", {"look": -0.5, "wave": 0.25, "frame": 3})
+    assert r.status_code == 200 and r.headers["content-type"] == "application/octet-stream"
+    table = SweepTable()
+    head = table.merge(r.content)
+    finish(c, table)
+    assert head["pot"] == "wave" and (head["low"], head["high"]) == (-1.0, 1.0)
+    assert sorted(table.rows) == list(range(SWEEP_STEPS + 1))  # every slider position
+    assert table.order[0] == round((0.25 + 1) / 2 * SWEEP_STEPS)  # the slider's own first
+    # Only the arms move with "wave": the other strokes are sent once, not at each position.
+    shared = head["shared"]["counts"]
+    assert sum(c is None for c in shared) == 1 and len(shared) == 14
+    assert table.bytes < 400_000
+    for k in (0, 37, 150, SWEEP_STEPS):
+        value = -1.0 + k * 2.0 / SWEEP_STEPS
+        direct = analog_lines(doc, {"look": -0.5, "wave": value})
+        assert len(direct) == len(table.rows[k])
+        for a, b in zip(direct, table.rows[k], strict=True):
+            np.testing.assert_allclose(b, a, atol=1e-3, rtol=0)  # float32 of the core's lines
+    # The same sweep again (another drag, the other pots unchanged): kept, not made again.
+    again = SweepTable()
+    again.merge(start_sweep(c, doc, "wave", {"look": -0.5, "wave": -0.9}).content)
+    assert again.head["id"] == head["id"]
+
+
+def test_a_large_sweep_comes_in_parts_within_its_bound(tmp_path: Path) -> None:
+    from inbetweener.studio.sweep import FIRST_BYTES, SWEEP_STEPS
+
+    doc = json.loads((EXAMPLES / "obaq.json").read_text())
+    c = client_for(None, root=tmp_path)
+    r = start_sweep(c, doc, "hop", {"hop": 0.5})  # "hop" moves every stroke
+    table = SweepTable()
+    head = table.merge(r.content)
+    assert not head["done"] and len(r.content) < FIRST_BYTES + 200_000
+    first = sorted(table.order)
+    assert first == list(range(first[0], first[-1] + 1)) and first[0] <= 100 <= first[-1]
+    finish(c, table)
+    assert sorted(table.rows) == list(range(SWEEP_STEPS + 1))
+    assert 7_000_000 < table.bytes < 9_000_000  # 201 positions of 4,983 float32 points
+    # A figure too large to sweep at every position is swept at every other one (or fewer).
+    api = c.app.app.state.api  # type: ignore[attr-defined]
+    api.sweeps.max_bytes = 2_500_000
+    small = SweepTable()
+    small.merge(start_sweep(c, doc, "hop", {"hop": 0.5, "look": 0.25}).content)
+    finish(c, small)
+    assert small.head["positions"] == len(small.rows) < SWEEP_STEPS // 2
+    assert small.bytes < 2_500_000
+    direct = analog_lines(doc, {"look": 0.25, "hop": 0.0})
+    for a, b in zip(direct, small.rows[0], strict=True):
+        np.testing.assert_allclose(b, a, atol=1e-3, rtol=0)
+
+
+def test_coarse_to_fine_visits_every_position_once() -> None:
+    from inbetweener.studio.sweep import coarse_to_fine
+
+    for first in (0, 37, 200):
+        order = coarse_to_fine(first)
+        assert order[0] == first and sorted(order) == list(range(201))
+        assert {0, 128, 200} <= set(order[:5])  # the range's ends and middle come early
+
+
+def test_a_head_sweep_is_made_in_the_background_and_answers_live_redraws(tmp_path: Path) -> None:
+    from inbetweener.backends.pen import stroke_polylines
+    from inbetweener.studio.live import LIVE_TOLERANCE, LiveFigures
+
+    doc = json.loads((EXAMPLES / "head_turn.json").read_text())
+    c = client_for(None, root=tmp_path)
+    values = {"yaw": 9.0, "pitch": 6.0, "roll": 0.0, "frame": 0}
+    r = start_sweep(c, doc, "yaw", values)
+    assert r.status_code == 200
+    table = SweepTable()
+    head = table.merge(r.content)
+    assert (head["low"], head["high"]) == (-90.0, 90.0) and head["positions"] == 201
+    assert table.order[0] == 110  # yaw 9 degrees: the slider's position is made first
+    deadline = time.monotonic() + 60
+    while len(table.rows) < 12:  # the coarse positions come next, one projection each
+        assert time.monotonic() < deadline
+        more = {"sweep": head["id"], "since": table.head["next"], "at": 9.0}
+        table.merge(c.post("/api/sweep", json=more, headers=ORIGIN).content)
+    assert {0, 128, 200} <= set(table.rows)
+    for k in (110, 0, 200):
+        yaw = -90.0 + k * 0.9
+        direct = stroke_polylines(
+            LiveFigures()._turn(doc, 0, 0, {**values, "yaw": yaw}), tolerance=LIVE_TOLERANCE
+        )
+        assert [len(a) for a in direct] == [len(b) for b in table.rows[k]]
+        for a, b in zip(direct, table.rows[k], strict=True):
+            np.testing.assert_allclose(b, a, atol=1e-3, rtol=0)
+    # A live redraw at a position of the sweep is the sweep's (made now if it is not yet).
+    with c.websocket_connect("/ws/live", headers=WS_HEADERS) as ws:
+        for k in (110, 111):
+            ask = {**values, "yaw": -90.0 + k * 0.9, "sweep": "yaw"}
+            ws.send_text(json.dumps({"id": k, "kind": "turn", "layer": 0, "shot": 0, "doc": doc,
+                                     "values": ask}))  # fmt: skip
+            data = ws.receive_bytes()
+            n = int.from_bytes(data[:4], "little")
+            reply = json.loads(data[4 : 4 + n])
+            xy = np.frombuffer(data[4 + n :], dtype="<f4").reshape(-1, 2)
+            assert reply["id"] == k and len(xy) == sum(reply["layer"]["counts"])
+    api = c.app.app.state.api  # type: ignore[attr-defined]
+    sweep = api.sweeps.get(head["id"])
+    assert 111 in sweep.layers  # made for the live redraw, kept for the page's table
+
+
+@pytest.mark.parametrize(
+    ("body", "status", "message"),
+    [
+        ({"layer": 0, "shot": 5, "pot": "wave"}, 400, "there is no such shot"),
+        ({"layer": 0, "shot": 0, "pot": "spin"}, 400, "has no pot 'spin'"),
+        ({"layer": 0, "shot": 0, "pot": "wave", "values": [1]}, 400, "values: expected"),
+        ({"layer": 0, "shot": 0}, 400, "pot: expected the name of a slider"),
+        ({"layer": "0", "shot": 0, "pot": "wave"}, 400, "layer: expected an integer"),
+        ({"sweep": "nope", "since": 0}, 410, "no longer kept"),
+        ({"sweep": "nope", "since": -1}, 400, "since: expected"),
+    ],
+)
+def test_sweep_requests_that_name_nothing_usable_are_refused(
+    tmp_path: Path, body: dict[str, Any], status: int, message: str
+) -> None:
+    doc = json.loads((EXAMPLES / "obaq.json").read_text())
+    c = client_for(None, root=tmp_path)
+    r = c.post("/api/sweep", json={"doc": doc, **body}, headers=ORIGIN)
+    assert r.status_code == status and message in r.json()["error"]["message"]
+
+
+def test_sweeps_of_other_shots_are_refused(client: TestClient) -> None:
+    doc = doc_of(client)["doc"]  # wave.json: keys and holds, no figure, no head
+    r = start_sweep(client, doc, "wave", {})
+    assert r.status_code == 400 and "not an analog shot or a turning head" in r.text
+    head = json.loads((EXAMPLES / "head_turn.json").read_text())
+    r = start_sweep(client, head, "spin", {})
+    assert r.status_code == 400 and "a head turns by yaw, pitch, roll" in r.text
+    assert client.post("/api/sweep", content=b"{}", headers=ORIGIN).status_code == 415
+
+
+def test_sweeps_keep_the_host_origin_and_size_rules(client: TestClient) -> None:
+    doc = json.loads((EXAMPLES / "obaq.json").read_text())
+    body = {"doc": doc, "layer": 0, "shot": 0, "pot": "wave"}
+    assert client.post("/api/sweep", json=body).status_code == 403  # no Origin
+    evil = client.post("/api/sweep", json=body, headers={"Origin": "http://evil.example"})
+    assert evil.status_code == 403
+    rebound = client.post(
+        "/api/sweep", json=body, headers={**ORIGIN, "Host": "rebound.example:8123"}
+    )
+    assert rebound.status_code == 421 and "application/octet-stream" not in rebound.text
+    big = b'{"doc": "' + b"x" * (17 * 1024 * 1024) + b'"}'
+    r = client.post(
+        "/api/sweep", content=big, headers={**ORIGIN, "Content-Type": "application/json"}
+    )
+    assert r.status_code == 413
+    assert client.post("/api/sweep", json=body, headers=ORIGIN).status_code == 200

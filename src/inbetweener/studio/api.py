@@ -26,6 +26,7 @@ from .jobs import EXPORTS, Jobs
 from .live import TURN_AXES, LiveFigures, track_values
 from .preview import Previewer
 from .security import BodyTooLarge, PathError, confined
+from .sweep import FIRST_BYTES, Sweeps
 from .workspace import Conflict, Workspace
 
 __all__ = ["Api"]
@@ -75,6 +76,7 @@ class Api:
         self.ws = workspace
         self.previewer = Previewer()
         self.live = LiveFigures()
+        self.sweeps = Sweeps(self.live)
         self.jobs = Jobs()
 
     def endpoint(self, name: str) -> Any:
@@ -323,6 +325,35 @@ class Api:
         return JSONResponse(job.public())
 
     # -- figures ----------------------------------------------------------------------
+    async def sweep(self, request: Request) -> Response:
+        """A slider's figure at every one of its positions (see :mod:`.sweep`): begun with
+        {doc, layer, shot, pot, values}, then {sweep, since, at} for the positions made since
+        (a head's are made in the background, near ``at``, the slider's value, first).
+        Binary: a header and float32 points."""
+        data = await _body(request)
+        if "sweep" in data:
+            since = data.get("since", 0)
+            if not isinstance(since, int) or isinstance(since, bool) or since < 0:
+                raise BadRequest("since: expected how many positions the page has")
+            found = self.sweeps.get(data["sweep"]) if isinstance(data["sweep"], str) else None
+            if found is None:
+                return _error("this sweep is no longer kept; ask for it again", 410)
+            found.aim(data.get("at"))
+            body = await run_in_threadpool(found.answer, since, wait=0.5)
+            return Response(body, media_type="application/octet-stream")
+        layer, shot = _int(data, "layer"), _int(data, "shot")
+        pot = data.get("pot")
+        values = data.get("values") or {}
+        if not isinstance(pot, str):
+            raise BadRequest("pot: expected the name of a slider")
+        if not isinstance(values, dict):
+            raise BadRequest("values: expected the sliders' values")
+        started = await run_in_threadpool(
+            self.sweeps.start, data.get("doc"), layer, shot, pot, values
+        )
+        body = await run_in_threadpool(started.answer, 0, wait=0.1, limit=FIRST_BYTES)
+        return Response(body, media_type="application/octet-stream")
+
     async def pots(self, request: Request) -> Response:
         """The sliders of a shot (an analog figure's pots, or a head's yaw, pitch, roll) and
         their tracks' values at ``frame``."""

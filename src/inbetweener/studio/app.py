@@ -77,7 +77,7 @@ async def _live(api: Api, websocket: WebSocket) -> None:
             values = msg.get("values") or {}
             if not isinstance(values, dict):
                 raise ValueError("values: expected an object")
-            fn = api.live.turn_binary if msg.get("kind") == "turn" else api.live.analog_binary
+            fn = api.sweeps.turn_binary if msg.get("kind") == "turn" else api.live.analog_binary
             extra = {"id": msg.get("id")}
             data = await loop.run_in_executor(None, fn, doc, layer, shot, values, extra)
             await websocket.send_bytes(data)
@@ -134,6 +134,7 @@ def create_app(
         Route("/api/align", e("align"), methods=["POST"]),
         Route("/api/sheet", e("sheet"), methods=["POST"]),
         Route("/api/pots", e("pots"), methods=["POST"]),
+        Route("/api/sweep", e("sweep"), methods=["POST"]),
         Route("/api/export", e("export"), methods=["POST"]),
         Route("/api/jobs/{job_id}", e("job")),
         Route("/api/jobs/{job_id}/cancel", e("job_cancel"), methods=["POST"]),

@@ -4,7 +4,9 @@ Each request names a shot of the document and the slider values; the answer is t
 figure's polylines. The figure is built once per (shot, figure) and then only evaluated
 (SPEC section 5: the pots are turned, the equations stay), so a redraw costs well under a
 display frame. A turning head is projected by the core through a one-frame scene of the
-same shot, so the studio and ``inbetweener render`` draw the same head.
+same shot, so the studio and ``inbetweener render`` draw the same head. While a slider is
+dragged the page draws from a sweep instead (:mod:`.sweep`), and asks here only for the
+positions the sweep does not have yet.
 """
 
 from __future__ import annotations
@@ -15,29 +17,32 @@ import threading
 from collections import OrderedDict
 from typing import Any
 
-import numpy as np
-
-from ..core.drawing import Drawing
 from ..errors import InbetweenerError
 from ..frame import Layer
 from ..scene import scene_from_json
 from .geometry import encode_layer, encode_layer_binary, located
 
-__all__ = ["TURN_AXES", "LiveFigures", "track_values"]
+__all__ = [
+    "LIVE_TOLERANCE",
+    "TURN_AXES",
+    "LiveError",
+    "LiveFigures",
+    "live_shot",
+    "pot_values",
+    "track_values",
+    "turn_document",
+]
 
 TURN_AXES = {"yaw": (-90.0, 90.0), "pitch": (-60.0, 60.0), "roll": (-45.0, 45.0)}
 LIVE_TOLERANCE = 0.5
-# A slider's positions. When a drag begins, the figure is evaluated at every one of them at
-# once (one matrix product per curve, as for the frames of a shot), so each redraw while
-# dragging only looks its row up: the pots turn, the equations stay.
-SWEEP_STEPS = 200
 
 
 class LiveError(InbetweenerError):
     """A live request that names no usable shot."""
 
 
-def _shot(doc: Any, layer: int, shot: int) -> dict[str, Any]:
+def live_shot(doc: Any, layer: int, shot: int) -> dict[str, Any]:
+    """Shot ``shot`` of layer ``layer`` of the document, or :class:`LiveError`."""
     try:
         s = doc["layers"][layer]["shots"][shot]
     except (KeyError, IndexError, TypeError):
@@ -53,7 +58,6 @@ class LiveFigures:
     def __init__(self, keep: int = 8) -> None:
         self._figures: OrderedDict[str, Any] = OrderedDict()
         self.keep = keep
-        self._sweeps: OrderedDict[str, Any] = OrderedDict()  # key -> curves, or None: computing
         self._lock = threading.Lock()
 
     def figure(self, doc: Any, layer: int, shot: int) -> Any:
@@ -63,17 +67,17 @@ class LiveFigures:
 
         from ..analog import builtin, builtin_names, figure_from_json
 
-        s = _shot(doc, layer, shot)
+        s = live_shot(doc, layer, shot)
         if s.get("kind") != "analog":
             raise LiveError(f"layers[{layer}].shots[{shot}]: not an analog shot")
         spec = s.get("figure")
         figures = doc.get("figures") or {}
-        key = json.dumps([spec, figures.get(spec) if isinstance(spec, str) else None,
-                          s.get("place")], sort_keys=True)  # fmt: skip
-        hit = self._figures.get(key)
-        if hit is not None:
-            self._figures.move_to_end(key)
-            return hit
+        key = self.figure_key(doc, layer, shot)
+        with self._lock:
+            hit = self._figures.get(key)
+            if hit is not None:
+                self._figures.move_to_end(key)
+                return hit
         if isinstance(spec, str) and spec in figures:
             fig = figure_from_json(figures[spec], where=f"figures.{spec}")
         elif isinstance(spec, str) and spec in builtin_names():
@@ -89,10 +93,19 @@ class LiveFigures:
                 origin=(float(place.get("x", 0.0)), float(place.get("y", 0.0))),
                 scale=float(place.get("scale", 1.0)),
             )
-        self._figures[key] = fig
-        while len(self._figures) > self.keep:
-            self._figures.popitem(last=False)
+        with self._lock:
+            self._figures[key] = fig
+            while len(self._figures) > self.keep:
+                self._figures.popitem(last=False)
         return fig
+
+    def figure_key(self, doc: Any, layer: int, shot: int) -> str:
+        """What names the figure of an analog shot (its spec and its placing)."""
+        s = live_shot(doc, layer, shot)
+        spec = s.get("figure")
+        figures = doc.get("figures") or {}
+        return json.dumps([spec, figures.get(spec) if isinstance(spec, str) else None,
+                           s.get("place")], sort_keys=True)  # fmt: skip
 
     def pots(self, doc: Any, layer: int, shot: int) -> list[dict[str, Any]]:
         fig = self.figure(doc, layer, shot)
@@ -111,60 +124,9 @@ class LiveFigures:
 
     def _analog(self, doc: Any, layer: int, shot: int, values: dict[str, Any]) -> Layer:
         fig = self.figure(doc, layer, shot)
-        clean = {
-            k: float(v)
-            for k, v in values.items()
-            if k in fig.pot_names and isinstance(v, (int, float)) and not isinstance(v, bool)
-        }
-        sweep = values.get("sweep")
-        if isinstance(sweep, str) and sweep in fig.pot_names:
-            row = self._swept(fig, sweep, clean)
-            if row is not None:
-                drawing = Drawing.from_polylines(
-                    [np.stack([z.real, z.imag], axis=1) for z in row],
-                    closed=[c.closed for c in fig.curves],
-                )
-                return Layer(drawing, tuple(c.style for c in fig.curves))
+        clean = pot_values(fig, values)
         drawn = fig.draw(clean)
         return Layer(drawn.drawing, drawn.styles)
-
-    def _swept(self, fig: Any, pot: str, values: dict[str, float]) -> list[Any] | None:
-        """The figure's curves at ``values`` from the sweep of ``pot`` (the other pots as
-        they are), when that value is one of the slider's positions; the sweep is computed
-        in the background the first time it is asked for."""
-        p = next(q for q in fig.pots if q.name == pot)
-        v = values.get(pot, p.default)
-        span = p.high - p.low
-        if span <= 0:
-            return None
-        k = round((v - p.low) / span * SWEEP_STEPS)
-        if not 0 <= k <= SWEEP_STEPS or abs(p.low + k * span / SWEEP_STEPS - v) > 1e-9 * span:
-            return None
-        others = sorted((n, x) for n, x in values.items() if n != pot)
-        key = json.dumps([id(fig), pot, others])
-        with self._lock:
-            if key in self._sweeps:
-                table = self._sweeps[key]
-                return None if table is None else [c[k] for c in table]
-            self._sweeps[key] = None
-            while len(self._sweeps) > 2:  # a sweep is a few MB; keep the last ones
-                self._sweeps.popitem(last=False)
-
-        def compute() -> None:
-            grid = p.low + np.arange(SWEEP_STEPS + 1) * (span / SWEEP_STEPS)
-            try:
-                # At t = 0 and frame 0, as ``Figure.draw`` draws a single setting.
-                curves = fig.evaluate({**values, pot: grid}, frames=len(grid), t=0.0, f=0.0)
-            except InbetweenerError:
-                curves = None
-            with self._lock:
-                if curves is None:
-                    self._sweeps.pop(key, None)
-                elif key in self._sweeps:
-                    self._sweeps[key] = curves
-
-        threading.Thread(target=compute, name="sweep", daemon=True).start()
-        return None
 
     def turn_binary(
         self, doc: Any, layer: int, shot: int, values: dict[str, Any], extra: dict[str, Any]
@@ -177,38 +139,64 @@ class LiveFigures:
 
     def _turn(self, doc: Any, layer: int, shot: int, values: dict[str, Any]) -> Layer:
         """The turning head of shot ``shot`` seen at the sliders' yaw, pitch and roll."""
-        s = copy.deepcopy(_shot(doc, layer, shot))
-        if s.get("kind") != "turn":
-            raise LiveError(f"layers[{layer}].shots[{shot}]: not a turning head")
-        tracks = dict(s.get("tracks") or {})
-        frame = values.get("frame", 0)
-        frame = int(frame) if isinstance(frame, int) and not isinstance(frame, bool) else 0
-        for axis, (lo, hi) in TURN_AXES.items():
-            v = values.get(axis)
-            if isinstance(v, (int, float)) and not isinstance(v, bool):
-                tracks[axis] = {"keys": [[0, max(lo, min(hi, float(v)))]]}
-            elif axis in tracks:
-                tracks[axis] = {"keys": [[0, _value_at(tracks[axis], frame)]]}
-        for axis in list(tracks):
-            if axis not in TURN_AXES:
-                tracks[axis] = {"keys": [[0, _value_at(tracks[axis], frame)]]}
-        s["tracks"] = tracks
-        s["frames"] = 1
-        features = s.get("features")
-        mini = {
-            "format": "inbetweener/scene",
-            "version": 2,
-            "canvas": doc.get("canvas", {}),
-            "curve": doc.get("curve", "analog"),
-            "styles": doc.get("styles", {}),
-            "drawings": {features: (doc.get("drawings") or {}).get(features)},
-            "layers": [{"name": "head", "shots": [s]}],
-        }
         try:
-            scene = scene_from_json(mini, source="scene")
+            scene = scene_from_json(turn_document(doc, layer, shot, values), source="scene")
         except InbetweenerError as exc:
             raise LiveError(located(exc, source="scene")["message"]) from None
         return scene.frame(0).layers[0]
+
+
+def pot_values(fig: Any, values: dict[str, Any]) -> dict[str, float]:
+    """The numbers of ``values`` that name pots of ``fig`` (the rest is ignored)."""
+    return {
+        k: float(v)
+        for k, v in values.items()
+        if k in fig.pot_names and isinstance(v, (int, float)) and not isinstance(v, bool)
+    }
+
+
+def turn_document(
+    doc: Any,
+    layer: int,
+    shot: int,
+    values: dict[str, Any],
+    *,
+    axis: str | None = None,
+    along: list[float] | None = None,
+) -> dict[str, Any]:
+    """A scene of one turning head: shot ``shot`` of ``doc`` seen at the sliders' ``values``
+    (yaw, pitch, roll; the other tracks as they are at ``values["frame"]``), one frame. With
+    ``axis`` and ``along``, frame j shows that axis at ``along[j]`` (a slider's sweep)."""
+    s = copy.deepcopy(live_shot(doc, layer, shot))
+    if s.get("kind") != "turn":
+        raise LiveError(f"layers[{layer}].shots[{shot}]: not a turning head")
+    tracks = dict(s.get("tracks") or {})
+    frame = values.get("frame", 0)
+    frame = int(frame) if isinstance(frame, int) and not isinstance(frame, bool) else 0
+    for name, (lo, hi) in TURN_AXES.items():
+        v = values.get(name)
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            tracks[name] = {"keys": [[0, max(lo, min(hi, float(v)))]]}
+        elif name in tracks:
+            tracks[name] = {"keys": [[0, _value_at(tracks[name], frame)]]}
+    for name in list(tracks):
+        if name not in TURN_AXES:
+            tracks[name] = {"keys": [[0, _value_at(tracks[name], frame)]]}
+    s["frames"] = 1
+    if axis is not None and along:
+        tracks[axis] = {"keys": [[j, v] for j, v in enumerate(along)]}
+        s["frames"] = len(along)
+    s["tracks"] = tracks
+    features = s.get("features")
+    return {
+        "format": "inbetweener/scene",
+        "version": 2,
+        "canvas": doc.get("canvas", {}),
+        "curve": doc.get("curve", "analog"),
+        "styles": doc.get("styles", {}),
+        "drawings": {features: (doc.get("drawings") or {}).get(features)},
+        "layers": [{"name": "head", "shots": [s]}],
+    }
 
 
 def track_values(doc: Any, layer: int, shot: int, frame: float) -> dict[str, float]:

@@ -68,6 +68,14 @@ export class Latest {
   }
 }
 
+/** A binary answer: [4-byte header length][JSON header][float32 x, y…] (no base64, no
+ * big JSON), as {head, floats}. */
+export function unpack(buffer) {
+  const n = new DataView(buffer).getUint32(0, true);
+  const head = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, n)));
+  return { head, floats: new Float32Array(buffer, 4 + n) };
+}
+
 /** The live socket for sliders: request/answer by id, reconnecting when needed. */
 export class LiveSocket {
   constructor() {
@@ -89,10 +97,9 @@ export class LiveSocket {
       let msg;
       if (typeof ev.data === "string") msg = JSON.parse(ev.data);
       else {
-        // [4-byte header length][JSON header][float32 x, y…]: no base64, no big JSON.
-        const n = new DataView(ev.data).getUint32(0, true);
-        msg = JSON.parse(new TextDecoder().decode(new Uint8Array(ev.data, 4, n)));
-        msg.layer.xyArray = new Float32Array(ev.data, 4 + n);
+        const { head, floats } = unpack(ev.data);
+        msg = head;
+        msg.layer.xyArray = floats;
       }
       const w = this.waiting.get(msg.id);
       if (!w) return;
