@@ -1,26 +1,34 @@
-"""Benchmark of the studio (issue 10): the preview after an edit, and the live slider.
+"""Benchmark of the studio (issue 10): the preview after an edit, and the live sliders.
 
 Run:  python benchmarks/bench_studio.py
 
 Needs Playwright and Debian's chromium (as the browser tests). The real ``inbetweener
 studio`` serves a 1,000-point scene of 48 frames (two keys of ten closed strokes, one part
-moving along curved paths); the page shows frame 24 in the preview. Each edit moves one
-point of the second key (as the arrow key does); the time is measured in the browser,
-from the edit to the end of
-the preview's redraw of the recomputed frame (the server's validation, compilation and
-frame, the transfer, the page's decoding and drawing). Target: within 50 ms.
-Then the slider of an analog figure (Oba-Q) is moved once per display frame for 1.5 s (after
-half a second in which the slider's sweep is computed), as in the browser test: redraws
-per second, target at least 60 (one per display frame).
+moving along curved paths); the page shows frame 24 in the preview, the onion skin on (the
+studio's default). Each edit moves one point of the second key by a pixel, as the arrow key
+does, on an idle page: the point is selected first, then the page is left until it asks
+nothing more of the server (the other frames fetched). The time is measured in the browser
+from the edit to the end of the preview's redraw of the recomputed frame: the page's own
+work on the edit, the request, the server's validation, compilation, frame and encoding,
+the transfer, the page's decoding and drawing. Target: within 50 ms. The onion skin's four
+frames come in a second request; the time until they are drawn too is shown beside.
+
+Then the sliders, moved once per display frame for 1.5 s from inside the page after a real
+mouse press (as in the browser test): the share of display frames that drew the slider's
+own position afresh (from its sweep, or a live answer for that position), and the share
+that drew anything. "rested": the pointer rests on the slider until its sweep is here, as
+a hand does on its way to press; "at once": pressed at once, the sweep on its way.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import statistics
 import sys
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +38,7 @@ from studio_browser import Studio, browser, browser_missing, open_page, settle
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 EDITS = 25
+DRAG_MS = 1500
 
 
 def key(dx: float, grow: float) -> dict[str, Any]:
@@ -75,10 +84,37 @@ def scene() -> dict[str, Any]:
     }  # fmt: skip
 
 
-server: list[float] = []  # the server's own time for each edit (from its answer)
+# Every redraw of the preview (the stage is drawn inside the preview's "frames" event).
+WATCH = """() => {
+    const {preview, store} = window.studio;
+    const emit = preview._emit.bind(preview);
+    window.benchDraws = [];
+    preview._emit = (what) => {
+        emit(what);
+        const all = preview.wanted().every((i) => preview.frames.has(i));
+        const shown = !!preview.frame(store.frame);
+        window.benchDraws.push([performance.now(), preview.version, shown, all]);
+    };
+}"""
+IDLE = """() => { const p = window.studio.preview;
+    return !p.fetching && !p.lane.busy && !p.onionLane.busy && p.frames.size === p.count; }"""
+EDIT = """(k) => new Promise((done) => {
+    const {store, preview, reader} = window.studio;
+    const version = store.version + 1;
+    window.benchDraws = [];
+    const t0 = performance.now();
+    reader.nudge(1, 0);  // the arrow key's edit: one point, one pixel
+    const wait = () => {
+        const d = window.benchDraws.filter((e) => e[1] === version);
+        const first = d.find((e) => e[2]), all = d.find((e) => e[3]);
+        if (first && all) done([first[0] - t0, all[0] - t0, preview.summary.server_ms]);
+        else requestAnimationFrame(wait);
+    };
+    wait();
+})"""
 
 
-def preview_latency(b: Any, folder: Path) -> list[float]:
+def preview_latency(b: Any, folder: Path) -> list[tuple[float, float, float]]:
     path = folder / "rings.json"
     path.write_text(json.dumps(scene()))
     studio = Studio(path, cwd=folder)
@@ -87,75 +123,138 @@ def preview_latency(b: Any, folder: Path) -> list[float]:
         page.click("#mode-preview")
         page.click("#ruler .cell[data-frame='24']")
         settle(page)
+        page.evaluate(WATCH)
         out = []
         for k in range(EDITS):
-            ms = page.evaluate(
-                """(k) => new Promise((done) => {
-                    const {store, preview, reader} = window.studio;
-                    store.select({target: {type: 'drawing', name: 'b'}, point: k * 7});
-                    const version = store.version + 1;
-                    const t0 = performance.now();
-                    reader.nudge(1, 0);  // the arrow key's edit: one point, one pixel
-                    const wait = () => preview.version === version && preview.frame(24)
-                        ? done(preview.lastLatency ?? performance.now() - t0)
-                        : requestAnimationFrame(wait);
-                    wait();
-                })""",
+            page.evaluate(
+                "(k) => window.studio.store.select({target: {type: 'drawing', name: 'b'},"
+                " point: k * 7})",
                 k,
             )
-            out.append(float(ms))
-            server.append(float(page.evaluate("() => window.studio.preview.summary.server_ms")))
+            time.sleep(0.4)  # past the preview's quiet time: it fetches the other frames
+            page.wait_for_function(IDLE, timeout=30_000)
+            time.sleep(0.05)
+            first, onion, server = page.evaluate(EDIT, k)
+            out.append((float(first), float(onion), float(server)))
         return out
     finally:
         studio.stop()
 
 
-def slider_rate(b: Any, folder: Path) -> tuple[float, float]:
-    path = folder / "obaq.json"
-    path.write_text((EXAMPLES / "obaq.json").read_text())
-    studio = Studio(path, cwd=folder)
-    try:
-        page = open_page(b, studio.url)
-        page.wait_for_selector("#live-panel input[data-pot]")
-        drag = """(ms) => new Promise((done) => {
-                const input = document.querySelector('#live-panel input[data-pot]');
-                const live = window.studio.live;
-                live.startDrag(input.dataset.pot);
-                const lo = Number(input.min), hi = Number(input.max);
-                const r0 = live.redraws, t0 = performance.now();
-                let frames = 0;
-                const move = (now) => {
-                    frames++;
-                    input.value = String(lo + (hi - lo) * (0.5 + 0.5 * Math.sin(frames / 9)));
-                    input.dispatchEvent(new Event('input', {bubbles: true}));
-                    if (now - t0 < ms) requestAnimationFrame(move);
-                    else { live.endDrag(); done([frames, live.redraws - r0, (now - t0) / 1000]); }
-                };
-                requestAnimationFrame(move);
-            })"""
-        page.evaluate(drag, 500)  # the first moments of a drag: the slider's sweep is computed
-        frames, redraws, seconds = page.evaluate(drag, 1500)
-        return redraws / seconds, frames / seconds
-    finally:
-        studio.stop()
+MOVE = """([index, ms]) => new Promise((done) => {
+    const input = document.querySelectorAll('#live-panel input[data-pot]')[index];
+    const live = window.studio.live;
+    const lo = Number(input.min), hi = Number(input.max);
+    const t0 = performance.now(), moves = [];
+    const move = (now) => {
+        const u = 0.5 + 0.5 * Math.sin(moves.length / 9);
+        input.value = String(lo + (hi - lo) * u);
+        input.dispatchEvent(new Event('input', {bubbles: true}));
+        moves.push([now, Number(input.value)]);
+        if (now - t0 < ms) requestAnimationFrame(move);
+        else done({moves, trace: live.trace, made: live.sweep(input.dataset.pot)?.count ?? 0});
+    };
+    requestAnimationFrame(move);
+})"""
+
+
+def drag(page: Any, index: int, *, rested: bool) -> dict[str, Any]:
+    slider = page.locator("#live-panel input[data-pot]").nth(index)
+    box = slider.bounding_box()
+    assert box is not None
+    t0 = time.perf_counter()
+    page.mouse.move(box["x"] + 4, box["y"] + box["height"] / 2)
+    if rested:
+        pot = slider.get_attribute("data-pot")
+        page.wait_for_function(f"() => window.studio.live.sweep('{pot}')?.done", timeout=120_000)
+    waited = time.perf_counter() - t0
+    page.mouse.down()
+    out: dict[str, Any] = page.evaluate(MOVE, [index, DRAG_MS])
+    page.mouse.up()
+    out["waited"] = waited
+    drawn = {t[0]: t for t in out["trace"]}
+    moves = out["moves"]
+    some = fresh = 0
+    off = []
+    for n, (now, value) in enumerate(moves):
+        d = drawn.get(now)
+        if d is None:
+            continue
+        some += 1
+        now_or_before = n == 0 or d[1] in (value, moves[n - 1][1])
+        exact = abs(d[2] - d[1]) < 1e-4
+        fresh += d[3] in ("sweep", "live") and exact and now_or_before
+        off.append(abs(d[2] - d[1]))
+    out["rate"] = len(moves) / (DRAG_MS / 1000)
+    out["some"] = some / len(moves)
+    out["fresh"] = fresh / len(moves)
+    out["off"] = statistics.mean(off) if off else float("nan")
+    return out
+
+
+def sliders(b: Any, folder: Path) -> list[tuple[str, dict[str, Any]]]:
+    out = []
+    for name, cases in (
+        ("obaq", [("hop (every stroke moves), rested", 2, True), ("look, at once", 3, False)]),
+        ("head_turn", [("yaw, at once", 0, False), ("yaw, rested", 0, True)]),
+    ):
+        path = folder / f"{name}.json"
+        path.write_text((EXAMPLES / f"{name}.json").read_text())
+        studio = Studio(path, cwd=folder)
+        try:
+            page = open_page(b, studio.url)
+            page.click("#shots li[data-shot='0']")
+            page.wait_for_selector("#live-panel input[data-pot]")
+            time.sleep(0.5)
+            for label, index, rested in cases:
+                out.append((f"{name} {label}", drag(page, index, rested=rested)))
+        finally:
+            studio.stop()
+    return out
+
+
+def pct(values: list[float], q: float) -> float:
+    values = sorted(values)
+    return values[min(len(values) - 1, int(q * len(values)))]
 
 
 def main() -> None:
     why = browser_missing()
     if why:
         sys.exit(f"cannot run: {why}")
+    load0 = os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp, browser() as b:
         folder = Path(tmp)
-        times = preview_latency(b, folder)
-        rate, display = slider_rate(b, folder)
-    times.sort()
-    print(f"preview after an edit (1,000 points, 48 frames; {EDITS} edits):")
+        edits = preview_latency(b, folder)
+        drags = sliders(b, folder)
+    load1 = os.getloadavg()
+    first = [e[0] for e in edits]
+    onion = [e[1] for e in edits]
+    server = [e[2] for e in edits]
+    page = [e[0] - e[2] for e in edits]
+    print(f"load average {load0[0]:.2f} {load0[1]:.2f} before, {load1[0]:.2f} {load1[1]:.2f} after")
+    print(f"preview after an edit (1,000 points, 48 frames; {EDITS} edits on an idle page):")
     print(
-        f"  median {statistics.median(times):.1f} ms, 90th percentile "
-        f"{times[int(0.9 * len(times))]:.1f} ms, worst {times[-1]:.1f} ms (target: within 50 ms)"
+        f"  frame on screen: median {statistics.median(first):.1f} ms, 90th percentile "
+        f"{pct(first, 0.9):.1f} ms, worst {max(first):.1f} ms (target: within 50 ms)"
     )
-    print(f"  of which the server: median {statistics.median(server):.1f} ms")
-    print(f"analog slider: {rate:.0f} redraws/s, display {display:.0f} frames/s (target: ≥ 60)")
+    print(
+        f"  of which the server: median {statistics.median(server):.1f} ms, 90th "
+        f"{pct(server, 0.9):.1f} ms; the page and the transfer: median "
+        f"{statistics.median(page):.1f} ms, 90th {pct(page, 0.9):.1f} ms"
+    )
+    print(
+        f"  with the onion skin's four frames: median {statistics.median(onion):.1f} ms, "
+        f"90th {pct(onion, 0.9):.1f} ms"
+    )
+    print("sliders, moved once per display frame for 1.5 s:")
+    for label, d in drags:
+        waited = f"; sweep here after {d['waited']:.2f} s of rest" if "rested" in label else ""
+        print(
+            f"  {label}: {d['rate']:.0f} display frames/s, {d['fresh']:.3f} drawn afresh, "
+            f"{d['some']:.3f} drawn; drawn {d['off']:.3f} from the slider's value on average; "
+            f"{d['made']} positions in the table at the end{waited}"
+        )
 
 
 if __name__ == "__main__":

@@ -246,6 +246,29 @@ def test_live_socket_draws_an_analog_figure(tmp_path: Path) -> None:
         assert "no such shot" in json.loads(ws.receive_text())["error"]["message"]
 
 
+def test_the_live_socket_previews_as_the_api_does(client: TestClient) -> None:
+    doc = doc_of(client)["doc"]
+    http = client.post(
+        "/api/preview", json={"doc": doc, "frames": [5], "ticks": [0, 1]}, headers=ORIGIN
+    ).json()
+    with client.websocket_connect("/ws/live", headers=WS_HEADERS) as ws:
+        ws.send_text(json.dumps({"id": 7, "kind": "preview", "frames": [5], "ticks": [0, 1],
+                                 "doc": doc}))  # fmt: skip
+        out = json.loads(ws.receive_text())
+        assert out["id"] == 7
+        got = out["preview"]
+        assert got["token"] == http["token"] and got["frames"] == http["frames"]
+        assert got["ticks"] == http["ticks"] and got["frame_count"] == 35
+        # The next edit: only the document changes; a refusal comes back located.
+        doc["layers"][0]["shots"][1]["parts"][0]["tip"] = 99
+        ws.send_text(json.dumps({"id": 8, "kind": "preview", "frames": [0], "doc": doc}))
+        err = json.loads(ws.receive_text())["preview"]["error"]
+        assert err["loc"] == ["layers", 0, "shots", 1, "parts", 0, "tip"] and err["point"] == 99
+        doc["layers"][0]["shots"][1]["parts"][0]["tip"] = 0
+        ws.send_text(json.dumps({"id": 9, "kind": "preview", "frames": "all", "doc": doc}))
+        assert "frames: expected" in json.loads(ws.receive_text())["error"]["message"]
+
+
 def test_figure_expressions_are_never_evaluated_as_code(client: TestClient, tmp_path: Path) -> None:
     marker = tmp_path / "pwned"
     doc = {

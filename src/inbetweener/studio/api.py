@@ -197,16 +197,21 @@ class Api:
         """Compile a document; answer its frames ``frames`` and the ticks of one shot."""
         started = time.perf_counter()
         data = await _body(request)
-
-        def run() -> dict[str, Any]:  # one trip to a worker thread: compile, draw, encode
-            token, compiled, err = self.previewer.compile(data.get("doc"))
-            if compiled is None:
-                return {"token": token, "error": err}
-            return self._frames_of(token, compiled, data)
-
-        out = await run_in_threadpool(run)
-        out["server_ms"] = round((time.perf_counter() - started) * 1000, 2)
+        out = await run_in_threadpool(self.preview_of, data.get("doc"), data, started=started)
         return JSONResponse(out)
+
+    def preview_of(
+        self, doc: Any, data: dict[str, Any], *, started: float | None = None
+    ) -> dict[str, Any]:
+        """The preview answer for ``doc`` (compiled, its frames ``data["frames"]`` drawn and
+        encoded, the ticks of ``data["ticks"]``), in one go; also on the live socket."""
+        started = time.perf_counter() if started is None else started
+        token, compiled, err = self.previewer.compile(doc)
+        if compiled is None:
+            return {"token": token, "error": err}
+        out = self._frames_of(token, compiled, data)
+        out["server_ms"] = round((time.perf_counter() - started) * 1000, 2)
+        return out
 
     async def frames(self, request: Request) -> Response:
         data = await _body(request)

@@ -16,7 +16,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from ..errors import InbetweenerError
-from .api import Api
+from .api import Api, BadRequest
 from .geometry import located
 from .security import MAX_BODY, Guard
 from .workspace import Workspace
@@ -62,10 +62,12 @@ class _Headers:
 
 
 async def _live(api: Api, websocket: WebSocket) -> None:
-    """Slider redraws: each message {id, kind: analog|turn, layer, shot, values, doc?} is
-    answered with one binary message (a JSON header {id, ms, layer} and the float32 points,
-    see :func:`.geometry.encode_layer_binary`), or a text message {id, error}. The document
-    is sent only when it changed. Requests are answered in parallel, in any order."""
+    """Slider redraws and previews. A message {id, kind: analog|turn, layer, shot, values,
+    doc?} is answered with one binary message (a JSON header {id, layer} and the float32
+    points, see :func:`.geometry.encode_layer_binary`); {id, kind: preview, frames, ticks,
+    doc?} with a text message {id, preview}, the answer of POST /api/preview; a refusal with
+    a text message {id, error}. The document is sent only when it changed. Requests are
+    answered in parallel, in any order."""
     await websocket.accept()
     state: dict[str, Any] = {"doc": None}
     loop = asyncio.get_running_loop()
@@ -74,6 +76,10 @@ async def _live(api: Api, websocket: WebSocket) -> None:
     async def answer(msg: dict[str, Any], doc: Any) -> None:
         try:
             layer, shot = int(msg.get("layer", 0)), int(msg.get("shot", 0))
+            if msg.get("kind") == "preview":
+                out = await loop.run_in_executor(None, api.preview_of, doc, msg)
+                await websocket.send_text(json.dumps({"id": msg.get("id"), "preview": out}))
+                return
             values = msg.get("values") or {}
             if not isinstance(values, dict):
                 raise ValueError("values: expected an object")
@@ -85,7 +91,7 @@ async def _live(api: Api, websocket: WebSocket) -> None:
             await websocket.send_text(
                 json.dumps({"id": msg.get("id"), "error": located(exc, source="scene")})
             )
-        except (TypeError, ValueError) as exc:
+        except (TypeError, ValueError, BadRequest) as exc:
             error = {"id": msg.get("id"), "error": {"message": str(exc)}}
             await websocket.send_text(json.dumps(error))
 

@@ -92,7 +92,7 @@ def encode_layer(layer: Layer, *, tolerance: float) -> dict[str, Any]:
         **head,
         "xy": b64(block),
         "points": b64(d.points),
-        "codes": "".join(str(int(c)) for c in d.codes),
+        "codes": (np.asarray(d.codes, dtype=np.uint8) + ord("0")).tobytes().decode("ascii"),
     }
 
 

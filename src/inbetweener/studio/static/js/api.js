@@ -105,7 +105,7 @@ export class LiveSocket {
       if (!w) return;
       this.waiting.delete(msg.id);
       if (msg.error) w.reject(new ApiError(400, msg.error));
-      else w.resolve(msg.layer);
+      else w.resolve(msg.preview || msg.layer);
     };
     this.ws.onclose = () => {
       for (const w of this.waiting.values()) w.reject(new ApiError(0, { message: "the live connection closed" }));
@@ -115,9 +115,19 @@ export class LiveSocket {
   }
   /** `version` names the document: it is sent again only when it changed. */
   async request(kind, doc, version, layer, shot, values) {
+    return this._send({ kind, layer, shot, values }, doc, version);
+  }
+
+  /** The preview of the document: {frames, ticks} as for POST /api/preview, answered as it
+   * is (a socket already open spares each edit an HTTP request's overhead). */
+  async preview(doc, version, body) {
+    return this._send({ kind: "preview", ...body }, doc, version);
+  }
+
+  async _send(fields, doc, version) {
     await this._open();
     const id = ++this.id;
-    const msg = { id, kind, layer, shot, values };
+    const msg = { id, ...fields };
     if (this.sentDoc !== version) {
       msg.doc = doc;
       this.sentDoc = version;
@@ -128,3 +138,6 @@ export class LiveSocket {
     });
   }
 }
+
+/** The page's one live socket: sliders and previews. */
+export const socket = new LiveSocket();

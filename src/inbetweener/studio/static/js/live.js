@@ -9,7 +9,7 @@
 // made in the background, position by position) the live socket is asked for it, and the
 // frame draws its answer, or else the nearest position the table has.
 
-import { ApiError, Latest, LiveSocket, post, unpack } from "./api.js";
+import { ApiError, Latest, post, socket, unpack } from "./api.js";
 import { preview } from "./preview.js";
 import { store } from "./store.js";
 import { $, decodeLines, h } from "./util.js";
@@ -78,7 +78,7 @@ class Sweep {
 
 class Live {
   constructor() {
-    this.socket = new LiveSocket();
+    this.socket = socket;
     this.values = {};
     this.pots = [];
     this.kind = null;

@@ -2,7 +2,7 @@
 // (the current one first, then the rest for playing), the spacing ticks of the selected
 // shot, and the core's located error when it refuses the scene.
 
-import { ApiError, Latest, post } from "./api.js";
+import { ApiError, Latest, post, socket } from "./api.js";
 import { store } from "./store.js";
 
 const CHUNK = 8;
@@ -20,7 +20,7 @@ class Preview {
     this.onion = false;
     this.editStarted = 0; // performance.now() of the edit being previewed
     this.lastLatency = null; // ms from an edit to its preview drawn
-    this.lane = new Latest((body) => post("/api/preview", body));
+    this.lane = new Latest((body) => this.ask(body));
     this.onionLane = new Latest((body) => post("/api/frames", body));
     this.fetching = false;
     this.lastEdit = 0;
@@ -43,6 +43,16 @@ class Preview {
     return out.filter((i) => i >= 0);
   }
 
+  /** The preview of the document on the live socket (HTTP if the socket fails). */
+  async ask({ version, ...body }) {
+    try {
+      return await socket.preview(store.doc, version, body);
+    } catch (e) {
+      if (!(e instanceof ApiError) || e.status !== 0) throw e;
+      return post("/api/preview", { doc: store.doc, ...body });
+    }
+  }
+
   /** The document changed: compile it and fetch the frame on screen; the onion skin's
    * frames follow in a second request (their previous drawings are shown meanwhile). */
   async update() {
@@ -50,7 +60,7 @@ class Preview {
     this.lastEdit = started;
     const version = store.version;
     this.ticksFor = this.shotKey();
-    const body = { doc: store.doc, frames: [store.frame], ticks: [store.sel.layer, store.sel.shot] };
+    const body = { version, frames: [store.frame], ticks: [store.sel.layer, store.sel.shot] };
     let answer;
     try {
       answer = await this.lane.run(body);
