@@ -8,7 +8,7 @@ token. A few recent scenes are kept, and a few hundred of their encoded frames.
 from __future__ import annotations
 
 import hashlib
-import json
+import pickle
 import threading
 from collections import OrderedDict
 from collections.abc import Sequence
@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import InbetweenerError
 from ..scene import Scene, scene_from_json
+from ..scene.context import Parsed
 from .geometry import encode_frame, located, motion_ticks
 
 __all__ = ["Compiled", "Previewer", "token_of"]
@@ -27,8 +28,11 @@ PREVIEW_TOLERANCE = 0.35  # pixels of the scene's canvas
 
 
 def token_of(doc: Any) -> str:
-    text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha1(text.encode("utf-8"), usedforsecurity=False).hexdigest()[:20]
+    """A name for the document's content: the digest of its pickle (the floats as their
+    bits, a fifth of the time of writing them as JSON). A document sent again with its keys
+    in another order gets another token, and is compiled again: nothing else differs."""
+    data = pickle.dumps(doc, protocol=pickle.HIGHEST_PROTOCOL)
+    return hashlib.sha1(data, usedforsecurity=False).hexdigest()[:20]
 
 
 @dataclass
@@ -46,6 +50,9 @@ class Previewer:
     source: str = "scene"
     _scenes: OrderedDict[str, Compiled] = field(default_factory=OrderedDict)
     _lock: threading.Lock = field(default_factory=threading.Lock)
+    # The drawings and paths of the last documents, parsed: after an edit of one drawing,
+    # only that one is parsed again (the rest of the compile is a few shots).
+    _parsed: Parsed = field(default_factory=Parsed)
 
     def compile(self, doc: Any) -> tuple[str, Compiled | None, dict[str, Any] | None]:
         """(token, compiled scene or None, located error or None)."""
@@ -56,7 +63,7 @@ class Previewer:
                 self._scenes.move_to_end(token)
                 return token, hit, None
         try:
-            scene = scene_from_json(doc, source=self.source)
+            scene = scene_from_json(doc, source=self.source, parsed=self._parsed)
         except InbetweenerError as exc:
             return token, None, located(exc, source=self.source)
         except RecursionError:

@@ -68,6 +68,14 @@ export class Latest {
   }
 }
 
+/** A binary answer: [4-byte header length][JSON header][float32 x, y…] (no base64, no
+ * big JSON), as {head, floats}. */
+export function unpack(buffer) {
+  const n = new DataView(buffer).getUint32(0, true);
+  const head = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, n)));
+  return { head, floats: new Float32Array(buffer, 4 + n) };
+}
+
 /** The live socket for sliders: request/answer by id, reconnecting when needed. */
 export class LiveSocket {
   constructor() {
@@ -89,16 +97,15 @@ export class LiveSocket {
       let msg;
       if (typeof ev.data === "string") msg = JSON.parse(ev.data);
       else {
-        // [4-byte header length][JSON header][float32 x, y…]: no base64, no big JSON.
-        const n = new DataView(ev.data).getUint32(0, true);
-        msg = JSON.parse(new TextDecoder().decode(new Uint8Array(ev.data, 4, n)));
-        msg.layer.xyArray = new Float32Array(ev.data, 4 + n);
+        const { head, floats } = unpack(ev.data);
+        msg = head;
+        msg.layer.xyArray = floats;
       }
       const w = this.waiting.get(msg.id);
       if (!w) return;
       this.waiting.delete(msg.id);
       if (msg.error) w.reject(new ApiError(400, msg.error));
-      else w.resolve(msg.layer);
+      else w.resolve(msg.preview || msg.layer);
     };
     this.ws.onclose = () => {
       for (const w of this.waiting.values()) w.reject(new ApiError(0, { message: "the live connection closed" }));
@@ -108,9 +115,19 @@ export class LiveSocket {
   }
   /** `version` names the document: it is sent again only when it changed. */
   async request(kind, doc, version, layer, shot, values) {
+    return this._send({ kind, layer, shot, values }, doc, version);
+  }
+
+  /** The preview of the document: {frames, ticks} as for POST /api/preview, answered as it
+   * is (a socket already open spares each edit an HTTP request's overhead). */
+  async preview(doc, version, body) {
+    return this._send({ kind: "preview", ...body }, doc, version);
+  }
+
+  async _send(fields, doc, version) {
     await this._open();
     const id = ++this.id;
-    const msg = { id, kind, layer, shot, values };
+    const msg = { id, ...fields };
     if (this.sentDoc !== version) {
       msg.doc = doc;
       this.sentDoc = version;
@@ -121,3 +138,6 @@ export class LiveSocket {
     });
   }
 }
+
+/** The page's one live socket: sliders and previews. */
+export const socket = new LiveSocket();
