@@ -19,7 +19,7 @@ from typing import Literal
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).parent.parent / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
 from inbetweener import align, type1
 

@@ -32,13 +32,15 @@ import time
 from pathlib import Path
 from typing import Any
 
-sys.path.insert(0, str(Path(__file__).parent.parent / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+from common import QUICK
 
 from studio_browser import Studio, browser, browser_missing, open_page, settle
 
-EXAMPLES = Path(__file__).parent.parent / "examples"
-EDITS = 25
-DRAG_MS = 1500
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+EDITS = 5 if QUICK else 25
+DRAG_MS = 500 if QUICK else 1500
 
 
 def key(dx: float, grow: float) -> dict[str, Any]:
@@ -196,7 +198,8 @@ def sliders(b: Any, folder: Path) -> list[tuple[str, dict[str, Any]]]:
     out = []
     for name, cases in (
         ("obaq", [("hop (every stroke moves), rested", 2, True), ("look, at once", 3, False)]),
-        ("head_turn", [("yaw, at once", 0, False), ("yaw, rested", 0, True)]),
+        # A head's sweep takes seconds: the quick run does not wait for it.
+        ("head_turn", [("yaw, at once", 0, False), *([] if QUICK else [("yaw, rested", 0, True)])]),
     ):
         path = folder / f"{name}.json"
         path.write_text((EXAMPLES / f"{name}.json").read_text())
@@ -221,7 +224,8 @@ def pct(values: list[float], q: float) -> float:
 def main() -> None:
     why = browser_missing()
     if why:
-        sys.exit(f"cannot run: {why}")
+        print(f"not measured: {why}")
+        return
     load0 = os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp, browser() as b:
         folder = Path(tmp)
@@ -247,7 +251,7 @@ def main() -> None:
         f"  with the onion skin's four frames: median {statistics.median(onion):.1f} ms, "
         f"90th {pct(onion, 0.9):.1f} ms"
     )
-    print("sliders, moved once per display frame for 1.5 s:")
+    print(f"sliders, moved once per display frame for {DRAG_MS / 1000:g} s:")
     for label, d in drags:
         waited = f"; sweep here after {d['waited']:.2f} s of rest" if "rested" in label else ""
         print(
