@@ -8,6 +8,7 @@ without the modules its command does not use.
 from __future__ import annotations
 
 import io
+import json
 import subprocess
 import sys
 import zlib
@@ -133,8 +134,29 @@ def test_quiet_render_of_one_png_imports_only_what_it_draws_with(tmp_path: Path)
         "inbetweener.backends.svg",
         "inbetweener.cli.scene_commands",
         "inbetweener.cli.drawing_commands",
+        "inbetweener.scene.figure_model",  # built only for a scene with figures of its own
+        "numpy.ma",  # np.unique's first call imports it
     }
     assert not (unused & mods)
+
+
+def test_a_scene_with_figures_of_its_own_builds_their_model_and_checks_them(
+    tmp_path: Path,
+) -> None:
+    """The figures' model is imported lazily (``LazyModel``), and still validates."""
+    mods = imported_by(["check", str(EXAMPLES / "spirals.json")])
+    assert "inbetweener.scene.figure_model" in mods
+    doc = json.loads((EXAMPLES / "spirals.json").read_text())
+    name = next(iter(doc["figures"]))
+    doc["figures"][name]["curves"][0]["kind"] = "blob"
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc))
+    done = subprocess.run(
+        [sys.executable, "-m", "inbetweener", "check", str(bad)], capture_output=True, text=True
+    )
+    assert done.returncode == 2
+    assert f"figures.{name}.curves[0]: unknown curve kind 'blob'" in done.stderr
+    assert "Traceback" not in done.stderr
 
 
 def test_every_command_is_found_where_the_command_line_looks() -> None:

@@ -9,10 +9,13 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from inbetweener.backends.raster import RasterCanvas
 from inbetweener.formats.jsonio import FormatError
 from inbetweener.scene import load_scene, scene_from_json
+from inbetweener.scene.clips import _unique
 from inbetweener.scene.upgrade import upgrade_v1
 
 from helpers import run_cli
@@ -285,3 +288,14 @@ def test_check_command_summarises_the_scene() -> None:
     assert info["figures"] == ["obaq"] and info["frames"] == 48
     bad = run_cli("check", str(EXAMPLES / "nope.json"))
     assert bad.returncode == 2 and "no such file" in bad.stderr and "Traceback" not in bad.stderr
+
+
+@given(st.lists(st.sampled_from([0.0, 0.5, 1.0, 2.25, 47.0, -3.0]), max_size=40))
+def test_distinct_positions_are_numpys_unique_with_its_inverse(values: list[float]) -> None:
+    """Frames are made once per distinct position (the start-up avoids ``np.unique``)."""
+    w = np.array(values, dtype=np.float64)
+    distinct, inverse = _unique(w)
+    expected, expected_inverse = np.unique(w, return_inverse=True)
+    np.testing.assert_array_equal(distinct, expected)
+    np.testing.assert_array_equal(inverse, expected_inverse)
+    np.testing.assert_array_equal(distinct[inverse], w)

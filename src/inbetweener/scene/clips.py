@@ -43,9 +43,18 @@ class Clip(Protocol):
 
 
 def _unique(w: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
-    """Distinct positions and, for each position asked, which distinct one it is."""
-    values, inverse = np.unique(np.asarray(w, dtype=np.float64), return_inverse=True)
-    return values, inverse.astype(np.int64)
+    """Distinct positions and, for each position asked, which distinct one it is.
+
+    (What ``np.unique(w, return_inverse=True)`` gives; its first call imports ``numpy.ma``,
+    15-20 ms of every command's start-up.)"""
+    w = np.asarray(w, dtype=np.float64).ravel()
+    order = np.argsort(w, kind="stable")
+    ranked = w[order]
+    new = np.ones(len(w), dtype=bool)
+    new[1:] = ranked[1:] != ranked[:-1]
+    inverse = np.empty(len(w), dtype=np.int64)
+    inverse[order] = np.cumsum(new) - 1
+    return ranked[new], inverse
 
 
 @dataclass(frozen=True)
@@ -122,7 +131,7 @@ class MotionClip:
         bounds = np.asarray(self._offsets[1:-1], dtype=np.float64)
         which = np.searchsorted(bounds, w, side="left")
         out = []
-        for t in np.unique(which).tolist():
+        for t in sorted(set(which.tolist())):
             rows = np.flatnonzero(which == t)
             j = np.clip(w[rows] - self._offsets[t], 0, self.transitions[t].frames - 1)
             out.append((t, rows, j))

@@ -7,9 +7,22 @@ boolean or a string. Timings are a tagged union, so the JSON Schema describes ea
 
 from __future__ import annotations
 
+import importlib
+from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Strict, Tag
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    GetCoreSchemaHandler,
+    GetJsonSchemaHandler,
+    Strict,
+    Tag,
+)
+from pydantic.json_schema import JsonSchemaValue
+from pydantic_core import CoreSchema, core_schema
 
 from ..core.smooth import METHODS
 from ..core.timing import EASE_FAMILIES
@@ -22,7 +35,9 @@ __all__ = [
     "Coord",
     "Count",
     "CurveName",
+    "LazyModel",
     "Name",
+    "PlaceModel",
     "Positive",
     "Row",
     "Strict_",
@@ -110,3 +125,55 @@ class TrackModel(Strict_):
 
     keys: list[TrackKey] = Field(min_length=1, max_length=10_000)
     timing: TimingSpec | None = None
+
+
+class PlaceModel(Strict_):
+    """Where a figure stands on the canvas: its origin in pixels and pixels per unit."""
+
+    x: Coord
+    y: Coord
+    scale: Positive
+
+
+@dataclass(frozen=True)
+class LazyModel:
+    """A nested model whose module is imported only when a file has a value for it.
+
+    Used as ``Annotated[Any, LazyModel(module, name)]``: building a model's classes is
+    pydantic's largest start-up cost, and most scenes have no figures. The value is validated
+    by the model itself, so its errors keep their JSON paths below the field's; the JSON
+    Schema is the model's own.
+    """
+
+    module: str
+    name: str
+
+    def model(self) -> type[BaseModel]:
+        model: type[BaseModel] = getattr(importlib.import_module(self.module), self.name)
+        return model
+
+    def __get_pydantic_core_schema__(
+        self, source: Any, handler: GetCoreSchemaHandler
+    ) -> CoreSchema:
+        def validate(value: Any) -> BaseModel:
+            model = self.model()
+            return value if isinstance(value, model) else model.model_validate(value)
+
+        return core_schema.no_info_plain_validator_function(
+            validate,
+            serialization=core_schema.plain_serializer_function_ser_schema(_dump, info_arg=True),
+        )
+
+    def __get_pydantic_json_schema__(
+        self, schema: CoreSchema, handler: GetJsonSchemaHandler
+    ) -> JsonSchemaValue:
+        return handler(self.model().__pydantic_core_schema__)
+
+
+def _dump(value: BaseModel, info: core_schema.SerializationInfo) -> Any:
+    return value.model_dump(
+        mode=info.mode,
+        exclude_none=info.exclude_none,
+        exclude_defaults=info.exclude_defaults,
+        by_alias=bool(info.by_alias),
+    )

@@ -1,9 +1,12 @@
-"""Inline analog figures and clay-model surfaces in scene files, as typed models (SPEC 5-6).
+"""Inline analog figures in scene files, as typed models (SPEC section 5).
 
 A figure is potentiometers, styles and curves; each curve a primitive (its parameters by
 kind), a chain of coordinate transformations (the paper's Figure 2) and a style. Constants
 are numbers or expressions of the pots and of time, compiled later by the safe evaluator.
 The bundled figures (``data/figures/*.json``) follow the same model.
+
+The scene model refers to this module through :class:`.fields.LazyModel`: it is imported
+(and its classes built, some 45 ms of pydantic's work) only when a scene has figures.
 """
 
 from __future__ import annotations
@@ -14,9 +17,9 @@ from typing import Annotated, Any, Literal
 from pydantic import Discriminator, Field, Strict, Tag, field_validator, model_validator
 
 from ..expr import CONSTANTS, FUNCTIONS
-from .fields import COORD_LIMIT, Colour, Coord, Name, Positive, Strict_
+from .fields import Colour, Name, PlaceModel, Strict_
 
-__all__ = ["FigureModel", "SurfaceSpec"]
+__all__ = ["FigureModel"]
 
 Number = Annotated[float, Strict(), Field(allow_inf_nan=False, ge=-1e9, le=1e9)]
 ExprText = Annotated[str, Field(min_length=1, max_length=400)]
@@ -184,14 +187,6 @@ Curve = Annotated[
 ]
 
 
-class PlaceModel(Strict_):
-    """Where a figure stands on the canvas: its origin in pixels and pixels per unit."""
-
-    x: Coord
-    y: Coord
-    scale: Positive
-
-
 class FigureModel(Strict_):
     """A figure of equations whose constants are potentiometers (SPEC section 5)."""
 
@@ -224,60 +219,3 @@ class FigureModel(Strict_):
                     f"curves[{k}].style: style {curve.style!r} does not exist (styles: {known})"
                 )
         return self
-
-
-# -- surfaces (SPEC section 6) ----------------------------------------------------------------
-
-Extent = Annotated[float, Strict(), Field(gt=1e-6, le=COORD_LIMIT, allow_inf_nan=False)]
-
-
-class EllipsoidModel(Strict_):
-    """The front half of an ellipsoid with semi-axes a (x), b (y), c (z)."""
-
-    ellipsoid: tuple[Extent, Extent, Extent]
-
-
-class ExpressionSurfaceModel(Strict_):
-    """z = f(x, y) as a safe expression of x and y, over [-w, w] × [-h, h]."""
-
-    expression: ExprText
-    extent: tuple[Extent, Extent] = (1.0, 1.0)
-
-
-class SamplesModel(Strict_):
-    """Heights measured on a clay model, [x, y, z] rows, fitted by a thin-plate spline."""
-
-    samples: list[tuple[Coord, Coord, Coord]] = Field(min_length=6, max_length=5000)
-
-
-def _surface_tag(value: Any) -> str | None:
-    if isinstance(value, str):
-        return value if value in ("head", "sphere") else None
-    if isinstance(value, dict):
-        for key in ("ellipsoid", "expression", "samples"):
-            if key in value:
-                return key
-        return None
-    for key, model in (
-        ("ellipsoid", EllipsoidModel),
-        ("expression", ExpressionSurfaceModel),
-        ("samples", SamplesModel),
-    ):
-        if isinstance(value, model):
-            return key
-    return None
-
-
-SurfaceSpec = Annotated[
-    Annotated[Literal["head"], Tag("head")]
-    | Annotated[Literal["sphere"], Tag("sphere")]
-    | Annotated[EllipsoidModel, Tag("ellipsoid")]
-    | Annotated[ExpressionSurfaceModel, Tag("expression")]
-    | Annotated[SamplesModel, Tag("samples")],
-    Discriminator(
-        _surface_tag,
-        custom_error_type="surface",
-        custom_error_message='expected "head", "sphere", {"ellipsoid": [a, b, c]}, '
-        '{"expression": "…", "extent": [w, h]} or {"samples": [[x, y, z], …]}',
-    ),
-]

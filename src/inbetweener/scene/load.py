@@ -89,11 +89,19 @@ def _message(doc: Any, exc: ValidationError) -> tuple[Loc, str]:
     err = errors[0]
     kind = err["type"]
     loc = _user_path(doc, err["loc"], missing=kind == "missing")
-    if kind == "union_tag_invalid":
-        tag = err.get("ctx", {}).get("tag")
-        return loc, f"unknown shot kind {tag!r}; expected one of {', '.join(SHOT_KINDS)}"
-    if kind == "union_tag_not_found":
-        return loc, f"a shot needs a 'kind': {', '.join(SHOT_KINDS)}"
+    if kind in ("union_tag_invalid", "union_tag_not_found"):
+        # Shots and a figure's curves are both told apart by their "kind".
+        ctx = err.get("ctx", {})
+        shot = len(loc) >= 2 and loc[-2] == "shots"
+        what = "shot" if shot else "curve" if len(loc) >= 2 and loc[-2] == "curves" else "value"
+        tags = ", ".join(SHOT_KINDS) if shot else str(ctx.get("expected_tags", "")).replace("'", "")
+        field = str(ctx.get("discriminator", "'kind'"))
+        if kind == "union_tag_not_found":
+            return loc, f"a {what} needs a {field}" + (f": {tags}" if tags else "")
+        return (
+            loc,
+            f"unknown {what} {field.strip(chr(39))} {ctx.get('tag')!r}; expected one of {tags}",
+        )
     if kind == "extra_forbidden":
         return loc, "unknown field"
     if kind == "missing":

@@ -9,14 +9,31 @@ files (one list of shots) are read by turning them into version 2 first (:mod:`.
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import ConfigDict, Discriminator, Field, Strict, Tag, model_validator
 
 from ..style import DEFAULT_BACKGROUND, DEFAULT_COLOUR, DEFAULT_CURVE, DEFAULT_WIDTH
-from .fields import MAX_FRAMES, Colour, Coord, Count, CurveName, Name, Row, Strict_, TimingSpec
+from .fields import (
+    MAX_FRAMES,
+    Colour,
+    Coord,
+    Count,
+    CurveName,
+    LazyModel,
+    Name,
+    PlaceModel,
+    Row,
+    Strict_,
+    TimingSpec,
+)
 from .fields import TrackModel as TrackModel
-from .figure_model import FigureModel, PlaceModel, SurfaceSpec
+from .surface_model import SurfaceSpec
+
+if TYPE_CHECKING:
+    from .figure_model import FigureModel
+else:  # built only when a scene has a figure of its own (see LazyModel)
+    FigureModel = Annotated[Any, LazyModel("inbetweener.scene.figure_model", "FigureModel")]
 
 __all__ = [
     "SCENE_FORMAT",
@@ -281,10 +298,34 @@ class SceneModel(Strict_):
 
 def scene_json_schema() -> dict[str, Any]:
     """The JSON Schema of scene files (shipped as ``data/scene.schema.json``)."""
-    schema = SceneModel.model_json_schema()
+    schema = _lazy_models_as_defs(SceneModel.model_json_schema())
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "inbetweener scene, version 2"
     return schema
+
+
+def _lazy_models_as_defs(schema: dict[str, Any]) -> dict[str, Any]:
+    """Lazy models' schemas come inline (see :class:`.fields.LazyModel`): each is put back
+    among the ``$defs`` once, and referred to, as pydantic does for the other models."""
+    from .figure_model import FigureModel as Figure
+
+    own = Figure.model_json_schema()
+    own.pop("$defs", None)
+    own.pop("title", None)
+    name = Figure.__name__
+
+    def walk(node: Any) -> Any:
+        if isinstance(node, dict):
+            if {k: v for k, v in node.items() if k != "title"} == own:
+                return {"$ref": f"#/$defs/{name}"}
+            return {k: walk(v) for k, v in node.items()}
+        if isinstance(node, list):
+            return [walk(v) for v in node]
+        return node
+
+    out: dict[str, Any] = walk(schema)
+    out["$defs"] = dict(sorted({**out.get("$defs", {}), name: {**own, "title": name}}.items()))
+    return out
 
 
 if __name__ == "__main__":  # python -m inbetweener.scene.model: rewrite the shipped schema

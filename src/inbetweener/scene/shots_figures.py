@@ -22,16 +22,12 @@ from ..frame import Layer
 from ..style import GRID_STYLE, Style
 from .clips import FigureClip, TurnClip
 from .context import Context, Loc
-from .figure_model import (
-    EllipsoidModel,
-    ExpressionSurfaceModel,
-    FigureModel,
-    SamplesModel,
-)
 from .model import AnalogShot, TrackModel, TurnShot
+from .surface_model import EllipsoidModel, ExpressionSurfaceModel, SamplesModel
 
 if TYPE_CHECKING:
     from ..surface import Projected
+    from .figure_model import FigureModel
 
 __all__ = ["compile_analog", "compile_turn", "turned_layer"]
 

@@ -83,7 +83,7 @@ class SceneLayer:
     def _split(self, u: FloatArray) -> Iterator[tuple[int, NDArray[np.int64], FloatArray]]:
         """(clip, rows, position within the clip) for layer positions ``u``."""
         which = np.searchsorted(np.asarray(self.offsets[1:-1]), u, side="right")
-        for k in np.unique(which).tolist():
+        for k in sorted(set(which.tolist())):
             rows = np.flatnonzero(which == k)
             clip = self.clips[k]
             yield k, rows, np.minimum(u[rows] - self.offsets[k], clip.duration - 1.0)
