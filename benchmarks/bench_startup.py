@@ -1,6 +1,6 @@
 """Goal 4 of issue 15: start-up, whole processes.
 
-Run:  python benchmarks/bench_startup.py [--repeat 20]
+Run:  python benchmarks/bench_startup.py [--repeat 20] [--against OTHER/src]
 
 ``inbetweener --version`` (goal: at most 150 ms) and ``inbetweener render`` of one 1080p
 frame of the benchmark shot to a PNG file (goal: at most 300 ms), against the floors measured
@@ -8,6 +8,10 @@ in the same run: the interpreter starting (``python -c pass``) and importing onl
 libraries a render cannot do without (numpy, pydantic, skia; the scene's model is built by
 pydantic at import). Best and median of the repeats. Run it from a virtual environment
 (``python -m venv V && V/bin/pip install -e .``) to time what a user's installation does.
+
+``--against OTHER/src`` also times the same one-frame render from another checkout's
+``src`` (an older commit: ``git worktree add OTHER COMMIT``), alternating with this one's, so
+that a change is measured against its baseline in the same minutes of a noisy machine.
 """
 
 from __future__ import annotations
@@ -19,12 +23,15 @@ import tempfile
 from pathlib import Path
 
 from blobs import scene_doc
-from common import Runs, inbetweener_command, load, report, run_process
+from common import ORIGINAL_ENV, Runs, inbetweener_command, load, report, run_process
+
+HERE_SRC = Path(__file__).resolve().parent.parent / "src"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=20)
+    parser.add_argument("--against", type=Path, help="another checkout's src folder")
     args = parser.parse_args()
     py = sys.executable
     started = load()
@@ -46,13 +53,20 @@ def main() -> None:
                 *inbetweener_command(), "render", str(scene), "-o", str(png), "--frames",
                 "121-121"],
         }  # fmt: skip
+        envs = {name: ORIGINAL_ENV for name in commands}
+        if args.against:
+            render = commands["inbetweener render, 1 frame to PNG, -q"]
+            for label, src in (("this tree", HERE_SRC), ("the other tree", args.against)):
+                name = f"render, 1 frame, -q, {label}"
+                commands[name] = render
+                envs[name] = {**ORIGINAL_ENV, "PYTHONPATH": str(src.resolve())}
         runs = {name: Runs(name) for name in commands}
         for _ in range(2):  # warm the page cache
-            for cmd in commands.values():
-                run_process(cmd, Runs("warm-up"))
+            for name, cmd in commands.items():
+                run_process(cmd, Runs("warm-up"), env=envs[name])
         for _ in range(args.repeat):
             for name, cmd in commands.items():
-                run_process(cmd, runs[name])
+                run_process(cmd, runs[name], env=envs[name])
         assert png.stat().st_size > 0
     version = runs["inbetweener --version"]
     one = runs["inbetweener render, 1 frame to PNG, -q"]
@@ -66,6 +80,9 @@ def main() -> None:
         ("render 1 frame: best / goal (300 ms)", one.best / 0.300, "(goal <= 1)"),
         ("render 1 frame / the libraries' import alone", one.best / floor.best, "x"),
     ]
+    if args.against:
+        ours, other = (runs[f"render, 1 frame, -q, {w}"] for w in ("this tree", "the other tree"))
+        rows.append(("render 1 frame: this tree / the other, best", ours.best / other.best, "x"))
     report(
         f"Start-up, whole processes, {args.repeat} runs (started at {started}; ended at {load()})",
         rows,
