@@ -8,7 +8,10 @@ against the whole ``synfig FILE.sif -t png`` process (Debian's ``synfig``; it re
 as many threads as cores by default) on the same outlines (benchmarks/blobs.py), 1920x1080.
 Each repeat runs the three one after the other; the ratios are of the best and of the
 median wall times, and of the CPU times, of the same run. ``--breakdown`` adds where the time
-of one process goes, stage by stage, in this process. Run it from a virtual environment
+of one process goes, stage by stage, in this process. Each repeat also measures what the
+machine's cores give together: a CPU-bound Python loop run alone and as many at once as there
+are cores (the throughput of the many over the one is what ``--workers`` can gain at most:
+2 on two idle cores of one's own, less on shared ones). Run it from a virtual environment
 (``python -m venv V && V/bin/pip install -e .``) to time what a user's installation does.
 """
 
@@ -18,6 +21,8 @@ import argparse
 import json
 import os
 import shutil
+import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -40,6 +45,24 @@ def time_synfig(exe: str, sif: Path, out: Path, runs: Runs, frames: int) -> None
     cmd = [exe, str(sif), "-t", "png", "-o", str(out / "f.png"), "-w", str(W), "-h", str(H)]
     run_process([*cmd, "--begin-time", "0", "--end-time", f"{frames - 1}f", "-q"], runs)
     assert len(list(out.glob("*.png"))) == frames
+
+
+SPIN = "s = 0\nfor i in range(4_000_000):\n    s += i"
+
+
+def core_throughput(cores: int) -> float:
+    """How many times one process's throughput ``cores`` CPU-bound processes give at once."""
+    alone = float("inf")
+    for _ in range(2):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", SPIN], check=True)
+        alone = min(alone, time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    procs = [subprocess.Popen([sys.executable, "-c", SPIN]) for _ in range(cores)]
+    for proc in procs:
+        proc.wait()
+    together = time.perf_counter() - t0
+    return cores * alone / together
 
 
 def breakdown(scene_path: Path, frames: int) -> None:
@@ -131,8 +154,10 @@ def main() -> None:
         if args.breakdown:
             breakdown(scene, frames)
         one, many, syn = Runs("one"), Runs("many"), Runs("synfig")
+        capacity: list[float] = []
         started = load()
         for _ in range(args.repeat):
+            capacity.append(core_throughput(cores))
             time_ours(scene, tmp / "one", 1, one, frames)
             time_ours(scene, tmp / "many", cores, many, frames)
             if exe is not None:
@@ -145,7 +170,10 @@ def main() -> None:
         (f"inbetweener, --workers {cores}: best / median", many.best, f"s / {many.median:.3f} s"),
         ("inbetweener, 1 process: CPU", one.best_cpu, "s"),
         (f"inbetweener, --workers {cores}: CPU", many.best_cpu, "s"),
-    ]
+        (f"--workers {cores} over 1 process, best", one.best / many.best, "x"),
+        (f"the machine: {cores} CPU-bound processes at once over one, median (worst)",
+         statistics.median(capacity), f"x ({min(capacity):.2f}x; {cores}x on free cores)"),
+    ]  # fmt: skip
     if exe is None:
         print("synfig is not installed (apt-get install -y synfig): no ratio measured")
     else:
