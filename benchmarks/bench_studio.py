@@ -36,7 +36,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
 from common import QUICK
 
-from studio_browser import Studio, browser, browser_missing, open_page, settle
+from studio_browser import (
+    Studio,
+    browser,
+    browser_missing,
+    drag_slider,
+    frame_shares,
+    mean_offset,
+    open_page,
+    settle,
+)
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 EDITS = 5 if QUICK else 25
@@ -143,54 +152,11 @@ def preview_latency(b: Any, folder: Path) -> list[tuple[float, float, float]]:
         studio.stop()
 
 
-MOVE = """([index, ms]) => new Promise((done) => {
-    const input = document.querySelectorAll('#live-panel input[data-pot]')[index];
-    const live = window.studio.live;
-    const lo = Number(input.min), hi = Number(input.max);
-    const t0 = performance.now(), moves = [];
-    const move = (now) => {
-        const u = 0.5 + 0.5 * Math.sin(moves.length / 9);
-        input.value = String(lo + (hi - lo) * u);
-        input.dispatchEvent(new Event('input', {bubbles: true}));
-        moves.push([now, Number(input.value)]);
-        if (now - t0 < ms) requestAnimationFrame(move);
-        else done({moves, trace: live.trace, made: live.sweep(input.dataset.pot)?.count ?? 0});
-    };
-    requestAnimationFrame(move);
-})"""
-
-
 def drag(page: Any, index: int, *, rested: bool) -> dict[str, Any]:
-    slider = page.locator("#live-panel input[data-pot]").nth(index)
-    box = slider.bounding_box()
-    assert box is not None
-    t0 = time.perf_counter()
-    page.mouse.move(box["x"] + 4, box["y"] + box["height"] / 2)
-    if rested:
-        pot = slider.get_attribute("data-pot")
-        page.wait_for_function(f"() => window.studio.live.sweep('{pot}')?.done", timeout=120_000)
-    waited = time.perf_counter() - t0
-    page.mouse.down()
-    out: dict[str, Any] = page.evaluate(MOVE, [index, DRAG_MS])
-    page.mouse.up()
-    out["waited"] = waited
-    drawn = {t[0]: t for t in out["trace"]}
-    moves = out["moves"]
-    some = fresh = 0
-    off = []
-    for n, (now, value) in enumerate(moves):
-        d = drawn.get(now)
-        if d is None:
-            continue
-        some += 1
-        now_or_before = n == 0 or d[1] in (value, moves[n - 1][1])
-        exact = abs(d[2] - d[1]) < 1e-4
-        fresh += d[3] in ("sweep", "live") and exact and now_or_before
-        off.append(abs(d[2] - d[1]))
-    out["rate"] = len(moves) / (DRAG_MS / 1000)
-    out["some"] = some / len(moves)
-    out["fresh"] = fresh / len(moves)
-    out["off"] = statistics.mean(off) if off else float("nan")
+    out = drag_slider(page, index, warm=rested, ms=DRAG_MS)
+    out["rate"] = len(out["moves"]) / (DRAG_MS / 1000)
+    out["some"], out["fresh"] = frame_shares(out)
+    out["off"] = mean_offset(out)
     return out
 
 

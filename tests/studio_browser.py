@@ -144,3 +144,71 @@ def settle(page: Any) -> None:
     page.wait_for_function(
         "() => window.studio.preview.version === window.studio.store.version", timeout=15000
     )
+
+
+# A drag of a live slider: pressed with the mouse, then moved once per display frame from
+# inside the page (Playwright's own mouse moves arrive some 30 times a second, a real mouse
+# 125 to 1000 times); each move is a real input event through the page's handler. The page
+# logs what each display frame drew: [frame time, slider value, drawn value, from where];
+# ``made`` is how many of the slider's positions its sweep holds at the end.
+SLIDER_MOVES = """([index, ms]) => new Promise((done) => {
+    const input = document.querySelectorAll('#live-panel input[data-pot]')[index];
+    const live = window.studio.live;
+    const lo = Number(input.min), hi = Number(input.max);
+    const t0 = performance.now(), moves = [];
+    const move = (now) => {
+        const u = 0.5 + 0.5 * Math.sin(moves.length / 9);
+        input.value = String(lo + (hi - lo) * u);
+        input.dispatchEvent(new Event('input', {bubbles: true}));
+        moves.push([now, Number(input.value)]);
+        if (now - t0 < ms) requestAnimationFrame(move);
+        else done({moves, trace: live.trace, made: live.sweep(input.dataset.pot)?.count ?? 0});
+    };
+    requestAnimationFrame(move);
+})"""
+
+
+def drag_slider(page: Any, index: int, *, warm: bool, ms: int = 1500) -> dict[str, Any]:
+    """Drag slider ``index``; ``warm``: first rest the pointer on it until its sweep is here."""
+    slider = page.locator("#live-panel input[data-pot]").nth(index)
+    box = slider.bounding_box()
+    assert box is not None
+    page.mouse.move(box["x"] + 4, box["y"] + box["height"] / 2)
+    t0 = time.perf_counter()
+    if warm:  # as a hand does before it presses: the sweep is asked for on the way
+        pot = slider.get_attribute("data-pot")
+        page.wait_for_function(f"() => window.studio.live.sweep('{pot}')?.done", timeout=120_000)
+    waited = time.perf_counter() - t0
+    page.mouse.down()
+    out: dict[str, Any] = page.evaluate(SLIDER_MOVES, [index, ms])
+    page.mouse.up()
+    out["waited"] = waited  # seconds the pointer rested before the press
+    return out
+
+
+def frame_shares(out: dict[str, Any]) -> tuple[float, float]:
+    """Of the drag's display frames: the share that drew anything, and the share that drew a
+    fresh picture of the slider's current position (from the sweep, or a live answer for
+    that very position; at the value the slider had, which is this frame's move or, when
+    the page drew before the move in the same frame, the last one)."""
+    drawn = {t[0]: t for t in out["trace"]}
+    moves = out["moves"]
+    some = fresh = 0
+    for n, (now, value) in enumerate(moves):
+        d = drawn.get(now)
+        if d is None:
+            continue
+        some += 1
+        # The first frame may draw before the first move: where the press put the slider.
+        now_or_before = n == 0 or d[1] in (value, moves[n - 1][1])
+        same = abs(d[2] - d[1]) < 1e-4  # a position's value, as the page computes it
+        fresh += d[3] in ("sweep", "live") and same and now_or_before
+    return some / len(moves), fresh / len(moves)
+
+
+def mean_offset(out: dict[str, Any]) -> float:
+    """How far, in the slider's units, what a display frame drew was from the slider's value
+    then, on average over the frames that drew."""
+    drawn = {t[0]: t for t in out["trace"]}
+    off = [abs(drawn[now][2] - drawn[now][1]) for now, _ in out["moves"] if now in drawn]
+    return sum(off) / len(off) if off else float("nan")

@@ -20,7 +20,16 @@ import pytest
 from PIL import Image
 
 from helpers import run_cli
-from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle
+from studio_browser import (
+    Studio,
+    browser,
+    browser_missing,
+    drag_slider,
+    frame_shares,
+    on_screen,
+    open_page,
+    settle,
+)
 from test_render import compare_golden
 
 pytestmark = [
@@ -217,28 +226,9 @@ def test_load_errors_and_refusals_are_located_in_the_page(chromium: Any, tmp_pat
         studio.stop()
 
 
-# A drag of a live slider: pressed with the mouse, then moved once per display frame from
-# inside the page (Playwright's own mouse moves arrive some 30 times a second, a real mouse
-# 125 to 1000 times); each move is a real input event through the page's handler. The page
-# logs what each display frame drew: [frame time, slider value, drawn value, from where].
-MOVE = """([index, ms]) => new Promise((done) => {
-    const input = document.querySelectorAll('#live-panel input[data-pot]')[index];
-    const live = window.studio.live;
-    const lo = Number(input.min), hi = Number(input.max);
-    const t0 = performance.now(), moves = [];
-    const move = (now) => {
-        const u = 0.5 + 0.5 * Math.sin(moves.length / 9);
-        input.value = String(lo + (hi - lo) * u);
-        input.dispatchEvent(new Event('input', {bubbles: true}));
-        moves.push([now, Number(input.value)]);
-        if (now - t0 < ms) requestAnimationFrame(move);
-        else done({moves, trace: live.trace});
-    };
-    requestAnimationFrame(move);
-})"""
-
-
 def display_rate(page: Any) -> float:
+    """Display frames a second of the idle page; skips the test when the machine is too
+    busy for the page to get 50 (a slider cannot be judged then)."""
     rate: float = page.evaluate(
         """() => new Promise((done) => {
             let n = 0; const t0 = performance.now();
@@ -246,42 +236,17 @@ def display_rate(page: Any) -> float:
             requestAnimationFrame(f);
         })"""
     )
+    if rate < 50:
+        pytest.skip(f"the machine is too busy to judge: an idle page gets {rate:.0f} frames/s")
     return rate
 
 
-def drag_slider(page: Any, index: int, *, warm: bool, ms: int = 1500) -> dict[str, Any]:
-    """Drag slider ``index``; ``warm``: first rest the pointer on it until its sweep is here."""
-    slider = page.locator("#live-panel input[data-pot]").nth(index)
-    box = slider.bounding_box()
-    assert box is not None
-    page.mouse.move(box["x"] + 4, box["y"] + box["height"] / 2)
-    if warm:  # as a hand does before it presses: the sweep is asked for on the way
-        pot = slider.get_attribute("data-pot")
-        page.wait_for_function(f"() => window.studio.live.sweep('{pot}')?.done", timeout=90_000)
-    page.mouse.down()
-    out: dict[str, Any] = page.evaluate(MOVE, [index, ms])
-    page.mouse.up()
-    return out
-
-
-def frame_shares(out: dict[str, Any]) -> tuple[float, float]:
-    """Of the drag's display frames: the share that drew anything, and the share that drew a
-    fresh picture of the slider's current position (from the sweep, or a live answer for
-    that very position; at the value the slider had, which is this frame's move or, when
-    the page drew before the move in the same frame, the last one)."""
-    drawn = {t[0]: t for t in out["trace"]}
-    moves = out["moves"]
-    some = fresh = 0
-    for n, (now, value) in enumerate(moves):
-        d = drawn.get(now)
-        if d is None:
-            continue
-        some += 1
-        # The first frame may draw before the first move: where the press put the slider.
-        now_or_before = n == 0 or d[1] in (value, moves[n - 1][1])
-        same = abs(d[2] - d[1]) < 1e-4  # a position's value, as the page computes it
-        fresh += d[3] in ("sweep", "live") and same and now_or_before
-    return some / len(moves), fresh / len(moves)
+def live_panel(chromium: Any, studio: Studio, pot: str = "") -> Any:
+    """A page of the studio with the first shot's live panel open (its slider ``pot``)."""
+    page = open_page(chromium, studio.url)
+    page.click("#shots li[data-shot='0']")
+    page.wait_for_selector(f"#live-panel input[data-pot{f'={pot!r}' if pot else ''}]")
+    return page
 
 
 def shown_matches_the_core(page: Any, doc: Any, kind: str) -> None:
@@ -305,12 +270,8 @@ def test_an_analog_slider_redraws_at_every_display_frame(chromium: Any, tmp_path
     scene.write_text((EXAMPLES / "obaq.json").read_text())
     studio = Studio(scene, cwd=tmp_path)
     try:
-        page = open_page(chromium, studio.url)
-        page.click("#shots li[data-shot='0']")
-        page.wait_for_selector("#live-panel input[data-pot]")
+        page = live_panel(chromium, studio)
         idle = display_rate(page)
-        if idle < 50:
-            pytest.skip(f"the machine is too busy to judge: an idle page gets {idle:.0f} frames/s")
         # Slider 2 is "hop": every stroke of the figure moves, the largest sweep (8 MB).
         out = drag_slider(page, 2, warm=True)
         some, fresh = frame_shares(out)
@@ -343,12 +304,8 @@ def test_a_head_slider_draws_at_every_display_frame(chromium: Any, tmp_path: Pat
     scene.write_text((EXAMPLES / "head_turn.json").read_text())
     studio = Studio(scene, cwd=tmp_path)
     try:
-        page = open_page(chromium, studio.url)
-        page.click("#shots li[data-shot='0']")
-        page.wait_for_selector("#live-panel input[data-pot='yaw']")
-        idle = display_rate(page)
-        if idle < 50:
-            pytest.skip(f"the machine is too busy to judge: an idle page gets {idle:.0f} frames/s")
+        page = live_panel(chromium, studio, "yaw")
+        display_rate(page)
         # At once: the head's sweep is made in the background, a projection per position;
         # every frame draws the nearest position made so far (or the live answer).
         cold = drag_slider(page, 0, warm=False)
