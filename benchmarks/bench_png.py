@@ -28,6 +28,9 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+from PIL import Image
+
 from blobs import H, W, scene_doc, synfig_doc
 from common import Runs, inbetweener_command, load, report, run_process
 
@@ -162,8 +165,9 @@ def main() -> None:
             time_ours(scene, tmp / "many", cores, many, frames)
             if exe is not None:
                 time_synfig(exe, sif, tmp / "synfig", syn, frames)
-        for name in sorted(os.listdir(tmp / "one"))[:: max(1, frames // 5)]:
-            same = (tmp / "one" / name).read_bytes() == (tmp / "many" / name).read_bytes()
+        for name in sorted(p.name for p in (tmp / "one").glob("*.png"))[:: max(1, frames // 5)]:
+            with Image.open(tmp / "one" / name) as a, Image.open(tmp / "many" / name) as b:
+                same = np.array_equal(np.asarray(a), np.asarray(b))
             assert same, f"{name}: workers wrote another picture"
     rows = [
         ("inbetweener, 1 process: best / median", one.best, f"s / {one.median:.3f} s"),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import signal
@@ -10,8 +11,10 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import psutil
 import pytest
+from PIL import Image
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 
@@ -112,7 +115,11 @@ def test_resume_redoes_broken_frames_and_refuses_another_render(tmp_path: Path) 
     whole = third.read_bytes()
     third.write_bytes(whole[: len(whole) // 2])  # a frame cut short
     assert render_seq(scene, out).returncode == 0
-    assert third.read_bytes() == whole
+    # The same picture, pixel for pixel. (Not always the same bytes: a frame drawn alone
+    # clears fewer rows than one drawn after its neighbour, so its drawn band, deflated
+    # apart from the background rows, can start elsewhere.)
+    with Image.open(third) as again, Image.open(io.BytesIO(whole)) as first:
+        np.testing.assert_array_equal(np.asarray(again), np.asarray(first))
     # Another size: refused, naming what differs; nothing is overwritten.
     before = {p.name: p.read_bytes() for p in out.glob("*.png")}
     bigger = render_seq(scene, out, "--size", "640x480")

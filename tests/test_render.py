@@ -275,8 +275,10 @@ def test_workers_give_the_same_frames(wave, tmp_path: Path) -> None:  # type: ig
     render(
         wave, two, options=small, frames=range(0, 8), workers=2, scene_path=EXAMPLES / "wave.json"
     )
-    for f in sorted(one.iterdir()):
-        assert f.read_bytes() == (two / f.name).read_bytes()
+    assert sorted(p.name for p in one.iterdir()) == sorted(p.name for p in two.iterdir())
+    for f in sorted(one.glob("*.png")):  # the same pictures (the PNG bytes are not promised)
+        with Image.open(f) as a, Image.open(two / f.name) as b:
+            np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
 
 
 @pytest.mark.slow
