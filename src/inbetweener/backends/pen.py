@@ -24,6 +24,7 @@ from ..style import Style
 
 __all__ = [
     "BasePen",
+    "FilterPen",
     "Mark",
     "Pen",
     "RecordingPen",
@@ -186,13 +187,59 @@ def fit_transform(
     return Transform(scale, dx, dy, sh if flip_y else None)
 
 
-class TransformPen(BasePen):
+class FilterPen(BasePen):
+    """Passes everything to the wrapped ``pen`` (fontTools' FilterPen): a filter overrides
+    only what it changes."""
+
+    def __init__(self, pen: Pen) -> None:
+        self.pen = pen
+
+    def begin(self, style: Style) -> None:
+        self.pen.begin(style)
+
+    def polyline(self, points: FloatArray, closed: bool) -> None:
+        self.pen.polyline(points, closed)
+
+    def move_to(self, x: float, y: float) -> None:
+        self.pen.move_to(x, y)
+
+    def line_to(self, x: float, y: float) -> None:
+        self.pen.line_to(x, y)
+
+    def curve_to(
+        self, c1: tuple[float, float], c2: tuple[float, float], p: tuple[float, float]
+    ) -> None:
+        self.pen.curve_to(c1, c2, p)
+
+    def close_path(self) -> None:
+        self.pen.close_path()
+
+    def end_path(self) -> None:
+        self.pen.end_path()
+
+    def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
+        self.pen.mark(x, y, kind, mark)
+
+    def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        self.pen.push_clip(x0, y0, x1, y1)
+
+    def pop_clip(self) -> None:
+        self.pen.pop_clip()
+
+    def push_group(self, opacity: float) -> None:
+        self.pen.push_group(opacity)
+
+    def pop_group(self) -> None:
+        self.pen.pop_group()
+
+
+class TransformPen(FilterPen):
     """A filter pen (fontTools' TransformPen): scene coordinates and line widths in, output
     units out, to the wrapped ``pen``. Widths scale with the picture unless ``min_width``
     keeps them readable (thumbnails)."""
 
     def __init__(self, pen: Pen, transform: Transform, *, min_width: float = 0.0) -> None:
-        self.pen = pen
+        super().__init__(pen)
         self.transform = transform
         self.min_width = min_width
         self._styles: dict[Style, Style] = {}
@@ -224,12 +271,6 @@ class TransformPen(BasePen):
         t = self.transform.point
         self.pen.curve_to(t(*c1), t(*c2), t(*p))
 
-    def close_path(self) -> None:
-        self.pen.close_path()
-
-    def end_path(self) -> None:
-        self.pen.end_path()
-
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         s = self.transform.scale
         self.pen.mark(
@@ -241,15 +282,6 @@ class TransformPen(BasePen):
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
         (ax, ay), (bx, by) = self.transform.point(x0, y0), self.transform.point(x1, y1)
         self.pen.push_clip(min(ax, bx), min(ay, by), max(ax, bx), max(ay, by))
-
-    def pop_clip(self) -> None:
-        self.pen.pop_clip()
-
-    def push_group(self, opacity: float) -> None:
-        self.pen.push_group(opacity)
-
-    def pop_group(self) -> None:
-        self.pen.pop_group()
 
 
 def stroke_polylines(layer: Layer, *, tolerance: float) -> list[FloatArray]:

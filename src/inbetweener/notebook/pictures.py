@@ -19,8 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from .._types import FloatArray
-from ..backends.pen import BasePen, Mark, Pen, Transform, draw_frame, stroke_polylines
+from ..backends.pen import FilterPen, Mark, Pen, Transform, draw_frame, stroke_polylines
 from ..backends.svg import SvgPen, svg_document
 from ..core.drawing import Drawing
 from ..core.tangents import drawn_segments
@@ -57,51 +56,16 @@ CONTROL_STYLE = Style(
 WHITE: RGBA = (1.0, 1.0, 1.0, 1.0)
 
 
-class ScreenMarks(BasePen):
+class ScreenMarks(FilterPen):
     """A filter pen: passes everything to ``pen`` but draws the marks of read points at one
     size on the screen (``mark``), whatever the scale of the picture."""
 
     def __init__(self, pen: Pen, mark: Mark = MARK) -> None:
-        self.pen = pen
+        super().__init__(pen)
         self.size = mark
-
-    def begin(self, style: Style) -> None:
-        self.pen.begin(style)
-
-    def polyline(self, points: FloatArray, closed: bool) -> None:
-        self.pen.polyline(points, closed)
-
-    def move_to(self, x: float, y: float) -> None:
-        self.pen.move_to(x, y)
-
-    def line_to(self, x: float, y: float) -> None:
-        self.pen.line_to(x, y)
-
-    def curve_to(
-        self, c1: tuple[float, float], c2: tuple[float, float], p: tuple[float, float]
-    ) -> None:
-        self.pen.curve_to(c1, c2, p)
-
-    def close_path(self) -> None:
-        self.pen.close_path()
-
-    def end_path(self) -> None:
-        self.pen.end_path()
 
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         self.pen.mark(x, y, kind, Mark(mark.color, self.size.radius, self.size.line_width))
-
-    def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
-        self.pen.push_clip(x0, y0, x1, y1)
-
-    def pop_clip(self) -> None:
-        self.pen.pop_clip()
-
-    def push_group(self, opacity: float) -> None:
-        self.pen.push_group(opacity)
-
-    def pop_group(self) -> None:
-        self.pen.pop_group()
 
 
 @dataclass(frozen=True)
