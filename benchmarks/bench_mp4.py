@@ -20,14 +20,18 @@ import argparse
 import json
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
 import av
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
 from blobs import H, W, manim_script, scene_doc
-from common import Runs, inbetweener_command, load, report, run_process, ssim
+from common import Runs, inbetweener_command, load, report, run_process
+from image_measures import ssim
 
 
 def manim_exe() -> Path | None:

@@ -20,7 +20,6 @@ from dataclasses import dataclass, field  # noqa: E402
 from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
-from numpy.typing import NDArray  # noqa: E402
 
 from inbetweener import Drawing  # noqa: E402
 
@@ -111,23 +110,3 @@ def load() -> str:
 def inbetweener_command() -> list[str]:
     """How this interpreter starts the command line (a venv's interpreter is a user's)."""
     return [sys.executable, "-m", "inbetweener"]
-
-
-def ssim(a: NDArray[np.uint8], b: NDArray[np.uint8]) -> float:
-    """Mean SSIM of two (h, w, 3) pictures, channel by channel (Wang et al. 2004: a
-    Gaussian window of sigma 1.5, K1 = 0.01, K2 = 0.03), as tests/test_film.py has it."""
-    from scipy.ndimage import gaussian_filter
-
-    c1, c2 = (0.01 * 255) ** 2, (0.03 * 255) ** 2
-    out = []
-    for k in range(3):
-        x, y = a[..., k].astype(np.float64), b[..., k].astype(np.float64)
-
-        def blur(v: NDArray[np.float64]) -> NDArray[np.float64]:
-            return np.asarray(gaussian_filter(v, 1.5, truncate=3.5))
-
-        mx, my = blur(x), blur(y)
-        vx, vy, cxy = blur(x * x) - mx * mx, blur(y * y) - my * my, blur(x * y) - mx * my
-        s = ((2 * mx * my + c1) * (2 * cxy + c2)) / ((mx * mx + my * my + c1) * (vx + vy + c2))
-        out.append(float(s.mean()))
-    return float(np.mean(out))

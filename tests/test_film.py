@@ -9,31 +9,13 @@ import av
 import numpy as np
 import pytest
 from av.video.reformatter import VideoReformatter
-from scipy.ndimage import gaussian_filter
 
+from image_measures import ssim
 from inbetweener.backends.video import VideoWriter
 from inbetweener.render import FilmOptions, FrameRenderer, RasterOptions, render
 from inbetweener.scene import load_scene
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
-
-
-def ssim(a: np.ndarray, b: np.ndarray) -> float:
-    """Mean SSIM of two (h, w, 3) pictures, channel by channel (Wang et al. 2004: a
-    Gaussian window of sigma 1.5, K1 = 0.01, K2 = 0.03)."""
-    c1, c2 = (0.01 * 255) ** 2, (0.03 * 255) ** 2
-    out = []
-    for k in range(3):
-        x, y = a[..., k].astype(np.float64), b[..., k].astype(np.float64)
-
-        def blur(v: np.ndarray) -> np.ndarray:
-            return np.asarray(gaussian_filter(v, 1.5, truncate=3.5))
-
-        mx, my = blur(x), blur(y)
-        vx, vy, cxy = blur(x * x) - mx * mx, blur(y * y) - my * my, blur(x * y) - mx * my
-        s = ((2 * mx * my + c1) * (2 * cxy + c2)) / ((mx * mx + my * my + c1) * (vx + vy + c2))
-        out.append(float(s.mean()))
-    return float(np.mean(out))
 
 
 def psnr(a: np.ndarray, b: np.ndarray) -> float:
