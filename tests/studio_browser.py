@@ -96,15 +96,6 @@ class Studio:
 
 
 @contextlib.contextmanager
-def running(scene: Path | None, *, cwd: Path) -> Iterator[Studio]:
-    studio = Studio(scene, cwd=cwd)
-    try:
-        yield studio
-    finally:
-        studio.stop()
-
-
-@contextlib.contextmanager
 def browser() -> Iterator[Any]:
     from playwright.sync_api import sync_playwright
 
