@@ -298,15 +298,16 @@ class SceneModel(Strict_):
 
 def scene_json_schema() -> dict[str, Any]:
     """The JSON Schema of scene files (shipped as ``data/scene.schema.json``)."""
-    schema = _lazy_models_as_defs(SceneModel.model_json_schema())
+    schema = _figure_model_as_def(SceneModel.model_json_schema())
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "inbetweener scene, version 2"
     return schema
 
 
-def _lazy_models_as_defs(schema: dict[str, Any]) -> dict[str, Any]:
-    """Lazy models' schemas come inline (see :class:`.fields.LazyModel`): each is put back
-    among the ``$defs`` once, and referred to, as pydantic does for the other models."""
+def _figure_model_as_def(schema: dict[str, Any]) -> dict[str, Any]:
+    """The figures' model is lazy (see :class:`.fields.LazyModel`), so its schema comes
+    inline wherever it is used: it is put back among the ``$defs`` once, and referred to,
+    as pydantic does for the other models."""
     from .figure_model import FigureModel as Figure
 
     own = Figure.model_json_schema()
