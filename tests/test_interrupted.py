@@ -101,6 +101,24 @@ def test_temporaries_of_live_processes_are_left_alone(tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted([live.name, other_host.name])
 
 
+def test_temporaries_of_ended_unreaped_processes_are_removed(tmp_path: Path) -> None:
+    """A killed render's worker may stay a zombie for a while (its parent gone, nobody has
+    reaped it yet): it writes nothing more, so its temporaries are stale."""
+    from inbetweener.formats.atomic import _HOST, remove_stale_parts
+
+    child = os.fork()
+    if child == 0:  # pragma: no cover - the child ends at once
+        os._exit(0)
+    try:
+        wait_for(lambda: psutil.Process(child).status() == psutil.STATUS_ZOMBIE)
+        part = tmp_path / f".x.png.{_HOST}-{child}-abc.part.png"
+        part.write_bytes(b"x")
+        assert remove_stale_parts(tmp_path) == 1
+        assert not part.exists()
+    finally:
+        os.waitpid(child, 0)
+
+
 def render_seq(scene: Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
     return run("render", str(scene), "-o", str(out), "--frames", "1-6", "--size", "320x240", "-q",
                *extra)  # fmt: skip

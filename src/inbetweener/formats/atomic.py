@@ -70,9 +70,16 @@ def _alive(pid: int) -> bool:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:  # somebody else's live process
+    except PermissionError:  # somebody else's process: alive unless a zombie
+        pass
+    # A zombie (ended, not yet reaped: a killed render's workers may wait a while for it)
+    # writes nothing more. Linux names its state after the command's name in parentheses.
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as f:
+            stat = f.read()
+    except OSError:  # no /proc (not Linux): alive, as far as can be told
         return True
-    return True
+    return stat[stat.rfind(b")") + 2 : stat.rfind(b")") + 3] != b"Z"
 
 
 def remove_stale_parts(folder: str | os.PathLike[str], *, name: str | None = None) -> int:
