@@ -197,6 +197,19 @@ def frame_shares(out: dict[str, Any]) -> tuple[float, float]:
     return some / len(moves), fresh / len(moves)
 
 
+def drawn_frames(out: dict[str, Any]) -> list[tuple[float, float, float, str]]:
+    """What the drag's display frames drew, checked frame by frame whatever the machine's
+    load: each entry [time, slider value, drawn value, from where]; a frame drawn from the
+    sweep or a live answer drew the slider's own position (the rates are the benchmark's)."""
+    frames = [(float(t), float(v), float(d), str(how)) for t, v, d, how in out["trace"]]
+    assert frames, "no display frame of the drag drew anything"
+    for t, v, d, how in frames:
+        assert how in ("sweep", "live", "near", "late"), how
+        if how in ("sweep", "live"):
+            assert abs(d - v) < 1e-4, f"frame at {t:.0f} ms drew {d} for the slider at {v}"
+    return frames
+
+
 def mean_offset(out: dict[str, Any]) -> float:
     """How far, in the slider's units, what a display frame drew was from the slider's value
     then, on average over the frames that drew."""

@@ -13,6 +13,7 @@ import os
 import re
 import shlex
 import shutil
+import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -78,8 +79,18 @@ def _shorten(words: list[str], tmp: Path) -> list[str]:
     return out
 
 
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
 def _serves(words: list[str], cwd: Path, env: dict[str, str]) -> None:
-    """A server command (the studio): it must come up and print its address; then stop it."""
+    """A server command (the studio): it must come up and print its address; then stop it.
+    A port the README names is replaced by a free one (another program may hold it)."""
+    if "--port" in words:
+        words = list(words)
+        words[words.index("--port") + 1] = str(_free_port())
     proc = subprocess.Popen(words, cwd=cwd, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)  # fmt: skip
     try:

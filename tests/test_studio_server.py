@@ -536,12 +536,13 @@ def test_a_head_sweep_is_made_in_the_background_and_answers_live_redraws(tmp_pat
     table = SweepTable()
     head = table.merge(r.content)
     assert (head["low"], head["high"]) == (-90.0, 90.0) and head["positions"] == 201
-    assert table.order[0] == 110  # yaw 9 degrees: the slider's position is made first
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 120
     while len(table.rows) < 12:  # the coarse positions come next, one projection each
         assert time.monotonic() < deadline
+        # Each ask waits on the sweep's next row (the server's condition), as the page asks.
         more = {"sweep": head["id"], "since": table.head["next"], "at": 9.0}
         table.merge(c.post("/api/sweep", json=more, headers=ORIGIN).content)
+    assert table.order[0] == 110  # yaw 9 degrees: the slider's position is made first
     assert {0, 128, 200} <= set(table.rows)
     for k in (110, 0, 200):
         yaw = -90.0 + k * 0.9

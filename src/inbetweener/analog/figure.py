@@ -157,6 +157,17 @@ class Figure:
             out[pot.name] = pot.check(arr, clamp=self.clamp, figure=self.name)
         return out
 
+    def moved_by(self, pot: str) -> tuple[bool, ...]:
+        """Per curve (one stroke each), whether any of its constants names ``pot``: a curve
+        that does not is drawn alike at every setting of that pot. Read from the
+        expressions, not from drawn points, whose last bits may differ between settings
+        with the numpy build's vector paths."""
+        return tuple(
+            any(pot in e.names for e in curve.params.values())
+            or any(pot in c.names for _, consts in curve.transforms for c in consts)
+            for curve in self.curves
+        )
+
     def evaluate(
         self,
         values: Mapping[str, ArrayLike] | None = None,

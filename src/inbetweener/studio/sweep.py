@@ -323,7 +323,9 @@ def analog_sweep(
     grid = np.array([sweep.value(k) for k in ks])
     # At t = 0 and frame 0, as ``Figure.draw`` draws a single setting.
     z = np.concatenate(fig.evaluate({**others, pot: grid}, frames=len(ks), t=0.0, f=0.0), axis=1)
-    shared = [bool(np.all(z[:, a : b + 1] == z[:1, a : b + 1])) for a, b in template.stroke_bounds]
+    # Strokes whose curves do not name the pot are sent once (decided from the figure's
+    # expressions: comparing the drawn points would hang on their last bits).
+    shared = [not moved for moved in fig.moved_by(pot)]
     rows = []
     for r in range(len(ks)):
         xy = np.stack([z[r].real, z[r].imag], axis=1)
