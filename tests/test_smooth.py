@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from inbetweener import METHODS, Drawing, analog_curve, smooth
-from inbetweener.core.joints import shared_tangent_triangles
+from inbetweener.core.joints import HAIRPIN_SUM, shared_tangent_triangles
 from inbetweener.core.tangents import drawn_segments
 
 from catalogue import CATALOGUE
@@ -218,8 +218,8 @@ def joint_turns(d: Drawing) -> list[float]:
             continue  # a corner
         u = _unit(seg.p2[i] - seg.q[i]) + _unit(seg.q[nxt] - seg.p1[nxt])
         a, b = arrive[r[-1]], leave[rows[nxt][0]]
-        if abs(u) <= 1e-6 or a == 0 or b == 0:
-            continue
+        if abs(u) < HAIRPIN_SUM or a == 0 or b == 0:
+            continue  # a hairpin: the shared direction fades out there (joints.HAIRPIN_SUM)
         turns.append(abs(float(np.angle(b / a))))
     return turns
 

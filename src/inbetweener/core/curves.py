@@ -18,6 +18,9 @@ on a regular octagon).
 
 from __future__ import annotations
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -28,6 +31,8 @@ __all__ = [
     "analog_curve",
     "analog_tail_parameter",
     "analog_weights",
+    "landed_weights",
+    "landing",
     "simulate_analog_circuit",
 ]
 
@@ -52,6 +57,59 @@ def analog_curve(p1: ArrayLike, q: ArrayLike, p2: ArrayLike, t: ArrayLike) -> Fl
     p1a, qa, p2a = (np.asarray(v, dtype=np.float64).reshape(2) for v in (p1, q, p2))
     a, b, c = analog_weights(np.atleast_1d(np.asarray(t, dtype=np.float64)))
     return a[:, None] * p1a + b[:, None] * qa + c[:, None] * p2a
+
+
+# ``"analog_landed"`` (ours): the response runs until its remaining weight a + b falls to
+# LANDING_WEIGHT, then a parabola tangent to it there lands on P2 along QP2. Measured over
+# every example (benchmarks/bench_kinks.py), 0.5 halves the visible turn of 0.2, whose
+# parabola is too short: it turns the response's remaining 11° within the last 0.2 of the
+# triangle, a hook again; later switches give the parabola ever more of the segment.
+LANDING_WEIGHT = 0.5
+
+
+class Landing(NamedTuple):
+    """Where the landed response leaves the paper's: at ``t_switch``, with weights ``a``,
+    ``b`` of P1, Q there, and the parabola's control ``P2 + gamma·(Q − P2)``."""
+
+    t_switch: float
+    a: float
+    b: float
+    gamma: float
+
+
+def landing(weight: float = LANDING_WEIGHT) -> Landing:
+    """The switch of :func:`landed_weights` for a remaining weight ``weight`` (0 < w < 1).
+
+    The response's velocity is B'(t) = t·e^{-t}·(τ·(Q − P2) − (P1 − P2)) with τ = 1 − t²/6.
+    The parabola's control C is where the tangent line at B(t*) meets the line QP2:
+    B(t*) + s·B'(t*) = P2 + γ·(Q − P2); in the basis (P1 − P2, Q − P2) this reads s = a*,
+    γ = b* + a*·τ*. γ does not depend on the triangle: the landing is affine invariant,
+    like the response itself."""
+    t = float(analog_tail_parameter(weight))
+    e = math.exp(-t)
+    a = (1.0 + t) * e
+    b = t * t * (0.5 + t / 6.0) * e
+    return Landing(t, a, b, b + a * (1.0 - t * t / 6.0))
+
+
+def landed_weights(t: ArrayLike, *, land: Landing | None = None) -> tuple[FloatArray, FloatArray]:
+    """The weights a, b of P1 − P2 and Q − P2 of ``"analog_landed"`` at t in [0, t* + 1].
+
+    Ours, beyond the paper (SPEC section 3 allows other generators on the same Q). Up to
+    t* it is the paper's response; on [t*, t* + 1], with u = t − t*, the quadratic Bézier
+    (1 − u)²·B(t*) + 2u(1 − u)·C + u²·P2, tangent to the response at B(t*) and to QP2 at P2.
+    The response alone reaches P2 only as t → ∞, its direction settling like 6/t², so it
+    ends every segment in a hook of unbounded curvature; the parabola lands at t* + 1 with
+    a bounded one, and the curve still leaves P1 along P1Q and arrives along QP2."""
+    w = land or landing()
+    tt = np.asarray(t, dtype=np.float64)
+    a, b, _ = analog_weights(np.minimum(tt, w.t_switch))
+    u = np.clip(tt - w.t_switch, 0.0, 1.0)
+    late = tt > w.t_switch
+    r = 1.0 - u
+    a = np.where(late, r * r * w.a, a)
+    b = np.where(late, r * r * w.b + 2.0 * u * r * w.gamma, b)
+    return a, b
 
 
 def _tail(t: FloatArray) -> FloatArray:

@@ -12,17 +12,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._types import BoolArray, ComplexArray, FloatArray
+from .._types import ComplexArray, FloatArray
 from .drawing import Drawing
 from .tangents import REACH, Segments, Triangles, drawn_segments, unit_vectors
 
-__all__ = ["shared_directions", "shared_tangent_triangles"]
+__all__ = ["HAIRPIN_SUM", "LANDED_FRONT", "shared_directions", "shared_tangent_triangles"]
 
 
 # A shared-tangent meet must lie at least this many segment lengths in front of each end: one
 # closer to an end bends the curve sharply there (at the limit, a tangent line through the
 # other end puts the meet on it, and the curve leaves that end along its chord).
 _FRONT = 0.1
+# ``"analog_landed"`` asks more: a meet within 0.3 segment lengths of an end makes a thin
+# triangle whose curve folds round the point within a pixel or two (Pip's elbow in
+# examples/wave.json: Q 1.6 px past the point on a 15 px segment); two triangles round it.
+LANDED_FRONT = 0.3
 
 
 def _cross(u: ComplexArray, v: ComplexArray) -> FloatArray:
@@ -30,15 +34,23 @@ def _cross(u: ComplexArray, v: ComplexArray) -> FloatArray:
     return np.asarray(u.real * v.imag - u.imag * v.real, dtype=np.float64)
 
 
-def shared_directions(seg: Segments, n: int) -> tuple[ComplexArray, BoolArray]:
+# Where the two unit tangents at a joint nearly cancel (a hairpin), the shared direction is
+# undefined: it counts fully while their sum is at least this long, and fades linearly to
+# nothing (each segment's own tangent) as the sum shrinks to zero, so a point dragged
+# through the rule moves the curve a little, not by a jump.
+HAIRPIN_SUM = 0.2
+
+
+def shared_directions(seg: Segments, n: int) -> tuple[ComplexArray, FloatArray]:
     """One unit tangent direction per point, shared by the segments arriving and leaving.
 
     At a smooth joint it is the bisector of the paper's two tangents there (SPEC section 2):
     the unit direction P − Q of the segment arriving plus the unit direction Q' − P of the
     segment leaving. Where the two (nearly) cancel (a hairpin: the curve turns back on
-    itself) or the point is no smooth joint (a corner, a stroke end), the second result is
-    False and each segment keeps its own tangent there. Where one of the two segments has
-    no length, the other's direction serves.
+    itself) or the point is no smooth joint (a corner, a stroke end), the second result (how
+    much the shared direction counts, 0 to 1) is 0 and each segment keeps its own tangent
+    there; it fades in as the two tangents' sum grows to ``HAIRPIN_SUM``. Where one of the
+    two segments has no length, the other's direction serves.
     """
     arriving = np.zeros(n, dtype=np.complex128)
     leaving = np.zeros(n, dtype=np.complex128)
@@ -49,11 +61,13 @@ def shared_directions(seg: Segments, n: int) -> tuple[ComplexArray, BoolArray]:
     joint[seg.b] |= seg.fwd_ok
     total = arriving + leaving
     # The threshold is on a sum of unit vectors: it does not depend on the drawing's scale.
-    shared = joint & (np.abs(total) > 1e-6)
-    return np.where(shared, unit_vectors(total), 0.0), shared
+    weight = np.where(joint, np.clip(np.abs(total) / HAIRPIN_SUM, 0.0, 1.0), 0.0)
+    return np.where(weight > 0, unit_vectors(total), 0.0), weight
 
 
-def shared_tangent_triangles(drawing: Drawing, *, segments: Segments | None = None) -> Triangles:
+def shared_tangent_triangles(
+    drawing: Drawing, *, segments: Segments | None = None, front: float = _FRONT
+) -> Triangles:
     """Control triangles with one tangent direction shared at every smooth joint.
 
     The ``"analog_smooth"`` generator (ours, beyond the paper; SPEC section 2 allows "a
@@ -67,9 +81,9 @@ def shared_tangent_triangles(drawing: Drawing, *, segments: Segments | None = No
     and arrives at P2 along d2:
 
     1. One triangle, where the tangent lines P1 + α·d1 and P2 − β·d2 meet in front of
-       both ends (α, β ≥ ``_FRONT`` segment lengths) within ``REACH`` segment lengths of
-       the segment's midpoint: Q is the meet. Where the paper's own tangents already
-       agree, this is the paper's Q.
+       both ends (α, β ≥ ``front`` segment lengths, 0.1 by default) within ``REACH``
+       segment lengths of the segment's midpoint: Q is the meet. Where the paper's own
+       tangents already agree, this is the paper's Q.
     2. Otherwise (the lines are parallel, meet behind an end, as for an S-shaped segment
        whose tangents point to the same side of its chord, or meet too far away, for a
        segment that turns by nearly 180°) the segment is drawn as two analog triangles
@@ -85,7 +99,7 @@ def shared_tangent_triangles(drawing: Drawing, *, segments: Segments | None = No
     ``segments``, when given, are the drawing's :func:`drawn_segments` (computed once).
     """
     seg = drawn_segments(drawing) if segments is None else segments
-    d, shared = shared_directions(seg, len(drawing))
+    d, weight = shared_directions(seg, len(drawing))
     p1, p2, q = seg.p1, seg.p2, seg.q.copy()
     c = p2 - p1
     length = np.abs(c)
@@ -95,9 +109,12 @@ def shared_tangent_triangles(drawing: Drawing, *, segments: Segments | None = No
     # A segment whose own control sits on an end (no direction there) runs along its chord.
     own1 = np.where(own1 != 0, own1, chord_dir)
     own2 = np.where(own2 != 0, own2, chord_dir)
-    s1, s2 = shared[seg.a], shared[seg.b]
-    t1 = np.where(s1, d[seg.a], own1)
-    t2 = np.where(s2, d[seg.b], own2)
+    w1, w2 = weight[seg.a], weight[seg.b]
+    s1, s2 = w1 > 0, w2 > 0
+    # Own and shared directions are within 90° of each other (the shared one bisects the
+    # own one and its neighbour's): their blend never cancels.
+    t1 = unit_vectors(w1 * d[seg.a] + (1.0 - w1) * own1)
+    t2 = unit_vectors(w2 * d[seg.b] + (1.0 - w2) * own2)
     bent = (s1 | s2) & (length > 0)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         den = _cross(t1, t2)
@@ -105,8 +122,8 @@ def shared_tangent_triangles(drawing: Drawing, *, segments: Segments | None = No
         beta = _cross(t1, c) / den
         meet = p1 + alpha * t1
         near = np.abs(meet - 0.5 * (p1 + p2)) <= REACH * length
-    front = _FRONT * length
-    direct = bent & (alpha >= front) & (beta >= front) & near & np.isfinite(meet)
+    least = front * length
+    direct = bent & (alpha >= least) & (beta >= least) & near & np.isfinite(meet)
     # Both directions along the chord: a straight segment.
     straight = bent & (np.abs(t1 - chord_dir) <= 1e-12) & (np.abs(t2 - chord_dir) <= 1e-12)
     q = np.where(direct, meet, q)

@@ -8,6 +8,11 @@ Every method draws each segment P1 -> P2 on the tangent control Q of SPEC sectio
   (:func:`inbetweener.core.joints.shared_tangent_triangles`), so the curve does not turn
   at a smooth point; a segment that one triangle cannot draw so (an S-shape, a near U-turn)
   is drawn as two;
+- ``"analog_landed"`` (ours, the default): the triangles of ``"analog_smooth"``, each drawn
+  by the paper's response until its remaining weight a + b falls to
+  :data:`~inbetweener.core.curves.LANDING_WEIGHT`, then by a parabola tangent to it there
+  that lands on P2 along QP2 (:func:`inbetweener.core.curves.landed_weights`): the
+  response alone settles into P2 like 6/t², a hook of unbounded curvature at every point;
 - ``"quadratic"``: the parabola itself, a quadratic Bézier P1 Q P2;
 - ``"cubic"``: a cubic Hermite curve on the same Q whose tangent at each smooth point is the
   mean of the two segments' tangents there, so the curve is tangent-continuous (G1);
@@ -23,28 +28,38 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .._types import ComplexArray, FloatArray, IntArray
+from .._types import BoolArray, ComplexArray, FloatArray, IntArray
 from ..errors import OptionError
-from .curves import analog_tail_parameter
+from .curves import analog_tail_parameter, landed_weights, landing
 from .drawing import Drawing
-from .joints import shared_tangent_triangles
+from .joints import HAIRPIN_SUM, LANDED_FRONT, shared_tangent_triangles
 from .tangents import Segments, Triangles, drawn_segments, unit_vectors
 
 __all__ = ["DEFAULT_METHOD", "METHODS", "Method", "smooth", "smooth_segments"]
 
-Method = Literal["analog", "analog_smooth", "quadratic", "cubic", "catmull_rom", "polyline"]
+Method = Literal[
+    "analog", "analog_smooth", "analog_landed", "quadratic", "cubic", "catmull_rom", "polyline"
+]
 # The curve generators; "polyline" (straight lines between the points, for drawings that are
 # already dense samples of a curve, like analog figures and turned heads) is accepted too.
-METHODS: tuple[Method, ...] = ("analog", "analog_smooth", "quadratic", "cubic", "catmull_rom")
+METHODS: tuple[Method, ...] = (
+    "analog",
+    "analog_smooth",
+    "analog_landed",
+    "quadratic",
+    "cubic",
+    "catmull_rom",
+)
 # The generator used where none is named: the paper's analog response with one tangent
-# shared at every smooth point (no kink where the animator marked a point smooth); the
-# paper's own is one word away, "analog".
-DEFAULT_METHOD: Method = "analog_smooth"
+# shared at every smooth point, landing on each point without the response's hook (no
+# turn where the animator marked a point smooth, at any scale a person sees); the paper's
+# own is one word away, "analog".
+DEFAULT_METHOD: Method = "analog_landed"
 
 # The most samples one call may give (16 bytes each): a tolerance asking for more is refused.
 MAX_SAMPLES = 20_000_000
@@ -96,16 +111,29 @@ def _max_on_intervals(f: Callable[[FloatArray], FloatArray], breaks: FloatArray)
     return np.array([np.abs(f(g)).max() * 1.05 for g in fine])
 
 
-def _warp(f: Callable[[FloatArray], FloatArray]) -> FloatArray:
+def _warp(f: Callable[[FloatArray], FloatArray], breaks: FloatArray = _ANALOG_BREAKS) -> FloatArray:
     """The integral of sqrt(max of f) over the intervals, tabulated at the breaks.
 
     (A floor keeps the table strictly increasing where the tail underflows.)
     """
-    density = np.maximum(np.sqrt(_max_on_intervals(f, _ANALOG_BREAKS)), 1e-12)
-    return np.concatenate([[0.0], np.cumsum(density * np.diff(_ANALOG_BREAKS))])
+    density = np.maximum(np.sqrt(_max_on_intervals(f, breaks)), 1e-12)
+    return np.concatenate([[0.0], np.cumsum(density * np.diff(breaks))])
 
 
 _ANALOG_WARPS = np.stack([_warp(_analog_bend), _warp(_analog_bend_flat)])
+
+# "analog_landed": each triangle is two rows, its response on [0, t*] and its landing
+# parabola on [t*, t* + 1] (u = t − t*, sampled evenly in u: warp 2).
+_LAND = landing()
+_LANDED_BREAKS = np.unique(np.concatenate([_ANALOG_BREAKS, [_LAND.t_switch, _LAND.t_switch + 1.0]]))
+_LANDED_WARPS = np.stack(
+    [
+        _warp(_analog_bend, _LANDED_BREAKS),
+        _warp(_analog_bend_flat, _LANDED_BREAKS),
+        np.interp(_LANDED_BREAKS, [_LAND.t_switch, _LAND.t_switch + 1.0], [1e-9, 1.0])
+        + 1e-12 * _LANDED_BREAKS,
+    ]
+)
 _UNIT = np.array([0.0, 1.0])
 
 
@@ -140,10 +168,14 @@ def _cubic_controls(method: Method, seg: Segments) -> tuple[ComplexArray, Comple
     prev_seg[first] = last
     next_seg[last] = first
     # A joint whose two unit tangents (nearly) cancel is a hairpin: each segment keeps its
-    # own direction there. The threshold is on unit vectors, so it does not depend on scale.
+    # own direction there, the shared one fading in as their sum grows to HAIRPIN_SUM (as in
+    # joints.py: no jump when a point is dragged through the rule). The sum is of unit
+    # vectors, so the rule does not depend on scale.
     sum1, sum2 = leave + arrive[prev_seg], arrive + leave[next_seg]
-    d1 = np.where(seg.back_ok & (np.abs(sum1) > 1e-6), unit_vectors(sum1), leave)
-    d2 = np.where(seg.fwd_ok & (np.abs(sum2) > 1e-6), unit_vectors(sum2), arrive)
+    w1 = np.where(seg.back_ok, np.clip(np.abs(sum1) / HAIRPIN_SUM, 0.0, 1.0), 0.0)
+    w2 = np.where(seg.fwd_ok, np.clip(np.abs(sum2) / HAIRPIN_SUM, 0.0, 1.0), 0.0)
+    d1 = unit_vectors(w1 * unit_vectors(sum1) + (1.0 - w1) * leave)
+    d2 = unit_vectors(w2 * unit_vectors(sum2) + (1.0 - w2) * arrive)
     return p1 + d1 * (np.abs(q - p1) * (2.0 / 3.0)), p2 - d2 * (np.abs(p2 - q) * (2.0 / 3.0))
 
 
@@ -179,6 +211,8 @@ def smooth_segments(
     p1, q, p2, last_in_stroke = (
         shared_tangent_triangles(drawing, segments=seg)
         if method == "analog_smooth"
+        else shared_tangent_triangles(drawing, segments=seg, front=LANDED_FRONT)
+        if method == "analog_landed"
         else Triangles(seg.p1, seg.q, seg.p2, seg.last_in_stroke)
     )
 
@@ -189,13 +223,7 @@ def smooth_segments(
         with np.errstate(divide="ignore"):
             t_end = analog_tail_parameter((1.0 - _CHORD_SHARE) * tol / np.maximum(d1, d2))
         e1, e2 = p1 - p2, q - p2
-        frob = d1 * d1 + d2 * d2
-        det = (e1.conjugate() * e2).imag
-        sigma = np.sqrt(0.5 * (frob + np.sqrt(np.maximum(frob * frob - 4 * det * det, 0.0))))
-        dot = (e1.conjugate() * e2).real
-        with np.errstate(divide="ignore", invalid="ignore"):
-            flat = np.where(dot > d2 * d2, np.abs(det) / np.abs(q - p1), d2)
-        flat = np.where(np.isfinite(flat), flat, sigma)
+        sigma, flat = _analog_bounds(p1, q, p2)
         # Each segment takes whichever of the two valid bounds needs fewer samples.
         need = np.sqrt(np.stack([sigma, flat])) * np.stack(
             [np.interp(t_end, _ANALOG_BREAKS, w) for w in _ANALOG_WARPS]
@@ -217,6 +245,20 @@ def smooth_segments(
             wb *= t
             wb *= t
             wb *= e
+            return [wa, wb]
+
+    elif method == "analog_landed":
+        e1_own = p1 - p2
+        p1, q, p2, last_in_stroke, bound, straight, choice, t_end, of = _landed_rows(
+            p1, q, p2, last_in_stroke, tol
+        )
+        e1 = e1_own[of]  # the triangles' own P1 − P2, row by row
+        warp_t, warp_phi = _LANDED_BREAKS, _LANDED_WARPS
+        base, offsets = p2, [e1, q - p2]
+        chord_tol = tol  # the curve ends on P2: no share of the tolerance for a tail
+
+        def weights(t: FloatArray) -> list[FloatArray]:
+            wa, wb = landed_weights(t, land=_LAND)
             return [wa, wb]
 
     elif method == "quadratic":
@@ -263,6 +305,78 @@ def smooth_segments(
     samples[seg_start[ends] + seg_counts[ends] - 1] = p2[ends]
     first_seg = np.flatnonzero(np.concatenate([[True], last_in_stroke[:-1]]))
     return _as_xy(samples), seg_start[first_seg]
+
+
+def _analog_bounds(
+    p1: ComplexArray, q: ComplexArray, p2: ComplexArray
+) -> tuple[FloatArray, FloatArray]:
+    """σ_max(M) and the flat bound of each triangle's response (see :func:`_analog_bend`
+    and :func:`_analog_bend_flat`), M = [P1 − P2, Q − P2]."""
+    e1, e2 = p1 - p2, q - p2
+    d1, d2 = np.abs(e1), np.abs(e2)
+    frob = d1 * d1 + d2 * d2
+    det = (e1.conjugate() * e2).imag
+    sigma = np.sqrt(0.5 * (frob + np.sqrt(np.maximum(frob * frob - 4 * det * det, 0.0))))
+    dot = (e1.conjugate() * e2).real
+    with np.errstate(divide="ignore", invalid="ignore"):
+        flat = np.where(dot > d2 * d2, np.abs(det) / np.abs(q - p1), d2)
+    return sigma, np.where(np.isfinite(flat), flat, sigma)
+
+
+def _landed_rows(
+    p1: ComplexArray, q: ComplexArray, p2: ComplexArray, last: BoolArray, tol: float
+) -> tuple[
+    ComplexArray,
+    ComplexArray,
+    ComplexArray,
+    BoolArray,
+    FloatArray,
+    BoolArray,
+    IntArray,
+    FloatArray,
+    IntArray,
+]:
+    """``"analog_landed"``'s rows: each triangle's response up to t* (warp 0 or 1, whichever
+    needs fewer samples), then its landing parabola B(t*) → C → P2 (warp 2). Each row keeps
+    its triangle's P1, Q, P2 (the weights are the triangle's, by t), and starts at its own
+    first sample: P1, then B(t*). A straight triangle is one row, its chord. Returns the
+    rows' P1 (the first samples), Q, P2, last in stroke, bound, straight, warp choice, t_end
+    and the triangle of each row."""
+    n = len(p1)
+    e1, e2 = p1 - p2, q - p2
+    sigma, flat = _analog_bounds(p1, q, p2)
+    t_switch = np.full(n, _LAND.t_switch)
+    need = np.sqrt(np.stack([sigma, flat])) * np.stack(
+        [np.interp(t_switch, _LANDED_BREAKS, w) for w in _LANDED_WARPS[:2]]
+    )
+    choice_r = np.argmin(need, axis=0)
+    # The parabola's normal acceleration over its least speed: 2|U × V| / dist(0, [U, V]),
+    # U = C − B(t*), V = P2 − C (its velocity runs from 2U to 2V).
+    b_star = p2 + _LAND.a * e1 + _LAND.b * e2
+    c = p2 + _LAND.gamma * e2
+    u, v = c - b_star, p2 - c
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bend_p = 2.0 * np.abs((u.conjugate() * v).imag) / _dist_to_segment(0 * u, u, v)
+    bend_p = np.where(np.isfinite(bend_p), bend_p, 0.0)
+    straight = _dist_to_segment(q, p1, p2) <= tol
+
+    keep = np.stack([np.ones(n, dtype=bool), ~straight], axis=1).ravel()
+
+    def pair(first: NDArray[Any], second: NDArray[Any]) -> NDArray[Any]:
+        out: NDArray[Any] = np.stack([first, second], axis=1).ravel()[keep]
+        return out
+
+    return (
+        pair(p1, b_star),
+        pair(q, q),
+        pair(p2, p2),
+        pair(last & straight, last),
+        pair(np.where(choice_r == 0, sigma, flat), bend_p),
+        pair(straight, straight),
+        pair(choice_r, np.full(n, 2)),
+        pair(t_switch, t_switch + 1.0),
+        pair(np.arange(n), np.arange(n)),
+    )
 
 
 def _polylines(drawing: Drawing) -> tuple[FloatArray, IntArray]:

@@ -8,7 +8,11 @@ the two. Points are complex numbers x + iy here, and all segments are computed a
 Two rules here are ours, not the paper's (SPEC section 2 lists them):
 
 - A middle point projecting outside its chord (a hairpin) gives a parabola that visits the
-  three points out of order along its axis; it is not used.
+  three points out of order along its axis; it is not used. It fades out on the way there:
+  a parabola whose middle point projects within ``HAIRPIN_BAND`` of its chord's length of
+  an end counts less and less, and not at all at the end, so that a point dragged across
+  the rule moves the curve a little, not by a jump (the parabola's meet with the nearer end
+  still has full weight at the threshold: a pop of 0.65 segment lengths before).
 - A tangent meet far from its segment is faded out: a parabola's point counts fully while it
   is within ``REACH`` segment lengths of the segment's midpoint, less and less up to twice
   that, and not at all beyond (the other parabola or the midpoint serves). Nearly collinear
@@ -51,6 +55,10 @@ _EDGE = 1e-9
 # middle point projects near an end of its chord, where the parabola becomes a narrow spike
 # and its meet runs off to infinity (thousands of lengths for nearly collinear points).
 REACH = 1.5
+# A parabola counts fully while its middle point projects at least this share of the chord
+# away from both ends, and fades linearly to nothing at an end (the hairpin rule, above).
+# Below _TAME_LO, so the fast path of two tame parabolas is untouched.
+HAIRPIN_BAND = 0.1
 # Middle points projecting inside this part of the chord give both meets within REACH
 # (|off| ≤ (ρ/2)·|segment| for L -> M and ≤ |segment|/(2ρ) for M -> R, ρ = s/(1 − s)): the
 # fast path needs no distances there.
@@ -72,6 +80,7 @@ class _ParabolaArrays(NamedTuple):
     off_out: ComplexArray
     ok: BoolArray
     tame: BoolArray
+    edge: FloatArray  # the hairpin fade: 1 inside the chord, 0 at and beyond its ends
 
 
 def _parabolas(
@@ -117,8 +126,9 @@ def _parabolas(
             np.empty(n, np.complex128),
             np.empty(n, bool),
             np.empty(n, bool),
+            np.empty(n, np.float64),
         )
-    off_in, off_out, ok, tame = out
+    off_in, off_out, ok, tame, edge = out
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # Written with out= into a few buffers: at 100,000 points, fresh temporaries cost
         # as much as the arithmetic.
@@ -142,12 +152,21 @@ def _parabolas(
         np.greater_equal(s, _TAME_LO, out=tame)
         tame &= s <= _TAME_HI
         tame &= ok
+        np.minimum(s, one_minus_s, out=edge)
+        edge *= 1.0 / HAIRPIN_BAND
+        np.clip(edge, 0.0, 1.0, out=edge)
+        edge[~ok] = 0.0
     return out
 
 
-def _fade(off: ComplexArray, length: FloatArray, ok: BoolArray) -> FloatArray:
+# One parabola's part in a segment: its meet's offset, ok, tame, and the hairpin fade.
+_Side = tuple[ComplexArray, BoolArray, BoolArray, FloatArray]
+
+
+def _fade(off: ComplexArray, length: FloatArray, ok: BoolArray, edge: FloatArray) -> FloatArray:
     """How much a parabola's point (``off`` from its segment's midpoint) counts: 1 within
-    ``REACH`` segment lengths, falling linearly to 0 at twice that; 0 where not ``ok``.
+    ``REACH`` segment lengths, falling linearly to 0 at twice that; 0 where not ``ok``;
+    times the hairpin fade ``edge``.
 
     Our rule, not the paper's (SPEC section 2: "Q is bounded relative to the segment's
     length"). It is continuous in the points, so a curve does not jump between frames when
@@ -156,18 +175,18 @@ def _fade(off: ComplexArray, length: FloatArray, ok: BoolArray) -> FloatArray:
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         reach = np.abs(off) / (REACH * length)
         weight = np.clip(2.0 - reach, 0.0, 1.0)
-    return np.where(ok & (length > 0) & np.isfinite(weight), weight, 0.0)
+    return np.where(ok & (length > 0) & np.isfinite(weight), weight * edge, 0.0)
 
 
 def _combine(
     z_a: ComplexArray,
     z_b: ComplexArray,
-    back: tuple[ComplexArray, BoolArray, BoolArray],
-    fwd: tuple[ComplexArray, BoolArray, BoolArray],
+    back: _Side,
+    fwd: _Side,
 ) -> ComplexArray:
     """Q_i: the mean of the two parabolas' points, the one usable point, or the midpoint.
 
-    ``back`` and ``fwd`` are (offset, ok, tame) of the backward and forward parabola, the
+    ``back`` and ``fwd`` are (offset, ok, tame, edge) of the backward and forward parabola, the
     offsets taken from the segment's midpoint. A zero-length segment (a repeated point)
     makes both its parabolas degenerate (s = 0 or 1), so its control is its midpoint: the
     point itself. A point far from the segment is faded out (:func:`_fade`); in general
@@ -177,8 +196,8 @@ def _combine(
     which for weights 0 or 1 is exactly the paper's rule (both: the mean; one: its point;
     none: the midpoint), and keeps |Q − midpoint| ≤ 2·REACH·|segment| in every case.
     """
-    off_back, ok_back, tame_back = back
-    off_fwd, ok_fwd, tame_fwd = fwd
+    off_back, ok_back, tame_back, edge_back = back
+    off_fwd, ok_fwd, tame_fwd, edge_fwd = fwd
     with np.errstate(invalid="ignore", over="ignore"):
         # Q = (P_a + P_b + off_back + off_fwd) / 2, in four passes without temporaries.
         q = z_a + z_b
@@ -191,7 +210,8 @@ def _combine(
         za, zb = z_a[odd], z_b[odd]
         ob, of = off_back[odd], off_fwd[odd]
         length = np.abs(zb - za)
-        wb, wf = _fade(ob, length, ok_back[odd]), _fade(of, length, ok_fwd[odd])
+        wb = _fade(ob, length, ok_back[odd], edge_back[odd])
+        wf = _fade(of, length, ok_fwd[odd], edge_fwd[odd])
         mid = 0.5 * (za + zb)
         with np.errstate(invalid="ignore", over="ignore"):
             pull = np.where(wb > 0, wb * ob, 0.0) + np.where(wf > 0, wf * of, 0.0)
@@ -247,8 +267,9 @@ def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
         np.empty(n, dtype=np.complex128),
         np.empty(n, dtype=bool),
         np.empty(n, dtype=bool),
+        np.empty(n, dtype=np.float64),
     )
-    for arr, empty in zip(par, (0.0, 0.0, False, False), strict=True):
+    for arr, empty in zip(par, (0.0, 0.0, False, False, 0.0), strict=True):
         arr[[0, -1]] = empty
     if n >= 3:
         smooth_mid = codes[1:-1] == SMOOTH
@@ -261,7 +282,11 @@ def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
                 z[lo + 1 : hi + 1],
                 smooth_mid[lo - 1 : hi - 1],
                 out=_ParabolaArrays(
-                    par.off_in[lo:hi], par.off_out[lo:hi], par.ok[lo:hi], par.tame[lo:hi]
+                    par.off_in[lo:hi],
+                    par.off_out[lo:hi],
+                    par.ok[lo:hi],
+                    par.tame[lo:hi],
+                    par.edge[lo:hi],
                 ),
             )
     if any(drawing.closed):
@@ -276,14 +301,14 @@ def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
     return par
 
 
-def _back(par: _ParabolaArrays, at: IntArray) -> tuple[ComplexArray, BoolArray, BoolArray]:
+def _back(par: _ParabolaArrays, at: IntArray) -> _Side:
     """The backward parabolas of the segments starting at points ``at``."""
-    return par.off_out[at], par.ok[at], par.tame[at]
+    return par.off_out[at], par.ok[at], par.tame[at], par.edge[at]
 
 
-def _fwd(par: _ParabolaArrays, at: IntArray) -> tuple[ComplexArray, BoolArray, BoolArray]:
+def _fwd(par: _ParabolaArrays, at: IntArray) -> _Side:
     """The forward parabolas of the segments ending at points ``at``."""
-    return par.off_in[at], par.ok[at], par.tame[at]
+    return par.off_in[at], par.ok[at], par.tame[at], par.edge[at]
 
 
 def tangent_controls(drawing: Drawing) -> FloatArray:
@@ -300,8 +325,8 @@ def tangent_controls(drawing: Drawing) -> FloatArray:
     par = _point_parabolas(drawing)
     n = len(z)
     # Slices, not index arrays: views cost nothing on the hot path.
-    back = (par.off_out[:-1], par.ok[:-1], par.tame[:-1])
-    fwd = (par.off_in[1:], par.ok[1:], par.tame[1:])
+    back = (par.off_out[:-1], par.ok[:-1], par.tame[:-1], par.edge[:-1])
+    fwd = (par.off_in[1:], par.ok[1:], par.tame[1:], par.edge[1:])
     q = _combine(z[: n - 1], z[1:], back, fwd)
     q[drawing.codes[:-1] == END] = complex(np.nan, np.nan)
     return q.view(np.float64).reshape(-1, 2)
