@@ -232,3 +232,29 @@ def test_the_example_flower_keys_import_and_inbetween() -> None:
     assert scene.frame_count == 12
     for j in range(12):
         assert np.isfinite(scene.frame(j).layers[0].drawing.points).all()
+
+
+def test_corners_in_one_key_only_loops_and_open_strokes() -> None:
+    """Issue 19: corners in one key and none in its partner (an empty list of corners was
+    once used as an index). A square (a corner at its start too, repeated as its end)
+    against a smooth loop, both ways round: every corner made smooth, and every point of
+    the originals still says where it went."""
+    t = np.linspace(0, 2 * np.pi, 9, endpoint=False)
+    ring = np.c_[60 + 50 * np.cos(t), 60 + 50 * np.sin(t)]
+    square = Drawing.from_rows(
+        [(10, 10, "start"), (110, 10, "corner"), (110, 110, "corner"), (10, 110, "corner"),
+         (10, 10, "end")],
+        closed=[0],
+    )  # fmt: skip
+    smooth_loop = Drawing.from_polylines([ring], closed=[0])
+    for a, b in ((square, smooth_loop), (smooth_loop, square)):
+        al = align(a, b, auto=True)
+        assert al.start.same_structure(al.end)
+        assert not any(k.value == "corner" for k in al.start.kinds)
+        for stroke in (al.start, al.end):  # no corner at the loop's start either
+            assert not np.array_equal(stroke.points[0], stroke.points[-1])
+        # Every point that kept its place (-1: resampled away) says where it went.
+        ia, ib = al.start_index >= 0, al.end_index >= 0
+        assert ia[0] or ib.any()
+        np.testing.assert_array_equal(al.start.points[al.start_index[ia]], a.points[ia])
+        np.testing.assert_array_equal(al.end.points[al.end_index[ib]], b.points[ib])

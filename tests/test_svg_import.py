@@ -291,3 +291,39 @@ def test_the_import_command_writes_a_drawing_or_a_scene(tmp_path: Path) -> None:
     two = run_cli("import", str(SVG_DIR / "keys.svg"), "-o", str(tmp_path / "x.json"))
     assert two.returncode == 2 and "write a scene" in two.stderr and "Traceback" not in two.stderr
     assert not (tmp_path / "x.json").exists()
+
+
+def test_scene_keys_with_corners_in_one_key_only(tmp_path: Path) -> None:
+    """Issue 19: a square in one key and a circle in the other (a loop), a zigzag and a
+    smooth arc (open): the corners drawn in one key only are made smooth, through the
+    command a user runs, whichever key has them."""
+    from helpers import run_cli
+
+    sharp = (
+        '<path d="M 20 20 L 120 20 L 120 120 L 20 120 Z" fill="none" stroke="#000"/>'
+        '<path d="M 20 160 L 50 140 L 80 160 L 110 140" fill="none" stroke="#000"/>'
+    )
+    round_ = (
+        '<circle cx="220" cy="70" r="50" fill="none" stroke="#000"/>'
+        '<path d="M 170 160 C 190 130 230 130 260 150" fill="none" stroke="#000"/>'
+    )
+    for first, second in ((sharp, round_), (round_, sharp)):
+        svg = write(
+            tmp_path,
+            f'<g inkscape:groupmode="layer" inkscape:label="key 1">{first}</g>'
+            f'<g inkscape:groupmode="layer" inkscape:label="key 2">{second}</g>',
+        )
+        out = tmp_path / "keys.json"
+        done = run_cli("import", str(svg), "--scene", "-o", str(out))
+        assert done.returncode == 0, done.stderr
+        assert "(scene, keys)" in done.stderr
+        doc = json.loads(out.read_text())
+        for name in ("key 1", "key 2"):
+            kinds = [row[2] for row in doc["drawings"][name]["points"]]
+            assert "corner" not in kinds, (name, kinds)
+            loop = doc["drawings"][name]["points"][: kinds.index("end") + 1]
+            assert loop[0][:2] != loop[-1][:2]  # nor at the loop's start (a repeated point)
+        scene = scene_from_json(doc)
+        mid = scene.frame(6).layers[0].drawing.points
+        assert np.isfinite(mid).all()
+        assert mid[:, 0].min() > 0 and mid[:, 0].max() < 300  # between the two keys

@@ -145,20 +145,39 @@ def align(
         from .correspond import match_strokes, reorder
 
         match = match_strokes(a, b, tolerance=tolerance)
+        b_drawn = b
         b, origin = reorder(b, match, a)
+        # A loop of b restarted to match a loop of a with a corner at its start repeats its
+        # start whatever it was: whether that start was a corner as b was drawn.
+        b_corner_start = [
+            b.closed[s] and _drawn_corner(b_drawn, int(origin[r.start]))
+            for s, r in enumerate(b.strokes)
+        ]
         strokes, reversed_ = match.partner, match.reverse
         first_at = {int(o): j for j, o in reversed(list(enumerate(origin.tolist()))) if o >= 0}
         keep_b = [first_at[k] for k in keep_list]
         pair_list = [(ia, first_at[ib]) for ia, ib in pair_list]
     _check_pairs(a, b, pair_list)
+    keep_a = list(keep_list)
+    a_at = np.arange(len(a), dtype=np.int64)  # each point of a: its index in the a aligned
     if auto:
-        a, b = _reconcile_corners(
-            a, b, {*keep_list, *(i for i, _ in pair_list)}, {*keep_b, *(j for _, j in pair_list)}
+        a, b, a_at, b_at = _reconcile_corners(
+            a,
+            b,
+            {*keep_list, *(i for i, _ in pair_list)},
+            {*keep_b, *(j for _, j in pair_list)},
+            b_corner_start,
         )
+        # A dropped repeated end maps onto its loop's start: the first point at each new
+        # index is the one kept.
+        origin = origin[np.unique(b_at, return_index=True)[1]]
+        keep_a = [int(a_at[i]) for i in keep_list]
+        keep_b = [int(b_at[j]) for j in keep_b]
+        pair_list = [(int(a_at[i]), int(b_at[j])) for i, j in pair_list]
     al = _align_by_index(
         a,
         b,
-        keep_a=set(keep_list) | {ia for ia, _ in pair_list},
+        keep_a=set(keep_a) | {ia for ia, _ in pair_list},
         keep_b=set(keep_b) | {ib for _, ib in pair_list},
         tolerance=tolerance,
     )
@@ -173,7 +192,8 @@ def align(
     for j in range(len(origin) - 1, -1, -1):  # the first copy of a repeated point wins
         if al.end_index[j] >= 0 and origin[j] >= 0:
             end_index[origin[j]] = al.end_index[j]
-    return Alignment(al.start, al.end, al.start_index, end_index, strokes, reversed_)
+    start_index = al.start_index[a_at]
+    return Alignment(al.start, al.end, start_index, end_index, strokes, reversed_)
 
 
 def _arc_fractions(d: Drawing, stroke: range) -> FloatArray:
@@ -208,13 +228,53 @@ def _pair_in_order(pa: FloatArray, pb: FloatArray) -> list[tuple[int, int]]:
     return out[::-1]
 
 
+def _drop_repeated_start(d: Drawing, loops: list[int]) -> tuple[Drawing, IntArray]:
+    """``d`` without the repeated end point of the given loops (their start turns smooth),
+    and for each point of ``d`` its index in the result (a dropped end: its loop's start)."""
+    keep = np.ones(len(d), dtype=bool)
+    codes = d.codes.copy()
+    for s in loops:
+        r = d.strokes[s]
+        keep[r[-1]] = False
+        codes[r[-2]] = END
+    new_at = np.cumsum(keep) - 1
+    for s in loops:
+        r = d.strokes[s]
+        new_at[r[-1]] = new_at[r.start]
+    out = Drawing.from_arrays(d.points[keep], codes[keep], closed=d.closed)
+    return out, new_at.astype(np.int64)
+
+
+def _drawn_corner(d: Drawing, i: int) -> bool:
+    """Whether point ``i`` of ``d`` (-1: a point added on a curve) is a corner as drawn: a
+    corner, or the start (or repeated end) of a loop that repeats its start."""
+    if i < 0:
+        return False
+    if d.codes[i] == CORNER:
+        return True
+    s = _stroke_of(d, i)
+    r = d.strokes[s]
+    return bool(d.closed[s]) and i in (r.start, r[-1]) and _repeats_start(d, r)
+
+
 def _reconcile_corners(
-    a: Drawing, b: Drawing, keep_a: set[int], keep_b: set[int]
-) -> tuple[Drawing, Drawing]:
+    a: Drawing,
+    b: Drawing,
+    keep_a: set[int],
+    keep_b: set[int],
+    b_corner_start: list[bool] | None = None,
+) -> tuple[Drawing, Drawing, IntArray, IntArray]:
     """Keys drawn separately rarely break at the same number of places: where a stroke has
     more corners in one key than in the other, each corner of the fewer is paired with the
     corner of the more that lies nearest along the stroke (in order), and the corners left
-    over become smooth points (ours: a corner drawn in one key only cannot correspond)."""
+    over become smooth points (ours: a corner drawn in one key only cannot correspond).
+
+    A loop's start corresponds to its partner's (the loops were restarted to match): unless
+    both were drawn with a corner there (``b_corner_start``: whether each loop of ``b`` was;
+    default, whether it repeats its start), a loop that repeats its start as its end is
+    made smooth at its start, its repeated end dropped. Returns the two drawings and, for
+    each point of ``a`` and of ``b``, its index in the new one.
+    """
     codes_a, codes_b = a.codes.copy(), b.codes.copy()
     for ra, rb in zip(a.strokes, b.strokes, strict=False):
         ca = [i for i in ra if a.codes[i] == CORNER and i not in keep_a]
@@ -222,7 +282,10 @@ def _reconcile_corners(
         if len(ca) == len(cb):
             continue
         fa, fb = _arc_fractions(a, ra), _arc_fractions(b, rb)
-        pairs = _pair_in_order(fa[np.array(ca) - ra.start], fb[np.array(cb) - rb.start])
+        # Index arrays in the stroke's own numbering (an empty list must stay integer).
+        at_a = np.array(ca, dtype=np.int64) - ra.start
+        at_b = np.array(cb, dtype=np.int64) - rb.start
+        pairs = _pair_in_order(fa[at_a], fb[at_b])
         used_a, used_b = {ca[i] for i, _ in pairs}, {cb[j] for _, j in pairs}
         for i in ca:
             if i not in used_a:
@@ -230,12 +293,33 @@ def _reconcile_corners(
         for j in cb:
             if j not in used_b:
                 codes_b[j] = SMOOTH
-    if np.array_equal(codes_a, a.codes) and np.array_equal(codes_b, b.codes):
-        return a, b
-    return (
-        Drawing.from_arrays(a.points, codes_a, closed=a.closed),
-        Drawing.from_arrays(b.points, codes_b, closed=b.closed),
-    )
+    same_a, same_b = np.arange(len(a), dtype=np.int64), np.arange(len(b), dtype=np.int64)
+    if not (np.array_equal(codes_a, a.codes) and np.array_equal(codes_b, b.codes)):
+        a = Drawing.from_arrays(a.points, codes_a, closed=a.closed)
+        b = Drawing.from_arrays(b.points, codes_b, closed=b.closed)
+    drop_a: list[int] = []
+    drop_b: list[int] = []
+    for s, (ra, rb) in enumerate(zip(a.strokes, b.strokes, strict=False)):
+        if not (a.closed[s] and b.closed[s]):
+            continue
+        rep_a, rep_b = _repeats_start(a, ra), _repeats_start(b, rb)
+        drawn_b = b_corner_start[s] if b_corner_start is not None else rep_b
+        if rep_a and drawn_b:
+            continue  # a corner at the start of both
+        if rep_a:
+            drop_a.append(s)
+        if rep_b:
+            drop_b.append(s)
+    if drop_a:
+        a, same_a = _drop_repeated_start(a, drop_a)
+    if drop_b:
+        b, same_b = _drop_repeated_start(b, drop_b)
+    return a, b, same_a, same_b
+
+
+def _repeats_start(d: Drawing, r: range) -> bool:
+    """A loop whose end repeats its start (a corner at its start; three points at least)."""
+    return len(r) >= 3 and bool(np.array_equal(d.points[r.start], d.points[r[-1]]))
 
 
 def _align_by_index(
