@@ -95,8 +95,24 @@ def _pairs(text: str | None) -> list[tuple[int, int]]:
     "(a representative point drawn as point 12 of FIRST and point 15 of SECOND: 12:15).",
 )
 @click.option("--keep", help="Points (the same index in both) kept as anchors: 3,17,…", default="")
+@click.option(
+    "--auto", is_flag=True,
+    help="Keys drawn separately: first find which strokes correspond, up to a similarity "
+    "(strokes reordered, reversed, loops restarted).",
+)  # fmt: skip
+@click.option(
+    "--turn", type=click.FloatRange(-360, 360), default=None, metavar="DEGREES",
+    help="With --auto (implied): of the matches that fit about as well (a symmetric figure "
+    "turned), take the one nearest this turn from FIRST (default: the smallest).",
+)  # fmt: skip
 def align_command(
-    first: Path, second: Path, output: tuple[Path, Path], pairs: str | None, keep: str
+    first: Path,
+    second: Path,
+    output: tuple[Path, Path],
+    pairs: str | None,
+    keep: str,
+    auto: bool,
+    turn: float | None,
 ) -> None:
     """Make two key drawings correspond point by point, for Type I inbetweens.
 
@@ -120,14 +136,26 @@ def align_command(
                                  param_hint="'--keep'") from None  # fmt: skip
     a, b = load_drawing(first), load_drawing(second)
     try:
-        result = align(a, b, keep=kept, pairs=_pairs(pairs))
+        result = align(a, b, keep=kept, pairs=_pairs(pairs), auto=auto, turn=turn)
     except DrawingError as exc:
         raise OptionError(f"{first} and {second}: {exc}") from None
     save_drawing(result.start, output[0])
     save_drawing(result.end, output[1])
     click.echo(
         f"wrote {output[0]} and {output[1]}: {len(result.start)} corresponding points "
-        f"(from {len(a)} and {len(b)})",
+        f"(from {len(a)} and {len(b)})"
+        + (
+            ""
+            if result.turn is None
+            else f"; {second} matched turned {result.turn:.1f}° (scale {result.scale:.3g})"
+            + (
+                "; fitting about as well: "
+                + ", ".join(f"{deg:.1f}°" for deg, _ in result.rivals)
+                + " (choose one with --turn DEGREES)"
+                if result.rivals
+                else ""
+            )
+        ),
         err=True,
     )
 

@@ -28,6 +28,11 @@ __all__ = ["COMMANDS"]
     help="With --scene: keep each Inkscape layer a layer of its own (held), not a key.",
 )  # fmt: skip
 @click.option(
+    "--turn", type=click.FloatRange(-360, 360), default=None, metavar="DEGREES",
+    help="With --scene (keys): of the matches that fit about as well (a symmetric figure "
+    "turned), take the one nearest this turn from the first key (default: the smallest).",
+)  # fmt: skip
+@click.option(
     "--tolerance", type=tolerance_type(1e-3, 1e4), default=0.5, show_default=True,
     help="Largest distance between the original and our redraw, in SVG user units.",
 )  # fmt: skip
@@ -36,7 +41,13 @@ __all__ = ["COMMANDS"]
     help="The curve generator the points are fitted for.",
 )  # fmt: skip
 def import_command(
-    svg: Path, output: Path | None, scene: bool, layers: bool, tolerance: float, method: str
+    svg: Path,
+    output: Path | None,
+    scene: bool,
+    layers: bool,
+    turn: float | None,
+    tolerance: float,
+    method: str,
 ) -> None:
     """Turn the paths, lines, polygons, rects, circles and ellipses of SVG into typed points:
     the fewest points whose curves redraw the original within --tolerance. Colours, widths
@@ -51,7 +62,7 @@ def import_command(
         raise OptionError(f"{out}: the folder {out.parent} does not exist")
     summary = write_import(
         svg, out, scene=scene, keys=None if scene and not layers else False,
-        tolerance=tolerance, method=method,
+        tolerance=tolerance, method=method, turn=turn,
     )  # fmt: skip
     for line in summary.lines():
         click.echo(line, err=True)

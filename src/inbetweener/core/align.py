@@ -32,7 +32,10 @@ class Alignment:
     that of point i of the second, both in each input's own numbering. The first drawing's
     strokes keep their order; the second's follow them: stroke s of the result comes from
     stroke ``end_strokes[s]`` of the second drawing, run backwards if ``end_reversed[s]``
-    (without ``auto``, stroke s and not reversed).
+    (without ``auto``, stroke s and not reversed). With ``auto``, ``turn`` and ``scale``
+    are those of the similarity found from the first key to the second (degrees, and a
+    ratio), and ``rivals`` the other turns that fit nearly as well (a symmetric figure),
+    each with its cost; an animator who meant one of them passes it as ``turn=``.
     """
 
     start: Drawing
@@ -41,6 +44,9 @@ class Alignment:
     end_index: IntArray
     end_strokes: tuple[int, ...] = ()
     end_reversed: tuple[bool, ...] = ()
+    turn: float | None = None
+    scale: float | None = None
+    rivals: tuple[tuple[float, float], ...] = ()
 
 
 def _anchors(d: Drawing, stroke: range, keep: set[int]) -> list[int]:
@@ -111,6 +117,7 @@ def align(
     pairs: Iterable[tuple[int, int]] = (),
     auto: bool = False,
     tolerance: float = 0.05,
+    turn: float | None = None,
 ) -> Alignment:
     """Resample ``a`` and ``b`` so that they correspond point by point.
 
@@ -126,8 +133,12 @@ def align(
     similarity (a turned, moved or scaled key still pairs right), reordered, reversed and
     (loops) restarted to match (see :mod:`inbetweener.core.correspond`); ``keep`` and
     ``pairs`` stay in the original numbering, and the result says where each stroke went.
-    Different stroke counts raise a DrawingError naming the strokes left unmatched.
+    Different stroke counts raise a DrawingError naming the strokes left unmatched. A
+    symmetric figure (a star, a flower) fits itself turned several ways about equally well:
+    of those, the smallest turn is taken, or the one nearest ``turn`` (degrees, from ``a``
+    to ``b``; it implies ``auto``); the result says which, and the others.
     """
+    auto = auto or turn is not None
     keep_list = [point_index(k, min(len(a), len(b)), what="keep") for k in keep]
     pair_list = [
         (
@@ -144,7 +155,7 @@ def align(
     if auto:
         from .correspond import match_strokes, reorder
 
-        match = match_strokes(a, b, tolerance=tolerance)
+        match = match_strokes(a, b, tolerance=tolerance, turn=turn)
         b_drawn = b
         b, origin = reorder(b, match, a)
         # A loop of b restarted to match a loop of a with a corner at its start repeats its
@@ -193,7 +204,19 @@ def align(
         if al.end_index[j] >= 0 and origin[j] >= 0:
             end_index[origin[j]] = al.end_index[j]
     start_index = al.start_index[a_at]
-    return Alignment(al.start, al.end, start_index, end_index, strokes, reversed_)
+    if not auto:
+        return Alignment(al.start, al.end, start_index, end_index, strokes, reversed_)
+    return Alignment(
+        al.start,
+        al.end,
+        start_index,
+        end_index,
+        strokes,
+        reversed_,
+        match.turn,
+        match.scale,
+        match.rivals,
+    )
 
 
 def _arc_fractions(d: Drawing, stroke: range) -> FloatArray:

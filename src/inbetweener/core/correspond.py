@@ -36,6 +36,13 @@ _ROTATIONS = 72
 _FINE_SEARCH_PAIRS = 64
 _REFINE = 4
 _CANDIDATES = 5
+# Besides the best few rotations of the ring, its local minima (a figure with a symmetry of
+# turns has one per turn that maps it onto itself), up to this many, are refined too.
+_RIVALS = 12
+# Refined turns whose total cost is within this share of the best are equally good fits
+# (a symmetric figure, bent a little or redrawn with other points): the one nearest the
+# preferred turn wins (default: the smallest turn).
+NEAR_FIT = 0.2
 # A stroke paired with one of the other kind (open with closed) costs this many sizes.
 _MISMATCH = 1e3
 
@@ -55,6 +62,31 @@ class StrokeMatch:
     similarity: tuple[complex, complex]
     cost: float
     insert: tuple[tuple[float, float] | None, ...] = ()
+    # The other turns (degrees, key 1 to key 2) that fit nearly as well, with their costs.
+    rivals: tuple[tuple[float, float], ...] = ()
+
+    @property
+    def turn(self) -> float:
+        """The turn from the first key to the second, in degrees (-180, 180]: the angle of
+        the similarity carrying the first onto the second, the inverse of ``similarity``."""
+        return _turn_of(self.similarity[0])
+
+    @property
+    def scale(self) -> float:
+        """The scale from the first key to the second."""
+        w = abs(self.similarity[0])
+        return 1.0 / w if w > 0 else 1.0
+
+
+def _turn_of(w: complex) -> float:
+    """The turn (degrees, first key to second) of w, which carries the second onto the first."""
+    deg = -float(np.degrees(np.angle(w)))
+    return 180.0 if deg <= -180.0 else deg
+
+
+def _turn_gap(x: float, y: float) -> float:
+    """The angle between two turns, in degrees (0..180)."""
+    return abs((x - y + 180.0) % 360.0 - 180.0)
 
 
 def _profiles(d: Drawing, m: int, tol: float) -> ComplexArray:
@@ -111,10 +143,16 @@ def _ordered(pb: ComplexArray, code: IntArray, m: int) -> ComplexArray:
     return out
 
 
-def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeMatch:
+def match_strokes(
+    a: Drawing, b: Drawing, *, tolerance: float = 0.05, turn: float | None = None
+) -> StrokeMatch:
     """Pair the strokes of ``b`` with those of ``a`` up to a similarity (module docstring).
 
-    Raises DrawingError, naming the strokes left over, when the counts differ.
+    A figure with a symmetry of turns (a star, a flower) fits itself turned several ways
+    about equally well. Among the refined turns whose cost is within ``NEAR_FIT`` of the
+    best, the one nearest ``turn`` (degrees, first key to second; default 0: the smallest
+    turn) is taken; the others are listed in ``rivals``. Raises DrawingError, naming the
+    strokes left over, when the counts differ.
     """
     from scipy.optimize import linear_sum_assignment
 
@@ -133,6 +171,8 @@ def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeM
     ma, mb = pa_f.mean(), pb_f.mean()
     sa = float(np.sqrt(np.mean(np.abs(pa_f - ma) ** 2))) or 1.0
     sb = float(np.sqrt(np.mean(np.abs(pb_f - mb) ** 2))) or 1.0
+    curves_a = [line[:, 0] + 1j * line[:, 1] for line in smooth(a, tolerance=tolerance)]
+    curves_b = [line[:, 0] + 1j * line[:, 1] for line in smooth(b, tolerance=tolerance)]
     coarse: list[tuple[float, complex, complex]] = []
     for k in range(_ROTATIONS):
         w = (sa / sb) * np.exp(2j * np.pi * k / _ROTATIONS)
@@ -140,9 +180,16 @@ def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeM
         cost, _ = _costs(pa_s, w * pb_s + t, ca, cb)
         rows, cols = linear_sum_assignment(cost)
         coarse.append((float(cost[rows, cols].sum()), complex(w), complex(t)))
-    # Refine the best few (a near-symmetric key has rival rotations), keep the best.
-    best: tuple[float, complex, complex] | None = None
-    for _, w, t in sorted(coarse, key=lambda c: c[0])[:_CANDIDATES]:
+    # Refine the best few and the ring's local minima (a symmetric key has rival turns).
+    ring = np.array([c[0] for c in coarse])
+    minima = np.flatnonzero((ring <= np.roll(ring, 1)) & (ring <= np.roll(ring, -1)))
+    picked = list(np.argsort(ring, kind="stable")[:_CANDIDATES])
+    picked += [int(k) for k in minima[np.argsort(ring[minima], kind="stable")][:_RIVALS]]
+    if turn is not None:  # the ring's rotation nearest the asked turn
+        picked.append(int(np.rint(-turn / 360.0 * _ROTATIONS)) % _ROTATIONS)
+    refined: list[tuple[float, complex, complex]] = []
+    for k in dict.fromkeys(int(k) for k in picked):
+        _, w, t = coarse[k]
         for _ in range(_REFINE):
             cost, code = _costs(pa_f, w * pb_f + t, ca, cb)
             rows, cols = linear_sum_assignment(cost)
@@ -150,11 +197,10 @@ def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeM
             w, t = _fit_similarity(matched.ravel(), pa_f[rows].ravel())
         cost, _ = _costs(pa_f, w * pb_f + t, ca, cb)
         rows, cols = linear_sum_assignment(cost)
-        total = float(cost[rows, cols].sum())
-        if best is None or total < best[0]:
-            best = (total, w, t)
-    assert best is not None
-    _, w, t = best
+        la = [curves_a[r] for r in rows.tolist()]
+        lb = [curves_b[c] for c in cols.tolist()]
+        refined.append(_closest_points(pa_f[rows], pb_f[cols], la, lb, w, t))
+    w, t, rivals = _choose(refined, 0.0 if turn is None else float(turn), sa)
     cost, code = _costs(pa_f, w * pb_f + t, ca, cb)
     rows, cols = linear_sum_assignment(cost)
     if na != nb:
@@ -196,7 +242,58 @@ def match_strokes(a: Drawing, b: Drawing, *, tolerance: float = 0.05) -> StrokeM
         (w, t),
         float(cost[rows, cols].sum()),
         tuple(insert),
+        rivals,
     )
+
+
+def _closest_points(
+    pa: ComplexArray,
+    pb: ComplexArray,
+    la: list[ComplexArray],
+    lb: list[ComplexArray],
+    w: complex,
+    t: complex,
+) -> tuple[float, complex, complex]:
+    """w, t refined by iterated closest points, stroke pair by stroke pair (each profile
+    point of one key against the other key's whole smoothed curve), and the cost: the sum
+    over pairs of their mean closest distance, both ways. Matching points by their index
+    along a stroke ties a loop's turn to its profile's spacing (a star turned by a fifth of
+    a turn is then not 9.6 profile steps round but 9 or 10); closest points do not."""
+    total = float("inf")
+    for it in range(_REFINE + 1):
+        src: list[ComplexArray] = []
+        dst: list[ComplexArray] = []
+        total = 0.0
+        for p, q, lp, lq in zip(pa, pb, la, lb, strict=True):
+            lq_t = w * lq + t
+            q_t = w * q + t
+            near_b = np.abs(p[:, None] - lq_t[None, :])  # a's profile against b's curve
+            near_a = np.abs(q_t[:, None] - lp[None, :])  # b's profile against a's curve
+            jb, ja = near_b.argmin(axis=1), near_a.argmin(axis=1)
+            total += 0.5 * float(near_b.min(axis=1).mean() + near_a.min(axis=1).mean())
+            src += [lq[jb], q]
+            dst += [p, lp[ja]]
+        if it == _REFINE:
+            break
+        w, t = _fit_similarity(np.concatenate(src), np.concatenate(dst))
+    return total, w, t
+
+
+def _choose(
+    refined: list[tuple[float, complex, complex]], prefer: float, size: float
+) -> tuple[complex, complex, tuple[tuple[float, float], ...]]:
+    """The refined candidate nearest the ``prefer`` turn among those that fit about as well
+    as the best (see ``NEAR_FIT``), and the other distinct turns among those."""
+    best = min(c[0] for c in refined)
+    near = [c for c in refined if c[0] <= best * (1.0 + NEAR_FIT) + 1e-9 * size]
+    near.sort(key=lambda c: (_turn_gap(_turn_of(c[1]), prefer), c[0]))
+    _, w, t = near[0]
+    rivals: list[tuple[float, float]] = []
+    for total, wr, _ in sorted(near[1:], key=lambda c: c[0]):
+        deg = _turn_of(wr)
+        if all(_turn_gap(deg, d) > 2.0 for d, _ in [(_turn_of(w), 0.0), *rivals]):
+            rivals.append((round(deg, 1), total))
+    return w, t, tuple(rivals)
 
 
 def _start_on(

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .._types import ComplexArray
+from ..core.align import Alignment
 from ..core.drawing import Drawing
 from ..core.smooth import DEFAULT_METHOD, METHODS, Method
 from ..errors import OptionError
@@ -242,10 +243,17 @@ def _key_paths(keys: list[Drawing]) -> tuple[int, int, dict[str, Any], list[str]
     return tip, 0, paths, tip_paths, base_paths
 
 
-def aligned_keys(imported: SvgImport) -> tuple[list[str], list[Drawing], list[tuple[Style, ...]]]:
+def aligned_keys(
+    imported: SvgImport, *, turn: float | None = None
+) -> tuple[list[str], list[Drawing], list[tuple[Style, ...]], list[Alignment]]:
     """The drawings in order, made to correspond point by point (automatic correspondence:
-    strokes paired, loops turned to match, then resampled), with their styles reordered."""
+    strokes paired, loops turned to match, then resampled), with their styles reordered,
+    and the alignment of each later key with the first (its ``turn``, ``scale`` and the
+    ``rivals``). ``turn`` (degrees): prefer, for every later key, the match nearest that
+    turn from the first key (a symmetric figure fits itself several ways; default: the
+    smallest turn)."""
     from ..core.align import align
+    from ..core.drawing import DrawingError
 
     names = list(imported.drawings)
     if len(names) < 2:
@@ -256,11 +264,21 @@ def aligned_keys(imported: SvgImport) -> tuple[list[str], list[Drawing], list[tu
     ref = imported.drawings[names[0]]
     keys: list[Drawing] = []
     orders: list[list[int]] = []
+    found: list[Alignment] = []
     for name in names[1:]:
-        al = align(ref, imported.drawings[name], auto=True, tolerance=imported.tolerance / 4)
+        other = imported.drawings[name]
+        try:
+            al = align(ref, other, auto=True, tolerance=imported.tolerance / 4, turn=turn)
+        except DrawingError as exc:
+            raise FormatError(
+                f"{imported.source}: layers {names[0]!r} ({len(ref.strokes)} strokes) and "
+                f"{name!r} ({len(other.strokes)} strokes) cannot be the keys of one shot: "
+                f"{exc}; to keep each layer a layer of its own, import with --scene --layers"
+            ) from None
         ref = al.start
         keys.append(al.end)
         orders.append(list(al.end_strokes))
+        found.append(al)
     # Keys aligned early are aligned again with the final reference (which kept their
     # points where the counts already agreed), so that every key corresponds to every other.
     final = [ref] + [align(ref, k, tolerance=imported.tolerance / 4).end for k in keys]
@@ -269,18 +287,41 @@ def aligned_keys(imported: SvgImport) -> tuple[list[str], list[Drawing], list[tu
         tuple(imported.styles[n][s] for s in order)
         for n, order in zip(names[1:], orders, strict=True)
     ]
-    return names, final, styles
+    return names, final, styles, found
 
 
-def svg_scene(imported: SvgImport, *, keys: bool = False, frames: int = 12) -> dict[str, Any]:
+def _turn_notes(names: list[str], found: list[Alignment]) -> list[str]:
+    """One line per later key: the turn and scale it was matched at, and its rivals."""
+    out = []
+    for name, al in zip(names[1:], found, strict=True):
+        line = f"{name}: matched to {names[0]} turned {al.turn:.1f}° (scale {al.scale:.3g})"
+        if al.rivals:
+            others = ", ".join(f"{deg:.1f}°" for deg, _ in al.rivals)
+            line += f"; fitting about as well: {others} (choose one with --turn DEGREES)"
+        out.append(line)
+    return out
+
+
+def svg_scene(
+    imported: SvgImport, *, keys: bool = False, frames: int = 12, turn: float | None = None
+) -> dict[str, Any]:
     """A scene document (format version 2) from an import.
 
     Without ``keys``, every drawing is a layer of its own, held for ``frames`` frames (the
     layers composite like the file's). With ``keys``, the drawings (two or more layers) are
     key drawings in layer order: they are aligned so that they correspond, and one layer
     holds a Type I shot through them, moving the whole picture with its base (point 0) and
-    tip (the point farthest from it) on straight paths from each key to the next.
+    tip (the point farthest from it) on straight paths from each key to the next; ``turn``
+    as in :func:`aligned_keys`.
     """
+    return _svg_scene(imported, keys=keys, frames=frames, turn=turn)[0]
+
+
+def _svg_scene(
+    imported: SvgImport, *, keys: bool, frames: int, turn: float | None
+) -> tuple[dict[str, Any], list[str]]:
+    """:func:`svg_scene`, and what the alignment found (lines for a command to print)."""
+    notes: list[str] = []
     width, height = (math.ceil(v) for v in imported.canvas)
     if width > 16384 or height > 16384:
         raise FormatError(
@@ -288,7 +329,8 @@ def svg_scene(imported: SvgImport, *, keys: bool = False, frames: int = 12) -> d
             "16384 × 16384 pixels"
         )
     if keys:
-        names, drawings, per_stroke = aligned_keys(imported)
+        names, drawings, per_stroke, found = aligned_keys(imported, turn=turn)
+        notes = _turn_notes(names, found)
     else:
         names = list(imported.drawings)
         drawings = [imported.drawings[n] for n in names]
@@ -312,7 +354,7 @@ def svg_scene(imported: SvgImport, *, keys: bool = False, frames: int = 12) -> d
         doc["layers"] = [
             {"name": n, "shots": [{"kind": "hold", "drawing": n, "frames": frames}]} for n in names
         ]
-        return doc
+        return doc, notes
     tip, base, paths, tip_paths, base_paths = _key_paths(drawings)
     doc["paths"] = paths
     part = {
@@ -325,7 +367,7 @@ def svg_scene(imported: SvgImport, *, keys: bool = False, frames: int = 12) -> d
     }
     shot = {"kind": "type1", "keys": names, "frames": frames, "parts": [part]}
     doc["layers"] = [{"name": "keys", "shots": [shot]}]
-    return doc
+    return doc, notes
 
 
 # -- for the command line -------------------------------------------------------------------
@@ -342,14 +384,16 @@ class ImportSummary:
     tolerance: float
     keys: bool
     drawings: dict[str, tuple[int, int, float]]
+    # Keys: the turn each later key was matched at, and the turns that fit about as well.
+    notes: tuple[str, ...] = ()
 
     def lines(self) -> list[str]:
-        """One line per drawing, for a command to print."""
+        """One line per drawing (and per later key, how it was matched), for a command."""
         return [
             f"{name}: {pts} points in {strokes} strokes, error {err:.3g} "
             f"(tolerance {self.tolerance:g})"
             for name, (pts, strokes, err) in self.drawings.items()
-        ]
+        ] + list(self.notes)
 
 
 def write_import(
@@ -360,16 +404,20 @@ def write_import(
     keys: bool | None = False,
     tolerance: float = DEFAULT_TOLERANCE,
     method: str = DEFAULT_METHOD,
+    turn: float | None = None,
 ) -> ImportSummary:
     """Import ``path`` and write ``out`` atomically: a drawing file (a file with a single
     drawing), or with ``scene`` a scene file (``keys``: the layers as keys, see
     :func:`svg_scene`; None: keys when there are two layers or more). Returns what was
-    written, with the achieved errors."""
+    written, with the achieved errors (and for keys, the turns they were matched at;
+    ``turn``: see :func:`aligned_keys`)."""
+    notes: list[str] = []
     imported = import_svg(path, tolerance=tolerance, method=method)
     if keys is None:
         keys = scene and len(imported.drawings) >= 2
     if scene or keys:
-        text = dumps_readable(svg_scene(imported, keys=keys))
+        doc, notes = _svg_scene(imported, keys=keys, frames=12, turn=turn)
+        text = dumps_readable(doc)
     else:
         if len(imported.drawings) != 1:
             raise OptionError(
@@ -390,4 +438,5 @@ def write_import(
         drawings={
             n: (len(d), len(d.strokes), imported.errors[n]) for n, d in imported.drawings.items()
         },
+        notes=tuple(notes),
     )
