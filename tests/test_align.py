@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -258,3 +260,69 @@ def test_corners_in_one_key_only_loops_and_open_strokes() -> None:
         assert ia[0] or ib.any()
         np.testing.assert_array_equal(al.start.points[al.start_index[ia]], a.points[ia])
         np.testing.assert_array_equal(al.end.points[al.end_index[ib]], b.points[ib])
+
+
+def _star(turn: float, *, points: int = 5, scale: float = 1.0, shift: complex = 0j) -> Drawing:
+    """A star of ``points`` tips (corners) turned by ``turn`` degrees about its centre."""
+    k = np.arange(2 * points)
+    z = np.where(k % 2 == 0, 100.0, 40.0) * np.exp(1j * (np.pi * k / points - np.pi / 2))
+    z = 200 + 200j + scale * np.exp(1j * np.radians(turn)) * z + shift
+    pts = np.c_[z.real, z.imag]
+    rows = [(x, y, "corner") for x, y in pts] + [(pts[0, 0], pts[0, 1], "end")]
+    rows[0] = (pts[0, 0], pts[0, 1], "start")
+    return Drawing.from_rows(rows, closed=[0])
+
+
+def _redrawn_star(turn: float, rng: np.random.Generator, **kw: Any) -> Drawing:
+    """The star turned, its loop restarted at another tip and run the other way."""
+    d = _star(turn, **kw)
+    z = d.points[:-1]
+    z = np.roll(z[::-1], int(rng.integers(0, len(z))), axis=0)
+    rows = [(x, y, "corner") for x, y in z] + [(z[0, 0], z[0, 1], "end")]
+    rows[0] = (z[0, 0], z[0, 1], "start")
+    return Drawing.from_rows(rows, closed=[0])
+
+
+def test_a_symmetric_star_turned_is_matched_at_its_own_turn() -> None:
+    """Issue 19: a five-pointed star turned by -22° fits itself turned by -22 + 72k about
+    equally well; the smallest turn is taken (it was -166°), the rivals are listed, and
+    ``turn=`` picks another."""
+    rng = np.random.default_rng(19)
+    a, b = _star(0.0), _redrawn_star(-22.0, rng, scale=1.1)
+    al = align(a, b, auto=True)
+    assert al.turn is not None and abs(al.turn + 22.0) < 1.0
+    assert al.scale is not None and abs(al.scale - 1.1) < 0.01
+    rivals = sorted(deg for deg, _ in al.rivals)
+    np.testing.assert_allclose(rivals, [-166, -94, 50, 122], atol=1.0)
+    # The middle of a Type I shot along the similarity is the star turned by -11°, not a
+    # star shrunk through a small size.
+    np.testing.assert_allclose(
+        al.end.points, _star(-22.0, scale=1.1).points[: len(al.end)], atol=0.5
+    )
+    other = align(a, b, turn=-160.0)
+    assert other.turn is not None and abs(other.turn + 166.0) < 1.0
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.integers(3, 8),
+    st.floats(-0.45, 0.45),
+    st.floats(0.7, 1.4),
+    st.integers(0, 2**32 - 1),
+)
+def test_symmetric_stars_are_matched_at_the_smallest_turn(
+    points: int, share: float, scale: float, seed: int
+) -> None:
+    """A star of k tips turned by less than half its symmetry (360/k/2) is matched at that
+    turn within a degree; asking for the same turn plus one symmetry step gets that."""
+    step = 360.0 / points
+    turn = share * step
+    rng = np.random.default_rng(seed)
+    a = _star(0.0, points=points)
+    b = _redrawn_star(turn, rng, points=points, scale=scale, shift=complex(rng.normal(0, 5)))
+    al = align(a, b, auto=True)
+    assert al.turn is not None and abs(al.turn - turn) < 1.0
+    wanted = ((turn + step + 180.0) % 360.0) - 180.0
+    other = align(a, b, turn=wanted)
+    assert other.turn is not None
+    assert abs(((other.turn - wanted + 180.0) % 360.0) - 180.0) < 1.0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -327,3 +328,53 @@ def test_scene_keys_with_corners_in_one_key_only(tmp_path: Path) -> None:
         mid = scene.frame(6).layers[0].drawing.points
         assert np.isfinite(mid).all()
         assert mid[:, 0].min() > 0 and mid[:, 0].max() < 300  # between the two keys
+
+
+def _star_path(turn: float, scale: float = 1.0) -> str:
+    k = np.arange(10)
+    z = np.where(k % 2 == 0, 80.0, 32.0) * np.exp(1j * (np.pi * k / 5 - np.pi / 2))
+    z = 150 + 100j + scale * np.exp(1j * np.radians(turn)) * z
+    return '<path d="M ' + " L ".join(f"{p.real:.3f} {p.imag:.3f}" for p in z) + ' Z"/>'
+
+
+def test_import_scene_says_the_turn_and_takes_another(tmp_path: Path) -> None:
+    """Issue 19: a star drawn turned by -22° is matched at -22° (the smallest of the turns
+    that fit), the summary line says so and lists the rivals, and --turn picks one."""
+    from helpers import run_cli
+
+    svg = write(
+        tmp_path,
+        f'<g inkscape:groupmode="layer" inkscape:label="key 1">{_star_path(0)}</g>'
+        f'<g inkscape:groupmode="layer" inkscape:label="key 2">{_star_path(-22, 1.1)}</g>',
+    )
+    done = run_cli("import", str(svg), "--scene", "-o", str(tmp_path / "s.json"))
+    assert done.returncode == 0, done.stderr
+    found = re.search(r"key 2: matched to key 1 turned (-?[\d.]+)° \(scale ([\d.]+)\)", done.stderr)
+    assert found, done.stderr
+    assert abs(float(found.group(1)) + 22) < 1 and abs(float(found.group(2)) - 1.1) < 0.01
+    assert "-166.0°" in done.stderr and "--turn" in done.stderr
+    other = run_cli("import", str(svg), "--scene", "--turn", "-160", "-o", str(tmp_path / "t.json"))
+    assert other.returncode == 0, other.stderr
+    assert "turned -166.0°" in other.stderr
+
+
+def test_keys_that_cannot_match_name_the_file_layers_and_layers_option(tmp_path: Path) -> None:
+    from helpers import run_cli
+
+    svg = write(
+        tmp_path,
+        '<g inkscape:groupmode="layer" inkscape:label="sky">'
+        '<circle cx="50" cy="50" r="20"/><circle cx="150" cy="50" r="20"/></g>'
+        '<g inkscape:groupmode="layer" inkscape:label="ground">'
+        '<path d="M 0 150 L 300 150" stroke="#000"/></g>',
+    )
+    done = run_cli("import", str(svg), "--scene", "-o", str(tmp_path / "x.json"))
+    assert done.returncode != 0 and "Traceback" not in done.stderr
+    for part in (str(svg), "'sky' (2 strokes)", "'ground' (1 strokes)", "--layers"):
+        assert part in done.stderr, done.stderr
+    assert (
+        run_cli(
+            "import", str(svg), "--scene", "--layers", "-o", str(tmp_path / "y.json")
+        ).returncode
+        == 0
+    )

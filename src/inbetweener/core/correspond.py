@@ -43,6 +43,10 @@ _RIVALS = 12
 # (a symmetric figure, bent a little or redrawn with other points): the one nearest the
 # preferred turn wins (default: the smallest turn).
 NEAR_FIT = 0.2
+# ... or within this share of the key's size per stroke (keys that are exact copies fit
+# with costs near 0, the rival turns' a little above it until refined to the end).
+NEAR_SIZE = 0.01
+_CLOSEST = 6
 # A stroke paired with one of the other kind (open with closed) costs this many sizes.
 _MISMATCH = 1e3
 
@@ -200,7 +204,7 @@ def match_strokes(
         la = [curves_a[r] for r in rows.tolist()]
         lb = [curves_b[c] for c in cols.tolist()]
         refined.append(_closest_points(pa_f[rows], pb_f[cols], la, lb, w, t))
-    w, t, rivals = _choose(refined, 0.0 if turn is None else float(turn), sa)
+    w, t, rivals = _choose(refined, 0.0 if turn is None else float(turn), sa, min(na, nb))
     cost, code = _costs(pa_f, w * pb_f + t, ca, cb)
     rows, cols = linear_sum_assignment(cost)
     if na != nb:
@@ -260,32 +264,44 @@ def _closest_points(
     along a stroke ties a loop's turn to its profile's spacing (a star turned by a fifth of
     a turn is then not 9.6 profile steps round but 9 or 10); closest points do not."""
     total = float("inf")
-    for it in range(_REFINE + 1):
+    for it in range(_CLOSEST + 1):
         src: list[ComplexArray] = []
         dst: list[ComplexArray] = []
         total = 0.0
         for p, q, lp, lq in zip(pa, pb, la, lb, strict=True):
-            lq_t = w * lq + t
             q_t = w * q + t
-            near_b = np.abs(p[:, None] - lq_t[None, :])  # a's profile against b's curve
-            near_a = np.abs(q_t[:, None] - lp[None, :])  # b's profile against a's curve
-            jb, ja = near_b.argmin(axis=1), near_a.argmin(axis=1)
-            total += 0.5 * float(near_b.min(axis=1).mean() + near_a.min(axis=1).mean())
-            src += [lq[jb], q]
-            dst += [p, lp[ja]]
-        if it == _REFINE:
+            foot_b = _feet(p, w * lq + t)  # a's profile against b's curve (carried)
+            foot_a = _feet(q_t, lp)  # b's profile (carried) against a's curve
+            total += 0.5 * float(np.abs(p - foot_b).mean() + np.abs(q_t - foot_a).mean())
+            src += [(foot_b - t) / w, q]
+            dst += [p, foot_a]
+        if it == _CLOSEST:
             break
         w, t = _fit_similarity(np.concatenate(src), np.concatenate(dst))
     return total, w, t
 
 
+def _feet(p: ComplexArray, line: ComplexArray) -> ComplexArray:
+    """For each point of ``p``, the closest point of the polyline ``line``."""
+    if len(line) < 2:
+        return np.full(len(p), line[0] if len(line) else 0j, dtype=np.complex128)
+    s0, d = line[:-1], np.diff(line)
+    den = np.where(np.abs(d) > 0, np.abs(d) ** 2, 1.0)
+    u = np.clip(((p[:, None] - s0[None, :]) * np.conj(d)[None, :]).real / den, 0.0, 1.0)
+    feet = s0[None, :] + u * d[None, :]
+    k = np.abs(p[:, None] - feet).argmin(axis=1)
+    out: ComplexArray = feet[np.arange(len(p)), k]
+    return out
+
+
 def _choose(
-    refined: list[tuple[float, complex, complex]], prefer: float, size: float
+    refined: list[tuple[float, complex, complex]], prefer: float, size: float, strokes: int
 ) -> tuple[complex, complex, tuple[tuple[float, float], ...]]:
     """The refined candidate nearest the ``prefer`` turn among those that fit about as well
-    as the best (see ``NEAR_FIT``), and the other distinct turns among those."""
+    as the best (see ``NEAR_FIT`` and ``NEAR_SIZE``; ``size``: the key's, ``strokes``: how
+    many pairs the costs add up), and the other distinct turns among those."""
     best = min(c[0] for c in refined)
-    near = [c for c in refined if c[0] <= best * (1.0 + NEAR_FIT) + 1e-9 * size]
+    near = [c for c in refined if c[0] <= best * (1.0 + NEAR_FIT) + NEAR_SIZE * size * strokes]
     near.sort(key=lambda c: (_turn_gap(_turn_of(c[1]), prefer), c[0]))
     _, w, t = near[0]
     rivals: list[tuple[float, float]] = []
