@@ -19,7 +19,7 @@ match and a path that cuts the corner can be told apart. The turn the import cho
 printed against the true one.
 
     PYTHONPATH=src python3 benchmarks/bench_correspond.py
-    INBETWEENER_QUICK=1 PYTHONPATH=src python3 benchmarks/bench_correspond.py  # 3 figures
+    INBETWEENER_QUICK=1 PYTHONPATH=src python3 benchmarks/bench_correspond.py  # 2 figures
 """
 
 from __future__ import annotations
@@ -336,7 +336,7 @@ def measure(case: Case, folder: Path) -> dict[str, float | str]:
 def main() -> None:
     cases = make_cases()
     if QUICK:
-        cases = cases[:3]
+        cases = cases[:2]
     with tempfile.TemporaryDirectory() as tmp:
         rows = [measure(c, Path(tmp)) for c in cases]
     print(f"{len(rows)} figures (seed {SEED}); chamfer of the middle frame, share of size")
