@@ -87,7 +87,7 @@ def visible_turns(
 ) -> list[VisibleTurn]:
     """The visible turn at every smooth joint of ``drawing`` drawn by ``method``.
 
-    Smooth joints are the ``smooth`` points and the start of each closed stroke. Lengths are
+    Smooth joints are the ``smooth`` points and the start and end of each closed stroke. Lengths are
     in drawing units (``reach`` 1 and ``away`` 3: pixels on a canvas); ``tolerance`` is the
     sampling tolerance, well below ``reach``. A point whose stroke has too little arc on
     either side (a stroke end within ``away + reach``) is skipped. ``strokes`` limits the
@@ -103,7 +103,7 @@ def visible_turns(
         where = _landing_positions(arc, drawing.points[first : last + 1])
         codes = drawing.codes[first : last + 1]
         for j, s in enumerate(where):
-            if not (codes[j] == SMOOTH or (closed and j == 0)):
+            if not (codes[j] == SMOOTH or (closed and j in (0, len(where) - 1))):
                 continue
             here = arc.turn(s, reach)
             around = [arc.turn(s + side * away, reach) for side in (-1.0, 1.0)]
