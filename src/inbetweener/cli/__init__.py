@@ -13,7 +13,8 @@ import importlib
 import os
 import signal
 import sys
-from typing import Any
+from collections.abc import Sequence
+from typing import Any, NoReturn
 
 # Start-up costs the command line has no use for; a user's own setting of either wins.
 # The commands' arrays are small and the render workers are processes: BLAS threads only
@@ -59,10 +60,32 @@ class Group(click.Group):
                 self.add_command(command)
         return self.commands.get(name)
 
-    def invoke(self, ctx: click.Context) -> Any:
+    def main(
+        self,
+        args: Sequence[str] | None = None,
+        prog_name: str | None = None,
+        complete_var: str | None = None,
+        standalone_mode: bool = True,
+        **extra: Any,
+    ) -> Any:
+        """Parse and run a command; every error the user can cause ends here, in one line.
+
+        click's own usage errors (an unknown option, a bad value) are shown in the project's
+        form too: one line naming the option, exit code 2; the usage stays in ``--help``."""
         signal.signal(signal.SIGTERM, _terminated)
         try:
-            return super().invoke(ctx)
+            code = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except click.UsageError as exc:
+            if type(exc).__name__ == "NoArgsIsHelpError":  # a bare command: its help
+                exc.show()
+                sys.exit(exc.exit_code)
+            _fail(usage_line(exc))
+        except click.ClickException as exc:
+            exc.show()
+            sys.exit(exc.exit_code)
+        except click.Abort:  # Ctrl-C (click's name for it), or SIGTERM
+            click.echo("terminated" if _TERMINATED else "interrupted", err=True)
+            sys.exit(143 if _TERMINATED else 130)
         except InbetweenerError as exc:
             _fail(str(exc))
         except OSError as exc:
@@ -74,16 +97,41 @@ class Group(click.Group):
             _fail("out of memory: the input asks for more than this machine has")
         except RecursionError:
             _fail("the input is nested too deeply")
-        except KeyboardInterrupt:
-            click.echo("interrupted", err=True)
-            sys.exit(130)
+        if not standalone_mode:
+            return code
+        sys.exit(code if isinstance(code, int) else 0)  # --help and --version give 0
+
+
+def usage_line(exc: click.UsageError) -> str:
+    """click's usage error as one line: the option it names, then what is wrong."""
+    if isinstance(exc, click.BadParameter) and not isinstance(exc, click.MissingParameter):
+        hint = exc.param_hint
+        if hint is None and exc.param is not None:
+            hint = exc.param.get_error_hint(exc.ctx) if exc.ctx else exc.param.name
+        if isinstance(hint, (list, tuple)):
+            hint = " / ".join(hint)
+        where = f"{str(hint).replace(chr(39), '')}: " if hint else ""
+        return f"{where}{' '.join(exc.message.split()).rstrip('.')}"
+    message = " ".join(exc.format_message().split()).rstrip(".")
+    if message[:1].isupper() and message[1:2].islower():
+        message = message[0].lower() + message[1:]
+    if exc.ctx is not None:
+        message += f"; see {exc.ctx.command_path} --help"
+    return message
+
+
+_TERMINATED = False
 
 
 def _terminated(signum: int, frame: Any) -> None:
-    raise KeyboardInterrupt  # SIGTERM stops a render as Ctrl-C does: cleanly, nothing half-written
+    # SIGTERM stops a render as Ctrl-C does (cleanly, nothing half-written), with the exit
+    # code of a process ended by SIGTERM (128 + 15; Ctrl-C's is 130).
+    global _TERMINATED
+    _TERMINATED = True
+    raise KeyboardInterrupt
 
 
-def _fail(message: str) -> None:
+def _fail(message: str) -> NoReturn:
     click.echo(f"error: {message}", err=True)
     sys.exit(2)
 
