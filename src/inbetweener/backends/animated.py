@@ -1,7 +1,15 @@
-"""Animated GIF, APNG and WebP through Pillow."""
+"""Animated GIF, APNG and WebP through Pillow.
+
+Frame delays are whole units (GIF: hundredths of a second; APNG and WebP as Pillow writes
+them: milliseconds), so each frame's delay carries the rounding of the one before: frame k
+ends at round(k / fps) units, and the film lasts what it should within one unit (24 fps in
+a GIF: 40, 40, 50, 40, … ms, 2.00 s for 48 frames). Players show GIF delays under 2
+hundredths as 0.1 s, so a GIF is refused above 50 frames a second.
+"""
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -9,7 +17,29 @@ import numpy as np
 from numpy.typing import NDArray
 from PIL import Image
 
-__all__ = ["write_animation"]
+from ..errors import OptionError
+
+__all__ = ["GIF_MAX_FPS", "check_rate", "delays", "write_animation"]
+
+GIF_MAX_FPS = 50.0  # a delay of 2 hundredths of a second, the least players honour
+
+
+def check_rate(path: Path, fps: float, *, kind: str) -> None:
+    """Refuse a rate the animation's format cannot show (a GIF above 50 frames a second)."""
+    if kind == "gif" and fps > GIF_MAX_FPS:
+        raise OptionError(
+            f"{path}: a GIF shows at most {GIF_MAX_FPS:g} frames a second (players slow "
+            f"shorter delays to 0.1 s), not {fps:g}: choose --fps {GIF_MAX_FPS:g} or less, "
+            "or .apng, .webp or a film"
+        )
+
+
+def delays(count: int, fps: float, *, unit_ms: int) -> list[int]:
+    """Each of ``count`` frames' delay in ms, whole ``unit_ms``, carrying the remainder:
+    frame k ends at round(k / fps) units, so the total is exact to one unit."""
+    per_unit = 1000.0 / (fps * unit_ms)
+    ends = [round(k * per_unit) for k in range(count + 1)]
+    return [max(1, b - a) * unit_ms for a, b in itertools.pairwise(ends)]
 
 
 def write_animation(
@@ -30,7 +60,8 @@ def write_animation(
         images.append(rgb)
     if not images:
         raise ValueError("no frames to write")
-    duration = max(1, round(1000.0 / fps))
+    check_rate(path, fps, kind=kind)
+    duration = delays(len(images), fps, unit_ms=10 if kind == "gif" else 1)
     first, rest = images[0], images[1:]
     if kind == "gif":
         first.save(

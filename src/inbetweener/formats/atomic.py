@@ -19,7 +19,7 @@ from pathlib import Path
 
 from ..errors import OutputError
 
-__all__ = ["atomic_path", "remove_stale_parts", "write_text_atomic"]
+__all__ = ["atomic_path", "check_writable", "remove_stale_parts", "write_text_atomic"]
 
 _OUTPUT_ERRNOS = {
     errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EFBIG,
@@ -58,6 +58,23 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     finally:
         with contextlib.suppress(FileNotFoundError):
             tmp.unlink()
+
+
+def check_writable(
+    final: str | os.PathLike[str], folder: str | os.PathLike[str] | None = None
+) -> None:
+    """Refuse, before any work, a ``final`` file that cannot be written: a temporary of the
+    same kind is made in ``folder`` (default: beside ``final``) and removed at once."""
+    target = Path(final)
+    where = Path(folder) if folder is not None else (target.parent or Path("."))
+    try:
+        fd, name = tempfile.mkstemp(
+            prefix=f".{target.name}.{_HOST}-{os.getpid()}-", suffix=".part", dir=where
+        )
+    except OSError as exc:
+        raise OutputError(f"{target}: cannot be written in {where} ({exc.strerror})") from None
+    os.close(fd)
+    os.unlink(name)
 
 
 def write_text_atomic(final: str | os.PathLike[str], text: str) -> None:

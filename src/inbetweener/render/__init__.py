@@ -9,6 +9,7 @@ name, and a rerun of a sequence writes only the frames still missing.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections.abc import Callable, Sequence
@@ -17,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import OptionError
-from ..formats.atomic import remove_stale_parts
+from ..formats.atomic import check_writable, remove_stale_parts
 from ..scene import Scene
 from .pixels import FrameRenderer, RasterOptions, encode_png
 from .writers import (
@@ -59,8 +60,12 @@ Progress = Callable[[int, int], None]
 class RenderSummary:
     writer: str
     output: str
-    frames: int
-    skipped: int = 0
+    frames: int  # selected
+    skipped: int = 0  # of those, already there (a resumed sequence)
+
+    @property
+    def written(self) -> int:
+        return self.frames - self.skipped
 
 
 def _check_output(out: Path, writer: Writer, scene: Scene, scene_path: Path | None) -> None:
@@ -73,6 +78,16 @@ def _check_output(out: Path, writer: Writer, scene: Scene, scene_path: Path | No
         if same or out.resolve() == scene_path.resolve():
             raise OptionError(f"{out}: is the scene itself; choose another output")
     if writer.holds == "folder":
+        if out.exists() and not out.is_dir():
+            raise OptionError(
+                f"{out}: exists and is not a folder (a sequence is written to a folder)"
+            )
+        existing = out
+        while not existing.exists() and existing != existing.parent:
+            existing = existing.parent
+        if not existing.is_dir():
+            raise OptionError(f"{out}: cannot make the folder; {existing} is not a folder")
+        check_writable(out, existing)
         return
     if out.is_dir():
         raise OptionError(f"{out}: is a folder; a {writer.name} output is a file")
@@ -81,10 +96,9 @@ def _check_output(out: Path, writer: Writer, scene: Scene, scene_path: Path | No
     folder = out.parent
     if not folder.is_dir():
         raise OptionError(f"{out}: the folder {folder} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise OptionError(f"{out}: cannot write in {folder}")
     if out.exists() and not out.is_file():
         raise OptionError(f"{out}: exists and is not a regular file")
+    check_writable(out)  # a read-only folder or file system, a folder that takes no files
 
 
 def render(
@@ -133,6 +147,9 @@ def render(
         )
     _check_output(out, w, scene, path)
     total = len(indices)
+    job = WriteJob(scene, out, indices, fps, opts, workers, dask, path, lambda n: None)
+    if w.check is not None:
+        w.check(job)  # the writer's own refusals, before any work
     tick = progress or (lambda done, total: None)
     done = 0
 
@@ -143,6 +160,6 @@ def render(
 
     if w.holds != "folder":
         remove_stale_parts(out.parent, name=out.name)  # what a killed render of it left
-    job = WriteJob(scene, out, indices, fps, opts, workers, dask, path, advance)
-    skipped = w.write(job) or 0
+        tick(0, total)  # checked: the work starts (a sequence ticks once it has checked its folder)
+    skipped = w.write(dataclasses.replace(job, advance=advance)) or 0
     return RenderSummary(w.name, str(out), total, skipped)

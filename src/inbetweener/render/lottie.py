@@ -26,7 +26,7 @@ from ..formats.atomic import atomic_path
 from ..frame import Frame
 from ..style import Style
 
-__all__ = ["LottieOptions", "lottie_document", "write_lottie"]
+__all__ = ["LottieOptions", "check_lottie", "lottie_document", "write_lottie"]
 
 LOTTIE_VERSION = "5.7.4"
 
@@ -154,12 +154,18 @@ def _group(per_frame: list[Any], s: int, max_vertices: int, scale: float) -> dic
     return {"ty": "gr", "nm": f"stroke {s}", "it": items}
 
 
+def check_lottie(job: Any) -> None:
+    """Refuse, before any work, frames that a Lottie animation cannot hold."""
+    indices = list(job.indices)
+    if indices != list(range(indices[0], indices[0] + len(indices))):
+        raise OptionError(f"{job.out}: a Lottie animation holds consecutive frames")
+
+
 def write_lottie(job: Any) -> int:
     """The writer: ``.json`` (Lottie) or ``.lottie`` (a dotLottie archive holding it)."""
     opts: LottieOptions = job.options
     indices = list(job.indices)
-    if indices != list(range(indices[0], indices[0] + len(indices))):
-        raise OptionError(f"{job.out}: a Lottie animation holds consecutive frames")
+    check_lottie(job)
     frames = list(job.scene.frames(indices, fps=job.fps))
     doc = lottie_document(
         frames, canvas=(job.scene.width, job.scene.height), fps=job.rate, options=opts,

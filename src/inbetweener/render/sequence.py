@@ -24,7 +24,7 @@ from .pixels import FrameRenderer
 if TYPE_CHECKING:
     from ..backends.plotter import PlotterSetup
 
-__all__ = ["MANIFEST", "sequence_name", "write_sequence"]
+__all__ = ["MANIFEST", "check_sequence", "sequence_name", "write_sequence"]
 
 MANIFEST = ".inbetweener-sequence.json"
 
@@ -97,12 +97,14 @@ def _manifest(job: Any) -> dict[str, Any]:
     }
 
 
-def _check_manifest(folder: Path, wanted: dict[str, Any]) -> None:
+def _check_manifest(folder: Path, wanted: dict[str, Any], *, write: bool = True) -> None:
+    """Refuse a folder of frames of another render (and record this one's, if ``write``)."""
     path = folder / MANIFEST
     try:
         found = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        write_text_atomic(path, json.dumps(wanted, indent=1) + "\n")
+    except (FileNotFoundError, NotADirectoryError):
+        if write:
+            write_text_atomic(path, json.dumps(wanted, indent=1) + "\n")
         return
     except (OSError, ValueError):
         found = None
@@ -123,6 +125,12 @@ def _check_manifest(folder: Path, wanted: dict[str, Any]) -> None:
             f"{folder}: holds frames of another render ({said}); render into a new folder, or "
             "empty this one first"
         )
+
+
+def check_sequence(job: Any) -> None:
+    """Refuse, before any work, a folder that holds frames of another render."""
+    if job.out.is_dir():
+        _check_manifest(job.out, _manifest(job), write=False)
 
 
 def write_sequence(job: Any) -> int:

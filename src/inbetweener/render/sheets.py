@@ -11,7 +11,7 @@ from ..errors import OptionError
 from ..formats.atomic import atomic_path, write_text_atomic
 from .pixels import encode_png
 
-__all__ = ["MAX_CELLS", "MAX_PIXELS", "write_sheet"]
+__all__ = ["MAX_CELLS", "MAX_PIXELS", "check_sheet", "write_sheet"]
 
 MAX_CELLS = 2000  # frames on one contact sheet
 MAX_PIXELS = 120_000_000  # a sheet's pixels (RGBA: about 480 MB)
@@ -42,13 +42,19 @@ def _canvas_size(job: Any, which: str) -> tuple[Any, tuple[int, int]]:
     return layout, size
 
 
+def check_sheet(job: Any, which: str) -> None:
+    """Refuse a sheet that cannot be written (its type, its size), before any work."""
+    if job.out.suffix.lower() not in (".png", ".svg"):
+        raise OptionError(f"{job.out}: a sheet is written as .png or .svg")
+    _canvas_size(job, which)
+
+
 def write_sheet(job: Any, which: str) -> int:
     """Write a contact sheet or an onion skin (.png or .svg) of the job's frames."""
     from ..backends import sheets
     from ..backends.pen import fit_transform
 
-    if job.out.suffix.lower() not in (".png", ".svg"):
-        raise OptionError(f"{job.out}: a sheet is written as .png or .svg")
+    check_sheet(job, which)
     scene = job.scene
     scene_size = (float(scene.width), float(scene.height))
     layout, size = _canvas_size(job, which)

@@ -142,6 +142,7 @@ class Writer:
     write: Callable[[WriteJob], int | None]
     holds: Literal["frames", "one frame", "folder"] = "frames"
     description: str = ""
+    check: Callable[[WriteJob], None] | None = None  # refusals made before any work
 
 
 def _film(job: WriteJob) -> None:
@@ -170,6 +171,12 @@ def _animation(job: WriteJob) -> None:
     kind = job.out.suffix.lower().lstrip(".")
     with atomic_path(job.out) as tmp:
         write_animation(tmp, counted(), fps=job.rate, kind=kind)
+
+
+def _check_animation(job: WriteJob) -> None:
+    from ..backends.animated import check_rate
+
+    check_rate(job.out, job.rate, kind=job.out.suffix.lower().lstrip("."))
 
 
 def _png(job: WriteJob) -> None:
@@ -206,6 +213,27 @@ def _plotter(language: str) -> Callable[[WriteJob], None]:
     return write
 
 
+def _check_sheet(which: str) -> Callable[[WriteJob], None]:
+    def check(job: WriteJob) -> None:
+        from .sheets import check_sheet
+
+        check_sheet(job, which)
+
+    return check
+
+
+def _check_lottie(job: WriteJob) -> None:
+    from .lottie import check_lottie
+
+    check_lottie(job)
+
+
+def _check_sequence(job: WriteJob) -> None:
+    from .sequence import check_sequence
+
+    check_sequence(job)
+
+
 def _sheet(which: str) -> Callable[[WriteJob], None]:
     def write(job: WriteJob) -> None:
         from .sheets import write_sheet
@@ -232,18 +260,68 @@ WRITERS: dict[str, Writer] = {
     for w in (
         Writer("mp4", (".mp4",), FilmOptions, _film, description="film, H.264"),
         Writer("webm", (".webm",), FilmOptions, _film, description="film, VP9"),
-        Writer("gif", (".gif",), AnimationOptions, _animation, description="animated GIF"),
-        Writer("apng", (".apng",), AnimationOptions, _animation, description="animated PNG"),
-        Writer("webp", (".webp",), AnimationOptions, _animation, description="animated WebP"),
+        Writer(
+            "gif",
+            (".gif",),
+            AnimationOptions,
+            _animation,
+            description="animated GIF",
+            check=_check_animation,
+        ),
+        Writer(
+            "apng",
+            (".apng",),
+            AnimationOptions,
+            _animation,
+            description="animated PNG",
+            check=_check_animation,
+        ),
+        Writer(
+            "webp",
+            (".webp",),
+            AnimationOptions,
+            _animation,
+            description="animated WebP",
+            check=_check_animation,
+        ),
         Writer("png", (".png",), ImageOptions, _png, "one frame", "one frame, pixels"),
         Writer("svg", (".svg",), ImageOptions, _svg, "one frame", "one frame, vector"),
         Writer("hpgl", (".hpgl", ".plt"), PlotterOptions, _plotter("hpgl"), description="HPGL"),
         Writer("gcode", (".gcode", ".nc"), PlotterOptions, _plotter("gcode"), description="G-code"),
         Writer("plotter-svg", (), PlotterOptions, _plotter("svg"), description="plotter SVG, mm"),
-        Writer("contact", (), SheetOptions, _sheet("contact"), description="contact sheet"),
-        Writer("onion", (), SheetOptions, _sheet("onion"), description="onion-skin sheet"),
-        Writer("lottie", (".lottie",), LottieOptions, _lottie, description="Lottie animation"),
-        Writer("sequence", (), SequenceOptions, _sequence, "folder", "one file per frame"),
+        Writer(
+            "contact",
+            (),
+            SheetOptions,
+            _sheet("contact"),
+            description="contact sheet",
+            check=_check_sheet("contact"),
+        ),
+        Writer(
+            "onion",
+            (),
+            SheetOptions,
+            _sheet("onion"),
+            description="onion-skin sheet",
+            check=_check_sheet("onion"),
+        ),
+        Writer(
+            "lottie",
+            (".lottie",),
+            LottieOptions,
+            _lottie,
+            description="Lottie animation",
+            check=_check_lottie,
+        ),
+        Writer(
+            "sequence",
+            (),
+            SequenceOptions,
+            _sequence,
+            "folder",
+            "one file per frame",
+            check=_check_sequence,
+        ),
     )
 }
 
