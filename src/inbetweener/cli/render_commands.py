@@ -17,10 +17,10 @@ __all__ = ["COMMANDS"]
 class _Silent:
     """What --quiet shows: nothing (and rich is not even imported)."""
 
-    def __enter__(self) -> _Silent:
-        return self
+    def start(self) -> None:
+        return None
 
-    def __exit__(self, *exc: object) -> None:
+    def stop(self) -> None:
         return None
 
     def add_task(self, description: str, total: float | None = None) -> int:
@@ -31,9 +31,11 @@ class _Silent:
 
 
 def progress_bar(quiet: bool, label: str) -> Any:
-    """A rich progress bar with frames/s and time left (or nothing with --quiet)."""
+    """A rich progress bar on standard error, with frames/s and time left (or nothing with
+    --quiet). Standard output is kept for data."""
     if quiet:
         return _Silent()
+    from rich.console import Console
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -56,6 +58,7 @@ def progress_bar(quiet: bool, label: str) -> Any:
         MofNCompleteColumn(),
         Rate(),
         TimeRemainingColumn(),
+        console=Console(stderr=True),
         transient=False,
     )
 
@@ -63,13 +66,23 @@ def progress_bar(quiet: bool, label: str) -> Any:
 def render_with_progress(scene: Any, output: Path, *, quiet: bool, **kwargs: Any) -> Any:
     from ..render import render
 
-    with progress_bar(quiet, output.name or str(output)) as bar:
-        task = bar.add_task("render", total=None)
+    bar = progress_bar(quiet, output.name or str(output))
+    task: int | None = None
 
-        def tick(done: int, total: int) -> None:
-            bar.update(task, completed=done, total=total)
+    def tick(done: int, total: int) -> None:
+        # The first call comes when the output and the options have been checked and the
+        # work starts: a refused render draws no bar.
+        nonlocal task
+        if task is None:
+            bar.start()
+            task = bar.add_task("render", total=total)
+        bar.update(task, completed=done, total=total)
 
+    try:
         return render(scene, output, progress=tick, **kwargs)
+    finally:
+        if task is not None:
+            bar.stop()
 
 
 def writer_options(writer: Any, **flags: Any) -> Any:
@@ -246,6 +259,16 @@ def render_command(
         flags["device"] = "gcode-z"
     writer = writer_for(output, name)
     options = writer_options(writer, **flags)
+    if writer.name in ("mp4", "webm"):
+        size = flags["size"] or (loaded.width, loaded.height)
+        if size[0] % 2 or size[1] % 2:
+            even = (size[0] + size[0] % 2, size[1] + size[1] % 2)
+            given = "--size" if flags["size"] else f"{scene}: the canvas"
+            click.echo(
+                f"warning: {given} {size[0]}x{size[1]}: a film's sides are even (yuv420p); "
+                f"writing {even[0]}x{even[1]}, the last row or column repeated",
+                err=True,
+            )
     count = loaded.frame_count_at(fps)
     summary = render_with_progress(
         loaded,
@@ -261,7 +284,7 @@ def render_command(
     )
     if not quiet:
         skipped = f" ({summary.skipped} already there)" if summary.skipped else ""
-        click.echo(f"wrote {summary.frames} frames to {output}{skipped}")
+        click.echo(f"wrote {summary.written} frames to {output}{skipped}", err=True)
 
 
 @click.command("demo")
@@ -279,7 +302,7 @@ def demo_command(quiet: bool) -> None:
         out = Path(name)
         render_with_progress(scene, out, quiet=quiet)
         written.append(out.resolve())
-    click.echo("Pip hops across and waves: " + " and ".join(str(p) for p in written))
+    click.echo("Pip hops across and waves: " + " and ".join(str(p) for p in written), err=True)
 
 
 COMMANDS = [render_command, demo_command]

@@ -40,11 +40,19 @@ FrameRange = tuple[int, int]  # frames A-B, 1-based and inclusive, as render far
 
 
 def frame_indices(frames: FrameRange, count: int) -> range:
-    """The 0-based indices of a range of 1-based frames, within ``count`` frames."""
+    """The 0-based indices of a range of 1-based frames, within ``count`` frames.
+
+    A range that ends past the last frame is cut there, with a warning naming what is taken
+    (a render farm's last chunk may be shorter); one that starts past it is refused."""
     a, b = frames
     if a > count:
         raise click.BadParameter(
             f"{a}-{b} starts past the end; the scene has {count} frames", param_hint="'--frames'"
+        )
+    if b > count:
+        click.echo(
+            f"warning: --frames {a}-{b}: the scene has {count} frames; taking {a}-{count}",
+            err=True,
         )
     return range(a - 1, min(b, count))
 
@@ -64,8 +72,10 @@ class FrameRangeType(click.ParamType):  # type: ignore[type-arg]
                 a = b = int(text)
         except ValueError:
             self.fail(f"expected A-B such as 1-120, or one frame N, got {value!r}", param, ctx)
-        if a < 1 or b < a:
-            self.fail(f"{text} is an empty range; frames count from 1", param, ctx)
+        if a < 1:
+            self.fail(f"{text}: {a} is before the first frame; frames count from 1", param, ctx)
+        if b < a:
+            self.fail(f"{text} is an empty range (it ends before it starts)", param, ctx)
         if b > 10_000_000:
             self.fail(f"{text} goes past 10,000,000 frames", param, ctx)
         return (a, b)
