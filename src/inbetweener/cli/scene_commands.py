@@ -9,7 +9,7 @@ from typing import Any
 
 import click
 
-from .types import FPS, tolerance_type
+from .types import FPS, FRAMES, FrameRange, frame_indices, tolerance_type
 
 __all__ = ["COMMANDS"]
 
@@ -90,19 +90,38 @@ def upgrade_command(old: Path, output: Path) -> None:
     help="Smoothing tolerance in pixels (with --smooth).",
 )
 @click.option("--fps", type=FPS, help="Frames per second (default: the scene's).")
+@click.option(
+    "--frames",
+    "frame_range",
+    type=FRAMES,
+    help="Frames A-B, 1-based and inclusive, as render's (each frame's index in the JSON "
+    "counts from 0, as in the Python API).",
+)
 def frames_command(
-    scene: Path, output: Path | None, with_smooth: bool, tolerance: float, fps: float | None
+    scene: Path,
+    output: Path | None,
+    with_smooth: bool,
+    tolerance: float,
+    fps: float | None,
+    frame_range: FrameRange | None,
 ) -> None:
-    """Write every frame of SCENE as typed points (and, with --smooth, polylines) in JSON."""
+    """Write every frame of SCENE (or --frames A-B) as typed points (and, with --smooth,
+    polylines) in JSON."""
     from ..errors import OptionError
     from ..formats.frames_json import frames_document
     from ..scene import load_scene
 
     if output is not None and _same_file(output, scene):
         raise OptionError(f"{output}: is the scene itself; choose another output")
+    if output is not None:
+        _output_folder(output)
     loaded = load_scene(scene)
+    count = loaded.frame_count_at(fps)
     doc: dict[str, Any] = frames_document(
-        loaded, smooth_tolerance=tolerance if with_smooth else None, fps=fps
+        loaded,
+        smooth_tolerance=tolerance if with_smooth else None,
+        fps=fps,
+        indices=frame_indices(frame_range, count) if frame_range else None,
     )
     text = json.dumps(doc, separators=(",", ":")) + "\n"
     if output is None:
@@ -110,9 +129,8 @@ def frames_command(
         return
     from ..formats.atomic import write_text_atomic
 
-    _output_folder(output)
     write_text_atomic(output, text)
-    click.echo(f"wrote {doc['frame_count']} frames to {output}", err=True)
+    click.echo(f"wrote {len(doc['frames'])} frames to {output}", err=True)
 
 
 COMMANDS = [check_command, upgrade_command, frames_command]

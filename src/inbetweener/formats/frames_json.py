@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 from ..backends.pen import stroke_polylines
@@ -11,10 +12,16 @@ FRAMES_FORMAT = "inbetweener/frames"
 
 
 def frames_document(
-    scene: Scene, *, smooth_tolerance: float | None = None, fps: float | None = None
+    scene: Scene,
+    *,
+    smooth_tolerance: float | None = None,
+    fps: float | None = None,
+    indices: Iterable[int] | None = None,
 ) -> dict[str, Any]:
+    """The frames JSON of ``indices`` (0-based, default: every frame) at ``fps``; each
+    frame's ``index`` is its 0-based index, as in the Python API."""
     frames = []
-    for frame in scene.frames(fps=fps):
+    for frame in scene.frames(indices, fps=fps):
         layers = []
         for layer in frame.layers:
             d = layer.drawing
