@@ -12,6 +12,16 @@ from .types import tolerance_type
 __all__ = ["COMMANDS"]
 
 
+def _starts_like_json(path: Path) -> bool:
+    """Whether a file's first character (after blanks) opens a JSON object or array."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(256).lstrip()
+    except OSError:
+        return False  # the importer says why it cannot read it
+    return head[:1] in (b"{", b"[")
+
+
 @click.command("import")
 @click.argument("svg", type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
@@ -44,6 +54,11 @@ def import_command(
     from ..errors import OptionError
     from ..formats.svg_import import write_import
 
+    if svg.suffix.lower() == ".json" or _starts_like_json(svg):
+        raise OptionError(
+            f"{svg}: import expects an SVG file and this is JSON (a scene or a drawing is "
+            "rendered, checked or smoothed, not imported)"
+        )
     out = output or svg.with_suffix(".json")
     if out.resolve() == svg.resolve():
         raise OptionError(f"{out}: is the SVG itself; choose another output")
