@@ -1,6 +1,8 @@
 """A vpype plugin: scenes' frames as vpype layers (``pip install "inbetweener[plotter]"``).
 
-    vpype inbetweener scene.json --frames 1-12 linesort write out.hpgl
+    vpype inbetweener --frames 1-12 scene.json linesort write out.hpgl
+
+vpype reads a command's options only before its arguments (here, the scene), as for its own.
 
 Each chosen frame becomes one layer (numbered as the frame), every stroke a line, drawn at
 the scene's canvas size in pixels (vpype's own unit), on a page of the canvas's size; with
