@@ -336,3 +336,205 @@ def test_drawing_errors_name_the_file_and_the_point(tmp_path: Path) -> None:
                                         [2, 2, "end"]]}))  # fmt: skip
     refused(cli("align", str(a), str(b), "-o", "a2.json", "b2.json", cwd=tmp_path), "a.json",
             "b.json")  # fmt: skip
+
+
+# -- the command line's promises, to the letter (issue 23) ------------------------------------
+
+
+WAVE = str(EXAMPLES / "wave.json")  # 35 frames at 12 fps, 640x480
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["render", WAVE, "-o", "x.mp4", "--fps", "nan"], ["error: --fps: ", "nan"]),
+        (["render", WAVE, "-o", "x.mp4", "--workers", "0"], ["error: --workers: "]),
+        (["render", WAVE, "-o", "x.mp4", "--sheet", "nope"], ["error: --sheet: ", "nope"]),
+        (["render", WAVE, "-o", "x.mp4", "--bogus"], ["--bogus", "render --help"]),
+        (["render", WAVE], ["--output"]),
+        (["nosuch"], ["nosuch"]),
+        (["--bogus"], ["--bogus"]),
+    ],
+)
+def test_option_errors_are_one_line_in_the_project_form(
+    tmp_path: Path, args: list[str], words: list[str]
+) -> None:
+    result = cli(*args, cwd=tmp_path)
+    refused(result, *words)
+    assert result.stderr.startswith("error: ") and "Usage:" not in result.stderr
+    only(tmp_path)
+
+
+@pytest.fixture
+def read_only_mount(tmp_path: Path):  # type: ignore[no-untyped-def]
+    """A read-only file system (as root, a read-only folder is no obstacle)."""
+    mnt = tmp_path / "ro"
+    mnt.mkdir()
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=64k", "tmpfs", str(mnt)],
+                          capture_output=True)  # fmt: skip
+    if done.returncode != 0:
+        pytest.skip("cannot mount a small file system here")
+    yield mnt
+    subprocess.run(["umount", str(mnt)], check=False)
+
+
+@pytest.mark.parametrize(
+    ("out", "extra", "words"),
+    [
+        ("missing/dir/x.mp4", [], ["missing/dir/x.mp4", "does not exist"]),
+        ("x.mp4", ["--sheet", "contact"], ["x.mp4", ".png or .svg"]),
+        ("/proc/x.mp4", [], ["/proc/x.mp4", "cannot be written"]),
+        ("/proc/seq/", [], ["/proc/seq", "cannot be written"]),
+        ("x.gif", ["--fps", "240"], ["x.gif", "at most 50 frames a second"]),
+    ],
+)
+def test_outputs_are_checked_before_any_work(
+    tmp_path: Path, out: str, extra: list[str], words: list[str]
+) -> None:
+    result = cli("render", WAVE, "-o", out, *extra, cwd=tmp_path)
+    refused(result, *words)  # one line: no progress bar was drawn
+    assert result.stdout == ""
+    only(tmp_path)
+
+
+def test_a_read_only_file_system_is_refused_before_any_work(read_only_mount: Path) -> None:
+    result = cli("render", WAVE, "-o", "ro/x.mp4", cwd=read_only_mount.parent)
+    refused(result, "ro/x.mp4", "Read-only file system")
+    assert result.stdout == ""
+
+
+def test_a_range_past_the_end_is_cut_with_a_warning(tmp_path: Path) -> None:
+    result = cli("render", WAVE, "-o", "x.mp4", "--frames", "30-40", "-q", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("warning: --frames 30-40"), result.stderr
+    assert "30-35" in lines[0] and "35 frames" in lines[0]
+
+
+def test_an_odd_film_size_is_said(tmp_path: Path) -> None:
+    result = cli("render", WAVE, "-o", "x.mp4", "--size", "641x481", "--frames", "1-2", "-q",
+                 cwd=tmp_path)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("warning: --size 641x481"), result.stderr
+    assert "642x482" in lines[0]
+
+
+def test_frame_zero_is_below_the_first_frame_not_an_empty_range(tmp_path: Path) -> None:
+    result = cli("render", WAVE, "-o", "x.mp4", "--frames", "0-10", cwd=tmp_path)
+    refused(result, "--frames", "0-10", "before the first frame", "count from 1")
+    assert "empty" not in result.stderr
+
+
+def test_a_resumed_render_says_what_it_wrote(tmp_path: Path) -> None:
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1-3", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    again = cli("render", WAVE, "-o", "seq/", "--frames", "1-5", cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert again.stderr.splitlines()[-1] == "wrote 2 frames to seq (3 already there)"
+
+
+def gif_durations(path: Path) -> list[int]:
+    from PIL import Image
+
+    with Image.open(path) as im:
+        out = []
+        for k in range(getattr(im, "n_frames", 1)):
+            im.seek(k)
+            out.append(int(im.info["duration"]))
+    return out
+
+
+@pytest.mark.parametrize(("fps", "frames"), [(24, "1-48"), (12, "1-24"), (50, "1-100")])
+def test_gif_delays_carry_their_remainder(tmp_path: Path, fps: int, frames: str) -> None:
+    result = cli("render", WAVE, "-o", "x.gif", "--fps", str(fps), "--frames", frames, "-q",
+                 "--size", "64x48", cwd=tmp_path)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    durations = gif_durations(tmp_path / "x.gif")
+    assert sum(durations) == 2000  # 2 s (identical frames may be merged, their time kept)
+    assert min(durations) >= 20
+
+
+def test_gif_above_50_fps_is_refused(tmp_path: Path) -> None:
+    result = cli("render", WAVE, "-o", "x.gif", "--fps", "240", "-q", cwd=tmp_path)
+    refused(result, "x.gif", "at most 50 frames a second", "240")
+    only(tmp_path)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["render", WAVE, "-o", "x.png", "--frames", "3"],
+        ["render", WAVE, "-o", "seq/", "--frames", "1-2"],
+        ["upgrade", str(ROOT / "tests/data/v1/wave.json"), "-o", "v2.json"],
+        ["frames", WAVE, "-o", "f.json"],
+        ["import", str(EXAMPLES / "keys.svg"), "--scene", "-o", "k.json"],
+        ["align", str(EXAMPLES / "drawings/wing-up.json"),
+         str(EXAMPLES / "drawings/wing-down.json"), "-o", "a.json", "b.json"],
+    ],
+)  # fmt: skip
+def test_commands_that_write_files_say_so_on_stderr_only(tmp_path: Path, args: list[str]) -> None:
+    result = cli(*args, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == ""
+    assert "wrote" in result.stderr
+
+
+def test_sigterm_exits_143(tmp_path: Path) -> None:
+    import signal
+    import time
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "render", str(EXAMPLES / "walk.json"), "-o", "w.mp4",
+         "--size", "1920x1080", "-q"], cwd=tmp_path, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    end = time.monotonic() + 60
+    while not any(".part" in p.name for p in tmp_path.iterdir()):
+        assert time.monotonic() < end and proc.poll() is None, "the render did not start"
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err
+    assert "Traceback" not in err and "terminated" in err
+    assert not (tmp_path / "w.mp4").exists()
+
+
+def test_frames_takes_a_range_as_render_does(tmp_path: Path) -> None:
+    result = cli("frames", WAVE, "--frames", "2-3", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    doc = json.loads(result.stdout)
+    assert [f["index"] for f in doc["frames"]] == [1, 2]  # frames 2-3, indexed from 0
+    refused(cli("frames", WAVE, "--frames", "0-3", cwd=tmp_path), "--frames", "count from 1")
+
+
+@pytest.mark.parametrize("name", ["wave.json", "wave.svg"])
+def test_importing_json_says_it_expects_svg(tmp_path: Path, name: str) -> None:
+    (tmp_path / name).write_text(wave_text())
+    result = cli("import", name, cwd=tmp_path)
+    refused(result, name, "expects an SVG file", "JSON")
+    assert "itself" not in result.stderr
+    only(tmp_path, name)
+
+
+def readme_section(title: str) -> str:
+    text = (ROOT / "README.md").read_text()
+    start = text.index(f"## {title}")
+    return text[start : text.index("\n## ", start + 1)]
+
+
+def test_an_existing_output_is_replaced_whole_as_the_readme_says(tmp_path: Path) -> None:
+    promise = readme_section("What is guaranteed")
+    assert "overwritten" not in promise and "replaced, and only by a complete file" in promise
+    (tmp_path / "x.png").write_bytes(b"an older picture")
+    result = cli("render", WAVE, "-o", "x.png", "--frames", "4", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "x.png").read_bytes().startswith(b"\x89PNG")
+    only(tmp_path, "x.png")
+
+
+def test_the_readme_says_where_frames_count_from_1_and_from_0() -> None:
+    text = (ROOT / "README.md").read_text()
+    first = next(p for p in text.split("\n\n") if "frame" in p.lower() and not p.startswith("#"))
+    for surface in ("command line", "file names", "sheets", "Python API", "frames JSON"):
+        assert surface in first, surface
+    assert "count from 1" in first and "count from 0" in first

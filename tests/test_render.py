@@ -341,7 +341,7 @@ def test_cli_bad_output_exits_2_and_writes_nothing(
 def test_demo_writes_a_playable_film_and_gif(tmp_path: Path) -> None:
     result = cli("demo", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
-    assert "demo.mp4" in result.stdout and "demo.gif" in result.stdout
+    assert "demo.mp4" in result.stderr and "demo.gif" in result.stderr  # stdout is for data
     assert len(decode(tmp_path / "demo.mp4")) == 35
     with Image.open(tmp_path / "demo.gif") as im:
         assert getattr(im, "n_frames", 1) > 20

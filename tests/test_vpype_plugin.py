@@ -48,3 +48,17 @@ def test_a_bad_scene_is_one_clear_error(tmp_path: Path) -> None:
     assert done.returncode == 2
     assert "bad.json: layers: required field is missing" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_the_plugins_own_example_runs(tmp_path: Path) -> None:
+    """The command in the module's docstring, with a real scene and an SVG out."""
+    import inbetweener.vpype_plugin as plugin
+
+    example = next(
+        line.split() for line in (plugin.__doc__ or "").splitlines() if "vpype inbetweener" in line
+    )
+    args = [str(EXAMPLES / "wave.json") if w == "scene.json" else w for w in example[1:]]
+    args[-1] = "out.svg"
+    done = run_vpype(*args, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "out.svg").stat().st_size > 1000
