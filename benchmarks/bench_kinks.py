@@ -205,6 +205,42 @@ def main() -> None:
             f"  {t.turn.where}"
         )
     print(f"  ({time.perf_counter() - t0:.1f} s)")
+    visible(paths)
+
+
+def ball(radius: float) -> Drawing:
+    """A closed ball of four smooth points (issue 18)."""
+    rows = [
+        (radius * math.cos(k * math.pi / 2), radius * math.sin(k * math.pi / 2), kind)
+        for k, kind in enumerate(["start", "smooth", "smooth", "end"])
+    ]
+    return Drawing.from_rows(rows, closed=[0])
+
+
+def visible(paths: list[Path]) -> None:
+    """The visible turn (issue 18): over 1 unit of arc either side of each smooth point, less
+    the same turn 3 units away; worst over every frame (every 4th in quick mode)."""
+    from inbetweener.core.measure import visible_turns
+
+    t0 = time.perf_counter()
+    worst: dict[str, Largest] = {m: Largest() for m in METHODS}
+    for path in paths:
+        frames = list(load_scene(str(path)).frames())
+        for frame in frames[:: 4 if common.QUICK else 1]:
+            for li, layer in enumerate(frame.layers):
+                keep = [k for k, st in enumerate(layer.styles) if st.curve != "polyline"]
+                if not keep:
+                    continue
+                for method in METHODS:
+                    for v in visible_turns(layer.drawing, method=method, strokes=keep):
+                        where = f"{path.name} frame {frame.index} layer {li} point {v.point}"
+                        worst[method].update(v.excess, where)
+    print("\n## Visible turn at a smooth point (1 unit either side, less the bending 3 away)")
+    print(f"  {'generator':<14} {'examples':>9} {'ball r=20':>10} {'r=100':>7}  where (target 2°)")
+    for method, w in worst.items():
+        balls = [max(v.excess for v in visible_turns(ball(r), method=method)) for r in (20, 100)]
+        print(f"  {method:<14} {w.value:>8.2f}° {balls[0]:>9.2f}° {balls[1]:>6.2f}°  {w.where}")
+    print(f"  ({time.perf_counter() - t0:.1f} s)")
 
 
 if __name__ == "__main__":

@@ -68,8 +68,10 @@ def rotation_strip() -> None:
 
 
 def kinks_picture() -> None:
-    """Pip's waving arm through the paper's generator (red) and ours (blue), overlaid and
-    enlarged: ``analog`` turns at the elbow, a point marked smooth; ``analog_smooth`` does not."""
+    """Pip's waving arm through the paper's generator (red), ``analog_smooth`` (blue) and
+    the default ``analog_landed`` (black), overlaid and enlarged: ``analog`` turns at the
+    elbow, a point marked smooth; ``analog_smooth`` shares the tangent but folds into the
+    point within 2 px; ``analog_landed`` rounds it."""
     import dataclasses
 
     from inbetweener.scene import load_scene
@@ -89,6 +91,7 @@ def kinks_picture() -> None:
         for curve, colour in (
             ("analog", (0.84, 0.16, 0.16, 1)),
             ("analog_smooth", (0.1, 0.3, 0.8, 1)),
+            ("analog_landed", (0.0, 0.0, 0.0, 1)),
         )
     )
     canvas = RasterCanvas((24, 24), (420, 420), background=(1, 1, 1, 1))
