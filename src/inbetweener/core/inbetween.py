@@ -10,10 +10,18 @@ Type I, frame j of m (λ_j = j/m):
     A_ij   = (1 − λ_j) A^s_ij + λ_j A^e_ij
 
 (the OCR's "+ S_i" is "+ q_j"). Type II: A_ij = W^j (S'_i − S'_base) + Q'_j.
+
+Beyond the paper: where the animator drew no path, Type I makes it from the keys (the
+paper's Type I always has hand-drawn paths; straight default paths were ours, and they
+shrink a turning figure to a point at half a revolution). The similarity carrying the first
+key's base -> tip onto the second's is interpolated evenly: the reference vector turns and
+scales as a logarithmic spiral (:func:`.similarity.spiral_paths`), the shorter way or by
+the part's ``turn``. ``keep_size`` makes drawn paths that are out of step keep the size.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Literal, overload
@@ -24,8 +32,8 @@ from numpy.typing import ArrayLike, NDArray
 from .._types import ComplexArray, FloatArray
 from .drawing import Drawing, DrawingError, point_index
 from .paths import MotionPath, motion
-from .similarity import to_complex
-from .timing import ReadPoints, Timing
+from .similarity import spiral, spiral_paths, to_complex
+from .timing import Linear, ReadPoints, Timing
 
 __all__ = [
     "Frames",
@@ -94,6 +102,13 @@ class Part:
     parent's motion is composed on top. A representative point that is also a point of the
     parent may have no path (``None``): it then follows the parent exactly, so the two stay
     joined in every frame whatever their timings.
+
+    In Type I a path may be left out everywhere (beyond the paper, SPEC section 4): the
+    point then moves so that the part's reference vector turns and scales evenly between
+    the keys (see :func:`.similarity.spiral_paths`), around the other representative point
+    if that one has a path or follows the parent, else with its centre on a straight line.
+    ``turn`` (degrees) says which way and how far the vector turns, e.g. +270 for the long
+    way round; by default the shorter way (the keys fix it up to whole revolutions).
     """
 
     first: int
@@ -104,6 +119,7 @@ class Part:
     base_path: PathLike | None = None
     timing: Timing | None = None
     parent: int | None = None
+    turn: float | None = None
 
     @property
     def tip_point(self) -> int | tuple[float, float]:
@@ -224,11 +240,13 @@ def type1(
     *,
     tip: int,
     base: int,
-    tip_path: PathLike,
-    base_path: PathLike,
+    tip_path: PathLike | None = None,
+    base_path: PathLike | None = None,
     frames: int | None = None,
     timing: Timing | None = None,
     method: BlendMethod = "similarity",
+    turn: float | None = None,
+    keep_size: bool = False,
     at: ArrayLike | None = None,
 ) -> Frames:
     """Type I inbetweens of two corresponding keys (SPEC section 4): m+1 frames.
@@ -236,6 +254,11 @@ def type1(
     ``tip_path`` and ``base_path`` give the positions P_j and q_j of the representative
     points ``tip`` and ``base``: (m+1, 2) arrays, or MotionPaths timed by ``timing`` over
     ``frames`` frames. The keys' shapes blend by the same timing as the points move.
+    A path left out is made from the keys (beyond the paper: the paper's paths are always
+    drawn): the reference vector turns and scales evenly, the shorter way or by ``turn``
+    degrees (see :class:`Part`); with neither path, every frame is the even interpolation
+    of the similarity carrying the first key onto the second. ``keep_size`` (see
+    :func:`inbetween`) keeps the reference vector's length log-linear along drawn paths.
     ``method="linear"`` is the plain point-by-point blend, for comparison. ``at`` evaluates
     only the given frame positions (reals in [0, m]).
     """
@@ -251,10 +274,12 @@ def type1(
                 tip_path=tip_path,
                 base_path=base_path,
                 timing=timing,
+                turn=turn,
             )
         ],
         frames=frames,
         method=method,
+        keep_size=keep_size,
         at=at,
     )
 
@@ -306,6 +331,10 @@ class _PartMotion:
     base: ComplexArray | None
     lam: FloatArray | None
     to_world: Similarity | None = None
+    tip_held: bool = False  # only the tip follows the parent (keep_size measures from it)
+
+
+_KeyEnds = tuple[tuple[complex, complex], tuple[complex, complex]]  # each key's (tip, base)
 
 
 def _frame_count(parts: Sequence[Part], frames: int | None) -> int:
@@ -339,6 +368,7 @@ def inbetween(
     parts: Sequence[Part],
     frames: int | None = None,
     method: BlendMethod = "similarity",
+    keep_size: bool = False,
     at: ArrayLike | None = None,
 ) -> Frames:
     """Frames of any number of moving parts: Type I with two keys, Type II with ``end=None``.
@@ -350,6 +380,13 @@ def inbetween(
     stays connected. A part with a ``parent`` moves relative to that part (composed
     transforms, to any depth). ``at`` evaluates only the given frame positions (reals in
     [0, m], e.g. for another frame rate); by default every whole frame j = 0..m.
+
+    In Type I a part's paths may be left out: they are made from the keys (see
+    :class:`Part`). ``keep_size`` (beyond the paper) is for drawn paths whose timings are out
+    of step, which makes the figure's size pulse: the reference vector keeps its direction
+    from the paths but its length goes log-linearly from the first key's to the second's,
+    |ref_s|^(1−λ)·|ref_e|^λ, measured from the base (from the tip if only the tip is held
+    to a parent). With paths made from the keys it changes nothing.
     """
     n = len(start)
     if end is not None:
@@ -381,11 +418,23 @@ def inbetween(
         label = f"part {k}"
         lo, hi = part.first, part.last + 1
         parent = motions[part.parent] if part.parent is not None else None
-        mo = _resolve_motion(part, parent, parts, out, j, m1, label=label)
-        motions[k] = mo
         tip_p, base_p = part.tip_point, part.base_point
+        tip_s = _ref_point(s, tip_p, what=f"{label}: tip")
+        base_s = _ref_point(s, base_p, what=f"{label}: base")
+        keys: _KeyEnds | None = None
+        e_loc = e
+        if end is not None:
+            if part.parent is not None:
+                # Pull the second key back into the parent's first-key frame.
+                e_loc = _pull_back(parts[part.parent], s, e, n)
+            tip_i, base_i = int(tip_p), int(base_p)  # type: ignore[arg-type]
+            keys = ((tip_s, base_s), (complex(e_loc[tip_i]), complex(e_loc[base_i])))
+        mo = _resolve_motion(part, parent, parts, out, j, m1, keys=keys, label=label)
+        motions[k] = mo
         assert mo.tip is not None and mo.base is not None and mo.lam is not None
         pz, qz = mo.tip, mo.base
+        if keep_size and keys is not None:
+            pz, qz = _keep_size(pz, qz, keys, mo.lam, tip_held=mo.tip_held, label=label)
         same = np.flatnonzero(pz == qz)
         if len(same):
             r = int(same[0])
@@ -393,8 +442,6 @@ def inbetween(
                 f"{label}: frame {j[r]:g}: the tip and base paths meet at "
                 f"({pz[r].real:g}, {pz[r].imag:g}); the reference vector would vanish"
             )
-        tip_s = _ref_point(s, tip_p, what=f"{label}: tip")
-        base_s = _ref_point(s, base_p, what=f"{label}: base")
         if end is None:
             ref = _reference_vector(
                 tip_s, base_s, key="the drawing", part=label, tip_name=tip_p, base_name=base_p
@@ -402,11 +449,6 @@ def inbetween(
             w = (pz - qz) / ref
             local = _affine_frames([w, qz - w * base_s], [s[lo:hi], None])
         else:
-            tip_i, base_i = int(tip_p), int(base_p)  # type: ignore[arg-type]
-            e_loc = e
-            if part.parent is not None:
-                # Pull the second key back into the parent's first-key frame.
-                e_loc = _pull_back(parts[part.parent], s, e, n)
             local = _type1_z(
                 s[lo:hi],
                 e_loc[lo:hi],
@@ -439,16 +481,22 @@ def _resolve_motion(
     j: FloatArray,
     frames: int,
     *,
+    keys: _KeyEnds | None,
     label: str,
 ) -> _PartMotion:
     """The tip's and base's positions (in the parent's first-key frame) and the blend.
 
-    A representative point without a path follows its parent: its position is its place in
-    the parent's frame, read off the parent's own result and taken back by the parent's
-    similarity, so that composing the parent's motion again puts it exactly where the
-    parent put it.
+    A representative point without a path follows its parent if it is one of the parent's
+    points: its position is its place in the parent's frame, read off the parent's own
+    result and taken back by the parent's similarity, so that composing the parent's motion
+    again puts it exactly where the parent put it. In Type I (``keys``: each key's tip and
+    base in the parent's first-key frame) a tip follows the parent only if it is the
+    parent's tip or base; any other point without a path has its path made from the keys:
+    the reference vector turns and scales evenly (:func:`.similarity.spiral`) around the
+    other point if that one is known, else both move by :func:`.similarity.spiral_paths`.
     """
     found: dict[str, ComplexArray] = {}
+    held: set[str] = set()
     lam: FloatArray | None = None
     for which, point, path in (
         ("tip", part.tip_point, part.tip_path),
@@ -460,24 +508,88 @@ def _resolve_motion(
             if lam is None:
                 lam = mo.fractions
             continue
-        if parent is None or part.parent is None:
-            raise DrawingError(
-                f"{label}: {which}_path is missing (only a nested part's "
-                "points that belong to its parent may leave it out)"
+        owner = parts[part.parent] if part.parent is not None else None
+        if (
+            parent is not None
+            and owner is not None
+            and isinstance(point, (int, np.integer))
+            and owner.first <= point <= owner.last
+            and not (
+                # In Type I a free tip (not one of the parent's own representative points)
+                # turns about the base instead of being blended with the parent's points.
+                keys is not None
+                and which == "tip"
+                and point not in (owner.tip_point, owner.base_point)
             )
-        owner = parts[part.parent]
-        if not (isinstance(point, (int, np.integer)) and owner.first <= point <= owner.last):
+        ):
+            assert parent.to_world is not None
+            a, b = parent.to_world
+            found[which] = (out[:, int(point)] - b) / a
+            held.add(which)
+            continue
+        if keys is not None:
+            continue  # made from the keys below
+        if owner is None:
             raise DrawingError(
-                f"{label}: {which} {point!r} has no path and is not a point of its parent "
-                f"(part {part.parent}: points {owner.first}-{owner.last})"
+                f"{label}: {which}_path is missing (in Type II every part needs its paths, "
+                "but a nested part's points that belong to its parent may leave them out)"
             )
-        assert parent.to_world is not None
-        a, b = parent.to_world
-        found[which] = (out[:, int(point)] - b) / a
+        raise DrawingError(
+            f"{label}: {which} {point!r} has no path and is not a point of its parent "
+            f"(part {part.parent}: points {owner.first}-{owner.last})"
+        )
     if lam is None:
-        assert parent is not None and parent.lam is not None
-        lam = parent.lam
-    return _PartMotion(found["tip"], found["base"], lam)
+        if parent is not None:
+            assert parent.lam is not None
+            lam = parent.lam
+        else:
+            timing = part.timing or Linear()
+            if isinstance(timing, ReadPoints):
+                raise DrawingError(
+                    f"{label}: read-points timing takes the frames from drawn paths; this "
+                    "part has none (choose another timing, or draw its paths)"
+                )
+            lam = timing.fractions_at(j, frames - 1)
+    if keys is not None and len(found) < 2:
+        (tip_s, base_s), (tip_e, base_e) = keys
+        ref_s, ref_e = tip_s - base_s, tip_e - base_e
+        for key, (tip_k, base_k) in (("the first key", keys[0]), ("the second key", keys[1])):
+            _reference_vector(
+                tip_k, base_k, key=key, part=label, tip_name=part.tip_point,
+                base_name=part.base_point,
+            )  # fmt: skip
+        if not found:
+            found["tip"], found["base"] = spiral_paths(
+                tip_s, base_s, tip_e, base_e, lam, turn=part.turn
+            )
+        elif "tip" in found:
+            found["base"] = found["tip"] - spiral(ref_s, ref_e, lam, turn=part.turn)
+        else:
+            found["tip"] = found["base"] + spiral(ref_s, ref_e, lam, turn=part.turn)
+    return _PartMotion(found["tip"], found["base"], lam, tip_held=held == {"tip"})
+
+
+def _keep_size(
+    pz: ComplexArray,
+    qz: ComplexArray,
+    keys: _KeyEnds,
+    lam: FloatArray,
+    *,
+    tip_held: bool,
+    label: str,
+) -> tuple[ComplexArray, ComplexArray]:
+    """The reference vector q_j -> P_j with its length made log-linear between the keys'
+    (its direction kept), from the base, or from the tip when only the tip follows a parent."""
+    (tip_s, base_s), (tip_e, base_e) = keys
+    len_s, len_e = abs(tip_s - base_s), abs(tip_e - base_e)
+    if len_s == 0 or len_e == 0:
+        return pz, qz  # refused with the keys' names where the reference vectors are made
+    v = pz - qz
+    length = len_s * np.exp(lam * math.log(len_e / len_s))
+    w = np.where(np.abs(v) > 0, v / np.where(v == 0, 1, np.abs(v)) * length, 0)
+    if tip_held:
+        return pz, pz - w
+    return qz + w, qz
 
 
 def _similarity(
@@ -543,10 +655,10 @@ def _check_parts(parts: Sequence[Part], n: int, type1: bool) -> NDArray[np.int64
                 )
             continue
         for which, path in (("tip_path", part.tip_path), ("base_path", part.base_path)):
-            if path is None:
+            if path is None and not type1:
                 raise DrawingError(
-                    f"{label}: {which} is missing (only a nested part's "
-                    "points that belong to its parent may leave it out)"
+                    f"{label}: {which} is missing (in Type II every part needs its paths; "
+                    "only a nested part's points that belong to its parent may leave it out)"
                 )
         clash = np.flatnonzero(owner[first : last + 1] >= 0) + first
         for i in clash.tolist():
@@ -557,6 +669,12 @@ def _check_parts(parts: Sequence[Part], n: int, type1: bool) -> NDArray[np.int64
                 raise DrawingError(
                     f"{label} and part {owner[i]} overlap at point {i}; parts may share only "
                     "a point that is a representative point (tip or base) of both"
+                )
+            if _path_for(part, i) is None or _path_for(other, i) is None:
+                raise DrawingError(
+                    f"point {i} is a representative point of part {owner[i]} and {label}: "
+                    "draw its path (the same in both); paths made from the keys would differ "
+                    "and the picture would tear apart"
                 )
             if not _same_path(_path_for(part, i), _path_for(other, i)):
                 raise DrawingError(

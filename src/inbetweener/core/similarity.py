@@ -6,12 +6,22 @@ m = (d − c)/(b − a). The paper writes m as the matrix k·W.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .._types import ComplexArray, FloatArray
 
-__all__ = ["carry", "paper_matrix", "to_complex", "to_xy"]
+__all__ = [
+    "carry",
+    "paper_matrix",
+    "spiral",
+    "spiral_paths",
+    "to_complex",
+    "to_xy",
+    "turn_angle",
+]
 
 
 def to_complex(xy: ArrayLike) -> ComplexArray:
@@ -50,3 +60,64 @@ def paper_matrix(base: ArrayLike, tip: ArrayLike, q: ArrayLike, p: ArrayLike) ->
     row0 = np.stack([w1, w2], axis=-1)
     row1 = np.stack([-w2, w1], axis=-1)
     return k[..., None, None] * np.stack([row0, row1], axis=-2)
+
+
+def turn_angle(ref_a: complex, ref_b: complex, *, turn: float | None = None) -> float:
+    """The angle (radians) by which the vector ``ref_a`` turns onto ``ref_b`` (SPEC section 4).
+
+    Two keys fix the turn only up to whole revolutions. Without ``turn`` it is the shorter
+    way, in (−π, π] (exactly half a revolution counts as +π, from x towards y); ``turn``
+    (degrees, the animator's choice, e.g. +270 for the long way round) picks the angle
+    θ + 2πk nearest to it.
+    """
+    theta = float(np.angle(complex(ref_b) / complex(ref_a)))
+    if turn is None:
+        return theta
+    wanted = math.radians(float(turn))
+    return theta + 2 * math.pi * round((wanted - theta) / (2 * math.pi))
+
+
+def spiral(
+    ref_a: complex, ref_b: complex, fractions: ArrayLike, *, turn: float | None = None
+) -> ComplexArray:
+    """``ref_a`` turned and scaled evenly towards ``ref_b``: ref_a·exp(λ·(ln(|b|/|a|) + iθ)).
+
+    Angle and log-length go linearly with the fractions λ (a logarithmic spiral), θ by
+    :func:`turn_angle`; λ = 0 gives ``ref_a`` and λ = 1 exactly ``ref_b``. Both vectors must
+    be non-zero (the caller checks).
+    """
+    lam = np.asarray(fractions, dtype=np.float64)
+    a, b = complex(ref_a), complex(ref_b)
+    log_m = complex(math.log(abs(b) / abs(a)), turn_angle(a, b, turn=turn))
+    v = np.asarray(a * np.exp(lam * log_m), dtype=np.complex128)
+    return np.where(lam == 1.0, b, v)
+
+
+def spiral_paths(
+    tip_a: complex,
+    base_a: complex,
+    tip_b: complex,
+    base_b: complex,
+    fractions: ArrayLike,
+    *,
+    turn: float | None = None,
+) -> tuple[ComplexArray, ComplexArray]:
+    """Where a tip and a base go when nobody drew their paths (SPEC section 4, our default).
+
+    The keys say how the figure turns: by the similarity carrying the first key's
+    base -> tip onto the second's. The reference vector follows :func:`spiral` (it turns and
+    scales evenly) and its centre moves on a straight line. A vector that neither turns nor
+    scales gives exactly the straight paths. Returns the (tip, base) positions at each
+    fraction, complex; the keys' own points exactly at λ = 0 and 1.
+    """
+    lam = np.asarray(fractions, dtype=np.float64)
+    ta, ba, tb, bb = (complex(v) for v in (tip_a, base_a, tip_b, base_b))
+    tip_line = (1.0 - lam) * ta + lam * tb
+    base_line = (1.0 - lam) * ba + lam * bb
+    if ta - ba == tb - bb:
+        return np.asarray(tip_line, np.complex128), np.asarray(base_line, np.complex128)
+    # The straight lines plus half the spiral's departure from the straight blend of the
+    # vectors, on each side: the centre stays on its line, the keys' points are exact.
+    half = 0.5 * (spiral(ta - ba, tb - bb, lam, turn=turn) - (tip_line - base_line))
+    half = np.where((lam == 0.0) | (lam == 1.0), 0.0, half)
+    return np.asarray(tip_line + half, np.complex128), np.asarray(base_line - half, np.complex128)
