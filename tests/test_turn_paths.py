@@ -4,8 +4,12 @@ beyond the paper), the animator's ``turn``, and ``keep_size`` for paths out of s
 from __future__ import annotations
 
 import cmath
+import json
 import math
+from pathlib import Path
+from typing import Any
 
+import jsonschema
 import numpy as np
 import pytest
 from hypothesis import assume, given
@@ -15,8 +19,12 @@ from inbetweener import Drawing, DrawingError, MotionPath, Part, inbetween, smoo
 from inbetweener.core.inbetween import Frames
 from inbetweener.core.similarity import spiral, spiral_paths, turn_angle
 from inbetweener.core.timing import Ease, ReadPoints
+from inbetweener.formats.jsonio import FormatError
+from inbetweener.scene import scene_from_json
 
 from helpers import drawings
+
+SCHEMA = Path(__file__).parent.parent / "src" / "inbetweener" / "data" / "scene.schema.json"
 
 
 def far_apart(d: Drawing) -> tuple[int, int]:
@@ -271,3 +279,57 @@ def test_refusals_name_the_part() -> None:
         inbetween(d, e, parts=shared, frames=4)
     with pytest.raises(DrawingError, match="give the number of frames"):
         type1(d, e, tip=0, base=6)
+
+
+def turned_scene(**shot: Any) -> dict[str, Any]:
+    """A version 2 scene: the face and its copy turned a quarter clockwise about (200, 150),
+    one Type I shot of 9 frames with a part over the whole face and no paths."""
+    d = face()
+    z = as_z(d) + 200 + 150j
+    e = from_z(d, 200 + 150j + (z - 200 - 150j) * -1j)
+
+    def rows(x: Drawing) -> list[list[Any]]:
+        return [[float(p[0]), float(p[1]), k] for p, k in zip(x.points, x.kinds, strict=True)]
+
+    part = {"first": 0, "last": len(d) - 1, "tip": 0, "base": 6}
+    return {
+        "format": "inbetweener/scene",
+        "version": 2,
+        "drawings": {
+            "a": {"points": rows(from_z(d, z)), "closed": [0, 1, 2]},
+            "b": {"points": rows(e), "closed": [0, 1, 2]},
+        },
+        "layers": [
+            {
+                "name": "face",
+                "shots": [
+                    {"kind": "type1", "keys": ["a", "b"], "frames": 9, "parts": [part], **shot}
+                ],
+            }
+        ],
+    }
+
+
+def test_a_scene_without_paths_turns_its_figure_and_takes_the_turn_it_is_given() -> None:
+    ref = as_z(face())[0] - as_z(face())[6]
+
+    def middle(doc: dict[str, Any]) -> tuple[float, float]:
+        jsonschema.validate(doc, json.loads(SCHEMA.read_text()))
+        f = scene_from_json(doc, source="s.json").frame(4).layers[0].drawing
+        fz = as_z(f)
+        return math.degrees(cmath.phase((fz[0] - fz[6]) / ref)), closed_area(f)
+
+    area = closed_area(face())
+    angle, size = middle(turned_scene())
+    assert angle == pytest.approx(-45) and size == pytest.approx(area, rel=1e-9)
+    angle, size = middle(turned_scene(turn=270))
+    assert angle == pytest.approx(135) and size == pytest.approx(area, rel=1e-9)
+    doc = turned_scene(turn=270)
+    doc["layers"][0]["shots"][0]["parts"][0]["turn"] = -90  # the part's own wins
+    assert middle(doc)[0] == pytest.approx(-45)
+    angle, size = middle(turned_scene(keep_size=True, method="similarity"))
+    assert angle == pytest.approx(-45)
+    linear = scene_from_json(turned_scene(method="linear"), source="s.json")
+    assert closed_area(linear.frame(4).layers[0].drawing) < 0.6 * area
+    with pytest.raises(FormatError, match=r"layers\[0\]\.shots\[0\]\.turn: 2 turns given for 1"):
+        scene_from_json(turned_scene(turn=[90, 90]), source="s.json")

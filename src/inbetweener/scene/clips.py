@@ -88,6 +88,7 @@ class Transition:
     method: BlendMethod = "similarity"
     index_map: NDArray[np.int64] | None = None
     where: str = "shot"  # the file and JSON path, for errors found while rendering
+    keep_size: bool = False
 
     def z(self, j: FloatArray) -> ComplexArray:
         """Frames at positions ``j``, a few at a time (a few million points per product)."""
@@ -97,7 +98,7 @@ class Transition:
             for lo in range(0, len(j), rows):
                 out[lo : lo + rows] = inbetween(
                     self.start, self.end, parts=self.parts, frames=self.frames,
-                    method=self.method, at=j[lo : lo + rows],
+                    method=self.method, keep_size=self.keep_size, at=j[lo : lo + rows],
                 ).complex  # fmt: skip
         except InbetweenerError as exc:
             raise FormatError(f"{self.where}: {exc}") from None

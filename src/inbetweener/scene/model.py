@@ -61,6 +61,8 @@ SCENE_VERSION = 2
 Index = Annotated[int, Strict(), Field(ge=0, le=10_000_000)]
 PointRef = Index | tuple[Coord, Coord]
 PathRef = Name | list[Name]
+Degrees = Annotated[float, Strict(), Field(ge=-36_000, le=36_000, allow_inf_nan=False)]
+TurnRef = Degrees | list[Degrees | None]
 Seconds = Annotated[str, Field(pattern=r"^[0-9]+(\.[0-9]+)?s$", description='e.g. "1.5s"')]
 
 
@@ -112,7 +114,10 @@ class PartModel(Strict_):
 
     Without ``tip`` and ``base`` the range's first and last points are the representative
     points, as in the paper. A nested part (``parent``) may leave out the path of a point
-    that belongs to its parent: that point then follows the parent exactly."""
+    that belongs to its parent: that point then follows the parent exactly (in Type I the
+    base, and a tip that is the parent's tip or base). In Type I any other path may be left
+    out: it is made from the keys, the part turning and scaling evenly from one key to the
+    next (beyond the paper, SPEC section 4), the shorter way or by ``turn``."""
 
     name: Name | None = None
     first: Index
@@ -126,6 +131,12 @@ class PartModel(Strict_):
     timing: TimingSpec | None = None
     parent: Index | Name | None = Field(
         None, description="index or name of an enclosing part (nested motion)"
+    )
+    turn: TurnRef | None = Field(
+        None,
+        description="Type I, paths made from the keys: the degrees by which the part turns "
+        "from one key to the next (the keys fix it up to whole turns; e.g. 270 for the long "
+        "way round); one per transition of chained keys; default the shorter way",
     )
 
 
@@ -159,6 +170,16 @@ class Type1Shot(Strict_):
     method: Literal["similarity", "linear"] = "similarity"
     timing: TimingSpec | None = None
     align: AlignModel | None = None
+    turn: TurnRef | None = Field(
+        None,
+        description="the turn (degrees) of the parts without a parent and a turn of their "
+        "own, where their paths are made from the keys; one per transition of chained keys",
+    )
+    keep_size: bool = Field(
+        False,
+        description="drawn paths whose timings disagree make the figure's size pulse: keep "
+        "the paths' directions and bases but make the size go evenly from key to key",
+    )
 
 
 class Type2Shot(Strict_):

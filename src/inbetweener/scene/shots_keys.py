@@ -67,7 +67,12 @@ def compile_parts(
     count: int,
     shot_timing: Any,
     coords_ok: bool,
+    shot_turn: Any = None,
 ) -> list[Part]:
+    """The shot's parts for transition ``transition`` of ``count``. In Type I (no
+    coordinates for tip and base) a path may be left out: it is made from the keys (SPEC
+    section 4, beyond the paper), turned by the part's ``turn`` or else, for a part without
+    a parent, the shot's."""
     out = []
     for k, pm in enumerate(parts):
         here: Loc = [*loc, "parts", k]
@@ -89,12 +94,17 @@ def compile_parts(
             else ctx.point(pm.base, d, dname, [*here, "base"], coords_ok=coords_ok)
         )
         for which, ref in (("tip_path", pm.tip_path), ("base_path", pm.base_path)):
-            if ref is None and parent is None:
+            if ref is None and parent is None and coords_ok:
                 raise ctx.fail(
                     [*here, which],
-                    "required field is missing (only a nested part may leave out the path "
-                    "of a point that belongs to its parent)",
+                    "required field is missing (a Type II part needs its paths; only a "
+                    "nested part may leave out the path of a point that belongs to its parent)",
                 )
+        turn_ref, turn_loc = (
+            (pm.turn, [*here, "turn"])
+            if pm.turn is not None or parent is not None
+            else (shot_turn, [*loc, "turn"])
+        )
         out.append(
             Part(
                 first,
@@ -105,9 +115,18 @@ def compile_parts(
                 base_path=_path(ctx, pm.base_path, transition, count, [*here, "base_path"]),
                 timing=ctx.timing(spec, timing_loc),
                 parent=parent,
+                turn=_turn(ctx, turn_ref, transition, count, turn_loc),
             )
         )
     return out
+
+
+def _turn(ctx: Context, ref: Any, transition: int, count: int, loc: Loc) -> float | None:
+    if isinstance(ref, list):
+        if len(ref) != count:
+            raise ctx.fail(loc, f"{len(ref)} turns given for {count} transitions")
+        ref = ref[transition]
+    return None if ref is None else float(ref)
 
 
 def _lines(parts: Sequence[Part]) -> tuple[Any, ...]:
@@ -124,8 +143,9 @@ def _check(ctx: Context, t: Transition, loc: Loc) -> None:
     representative points where both have paths (two points per frame: cheap)."""
     try:
         inbetween(
-            t.start, t.end, parts=t.parts, frames=t.frames, method=t.method, at=[0, t.frames - 1]
-        )
+            t.start, t.end, parts=t.parts, frames=t.frames, method=t.method,
+            keep_size=t.keep_size, at=[0, t.frames - 1],
+        )  # fmt: skip
         for k, part in enumerate(t.parts):
             if part.tip_path is None or part.base_path is None:
                 continue
@@ -165,7 +185,8 @@ def _aligned(
 
     new_parts = [
         Part(renumber(p.first), renumber(p.last), tip=renumber(p.tip), base=renumber(p.base),
-             tip_path=p.tip_path, base_path=p.base_path, timing=p.timing, parent=p.parent)
+             tip_path=p.tip_path, base_path=p.base_path, timing=p.timing, parent=p.parent,
+             turn=p.turn)
         for p in parts
     ]  # fmt: skip
     return al.start, al.end, new_parts, index
@@ -189,6 +210,7 @@ def compile_type1(ctx: Context, shot: Type1Shot, loc: Loc) -> MotionClip:
         parts = compile_parts(
             ctx, shot.parts, a, shot.keys[t], loc,
             transition=t, count=count, shot_timing=shot.timing, coords_ok=False,
+            shot_turn=shot.turn,
         )  # fmt: skip
         index_map = None
         if shot.align is not None:
@@ -203,8 +225,9 @@ def compile_type1(ctx: Context, shot: Type1Shot, loc: Loc) -> MotionClip:
                     '(inbetweener align A.json B.json, or "align": {} in the shot)',
                 )
         tr = Transition(
-            a, b, tuple(parts), frames[t], shot.method, index_map, f"{ctx.source}: {ctx.where(loc)}"
-        )
+            a, b, tuple(parts), frames[t], shot.method, index_map,
+            f"{ctx.source}: {ctx.where(loc)}", keep_size=shot.keep_size,
+        )  # fmt: skip
         _check(ctx, tr, loc)
         transitions.append(tr)
         styles.append(ctx.drawing_styles[shot.keys[t]])
