@@ -144,6 +144,48 @@ def test_an_animator_draws_two_keys_and_a_path_and_renders_the_saved_scene(
         studio.stop()
 
 
+def test_a_new_part_on_turned_keys_starts_from_the_arcs_type1_makes(
+    chromium: Any, tmp_path: Path
+) -> None:
+    """Keys turned half round: "+ Part with paths" draws the tip's and base's paths on the
+    core's arcs (similarity.spiral_paths), a point every 30 degrees, not straight lines."""
+    from inbetweener.core.similarity import spiral_paths
+
+    xy = [(200, 200), (260, 170), (320, 200), (380, 230)]
+    kinds = ["start", "smooth", "smooth", "end"]
+    rows = [[x, y, k] for (x, y), k in zip(xy, kinds, strict=True)]
+    turned = [
+        [460 - x, 420 - y, k] for (x, y), k in zip(xy, kinds, strict=True)
+    ]  # 180° about (230, 210)
+    scene = tmp_path / "spin.json"
+    scene.write_text(json.dumps({
+        "format": "inbetweener/scene", "version": 2,
+        "drawings": {"a": {"points": rows}, "b": {"points": turned}},
+        "layers": [{"name": "spin", "shots": [
+            {"kind": "type1", "keys": ["a", "b"], "frames": 13, "turn": -180}]}],
+    }))  # fmt: skip
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        page.click("#shots li[data-shot='0']")
+        page.click("#part-add")
+        settle(page)
+        d = doc(page)
+        part = d["layers"][0]["shots"][0]["parts"][0]
+        assert (part["first"], part["last"]) == (0, 3)  # tip 0, base 3
+        za = [complex(x, y) for x, y in xy]
+        zb = [complex(460 - x, 420 - y) for x, y in xy]
+        tip, base = spiral_paths(za[0], za[3], zb[0], zb[3], np.linspace(0, 1, 7), turn=-180)
+        for name, truth in ((part["tip_path"], tip), (part["base_path"], base)):
+            points = d["paths"][name]["points"]
+            assert [p[2] for p in points] == ["start"] + ["smooth"] * 5 + ["end"]
+            got = np.array([complex(x, y) for x, y, _ in points])
+            np.testing.assert_allclose(got, truth, atol=1e-9)
+        assert not page.errors
+    finally:
+        studio.stop()
+
+
 def test_edits_survive_a_killed_server(chromium: Any, tmp_path: Path) -> None:
     scene = tmp_path / "wave.json"
     scene.write_text((EXAMPLES / "wave.json").read_text())

@@ -15,14 +15,89 @@ function pointOf(doc, drawing, index) {
   return row ? [row[0], row[1]] : null;
 }
 
+/** The turn (radians) from vector a onto vector b: the shorter way, or the one nearest to
+ * `turn` degrees (as the core's similarity.turn_angle). */
+export function turnAngle(a, b, turn) {
+  let theta = Math.atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1]);
+  if (typeof turn === "number" && Number.isFinite(turn)) {
+    const wanted = (turn * Math.PI) / 180;
+    theta += 2 * Math.PI * Math.round((wanted - theta) / (2 * Math.PI));
+  }
+  return theta;
+}
+
 /**
- * Straight paths for a part's tip or base, one per transition, from where the point is in
- * one key to where it is in the next (Type II: a short move to the right): the animator
- * then bends them by adding points.
+ * Where a tip and a base go when the reference vector (base -> tip) turns and scales evenly
+ * from one key to the next, its centre on a straight line: the core's
+ * similarity.spiral_paths (SPEC 4, the paths Type I makes where none is drawn). Returns
+ * [tip, base] at each fraction, or null if a key's tip and base coincide.
+ */
+export function spiralPaths(ta, ba, tb, bb, fractions, turn) {
+  const ra = [ta[0] - ba[0], ta[1] - ba[1]];
+  const rb = [tb[0] - bb[0], tb[1] - bb[1]];
+  const la = Math.hypot(ra[0], ra[1]);
+  const lb = Math.hypot(rb[0], rb[1]);
+  if (!la || !lb) return null;
+  const theta = turnAngle(ra, rb, turn);
+  const logK = Math.log(lb / la);
+  return fractions.map((f) => {
+    const tip = [(1 - f) * ta[0] + f * tb[0], (1 - f) * ta[1] + f * tb[1]];
+    const base = [(1 - f) * ba[0] + f * bb[0], (1 - f) * ba[1] + f * bb[1]];
+    if (f === 0 || f === 1) return [tip, base];
+    const k = Math.exp(f * logK);
+    const c = Math.cos(f * theta);
+    const s = Math.sin(f * theta);
+    const v = [k * (ra[0] * c - ra[1] * s), k * (ra[0] * s + ra[1] * c)];
+    const half = [(v[0] - (tip[0] - base[0])) / 2, (v[1] - (tip[1] - base[1])) / 2];
+    return [
+      [tip[0] + half[0], tip[1] + half[1]],
+      [base[0] - half[0], base[1] - half[1]],
+    ];
+  });
+}
+
+function turnFor(shot, part, t) {
+  const pick = (v) => (Array.isArray(v) ? v[t] : v);
+  const own = pick(part.turn);
+  if (typeof own === "number") return own;
+  return part.parent === undefined ? pick(shot.turn) : undefined;
+}
+
+/**
+ * The points of one representative point's path from key a to key b, as Type I makes it
+ * where no path is drawn: on the arc of the keys' turn (sampled every 30 degrees of it), or
+ * two points where that arc is within half a pixel of the straight line.
+ */
+function arcPoints(ends, which, turn) {
+  const [[ta, ba], [tb, bb]] = ends;
+  const at = (fs) => spiralPaths(ta, ba, tb, bb, fs, turn)?.map((pair) => pair[which === "tip" ? 0 : 1]);
+  const fine = at(Array.from({ length: 65 }, (_, i) => i / 64));
+  const a = which === "tip" ? ta : ba;
+  const b = which === "tip" ? tb : bb;
+  if (!fine) return [a, b];
+  const chord = Math.hypot(b[0] - a[0], b[1] - a[1]);
+  const off = (p) =>
+    chord > 0
+      ? Math.abs((p[0] - a[0]) * (b[1] - a[1]) - (p[1] - a[1]) * (b[0] - a[0])) / chord
+      : Math.hypot(p[0] - a[0], p[1] - a[1]);
+  if (Math.max(...fine.map(off)) < 0.5) return [a, b];
+  const theta = turnAngle([ta[0] - ba[0], ta[1] - ba[1]], [tb[0] - bb[0], tb[1] - bb[1]], turn);
+  const n = Math.max(2, Math.ceil(Math.abs(theta) / (Math.PI / 6)));
+  return at(Array.from({ length: n + 1 }, (_, i) => i / n));
+}
+
+/**
+ * Paths for a part's tip or base, one per transition, from where the point is in one key to
+ * where it is in the next: in Type I on the arc by which the keys turn (the paths Type I
+ * makes when none is drawn; straight when the figure does not turn), for a nested part and
+ * Type II straight (Type II: a short move to the right). The animator then bends them by
+ * adding points.
  */
 export function makePaths(doc, shot, k, which, layerName) {
   const part = shot.parts[k];
-  const index = which === "tip" ? (typeof part.tip === "number" ? part.tip : part.first) : typeof part.base === "number" ? part.base : part.last;
+  const tipIndex = typeof part.tip === "number" ? part.tip : part.first;
+  const baseIndex = typeof part.base === "number" ? part.base : part.last;
+  const index = which === "tip" ? tipIndex : baseIndex;
   const keys = keyNames(shot);
   const names = [];
   const transitions = shot.kind === "type1" ? keys.length - 1 : 1;
@@ -30,8 +105,14 @@ export function makePaths(doc, shot, k, which, layerName) {
   for (let t = 0; t < transitions; t++) {
     const a = pointOf(doc, keys[t], index) || [100, 100];
     const b = shot.kind === "type1" ? pointOf(doc, keys[t + 1], index) || a : [a[0] + 120, a[1]];
+    let points = [a, b];
+    if (shot.kind === "type1" && part.parent === undefined) {
+      const ends = [keys[t], keys[t + 1]].map((key) => [pointOf(doc, key, tipIndex), pointOf(doc, key, baseIndex)]);
+      if (ends.every((e) => e[0] && e[1])) points = arcPoints(ends, which, turnFor(shot, part, t));
+    }
     const name = store.freshName(`${layerName} ${which}${shot.parts.length > 1 ? k + 1 : ""}${transitions > 1 ? `.${t + 1}` : ""}`, "paths");
-    doc.paths[name] = { points: [[a[0], a[1], "start"], [b[0], b[1], "end"]] };
+    const last = points.length - 1;
+    doc.paths[name] = { points: points.map((p, i) => [p[0], p[1], i === 0 ? "start" : i === last ? "end" : "smooth"]) };
     names.push(name);
   }
   part[`${which}_path`] = names.length === 1 ? names[0] : names;
@@ -94,7 +175,7 @@ function pathSelect(shot, k, which) {
       "button",
       {
         class: "pick",
-        title: "A new straight path from this point in one key to the next; then bend it",
+        title: "A new path from this point in one key to the next, on the arc by which the keys turn; then bend it",
         onclick: () => {
           let name;
           store.change(`draw part ${k + 1}'s ${which} path`, (doc) => (name = makePaths(doc, shot, k, which, store.layer.name)));
@@ -199,7 +280,7 @@ export function partsEditor(shot) {
       "button",
       {
         id: "part-add",
-        title: "A part over the whole drawing, with straight paths for its tip and base",
+        title: "A part over the whole drawing, with paths for its tip and base on the arcs by which the keys turn",
         onclick: () => {
           const first = addPart(shot);
           if (first) editTarget("path", first);
