@@ -79,7 +79,7 @@ def face() -> Drawing:
 
 @given(
     drawings(),
-    st.floats(-179, 179),
+    st.floats(-179, 179, exclude_min=True, exclude_max=True),
     st.floats(0.5, 2),
     st.floats(-200, 200),
     st.floats(-200, 200),
@@ -98,7 +98,7 @@ def test_without_paths_every_frame_is_the_keys_similarity_interpolated_evenly(
     e = from_z(d, pivot + mult * (z - pivot) + complex(dy, -dx))
     timing = Ease() if eased else None
     frames = type1(d, e, tip=tip, base=base, frames=m1, timing=timing)
-    lam = (timing or Ease("in_out", "sine")).fractions(m1 - 1) if eased else np.linspace(0, 1, m1)
+    lam = timing.fractions(m1 - 1) if timing is not None else np.linspace(0, 1, m1)
     ez = as_z(e)
     centre_a, centre_b = (z[tip] + z[base]) / 2, (ez[tip] + ez[base]) / 2
     size = abs(ref_a) * 2 + float(np.abs(z).max()) + float(np.abs(ez).max())

@@ -107,6 +107,9 @@ class Part:
     point then moves so that the part's reference vector turns and scales evenly between
     the keys (see :func:`.similarity.spiral_paths`), around the other representative point
     if that one has a path or follows the parent, else with its centre on a straight line.
+    There a nested part's tip follows the parent only if it is the parent's tip or base;
+    otherwise it turns about the base (an elbow bends evenly instead of the forearm being
+    blended point by point in the parent's frame, which shrank it).
     ``turn`` (degrees) says which way and how far the vector turns, e.g. +270 for the long
     way round; by default the shorter way (the keys fix it up to whole revolutions).
     """
