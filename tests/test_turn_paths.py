@@ -267,6 +267,29 @@ def test_an_elbow_bends_evenly_about_the_joint_it_shares_with_its_parent() -> No
         np.testing.assert_allclose(f.points, truth.points, atol=1e-9)
 
 
+def test_keep_size_on_a_nested_part_keeps_its_joint_and_its_length() -> None:
+    # The hand's path drawn straight (too short a way for a bend of 90°): without keep_size
+    # the forearm shrinks; with it the forearm keeps its length and stays on the elbow.
+    a, b = arm(0, 0), arm(90, 20)
+    lam = np.linspace(0, 1, 5)
+    elbow = 100 + 50j + 60 * np.exp(1j * np.radians(20) * lam)
+    hand = (1 - lam)[:, None] * a.points[5] + lam[:, None] * arm(90, 0).points[5]
+    parts = [
+        Part(0, 5, tip=2, base=0, tip_path=np.c_[elbow.real, elbow.imag],
+             base_path=np.tile([100.0, 50.0], (5, 1))),
+        Part(2, 5, tip=5, base=2, tip_path=hand, parent=0),
+    ]  # fmt: skip
+    for keep in (False, True):
+        frames = inbetween(a, b, parts=parts, frames=5, keep_size=keep)
+        lengths = [abs(as_z(f)[5] - as_z(f)[2]) for f in frames]
+        if keep:
+            np.testing.assert_allclose(lengths, 45.0, rtol=1e-9)
+        else:
+            assert min(lengths) < 0.8 * 45.0
+        for j, f in enumerate(frames):  # the elbow where the upper arm puts it
+            assert as_z(f)[2] == pytest.approx(elbow[j], abs=1e-9)
+
+
 def test_refusals_name_the_part() -> None:
     d = face()
     e = from_z(d, as_z(d) * 1j)

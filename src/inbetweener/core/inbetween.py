@@ -334,7 +334,7 @@ class _PartMotion:
     base: ComplexArray | None
     lam: FloatArray | None
     to_world: Similarity | None = None
-    tip_held: bool = False  # only the tip follows the parent (keep_size measures from it)
+    held: frozenset[str] = frozenset()  # which of "tip", "base" follow the parent
 
 
 _KeyEnds = tuple[tuple[complex, complex], tuple[complex, complex]]  # each key's (tip, base)
@@ -389,7 +389,8 @@ def inbetween(
     of step, which makes the figure's size pulse: the reference vector keeps its direction
     from the paths but its length goes log-linearly from the first key's to the second's,
     |ref_s|^(1−λ)·|ref_e|^λ, measured from the base (from the tip if only the tip is held
-    to a parent). With paths made from the keys it changes nothing.
+    to a parent; a part held to its parent by both is left alone). With paths made from
+    the keys it changes nothing.
     """
     n = len(start)
     if end is not None:
@@ -436,8 +437,8 @@ def inbetween(
         motions[k] = mo
         assert mo.tip is not None and mo.base is not None and mo.lam is not None
         pz, qz = mo.tip, mo.base
-        if keep_size and keys is not None:
-            pz, qz = _keep_size(pz, qz, keys, mo.lam, tip_held=mo.tip_held, label=label)
+        if keep_size and keys is not None and len(mo.held) < 2:
+            pz, qz = _keep_size(pz, qz, keys, mo.lam, tip_held=mo.held == {"tip"})
         same = np.flatnonzero(pz == qz)
         if len(same):
             r = int(same[0])
@@ -569,7 +570,7 @@ def _resolve_motion(
             found["base"] = found["tip"] - spiral(ref_s, ref_e, lam, turn=part.turn)
         else:
             found["tip"] = found["base"] + spiral(ref_s, ref_e, lam, turn=part.turn)
-    return _PartMotion(found["tip"], found["base"], lam, tip_held=held == {"tip"})
+    return _PartMotion(found["tip"], found["base"], lam, held=frozenset(held))
 
 
 def _keep_size(
@@ -579,10 +580,10 @@ def _keep_size(
     lam: FloatArray,
     *,
     tip_held: bool,
-    label: str,
 ) -> tuple[ComplexArray, ComplexArray]:
     """The reference vector q_j -> P_j with its length made log-linear between the keys'
-    (its direction kept), from the base, or from the tip when only the tip follows a parent."""
+    (its direction kept), from the base, or from the tip when only the tip follows a parent.
+    (A part whose tip and base both follow its parent is left as the parent moves it.)"""
     (tip_s, base_s), (tip_e, base_e) = keys
     len_s, len_e = abs(tip_s - base_s), abs(tip_e - base_e)
     if len_s == 0 or len_e == 0:
