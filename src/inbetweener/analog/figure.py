@@ -135,6 +135,7 @@ class Figure:
     clamp: bool = True
     origin: tuple[float, float] = (0.0, 0.0)
     scale: float = 1.0
+    description: str = ""
 
     @property
     def pot_names(self) -> tuple[str, ...]:
@@ -535,4 +536,5 @@ def figure_from_json(obj: Any, *, where: str = "figure") -> Figure:
         clamp=obj.get("out_of_range", "clamp") == "clamp",
         origin=(float(place.get("x", 0.0)), float(place.get("y", 0.0))),
         scale=float(place.get("scale", 1.0)),
+        description=str(obj.get("description", "")),
     )

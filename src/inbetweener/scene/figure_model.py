@@ -191,6 +191,9 @@ class FigureModel(Strict_):
     """A figure of equations whose constants are potentiometers (SPEC section 5)."""
 
     name: Name = "figure"
+    description: str = Field(
+        "", max_length=4000, description="what the figure is and how its pots move it"
+    )
     pots: dict[Name, PotModel] = Field(default_factory=dict, max_length=100)
     styles: dict[Name, FigureStyleModel] = Field(default_factory=dict)
     curves: list[Curve] = Field(min_length=1, max_length=1000)

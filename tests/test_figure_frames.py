@@ -1,0 +1,79 @@
+"""The bundled figures, looked at frame by frame (issue 18, section 4): relations between
+their curves that must hold at every frame of the examples, not only in a golden picture."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from inbetweener import Drawing
+from inbetweener.analog import builtin
+from inbetweener.scene import load_scene
+
+from helpers import point_to_polyline
+
+EXAMPLES = Path(__file__).parent.parent / "examples"
+
+
+def inside(points: np.ndarray, ring: np.ndarray) -> np.ndarray:
+    """Whether each point lies inside the closed polygon ``ring`` (even-odd rule)."""
+    x, y = points[:, :1], points[:, 1:]
+    x0, y0 = ring[:, 0], ring[:, 1]
+    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+    crosses = (y0 > y) != (y1 > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        at = x0 + (x1 - x0) * (y - y0) / (y1 - y0)
+    return np.asarray(np.sum(crosses & (x < at), axis=1) % 2 == 1)
+
+
+def clearance(pupil: np.ndarray, eye: np.ndarray) -> float:
+    """How far the pupil keeps inside the eye's outline (its centre line), in pixels;
+    negative when some of it is outside.
+
+    The spiral winds inwards from its outer turn, which bounds it, and the eye is convex:
+    only the samples near the outer turn can leave it or come closest to its outline."""
+    r = np.hypot(*(pupil - pupil.mean(axis=0)).T)
+    outer = pupil[r >= 0.7 * r.max()]
+    gap = point_to_polyline(outer, np.vstack([eye, eye[:1]]))
+    return float(np.where(inside(outer, eye), gap, -gap).min())
+
+
+def curve_points(drawing: Drawing, names: list[str], name: str) -> np.ndarray:
+    return np.asarray(drawing.points[drawing.strokes[names.index(name)]])
+
+
+def test_obaq_pupils_stay_inside_the_eyes_at_every_frame() -> None:
+    """Each pupil is inside its eye's outline, with its own ink (half the
+    pupil's line width) clear of the outline's centre line, at every frame of obaq.json:
+    through both blinks too, where the pupil used to sit 4.6 px under the closed eye."""
+    scene = load_scene(EXAMPLES / "obaq.json")
+    names = [c.name for c in builtin("obaq").curves]
+    closed = 0
+    for f in range(scene.frame_count):
+        layer = scene.frame(f).layers[0]
+        for side in "lr":
+            eye = curve_points(layer.drawing, names, f"eye_{side}")
+            k = names.index(f"pupil_{side}")
+            pupil = np.asarray(layer.drawing.points[layer.drawing.strokes[k]])
+            clear = clearance(pupil, eye)
+            assert clear >= layer.styles[k].width / 2, f"frame {f}: pupil_{side} {clear:.2f} px"
+            height = np.ptp(eye[:, 1])
+            if height < 10:  # the eye (nearly) shut: the pupil has closed to a dot with it
+                closed += 1
+                assert np.ptp(pupil, axis=0).max() < 1.0, f"frame {f}"
+    assert closed == 4  # both eyes at both full blinks (frames 11 and 35)
+
+
+def test_obaq_pupils_stay_inside_the_eyes_at_every_setting() -> None:
+    """The same over the pots' ranges, as a slider turns them (blink × look, and a hop)."""
+    fig = builtin("obaq")
+    names = [c.name for c in fig.curves]
+    for blink in np.linspace(0.0, 1.0, 21):
+        for look in np.linspace(-1.0, 1.0, 3):
+            drawn = fig.draw({"blink": float(blink), "look": float(look), "hop": 0.3})
+            for side in "lr":
+                eye = curve_points(drawn.drawing, names, f"eye_{side}")
+                pupil = curve_points(drawn.drawing, names, f"pupil_{side}")
+                clear = clearance(pupil, eye)
+                assert clear >= 2.5, (blink, look, side, clear)
