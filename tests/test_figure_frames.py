@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from inbetweener import Drawing
 from inbetweener.analog import builtin
@@ -77,3 +78,52 @@ def test_obaq_pupils_stay_inside_the_eyes_at_every_setting() -> None:
                 pupil = curve_points(drawn.drawing, names, f"pupil_{side}")
                 clear = clearance(pupil, eye)
                 assert clear >= 2.5, (blink, look, side, clear)
+
+
+def test_rabbit_car_wheels_stay_on_the_road_at_every_frame() -> None:
+    """At every frame of rabbit_car.json both tyres touch the road line (their lowest
+    sample on it, to a hundredth of a pixel), never above it or through it, while the
+    body bobs; hubs and spokes stay centred in their tyres."""
+    scene = load_scene(EXAMPLES / "rabbit_car.json")
+    names = [c.name for c in builtin("rabbit_car").curves]
+    body_heights = []
+    for f in range(scene.frame_count):
+        d = scene.frame(f).layers[0].drawing
+        road = curve_points(d, names, "road")
+        assert np.ptp(road[:, 1]) == 0
+        for wheel in ("back", "front"):
+            tyre = curve_points(d, names, f"tyre_{wheel}")
+            lowest = tyre[:, 1].max()  # y points down on the canvas
+            assert abs(lowest - road[0, 1]) < 0.01, f"frame {f}: {wheel} tyre {lowest - road[0, 1]}"
+            centre = tyre.mean(axis=0)
+            for part in ("hub", "spoke"):
+                for name in names:
+                    if name.startswith(f"{part}_{wheel}"):
+                        pts = curve_points(d, names, name)
+                        np.testing.assert_allclose(pts.mean(axis=0), centre, atol=1e-6)
+        body_heights.append(curve_points(d, names, "body")[:, 1].max())
+    assert np.ptp(body_heights) > 10  # the body still bobs (by ±0.1 figure units, 8 px)
+
+
+def test_rabbit_car_wheels_stay_on_the_road_at_every_setting() -> None:
+    fig = builtin("rabbit_car")
+    names = [c.name for c in fig.curves]
+    for bob in np.linspace(-1.0, 1.0, 9):
+        for drive in (-5.0, 0.0, 3.3):
+            d = fig.draw({"bob": float(bob), "drive": drive, "wheel": 77.0, "ears": 1.0}).drawing
+            road = curve_points(d, names, "road")[0, 1]
+            for wheel in ("back", "front"):
+                tyre = curve_points(d, names, f"tyre_{wheel}")
+                assert tyre[:, 1].max() == pytest.approx(road, abs=0.01)
+
+
+def test_bundled_figures_say_what_they_are() -> None:
+    """Each bundled figure is a figure of the scene model, with a description (which notes
+    how its curves are tied together)."""
+    from inbetweener.analog.library import builtin_names
+    from inbetweener.scene.figure_model import FigureModel
+
+    folder = Path(__file__).parent.parent / "src" / "inbetweener" / "data" / "figures"
+    for name in builtin_names():
+        model = FigureModel.model_validate_json((folder / f"{name}.json").read_text())
+        assert model.description == builtin(name).description != ""
