@@ -295,18 +295,22 @@ def test_live_draw_is_fast_enough_for_a_slider() -> None:
 
 def test_the_response_curve_is_the_papers_generator_and_its_circuit() -> None:
     """The analog computer's ``response`` curve draws the paper's Figure 9 response: the
-    closed form of core.curves, which the circuit simulation reproduces."""
+    closed form of core.curves, which the circuit simulation reproduces, at the parameters
+    the drawings' flatness warp gives, up to t1, then P2 itself."""
     from inbetweener import analog_curve, simulate_analog_circuit
+    from inbetweener.core.smooth import analog_parameters
 
     fn, defaults, _ = primitives.PRIMITIVES["response"]
     params = {"x1": -1.0, "y1": 0.2, "qx": 0.3, "qy": 1.4, "x2": 1.2, "y2": -0.1, "t1": 15.0}
     u = np.linspace(0.0, 1.0, 31)
     z = fn({k: np.array([v]) for k, v in params.items()}, u)[0]
-    t = 15.0 * u
+    t = analog_parameters(-1 + 0.2j, 0.3 + 1.4j, 1.2 - 0.1j, 15.0, u)[0]
+    assert t[0] == 0.0 and t[-1] == 15.0 and np.all(np.diff(t) > 0)
     closed = analog_curve((-1.0, 0.2), (0.3, 1.4), (1.2, -0.1), t)
-    np.testing.assert_allclose(np.c_[z.real, z.imag], closed, atol=1e-12)
+    np.testing.assert_allclose(np.c_[z.real, z.imag][:-1], closed[:-1], atol=1e-12)
     circuit = simulate_analog_circuit((-1.0, 0.2), (0.3, 1.4), (1.2, -0.1), t)
-    np.testing.assert_allclose(np.c_[z.real, z.imag], circuit, atol=1e-6)
+    np.testing.assert_allclose(np.c_[z.real, z.imag][:-1], circuit[:-1], atol=1e-6)
+    assert z[0] == -1 + 0.2j and z[-1] == 1.2 - 0.1j  # from P1, and landing on P2 exactly
     assert set(defaults) == set(params)
 
 

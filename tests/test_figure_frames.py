@@ -127,3 +127,32 @@ def test_bundled_figures_say_what_they_are() -> None:
     for name in builtin_names():
         model = FigureModel.model_validate_json((folder / f"{name}.json").read_text())
         assert model.description == builtin(name).description != ""
+
+
+def test_figure10_response_lands_on_p2_with_its_samples_spread_along_the_arc() -> None:
+    """At every frame of figure10.json the ``response`` curve starts on P1 and ends exactly
+    on P2 (it stopped 0.03 px short), its samples spread by flatness: within a thousandth
+    of a pixel or so of the exact response, several times closer than as many even steps
+    in t, and spread along the arc (no chord over 1% of it). The response's curvature
+    grows without bound as it closes in on P2, so flatness puts more samples in the arc's
+    last 3% than its share of the length, but not over half of them, as even steps did."""
+    from inbetweener.core.curves import analog_curve
+
+    scene = load_scene(EXAMPLES / "figure10.json")
+    names = ["chord", "T1", "T2", "segment", "P1", "P2", "Q"]
+    for f in range(scene.frame_count):
+        d = scene.frame(f).layers[0].drawing
+        seg = curve_points(d, names, "segment")
+        t1 = curve_points(d, names, "T1")
+        p1, q, p2 = t1[0], t1[-1], np.array([320.0 + 230.0, 340.0])
+        assert np.array_equal(seg[0], p1) and np.array_equal(seg[-1], p2), f"frame {f}"
+        exact = analog_curve(p1, q, p2, np.linspace(0.0, 25.0, 6_001))
+        off = point_to_polyline(exact, seg).max()
+        even = analog_curve(p1, q, p2, np.linspace(0.0, 15.0, len(seg)))
+        even[-1] = p2
+        assert off < 0.005 and off < point_to_polyline(exact, even).max() / 3, f"frame {f}"
+        chords = np.hypot(*np.diff(seg, axis=0).T)
+        arc = np.concatenate([[0.0], np.cumsum(chords)])
+        assert np.all(chords > 0)
+        assert np.mean(arc > 0.97 * arc[-1]) < 0.2, f"frame {f}"
+        assert chords.max() < 0.01 * arc[-1], f"frame {f}"  # 4 times the mean at most

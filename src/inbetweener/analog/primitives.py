@@ -13,6 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .._types import ComplexArray, FloatArray
+from ..core.smooth import analog_parameters
 
 Arr = FloatArray
 ComplexArr = ComplexArray
@@ -76,17 +77,27 @@ def line(p: Params, u: Arr) -> ComplexArr:
 def response(p: Params, u: Arr) -> ComplexArr:
     """The paper's curve generator as a figure (SPEC section 3, Figure 9): the analog
     circuit's response from P1 = (x1, y1) towards P2 = (x2, y2) on the tangent intersection
-    Q = (qx, qy), B(t) = a(t)·P1 + b(t)·Q + c(t)·P2, for t from 0 to ``t1`` (the response
-    is within 2·10⁻⁴ of the triangle's size from P2 at the default t1 = 15)."""
-    t = _col(p["t1"]) * u
+    Q = (qx, qy), B(t) = a(t)·P1 + b(t)·Q + c(t)·P2, for t from 0 to ``t1``, where the
+    circuit is stopped (the response is within 2·10⁻⁴ of the triangle's size from P2 at the
+    default t1 = 15), and then exactly on P2: the last sample is P2 itself.
+
+    The samples are spread by flatness, as the drawings' analog curves are
+    (:func:`inbetweener.core.smooth.analog_parameters`, the warp of
+    :func:`~inbetweener.core.smooth.smooth`): dense where the response bends, sparse where it
+    is straight, not evenly in t (which put over half of them in the last 3% of the arc)."""
+    z1 = _col(p["x1"]) + 1j * _col(p["y1"])
+    zq = _col(p["qx"]) + 1j * _col(p["qy"])
+    z2 = _col(p["x2"]) + 1j * _col(p["y2"])
+    z1, zq, z2, t1 = np.broadcast_arrays(z1, zq, z2, _col(p["t1"]))
+    t = analog_parameters(z1, zq, z2, t1, u)
     e = np.exp(-t)
     a = (1.0 + t) * e
     b = t * t * (0.5 + t / 6.0) * e
     c = 1.0 - a - b
-    z1 = _col(p["x1"]) + 1j * _col(p["y1"])
-    zq = _col(p["qx"]) + 1j * _col(p["qy"])
-    z2 = _col(p["x2"]) + 1j * _col(p["y2"])
-    return np.asarray(a * z1 + b * zq + c * z2, dtype=np.complex128)
+    z = np.asarray(a * z1 + b * zq + c * z2, dtype=np.complex128)
+    land = np.asarray(u) == 1.0
+    z[:, land] = z2
+    return z
 
 
 class Primitive(NamedTuple):

@@ -26,7 +26,7 @@ from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from .._types import ComplexArray, FloatArray, IntArray
 from ..errors import OptionError
@@ -35,7 +35,14 @@ from .drawing import Drawing
 from .joints import shared_tangent_triangles
 from .tangents import Segments, Triangles, drawn_segments, unit_vectors
 
-__all__ = ["DEFAULT_METHOD", "METHODS", "Method", "smooth", "smooth_segments"]
+__all__ = [
+    "DEFAULT_METHOD",
+    "METHODS",
+    "Method",
+    "analog_parameters",
+    "smooth",
+    "smooth_segments",
+]
 
 Method = Literal["analog", "analog_smooth", "quadratic", "cubic", "catmull_rom", "polyline"]
 # The curve generators; "polyline" (straight lines between the points, for drawings that are
@@ -107,6 +114,55 @@ def _warp(f: Callable[[FloatArray], FloatArray]) -> FloatArray:
 
 _ANALOG_WARPS = np.stack([_warp(_analog_bend), _warp(_analog_bend_flat)])
 _UNIT = np.array([0.0, 1.0])
+
+
+def _analog_bound(
+    p1: ComplexArray, q: ComplexArray, p2: ComplexArray, t_end: FloatArray
+) -> tuple[IntArray, FloatArray]:
+    """Per analog segment, which of the two curvature bounds needs fewer samples up to
+    ``t_end`` (0: σ_max(M) with :func:`_analog_bend`, 1: the flat one with
+    :func:`_analog_bend_flat`; both valid), and that bound's factor."""
+    d1, d2 = np.abs(p1 - p2), np.abs(q - p2)
+    e1, e2 = p1 - p2, q - p2
+    frob = d1 * d1 + d2 * d2
+    det = (e1.conjugate() * e2).imag
+    sigma = np.sqrt(0.5 * (frob + np.sqrt(np.maximum(frob * frob - 4 * det * det, 0.0))))
+    dot = (e1.conjugate() * e2).real
+    with np.errstate(divide="ignore", invalid="ignore"):
+        flat = np.where(dot > d2 * d2, np.abs(det) / np.abs(q - p1), d2)
+    flat = np.where(np.isfinite(flat), flat, sigma)
+    # Each segment takes whichever of the two valid bounds needs fewer samples.
+    need = np.sqrt(np.stack([sigma, flat])) * np.stack(
+        [np.interp(t_end, _ANALOG_BREAKS, w) for w in _ANALOG_WARPS]
+    )
+    choice = np.argmin(need, axis=0)
+    return choice, np.where(choice == 0, sigma, flat)
+
+
+def analog_parameters(
+    p1: ArrayLike, q: ArrayLike, p2: ArrayLike, t_end: ArrayLike, u: ArrayLike
+) -> FloatArray:
+    """Where to sample analog segments with a fixed count of samples: (segments, len(u)).
+
+    The segments' P1, Q, P2 are complex numbers (arrays of one shape) and ``t_end`` where
+    each stops. Each ``u`` in [0, 1] is a fraction of the segment's flatness warp φ, the
+    integral of the square root of its curvature bound that :func:`smooth` spreads its
+    samples evenly in: u = 0 is t = 0 (P1), u = 1 is ``t_end``, and samples evenly spaced
+    in u are dense where the response bends and sparse where it is straight, as smooth's
+    are, whatever their number. (A caller that must land on P2 puts its last sample there.)
+    """
+    z1, zq, z2 = (np.atleast_1d(np.asarray(v, dtype=np.complex128)).ravel() for v in (p1, q, p2))
+    te = np.broadcast_to(np.ravel(np.asarray(t_end, dtype=np.float64)), z1.shape)
+    te = np.clip(np.nan_to_num(te, nan=0.0), 0.0, _ANALOG_BREAKS[-1])
+    uu = np.clip(np.asarray(u, dtype=np.float64).ravel(), 0.0, 1.0)
+    choice, _ = _analog_bound(z1, zq, z2, te)
+    out = np.empty((len(z1), len(uu)), dtype=np.float64)
+    for k, warp in enumerate(_ANALOG_WARPS):
+        rows = choice == k
+        phi = np.interp(te[rows], _ANALOG_BREAKS, warp)[:, None] * uu
+        out[rows] = np.interp(phi, warp, _ANALOG_BREAKS)
+    out[:, uu == 1.0] = te[:, None]
+    return out
 
 
 def _dist_to_segment(p: ComplexArray, a: ComplexArray, b: ComplexArray) -> FloatArray:
@@ -188,21 +244,9 @@ def smooth_segments(
         d1, d2 = np.abs(p1 - p2), np.abs(q - p2)
         with np.errstate(divide="ignore"):
             t_end = analog_tail_parameter((1.0 - _CHORD_SHARE) * tol / np.maximum(d1, d2))
-        e1, e2 = p1 - p2, q - p2
-        frob = d1 * d1 + d2 * d2
-        det = (e1.conjugate() * e2).imag
-        sigma = np.sqrt(0.5 * (frob + np.sqrt(np.maximum(frob * frob - 4 * det * det, 0.0))))
-        dot = (e1.conjugate() * e2).real
-        with np.errstate(divide="ignore", invalid="ignore"):
-            flat = np.where(dot > d2 * d2, np.abs(det) / np.abs(q - p1), d2)
-        flat = np.where(np.isfinite(flat), flat, sigma)
-        # Each segment takes whichever of the two valid bounds needs fewer samples.
-        need = np.sqrt(np.stack([sigma, flat])) * np.stack(
-            [np.interp(t_end, _ANALOG_BREAKS, w) for w in _ANALOG_WARPS]
-        )
-        choice = np.argmin(need, axis=0)
+        choice, bound = _analog_bound(p1, q, p2, t_end)
         warp_t, warp_phi = _ANALOG_BREAKS, _ANALOG_WARPS
-        bound = np.where(choice == 0, sigma, flat)
+        e1, e2 = p1 - p2, q - p2
         straight = _dist_to_segment(q, p1, p2) <= tol
         base, offsets = p2, [e1, e2]
 
