@@ -334,6 +334,12 @@ def figure10_scene() -> dict[str, Any]:
     dot = {"kind": "circle", "params": {"r": 0.035}, "style": "point"}
     figure = {
         "name": "figure10",
+        "description": (
+            "The paper's Figure 10: one analog segment from P1 to P2 inside its tangent "
+            "triangle; the pots leave and arrive are the tangents' angles at P1 and P2. The "
+            "segment is the response curve, its samples spread by flatness as a drawing's "
+            "analog curves are, and its last one exactly on P2."
+        ),
         "pots": {
             "leave": {"range": [5, 85], "default": 45},
             "arrive": {"range": [5, 85], "default": 45},

@@ -3,13 +3,14 @@ their curves that must hold at every frame of the examples, not only in a golden
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from inbetweener import Drawing
-from inbetweener.analog import builtin
+from inbetweener.analog import builtin, figure_from_json
 from inbetweener.scene import load_scene
 
 from helpers import point_to_polyline
@@ -138,8 +139,11 @@ def test_figure10_response_lands_on_p2_with_its_samples_spread_along_the_arc() -
     last 3% than its share of the length, but not over half of them, as even steps did."""
     from inbetweener.core.curves import analog_curve
 
+    text = (EXAMPLES / "figure10.json").read_text()
+    figure = figure_from_json(json.loads(text)["figures"]["figure10"])
+    assert "P2" in figure.description  # the figure says how its segment is drawn
     scene = load_scene(EXAMPLES / "figure10.json")
-    names = ["chord", "T1", "T2", "segment", "P1", "P2", "Q"]
+    names = [c.name for c in figure.curves]
     for f in range(scene.frame_count):
         d = scene.frame(f).layers[0].drawing
         seg = curve_points(d, names, "segment")
