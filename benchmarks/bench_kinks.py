@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-import common  # noqa: F401  (sets one thread before numpy loads)
+import common  # sets one thread before numpy loads
 from inbetweener import METHODS, Drawing, smooth
 from inbetweener.core.smooth import Method
 from inbetweener.scene import load_scene

@@ -52,7 +52,7 @@ def test_pips_elbow_is_rounded_not_folded() -> None:
     elbow; analog_smooth folds there (38 degrees), the default rounds it."""
     frame = list(load_scene(EXAMPLES / "wave.json").frames())[16]
     drawing = frame.layers[0].drawing
-    elbow = {m: [t for t in visible_turns(drawing, method=m) if t.point == 53][0] for m in
+    elbow = {m: next(t for t in visible_turns(drawing, method=m) if t.point == 53) for m in
              ("analog_smooth", "analog_landed")}  # fmt: skip
     assert elbow["analog_smooth"].excess > 20.0
     assert elbow["analog_landed"].excess <= 2.0
@@ -133,6 +133,6 @@ def test_the_issue_case_does_not_pop() -> None:
         return Drawing.from_rows(rows)
 
     for method in ("analog", "analog_smooth", "analog_landed", "cubic"):
-        a = np.concatenate(smooth(at(1 - 1e-7), method=method, tolerance=1e-5))  # type: ignore[arg-type]
-        b = np.concatenate(smooth(at(1 + 1e-7), method=method, tolerance=1e-5))  # type: ignore[arg-type]
+        a = np.concatenate(smooth(at(1 - 1e-7), method=method, tolerance=1e-5))
+        b = np.concatenate(smooth(at(1 + 1e-7), method=method, tolerance=1e-5))
         assert hausdorff(a, b) < 1e-3, method
