@@ -223,7 +223,7 @@ def visible(paths: list[Path]) -> None:
     from inbetweener.core.measure import visible_turns
 
     t0 = time.perf_counter()
-    worst: dict[str, Largest] = {m: Largest() for m in METHODS}
+    worst: dict[Method, Largest] = {m: Largest() for m in METHODS}
     for path in paths:
         frames = list(load_scene(str(path)).frames())
         for frame in frames[:: 4 if common.QUICK else 1]:
