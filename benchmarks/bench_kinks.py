@@ -157,7 +157,7 @@ def measure(paths: list[Path]) -> dict[Method, Tally]:
     tallies = {m: Tally() for m in METHODS}
     for path in paths:
         scene = load_scene(str(path))
-        for frame in scene.frames():
+        for frame in list(scene.frames())[:: 8 if common.QUICK else 1]:
             for li, layer in enumerate(frame.layers):
                 keep = [st.curve != "polyline" for st in layer.styles]
                 if not any(keep):
@@ -226,7 +226,7 @@ def visible(paths: list[Path]) -> None:
     worst: dict[Method, Largest] = {m: Largest() for m in METHODS}
     for path in paths:
         frames = list(load_scene(str(path)).frames())
-        for frame in frames[:: 4 if common.QUICK else 1]:
+        for frame in frames[:: 8 if common.QUICK else 1]:
             for li, layer in enumerate(frame.layers):
                 keep = [k for k, st in enumerate(layer.styles) if st.curve != "polyline"]
                 if not keep:
