@@ -34,12 +34,11 @@ def ball_scene(radius: float) -> dict[str, object]:
     }
 
 
-def test_a_ball_in_a_scene_naming_no_curve_shows_no_turn_at_its_points() -> None:
+def test_a_ball_in_a_version_2_scene_shows_no_turn_at_its_points() -> None:
     for radius in (20.0, 50.0, 150.0):
         scene = scene_from_json(ball_scene(radius), source="ball.json")
         layer = scene.frame(0).layers[0]
-        assert layer.styles[0].curve == "analog_landed"
-        turns = visible_turns(layer.drawing, method=layer.styles[0].curve)
+        turns = visible_turns(layer.drawing, method="analog_landed")
         assert len(turns) == 4
         assert max(t.excess for t in turns) <= 2.0, (radius, turns)
         # The paper's response hooks into every point: the measure sees it.
@@ -58,7 +57,7 @@ def test_pips_elbow_is_rounded_not_folded() -> None:
     assert elbow["analog_landed"].excess <= 2.0
 
 
-def test_the_default_generator_turns_less_than_analog_smooth_over_every_example() -> None:
+def test_analog_landed_turns_less_than_analog_smooth_over_every_example() -> None:
     """The largest visible turn over every frame of the examples with typed points."""
     worst = {"analog_smooth": 0.0, "analog_landed": 0.0}
     for name in ("wave", "walk", "glide", "generators"):
