@@ -24,7 +24,7 @@ ROOT = Path(__file__).parent.parent
 README = ROOT / "README.md"
 FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
 INSTALL = "python3 -m pip install . && inbetweener demo"
-TEST = 'python3 -m pip install -e ".[test]" && python3 -m pytest'
+TEST = 'python3 -m pip install -c requirements/test.txt -e ".[test]" && python3 -m pytest'
 
 
 def blocks(lang: str) -> list[str]:
@@ -48,7 +48,8 @@ def test_the_two_setup_commands_are_the_ones_ci_runs() -> None:
     commands = shell_commands()
     assert commands[:2] == [INSTALL, TEST]
     ci = (ROOT / ".ci" / "run").read_text()
-    assert 'python3 -m pip install -e ".[test]"' in ci and "python3 -m pytest" in ci
+    assert 'python3 -m pip install -c requirements/test.txt -e ".[test]"' in ci
+    assert "python3 -m pytest" in ci
     assert (
         'inbetweener" demo' in (ROOT / ".ci" / "wheel-check").read_text().replace('"$@"', "")
         or "run demo" in (ROOT / ".ci" / "wheel-check").read_text()
