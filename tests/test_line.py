@@ -34,11 +34,12 @@ def ball_scene(radius: float) -> dict[str, object]:
     }
 
 
-def test_a_ball_in_a_version_2_scene_shows_no_turn_at_its_points() -> None:
+def test_a_ball_in_a_scene_naming_no_curve_shows_no_turn_at_its_points() -> None:
     for radius in (20.0, 50.0, 150.0):
         scene = scene_from_json(ball_scene(radius), source="ball.json")
         layer = scene.frame(0).layers[0]
-        turns = visible_turns(layer.drawing, method="analog_landed")
+        assert layer.styles[0].curve == "analog_landed"
+        turns = visible_turns(layer.drawing, method=layer.styles[0].curve)
         assert len(turns) == 4
         assert max(t.excess for t in turns) <= 2.0, (radius, turns)
         # The paper's response hooks into every point: the measure sees it.

@@ -321,16 +321,24 @@ def _start_on(
     the curve, changes the curve a little); farther, a new point goes on the curve."""
     rng = b.strokes[c]
     z = line[:, 0] + 1j * line[:, 1]
-    k = int(np.argmin(np.abs(z - target)))
+    # The nearest position on the polyline's chords, not its nearest sample: a generator
+    # that samples straight stretches sparsely leaves samples far from the target.
+    ab = z[1:] - z[:-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.clip(((target - z[:-1]) * ab.conjugate()).real / np.abs(ab) ** 2, 0.0, 1.0)
+    u = np.where(np.abs(ab) > 0, u, 0.0)
+    feet = z[:-1] + u * ab
+    k = int(np.argmin(np.abs(feet - target))) if len(ab) else 0
+    foot = complex(feet[k]) if len(ab) else complex(z[0])
     pts = b.points[rng.start : rng.stop] @ np.array([1.0, 1j])
-    near = np.abs(pts - z[k])
+    near = np.abs(pts - foot)
     spacing = float(np.abs(np.diff(np.append(pts, pts[:1]))).mean())
     if near.min() <= max(tol, 0.2 * spacing):
         return rng.start + int(np.argmin(near)), None
-    # The point before sample k along the stroke: the last point the line passed exactly.
+    # The point before the foot along the stroke: the last point the line passed exactly.
     passed = [i for i in range(len(pts)) if np.any(z[: k + 1] == pts[i])]
     after = rng.start + (max(passed) if passed else 0)
-    return after, (float(z[k].real), float(z[k].imag))
+    return after, (foot.real, foot.imag)
 
 
 def _repeats(d: Drawing, rng: range) -> bool:

@@ -8,7 +8,7 @@ Every method draws each segment P1 -> P2 on the tangent control Q of SPEC sectio
   (:func:`inbetweener.core.joints.shared_tangent_triangles`), so the curve does not turn
   at a smooth point; a segment that one triangle cannot draw so (an S-shape, a near U-turn)
   is drawn as two;
-- ``"analog_landed"`` (ours): the triangles of ``"analog_smooth"``, each drawn
+- ``"analog_landed"`` (ours, the default): the triangles of ``"analog_smooth"``, each drawn
   by the paper's response until its remaining weight a + b falls to
   :data:`~inbetweener.core.curves.LANDING_WEIGHT`, then by a parabola tangent to it there
   that lands on P2 along QP2 (:func:`inbetweener.core.curves.landed_weights`): the
@@ -63,10 +63,10 @@ METHODS: tuple[Method, ...] = (
     "catmull_rom",
 )
 # The generator used where none is named: the paper's analog response with one tangent
-# shared at every smooth point; the paper's own is one word away, "analog". "analog_landed"
-# (no hook at the points) is to replace it: not yet, as automatic correspondence
-# (core/align.py, core/correspond.py) still pairs some keys at a wrong turn on its curves.
-DEFAULT_METHOD: Method = "analog_smooth"
+# shared at every smooth point, landing on each point without the response's hook (no
+# turn where the animator marked a point smooth, at the scale a person sees); the paper's
+# own is one word away, "analog".
+DEFAULT_METHOD: Method = "analog_landed"
 
 # The most samples one call may give (16 bytes each): a tolerance asking for more is refused.
 MAX_SAMPLES = 20_000_000
