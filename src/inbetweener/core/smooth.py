@@ -132,7 +132,9 @@ _ANALOG_WARPS = np.stack([_warp(_analog_bend), _warp(_analog_bend_flat)])
 # "analog_landed": each triangle is two rows, its response on [0, t*] and its landing
 # parabola on [t*, t* + 1] (u = t − t*, sampled evenly in u: warp 2).
 _LAND = landing()
-_LANDED_BREAKS = np.unique(np.concatenate([_ANALOG_BREAKS, [_LAND.t_switch, _LAND.t_switch + 1.0]]))
+# (Sorted, not np.unique: its first call imports numpy.ma, a start-up cost; the switch and
+# its end fall between the analog breaks.)
+_LANDED_BREAKS = np.sort(np.concatenate([_ANALOG_BREAKS, [_LAND.t_switch, _LAND.t_switch + 1.0]]))
 _LANDED_WARPS = np.stack(
     [
         _warp(_analog_bend, _LANDED_BREAKS),
