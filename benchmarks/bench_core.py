@@ -14,19 +14,20 @@ import common  # noqa: F401  (sets one thread before numpy loads)
 from common import best_time, report, size, wiggly_drawing
 from inbetweener import Drawing, smooth, tangent_controls
 from inbetweener.core.curves import analog_tail_parameter
-from inbetweener.core.tangents import REACH
+from inbetweener.core.tangents import HAIRPIN_BAND, REACH
 
 TOL = 0.01
 
 
 def loop_tangent_controls(d: Drawing) -> np.ndarray:
-    """SPEC section 2 written the plain way: one segment at a time (with our bound: a meet
-    is faded out between REACH and 2·REACH segment lengths from the midpoint)."""
+    """SPEC section 2 written the plain way: one segment at a time (with our bounds: a meet
+    is faded out between REACH and 2·REACH segment lengths from the midpoint, and as its
+    middle point projects within HAIRPIN_BAND of the chord's ends)."""
     z = [complex(x, y) for x, y in d.points.tolist()]
     codes = d.codes.tolist()
     out = np.full((len(z) - 1, 2), np.nan)
 
-    def parabola(left: complex, m: complex, r: complex, into: bool) -> complex | None:
+    def parabola(left: complex, m: complex, r: complex, into: bool) -> tuple[complex, float] | None:
         chord = r - left
         if chord == 0:
             return None
@@ -35,23 +36,21 @@ def loop_tangent_controls(d: Drawing) -> np.ndarray:
         if not 1e-9 < s < 1 - 1e-9:
             return None
         u = complex(0.5 * s, h / (2 * (1 - s))) if into else complex(0.5 * (s + 1), h / (2 * s))
-        return left + chord * u
+        return left + chord * u, min(max(min(s, 1 - s) / HAIRPIN_BAND, 0.0), 1.0)
 
     for i in range(len(z) - 1):
         if codes[i] == 3:
             continue
         mid, length = 0.5 * (z[i] + z[i + 1]), abs(z[i + 1] - z[i])
         pull, weights = 0j, 0.0
-        if codes[i] == 1:
-            q = parabola(z[i - 1], z[i], z[i + 1], into=False)
+        for q in (
+            parabola(z[i - 1], z[i], z[i + 1], into=False) if codes[i] == 1 else None,
+            parabola(z[i], z[i + 1], z[i + 2], into=True) if codes[i + 1] == 1 else None,
+        ):
             if q is not None and length > 0:
-                w = min(max(2.0 - abs(q - mid) / (REACH * length), 0.0), 1.0)
-                pull, weights = pull + w * (q - mid), weights + w
-        if codes[i + 1] == 1:
-            q = parabola(z[i], z[i + 1], z[i + 2], into=True)
-            if q is not None and length > 0:
-                w = min(max(2.0 - abs(q - mid) / (REACH * length), 0.0), 1.0)
-                pull, weights = pull + w * (q - mid), weights + w
+                at, edge = q
+                w = min(max(2.0 - abs(at - mid) / (REACH * length), 0.0), 1.0) * edge
+                pull, weights = pull + w * (at - mid), weights + w
         c = mid + pull / max(weights, 1.0)
         out[i] = c.real, c.imag
     return out

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from inbetweener import Drawing, closing_controls, tangent_controls
-from inbetweener.core.tangents import REACH, drawn_segments
+from inbetweener.core.tangents import HAIRPIN_BAND, REACH, drawn_segments
 
 from catalogue import CATALOGUE
 from helpers import drawings
@@ -156,9 +156,13 @@ def test_tangents_commute_with_similarities(
     assert np.all(np.hypot(*(q_moved[ok] - expected).T) <= 1e-7 * scale)
 
 
-def meet(left: complex, mid: complex, right: complex, *, into: bool) -> complex | None:
+def meet(
+    left: complex, mid: complex, right: complex, *, into: bool
+) -> tuple[complex, float] | None:
     """The paper's tangent meet of the parabola through left, mid, right (SPEC section 2),
-    for the segment into ``mid`` or out of it; None where the parabola is not used."""
+    for the segment into ``mid`` or out of it, and our hairpin fade of it (1 while ``mid``
+    projects HAIRPIN_BAND of the chord away from both ends, 0 at an end); None where the
+    parabola is not used."""
     chord = right - left
     if chord == 0:
         return None
@@ -167,7 +171,7 @@ def meet(left: complex, mid: complex, right: complex, *, into: bool) -> complex 
     if not 1e-9 < s < 1 - 1e-9:
         return None  # on or beyond a chord end
     u = complex(0.5 * s, h / (2 * (1 - s))) if into else complex(0.5 * (s + 1), h / (2 * s))
-    return left + chord * u
+    return left + chord * u, min(max(min(s, 1 - s) / HAIRPIN_BAND, 0.0), 1.0)
 
 
 def reference_controls(d: Drawing) -> list[complex]:
@@ -186,8 +190,9 @@ def reference_controls(d: Drawing) -> list[complex]:
             (d.codes[k + 1] == 1, meet(a, b, z[k + 2], into=True) if k + 2 < len(z) else None),
         ):
             if ok and m is not None and length > 0:
-                w = min(max(2.0 - abs(m - mid) / (REACH * length), 0.0), 1.0)
-                pull, weights = pull + w * (m - mid), weights + w
+                at, edge = m
+                w = min(max(2.0 - abs(at - mid) / (REACH * length), 0.0), 1.0) * edge
+                pull, weights = pull + w * (at - mid), weights + w
         out.append(mid + pull / max(weights, 1.0))
     return out
 
@@ -209,7 +214,7 @@ def test_runaway_meets_are_bounded(name: str) -> None:
     z = d.points[:, 0] + 1j * d.points[:, 1]
     raw = [meet(z[k - 1], z[k], z[k + 1], into=into) for k in (1, 2) for into in (True, False)]
     seg_len = np.abs(np.diff(z)).max()
-    assert max(abs(m) for m in raw if m is not None) > 100 * seg_len
+    assert max(abs(m[0]) for m in raw if m is not None) > 100 * seg_len
     seg = drawn_segments(d)
     lengths = np.abs(seg.p2 - seg.p1)
     assert np.all(np.abs(seg.q - 0.5 * (seg.p1 + seg.p2)) <= 2 * REACH * lengths + 1e-12)
@@ -235,5 +240,6 @@ def test_the_bound_fades_continuously() -> None:
     length = math.hypot(9.5, 1.0)
     assert steps.max() < 0.01 * length  # no jump anywhere
     far = np.abs(q - np.array([complex(x / 2, 0.5) for x in np.linspace(9.0, 10.0 - 1e-7, 4001)]))
-    assert far.max() == pytest.approx(REACH * length, rel=0.02)
+    # Out towards REACH segment lengths, then back as the hairpin fade takes it.
+    assert 0.25 * REACH * length < far.max() <= REACH * length * 1.02
     assert far[-1] < 1e-3 * length  # faded out: the midpoint, a straight segment

@@ -97,6 +97,13 @@ class Group(click.Group):
             _fail("out of memory: the input asks for more than this machine has")
         except RecursionError:
             _fail("the input is nested too deeply")
+        except Exception:
+            # A SIGTERM that lands inside a module's initialisation (skia's, say) surfaces as
+            # that module's ImportError, not as the interrupt it raised: still a termination.
+            if _TERMINATED:
+                click.echo("terminated", err=True)
+                sys.exit(143)
+            raise
         if not standalone_mode:
             return code
         sys.exit(code if isinstance(code, int) else 0)  # --help and --version give 0
