@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -10,7 +11,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from inbetweener import Drawing, smooth, tangent_controls
+from inbetweener import METHODS, Drawing, smooth, tangent_controls
 from inbetweener.core.measure import visible_turns
 from inbetweener.scene import load_scene, scene_from_json
 
@@ -102,8 +103,8 @@ def moved(d: Drawing, index: int, by: complex) -> Drawing:
 EPS = 1e-6
 
 
-@settings(max_examples=25)
-@given(near_hairpins(), st.sampled_from(["analog", "quadratic", "cubic", "catmull_rom"]))
+@settings(max_examples=40)
+@given(near_hairpins(), st.sampled_from(METHODS))
 def test_a_point_moved_a_little_moves_the_curve_a_little(
     case: tuple[Drawing, int, complex], method: str
 ) -> None:
@@ -136,3 +137,20 @@ def test_the_issue_case_does_not_pop() -> None:
         a = np.concatenate(smooth(at(1 - 1e-7), method=method, tolerance=1e-5))
         b = np.concatenate(smooth(at(1 + 1e-7), method=method, tolerance=1e-5))
         assert hausdorff(a, b) < 1e-3, method
+
+
+def test_one_triangle_or_two_is_a_fade_not_a_switch() -> None:
+    """A neighbour dragged through analog_smooth's rule (one triangle on the shared
+    tangents' meet, or two where the meet nears an end): the curve moves evenly. Before the
+    fade, the curve jumped by 4.9 units at y = -6.715 in this family."""
+
+    def at(y: float) -> Drawing:
+        return Drawing.from_rows([(0, 0, "start"), (10, 0, "smooth"), (20, y, "smooth"),
+                                  (25, 12, "end")])  # fmt: skip
+
+    ys = np.linspace(-7.0, -6.4, 61)
+    tol = 2e-3
+    for method in ("analog_smooth", "analog_landed"):
+        lines = [np.concatenate(smooth(at(y), method=method, tolerance=tol)) for y in ys]
+        steps = [hausdorff(a, b) for a, b in itertools.pairwise(lines)]
+        assert max(steps) < 25 * (ys[1] - ys[0]) + 3 * tol, (method, max(steps))

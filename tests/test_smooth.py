@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from inbetweener import METHODS, Drawing, analog_curve, smooth
-from inbetweener.core.joints import HAIRPIN_SUM, shared_tangent_triangles
+from inbetweener.core.joints import HAIRPIN_SUM, shared_tangent_triangles, shared_triangles
 from inbetweener.core.tangents import drawn_segments
 
 from catalogue import CATALOGUE
@@ -57,6 +57,11 @@ def test_every_curve_passes_through_every_point(d: Drawing, method: str) -> None
 def test_polyline_is_within_tolerance_of_the_exact_curve(
     d: Drawing, method: str, tol: float
 ) -> None:
+    if method == "analog_smooth":
+        # A segment in the band between one triangle and two is a blend of both curves
+        # (tests/test_line.py); the exact curve here is the two triangles'.
+        w = shared_triangles(d).weight
+        assume(not np.any((w > 0) & (w < 1)))
     line = np.concatenate(smooth(d, method=method, tolerance=tol))  # type: ignore[arg-type]
     ref = exact_curve(d, method)
     assert point_to_polyline(ref, line).max() <= tol
@@ -277,8 +282,9 @@ def test_an_s_shaped_segment_is_drawn_as_two_triangles() -> None:
     """Tangents to the same side of the chord at both ends (an inflection between two
     smooth points) cannot share one Q: the segment is split, smoothly."""
     d = Drawing.from_rows([(0, 0, "start"), (2, 2, "smooth"), (6, -2, "smooth"), (8, 0, "end")])
-    tri = shared_tangent_triangles(d)
-    assert len(tri.p1) == len(drawn_segments(d).p1) + 1
+    shared = shared_triangles(d)
+    assert shared.weight[1] == 0.0  # the S: two triangles, no blend with one
+    assert list(shared.segment).count(1) == 2
     assert max(joint_turns(d)) < 1e-12
     line = smooth(d, method="analog_smooth", tolerance=1e-4)[0]
     # The curve stays between the drawing's extremes (no loop, no spike).

@@ -10,13 +10,23 @@ analog response on each triangle (SPEC section 3), sampled by the same machinery
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
-from .._types import ComplexArray, FloatArray
+from .._types import ComplexArray, FloatArray, IntArray
 from .drawing import Drawing
 from .tangents import REACH, Segments, Triangles, drawn_segments, unit_vectors
 
-__all__ = ["HAIRPIN_SUM", "LANDED_FRONT", "shared_directions", "shared_tangent_triangles"]
+__all__ = [
+    "HAIRPIN_SUM",
+    "LANDED_FRONT",
+    "SharedTriangles",
+    "direct_weights",
+    "shared_directions",
+    "shared_tangent_triangles",
+    "shared_triangles",
+]
 
 
 # A shared-tangent meet must lie at least this many segment lengths in front of each end: one
@@ -65,9 +75,54 @@ def shared_directions(seg: Segments, n: int) -> tuple[ComplexArray, FloatArray]:
     return np.where(weight > 0, unit_vectors(total), 0.0), weight
 
 
+def direct_weights(
+    alpha: FloatArray,
+    beta: FloatArray,
+    meet: ComplexArray,
+    mid: ComplexArray,
+    length: FloatArray,
+    front: float,
+) -> FloatArray:
+    """How fully a segment may be drawn as one triangle on its meet (1) rather than as two
+    (0): the meet at least 1.5·``front`` segment lengths in front of both ends and within
+    0.75·``REACH`` of the midpoint counts fully; it fades linearly to 0 at ``front`` lengths
+    and at ``REACH``. Ours: a rule that switched at once made a curve jump when a point was
+    dragged through it (0.117 units for a 5e-10 degree turn of a neighbour)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        wa = np.clip((alpha / length - front) / (0.5 * front), 0.0, 1.0)
+        wb = np.clip((beta / length - front) / (0.5 * front), 0.0, 1.0)
+        wn = np.clip((REACH - np.abs(meet - mid) / length) / (0.25 * REACH), 0.0, 1.0)
+        w = wa * wb * wn
+    return np.where(np.isfinite(w) & np.isfinite(meet) & (length > 0), w, 0.0)  # fmt: skip
+
+
+class SharedTriangles(NamedTuple):
+    """:func:`shared_tangent_triangles` with, per row, its segment, and per segment how
+    fully it is drawn as one triangle (its band: 0 < weight < 1)."""
+
+    triangles: Triangles
+    segment: IntArray
+    weight: FloatArray
+
+
 def shared_tangent_triangles(
-    drawing: Drawing, *, segments: Segments | None = None, front: float = _FRONT
+    drawing: Drawing,
+    *,
+    segments: Segments | None = None,
+    front: float = _FRONT,
+    band: str = "split",
 ) -> Triangles:
+    """The control triangles of ``"analog_smooth"`` (see :func:`shared_triangles`)."""
+    return shared_triangles(drawing, segments=segments, front=front, band=band).triangles
+
+
+def shared_triangles(
+    drawing: Drawing,
+    *,
+    segments: Segments | None = None,
+    front: float = _FRONT,
+    band: str = "split",
+) -> SharedTriangles:
     """Control triangles with one tangent direction shared at every smooth joint.
 
     The ``"analog_smooth"`` generator (ours, beyond the paper; SPEC section 2 allows "a
@@ -81,9 +136,9 @@ def shared_tangent_triangles(
     and arrives at P2 along d2:
 
     1. One triangle, where the tangent lines P1 + α·d1 and P2 − β·d2 meet in front of
-       both ends (α, β ≥ ``front`` segment lengths, 0.1 by default) within ``REACH``
-       segment lengths of the segment's midpoint: Q is the meet. Where the paper's own
-       tangents already agree, this is the paper's Q.
+       both ends (α, β ≥ 1.5·``front`` segment lengths, ``front`` 0.1 by default) within
+       0.75·``REACH`` segment lengths of the segment's midpoint: Q is the meet. Where the
+       paper's own tangents already agree, this is the paper's Q.
     2. Otherwise (the lines are parallel, meet behind an end, as for an S-shaped segment
        whose tangents point to the same side of its chord, or meet too far away, for a
        segment that turns by nearly 180°) the segment is drawn as two analog triangles
@@ -92,6 +147,10 @@ def shared_tangent_triangles(
        whatever λ > 0. λ is the equal-tangent length of circular biarcs, the positive root
        of |Q_b − Q_a| = 2λ, capped at ``REACH`` segment lengths (also when there is no
        positive root, as when both directions point back along the chord).
+
+    Between the two (:func:`direct_weights` between 0 and 1) a segment is in its band: drawn
+    as one triangle where ``band`` is "direct", as two where it is "split"; the drawn curve
+    blends the two (:func:`inbetweener.core.smooth.smooth_segments`).
 
     So the turn at every smooth joint is zero, save hairpins and repeated points (where
     there is no shared direction). Segments with no smooth joint keep the paper's Q. The
@@ -121,17 +180,18 @@ def shared_tangent_triangles(
         alpha = _cross(c, t2) / den
         beta = _cross(t1, c) / den
         meet = p1 + alpha * t1
-        near = np.abs(meet - 0.5 * (p1 + p2)) <= REACH * length
-    least = front * length
-    direct = bent & (alpha >= least) & (beta >= least) & near & np.isfinite(meet)
+    fully = np.where(bent, direct_weights(alpha, beta, meet, 0.5 * (p1 + p2), length, front), 0.0)
+    direct = bent & ((fully >= 1.0) | ((fully > 0.0) & (band == "direct")))
     # Both directions along the chord: a straight segment.
     straight = bent & (np.abs(t1 - chord_dir) <= 1e-12) & (np.abs(t2 - chord_dir) <= 1e-12)
+    fully = np.where(straight, 1.0, fully)
     q = np.where(direct, meet, q)
     q = np.where(straight, 0.5 * (p1 + p2), q)
     split = np.flatnonzero(bent & ~direct & ~straight)
     last = seg.last_in_stroke
+    weight = np.where(bent, fully, 1.0)
     if len(split) == 0:
-        return Triangles(p1, q, p2, last)
+        return SharedTriangles(Triangles(p1, q, p2, last), np.arange(len(p1)), weight)
     qa, j, qb = _biarc(p1[split], t1[split], p2[split], t2[split])
     # Each split segment becomes two rows: P1 Q_a J, then J Q_b P2.
     at = split + 1
@@ -140,11 +200,15 @@ def shared_tangent_triangles(
     p2_new[split] = j
     last_new = last.copy()
     last_new[split] = False
-    return Triangles(
-        np.insert(p1, at, j),
-        np.insert(q, at, qb),
-        np.insert(p2_new, at, p2[split]),
-        np.insert(last_new, at, last[split]),
+    return SharedTriangles(
+        Triangles(
+            np.insert(p1, at, j),
+            np.insert(q, at, qb),
+            np.insert(p2_new, at, p2[split]),
+            np.insert(last_new, at, last[split]),
+        ),
+        np.insert(np.arange(len(p1)), at, split),
+        weight,
     )
 
 

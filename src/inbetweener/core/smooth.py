@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -37,7 +37,7 @@ from .._types import BoolArray, ComplexArray, FloatArray, IntArray
 from ..errors import OptionError
 from .curves import analog_tail_parameter, landed_weights, landing
 from .drawing import Drawing
-from .joints import HAIRPIN_SUM, LANDED_FRONT, shared_tangent_triangles
+from .joints import HAIRPIN_SUM, LANDED_FRONT, shared_triangles
 from .tangents import Segments, Triangles, drawn_segments, unit_vectors
 
 __all__ = [
@@ -72,6 +72,8 @@ DEFAULT_METHOD: Method = "analog_landed"
 MAX_SAMPLES = 20_000_000
 # Coordinates beyond this are brought down by a power of two before smoothing.
 _HUGE = 1e70  # (a fourth power of it stays finite)
+# analog_smooth's least meet distance from an end, in segment lengths (joints.py).
+_SMOOTH_FRONT = 0.1
 # Share of the tolerance for the chords; the rest is for stopping the analog response early.
 _CHORD_SHARE = 0.75
 # Samples evaluated per block (a few hundred kB of temporaries, cache-resident).
@@ -256,15 +258,101 @@ def smooth_segments(
             drawing.with_points(drawing.points * k), method=method, tolerance=tol * k
         )
         return small / k, starts
-    chord_tol = _CHORD_SHARE * tol
     seg = drawn_segments(drawing)
-    p1, q, p2, last_in_stroke = (
-        shared_tangent_triangles(drawing, segments=seg)
-        if method == "analog_smooth"
-        else shared_tangent_triangles(drawing, segments=seg, front=LANDED_FRONT)
-        if method == "analog_landed"
-        else Triangles(seg.p1, seg.q, seg.p2, seg.last_in_stroke)
-    )
+    if method not in ("analog_smooth", "analog_landed"):
+        tri = Triangles(seg.p1, seg.q, seg.p2, seg.last_in_stroke)
+        return _finish(_draw(method, seg, tri, tol))
+    front = LANDED_FRONT if method == "analog_landed" else _SMOOTH_FRONT
+    split = shared_triangles(drawing, segments=seg, front=front, band="split")
+    drawn = _draw(method, seg, split.triangles, tol)
+    band = np.flatnonzero((split.weight > 0.0) & (split.weight < 1.0))
+    if len(band) == 0:
+        return _finish(drawn)
+    # Segments between one triangle and two are drawn both ways and blended (joints.py).
+    direct = shared_triangles(drawing, segments=seg, front=front, band="direct")
+    alt = _draw(method, seg, direct.triangles, tol)
+    return _blend_bands(drawn, split.segment, alt, direct.segment, split.weight, band, seg)
+
+
+class _Drawn(NamedTuple):
+    """Samples row by row: each row's start and count, the triangle of each row, and
+    which rows end a stroke."""
+
+    samples: ComplexArray
+    starts: IntArray
+    counts: IntArray
+    triangle: IntArray
+    last: BoolArray
+
+
+def _finish(drawn: _Drawn) -> tuple[FloatArray, IntArray]:
+    first = np.flatnonzero(np.concatenate([[True], drawn.last[:-1]]))
+    return _as_xy(drawn.samples), drawn.starts[first]
+
+
+def _blend_bands(
+    main: _Drawn,
+    main_segment: IntArray,
+    alt: _Drawn,
+    alt_segment: IntArray,
+    weight: FloatArray,
+    band: IntArray,
+    seg: Segments,
+) -> tuple[FloatArray, IntArray]:
+    """``main`` (band segments as two triangles) with each band segment's samples replaced
+    by its blend with ``alt`` (as one): both resampled evenly along their arc, weighted by
+    how fully the segment is one triangle, so the curve moves continuously through the rule.
+    """
+
+    def ranges(d: _Drawn, of: IntArray) -> tuple[IntArray, IntArray]:
+        segment_of_row = of[d.triangle]
+        n = len(seg.p1)
+        lo = np.full(n, np.iinfo(np.int64).max)
+        hi = np.zeros(n, dtype=np.int64)
+        np.minimum.at(lo, segment_of_row, d.starts)
+        np.maximum.at(hi, segment_of_row, d.starts + d.counts)
+        return lo, hi
+
+    lo_m, hi_m = ranges(main, main_segment)
+    lo_a, hi_a = ranges(alt, alt_segment)
+    chunks: list[ComplexArray] = []
+    grown = np.zeros(len(seg.p1), dtype=np.int64)  # samples a band segment gained
+    at = 0
+    for k in band.tolist():
+        chunks.append(main.samples[at : lo_m[k]])
+        a = np.append(main.samples[lo_m[k] : hi_m[k]], seg.p2[k])
+        b = np.append(alt.samples[lo_a[k] : hi_a[k]], seg.p2[k])
+        if seg.last_in_stroke[k]:  # the stroke's last sample is P2 already
+            a, b = a[:-1], b[:-1]
+        m = max(len(a), len(b))
+        w = float(weight[k])
+        mixed = (1.0 - w) * _along(a, m) + w * _along(b, m)
+        mixed[0], mixed[-1] = a[0], a[-1]  # on the points exactly, not within round-off
+        mixed = mixed if seg.last_in_stroke[k] else mixed[:-1]
+        chunks.append(mixed)
+        grown[k] = len(mixed) - (hi_m[k] - lo_m[k])
+        at = hi_m[k]
+    chunks.append(main.samples[at:])
+    samples = np.concatenate(chunks)
+    first = np.flatnonzero(np.concatenate([[True], seg.last_in_stroke[:-1]]))
+    shift = np.concatenate([[0], np.cumsum(grown)[:-1]])
+    return _as_xy(samples), lo_m[first] + shift[first]
+
+
+def _along(z: ComplexArray, m: int) -> ComplexArray:
+    """``m`` points evenly spaced by arc length along the polyline ``z`` (its ends kept)."""
+    s = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z)))])
+    if s[-1] <= 0:
+        return np.full(m, z[0])
+    u = np.linspace(0.0, s[-1], m)
+    return np.interp(u, s, z.real) + 1j * np.interp(u, s, z.imag)
+
+
+def _draw(method: Method, seg: Segments, tri: Triangles, tol: float) -> _Drawn:
+    """Sample every row of ``tri`` by ``method`` (see :func:`smooth_segments`)."""
+    p1, q, p2, last_in_stroke = tri
+    chord_tol = _CHORD_SHARE * tol
+    row_triangle = np.arange(len(p1))
 
     # Each method is a weighted sum of per-segment control points: base + Σ w_k(t)·offset_k.
     weights: Callable[[FloatArray], list[FloatArray]]
@@ -297,6 +385,7 @@ def smooth_segments(
             p1, q, p2, last_in_stroke, tol
         )
         e1 = e1_own[of]  # the triangles' own P1 − P2, row by row
+        row_triangle = of
         warp_t, warp_phi = _LANDED_BREAKS, _LANDED_WARPS
         base, offsets = p2, [e1, q - p2]
         chord_tol = tol  # the curve ends on P2: no share of the tolerance for a tail
@@ -347,8 +436,7 @@ def smooth_segments(
     samples[seg_start] = p1
     ends = np.flatnonzero(last_in_stroke)
     samples[seg_start[ends] + seg_counts[ends] - 1] = p2[ends]
-    first_seg = np.flatnonzero(np.concatenate([[True], last_in_stroke[:-1]]))
-    return _as_xy(samples), seg_start[first_seg]
+    return _Drawn(samples, seg_start, seg_counts, row_triangle, last_in_stroke)
 
 
 def _analog_bounds(
