@@ -208,6 +208,36 @@ def test_edits_survive_a_killed_server(chromium: Any, tmp_path: Path) -> None:
         again.stop()
 
 
+def test_a_scene_that_names_no_curve_is_edited_with_the_curve_the_film_draws(
+    chromium: Any, tmp_path: Path
+) -> None:
+    from inbetweener.scene.model import SceneModel
+
+    default = SceneModel.model_fields["curve"].default
+    scene = tmp_path / "wave.json"
+    scene.write_text((EXAMPLES / "wave.json").read_text())
+    assert "curve" not in json.loads(scene.read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url, ready=False)
+        asked: list[str] = []  # the curve generator of every curve the page asks for
+
+        def note(request: Any) -> None:
+            if request.url.endswith("/api/smooth"):
+                asked.append(json.loads(request.post_data or "{}").get("method"))
+
+        page.on("request", note)
+        page.reload()
+        page.wait_for_selector("body[data-ready=true]", timeout=15000)
+        assert page.eval_on_selector("#curve", "e => e.value") == default
+        page.click("#drawings li[data-drawing='up_left']")
+        assert page.evaluate("() => window.studio.store.targetMethod()") == default
+        page.wait_for_function("() => window.studio.stage.targetAnswer?.lines", timeout=15000)
+        assert asked and set(asked) == {default}, asked
+    finally:
+        studio.stop()
+
+
 def test_two_tabs_never_overwrite_each_other_silently(chromium: Any, tmp_path: Path) -> None:
     scene = tmp_path / "wave.json"
     scene.write_text((EXAMPLES / "wave.json").read_text())

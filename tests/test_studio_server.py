@@ -69,6 +69,23 @@ def test_session_names_the_scene_and_the_generators(client: TestClient) -> None:
     assert "default-src 'self'" in page.headers["content-security-policy"]
 
 
+def test_the_page_is_told_the_curve_of_a_scene_that_names_none(client: TestClient) -> None:
+    from inbetweener.scene.model import SceneModel
+
+    s = doc_of(client)
+    assert "curve" not in s["doc"]  # wave.json names no curve: the model's default draws it
+    assert s["default_curve"] == SceneModel.model_fields["curve"].default
+    points = s["doc"]["drawings"]["up_left"]["points"]
+    asked = client.post("/api/smooth", json={"points": points}, headers=ORIGIN).json()
+    named = {"points": points, "method": s["default_curve"]}
+    assert asked == client.post("/api/smooth", json=named, headers=ORIGIN).json()
+    # The page falls back on what the server says, never on a name of its own.
+    static = Path(inspect.getfile(create_app)).parent / "static" / "js"
+    for js in static.glob("*.js"):
+        for name in s["methods"]:
+            assert f'|| "{name}"' not in js.read_text(), (js.name, name)
+
+
 def test_without_a_scene_the_example_opens_and_save_asks_for_a_name(tmp_path: Path) -> None:
     c = client_for(None, root=tmp_path)
     s = doc_of(c)

@@ -21,6 +21,7 @@ from starlette.responses import JSONResponse, Response
 from ..core.smooth import METHODS
 from ..core.timing import EASE_FAMILIES
 from ..errors import InbetweenerError
+from ..style import DEFAULT_CURVE
 from .geometry import located, smooth_rows
 from .jobs import EXPORTS, Jobs
 from .live import TURN_AXES, LiveFigures, track_values
@@ -119,6 +120,7 @@ class Api:
             "load_error": opened.error,
             "journal": offer,
             "methods": list(METHODS),
+            "default_curve": DEFAULT_CURVE,  # a scene that names no curve is drawn with it
             "ease_families": list(EASE_FAMILIES),
             "exports": {k: {"label": v[0], "suffix": v[1]} for k, v in EXPORTS.items()},
             "turn_axes": TURN_AXES,
@@ -189,7 +191,7 @@ class Api:
         if not isinstance(tol, (int, float)) or not 0.01 <= tol <= 50:
             raise BadRequest("tolerance: expected a number of pixels, 0.01 to 50")
         out = smooth_rows(
-            rows, closed=closed, method=str(data.get("method", "analog")), tolerance=float(tol)
+            rows, closed=closed, method=str(data.get("method", DEFAULT_CURVE)), tolerance=float(tol)
         )
         return JSONResponse(out)
 

@@ -181,7 +181,7 @@ async function boot() {
       $("#curve").replaceChildren(...(store.session.methods || []).map((m) => h("option", { value: m }, m)));
       clear("core");
     }
-    const curve = store.doc.curve || "analog";
+    const curve = store.sceneMethod();
     if ($("#curve").value !== curve) $("#curve").value = curve;
     if ($("#undo").disabled !== !store.undoStack.length) $("#undo").disabled = !store.undoStack.length;
     if ($("#redo").disabled !== !store.redoStack.length) $("#redo").disabled = !store.redoStack.length;

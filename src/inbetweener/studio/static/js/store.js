@@ -187,14 +187,17 @@ class Store {
   targetPoints() {
     return this.target()?.points;
   }
+  /** The scene's curve generator: its own, else the model's default (the server's). */
+  sceneMethod() {
+    return this.doc?.curve || this.session.default_curve;
+  }
   /** The curve generator of the target: its style's, the path's, else the scene's. */
   targetMethod() {
     const t = this.target();
-    const d = this.doc;
-    if (!t) return d?.curve || "analog";
-    if (this.sel.target.type === "path") return t.curve || d.curve || "analog";
-    const style = t.style && d.styles?.[t.style];
-    return style?.curve || d.curve || "analog";
+    if (!t) return this.sceneMethod();
+    if (this.sel.target.type === "path") return t.curve || this.sceneMethod();
+    const style = t.style && this.doc.styles?.[t.style];
+    return style?.curve || this.sceneMethod();
   }
 
   freshName(base, kind = "drawings") {
