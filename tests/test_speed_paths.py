@@ -174,10 +174,10 @@ def test_the_plotter_flags_defaults_are_the_setups() -> None:
     import dataclasses
 
     from inbetweener.backends.plotter import PlotterSetup
-    from inbetweener.cli.render_commands import PLOTTER_DEFAULTS
+    from inbetweener.records import FLAGS, PLOTTER_FLAGS
 
     defaults = {f.name: f.default for f in dataclasses.fields(PlotterSetup)}
-    assert {k: defaults[k] for k in PLOTTER_DEFAULTS} == PLOTTER_DEFAULTS
+    assert {k: defaults[k] for k in PLOTTER_FLAGS} == {k: FLAGS[k].default for k in PLOTTER_FLAGS}
 
 
 def test_workers_send_only_drawn_rows_and_the_parent_has_the_whole_frames() -> None:

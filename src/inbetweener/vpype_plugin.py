@@ -18,7 +18,7 @@ import click
 import vpype
 import vpype_cli
 
-from .cli.types import FPS, FRAMES, FrameRange, frame_indices, tolerance_type
+from .cli.types import FPS, FRAMES, TOLERANCE, FrameRange, frame_indices
 
 __all__ = ["inbetweener"]
 
@@ -37,13 +37,7 @@ def _frame_lines(frame: Any, transform: Any, tolerance: float) -> list[Any]:
 @click.option("--frames", "frame_range", type=FRAMES, help="Frames A-B (1-based, inclusive).")
 @click.option("--fps", type=FPS, help="Frames per second (default: the scene's).")
 @click.option("--sheet", is_flag=True, help="Lay the frames out in a grid on one layer.")
-@click.option(
-    "--tolerance",
-    type=tolerance_type(1e-3, 100.0),
-    default=0.1,
-    show_default=True,
-    help="Largest distance between a line and the exact curve, in pixels.",
-)
+@TOLERANCE
 @vpype_cli.global_processor  # type: ignore[untyped-decorator]
 def inbetweener(
     document: vpype.Document,

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import click
 
-from .types import tolerance_type
+from ..records import FLAGS
+from .types import flag_option
 
 __all__ = ["COMMANDS"]
 
@@ -43,13 +44,7 @@ def default_method() -> str:
     show_default=True,
     help="Curve generator (analog is the paper's own).",
 )
-@click.option(
-    "--tolerance",
-    type=tolerance_type(1e-4, 1e5),
-    default=0.05,
-    show_default=True,
-    help="Largest distance from the exact curve, in drawing units.",
-)
+@flag_option(FLAGS["tolerance"], help="Largest distance from the exact curve, in drawing units.")
 def smooth_command(drawing: Path, method: str, tolerance: float) -> None:
     """Print the smoothed polylines of a DRAWING file as JSON."""
     from ..core.smooth import smooth

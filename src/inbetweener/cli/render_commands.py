@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import click
 
-from .types import FPS, FRAMES, PAPER, SIZE, FrameRange, frame_indices, tolerance_type
+from ..records import FLAGS, SEQUENCE_FORMATS, WRITERS, Writer
+from .types import FPS, FRAMES, FrameRange, flag_option, frame_indices
 
 __all__ = ["COMMANDS"]
 
@@ -85,55 +85,26 @@ def render_with_progress(scene: Any, output: Path, *, quiet: bool, **kwargs: Any
             bar.stop()
 
 
-def writer_options(writer: Any, **flags: Any) -> Any:
-    """The chosen writer's own options, from the command line's flags (the plotter's are
-    checked when a plotter writer or a plotter flag asks for them)."""
-    from ..render import (
-        AnimationOptions,
-        FilmOptions,
-        ImageOptions,
-        PlotterOptions,
-        RasterOptions,
-        SequenceOptions,
-        SheetOptions,
-    )
-    from ..render.lottie import LottieOptions
+def writer_options(writer: Writer, **flags: Any) -> Any:
+    """The chosen writer's own options, built from the command line's flags by the function
+    its record names (the plotter's are checked when a plotter writer or a plotter flag asks
+    for them)."""
+    from ..render import writer_function
 
-    raster = RasterOptions(size=flags["size"], tolerance_px=flags["tolerance"], crt=flags["crt"])
-    plotter = {k: flags[k] for k in PLOTTER_DEFAULTS}
-    needs_setup = writer.options is PlotterOptions or (
-        writer.options is SequenceOptions and flags["sequence_format"] in ("hpgl", "gcode")
-    )
-    setup: Any = None
-    if needs_setup or plotter != PLOTTER_DEFAULTS:
-        from ..backends.plotter import PlotterSetup
-
-        setup = PlotterSetup(**plotter)
-        setup.check()
-    make: dict[type, Callable[[], Any]] = {
-        FilmOptions: lambda: FilmOptions(raster, crf=flags["crf"]),
-        AnimationOptions: lambda: AnimationOptions(raster),
-        ImageOptions: lambda: ImageOptions(raster),
-        PlotterOptions: lambda: PlotterOptions(setup, layers=flags["plotter_layers"]),
-        SheetOptions: lambda: SheetOptions(size=flags["size"], tolerance_px=flags["tolerance"]),
-        SequenceOptions: lambda: (
-            SequenceOptions(flags["sequence_format"], raster, setup)
-            if setup is not None
-            else SequenceOptions(flags["sequence_format"], raster)
-        ),
-        LottieOptions: lambda: LottieOptions(size=flags["size"], tolerance_px=flags["tolerance"]),
-    }
-    return make[writer.options]()
+    return writer_function(writer.build)(flags)
 
 
-# The plotter flags' defaults, PlotterSetup's own (a test checks): when all are left as they
-# are, the other writers never import the plotter backend.
-PLOTTER_DEFAULTS: dict[str, Any] = {
-    "paper": "a4",
-    "portrait": False,
-    "margin": 10.0,
-    "device": "hpgl",
-}
+def _writer_flags(function: Any) -> Any:
+    """The writers' flags, each declared once by its record, its help naming who reads it."""
+    for flag in reversed(FLAGS.values()):
+        readers = [w.name for w in WRITERS.values() if flag.name in w.flags]
+        also = f"({', '.join(readers)})" if len(readers) < len(WRITERS) - 1 else ""
+        function = flag_option(flag, also=also)(function)
+    return function
+
+
+_PICKED = " ".join(s for w in WRITERS.values() for s in w.picked_by)
+_SHEETS = [w.name for w in WRITERS.values() if w.options.endswith(":SheetOptions")]
 
 
 @click.command("render")
@@ -143,10 +114,8 @@ PLOTTER_DEFAULTS: dict[str, Any] = {
     "--output",
     type=click.Path(path_type=Path),
     required=True,
-    help="OUT: .mp4 .webm .gif .apng .webp .png .svg .hpgl .gcode .lottie, or a folder "
-    "for a numbered sequence.",
+    help=f"OUT: {_PICKED}, or a folder for a numbered sequence.",
 )
-@click.option("--size", type=SIZE, help="Output size in pixels (default: the scene's canvas).")
 @click.option(
     "--fps",
     type=FPS,
@@ -168,69 +137,23 @@ PLOTTER_DEFAULTS: dict[str, Any] = {
 @click.option("--dask", help="Send chunks of frames to a Dask cluster: an address, or 'local'.")
 @click.option(
     "--sheet",
-    type=click.Choice(["contact", "onion"]),
+    type=click.Choice(_SHEETS),
     help="Write an animator's sheet (.png or .svg) instead of frames.",
 )
 @click.option(
     "--format",
     "sequence_format",
-    type=click.Choice(["png", "svg", "hpgl", "gcode", "lottie"]),
+    type=click.Choice([*SEQUENCE_FORMATS, "lottie"]),
     default="png",
     show_default=True,
     help="File type of a folder sequence; or lottie, to write a Lottie animation to OUT.json.",
-)
-@click.option(
-    "--paper",
-    type=PAPER,
-    default=PLOTTER_DEFAULTS["paper"],
-    show_default=True,
-    help="Plotter paper.",
-)
-@click.option("--portrait", is_flag=True, help="Plotter paper upright.")
-@click.option(
-    "--margin",
-    type=tolerance_type(0.0, 500.0),
-    default=PLOTTER_DEFAULTS["margin"],
-    show_default=True,
-    help="Plotter margin in mm.",
-)
-@click.option(
-    "--plotter",
-    "device",
-    default=PLOTTER_DEFAULTS["device"],
-    show_default=True,
-    help="Plotter profile (hpgl, gcode-z, gcode-servo).",
 )
 @click.option(
     "--plotter-svg",
     is_flag=True,
     help="With .svg: millimetre SVG for plotters, one layer per frame.",
 )
-@click.option(
-    "--plotter-layers",
-    type=click.Choice(["frame", "pen"]),
-    default="frame",
-    show_default=True,
-    help="Plotter SVG: one layer per frame, or one per pen colour.",
-)
-@click.option(
-    "--crt",
-    is_flag=True,
-    help="Raster and film: a glowing phosphor trace on a dark screen that fades over a few "
-    "frames, like the paper's cathode-ray tube.",
-)
-@click.option(
-    "--tolerance",
-    type=tolerance_type(1e-3, 100.0),
-    default=0.2,
-    show_default=True,
-    help="Largest distance between a drawn curve and the exact one, in output pixels.",
-)
-@click.option(
-    "--crf",
-    type=click.IntRange(0, 63),
-    help="Film quality (constant rate factor; lower is better and larger).",
-)
+@_writer_flags
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar.")
 def render_command(
     scene: Path,

@@ -9,7 +9,8 @@ from typing import Any
 
 import click
 
-from .types import FPS, FRAMES, FrameRange, frame_indices, tolerance_type
+from ..records import FLAGS
+from .types import FPS, FRAMES, FrameRange, flag_option, frame_indices
 
 __all__ = ["COMMANDS"]
 
@@ -82,13 +83,7 @@ def upgrade_command(old: Path, output: Path) -> None:
 @click.option(
     "--smooth", "with_smooth", is_flag=True, help="Also write each stroke's smoothed polyline."
 )
-@click.option(
-    "--tolerance",
-    type=tolerance_type(1e-3, 100.0),
-    default=0.25,
-    show_default=True,
-    help="Smoothing tolerance in pixels (with --smooth).",
-)
+@flag_option(FLAGS["tolerance"], also="(With --smooth.)")
 @click.option("--fps", type=FPS, help="Frames per second (default: the scene's).")
 @click.option(
     "--frames",

@@ -7,11 +7,24 @@ a usage error naming the option, with exit code 2, before any work starts.
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import click
 
-__all__ = ["FPS", "FRAMES", "PAPER", "SIZE", "FrameRange", "frame_indices", "tolerance_type"]
+from ..records import FLAGS, Flag
+
+__all__ = [
+    "FPS",
+    "FRAMES",
+    "PAPER",
+    "SIZE",
+    "TOLERANCE",
+    "FrameRange",
+    "flag_option",
+    "frame_indices",
+    "tolerance_type",
+]
 
 MAX_SIDE = 8192
 
@@ -101,20 +114,19 @@ class PaperType(click.ParamType):  # type: ignore[type-arg]
 
 
 class RateType(click.ParamType):  # type: ignore[type-arg]
-    """A finite rate in (0, max]."""
+    """A finite rate, within the records' MIN_FPS and MAX_FPS (as everywhere a rate is given)."""
 
     name = "FPS"
 
-    def __init__(self, maximum: float = 240.0) -> None:
-        self.maximum = maximum
-
     def convert(self, value: Any, param: Any, ctx: Any) -> float:
+        from ..records import MAX_FPS, MIN_FPS
+
         try:
             v = float(value)
         except (TypeError, ValueError):
             self.fail(f"expected a number, got {value!r}", param, ctx)
-        if not (math.isfinite(v) and 0 < v <= self.maximum) or v < 1e-3:
-            self.fail(f"expected a rate from 0.001 to {self.maximum:g}, got {value}", param, ctx)
+        if not (math.isfinite(v) and MIN_FPS <= v <= MAX_FPS):
+            self.fail(f"expected a rate from {MIN_FPS:g} to {MAX_FPS:g}, got {value}", param, ctx)
         return v
 
 
@@ -137,3 +149,33 @@ SIZE = SizeType()
 FRAMES = FrameRangeType()
 PAPER = PaperType()
 FPS = RateType()
+
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def flag_option(flag: Flag, *, help: str | None = None, also: str = "") -> Callable[[F], F]:
+    """The click option a flag's record declares (its help may be said for the command, or
+    followed by ``also``: which writers read it)."""
+    kinds: dict[str, Any] = {"size": SIZE, "paper": PAPER, "text": click.STRING}
+    extra: dict[str, Any] = {}
+    if flag.type == "flag":
+        extra.update(is_flag=True, default=bool(flag.default))
+    elif flag.type == "choice":
+        extra["type"] = click.Choice(list(flag.choices))
+    elif flag.type == "float":
+        assert flag.range is not None
+        extra["type"] = tolerance_type(*flag.range)
+    elif flag.type == "int":
+        assert flag.range is not None
+        extra["type"] = click.IntRange(int(flag.range[0]), int(flag.range[1]))
+    else:
+        extra["type"] = kinds[flag.type]
+    if flag.default is not None and flag.type != "flag":
+        extra.update(default=flag.default, show_default=True)
+    text = (help or flag.help) + (f" {also}" if also else "")
+    option: Callable[[F], F] = click.option(*flag.decls, help=text, **extra)
+    return option
+
+
+TOLERANCE = flag_option(FLAGS["tolerance"])

@@ -39,7 +39,7 @@ def frames_document(
         frames.append(
             {"index": frame.index, "time": frame.time, "key": frame.is_key, "layers": layers}
         )
-    rate = fps or scene.fps
+    rate = scene.rate(fps)
     return {
         "format": FRAMES_FORMAT,
         "version": 2,

@@ -16,7 +16,6 @@ import base64
 import hashlib
 import itertools
 import json
-import math
 import tempfile
 from collections.abc import Iterable, Iterator, Sequence
 from contextlib import ExitStack
@@ -210,10 +209,9 @@ def encode(
 def _check(media: str, fps: float | None, max_frames: int) -> None:
     if media not in MEDIA:
         raise OptionError(f"media: expected one of {', '.join(MEDIA)}, got {media!r}")
-    from ..render import MAX_FPS
+    from ..records import check_fps
 
-    if fps is not None and not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
-        raise OptionError(f"fps: expected a rate above 0 and at most {MAX_FPS:g}, got {fps!r}")
+    check_fps(fps)
     if max_frames < 1:
         raise OptionError(f"max_frames: expected at least 1, got {max_frames}")
 
@@ -229,7 +227,7 @@ def _scene_preview(
 ) -> Preview:
     from ..backends.raster import RasterCanvas
 
-    rate = float(fps or scene.fps)
+    rate = scene.rate(fps)
     total = scene.frame_count_at(fps)
     shown = min(total, max_frames)
     box = size or SIZE

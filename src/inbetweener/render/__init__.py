@@ -10,15 +10,15 @@ name, and a rerun of a sequence writes only the frames still missing.
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from ..errors import OptionError
 from ..formats.atomic import check_writable, remove_stale_parts
+from ..records import MAX_FPS, check_fps
 from ..scene import Scene
 from .pixels import FrameRenderer, RasterOptions, encode_png
 from .writers import (
@@ -32,6 +32,7 @@ from .writers import (
     WriteJob,
     Writer,
     writer_for,
+    writer_function,
 )
 
 __all__ = [
@@ -50,9 +51,9 @@ __all__ = [
     "encode_png",
     "render",
     "writer_for",
+    "writer_function",
 ]
 
-MAX_FPS = 240.0
 Progress = Callable[[int, int], None]
 
 
@@ -101,6 +102,18 @@ def _check_output(out: Path, writer: Writer, scene: Scene, scene_path: Path | No
     check_writable(out)  # a read-only folder or file system, a folder that takes no files
 
 
+def _nothing(n: int) -> None:
+    return None
+
+
+def _format(out: Path, w: Writer) -> str:
+    """What ``w`` writes to ``out``: its record's format for the suffix, fixed once here."""
+    try:
+        return w.format_of(out.suffix)
+    except OptionError as exc:
+        raise OptionError(f"{out}: {exc}") from None
+
+
 def render(
     scene: Scene,
     out: str | os.PathLike[str],
@@ -124,13 +137,14 @@ def render(
     out = Path(out)
     path = Path(scene_path) if scene_path is not None else None
     w = writer_for(out, writer)
-    opts = w.options() if options is None else options
-    if not isinstance(opts, w.options):
+    fmt = _format(out, w)
+    kind = cast(type, writer_function(w.options))
+    opts = kind() if options is None else options
+    if not isinstance(opts, kind):
         raise OptionError(
-            f"options: the {w.name} writer takes {w.options.__name__}, not {type(opts).__name__}"
+            f"options: the {w.name} writer takes {kind.__name__}, not {type(opts).__name__}"
         )
-    if fps is not None and not (math.isfinite(fps) and 0 < fps <= MAX_FPS):
-        raise OptionError(f"fps: expected a rate above 0 and at most {MAX_FPS:g}, got {fps!r}")
+    check_fps(fps)
     if not 1 <= workers <= 256:
         raise OptionError(f"workers: expected 1 to 256 processes, got {workers}")
     count = scene.frame_count_at(fps)
@@ -147,9 +161,9 @@ def render(
         )
     _check_output(out, w, scene, path)
     total = len(indices)
-    job = WriteJob(scene, out, indices, fps, opts, workers, dask, path, lambda n: None)
+    job = WriteJob(scene, out, w.name, fmt, indices, fps, opts, workers, dask, path, _nothing)
     if w.check is not None:
-        w.check(job)  # the writer's own refusals, before any work
+        writer_function(w.check)(job)  # the writer's own refusals, before any work
     tick = progress or (lambda done, total: None)
     done = 0
 
@@ -161,5 +175,5 @@ def render(
     if w.holds != "folder":
         remove_stale_parts(out.parent, name=out.name)  # what a killed render of it left
         tick(0, total)  # checked: the work starts (a sequence ticks once it has checked its folder)
-    skipped = w.write(dataclasses.replace(job, advance=advance)) or 0
+    skipped = writer_function(w.write)(dataclasses.replace(job, advance=advance)) or 0
     return RenderSummary(w.name, str(out), total, skipped)

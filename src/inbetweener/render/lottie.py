@@ -174,7 +174,7 @@ def write_lottie(job: Any) -> int:
     text = json.dumps(doc, separators=(",", ":"))
     job.advance(len(indices))
     with atomic_path(job.out) as tmp:
-        if job.out.suffix.lower() == ".lottie":
+        if job.format == "dotlottie":
             buf = io.BytesIO()
             with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
                 manifest = {"version": "1", "generator": "inbetweener",

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..records import TOLERANCE_PX
 from ..scene import Scene
 from .png import PngRows, encode_png, png_from_rows, png_rows
 
@@ -24,7 +25,7 @@ class RasterOptions:
     takes the nearest)."""
 
     size: tuple[int, int] | None = None
-    tolerance_px: float = 0.2
+    tolerance_px: float = TOLERANCE_PX
     crt: bool = False
     png_level: int = 1
 

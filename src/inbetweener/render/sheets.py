@@ -42,19 +42,19 @@ def _canvas_size(job: Any, which: str) -> tuple[Any, tuple[int, int]]:
     return layout, size
 
 
-def check_sheet(job: Any, which: str) -> None:
-    """Refuse a sheet that cannot be written (its type, its size), before any work."""
-    if job.out.suffix.lower() not in (".png", ".svg"):
-        raise OptionError(f"{job.out}: a sheet is written as .png or .svg")
-    _canvas_size(job, which)
+def check_sheet(job: Any) -> None:
+    """Refuse a sheet that cannot be written (its size), before any work."""
+    _canvas_size(job, job.writer)
 
 
-def write_sheet(job: Any, which: str) -> int:
-    """Write a contact sheet or an onion skin (.png or .svg) of the job's frames."""
+def write_sheet(job: Any) -> int:
+    """Write the job's writer's sheet (a contact sheet or an onion skin) of its frames, in
+    its format (png or svg)."""
     from ..backends import sheets
     from ..backends.pen import fit_transform
 
-    check_sheet(job, which)
+    which = job.writer
+    check_sheet(job)
     scene = job.scene
     scene_size = (float(scene.width), float(scene.height))
     layout, size = _canvas_size(job, which)
@@ -76,7 +76,7 @@ def write_sheet(job: Any, which: str) -> int:
                 tolerance=tolerance,
             )
 
-    if job.out.suffix.lower() == ".png":
+    if job.format == "png":
         import skia
 
         from ..backends.raster import SkiaPen, _colour

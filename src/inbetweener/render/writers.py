@@ -1,23 +1,26 @@
-"""Output writers, registered by name and file suffix, each with its own small options.
+"""What output writers do: their options, how the flags build them, and the writing.
 
 A writer turns frames of a scene into one output: a film, an animation, one picture, a
-plotter file, an animator's sheet, or a folder holding one file per frame. Adding a format
-is one function and one entry in :data:`WRITERS`. Every file is written under a temporary
-name and renamed when complete, so an interrupted render never leaves a broken file.
+plotter file, an animator's sheet, or a folder holding one file per frame. Its record (name,
+suffixes and the format each writes, flags, label) is in :data:`inbetweener.records.WRITERS`;
+its record names the functions here. Each writer is given its format (``WriteJob.format``)
+and never reads the output's suffix. Every file is written under a temporary name and
+renamed when complete, so an interrupted render never leaves a broken file.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import OptionError
 from ..formats.atomic import atomic_path, write_text_atomic
+from ..records import FLAGS, PLOTTER_FLAGS, TOLERANCE_PX, WRITERS, Writer
 from ..scene import Scene
 from .lottie import LottieOptions
 from .parallel import Picture, picture_stream, scene_source
@@ -37,6 +40,7 @@ __all__ = [
     "WriteJob",
     "Writer",
     "writer_for",
+    "writer_function",
 ]
 
 
@@ -103,6 +107,8 @@ class WriteJob:
 
     scene: Scene
     out: Path
+    writer: str  # its name
+    format: str  # what its record says it writes to ``out``
     indices: Sequence[int]
     fps: float | None
     options: Any
@@ -113,7 +119,7 @@ class WriteJob:
 
     @property
     def rate(self) -> float:
-        return self.fps or self.scene.fps
+        return self.scene.rate(self.fps)
 
     def pictures(self, raster: RasterOptions) -> Iterator[Picture]:
         """Each frame's pixels and the rows it drew on (see :func:`.parallel.picture_stream`)."""
@@ -131,34 +137,78 @@ class WriteJob:
         return (pixels for pixels, _ in self.pictures(raster))
 
 
-@dataclass(frozen=True)
-class Writer:
-    """A registered output: its name, the suffixes that pick it, its options' type, and
-    whether it writes one file, one file of one frame, or a folder."""
-
-    name: str
-    suffixes: tuple[str, ...]
-    options: type
-    write: Callable[[WriteJob], int | None]
-    holds: Literal["frames", "one frame", "folder"] = "frames"
-    description: str = ""
-    check: Callable[[WriteJob], None] | None = None  # refusals made before any work
+def film_options(flags: Mapping[str, Any]) -> FilmOptions:
+    return FilmOptions(_raster(flags), crf=flags.get("crf"))
 
 
-def _film(job: WriteJob) -> None:
+def animation_options(flags: Mapping[str, Any]) -> AnimationOptions:
+    return AnimationOptions(_raster(flags))
+
+
+def image_options(flags: Mapping[str, Any]) -> ImageOptions:
+    return ImageOptions(_raster(flags))
+
+
+def plotter_options(flags: Mapping[str, Any]) -> PlotterOptions:
+    setup = _setup(flags, needed=True)
+    assert setup is not None
+    return PlotterOptions(setup, layers=flags.get("plotter_layers", "frame"))
+
+
+def sheet_options(flags: Mapping[str, Any]) -> SheetOptions:
+    return SheetOptions(size=flags.get("size"), tolerance_px=_tolerance(flags))
+
+
+def lottie_options(flags: Mapping[str, Any]) -> LottieOptions:
+    return LottieOptions(size=flags.get("size"), tolerance_px=_tolerance(flags))
+
+
+def sequence_options(flags: Mapping[str, Any]) -> SequenceOptions:
+    fmt = flags.get("sequence_format", "png")
+    setup = _setup(flags, needed=fmt in ("hpgl", "gcode"))
+    if setup is None:
+        return SequenceOptions(fmt, _raster(flags))
+    return SequenceOptions(fmt, _raster(flags), setup)
+
+
+def _tolerance(flags: Mapping[str, Any]) -> float:
+    return float(flags.get("tolerance", TOLERANCE_PX))
+
+
+def _raster(flags: Mapping[str, Any]) -> RasterOptions:
+    return RasterOptions(
+        size=flags.get("size"), tolerance_px=_tolerance(flags), crt=bool(flags.get("crt"))
+    )
+
+
+def _setup(flags: Mapping[str, Any], *, needed: bool) -> PlotterSetup | None:
+    """The plotter's setup from its flags (checked), or None when it is not needed and every
+    plotter flag is left as it is (the other writers never import the plotter backend)."""
+    given = {k: flags.get(k, FLAGS[k].default) for k in PLOTTER_FLAGS}
+    if not needed and all(v == FLAGS[k].default for k, v in given.items()):
+        return None
+    from ..backends.plotter import PlotterSetup
+
+    setup = PlotterSetup(**given)
+    setup.check()
+    return setup
+
+
+def write_film(job: WriteJob) -> None:
     from ..backends.video import VideoWriter
 
     opts: FilmOptions = job.options
     size = opts.raster.size or (job.scene.width, job.scene.height)
-    with atomic_path(job.out) as tmp:
-        kind = ".webm" if job.out.suffix.lower() == ".webm" else ".mp4"
-        with VideoWriter(tmp, size=size, fps=job.rate, suffix=kind, crf=opts.crf) as video:
-            for pixels, rows in job.pictures(opts.raster):
-                video.write(pixels, rows=rows)
-                job.advance(1)
+    with (
+        atomic_path(job.out) as tmp,
+        VideoWriter(tmp, size=size, fps=job.rate, suffix=f".{job.format}", crf=opts.crf) as video,
+    ):
+        for pixels, rows in job.pictures(opts.raster):
+            video.write(pixels, rows=rows)
+            job.advance(1)
 
 
-def _animation(job: WriteJob) -> None:
+def write_animation(job: WriteJob) -> None:
     from ..backends.animated import write_animation
 
     opts: AnimationOptions = job.options
@@ -168,162 +218,77 @@ def _animation(job: WriteJob) -> None:
             yield px.copy()
             job.advance(1)
 
-    kind = job.out.suffix.lower().lstrip(".")
     with atomic_path(job.out) as tmp:
-        write_animation(tmp, counted(), fps=job.rate, kind=kind)
+        write_animation(tmp, counted(), fps=job.rate, kind=job.format)
 
 
-def _check_animation(job: WriteJob) -> None:
+def check_animation(job: WriteJob) -> None:
     from ..backends.animated import check_rate
 
-    check_rate(job.out, job.rate, kind=job.out.suffix.lower().lstrip("."))
+    check_rate(job.out, job.rate, kind=job.format)
 
 
-def _png(job: WriteJob) -> None:
+def write_image(job: WriteJob) -> None:
     opts: ImageOptions = job.options
     r = FrameRenderer(job.scene, opts.raster, fps=job.fps)
-    data = r.png(job.indices[0])
-    with atomic_path(job.out) as tmp:
-        tmp.write_bytes(data)
+    if job.format == "png":
+        data = r.png(job.indices[0])
+        with atomic_path(job.out) as tmp:
+            tmp.write_bytes(data)
+    else:
+        write_text_atomic(job.out, r.svg(job.indices[0]))
     job.advance(1)
 
 
-def _svg(job: WriteJob) -> None:
-    opts: ImageOptions = job.options
-    r = FrameRenderer(job.scene, opts.raster, fps=job.fps)
-    write_text_atomic(job.out, r.svg(job.indices[0]))
-    job.advance(1)
+def write_plotter(job: WriteJob) -> None:
+    from ..backends.plotter import gcode, hpgl, plotter_svg
+
+    opts: PlotterOptions = job.options
+    frames = job.scene.frames(job.indices, fps=job.fps)
+    canvas = (job.scene.width, job.scene.height)
+    if job.format == "svg":
+        text = plotter_svg(frames, canvas=canvas, setup=opts.setup, layers=opts.layers)
+    else:
+        make = hpgl if job.format == "hpgl" else gcode
+        text = make(frames, canvas=canvas, setup=opts.setup)
+    write_text_atomic(job.out, text)
+    job.advance(len(job.indices))
 
 
-def _plotter(language: str) -> Callable[[WriteJob], None]:
-    def write(job: WriteJob) -> None:
-        from ..backends.plotter import gcode, hpgl, plotter_svg
+def check_sheet(job: WriteJob) -> None:
+    from .sheets import check_sheet
 
-        opts: PlotterOptions = job.options
-        frames = job.scene.frames(job.indices, fps=job.fps)
-        canvas = (job.scene.width, job.scene.height)
-        if language == "svg":
-            text = plotter_svg(frames, canvas=canvas, setup=opts.setup, layers=opts.layers)
-        else:
-            make = hpgl if language == "hpgl" else gcode
-            text = make(frames, canvas=canvas, setup=opts.setup)
-        write_text_atomic(job.out, text)
-        job.advance(len(job.indices))
-
-    return write
+    check_sheet(job)
 
 
-def _check_sheet(which: str) -> Callable[[WriteJob], None]:
-    def check(job: WriteJob) -> None:
-        from .sheets import check_sheet
+def write_sheet(job: WriteJob) -> int:
+    from .sheets import write_sheet
 
-        check_sheet(job, which)
-
-    return check
+    return write_sheet(job)
 
 
-def _check_lottie(job: WriteJob) -> None:
+def check_lottie(job: WriteJob) -> None:
     from .lottie import check_lottie
 
     check_lottie(job)
 
 
-def _check_sequence(job: WriteJob) -> None:
-    from .sequence import check_sequence
-
-    check_sequence(job)
-
-
-def _sheet(which: str) -> Callable[[WriteJob], None]:
-    def write(job: WriteJob) -> None:
-        from .sheets import write_sheet
-
-        write_sheet(job, which)
-
-    return write
-
-
-def _lottie(job: WriteJob) -> int:
+def write_lottie(job: WriteJob) -> int:
     from .lottie import write_lottie
 
     return write_lottie(job)
 
 
-def _sequence(job: WriteJob) -> int:
+def check_sequence(job: WriteJob) -> None:
+    from .sequence import check_sequence
+
+    check_sequence(job)
+
+
+def write_sequence(job: WriteJob) -> int:
     from .sequence import write_sequence
 
     return write_sequence(job)
-
-
-WRITERS: dict[str, Writer] = {
-    w.name: w
-    for w in (
-        Writer("mp4", (".mp4",), FilmOptions, _film, description="film, H.264"),
-        Writer("webm", (".webm",), FilmOptions, _film, description="film, VP9"),
-        Writer(
-            "gif",
-            (".gif",),
-            AnimationOptions,
-            _animation,
-            description="animated GIF",
-            check=_check_animation,
-        ),
-        Writer(
-            "apng",
-            (".apng",),
-            AnimationOptions,
-            _animation,
-            description="animated PNG",
-            check=_check_animation,
-        ),
-        Writer(
-            "webp",
-            (".webp",),
-            AnimationOptions,
-            _animation,
-            description="animated WebP",
-            check=_check_animation,
-        ),
-        Writer("png", (".png",), ImageOptions, _png, "one frame", "one frame, pixels"),
-        Writer("svg", (".svg",), ImageOptions, _svg, "one frame", "one frame, vector"),
-        Writer("hpgl", (".hpgl", ".plt"), PlotterOptions, _plotter("hpgl"), description="HPGL"),
-        Writer("gcode", (".gcode", ".nc"), PlotterOptions, _plotter("gcode"), description="G-code"),
-        Writer("plotter-svg", (), PlotterOptions, _plotter("svg"), description="plotter SVG, mm"),
-        Writer(
-            "contact",
-            (),
-            SheetOptions,
-            _sheet("contact"),
-            description="contact sheet",
-            check=_check_sheet("contact"),
-        ),
-        Writer(
-            "onion",
-            (),
-            SheetOptions,
-            _sheet("onion"),
-            description="onion-skin sheet",
-            check=_check_sheet("onion"),
-        ),
-        Writer(
-            "lottie",
-            (".lottie",),
-            LottieOptions,
-            _lottie,
-            description="Lottie animation",
-            check=_check_lottie,
-        ),
-        Writer(
-            "sequence",
-            (),
-            SequenceOptions,
-            _sequence,
-            "folder",
-            "one file per frame",
-            check=_check_sequence,
-        ),
-    )
-}
 
 
 def writer_for(out: Path, name: str | None = None) -> Writer:
@@ -337,10 +302,17 @@ def writer_for(out: Path, name: str | None = None) -> Writer:
         return WRITERS["sequence"]
     suffix = out.suffix.lower()
     for w in WRITERS.values():
-        if suffix in w.suffixes:
+        if suffix in w.picked_by:
             return w
-    known = " ".join(s for w in WRITERS.values() for s in w.suffixes)
+    known = " ".join(s for w in WRITERS.values() for s in w.picked_by)
     raise OptionError(
         f"{out}: unknown output type {out.suffix!r}; expected one of {known}, or a folder "
         "for a sequence"
     )
+
+
+def writer_function(ref: str) -> Callable[..., Any]:
+    """A function a writer's record names (its writing, check or options' builder)."""
+    from ..records import resolve
+
+    return cast(Callable[..., Any], resolve(ref))

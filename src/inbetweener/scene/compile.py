@@ -1,35 +1,32 @@
 """From a validated scene model to a :class:`Scene`: one compiler per shot kind.
 
-Shot kinds are registered in :data:`SHOT_COMPILERS` (kind -> function), so a new kind is
-one new function. Layers are compiled in order; a carried layer's carrier is resolved by
-name, its part by name or index, and carrying in a circle is refused.
+Each shot kind's record (:data:`inbetweener.records.SHOT_KINDS`) names its compiler, here
+in :data:`SHOT_COMPILERS` (kind -> function), so a new kind is one record and its compiler.
+Layers are compiled in order; a carried layer's carrier is resolved by name, its part by
+name or index, and carrying in a circle is refused.
 """
 
 from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
+from ..records import SHOT_KINDS, resolve
 from .clips import Clip, MotionClip, TurnClip
 from .context import Context, Loc, Parsed
 from .model import CarryModel, LayerModel, SceneModel
-from .shots_figures import compile_analog, compile_turn
-from .shots_keys import compile_hold, compile_type1, compile_type2
 from .timeline import Carry, Scene, SceneLayer
 
 __all__ = ["SHOT_COMPILERS", "compile_scene"]
 
 ShotCompiler = Callable[[Context, Any, Loc], Clip]
 
+# Each shot kind's compiler, as its record names it (records.SHOT_KINDS).
 SHOT_COMPILERS: dict[str, ShotCompiler] = {
-    "hold": compile_hold,
-    "type1": compile_type1,
-    "type2": compile_type2,
-    "analog": compile_analog,
-    "turn": compile_turn,
+    name: cast(ShotCompiler, resolve(kind.compiler)) for name, kind in SHOT_KINDS.items()
 }
 
 

@@ -9,10 +9,14 @@ files (one list of shots) are read by turning them into version 2 first (:mod:`.
 
 from __future__ import annotations
 
+import functools
+import operator
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import ConfigDict, Discriminator, Field, Strict, Tag, model_validator
 
+from ..records import MAX_FPS, MIN_FPS
+from ..records import SHOT_KINDS as KINDS
 from ..style import DEFAULT_BACKGROUND, DEFAULT_COLOUR, DEFAULT_CURVE, DEFAULT_WIDTH
 from .fields import (
     MAX_FRAMES,
@@ -71,7 +75,7 @@ class CanvasModel(Strict_):
 
     width: Annotated[int, Strict(), Field(ge=1, le=16384)] = 640
     height: Annotated[int, Strict(), Field(ge=1, le=16384)] = 480
-    fps: Annotated[float, Strict(), Field(ge=0.01, le=240, allow_inf_nan=False)] = 12.0
+    fps: Annotated[float, Strict(), Field(ge=MIN_FPS, le=MAX_FPS, allow_inf_nan=False)] = 12.0
     background: Colour = DEFAULT_BACKGROUND
 
 
@@ -245,10 +249,16 @@ class TurnShot(Strict_):
     grid_style: Name | None = None
 
 
-Shot = Annotated[
-    HoldShot | Type1Shot | Type2Shot | AnalogShot | TurnShot, Field(discriminator="kind")
-]
-SHOT_KINDS = ("hold", "type1", "type2", "analog", "turn")
+# The union of the shot kinds' models, in the order of their records (records.SHOT_KINDS,
+# the one list of kinds). mypy reads the same union written out; a test ties the two.
+if TYPE_CHECKING:
+    AnyShot = HoldShot | Type1Shot | Type2Shot | AnalogShot | TurnShot
+else:
+    AnyShot = functools.reduce(
+        operator.or_, (globals()[k.model.split(":")[1]] for k in KINDS.values())
+    )
+Shot = Annotated[AnyShot, Field(discriminator="kind")]
+SHOT_KINDS = tuple(KINDS)
 
 
 class CarryModel(Strict_):

@@ -161,6 +161,10 @@ class Scene:
         """Seconds."""
         return self.frame_count / self.fps
 
+    def rate(self, fps: float | None = None) -> float:
+        """The rate of frames asked for at ``fps``: None means the scene's own (here only)."""
+        return self.fps if fps is None else float(fps)
+
     def frame_count_at(self, fps: float | None = None) -> int:
         """Frames at ``fps`` (default: the scene's): the same duration in seconds."""
         if fps is None or fps == self.fps:
@@ -177,7 +181,7 @@ class Scene:
         self, indices: Iterable[int] | None = None, *, fps: float | None = None
     ) -> Iterator[Frame]:
         """Frames at ``fps`` (default: the scene's), made a few at a time."""
-        rate = self.fps if fps is None else float(fps)
+        rate = self.rate(fps)
         items = list(range(self.frame_count_at(fps)) if indices is None else indices)
         for lo in range(0, len(items), _BATCH):
             yield from self._batch(items[lo : lo + _BATCH], rate)

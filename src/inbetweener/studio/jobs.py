@@ -10,19 +10,13 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InbetweenerError
+from ..records import WRITERS
 
 __all__ = ["EXPORTS", "Job", "Jobs"]
 
-# What the export panel offers: writer name -> (label, suffix of the file it writes).
+# What the export panel offers, from the writers' records: name -> (label, suffix written).
 EXPORTS: dict[str, tuple[str, str]] = {
-    "mp4": ("Film (MP4, H.264)", ".mp4"),
-    "webm": ("Film (WebM, VP9)", ".webm"),
-    "gif": ("Animated GIF", ".gif"),
-    "contact": ("Contact sheet (PNG)", ".png"),
-    "onion": ("Onion-skin sheet (PNG)", ".png"),
-    "hpgl": ("Plotter, HPGL", ".hpgl"),
-    "gcode": ("Plotter, G-code", ".gcode"),
-    "plotter-svg": ("Plotter SVG (mm)", ".svg"),
+    w.name: (w.label, w.suffixes[0]) for w in WRITERS.values() if w.label is not None
 }
 
 
