@@ -62,7 +62,7 @@ def test_each_writer_writes_its_own_format_whatever_picked_it(wave: Any, tmp_pat
         assert "webm" in c.format.name
     render(wave, tmp_path / "c.apng", options=AnimationOptions(SMALL), frames=[0, 20])
     with Image.open(tmp_path / "c.apng") as im:
-        assert im.format == "PNG" and im.n_frames == 2  # an animated PNG, not a GIF
+        assert im.format == "PNG" and getattr(im, "n_frames", 1) == 2  # animated PNG, not GIF
     render(wave, tmp_path / "s.svg", writer="contact", frames=[0, 1])
     assert (tmp_path / "s.svg").read_text().lstrip().startswith(("<?xml", "<svg"))
 
