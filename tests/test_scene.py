@@ -148,7 +148,7 @@ def test_minimal_scene_compiles() -> None:
         ),
         (
             {"shots__0__kind": "dance"},
-            "s.json: shots[0]: unknown shot kind 'dance'; expected one of hold, type1, type2",
+            "s.json: shots[0]: unknown shot kind 'dance'; expected one of type1, type2, hold",
         ),
         ({"shots__0__frames": 0}, "s.json: shots[0].frames: expected greater than or equal to 1"),
         ({"shots__0__frames": True}, "s.json: shots[0].frames: expected a valid integer, got true"),

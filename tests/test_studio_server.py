@@ -23,6 +23,7 @@ with warnings.catch_warnings():  # newer starlette prefers httpx2; httpx still w
 from starlette.websockets import WebSocketDisconnect
 
 from inbetweener.core.align import align
+from inbetweener.errors import InbetweenerError
 from inbetweener.studio.app import create_app
 from inbetweener.studio.security import PathError, allowed_hosts, confined
 from inbetweener.studio.workspace import Workspace
@@ -84,6 +85,32 @@ def test_the_page_is_told_the_curve_of_a_scene_that_names_none(client: TestClien
     for js in static.glob("*.js"):
         for name in s["methods"]:
             assert f'|| "{name}"' not in js.read_text(), (js.name, name)
+
+
+def test_the_shot_editor_is_given_the_shot_kinds_records_and_their_templates_load(
+    client: TestClient,
+) -> None:
+    from inbetweener.records import SHOT_KINDS
+    from inbetweener.scene import scene_from_json
+
+    s = doc_of(client)
+    assert list(s["shot_kinds"]) == list(SHOT_KINDS)
+    for name, kind in s["shot_kinds"].items():
+        assert kind["label"] == SHOT_KINDS[name].label
+        if kind["template"] is None:
+            continue
+        text = json.dumps(kind["template"])
+        shot = json.loads(text.replace("$drawing", "up_left").replace("$other", "up_right"))
+        doc = copy.deepcopy(s["doc"])
+        doc["layers"][0]["shots"].append(shot)
+        if name == "type2":  # a new Type II shot waits for its first part, drawn on the page
+            with pytest.raises(InbetweenerError, match=r"shots\[3\]\.parts: list should have"):
+                scene_from_json(doc, source="s.json")
+            continue
+        scene = scene_from_json(doc, source="s.json")  # a new shot of the kind loads
+        assert scene.frame_count >= 1
+        r = client.post("/api/preview", json={"doc": doc, "frames": [0]}, headers=ORIGIN)
+        assert r.status_code == 200 and "error" not in r.json(), (name, r.text[:300])
 
 
 def test_without_a_scene_the_example_opens_and_save_asks_for_a_name(tmp_path: Path) -> None:

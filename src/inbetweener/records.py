@@ -323,14 +323,6 @@ SHOT_KINDS: dict[str, ShotKind] = {
     k.name: k
     for k in (
         ShotKind(
-            "hold",
-            "Hold",
-            _M + "HoldShot",
-            "inbetweener.scene.shots_keys:compile_hold",
-            switchable=True,
-            template={"kind": "hold", "drawing": "$drawing", "frames": 6},
-        ),
-        ShotKind(
             "type1",
             "Type I",
             _M + "Type1Shot",
@@ -352,6 +344,14 @@ SHOT_KINDS: dict[str, ShotKind] = {
             min_frames=2,
             switchable=True,
             template={"kind": "type2", "drawing": "$drawing", "frames": 13, "parts": []},
+        ),
+        ShotKind(
+            "hold",
+            "Hold",
+            _M + "HoldShot",
+            "inbetweener.scene.shots_keys:compile_hold",
+            switchable=True,
+            template={"kind": "hold", "drawing": "$drawing", "frames": 6},
         ),
         ShotKind(
             "analog",

@@ -21,6 +21,7 @@ from starlette.responses import JSONResponse, Response
 from ..core.smooth import METHODS
 from ..core.timing import EASE_FAMILIES
 from ..errors import InbetweenerError
+from ..records import SHOT_KINDS
 from ..style import DEFAULT_CURVE
 from .geometry import located, smooth_rows
 from .jobs import EXPORTS, Jobs
@@ -124,6 +125,15 @@ class Api:
             "ease_families": list(EASE_FAMILIES),
             "exports": {k: {"label": v[0], "suffix": v[1]} for k, v in EXPORTS.items()},
             "turn_axes": TURN_AXES,
+            "shot_kinds": {
+                k.name: {
+                    "label": k.label,
+                    "min_frames": k.min_frames,
+                    "switchable": k.switchable,
+                    "template": k.template,
+                }
+                for k in SHOT_KINDS.values()
+            },
             "files": self.ws.scene_files(),
         }
 

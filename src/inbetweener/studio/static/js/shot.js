@@ -7,7 +7,18 @@ import { partsEditor } from "./parts.js";
 import { store } from "./store.js";
 import { $, h } from "./util.js";
 
-const KIND_LABEL = { type1: "Type I", type2: "Type II", hold: "Hold", analog: "Analog figure", turn: "Turning head" };
+// The shot kinds, from their records on the server (/api/session's shot_kinds): each one's
+// label, least frames, whether a shot may switch to and from it, and a new shot's template.
+const kinds = () => store.session.shot_kinds || {};
+const label = (kind) => kinds()[kind]?.label || kind;
+
+/** A copy of a kind's template with "$drawing" and "$other" put for drawing names. */
+function fill(template, names) {
+  if (typeof template === "string") return names[template] ?? template;
+  if (Array.isArray(template)) return template.map((v) => fill(v, names));
+  if (template && typeof template === "object") return Object.fromEntries(Object.entries(template).map(([k, v]) => [k, fill(v, names)]));
+  return template;
+}
 
 function describe(shot) {
   if (shot.keys) return shot.keys.join(" → ");
@@ -26,7 +37,7 @@ function renderShots() {
       h(
         "li",
         { class: k === store.sel.shot ? "selected" : "", dataset: { shot: k }, onclick: () => store.select({ shot: k }) },
-        h("span", { class: "badge" }, KIND_LABEL[shot.kind] || shot.kind),
+        h("span", { class: "badge" }, label(shot.kind)),
         h("span", { class: "name" }, describe(shot)),
         h("span", { class: "meta" }, `${totalFrames(shot)} fr`),
       ),
@@ -40,22 +51,17 @@ async function addShot() {
     text: "What does the layer show next?",
     choices: [
       { label: "Cancel", value: "cancel" },
-      { label: "Hold a drawing", value: "hold" },
-      { label: "Analog figure", value: "analog" },
-      { label: "Type II", value: "type2" },
-      { label: "Type I", value: "type1", primary: true },
+      ...Object.entries(kinds())
+        .filter(([, k]) => k.template)
+        .map(([name, k]) => ({ label: k.label, value: name, id: `add-${name}` })),
     ],
   });
   if (!r) return;
   const drawings = Object.keys(store.doc.drawings || {});
   const current = store.sel.target?.type === "drawing" ? store.sel.target.name : drawings[0];
-  const made = {
-    hold: { kind: "hold", drawing: current, frames: 6 },
-    type1: { kind: "type1", keys: [current, drawings.find((d) => d !== current) || current], frames: 13, timing: { ease: "in_out", family: "sine" } },
-    type2: { kind: "type2", drawing: current, frames: 13, parts: [] },
-    analog: { kind: "analog", figure: "obaq", frames: 24, place: { x: 320, y: 250, scale: 90 } },
-  }[r.value];
-  store.change(`add a ${KIND_LABEL[r.value]} shot`, () => {
+  const other = drawings.find((d) => d !== current) || current;
+  const made = fill(kinds()[r.value].template, { $drawing: current, $other: other });
+  store.change(`add a ${label(r.value)} shot`, () => {
     store.layer.shots.splice(store.sel.shot + 1, 0, made);
   });
   store.select({ shot: store.sel.shot + 1 });
@@ -70,7 +76,7 @@ function deleteShot() {
 /** Change a shot's kind, keeping what carries over (its drawing, frames, parts). */
 function setKind(shot, kind) {
   if (shot.kind === kind) return;
-  store.change(`make the shot ${KIND_LABEL[kind]}`, (doc) => {
+  store.change(`make the shot ${label(kind)}`, (doc) => {
     const first = shot.keys?.[0] || shot.drawing || Object.keys(doc.drawings)[0];
     const frames = Math.max(2, totalFrames(shot) || 2);
     const parts = (shot.parts || []).map((p) => {
@@ -147,7 +153,7 @@ function keysEditor(shot) {
 
 function framesField(shot) {
   const list = Array.isArray(shot.frames);
-  const min = shot.kind === "hold" || shot.kind === "analog" || shot.kind === "turn" ? 1 : 2;
+  const min = kinds()[shot.kind]?.min_frames ?? 1;
   const input = (value, t) =>
     h("input", {
       type: "number",
@@ -302,9 +308,9 @@ function renderShot() {
   const seg = h(
     "div",
     { class: "seg", role: "group", "aria-label": "kind of shot" },
-    ["type1", "type2", "hold"].map((k) =>
-      h("button", { class: shot.kind === k ? "on" : "", id: `kind-${k}`, onclick: () => setKind(shot, k), disabled: shot.kind === "analog" || shot.kind === "turn" }, KIND_LABEL[k]),
-    ),
+    Object.keys(kinds())
+      .filter((k) => kinds()[k].switchable)
+      .map((k) => h("button", { class: shot.kind === k ? "on" : "", id: `kind-${k}`, onclick: () => setKind(shot, k) }, label(k))),
   );
   const body = [];
   if (shot.kind === "type1") {
@@ -336,7 +342,7 @@ function renderShot() {
   }
   box.replaceChildren(
     h("h2", {}, `Shot ${store.sel.shot + 1} of ${store.layer.name}`),
-    h("div", { class: "form" }, shot.kind === "analog" || shot.kind === "turn" ? h("p", { class: "hint" }, KIND_LABEL[shot.kind]) : seg, ...body),
+    h("div", { class: "form" }, kinds()[shot.kind]?.switchable ? seg : h("p", { class: "hint" }, label(shot.kind)), ...body),
   );
 }
 
