@@ -181,7 +181,7 @@ def test_a_rate_at_the_limits_is_taken_everywhere(wave: Any, fps: float) -> None
 
 def test_the_scenes_own_rate_is_what_none_means(wave: Any) -> None:
     assert wave.rate(None) == wave.fps and wave.rate(24) == 24.0
-    from inbetweener.formats.frames_json import frames_document
+    from inbetweener.render.frames_json import frames_document
 
     assert frames_document(wave, indices=[0])["canvas"]["fps"] == wave.fps
 

@@ -103,7 +103,7 @@ def frames_command(
     """Write every frame of SCENE (or --frames A-B) as typed points (and, with --smooth,
     polylines) in JSON."""
     from ..errors import OptionError
-    from ..formats.frames_json import frames_document
+    from ..render.frames_json import frames_document
     from ..scene import load_scene
 
     if output is not None and _same_file(output, scene):
