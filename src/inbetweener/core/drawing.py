@@ -129,7 +129,12 @@ class Drawing:
         *,
         closed: Iterable[int] | Sequence[bool] = (),
     ) -> Drawing:
-        """Build from (x, y, kind) rows, e.g. ``[(0, 0, "start"), (1, 0, "end")]``."""
+        """Build from (x, y, kind) rows, e.g. ``[(0, 0, "start"), (1, 0, "end")]``.
+
+        >>> d = Drawing.from_rows([(0, 0, "start"), (40, 30, "smooth"), (90, 20, "end")])
+        >>> d.points.tolist(), len(d.strokes)
+        ([[0.0, 0.0], [40.0, 30.0], [90.0, 20.0]], 1)
+        """
         xy: list[tuple[float, float]] = []
         codes: list[int] = []
         for i, row in enumerate(rows):

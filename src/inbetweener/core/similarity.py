@@ -25,13 +25,21 @@ __all__ = [
 
 
 def to_complex(xy: ArrayLike) -> ComplexArray:
-    """(..., 2) coordinates as complex numbers x + iy."""
+    """(..., 2) coordinates as complex numbers x + iy.
+
+    >>> to_complex([[1, 2], [3, -4]]).tolist()
+    [(1+2j), (3-4j)]
+    """
     arr = np.asarray(xy, dtype=np.float64)
     return arr[..., 0] + 1j * arr[..., 1]
 
 
 def to_xy(z: ArrayLike) -> FloatArray:
-    """Complex numbers as (..., 2) coordinates."""
+    """Complex numbers as (..., 2) coordinates.
+
+    >>> to_xy([1 + 2j, 3 - 4j]).tolist()
+    [[1.0, 2.0], [3.0, -4.0]]
+    """
     zz = np.asarray(z, dtype=np.complex128)
     return np.stack([zz.real, zz.imag], axis=-1)
 
@@ -40,6 +48,9 @@ def carry(a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike) -> ComplexArra
     """The multiplier m = (d − c)/(b − a) of the similarity carrying a -> b onto c -> d.
 
     All arguments are complex (broadcast together). The caller checks b ≠ a.
+
+    >>> complex(carry(0, 1, 0, 2j))  # a quarter turn, twice as long
+    2j
     """
     m = (np.asarray(d) - np.asarray(c)) / (np.asarray(b) - np.asarray(a))
     return np.asarray(m, dtype=np.complex128)
@@ -69,6 +80,11 @@ def turn_angle(ref_a: complex, ref_b: complex, *, turn: float | None = None) -> 
     way, in (−π, π] (exactly half a revolution counts as +π, from x towards y); ``turn``
     (degrees, the animator's choice, e.g. +270 for the long way round) picks the angle
     θ + 2πk nearest to it.
+
+    >>> round(math.degrees(turn_angle(1, 1j)), 6)
+    90.0
+    >>> round(math.degrees(turn_angle(1, 1j, turn=-270)), 6)  # the long way round
+    -270.0
     """
     theta = float(np.angle(complex(ref_b) / complex(ref_a)))
     if turn is None:
@@ -85,6 +101,9 @@ def spiral(
     Angle and log-length go linearly with the fractions λ (a logarithmic spiral), θ by
     :func:`turn_angle`; λ = 0 gives ``ref_a`` and λ = 1 exactly ``ref_b``. Both vectors must
     be non-zero (the caller checks).
+
+    >>> spiral(1, 4j, [0, 0.5, 1]).round(6).tolist()  # halfway: turned 45°, twice as long
+    [(1+0j), (1.414214+1.414214j), 4j]
     """
     lam = np.asarray(fractions, dtype=np.float64)
     a, b = complex(ref_a), complex(ref_b)

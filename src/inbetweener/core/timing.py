@@ -120,7 +120,11 @@ class Timing:
 
 @dataclass(frozen=True)
 class Linear(Timing):
-    """Even spacing: frame j is at j/m."""
+    """Even spacing: frame j is at j/m.
+
+    >>> Linear().fractions(4).tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
+    """
 
     def at(self, u: FloatArray) -> FloatArray:
         return np.asarray(u, dtype=np.float64)
@@ -128,7 +132,11 @@ class Linear(Timing):
 
 @dataclass(frozen=True)
 class Ease(Timing):
-    """Slow in, slow out or both, in one of the usual families (sine, cubic, back, …)."""
+    """Slow in, slow out or both, in one of the usual families (sine, cubic, back, …).
+
+    >>> Ease("in_out", "sine").fractions(4).round(4).tolist()
+    [0.0, 0.1464, 0.5, 0.8536, 1.0]
+    """
 
     kind: EaseKind = "in_out"
     family: str = "sine"
