@@ -52,6 +52,14 @@ def test_a_writer_refuses_a_suffix_not_its_own_naming_both(
     assert list(tmp_path.iterdir()) == []
 
 
+def test_the_command_line_refuses_a_sheet_named_for_another_format(tmp_path: Path) -> None:
+    scene = str(EXAMPLES / "wave.json")
+    result = run_cli("render", scene, "-o", "x.gif", "--sheet", "contact", cwd=tmp_path)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert "x.gif: the contact writer writes .png or .svg, not a '.gif' file" in result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_each_writer_writes_its_own_format_whatever_picked_it(wave: Any, tmp_path: Path) -> None:
     import av
 
