@@ -125,6 +125,8 @@ def test_the_render_commands_flags_and_choices_are_the_records() -> None:
     fmt = params["sequence_format"].type
     assert isinstance(fmt, click.Choice)
     assert set(fmt.choices) == {*records.SEQUENCE_FORMATS, "lottie"}
+    crf = params["crf"]
+    assert isinstance(crf, click.Option) and "(For mp4, webm.)" in str(crf.help)
     help_text = str(params["output"].help)
     for w in WRITERS.values():
         for suffix in w.picked_by:

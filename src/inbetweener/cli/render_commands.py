@@ -98,7 +98,12 @@ def _writer_flags(function: Any) -> Any:
     """The writers' flags, each declared once by its record, its help naming who reads it."""
     for flag in reversed(FLAGS.values()):
         readers = [w.name for w in WRITERS.values() if flag.name in w.flags]
-        also = f"({', '.join(readers)})" if len(readers) < len(WRITERS) - 1 else ""
+        others = [w.name for w in WRITERS.values() if flag.name not in w.flags]
+        also = (
+            f"(For {', '.join(readers)}.)"
+            if len(readers) <= len(others)
+            else f"(For every output but {', '.join(others)}.)"
+        )
         function = flag_option(flag, also=also)(function)
     return function
 
