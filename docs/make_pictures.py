@@ -24,7 +24,8 @@ def cli(*args: str) -> None:
 
 
 def rotation_strip() -> None:
-    """A key and its copy turned 180°: Type I along arcs (top) against the plain blend."""
+    """A key and its copy turned 180°: Type I with no drawn paths (top: the keys' own
+    similarity, turned evenly) against the plain linear blend (bottom), which collapses."""
     rows = []
     for i in range(12):
         a = 2 * math.pi * i / 12
@@ -38,26 +39,12 @@ def rotation_strip() -> None:
         )
     key = Drawing.from_rows(rows, closed=[0])
     turned = key.with_points(-key.points)
-    m1 = 7
-    arcs = [np.c_[np.cos(np.linspace(0, math.pi, m1)), np.sin(np.linspace(0, math.pi, m1))]]
-
-    def path(p: np.ndarray) -> np.ndarray:
-        z = complex(*p) * np.exp(1j * np.linspace(0, math.pi, m1))
-        return np.c_[z.real, z.imag]
-
-    del arcs
     style = Style(width=3, color=(0.11, 0.2, 0.34, 1), fill=(0.66, 0.85, 0.86, 1))
     strips = []
-    for method in ("similarity", "linear"):
-        frames = type1(
-            key,
-            turned,
-            tip=0,
-            base=6,
-            tip_path=path(key.points[0]),
-            base_path=path(key.points[6]),
-            method=method,
-        )  # type: ignore[arg-type]
+    for frames in (
+        type1(key, turned, tip=0, base=6, frames=6, turn=180.0),
+        type1(key, turned, tip=0, base=6, frames=6, method="linear", turn=180.0),
+    ):
         canvas = RasterCanvas((220, 220), (200, 200), background=(1, 1, 1, 1))
         tiles = []
         for f in frames:
