@@ -175,21 +175,119 @@ def test_journal_survives_a_restart_and_a_save_clears_it(wave: Path) -> None:
     c = client_for(wave)
     doc = doc_of(c)["doc"]
     doc["canvas"]["background"] = "#000000"
-    r = c.put("/api/journal", json={"doc": doc, "tab": "t1"}, headers=ORIGIN)
+    body = {"doc": doc, "path": "wave.json", "tab": "t1", "seq": 1}
+    r = c.put("/api/journal", json=body, headers=ORIGIN)
     assert r.status_code == 200 and not r.json()["other_tab"]
-    assert c.put("/api/journal", json={"doc": doc, "tab": "t2"}, headers=ORIGIN).json()["other_tab"]
+    assert c.put("/api/journal", json={**body, "tab": "t2"}, headers=ORIGIN).json()["other_tab"]
     again = client_for(wave)  # a new server on the same scene
-    s = doc_of(again)
-    assert s["journal"] is not None
-    assert again.get("/api/journal").json()["doc"] == doc
+    s = again.get("/api/session?tab=t1").json()
+    assert s["journal"]["tab"] == "t1" and not s["journal"]["live"]  # its own, first
+    got = again.get("/api/journal?path=wave.json&tab=t1").json()
+    assert got["doc"] == doc
     saved = again.post(
         "/api/save",
-        json={"doc": doc, "path": "wave.json", "revision": s["revision"]},
+        json={"doc": doc, "path": "wave.json", "revision": s["revision"], "tab": "t1"},
         headers=ORIGIN,
     )
     assert saved.status_code == 200
-    assert doc_of(again)["journal"] is None
-    assert not list(wave.parent.glob(".*journal*"))
+    # The saving tab's journal is gone; t2's (another tab's work) is kept, and now matches
+    # the file, so it is offered to no one.
+    assert [p.name for p in wave.parent.glob(".*journal*")] == [".wave.json.t2.studio-journal.json"]
+    assert again.get("/api/session?tab=t1").json()["journal"] is None
+
+
+def journal_put(c: TestClient, path: str | None, tab: str, doc: Any, seq: int = 1) -> Any:
+    r = c.put(
+        "/api/journal", json={"doc": doc, "path": path, "tab": tab, "seq": seq}, headers=ORIGIN
+    )
+    assert r.status_code == 200, r.text
+    return r.json()
+
+
+def test_journals_belong_to_the_file_and_tab_each_request_names(tmp_path: Path) -> None:
+    """Issue 20's sequence at the API: B edits hop.json, C opens it, is offered B's edits,
+    discards the offer (B's journal stays: B is still open), opens big.json; B's next
+    autosave goes to hop.json's journal, and nothing is ever offered for big.json."""
+    hop, big = tmp_path / "hop.json", tmp_path / "big.json"
+    hop.write_text((EXAMPLES / "wave.json").read_text())
+    big.write_text((EXAMPLES / "obaq.json").read_text())
+    c = client_for(hop)
+    b_doc = doc_of(c)["doc"]
+    b_doc["canvas"]["fps"] = 6
+    journal_put(c, "hop.json", "B", b_doc)
+    offer = c.get("/api/session?tab=C").json()["journal"]
+    assert offer == {**offer, "tab": "B", "live": True, "scene": "hop.json"}
+    gone = c.delete("/api/journal?path=hop.json&tab=B&by=C", headers=ORIGIN)
+    assert gone.status_code == 409 and "still open" in gone.json()["error"]["message"]
+    assert json.loads((tmp_path / ".hop.json.B.studio-journal.json").read_text())["doc"] == b_doc
+    opened = c.post("/api/open", json={"path": "big.json", "tab": "C"}, headers=ORIGIN).json()
+    assert opened["path"] == "big.json" and opened["journal"] is None
+    b_doc["canvas"]["fps"] = 8
+    journal_put(c, "hop.json", "B", b_doc, seq=2)
+    assert not list(tmp_path.glob(".big.json*"))
+    assert c.get("/api/journal?path=hop.json&tab=B").json()["doc"]["canvas"]["fps"] == 8
+    assert (
+        c.post("/api/open", json={"path": "big.json", "tab": "C"}, headers=ORIGIN).json()["journal"]
+        is None
+    )
+    # A tab may always discard its own journal; an orphan (its tab not heard from by this
+    # server) is anyone's to discard.
+    journal_put(c, "hop.json", "C", b_doc)
+    assert c.delete("/api/journal?path=hop.json&tab=C&by=C", headers=ORIGIN).status_code == 200
+    restarted = client_for(hop)
+    assert restarted.get("/api/session?tab=C").json()["journal"]["live"] is False
+    r = restarted.delete("/api/journal?path=hop.json&tab=B&by=C", headers=ORIGIN)
+    assert r.status_code == 200
+    assert not list(tmp_path.glob(".*journal*"))
+
+
+def test_journal_patches_change_what_the_server_holds(wave: Path) -> None:
+    c = client_for(wave)
+    s = doc_of(c)
+    doc = copy.deepcopy(s["doc"])
+    head = {"path": "wave.json", "tab": "t", "revision": s["revision"]}
+    # The first patch starts from the file as the page loaded it.
+    ops = [["set", ["drawings", "down", "points", 2, 0], 1.5], ["set", ["canvas", "fps"], 6]]
+    r = c.patch("/api/journal", json={**head, "base": None, "seq": 1, "ops": ops}, headers=ORIGIN)
+    assert r.status_code == 200, r.text
+    doc["drawings"]["down"]["points"][2][0] = 1.5
+    doc["canvas"]["fps"] = 6
+    assert c.get("/api/journal?path=wave.json&tab=t").json()["doc"] == doc
+    # Then from the version the server acknowledged: splices, new keys, removed keys.
+    ops = [
+        ["splice", ["drawings", "down", "points"], 1, 1, [[9, 9, "smooth"], [8, 8, "corner"]]],
+        ["set", ["drawings", "new"], {"points": []}],
+        ["del", ["canvas", "background"]],
+    ]
+    r = c.patch("/api/journal", json={**head, "base": 1, "seq": 2, "ops": ops}, headers=ORIGIN)
+    assert r.status_code == 200, r.text
+    doc["drawings"]["down"]["points"][1:2] = [[9, 9, "smooth"], [8, 8, "corner"]]
+    doc["drawings"]["new"] = {"points": []}
+    del doc["canvas"]["background"]
+    assert c.get("/api/journal?path=wave.json&tab=t").json()["doc"] == doc
+    # A version the server does not hold, or a file changed since: send the document.
+    stale = c.patch("/api/journal", json={**head, "base": 1, "seq": 3, "ops": []}, headers=ORIGIN)
+    assert stale.status_code == 410
+    moved = {**head, "revision": "0" * 16, "base": None, "seq": 3, "ops": ops}
+    assert c.patch("/api/journal", json=moved, headers=ORIGIN).status_code == 410
+    # After a restart the version is read back from the journal file.
+    again = client_for(wave)
+    ok = again.patch("/api/journal", json={**head, "base": 2, "seq": 3, "ops": []}, headers=ORIGIN)
+    assert ok.status_code == 200
+    bad = [["splice", ["drawings", "down", "points"], 99, 1, []]]
+    r = again.patch("/api/journal", json={**head, "base": 2, "seq": 3, "ops": bad}, headers=ORIGIN)
+    assert r.status_code == 400 and "splice" in r.json()["error"]["message"]
+    assert again.get("/api/journal?path=wave.json&tab=t").json()["doc"] == doc
+
+
+@pytest.mark.parametrize(
+    "query", ["path=../x.json&tab=t", "path=wave.json&tab=a.b", "path=wave.json&tab=" + "x" * 40]
+)
+def test_journal_requests_name_a_file_of_the_folder_and_a_tab(
+    client: TestClient, query: str
+) -> None:
+    r = client.get(f"/api/journal?{query}")
+    assert r.status_code == 400
 
 
 def test_export_renders_a_gif_with_progress(client: TestClient, wave: Path) -> None:
@@ -309,6 +407,7 @@ def test_mutating_requests_need_our_origin(client: TestClient) -> None:
     other_port = client.post("/api/save", json=body, headers={"Origin": "http://127.0.0.1:9999"})
     assert other_port.status_code == 403
     assert client.put("/api/journal", json={"doc": doc, "tab": "x"}).status_code == 403
+    assert client.patch("/api/journal", json={"ops": [], "tab": "x"}).status_code == 403
     assert client.delete("/api/journal").status_code == 403
     with (
         pytest.raises(WebSocketDisconnect),

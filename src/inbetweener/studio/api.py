@@ -2,7 +2,8 @@
 
 Every answer is JSON; a refusal is ``{"error": {"message", "loc", "point", "kind"}}`` with
 an HTTP status saying what kind of refusal it is (400 bad input, 404 no such thing, 409 a
-save conflict, 410 a preview token the server no longer has, 413 too large).
+save conflict or a journal another open tab owns, 410 a preview token or journal version
+the server no longer has, 413 too large).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from ..core.timing import EASE_FAMILIES
 from ..errors import InbetweenerError
 from .geometry import located, smooth_rows
 from .jobs import EXPORTS, Jobs
+from .journal import Refused, check_tab
 from .live import TURN_AXES, LiveFigures, track_values
 from .preview import Previewer
 from .security import BodyTooLarge, PathError, confined
@@ -95,21 +97,27 @@ class Api:
             return _error(str(exc), exc.status)
         except PathError as exc:
             return _error(str(exc), 400, kind="path")
+        except Refused as exc:
+            return _error(str(exc), exc.status, kind="journal")
         except Conflict as exc:
             return _error(str(exc), 409, kind="conflict", revision=exc.revision)
         except InbetweenerError as exc:
             return JSONResponse({"error": located(exc, source="scene")}, status_code=400)
 
     # -- the session and files --------------------------------------------------------
-    async def session(self, request: Request) -> Response:
-        opened = self.ws.open()
-        return JSONResponse(self._opened(opened))
+    async def ping(self, request: Request) -> Response:
+        """The page asks whether the server answers again (after it stopped answering)."""
+        return JSONResponse({"ok": True})
 
-    def _opened(self, opened: Any) -> dict[str, Any]:
-        journal = self.ws.read_journal(opened.path)
-        offer = None
-        if journal is not None and journal.get("doc") != opened.doc:
-            offer = {"saved_at": journal.get("saved_at"), "scene": journal.get("scene")}
+    async def session(self, request: Request) -> Response:
+        """What a new tab opens first: the command line's scene (or the bundled example)."""
+        tab = check_tab(request.query_params.get("tab", "-"))
+        return JSONResponse(self._opened(self.ws.open(), tab))
+
+    def _opened(self, opened: Any, tab: str) -> dict[str, Any]:
+        journals = self.ws.journals
+        journals.heard(tab)
+        offer = None if opened.error else journals.offer(opened.path, tab, opened.doc)
         return {
             "folder": str(self.ws.root),
             "path": opened.path,
@@ -126,14 +134,13 @@ class Api:
         }
 
     async def open_file(self, request: Request) -> Response:
+        """Open ``path`` for the tab ``tab`` (the server remembers no file for anyone)."""
         data = await _body(request)
         path = data.get("path")
         if not isinstance(path, str):
             raise BadRequest("path: expected a file name")
-        opened = self.ws.open(path)
-        if opened.error is None:
-            self.ws.path = opened.path
-        return JSONResponse(self._opened(opened))
+        tab = check_tab(data.get("tab", "-"))
+        return JSONResponse(self._opened(self.ws.open(path), tab))
 
     async def save(self, request: Request) -> Response:
         data = await _body(request)
@@ -141,39 +148,74 @@ class Api:
         path = data.get("path")
         if path is not None and not isinstance(path, str):
             raise BadRequest("path: expected a file name")
+        tab = check_tab(data["tab"]) if "tab" in data else None
+        was = self.ws.name_of(data.get("was")) if tab is not None else None
         check = data.get("check", True)
         if check:
             _, _, err = await run_in_threadpool(self.previewer.compile, doc)
             if err is not None and not data.get("invalid_ok"):
                 return JSONResponse({"error": {**err, "kind": "invalid_save"}}, status_code=400)
+        revision = data.get("revision")
         name, revision = await run_in_threadpool(
-            self.ws.save, doc, path, data.get("revision"), force=bool(data.get("force"))
+            lambda: self.ws.save(
+                doc, path, revision, force=bool(data.get("force")), tab=tab, was=was
+            )
         )
         return JSONResponse({"path": name, "revision": revision})
 
-    async def journal_put(self, request: Request) -> Response:
-        data = await _body(request)
-        tab = data.get("tab")
-        if not isinstance(tab, str) or not 0 < len(tab) <= 64:
-            raise BadRequest("tab: expected a short name")
+    def _journal_of(self, data: Any) -> tuple[str | None, str, str | None]:
+        """The file, tab and revision a journal request names."""
+        path = self.ws.name_of(data.get("path"))
         revision = data.get("revision")
+        return path, check_tab(data.get("tab")), revision if isinstance(revision, str) else None
+
+    async def journal_put(self, request: Request) -> Response:
+        """The tab's whole unsaved document of its file: {path, tab, revision, seq, doc}."""
+        data = await _body(request)
+        path, tab, revision = self._journal_of(data)
+        seq = _int(data, "seq", 0)
+        write = self.ws.journals.write
         out = await run_in_threadpool(
-            self.ws.write_journal,
-            data.get("doc"),
-            self.ws.path,
-            revision if isinstance(revision, str) else None,
-            tab,
+            lambda: write(data.get("doc"), path, tab=tab, revision=revision, seq=seq)
         )
         return JSONResponse(out)
 
+    async def journal_patch(self, request: Request) -> Response:
+        """What changed in the tab's document since its version ``base`` (null: since the
+        file at ``revision``): {path, tab, revision, base, seq, ops} (see
+        :func:`.journal.apply_patch`); 410 when that version is not kept."""
+        data = await _body(request)
+        path, tab, revision = self._journal_of(data)
+        base = data.get("base")
+        if base is not None:
+            base = _int(data, "base")
+        seq = _int(data, "seq")
+
+        def run() -> dict[str, Any]:
+            file_doc = self.ws.file_doc(path, revision) if base is None else None
+            return self.ws.journals.patch(
+                path, tab=tab, revision=revision, base=base, seq=seq,
+                ops=data.get("ops"), file_doc=file_doc,
+            )  # fmt: skip
+
+        return JSONResponse(await run_in_threadpool(run))
+
     async def journal_get(self, request: Request) -> Response:
-        record = self.ws.read_journal(self.ws.path)
+        """A journal, named by ?path (none: the untitled scene's) and ?tab."""
+        q = request.query_params
+        path, tab, _ = self._journal_of({"path": q.get("path"), "tab": q.get("tab")})
+        record = self.ws.journals.read(path, tab)
         if record is None:
-            return _error("there is no journal", 404)
+            return _error("there is no such journal", 404)
         return JSONResponse(record)
 
     async def journal_delete(self, request: Request) -> Response:
-        self.ws.discard_journal(self.ws.path)
+        """Discard ?tab's journal of ?path, asked by the tab ?by: its own, or an orphan's
+        (409 for the journal of another tab still open)."""
+        q = request.query_params
+        path, tab, _ = self._journal_of({"path": q.get("path"), "tab": q.get("tab")})
+        by = check_tab(q.get("by"))
+        self.ws.journals.discard(path, tab, by=by)
         return JSONResponse({"ok": True})
 
     # -- geometry ---------------------------------------------------------------------

@@ -128,11 +128,13 @@ def create_app(
     e = api.endpoint
     routes = [
         Route("/", _index(static)),
+        Route("/api/ping", e("ping")),
         Route("/api/session", e("session")),
         Route("/api/open", e("open_file"), methods=["POST"]),
         Route("/api/save", e("save"), methods=["POST"]),
         Route("/api/journal", e("journal_get"), methods=["GET"]),
         Route("/api/journal", e("journal_put"), methods=["PUT"]),
+        Route("/api/journal", e("journal_patch"), methods=["PATCH"]),
         Route("/api/journal", e("journal_delete"), methods=["DELETE"]),
         Route("/api/smooth", e("smooth"), methods=["POST"]),
         Route("/api/preview", e("preview"), methods=["POST"]),

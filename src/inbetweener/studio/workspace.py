@@ -5,9 +5,11 @@
   refused with :class:`Conflict` and nothing is overwritten silently.
 - Saving writes the scene with :func:`inbetweener.formats.jsonio.dumps_readable` (one point
   per line), atomically (:func:`inbetweener.formats.atomic.write_text_atomic`).
-- The **journal** holds the page's latest unsaved document, written atomically beside the
-  scene (``.NAME.studio-journal.json``) a moment after every edit. If the browser or the
-  server is killed, the next studio on that scene offers to recover it; a save removes it.
+- The **journals** (:mod:`.journal`) hold each tab's latest unsaved document of a file,
+  beside it, written at every edit. If the browser or the server is killed, the next page
+  on that scene offers to recover it; a save removes the saving tab's journal.
+- The server keeps no "current file": every request names its file (and revision); the
+  scene given on the command line is only what a new tab opens first.
 - Without a scene file the studio shows a bundled example; it is never written back into
   the package: the first save asks for a name in the studio's folder.
 """
@@ -19,7 +21,6 @@ import hashlib
 import json
 import os
 import threading
-import time
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -28,11 +29,11 @@ from typing import Any
 from ..errors import InbetweenerError
 from ..formats.atomic import write_text_atomic
 from ..formats.jsonio import FormatError, dumps_readable
+from .journal import Journals
 from .security import PathError, confined
 
 __all__ = [
     "EXAMPLE",
-    "JOURNAL_FORMAT",
     "Conflict",
     "Opened",
     "Workspace",
@@ -41,8 +42,6 @@ __all__ = [
 ]
 
 EXAMPLE = "wave.json"
-JOURNAL_FORMAT = "inbetweener/studio-journal"
-OTHER_TAB_SECONDS = 15.0  # a journal written by another tab this recently: two tabs are open
 
 
 class Conflict(InbetweenerError):
@@ -86,12 +85,15 @@ class Opened:
 
 @dataclass
 class Workspace:
-    """The studio's folder and the scene open in it (one per server)."""
+    """The studio's folder, the scene a new tab opens first, and the journals."""
 
     root: Path
-    path: str | None = None  # the scene, relative to root
+    path: str | None = None  # the command line's scene, relative to root
     lock: threading.Lock = field(default_factory=threading.Lock)
-    _journal_tab: tuple[str, float] | None = None
+    journals: Journals = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.journals = Journals(self.root)
 
     @classmethod
     def for_scene(cls, scene: Path | None) -> Workspace:
@@ -120,6 +122,16 @@ class Workspace:
             return Opened(None, name, revision, error=f"{name}{where}: not valid JSON: {exc}")
         return Opened(doc, name, revision)
 
+    def name_of(self, relative: Any) -> str | None:
+        """``relative`` as the folder's own name of a scene (None: the untitled scene); a
+        path that leaves the folder or is no scene name is refused (:class:`PathError`)."""
+        if relative is None:
+            return None
+        if not isinstance(relative, str):
+            raise PathError("path: expected a file name")
+        target = confined(self.root, relative, suffixes=(".json",))
+        return target.relative_to(Path(os.path.realpath(self.root))).as_posix()
+
     def current_revision(self, relative: str) -> str | None:
         target = confined(self.root, relative, suffixes=(".json",))
         try:
@@ -140,13 +152,21 @@ class Workspace:
 
     # -- saving ------------------------------------------------------------------------
     def save(
-        self, doc: Any, relative: str | None, base_revision: str | None, *, force: bool = False
+        self,
+        doc: Any,
+        relative: str | None,
+        base_revision: str | None,
+        *,
+        force: bool = False,
+        tab: str | None = None,
+        was: str | None = None,
     ) -> tuple[str, str]:
-        """Write ``doc`` to ``relative`` (default: the scene); returns (path, new revision).
+        """Write ``doc`` to ``relative``; returns (path, new revision). ``tab``'s journals of
+        the file and of ``was`` (the file it edited before, on a save as) are removed.
 
         Refused with :class:`Conflict` when the file changed since ``base_revision`` (or, for
         a file the page did not load, when it exists), unless ``force``."""
-        rel = relative or self.path
+        rel = relative
         if rel is None:
             raise PathError("this scene has no file yet: give a name to save it under")
         target = confined(self.root, rel, suffixes=(".json",))
@@ -164,56 +184,18 @@ class Workspace:
                     revision=now,
                 )
             write_text_atomic(target, text)
-            old = self.path
-            self.path = name
-            if old != name:
-                self.discard_journal(old)
-            self.discard_journal(name)
+        if tab is not None:
+            self.journals.discard_own(name, tab)
+            if was != name:
+                self.journals.discard_own(was, tab)
         return name, revision_of(text.encode("utf-8"))
 
-    # -- the journal -------------------------------------------------------------------
-    def journal_path(self, relative: str | None) -> Path:
-        stem = Path(relative).name if relative else "untitled"
-        folder = self.root / Path(relative).parent if relative else self.root
-        return folder / f".{stem}.studio-journal.json"
-
-    def write_journal(
-        self, doc: Any, relative: str | None, revision: str | None, tab: str
-    ) -> dict[str, Any]:
-        """Keep the page's unsaved ``doc``; says whether another tab wrote it just before."""
-        if relative is not None:
-            confined(self.root, relative, suffixes=(".json",))
-        now = time.time()
-        record = {
-            "format": JOURNAL_FORMAT,
-            "scene": relative,
-            "revision": revision,
-            "tab": tab,
-            "saved_at": now,
-            "doc": doc,
-        }
-        with self.lock:
-            previous = self._journal_tab
-            write_text_atomic(self.journal_path(relative), json.dumps(record))
-            self._journal_tab = (tab, now)
-        other = (
-            previous is not None and previous[0] != tab and now - previous[1] < OTHER_TAB_SECONDS
-        )
-        return {"saved_at": now, "other_tab": other}
-
-    def read_journal(self, relative: str | None) -> dict[str, Any] | None:
-        path = self.journal_path(relative)
-        try:
-            record = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
+    def file_doc(self, relative: str | None, revision: str | None) -> Any:
+        """The file's document if it is still at ``revision`` (else None)."""
+        if relative is None or revision is None:
             return None
-        if not isinstance(record, dict) or record.get("format") != JOURNAL_FORMAT:
-            return None
-        return record
-
-    def discard_journal(self, relative: str | None) -> None:
-        with contextlib.suppress(FileNotFoundError):
-            self.journal_path(relative).unlink()
+        opened = self.open(relative)
+        return opened.doc if opened.revision == revision and opened.error is None else None
 
 
 def _refuse_package(target: Path) -> None:

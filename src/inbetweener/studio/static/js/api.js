@@ -8,17 +8,71 @@ export class ApiError extends Error {
   }
 }
 
+const OFFLINE = { message: "the studio's server does not answer (was it stopped?)", kind: "offline" };
+const FIRST_PROBE = 250; // ms; then twice as long after every probe that gets no answer
+const LAST_PROBE = 4000;
+
+/**
+ * Whether the server answers. When a request gets no answer the page goes offline: from
+ * then on requests fail at once, without asking the network, and one probe (GET /api/ping)
+ * asks whether the server is back, after 250 ms, 0.5 s, 1 s, 2 s, then every 4 s. When it
+ * answers, "online" is heard and whoever has something to send sends it.
+ */
+class Connection {
+  constructor() {
+    this.online = true;
+    this.probes = 0; // probes sent since the page went offline
+    this.delay = FIRST_PROBE;
+    this.timer = null;
+    this.listeners = { online: [], offline: [] };
+  }
+  on(event, fn) {
+    this.listeners[event].push(fn);
+  }
+  failed() {
+    if (!this.online) return;
+    this.online = false;
+    this.probes = 0;
+    this.delay = FIRST_PROBE;
+    for (const fn of this.listeners.offline) fn();
+    this._schedule();
+  }
+  _schedule() {
+    clearTimeout(this.timer);
+    this.timer = setTimeout(() => this._probe(), this.delay);
+  }
+  async _probe() {
+    this.probes++;
+    try {
+      const res = await fetch("/api/ping", { cache: "no-store" });
+      if (res.ok) {
+        this.online = true;
+        for (const fn of this.listeners.online) fn();
+        return;
+      }
+    } catch (e) {
+      // still no answer
+    }
+    this.delay = Math.min(this.delay * 2, LAST_PROBE);
+    this._schedule();
+  }
+}
+
+export const connection = new Connection();
+
 async function call(method, url, body) {
+  if (!connection.online) throw new ApiError(0, OFFLINE);
   const opts = { method, headers: {} };
   if (body !== undefined) {
     opts.headers["Content-Type"] = "application/json";
-    opts.body = JSON.stringify(body);
+    opts.body = typeof body === "string" ? body : JSON.stringify(body);
   }
   let res;
   try {
     res = await fetch(url, opts);
   } catch (e) {
-    throw new ApiError(0, { message: "the studio's server does not answer (was it stopped?)", kind: "offline" });
+    connection.failed();
+    throw new ApiError(0, OFFLINE);
   }
   const type = res.headers.get("content-type") || "";
   if (!type.includes("json")) {
@@ -33,7 +87,15 @@ async function call(method, url, body) {
 export const get = (url) => call("GET", url);
 export const post = (url, body) => call("POST", url, body ?? {});
 export const put = (url, body) => call("PUT", url, body);
+export const patch = (url, body) => call("PATCH", url, body);
 export const del = (url) => call("DELETE", url);
+
+/** A query string of `params` (null values left out). */
+export function query(params) {
+  const q = new URLSearchParams();
+  for (const [k, v] of Object.entries(params)) if (v !== null && v !== undefined) q.set(k, v);
+  return q.toString();
+}
 
 /**
  * At most one request in flight; while it runs, only the newest of the next ones is kept
@@ -86,6 +148,7 @@ export class LiveSocket {
   }
   _open() {
     if (this.ws && this.ws.readyState <= 1) return this.ready;
+    if (!connection.online) return Promise.reject(new ApiError(0, OFFLINE));
     this.ws = new WebSocket(`ws://${location.host}/ws/live`);
     this.sentDoc = null;
     this.ready = new Promise((resolve, reject) => {

@@ -1,12 +1,15 @@
 // Smoothed curves of the drawing being edited (and its neighbours, for the onion skin),
 // computed by the server's core as the points change. A drag sends many requests; only the
 // newest is kept while one is in flight, and the last answer stays on screen meanwhile.
+// When the server does not answer, requests fail at once (api.js's connection) and nothing
+// is asked again until it answers.
 
 import { Latest, post } from "./api.js";
 
 const cache = new Map(); // request key -> answer
 const lastByName = new Map(); // drawing or path name -> its last answer (shown while waiting)
 const lanes = new Map(); // name -> Latest
+const refused = new Set(); // request keys the server refused (not asked again)
 const MAX_CACHE = 200;
 export const TOLERANCE = 0.25;
 
@@ -26,6 +29,7 @@ export function smoothed(name, obj, method, ready) {
     lastByName.set(name, hit);
     return hit;
   }
+  if (refused.has(key)) return lastByName.get(name) || null;
   if (!lanes.has(name)) {
     lanes.set(
       name,
@@ -47,6 +51,13 @@ export function smoothed(name, obj, method, ready) {
         ready(answer);
       }
     })
-    .catch((e) => ready({ error: e.error }));
+    .catch((e) => {
+      // No answer from the server: nothing to redraw (a redraw would only ask again); the
+      // page redraws when it answers again. A refusal is kept, so it is not asked again.
+      if (e?.status === 0) return;
+      refused.add(key);
+      if (refused.size > MAX_CACHE) refused.delete(refused.values().next().value);
+      ready({ error: e.error });
+    });
   return lastByName.get(name) || null;
 }

@@ -1,36 +1,52 @@
 // Keeping work safe: opening and saving scene files (with a revision check, so two tabs
 // never overwrite each other silently), and the autosave journal that lets the studio
 // recover unsaved edits after the browser or the server was killed.
+//
+// Each tab is a session of its own: it remembers its file (sessionStorage, so a reload
+// reopens it), and every request that reads or writes names that file and the tab; the
+// server keeps no "current file" for anyone.
 
-import { ApiError, del, get, post, put } from "./api.js";
+import { ApiError, connection, del, get, post, query } from "./api.js";
 import { ask, askName } from "./dialog.js";
+import { journal } from "./journal.js";
 import { clear, say } from "./messages.js";
 import { store } from "./store.js";
 import { $, setText } from "./util.js";
 
-const JOURNAL_DELAY = 250; // ms after the last edit
 const tab = sessionStorage.getItem("inbetweener-tab") || Math.random().toString(36).slice(2, 10);
 sessionStorage.setItem("inbetweener-tab", tab);
+const FILE_KEY = "inbetweener-file"; // this tab's file, for a reload
 
 class Files {
   constructor() {
-    this.journalTimer = null;
-    this.journaledVersion = 0;
-    this.journalAt = null;
+    this.tab = tab;
     this.warnedOtherTab = false;
+  }
+
+  get journaledVersion() {
+    return journal.version;
   }
 
   mount() {
     $("#save").onclick = () => this.save();
     $("#save-as").onclick = () => this.saveAs();
     $("#open").onclick = () => this.openDialog();
+    journal.mount(tab);
+    journal.onWritten = (r) => this.written(r);
     store.on("doc", (d) => {
-      if (!d?.loaded) this.scheduleJournal();
+      if (!d?.loaded) journal.write();
       this.showState();
     });
     store.on("saved", () => this.showState());
+    connection.on("offline", () =>
+      say("offline", { level: "warn", text: "The studio's server does not answer. Your edits stay in this page and are journaled as soon as it answers again." }),
+    );
+    connection.on("online", () => {
+      clear("offline");
+      journal.write();
+    });
     window.addEventListener("beforeunload", (e) => {
-      if (store.dirty && this.journaledVersion !== store.version) {
+      if (store.dirty && journal.version !== store.version) {
         e.preventDefault();
         e.returnValue = "";
       }
@@ -39,7 +55,8 @@ class Files {
 
   /** The first load: the scene, or the example; then offer what the journal kept. */
   async start() {
-    const s = await get("/api/session");
+    const mine = JSON.parse(sessionStorage.getItem(FILE_KEY) || "null");
+    const s = mine ? await post("/api/open", { path: mine, tab }) : await get(`/api/session?${query({ tab })}`);
     await this.opened(s);
   }
 
@@ -51,6 +68,8 @@ class Files {
     }
     clear("load");
     store.load(s.doc, { path: s.path, revision: s.revision });
+    journal.loaded({ fromFile: !s.example });
+    if (s.path) sessionStorage.setItem(FILE_KEY, JSON.stringify(s.path));
     if (s.example) say("info", { level: "info", text: "This is a bundled example: save it under a name of your own to keep your changes, or start a new scene (Open… › New scene)." });
     else if (!s.revision && !Object.values(s.doc.drawings || {}).some((d) => d.points.length))
       say("info", { level: "info", text: "A new scene: pick the Start switch (1) and click to draw the first key." });
@@ -58,47 +77,52 @@ class Files {
     return true;
   }
 
-  async offerRecovery(journal) {
-    const when = new Date(journal.saved_at * 1000).toLocaleString();
+  /** Offer the journal `j` of this tab's file: this tab's own (after a reload or a kill),
+   * an orphan's (a tab no longer open), or a copy of a tab still open (`j.live`), whose
+   * journal is that tab's: it is never deleted from here. */
+  async offerRecovery(j) {
+    const when = new Date(j.saved_at * 1000).toLocaleString();
+    const what = j.scene || "an unsaved scene";
     const r = await ask({
-      title: "Recover unsaved edits?",
-      text: `The autosave journal kept edits of ${journal.scene || "an unsaved scene"} from ${when} that were never saved.`,
+      title: j.live ? "Edits in another tab" : "Recover unsaved edits?",
+      text: j.live
+        ? `Another tab, still open, is editing ${what} (autosaved ${when}); its edits are not saved yet. They stay that tab's.`
+        : `The autosave journal kept edits of ${what} from ${when} that were never saved.`,
       choices: [
-        { label: "Discard them", value: "discard", danger: true, id: "journal-discard" },
-        { label: "Recover", value: "recover", primary: true, id: "journal-recover" },
+        { label: j.live ? "Leave them to that tab" : "Discard them", value: "discard", danger: !j.live, id: "journal-discard" },
+        { label: j.live ? "Recover a copy" : "Recover", value: "recover", primary: true, id: "journal-recover" },
       ],
     });
+    const named = { path: store.path, tab: j.tab };
     if (r?.value === "recover") {
-      const record = await get("/api/journal");
+      const record = await get(`/api/journal?${query(named)}`);
       store.load(record.doc, { path: store.path, revision: record.revision ?? store.revision, dirty: true });
+      journal.loaded({ fromFile: false });
       say("info", { level: "info", text: `Recovered the edits from ${when}. Save to keep them.` });
-      this.scheduleJournal();
+      await journal.write();
+      // An orphan's journal is now this tab's (written under its name): remove the old one.
+      if (!j.live && j.tab !== tab) await del(`/api/journal?${query({ ...named, by: tab })}`).catch(() => {});
     } else if (r?.value === "discard") {
-      await del("/api/journal");
+      try {
+        await del(`/api/journal?${query({ ...named, by: tab })}`);
+      } catch (e) {
+        if (e instanceof ApiError && e.status === 409) say("tabs", { level: "info", text: e.message });
+      }
     }
   }
 
-  scheduleJournal() {
-    clearTimeout(this.journalTimer);
-    this.journalTimer = setTimeout(() => this.writeJournal(), JOURNAL_DELAY);
+  /** Journal the document now (the tests and Open call it). */
+  writeJournal() {
+    return journal.write();
   }
 
-  async writeJournal() {
-    if (!store.dirty) return;
-    const version = store.version;
-    try {
-      const r = await put("/api/journal", { doc: store.doc, tab, revision: store.revision });
-      this.journaledVersion = version;
-      this.journalAt = new Date(r.saved_at * 1000);
-      if (r.other_tab && !this.warnedOtherTab) {
-        this.warnedOtherTab = true;
-        say("tabs", {
-          level: "warn",
-          text: "This scene is open in another tab too. Saves are checked: neither tab will overwrite the other's saved work without asking.",
-        });
-      }
-    } catch (e) {
-      this.journalAt = null;
+  written(r) {
+    if (r.other_tab && !this.warnedOtherTab) {
+      this.warnedOtherTab = true;
+      say("tabs", {
+        level: "warn",
+        text: "This scene is open in another tab too. Saves are checked: neither tab will overwrite the other's saved work without asking.",
+      });
     }
     this.showState();
   }
@@ -114,8 +138,8 @@ class Files {
       text = store.path ? "saved" : "";
       cls = "state saved";
     } else {
-      const kept = this.journaledVersion === store.version && this.journalAt;
-      text = kept ? `unsaved · autosaved ${this.journalAt.toLocaleTimeString()}` : "unsaved";
+      const kept = journal.version === store.version && journal.at;
+      text = kept ? `unsaved · autosaved ${journal.at.toLocaleTimeString()}` : "unsaved";
       cls = "state dirty";
     }
     setText(el, text);
@@ -126,9 +150,11 @@ class Files {
   async save({ path = store.path, force = false } = {}) {
     if (!path) return this.saveAs();
     try {
-      const r = await post("/api/save", { doc: store.doc, path, revision: path === store.path ? store.revision : null, force, check: false });
+      const revision = path === store.path ? store.revision : null;
+      const r = await post("/api/save", { doc: store.doc, path, revision, force, check: false, tab, was: store.path });
       store.markSaved(r.path, r.revision);
-      this.journaledVersion = store.version;
+      journal.saved();
+      sessionStorage.setItem(FILE_KEY, JSON.stringify(r.path));
       clear("save");
       say("save", { level: "info", text: `Saved ${r.path}. Render it with: inbetweener render ${r.path} -o ${r.path.replace(/\.json$/, "")}.mp4` });
       return true;
@@ -178,7 +204,7 @@ class Files {
   }
 
   async openDialog() {
-    const files = (await get("/api/session")).files || [];
+    const files = (await get(`/api/session?${query({ tab })}`)).files || [];
     const r = await ask({
       title: "Open a scene",
       text: files.length ? `Scenes in ${store.session.folder}: ${files.join(", ")}` : "No scene files in this folder yet.",
@@ -197,9 +223,9 @@ class Files {
   }
 
   async open(path) {
-    if (store.dirty && this.journaledVersion !== store.version) await this.writeJournal();
+    if (store.dirty && journal.version !== store.version) await journal.write();
     try {
-      await this.opened(await post("/api/open", { path }));
+      await this.opened(await post("/api/open", { path, tab }));
     } catch (e) {
       say("load", { text: e.message });
     }

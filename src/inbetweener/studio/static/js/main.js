@@ -1,10 +1,11 @@
 // The studio page: wires the modules together and exposes `window.studio` (used by the
 // browser tests and the benchmark to read what the page did; nothing is evaluated from it).
 
-import { post } from "./api.js";
+import { connection, post } from "./api.js";
 import { ask } from "./dialog.js";
 import { exporter } from "./exporter.js";
 import { files } from "./files.js";
+import { journal } from "./journal.js";
 import { mountKeys, redo, undo } from "./keys.js";
 import { live } from "./live.js";
 import { clear, coreError, goTo, say } from "./messages.js";
@@ -190,6 +191,10 @@ async function boot() {
     if (store.mode !== "preview") stage.invalidate();
     preview.update();
   });
+  connection.on("online", () => {
+    preview.update();
+    stage.invalidate();
+  });
   stage.afterDrawHook = showStatus;
   preview.onChange((what) => (what === "more" ? timeline.render() : onPreview()));
   const draw = stage.drawNow.bind(stage);
@@ -199,7 +204,7 @@ async function boot() {
   };
   showSwitches();
   showMode();
-  window.studio = { store, preview, stage, live, timeline, files, reader, ready: false };
+  window.studio = { store, preview, stage, live, timeline, files, reader, journal, connection, ready: false };
   try {
     await files.start();
   } catch (e) {

@@ -65,6 +65,7 @@ class Preview {
     try {
       answer = await this.lane.run(body);
     } catch (e) {
+      if (e instanceof ApiError && e.status === 0) return; // asked again when it answers
       if (e instanceof ApiError) {
         this.error = e.error;
         this._emit("error");
