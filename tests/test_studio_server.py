@@ -272,8 +272,8 @@ def test_journal_patches_change_what_the_server_holds(wave: Path) -> None:
     assert c.patch("/api/journal", json=moved, headers=ORIGIN).status_code == 410
     # After a restart the version is read back from the journal file.
     again = client_for(wave)
-    ok = again.patch("/api/journal", json={**head, "base": 2, "seq": 3, "ops": []}, headers=ORIGIN)
-    assert ok.status_code == 200
+    ok = again.patch("/api/journal", json={**head, "base": 2, "seq": 2, "ops": []}, headers=ORIGIN)
+    assert ok.status_code == 200 and ok.json()["seq"] == 2  # no ops: "still open", no change
     bad = [["splice", ["drawings", "down", "points"], 99, 1, []]]
     r = again.patch("/api/journal", json={**head, "base": 2, "seq": 3, "ops": bad}, headers=ORIGIN)
     assert r.status_code == 400 and "splice" in r.json()["error"]["message"]

@@ -119,7 +119,8 @@ class Journal {
     const b = this.base;
     if (b && b.path === store.path && b.revision === store.revision) {
       const ops = diff(b.doc, doc);
-      const seq = ++this.seq;
+      // No change since the server's version: the page only says it is still open.
+      const seq = ops.length || b.seq === null ? ++this.seq : b.seq;
       const body = JSON.stringify({ ...head, base: b.seq, seq, ops });
       const sent = JSON.parse(body).ops; // as sent: the document may change meanwhile
       try {
