@@ -64,6 +64,10 @@ def _no_constant(name: str) -> Any:
     raise ValueError(f"{name} is not a number JSON allows")
 
 
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 def _int(data: dict[str, Any], key: str, default: int | None = None) -> int:
     v = data.get(key, default)
     if not isinstance(v, int) or isinstance(v, bool):
@@ -233,6 +237,29 @@ class Api:
         out = smooth_rows(
             rows, closed=closed, method=str(data.get("method", "analog")), tolerance=float(tol)
         )
+        return JSONResponse(out)
+
+    async def fit(self, request: Request) -> Response:
+        """A freehand stroke: the pen's samples {points: [[x, y], …], tolerance, method}
+        fitted with typed points (see :mod:`.freehand`), with the error reached."""
+        from .freehand import fit_pen
+
+        data = await _body(request)
+        tol = data.get("tolerance", 1.5)
+        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not 0.1 <= tol <= 50:
+            raise BadRequest("tolerance: expected a number of pixels, 0.1 to 50")
+        method = data.get("method", "analog")
+        samples = data.get("points")
+        if not isinstance(samples, list) or not all(
+            isinstance(p, list) and len(p) >= 2 and all(_number(v) for v in p[:2]) for p in samples
+        ):
+            raise BadRequest("points: expected the pen's samples, [x, y] rows")
+        try:
+            out = await run_in_threadpool(
+                lambda: fit_pen([p[:2] for p in samples], tolerance=float(tol), method=method)
+            )
+        except ValueError as exc:
+            raise BadRequest(str(exc)) from None
         return JSONResponse(out)
 
     async def preview(self, request: Request) -> Response:

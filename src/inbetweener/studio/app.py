@@ -137,6 +137,7 @@ def create_app(
         Route("/api/journal", e("journal_patch"), methods=["PATCH"]),
         Route("/api/journal", e("journal_delete"), methods=["DELETE"]),
         Route("/api/smooth", e("smooth"), methods=["POST"]),
+        Route("/api/fit", e("fit"), methods=["POST"]),
         Route("/api/preview", e("preview"), methods=["POST"]),
         Route("/api/frames", e("frames"), methods=["POST"]),
         Route("/api/align", e("align"), methods=["POST"]),

@@ -60,6 +60,8 @@ export function mountKeys() {
       if (n) store.select({ point: (store.sel.point + (e.key === "]" ? 1 : -1) + n) % n });
       return stage.invalidate();
     }
+    if (k === "f") return store.setTool("pen");
+    if (k === "p") return store.setTool("points");
     if (k === "l") return reader.toggleClosed();
     if (k === "d") return duplicateDrawing();
     if (k === "g") return $("#grid").click();

@@ -10,6 +10,7 @@ import { mountKeys, redo, undo } from "./keys.js";
 import { live } from "./live.js";
 import { clear, coreError, goTo, say } from "./messages.js";
 import { editTarget, mountPanels } from "./panels.js";
+import { pen } from "./pen.js";
 import { preview } from "./preview.js";
 import { mountShots } from "./shot.js";
 import * as reader from "./reader.js";
@@ -20,6 +21,11 @@ import { $, $$, h, setChildren, setText } from "./util.js";
 
 function showSwitches() {
   for (const b of $$(".switches button")) b.setAttribute("aria-checked", String(b.dataset.kind === store.kind));
+}
+
+function showTool() {
+  for (const b of $$(".toolset button")) b.setAttribute("aria-checked", String(b.dataset.tool === store.tool));
+  $("#stage").classList.toggle("pen", store.tool === "pen");
 }
 
 function showMode() {
@@ -130,6 +136,8 @@ async function boot() {
   exporter.mount();
   mountKeys();
   for (const b of $$(".switches button")) b.onclick = () => store.setKind(b.dataset.kind);
+  for (const b of $$(".toolset button")) b.onclick = () => store.setTool(b.dataset.tool);
+  pen.onChange(() => setText($("#pen-info"), pen.summary()));
   $("#undo").onclick = undo;
   $("#redo").onclick = redo;
   $("#mode-edit").onclick = () => store.setMode("edit");
@@ -163,6 +171,7 @@ async function boot() {
   preview.onion = $("#onion").checked;
 
   store.on("kind", showSwitches);
+  store.on("tool", showTool);
   store.on("mode", showMode);
   store.on("pick", () => {
     showStatus();
@@ -203,8 +212,9 @@ async function boot() {
     showStatus();
   };
   showSwitches();
+  showTool();
   showMode();
-  window.studio = { store, preview, stage, live, timeline, files, reader, journal, connection, ready: false };
+  window.studio = { store, preview, stage, live, timeline, files, reader, journal, connection, pen, ready: false };
   try {
     await files.start();
   } catch (e) {

@@ -9,7 +9,7 @@ import { round2 } from "./util.js";
 const NEXT_KIND = { start: "smooth", end: "start" };
 
 /** A drawing to draw in: the target, or a new key drawing when there is none. */
-function ensureTarget(doc) {
+export function ensureTarget(doc) {
   if (store.target()) return store.target();
   const name = store.freshName("key 1");
   doc.drawings = doc.drawings || {};

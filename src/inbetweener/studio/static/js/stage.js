@@ -3,6 +3,7 @@
 
 import { smoothed } from "./curves.js";
 import * as paint from "./paint.js";
+import { pen } from "./pen.js";
 import { preview } from "./preview.js";
 import * as reader from "./reader.js";
 import { store } from "./store.js";
@@ -165,6 +166,24 @@ class Stage {
         highlight: this.highlights(),
       });
     }
+    if (pen.ink) this.drawInk(ctx, pen.ink);
+  }
+
+  /** The stroke being drawn, as the pen laid it (wider where it pressed harder). */
+  drawInk(ctx, ink) {
+    ctx.save();
+    ctx.strokeStyle = paint.INK;
+    ctx.lineCap = "round";
+    for (let i = 1; i < ink.length; i++) {
+      const [ax, ay] = this.view.toScreen(ink[i - 1][0], ink[i - 1][1]);
+      const [bx, by] = this.view.toScreen(ink[i][0], ink[i][1]);
+      ctx.lineWidth = 1 + 3 * (ink[i][2] || 0.5);
+      ctx.beginPath();
+      ctx.moveTo(ax, ay);
+      ctx.lineTo(bx, by);
+      ctx.stroke();
+    }
+    ctx.restore();
   }
 
   /** Representative points of the selected shot's parts, the picked point, an error's point. */
@@ -239,6 +258,12 @@ class Stage {
       const panning = e.button === 1 || (e.button === 0 && (this.spaceDown || e.altKey));
       if (e.button !== 0 && !panning) return;
       cv.setPointerCapture(e.pointerId);
+      if (!panning && store.tool === "pen" && store.mode === "edit" && !store.pick) {
+        const [x, y] = this.view.toWorld(sx, sy);
+        pen.begin(x, y, e.pressure);
+        drag = { mode: "pen" };
+        return;
+      }
       const hit = panning ? -1 : this.hitTest(sx, sy);
       if (hit >= 0 && store.pick) {
         reader.pickPoint(hit);
@@ -258,7 +283,15 @@ class Stage {
         this.setHover(this.hitTest(sx, sy), sx, sy);
         return;
       }
-      if (drag.mode === "point") {
+      if (drag.mode === "pen") {
+        // Every sample the device gave since the last event, not only the last one.
+        const r = this.canvas.getBoundingClientRect();
+        for (const c of e.getCoalescedEvents?.() || [e]) {
+          const [x, y] = this.view.toWorld(c.clientX - r.left, c.clientY - r.top);
+          pen.add(x, y, c.pressure);
+        }
+        this.invalidate();
+      } else if (drag.mode === "point") {
         const [x, y] = this.view.toWorld(sx, sy);
         reader.moveTo(drag.index, x, y);
         this.setHover(drag.index, sx, sy);
@@ -276,7 +309,11 @@ class Stage {
       if (!drag) return;
       const d = drag;
       drag = null;
-      if (d.mode === "point") reader.endMove();
+      if (d.mode === "pen") {
+        if (e.type === "pointerup") pen.finish().then(() => this.invalidate());
+        else pen.cancel();
+        this.invalidate();
+      } else if (d.mode === "point") reader.endMove();
       else if (d.mode === "maybe-add" && e.type === "pointerup" && store.mode === "edit" && !store.pick) {
         const [x, y] = this.view.toWorld(d.sx, d.sy);
         reader.addPoint(x, y);

@@ -17,6 +17,7 @@ class Store {
     this.sel = { layer: 0, shot: 0, target: null, point: -1 };
     this.kind = "start"; // the current function switch
     this.mode = "edit"; // edit | preview
+    this.tool = "points"; // points (the curve reader, a click per point) | pen (freehand)
     this.frame = 0;
     this.pick = null; // {what: "tip"|"base"|"range", part, first?} while picking points
     this.undoStack = [];
@@ -132,6 +133,12 @@ class Store {
   setKind(kind) {
     this.kind = kind;
     this.emit("kind");
+  }
+
+  setTool(tool) {
+    if (this.tool === tool) return;
+    this.tool = tool;
+    this.emit("tool");
   }
 
   setMode(mode) {
