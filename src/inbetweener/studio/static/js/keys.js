@@ -3,6 +3,7 @@
 import { files } from "./files.js";
 import { duplicateDrawing } from "./panels.js";
 import * as reader from "./reader.js";
+import * as select from "./select.js";
 import { stage } from "./stage.js";
 import { store } from "./store.js";
 import { timeline } from "./timeline.js";
@@ -33,6 +34,9 @@ export function mountKeys() {
     if (mod && k === "z") return e.preventDefault(), e.shiftKey ? redo() : undo();
     if (mod && k === "y") return e.preventDefault(), redo();
     if (mod && k === "s") return e.preventDefault(), files.save();
+    if (mod && k === "a" && store.mode === "edit") return e.preventDefault(), select.selectAll();
+    if (mod && k === "c" && store.mode === "edit") return select.copy() && e.preventDefault();
+    if (mod && k === "v" && store.mode === "edit") return select.paste() && e.preventDefault();
     if (mod || e.altKey) return;
     if (e.key === " ") {
       e.preventDefault();
@@ -48,19 +52,27 @@ export function mountKeys() {
       e.preventDefault();
       const d = e.shiftKey ? 10 : 1;
       const [dx, dy] = { ArrowLeft: [-d, 0], ArrowRight: [d, 0], ArrowUp: [0, -d], ArrowDown: [0, d] }[e.key];
+      if (select.box()) return select.moveBy(dx, dy);
       return reader.nudge(dx, dy);
     }
     if (e.shiftKey && SHIFTED[e.key]) return reader.setSelectedKind(SHIFTED[e.key]);
     if (e.shiftKey && /^Digit[1-4]$/.test(e.code)) return reader.setSelectedKind(SWITCH[e.code.slice(5)]);
     if (SWITCH[k]) return store.setKind(SWITCH[k]);
     if (e.key === "Delete" || e.key === "Backspace") return e.preventDefault(), reader.deleteSelected();
-    if (e.key === "Escape") return store.setPick(null), store.select({ point: -1 });
+    if (e.key === "Escape") return store.setPick(null), store.select({ point: -1, points: [] });
+    if (store.mode === "edit" && select.box()) {
+      if (k === "r") return select.rotateBy(e.shiftKey ? -15 : 15);
+      if (k === "h") return select.flip(!e.shiftKey);
+      if (e.key === ">") return select.scaleBy(1.1);
+      if (e.key === "<") return select.scaleBy(1 / 1.1);
+    }
     if (e.key === "[" || e.key === "]") {
       const n = store.targetPoints()?.length || 0;
       if (n) store.select({ point: (store.sel.point + (e.key === "]" ? 1 : -1) + n) % n });
       return stage.invalidate();
     }
     if (k === "f") return store.setTool("pen");
+    if (k === "v") return store.setTool("select");
     if (k === "p") return store.setTool("points");
     if (k === "l") return reader.toggleClosed();
     if (k === "d") return duplicateDrawing();

@@ -14,6 +14,7 @@ import { pen } from "./pen.js";
 import { preview } from "./preview.js";
 import { mountShots } from "./shot.js";
 import * as reader from "./reader.js";
+import * as select from "./select.js";
 import { loadReference, stage } from "./stage.js";
 import { store } from "./store.js";
 import { timeline } from "./timeline.js";
@@ -214,7 +215,7 @@ async function boot() {
   showSwitches();
   showTool();
   showMode();
-  window.studio = { store, preview, stage, live, timeline, files, reader, journal, connection, pen, ready: false };
+  window.studio = { store, preview, stage, live, timeline, files, reader, journal, connection, pen, select, ready: false };
   try {
     await files.start();
   } catch (e) {

@@ -6,6 +6,7 @@ import * as paint from "./paint.js";
 import { pen } from "./pen.js";
 import { preview } from "./preview.js";
 import * as reader from "./reader.js";
+import * as select from "./select.js";
 import { store } from "./store.js";
 import { $, decodeF32, decodeLines } from "./util.js";
 import { View } from "./view.js";
@@ -167,6 +168,74 @@ class Stage {
       });
     }
     if (pen.ink) this.drawInk(ctx, pen.ink);
+    if (obj && (store.sel.points?.length || this.band)) this.drawSelection(ctx);
+  }
+
+  /** The select tool's press: a handle, a point (Shift: add or remove it), or a band. */
+  selectDown(e, sx, sy) {
+    const world = this.view.toWorld(sx, sy);
+    const handle = select.hitHandle(this.view, sx, sy);
+    if (handle) return { mode: "xform", xform: new select.Drag(handle, ...world) };
+    const hit = this.hitTest(sx, sy);
+    if (hit < 0) return { mode: "band", sx, sy, add: e.shiftKey, band: null };
+    const sel = select.selected();
+    if (e.shiftKey) {
+      select.setSelection(sel.includes(hit) ? sel.filter((i) => i !== hit) : [...sel, hit]);
+      return null;
+    }
+    if (!sel.includes(hit)) select.setSelection([hit]);
+    return { mode: "xform", xform: new select.Drag({ name: "move" }, ...world) };
+  }
+
+  selectBand([ax, ay, bx, by], add) {
+    const [x0, x1] = [Math.min(ax, bx), Math.max(ax, bx)];
+    const [y0, y1] = [Math.min(ay, by), Math.max(ay, by)];
+    const inside = [];
+    (store.targetPoints() || []).forEach(([x, y], i) => {
+      const [px, py] = this.view.toScreen(x, y);
+      if (px >= x0 && px <= x1 && py >= y0 && py <= y1) inside.push(i);
+    });
+    select.setSelection(add ? [...select.selected(), ...inside] : inside);
+  }
+
+  /** The selection: rings round its points, its box with handles, the band being drawn. */
+  drawSelection(ctx) {
+    const pts = store.targetPoints() || [];
+    ctx.save();
+    ctx.strokeStyle = paint.ACCENT;
+    ctx.lineWidth = 1.5;
+    for (const i of select.selected()) {
+      const [sx, sy] = this.view.toScreen(pts[i][0], pts[i][1]);
+      ctx.beginPath();
+      ctx.arc(sx, sy, 8, 0, 2 * Math.PI);
+      ctx.stroke();
+    }
+    const hs = select.handles(this.view);
+    if (hs.length) {
+      const [nw, , , se, rot] = hs;
+      ctx.setLineDash([4, 3]);
+      ctx.strokeRect(nw.sx, nw.sy, se.sx - nw.sx, se.sy - nw.sy);
+      ctx.setLineDash([]);
+      ctx.beginPath();
+      ctx.moveTo(rot.sx, nw.sy);
+      ctx.lineTo(rot.sx, rot.sy);
+      ctx.stroke();
+      ctx.fillStyle = "#fff";
+      for (const h of hs) {
+        ctx.beginPath();
+        if (h.name === "rotate") ctx.arc(h.sx, h.sy, 5, 0, 2 * Math.PI);
+        else ctx.rect(h.sx - 4, h.sy - 4, 8, 8);
+        ctx.fill();
+        ctx.stroke();
+      }
+    }
+    if (this.band) {
+      const [ax, ay, bx, by] = this.band;
+      ctx.fillStyle = "rgba(47, 111, 179, 0.08)";
+      ctx.fillRect(ax, ay, bx - ax, by - ay);
+      ctx.strokeRect(ax, ay, bx - ax, by - ay);
+    }
+    ctx.restore();
   }
 
   /** The stroke being drawn, as the pen laid it (wider where it pressed harder). */
@@ -264,6 +333,10 @@ class Stage {
         drag = { mode: "pen" };
         return;
       }
+      if (!panning && store.tool === "select" && store.mode === "edit" && !store.pick) {
+        drag = this.selectDown(e, sx, sy);
+        return;
+      }
       const hit = panning ? -1 : this.hitTest(sx, sy);
       if (hit >= 0 && store.pick) {
         reader.pickPoint(hit);
@@ -283,7 +356,13 @@ class Stage {
         this.setHover(this.hitTest(sx, sy), sx, sy);
         return;
       }
-      if (drag.mode === "pen") {
+      if (drag.mode === "xform") {
+        drag.xform.move(...this.view.toWorld(sx, sy), { uniform: e.shiftKey });
+      } else if (drag.mode === "band") {
+        drag.band = [drag.sx, drag.sy, sx, sy];
+        this.band = drag.band;
+        this.invalidate();
+      } else if (drag.mode === "pen") {
         // Every sample the device gave since the last event, not only the last one.
         const r = this.canvas.getBoundingClientRect();
         for (const c of e.getCoalescedEvents?.() || [e]) {
@@ -309,7 +388,13 @@ class Stage {
       if (!drag) return;
       const d = drag;
       drag = null;
-      if (d.mode === "pen") {
+      if (d.mode === "xform") d.xform.end();
+      else if (d.mode === "band") {
+        this.band = null;
+        if (d.band) this.selectBand(d.band, d.add);
+        else if (!d.add) select.setSelection([]);
+        this.invalidate();
+      } else if (d.mode === "pen") {
         if (e.type === "pointerup") pen.finish().then(() => this.invalidate());
         else pen.cancel();
         this.invalidate();
@@ -322,6 +407,11 @@ class Stage {
     cv.addEventListener("pointerup", finish);
     cv.addEventListener("pointercancel", finish);
     cv.addEventListener("pointerleave", () => this.setHover(-1));
+    cv.addEventListener("dblclick", (e) => {
+      if (store.tool !== "select" || store.mode !== "edit") return;
+      const hit = this.hitTest(...this.local(e));
+      if (hit >= 0) select.setSelection(select.strokePoints(hit)); // the whole stroke
+    });
     cv.addEventListener(
       "wheel",
       (e) => {

@@ -14,10 +14,10 @@ class Store {
     this.revision = null; // the file's revision when it was loaded or saved
     this.savedVersion = 0;
     this.session = {};
-    this.sel = { layer: 0, shot: 0, target: null, point: -1 };
+    this.sel = { layer: 0, shot: 0, target: null, point: -1, points: [] };
     this.kind = "start"; // the current function switch
     this.mode = "edit"; // edit | preview
-    this.tool = "points"; // points (the curve reader, a click per point) | pen (freehand)
+    this.tool = "points"; // points (the curve reader, a click per point) | pen (freehand) | select
     this.frame = 0;
     this.pick = null; // {what: "tip"|"base"|"range", part, first?} while picking points
     this.undoStack = [];
@@ -44,7 +44,7 @@ class Store {
     this.redoStack = [];
     this.version++;
     this.savedVersion = dirty ? -1 : this.version;
-    this.sel = { layer: 0, shot: 0, target: null, point: -1 };
+    this.sel = { layer: 0, shot: 0, target: null, point: -1, points: [] };
     this.fixSelection();
     this.frame = 0;
     this.emit("doc", { loaded: true });
@@ -125,6 +125,9 @@ class Store {
 
   // -- selection -------------------------------------------------------------------
   select(patch) {
+    const t = this.sel.target;
+    const other = patch.target && (patch.target.type !== t?.type || patch.target.name !== t?.name);
+    if (other && !patch.points) patch = { ...patch, points: [] }; // a selection is of one key
     Object.assign(this.sel, patch);
     this.fixSelection();
     this.emit("sel");
@@ -176,6 +179,9 @@ class Store {
     }
     const pts = this.targetPoints();
     if (!pts || s.point >= pts.length) s.point = pts ? pts.length - 1 : -1;
+    const n = pts ? pts.length : 0;
+    if (!Array.isArray(s.points)) s.points = [];
+    else if (s.points.some((i) => i >= n)) s.points = s.points.filter((i) => i < n);
   }
 
   // -- what is being edited ----------------------------------------------------------
