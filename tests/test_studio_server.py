@@ -714,3 +714,43 @@ def test_sweeps_keep_the_host_origin_and_size_rules(client: TestClient) -> None:
     )
     assert r.status_code == 413
     assert client.post("/api/sweep", json=body, headers=ORIGIN).status_code == 200
+
+
+def test_bad_requests_are_refused_with_the_reason_not_a_500(client: TestClient) -> None:
+    """Issue 20's list: each of these was a 500 with a traceback, or passed silently."""
+    doc = doc_of(client)["doc"]
+    long_name = "x" * 300 + ".json"
+    r = client.post("/api/save", json={"doc": doc, "path": long_name}, headers=ORIGIN)
+    assert r.status_code == 400 and "255 bytes" in r.json()["error"]["message"]
+    r = client.post("/api/open", json={"path": f"sub/{long_name}"}, headers=ORIGIN)
+    assert r.status_code == 400
+    for layer, shot in ((5, 0), (0, 9), (-1, 0)):
+        r = client.post(
+            "/api/pots", json={"doc": doc, "layer": layer, "shot": shot}, headers=ORIGIN
+        )
+        assert r.status_code == 400 and "no such shot" in r.json()["error"]["message"], r.text
+    rows = doc["drawings"]["down"]["points"]
+    r = client.post("/api/align", json={"a": rows, "b": rows, "a_closed": "zz"}, headers=ORIGIN)
+    assert r.status_code == 400 and "a_closed" in r.json()["error"]["message"]
+    # A save may not take the name of an autosave journal (its own or another's).
+    for name in (".wave.json.studio-journal.json", ".wave.json.t1.studio-journal.json"):
+        r = client.post("/api/save", json={"doc": doc, "path": name}, headers=ORIGIN)
+        assert r.status_code == 400 and "journal" in r.json()["error"]["message"]
+    # Coordinates beyond the files' own limit never come back as infinity.
+    r = client.post(
+        "/api/smooth", json={"points": [[0, 0, "start"], [1e308, 1, "end"]]}, headers=ORIGIN
+    )
+    assert r.status_code == 400 and "point 1" in r.json()["error"]["message"], r.text
+    many = [[0, 0, "smooth"]] * 200_001
+    r = client.post("/api/smooth", json={"points": many}, headers=ORIGIN)
+    assert r.status_code == 400 and "at most 200,000" in r.json()["error"]["message"]
+
+
+def test_reading_requests_that_name_a_foreign_origin_are_refused(client: TestClient) -> None:
+    """The README says Origin is checked on every request: a script on another site that
+    asks for the session or an export's progress names its origin, and is refused."""
+    evil = {"Origin": "http://evil.example"}
+    assert client.get("/api/session", headers=evil).status_code == 403
+    assert client.get("/api/jobs/nope", headers=evil).status_code == 403
+    assert client.get("/api/session", headers=ORIGIN).status_code == 200
+    assert client.get("/api/session").status_code == 200  # a page loaded names none

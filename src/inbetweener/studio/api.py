@@ -31,7 +31,9 @@ from .security import BodyTooLarge, PathError, confined
 from .sweep import FIRST_BYTES, Sweeps
 from .workspace import Conflict, Workspace
 
-__all__ = ["Api"]
+__all__ = ["MAX_SMOOTH_POINTS", "Api"]
+
+MAX_SMOOTH_POINTS = 200_000
 
 
 def _error(message: str, status: int = 400, **extra: Any) -> JSONResponse:
@@ -66,6 +68,15 @@ def _no_constant(name: str) -> Any:
 
 def _number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _index(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool) and v >= 0
+
+
+def _within(items: Any, i: int) -> bool:
+    """Whether ``items`` is a list of objects with an object at index ``i``."""
+    return isinstance(items, list) and 0 <= i < len(items) and isinstance(items[i], dict)
 
 
 def _int(data: dict[str, Any], key: str, default: int | None = None) -> int:
@@ -226,8 +237,10 @@ class Api:
     async def smooth(self, request: Request) -> Response:
         data = await _body(request)
         rows = data.get("points")
-        if not isinstance(rows, list) or len(rows) > 200_000:
+        if not isinstance(rows, list):
             raise BadRequest("points: expected a list of [x, y, kind] rows")
+        if len(rows) > MAX_SMOOTH_POINTS:
+            raise BadRequest(f"points: {len(rows)} points; at most {MAX_SMOOTH_POINTS:,} at once")
         closed = data.get("closed") or []
         if not isinstance(closed, list) or not all(isinstance(c, int) for c in closed):
             raise BadRequest("closed: expected stroke indices")
@@ -320,8 +333,14 @@ class Api:
             for p in data.get("pairs") or []
             if isinstance(p, list) and len(p) == 2 and all(isinstance(v, int) for v in p)
         ]
-        a = Drawing.from_rows(a_rows, closed=data.get("a_closed") or [])
-        b = Drawing.from_rows(b_rows, closed=data.get("b_closed") or [])
+        shut = {}
+        for key in ("a_closed", "b_closed"):
+            c = data.get(key) or []
+            if not isinstance(c, list) or not all(_index(v) for v in c):
+                raise BadRequest(f"{key}: expected the indices of the closed strokes")
+            shut[key] = c
+        a = Drawing.from_rows(a_rows, closed=shut["a_closed"])
+        b = Drawing.from_rows(b_rows, closed=shut["b_closed"])
 
         def run() -> Any:
             # ``pairs`` (named correspondences) is newer than ``keep``: passed only when used.
@@ -437,7 +456,11 @@ class Api:
         frame = data.get("frame", 0)
         if not isinstance(frame, (int, float)) or isinstance(frame, bool):
             raise BadRequest("frame: expected a number")
-        kind = (doc or {}).get("layers", [{}])[layer].get("shots", [{}])[shot].get("kind")
+        layers: Any = doc.get("layers") if isinstance(doc, dict) else None
+        shots: Any = layers[layer].get("shots") if _within(layers, layer) else None
+        if not _within(shots, shot):
+            raise BadRequest(f"layers[{layer}].shots[{shot}]: there is no such shot")
+        kind = shots[shot].get("kind")
         if kind == "turn":
             pots = [{"name": k, "low": lo, "high": hi, "default": 0.0}
                     for k, (lo, hi) in TURN_AXES.items()]  # fmt: skip

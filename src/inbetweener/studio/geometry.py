@@ -25,6 +25,7 @@ from ..backends.pen import stroke_polylines
 from ..core.drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError
 from ..core.smooth import DEFAULT_METHOD, METHODS, smooth
 from ..errors import InbetweenerError
+from ..formats.jsonio import COORD_LIMIT
 from ..frame import Frame, Layer
 from ..style import Style
 
@@ -127,6 +128,10 @@ def _rows_kinds(rows: Sequence[Any]) -> tuple[FloatArray, list[int]]:
         x, y, kind = row
         if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (x, y)):
             raise DrawingError(f"point {i}: coordinates must be numbers")
+        if not (abs(x) <= COORD_LIMIT and abs(y) <= COORD_LIMIT):  # (False for NaN too)
+            raise DrawingError(
+                f"point {i}: coordinates must be finite, within {COORD_LIMIT:g} of the origin"
+            )
         if kind not in KIND_CODES:
             raise DrawingError(f"point {i}: unknown point kind {kind!r}")
         xy[i] = (x, y)

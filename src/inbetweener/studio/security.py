@@ -6,7 +6,9 @@
   runs (such a page cannot even read the scene).
 - **Origin** (cross-site requests): every request that changes something (POST, PUT,
   DELETE, PATCH) and every WebSocket must come from the studio's own page: its ``Origin``
-  header must be ``http://`` followed by the request's own (allowed) host.
+  header must be ``http://`` followed by the request's own (allowed) host. A request that
+  reads (GET) and names an Origin must name that one too (a browser names it for a
+  cross-site script's requests; a link followed or a page loaded names none).
 - **Size**: request bodies are bounded (:data:`MAX_BODY`), by their declared length and by
   what actually arrives.
 - **Files**: paths from the page are relative to the studio's folder (the scene's); they may
@@ -125,12 +127,12 @@ class Guard:
         if not _host_ok(host, self.hosts, self.wildcard):
             await self._refuse(scope, receive, send, 421, f"unknown host {host!r}")
             return
-        if websocket or scope.get("method", "GET") in MUTATING:
-            origin = headers.get("origin")
-            if origin != f"http://{host}":
-                why = "no Origin header" if origin is None else f"foreign origin {origin!r}"
-                await self._refuse(scope, receive, send, 403, f"refused: {why}")
-                return
+        origin = headers.get("origin")
+        checked = websocket or scope.get("method", "GET") in MUTATING or origin is not None
+        if checked and origin != f"http://{host}":
+            why = "no Origin header" if origin is None else f"foreign origin {origin!r}"
+            await self._refuse(scope, receive, send, 403, f"refused: {why}")
+            return
         if websocket:
             await self.app(scope, receive, send)
             return
@@ -211,6 +213,8 @@ def confined(root: Path, relative: str, *, suffixes: Iterable[str] | None = None
         raise PathError("give a file name")
     if "\x00" in relative or len(relative) > 1000:
         raise PathError("that is not a file name")
+    if any(len(part.encode("utf-8", "surrogatepass")) > 255 for part in relative.split("/")):
+        raise PathError("that is not a file name: a part of it is longer than 255 bytes")
     if os.path.isabs(relative) or relative.startswith(("/", "\\")) or ":" in relative[:3]:
         raise PathError(f"{relative}: give a path inside the scene's folder, not an absolute one")
     base = Path(os.path.realpath(root))
@@ -225,4 +229,6 @@ def confined(root: Path, relative: str, *, suffixes: Iterable[str] | None = None
         allowed = tuple(s.lower() for s in suffixes)
         if not target.name.lower().endswith(allowed):
             raise PathError(f"{relative}: expected a name ending in {' or '.join(allowed)}")
+        if target.name.lower().endswith(".studio-journal.json"):
+            raise PathError(f"{relative}: is the name of an autosave journal; choose another")
     return target
