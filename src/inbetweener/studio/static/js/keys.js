@@ -27,8 +27,9 @@ export function redo() {
 export function mountKeys() {
   document.addEventListener("keydown", (e) => {
     const el = e.target;
-    const typing = el instanceof HTMLInputElement && el.type !== "checkbox" && el.type !== "range";
-    if (typing || el instanceof HTMLSelectElement || el instanceof HTMLTextAreaElement || document.querySelector("dialog[open]")) return;
+    const field = el instanceof HTMLInputElement || el instanceof HTMLSelectElement || el instanceof HTMLTextAreaElement;
+    const typing = field && !(el instanceof HTMLInputElement && (el.type === "checkbox" || el.type === "range"));
+    if (typing || document.querySelector("dialog[open]")) return;
     const mod = e.ctrlKey || e.metaKey;
     const k = e.key.toLowerCase();
     if (mod && k === "z") return e.preventDefault(), e.shiftKey ? redo() : undo();
@@ -38,6 +39,8 @@ export function mountKeys() {
     if (mod && k === "c" && store.mode === "edit") return select.copy() && e.preventDefault();
     if (mod && k === "v" && store.mode === "edit") return select.paste() && e.preventDefault();
     if (mod || e.altKey) return;
+    // A slider or a checkbox has the focus: its own keys (arrows, space), no shortcut.
+    if (field) return;
     if (e.key === " ") {
       e.preventDefault();
       if (store.mode === "preview") timeline.toggle();

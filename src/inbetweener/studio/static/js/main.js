@@ -110,9 +110,20 @@ function showPaths(err) {
   if (name && store.doc.paths[name]) editTarget("path", name);
 }
 
+/** An empty key is a normal state (a new scene, a new key), not an error: say what to do. */
+function emptyKey(err) {
+  // (A drawing's name may hold spaces: the message names it when the location cannot.)
+  const named = /^drawings\.(.+)\.points: list should have at least 1 item/.exec(err?.message || "");
+  const loc = err?.loc?.length ? err.loc : named ? ["drawings", named[1], "points"] : [];
+  const d = loc[0] === "drawings" && loc[2] === "points" ? store.doc.drawings?.[loc[1]] : null;
+  return d && !(d.points || []).length ? loc[1] : null;
+}
+
 function onPreview() {
   const err = preview.error;
-  coreError(err, { align: alignKeys, paths: showPaths });
+  const empty = emptyKey(err);
+  if (empty) say("core", { level: "info", text: `${empty} is empty: pick a switch and click to place its first point, or draw with the Pen (F).` });
+  else coreError(err, { align: alignKeys, paths: showPaths });
   stage.errorPoint = null;
   if (err && err.point !== null && err.loc?.[0] === "layers") {
     const shot = store.doc.layers[err.loc[1]]?.shots?.[err.loc[3]];

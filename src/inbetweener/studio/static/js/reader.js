@@ -3,6 +3,7 @@
 // then moves on as an operator's hand would (after a start comes a smooth point, after an
 // end the next stroke's start). Every edit is one undoable change.
 
+import { say } from "./messages.js";
 import { store } from "./store.js";
 import { round2 } from "./util.js";
 
@@ -108,12 +109,21 @@ export function toggleClosed() {
   if (!t || store.sel.target.type !== "drawing" || i < 0) return;
   const s = strokeOf(t.points, i);
   if (s < 0) return;
-  store.change(`close or open stroke ${s}`, () => {
+  const idx = t.points.map((_, k) => k).filter((k) => strokeOf(t.points, k) === s);
+  const closing = !(t.closed || []).includes(s);
+  if (closing && idx.length < 3) {
+    say("edit", { level: "warn", text: `A closed stroke needs at least 3 points; stroke ${s} has ${idx.length}.` });
+    return;
+  }
+  store.change(`${closing ? "close" : "open"} stroke ${s}`, () => {
     const closed = new Set(t.closed || []);
     if (closed.has(s)) closed.delete(s);
     else closed.add(s);
     t.closed = [...closed].sort((a, b) => a - b);
+    // Closing makes the stroke whole by itself: its last point ends it.
+    if (closing) t.points[idx.at(-1)][2] = "end";
   });
+  if (closing && store.kind !== "start") store.setKind("start");
 }
 
 /** A click while picking representative points or a part's range. */

@@ -1,0 +1,75 @@
+"""What confused a first-time user of the studio (issue 20), in a real browser: an empty
+key is not an error; shortcuts do not fire while a checkbox or slider has the focus; L
+closes a stroke into a valid one by itself; messages never move the drawing.
+Playwright drives Debian's chromium against the real ``inbetweener studio``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle
+
+pytestmark = [
+    pytest.mark.browser,
+    pytest.mark.skipif(browser_missing() is not None, reason=str(browser_missing())),
+]
+
+
+@pytest.fixture(scope="module")
+def chromium() -> Iterator[Any]:
+    with browser() as b:
+        yield b
+
+
+def test_a_new_scene_shortcuts_in_fields_and_closing_a_loop(chromium: Any, tmp_path: Path) -> None:
+    studio = Studio(tmp_path / "new.json", cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        settle(page)
+        # An empty key: a hint, not a red error.
+        page.wait_for_selector(".message[data-source=core]")
+        core = page.locator(".message[data-source=core]")
+        assert "info" in (core.get_attribute("class") or "")
+        assert "click to place its first point" in core.text_content()
+        assert page.locator(".message.error").count() == 0
+
+        # Letters typed while a checkbox or a slider has the focus are not shortcuts.
+        page.focus("#grid")
+        page.keyboard.press("c")
+        page.keyboard.press("d")
+        assert page.evaluate("() => window.studio.store.kind") == "start"
+        assert list(page.evaluate("() => Object.keys(window.studio.store.doc.drawings)")) == [
+            "key 1"
+        ]
+        page.locator("#canvas").focus()
+        page.keyboard.press("c")
+        assert page.evaluate("() => window.studio.store.kind") == "corner"
+
+        # Three points of an open stroke (no end yet), then L: closed, and valid at once.
+        page.keyboard.press("1")
+        top = page.evaluate("() => document.querySelector('#canvas').getBoundingClientRect().top")
+        for x, y in ((200, 200), (300, 180), (260, 300)):
+            page.mouse.click(*on_screen(page, x, y))
+        # The hint went when the key got its points; the drawing did not move meanwhile.
+        page.wait_for_function(
+            "() => !document.querySelector('#messages').textContent.includes('first point')"
+        )
+        assert page.evaluate(
+            "() => document.querySelector('#canvas').getBoundingClientRect().top"
+        ) == pytest.approx(top)
+        points = page.evaluate("() => window.studio.store.doc.drawings['key 1'].points")
+        assert [p[:2] for p in points] == [[200, 200], [300, 180], [260, 300]]
+        page.keyboard.press("l")
+        d = page.evaluate("() => window.studio.store.doc.drawings['key 1']")
+        assert d["closed"] == [0] and [p[2] for p in d["points"]] == ["start", "smooth", "end"]
+        settle(page)
+        assert page.evaluate("() => window.studio.preview.error") is None
+        assert page.locator(".message[data-source=core]").count() == 0
+        assert not page.errors
+    finally:
+        studio.stop()
