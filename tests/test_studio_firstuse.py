@@ -70,6 +70,13 @@ def test_a_new_scene_shortcuts_in_fields_and_closing_a_loop(chromium: Any, tmp_p
         settle(page)
         assert page.evaluate("() => window.studio.preview.error") is None
         assert page.locator(".message[data-source=core]").count() == 0
+
+        # Dialogs show their text, never "null" for a part they do not have.
+        for button in ("#save-as", "#open"):
+            page.click(button)
+            page.wait_for_selector("#dialog[open]")
+            assert "null" not in page.text_content("#dialog")
+            page.click("#dialog button[value=cancel]")
         assert not page.errors
     finally:
         studio.stop()

@@ -9,7 +9,7 @@ import { $, h } from "./util.js";
 export function ask({ title, text = "", input = null, error = "", choices }) {
   const dlg = $("#dialog");
   const form = $("#dialog-form");
-  form.replaceChildren(
+  const parts = [
     h("header", {}, h("h3", {}, title)),
     text ? h("p", {}, text) : null,
     input ? h("input", { type: "text", id: "dialog-input", value: input.value || "", "aria-label": input.label || title }) : null,
@@ -19,7 +19,8 @@ export function ask({ title, text = "", input = null, error = "", choices }) {
       { class: "choices" },
       choices.map((c) => h("button", { value: c.value, class: c.primary ? "primary" : c.danger ? "danger" : "", id: c.id }, c.label)),
     ),
-  );
+  ];
+  form.replaceChildren(...parts.filter((p) => p)); // (replaceChildren would show a null as "null")
   return new Promise((resolve) => {
     const field = $("#dialog-input");
     dlg.onclose = () => {

@@ -30,7 +30,7 @@ export function setText(el, text) {
 export function setChildren(el, key, ...children) {
   if (!el || el.dataset.shows === key) return;
   el.dataset.shows = key;
-  el.replaceChildren(...children);
+  el.replaceChildren(...children.filter((c) => c !== null && c !== undefined && c !== false));
 }
 
 export const $ = (sel, root = document) => root.querySelector(sel);
