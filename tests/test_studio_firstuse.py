@@ -80,3 +80,40 @@ def test_a_new_scene_shortcuts_in_fields_and_closing_a_loop(chromium: Any, tmp_p
         assert not page.errors
     finally:
         studio.stop()
+
+
+def test_number_fields_refuse_what_the_scene_cannot_take(chromium: Any, tmp_path: Path) -> None:
+    """No silent wrap (4294967298 frames became 2, 1e20 became 1661992960): the field keeps
+    what was typed, says why beside it, and the scene keeps its value until it is right."""
+    import json
+
+    scene = tmp_path / "wave.json"
+    scene.write_text((Path(__file__).parent.parent / "examples" / "wave.json").read_text())
+    frames = json.loads(scene.read_text())["layers"][0]["shots"][1]["frames"]
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        page.click("#shots li[data-shot='1']")
+        field = page.locator("#frames")
+        now = "() => window.studio.store.doc.layers[0].shots[1].frames"
+        for typed, why in (
+            ("4294967298", "from 2 to 100000"),
+            ("1e20", "from 2 to 100000"),
+            ("100001", "from 2 to 100000"),
+            ("1.5", "a whole number"),
+            ("0", "from 2 to 100000"),
+        ):
+            field.fill(typed)
+            field.press("Enter")
+            field.blur()
+            assert page.evaluate(now) == frames, typed
+            assert why in page.text_content("[data-field=frames] .reason"), typed
+            assert field.input_value() == typed
+        field.fill("24")
+        field.press("Enter")
+        field.blur()
+        page.wait_for_function(f"() => ({now})() === 24")
+        assert page.locator("[data-field=frames] .reason:not(:empty)").count() == 0
+        assert not page.errors
+    finally:
+        studio.stop()

@@ -22,6 +22,7 @@ from starlette.responses import JSONResponse, Response
 from ..core.smooth import METHODS
 from ..core.timing import EASE_FAMILIES
 from ..errors import InbetweenerError
+from ..scene.fields import MAX_FRAMES
 from .geometry import located, smooth_rows
 from .jobs import EXPORTS, Jobs
 from .journal import Refused, check_tab
@@ -145,6 +146,7 @@ class Api:
             "ease_families": list(EASE_FAMILIES),
             "exports": {k: {"label": v[0], "suffix": v[1]} for k, v in EXPORTS.items()},
             "turn_axes": TURN_AXES,
+            "limits": {"max_frames": MAX_FRAMES},
             "files": self.ws.scene_files(),
         }
 

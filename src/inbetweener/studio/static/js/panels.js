@@ -4,7 +4,7 @@
 import { ask, askName } from "./dialog.js";
 import { say } from "./messages.js";
 import { store } from "./store.js";
-import { $, clone, h } from "./util.js";
+import { $, checkedInt, clone, h } from "./util.js";
 
 // -- references by name, kept whole through renames ---------------------------------
 function eachShot(doc, fn) {
@@ -167,7 +167,10 @@ function renderLayerDetail() {
         type: "number",
         min: 0,
         value: typeof layer.start === "number" ? layer.start : 0,
-        onchange: (e) => store.change("move a layer in time", () => (layer.start = Math.max(0, e.target.valueAsNumber | 0))),
+        onchange: (e) => {
+          const n = checkedInt(e.target, { min: 0, max: store.session.limits?.max_frames ?? 100000, what: "start" });
+          if (n !== null) store.change("move a layer in time", () => (layer.start = n));
+        },
       }),
     ),
     h(

@@ -4,7 +4,7 @@
 
 import { editTarget } from "./panels.js";
 import { store } from "./store.js";
-import { h } from "./util.js";
+import { checkedInt, h } from "./util.js";
 
 function keyNames(shot) {
   return shot.keys || (shot.drawing ? [shot.drawing] : []);
@@ -208,6 +208,8 @@ function pickButton(k, what, label) {
 
 function numberField(shot, k, field, label) {
   const part = shot.parts[k];
+  // The parts' indices are points of the shot's first key.
+  const keyPoints = () => store.doc.drawings[keyNames(shot)[0]]?.points.length ?? 0;
   const v = part[field];
   const coords = Array.isArray(v);
   return h(
@@ -221,11 +223,15 @@ function numberField(shot, k, field, label) {
           min: 0,
           value: typeof v === "number" ? v : "",
           placeholder: field === "tip" ? `${part.first}` : field === "base" ? `${part.last}` : "",
-          onchange: (e) =>
+          onchange: (e) => {
+            const empty = e.target.value.trim() === "" && (field === "tip" || field === "base");
+            const n = empty ? null : checkedInt(e.target, { min: 0, max: Math.max(0, keyPoints() - 1), what: field });
+            if (n === null && !empty) return;
             store.change(`set part ${k + 1}'s ${field}`, () => {
-              if (Number.isFinite(e.target.valueAsNumber)) part[field] = e.target.valueAsNumber | 0;
-              else if (field === "tip" || field === "base") delete part[field];
-            }),
+              if (empty) delete part[field];
+              else part[field] = n;
+            });
+          },
         }),
   );
 }

@@ -5,7 +5,7 @@
 import { ask } from "./dialog.js";
 import { partsEditor } from "./parts.js";
 import { store } from "./store.js";
-import { $, h } from "./util.js";
+import { $, checkedInt, h } from "./util.js";
 
 const KIND_LABEL = { type1: "Type I", type2: "Type II", hold: "Hold", analog: "Analog figure", turn: "Turning head" };
 
@@ -152,17 +152,19 @@ function framesField(shot) {
     h("input", {
       type: "number",
       min,
-      max: 100000,
+      max: store.session.limits?.max_frames ?? 100000,
       value,
       id: t === undefined ? "frames" : undefined,
       "aria-label": t === undefined ? "frames" : `frames of transition ${t + 1}`,
-      onchange: (e) =>
+      onchange: (e) => {
+        const n = checkedInt(e.target, { min, max: store.session.limits?.max_frames ?? 100000, what: "frames" });
+        if (n === null) return;
         store.change("set the number of frames", () => {
-          const n = Math.max(min, e.target.valueAsNumber | 0);
           if (t === undefined) shot.frames = n;
           else shot.frames[t] = n;
           if (shot.timing?.spacing) shot.timing = "linear";
-        }),
+        });
+      },
     });
   return h(
     "label",

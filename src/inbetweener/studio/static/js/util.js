@@ -98,3 +98,27 @@ export function whereText(loc) {
 export function clone(v) {
   return structuredClone(v);
 }
+
+/**
+ * The whole number typed in `input`, if it lies in [min, max]; otherwise null, with the
+ * reason shown beside the field (and the field marked invalid) until it is right. Nothing
+ * wraps: 4294967298 or 1e20 frames are refused, not read as 2 or 1661992960.
+ */
+export function checkedInt(input, { min, max, what }) {
+  const raw = input.value.trim();
+  const v = Number(raw);
+  let why = "";
+  if (raw === "" || !Number.isFinite(v)) why = `${what}: give a whole number`;
+  else if (!Number.isInteger(v)) why = `${what}: a whole number, not ${raw}`;
+  else if (v < min || v > max) why = `${what}: from ${min} to ${max}, not ${raw}`;
+  input.setCustomValidity(why);
+  input.classList.toggle("invalid", Boolean(why));
+  input.title = why;
+  let note = input.nextElementSibling;
+  if (!note || !note.classList.contains("reason")) {
+    note = h("span", { class: "reason", role: "status" });
+    input.after(note);
+  }
+  note.textContent = why;
+  return why ? null : v;
+}
