@@ -114,6 +114,13 @@ def test_number_fields_refuse_what_the_scene_cannot_take(chromium: Any, tmp_path
         field.blur()
         page.wait_for_function(f"() => ({now})() === 24")
         assert page.locator("[data-field=frames] .reason:not(:empty)").count() == 0
+        # The frame-step pair of keys, in the edit mode too.
+        settle(page)
+        page.locator("#canvas").focus()
+        start = page.evaluate("() => window.studio.store.frame")
+        for key in (".", ".", ","):
+            page.keyboard.press(key)
+        assert page.evaluate("() => window.studio.store.frame") == start + 1
         assert not page.errors
     finally:
         studio.stop()

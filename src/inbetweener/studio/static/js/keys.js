@@ -51,6 +51,7 @@ export function mountKeys() {
     if (e.key === "ArrowRight" && store.mode === "preview") return e.preventDefault(), timeline.step(1);
     if (e.key === "ArrowLeft" && store.mode === "preview") return e.preventDefault(), timeline.step(-1);
     if (e.key === "Home") return timeline.go(0);
+    if (e.key === "," || e.key === ".") return timeline.step(e.key === "." ? 1 : -1); // in either mode
     if (e.key.startsWith("Arrow") && store.mode === "edit") {
       e.preventDefault();
       const d = e.shiftKey ? 10 : 1;
