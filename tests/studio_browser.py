@@ -44,12 +44,14 @@ def browser_missing() -> str | None:
 class Studio:
     """``inbetweener studio SCENE`` running in a child process; ``url`` is where it listens."""
 
-    def __init__(self, scene: Path | None, *, cwd: Path, port: int = 0) -> None:
+    def __init__(self, scene: Path | None, *, cwd: Path, port: int = 0, host: str = "") -> None:
         args = [sys.executable, "-m", "inbetweener", "studio"]
         if scene is not None:
             args.append(str(scene))
         if port:
             args += ["--port", str(port)]
+        if host:
+            args += ["--host", host]
         env = dict(os.environ, PYTHONUNBUFFERED="1")
         self.proc = subprocess.Popen(
             args, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True

@@ -754,3 +754,35 @@ def test_reading_requests_that_name_a_foreign_origin_are_refused(client: TestCli
     assert client.get("/api/jobs/nope", headers=evil).status_code == 403
     assert client.get("/api/session", headers=ORIGIN).status_code == 200
     assert client.get("/api/session").status_code == 200  # a page loaded names none
+
+
+def test_off_this_machine_every_request_needs_the_token(wave: Path) -> None:
+    app = create_app(
+        Workspace.for_scene(wave), hosts=allowed_hosts("0.0.0.0", 8123), wildcard=True,
+        token="s3cret",
+    )  # fmt: skip
+    c = TestClient(app, base_url=BASE)
+    for url in ("/", "/api/session", "/static/js/main.js", "/api/session?token=wrong"):
+        r = c.get(url)
+        assert r.status_code == 403 and "token" in r.json()["error"]["message"], url
+    assert c.put("/api/journal", json={"tab": "t"}, headers=ORIGIN).status_code == 403
+    with (
+        pytest.raises(WebSocketDisconnect),
+        client_for_ws(c) as ws,
+    ):
+        ws.receive_text()
+    first = c.get("/?token=s3cret")
+    assert first.status_code == 200
+    kept = first.headers["set-cookie"]
+    assert "s3cret" in kept and "HttpOnly" in kept and "SameSite=Strict" in kept
+    # The page's own requests then carry the cookie (the test client keeps it, as a browser).
+    assert c.get("/api/session").status_code == 200
+    assert c.get("/api/session", headers={"X-Inbetweener-Token": "s3cret"}).status_code == 200
+    cookie = {**WS_HEADERS, "Cookie": "inbetweener-token=s3cret"}  # as a browser sends it
+    with c.websocket_connect("/ws/live", headers=cookie) as ws:
+        ws.send_text("[]")
+        assert "expected an object" in ws.receive_text()
+
+
+def client_for_ws(c: TestClient) -> Any:
+    return c.websocket_connect("/ws/live", headers=WS_HEADERS)

@@ -235,3 +235,35 @@ def test_a_20000_point_drawing_autosaves_a_patch_of_what_changed(
         assert not page.errors
     finally:
         studio.stop()
+
+
+def test_off_this_machine_the_printed_address_carries_a_token(
+    chromium: Any, tmp_path: Path
+) -> None:
+    """``--host 0.0.0.0``: without the token nothing answers; the printed address opens the
+    studio, whose own requests and socket then carry it (a same-site cookie)."""
+    import urllib.error
+    import urllib.request
+
+    scene = tmp_path / "wave.json"
+    scene.write_text((EXAMPLES / "wave.json").read_text())
+    studio = Studio(scene, cwd=tmp_path, host="0.0.0.0")
+    try:
+        assert "?token=" in studio.url
+        bare = studio.url.split("?")[0]
+        for url in (bare, bare + "api/session", bare + "static/js/main.js"):
+            with pytest.raises(urllib.error.HTTPError) as err:
+                urllib.request.urlopen(url)
+            assert err.value.code == 403
+        page = open_page(chromium, studio.url)
+        page.evaluate("() => window.studio.store.change('x', d => d.canvas.fps = 6)")
+        page.wait_for_function(JOURNALED)
+        settle(page)  # the preview, over the socket
+        page.goto(bare)  # the address without its token: the cookie carries it
+        page.wait_for_selector("#journal-recover")
+        page.click("#journal-recover")
+        page.wait_for_selector("body[data-ready=true]")
+        assert doc(page)["canvas"]["fps"] == 6
+        assert not page.errors
+    finally:
+        studio.stop()

@@ -121,8 +121,10 @@ def create_app(
     hosts: frozenset[str],
     wildcard: bool = False,
     max_body: int = MAX_BODY,
+    token: str | None = None,
 ) -> ASGIApp:
-    """The studio for ``workspace``, answering only requests for ``hosts``."""
+    """The studio for ``workspace``, answering only requests for ``hosts`` (and, with a
+    ``token``, only those that carry it)."""
     api = Api(workspace)
     static = static_folder()
     e = api.endpoint
@@ -152,7 +154,7 @@ def create_app(
     ]
     app = Starlette(routes=routes, middleware=[Middleware(_Headers)])
     app.state.api = api
-    return Guard(app, hosts=hosts, wildcard=wildcard, max_body=max_body)
+    return Guard(app, hosts=hosts, wildcard=wildcard, max_body=max_body, token=token)
 
 
 def _index(static: Path) -> Any:

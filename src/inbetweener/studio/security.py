@@ -9,6 +9,10 @@
   header must be ``http://`` followed by the request's own (allowed) host. A request that
   reads (GET) and names an Origin must name that one too (a browser names it for a
   cross-site script's requests; a link followed or a page loaded names none).
+- **Token** (off this machine): a studio that listens on another interface than loopback
+  answers only requests that carry its random token: in the URL it prints (``?token=``,
+  as Jupyter does; the page then keeps it in a same-site cookie), in that cookie, or in
+  an ``X-Inbetweener-Token`` header; the socket too.
 - **Size**: request bodies are bounded (:data:`MAX_BODY`), by their declared length and by
   what actually arrives.
 - **Files**: paths from the page are relative to the studio's folder (the scene's); they may
@@ -21,13 +25,16 @@ expressions through :mod:`inbetweener.expr`.
 
 from __future__ import annotations
 
+import hmac
 import ipaddress
 import json
 import os
 import socket
 from collections.abc import Awaitable, Callable, Iterable, MutableMapping
+from http.cookies import CookieError, SimpleCookie
 from pathlib import Path
 from typing import Any
+from urllib.parse import parse_qs
 
 from ..errors import InbetweenerError
 
@@ -44,6 +51,7 @@ __all__ = [
 MAX_BODY = 16 * 1024 * 1024  # bytes: a scene of some 400,000 points
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "[::1]")
 MUTATING = frozenset({"POST", "PUT", "DELETE", "PATCH"})
+TOKEN_COOKIE = "inbetweener-token"
 
 Scope = MutableMapping[str, Any]
 Message = MutableMapping[str, Any]
@@ -111,11 +119,34 @@ class Guard:
         hosts: Iterable[str],
         wildcard: bool = False,
         max_body: int = MAX_BODY,
+        token: str | None = None,
     ) -> None:
         self.app = app
         self.hosts = frozenset(h.lower() for h in hosts)
         self.wildcard = wildcard
         self.max_body = max_body
+        self.token = token
+
+    def _token_of(self, scope: Scope, headers: dict[str, str]) -> tuple[bool, bool]:
+        """Whether the request carries the token, and whether it came in the URL."""
+        if self.token is None:
+            return True, False
+        want = self.token.encode()
+
+        def same(v: str | None) -> bool:
+            return v is not None and hmac.compare_digest(v.encode(), want)
+
+        query = parse_qs(scope.get("query_string", b"").decode("latin-1"))
+        if same((query.get("token") or [None])[0]):
+            return True, True
+        if same(headers.get("x-inbetweener-token")):
+            return True, False
+        try:
+            jar = SimpleCookie(headers.get("cookie", ""))
+        except CookieError:
+            return False, False
+        morsel = jar.get(TOKEN_COOKIE)
+        return same(morsel.value if morsel is not None else None), False
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] not in ("http", "websocket"):
@@ -133,6 +164,13 @@ class Guard:
             why = "no Origin header" if origin is None else f"foreign origin {origin!r}"
             await self._refuse(scope, receive, send, 403, f"refused: {why}")
             return
+        carried, in_url = self._token_of(scope, headers)
+        if not carried:
+            why = "this studio listens beyond this machine: open the address it printed"
+            await self._refuse(scope, receive, send, 403, f"refused: no token ({why})")
+            return
+        if in_url and not websocket:
+            send = self._with_cookie(send)
         if websocket:
             await self.app(scope, receive, send)
             return
@@ -159,6 +197,18 @@ class Guard:
             if started:
                 raise
             await self._refuse(scope, receive, send, 413, self._size_text())
+
+    def _with_cookie(self, send: Send) -> Send:
+        """Keep the token the URL carried in a cookie of this site only, for the page's
+        own requests (the URL can then be shared without the token)."""
+        cookie = f"{TOKEN_COOKIE}={self.token}; Path=/; HttpOnly; SameSite=Strict"
+
+        async def with_cookie(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                message["headers"] = [*message.get("headers", []), (b"set-cookie", cookie.encode())]
+            await send(message)
+
+        return with_cookie
 
     def _size_text(self) -> str:
         return f"the request is larger than {self.max_body // (1024 * 1024)} MiB"

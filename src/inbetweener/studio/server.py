@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import secrets
 import socket
 import sys
 import webbrowser
@@ -54,13 +55,17 @@ def serve(
     sock = bind(host, port)
     actual = sock.getsockname()[1]
     wildcard = host in ("0.0.0.0", "::")
-    app = create_app(workspace, hosts=allowed_hosts(host, actual), wildcard=wildcard)
+    # Off this machine every request must carry a random token, printed in the URL.
+    token = None if is_loopback(host) else secrets.token_urlsafe(24)
+    app = create_app(workspace, hosts=allowed_hosts(host, actual), wildcard=wildcard, token=token)
     shown = "127.0.0.1" if wildcard or is_loopback(host) else host
     url = f"http://{shown if ':' not in shown else f'[{shown}]'}:{actual}/"
-    if not is_loopback(host):
+    if token is not None:
+        url += f"?token={token}"
         click.echo(
             f"warning: the studio listens on {host}, not only on this machine: anyone who can "
-            f"reach it can read and write scenes in {workspace.root}",
+            f"reach it and has the address below (its token) can read and write scenes in "
+            f"{workspace.root}",
             err=True,
         )
     what = workspace.path or "the bundled example (save it under a name of your own)"
