@@ -267,3 +267,35 @@ def test_off_this_machine_the_printed_address_carries_a_token(
         assert not page.errors
     finally:
         studio.stop()
+
+
+def test_half_sent_requests_are_not_held_open(tmp_path: Path) -> None:
+    """Five requests whose heads never end: the server closes them (after HEADER_SECONDS),
+    and answers whole requests meanwhile and after."""
+    import socket
+    import time
+    import urllib.request
+
+    from inbetweener.studio.server import HEADER_SECONDS
+
+    studio = Studio(None, cwd=tmp_path)
+    try:
+        port = urlparse(studio.url).port
+        assert port is not None
+        held = []
+        for _ in range(5):
+            s = socket.create_connection(("127.0.0.1", port))
+            s.sendall(b"GET /api/session HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ")
+            s.settimeout(HEADER_SECONDS * 6)
+            held.append(s)
+        with urllib.request.urlopen(studio.url + "api/session") as ok:
+            assert ok.status == 200
+        t0 = time.monotonic()
+        for s in held:
+            assert s.recv(1024) == b""  # closed by the server (a timeout would raise)
+            s.close()
+        assert time.monotonic() - t0 < HEADER_SECONDS * 6
+        with urllib.request.urlopen(studio.url + "api/session") as ok:
+            assert ok.status == 200
+    finally:
+        studio.stop()

@@ -35,6 +35,48 @@ def bind(host: str, port: int) -> socket.socket:
     return sock
 
 
+HEADER_SECONDS = 10.0  # a request's head (its line and headers) must be whole this soon
+
+
+def _protocol() -> type:
+    """uvicorn's HTTP protocol, closing a connection whose request head is not whole within
+    :data:`HEADER_SECONDS` of the connection or of the previous answer (uvicorn has no such
+    timeout: half-sent requests would be held open for ever)."""
+    import asyncio
+
+    import h11
+    from uvicorn.protocols.http.h11_impl import H11Protocol
+
+    class HeaderTimeout(H11Protocol):
+        _head_timer: asyncio.TimerHandle | None = None
+
+        def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+            super().connection_made(transport)
+            self._arm()
+
+        def on_response_complete(self) -> None:
+            super().on_response_complete()
+            self._arm()
+
+        def connection_lost(self, exc: Exception | None) -> None:
+            if self._head_timer is not None:
+                self._head_timer.cancel()
+            super().connection_lost(exc)
+
+        def _arm(self) -> None:
+            if self._head_timer is not None:
+                self._head_timer.cancel()
+            self._head_timer = self.loop.call_later(HEADER_SECONDS, self._late)
+
+        def _late(self) -> None:
+            self._head_timer = None
+            upgraded = self.transport.get_protocol() is not self  # now a WebSocket's
+            if not upgraded and self.conn.their_state is h11.IDLE:
+                self.transport.close()
+
+    return HeaderTimeout
+
+
 def serve(
     scene: Path | None,
     *,
@@ -78,6 +120,7 @@ def serve(
         ws_max_size=MAX_BODY,
         ws_per_message_deflate=False,  # live redraws are sent as they are: no time compressing
         h11_max_incomplete_event_size=64 * 1024,
+        http=_protocol(),
         lifespan="off",
     )
     server = uvicorn.Server(config)
