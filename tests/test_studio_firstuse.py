@@ -59,6 +59,7 @@ def test_a_new_scene_shortcuts_in_fields_and_closing_a_loop(chromium: Any, tmp_p
         page.wait_for_function(
             "() => !document.querySelector('#messages').textContent.includes('first point')"
         )
+        assert "A new scene" not in page.text_content("#messages")
         assert page.evaluate(
             "() => document.querySelector('#canvas').getBoundingClientRect().top"
         ) == pytest.approx(top)
@@ -70,6 +71,12 @@ def test_a_new_scene_shortcuts_in_fields_and_closing_a_loop(chromium: Any, tmp_p
         settle(page)
         assert page.evaluate("() => window.studio.preview.error") is None
         assert page.locator(".message[data-source=core]").count() == 0
+
+        # "Saved …" goes once the scene is edited again.
+        page.keyboard.press("Control+s")
+        page.wait_for_selector(".message[data-source=save]")
+        page.keyboard.press("ArrowRight")
+        page.wait_for_function("() => !document.querySelector('.message[data-source=save]')")
 
         # Dialogs show their text, never "null" for a part they do not have.
         for button in ("#save-as", "#open"):

@@ -9,7 +9,7 @@
 import { ApiError, connection, del, get, post, query } from "./api.js";
 import { ask, askName } from "./dialog.js";
 import { journal } from "./journal.js";
-import { clear, say } from "./messages.js";
+import { clear, clearInfo, say } from "./messages.js";
 import { store } from "./store.js";
 import { $, setText } from "./util.js";
 
@@ -34,7 +34,16 @@ class Files {
     journal.mount(tab);
     journal.onWritten = (r) => this.written(r);
     store.on("doc", (d) => {
-      if (!d?.loaded) journal.write();
+      if (!d?.loaded) {
+        journal.write();
+        // Messages go when they stop being true: "Saved …" once edited again, the new
+        // scene's hint once it has points.
+        clearInfo("save");
+        if (this.newHint && Object.values(store.doc.drawings || {}).some((x) => x.points?.length)) {
+          this.newHint = false;
+          clearInfo("info");
+        }
+      }
       this.showState();
     });
     store.on("saved", () => this.showState());
@@ -67,12 +76,16 @@ class Files {
       return false;
     }
     clear("load");
+    for (const source of ["info", "save", "tabs", "pen", "clipboard", "edit"]) clear(source); // of the file before
+    this.newHint = false;
     store.load(s.doc, { path: s.path, revision: s.revision });
     journal.loaded({ fromFile: !s.example });
     if (s.path) sessionStorage.setItem(FILE_KEY, JSON.stringify(s.path));
     if (s.example) say("info", { level: "info", text: "This is a bundled example: save it under a name of your own to keep your changes, or start a new scene (Open… › New scene)." });
-    else if (!s.revision && !Object.values(s.doc.drawings || {}).some((d) => d.points.length))
+    else if (!s.revision && !Object.values(s.doc.drawings || {}).some((d) => d.points.length)) {
       say("info", { level: "info", text: "A new scene: pick the Start switch (1) and click to draw the first key." });
+      this.newHint = true;
+    }
     if (s.journal) await this.offerRecovery(s.journal);
     return true;
   }

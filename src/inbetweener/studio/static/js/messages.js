@@ -22,6 +22,12 @@ export function say(source, { text, level = "error", where = "", actions = [] })
   return el;
 }
 
+/** Clear the message of `source` if it is only information (a hint or a report that an
+ * edit made untrue), not a warning or an error. */
+export function clearInfo(source) {
+  if (shown.get(source)?.classList.contains("info")) clear(source);
+}
+
 export function clear(source) {
   const el = shown.get(source);
   if (el) el.remove();
