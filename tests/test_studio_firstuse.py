@@ -131,3 +131,18 @@ def test_number_fields_refuse_what_the_scene_cannot_take(chromium: Any, tmp_path
         assert not page.errors
     finally:
         studio.stop()
+
+
+def test_a_scene_of_a_figure_opens_on_the_figure(chromium: Any, tmp_path: Path) -> None:
+    """Oba-Q (an analog figure, no key drawn) opens on its frames, not on an empty sheet."""
+    scene = tmp_path / "obaq.json"
+    scene.write_text((Path(__file__).parent.parent / "examples" / "obaq.json").read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        assert page.evaluate("() => window.studio.store.mode") == "preview"
+        page.wait_for_function("() => window.studio.preview.frames.has(0)")
+        assert "empty" not in page.text_content("#target-label").lower()
+        assert not page.errors
+    finally:
+        studio.stop()

@@ -81,6 +81,10 @@ class Files {
     store.load(s.doc, { path: s.path, revision: s.revision });
     journal.loaded({ fromFile: !s.example });
     if (s.path) sessionStorage.setItem(FILE_KEY, JSON.stringify(s.path));
+    // A scene of figures only (no key drawn, a layer of equations): open on the figure.
+    const drawn = Object.values(s.doc.drawings || {}).some((d) => d.points?.length);
+    const figure = (s.doc.layers || []).some((l) => (l.shots || []).some((x) => x.kind === "analog" || x.kind === "turn"));
+    store.setMode(figure && !drawn ? "preview" : "edit");
     if (s.example) say("info", { level: "info", text: "This is a bundled example: save it under a name of your own to keep your changes, or start a new scene (Open… › New scene)." });
     else if (!s.revision && !Object.values(s.doc.drawings || {}).some((d) => d.points.length)) {
       say("info", { level: "info", text: "A new scene: pick the Start switch (1) and click to draw the first key." });
