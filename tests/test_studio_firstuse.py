@@ -146,3 +146,28 @@ def test_a_scene_of_a_figure_opens_on_the_figure(chromium: Any, tmp_path: Path) 
         assert not page.errors
     finally:
         studio.stop()
+
+
+def test_an_export_says_the_films_length_where_it_is_seen(chromium: Any, tmp_path: Path) -> None:
+    import json
+
+    scene = tmp_path / "wave.json"
+    scene.write_text((Path(__file__).parent.parent / "examples" / "wave.json").read_text())
+    doc = json.loads(scene.read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url, height=600)
+        page.select_option("#export-writer", "gif")
+        page.fill("#export-output", "wave.gif")
+        page.click("#export-go")
+        page.wait_for_selector("#export-status[data-state=done]", timeout=120_000)
+        text = page.text_content("#export-status")
+        frames = page.evaluate("() => window.studio.preview.count")
+        fps = doc["canvas"]["fps"]
+        assert f"{frames} frames, {frames / fps:.2f} s at {fps} fps" in text
+        assert "rendered in" in text and (tmp_path / "wave.gif").exists()
+        box = page.locator("#export-status").bounding_box()
+        assert box is not None and box["y"] + box["height"] <= 600  # on screen
+        assert not page.errors
+    finally:
+        studio.stop()

@@ -53,9 +53,15 @@ class Exporter {
         job = await get(`/api/jobs/${job.id}`);
       }
       this.bar.value = this.bar.max;
+      // The film's own length (its frames at the scene's rate), then how long it took.
+      const fps = store.doc.canvas?.fps || 12;
+      const film = job.total > 1 ? `, ${(job.total / fps).toFixed(2)} s at ${fps} fps` : "";
       this.status.textContent =
-        job.state === "done" ? `Wrote ${job.output} (${job.total} frames, ${job.seconds.toFixed(1)} s) in ${store.session.folder}` : `Export ${job.state}: ${job.error || ""}`;
+        job.state === "done"
+          ? `Wrote ${job.output}: ${job.total} frame${job.total === 1 ? "" : "s"}${film} (rendered in ${job.seconds.toFixed(1)} s), in ${store.session.folder}`
+          : `Export ${job.state}: ${job.error || ""}`;
       this.status.dataset.state = job.state;
+      this.status.scrollIntoView({ block: "nearest" }); // never below the fold
     } catch (e) {
       this.status.textContent = e.message;
       this.status.dataset.state = "failed";
