@@ -121,20 +121,25 @@ def create_app(
     hosts: frozenset[str],
     wildcard: bool = False,
     max_body: int = MAX_BODY,
+    token: str | None = None,
 ) -> ASGIApp:
-    """The studio for ``workspace``, answering only requests for ``hosts``."""
+    """The studio for ``workspace``, answering only requests for ``hosts`` (and, with a
+    ``token``, only those that carry it)."""
     api = Api(workspace)
     static = static_folder()
     e = api.endpoint
     routes = [
         Route("/", _index(static)),
+        Route("/api/ping", e("ping")),
         Route("/api/session", e("session")),
         Route("/api/open", e("open_file"), methods=["POST"]),
         Route("/api/save", e("save"), methods=["POST"]),
         Route("/api/journal", e("journal_get"), methods=["GET"]),
         Route("/api/journal", e("journal_put"), methods=["PUT"]),
+        Route("/api/journal", e("journal_patch"), methods=["PATCH"]),
         Route("/api/journal", e("journal_delete"), methods=["DELETE"]),
         Route("/api/smooth", e("smooth"), methods=["POST"]),
+        Route("/api/fit", e("fit"), methods=["POST"]),
         Route("/api/preview", e("preview"), methods=["POST"]),
         Route("/api/frames", e("frames"), methods=["POST"]),
         Route("/api/align", e("align"), methods=["POST"]),
@@ -149,7 +154,7 @@ def create_app(
     ]
     app = Starlette(routes=routes, middleware=[Middleware(_Headers)])
     app.state.api = api
-    return Guard(app, hosts=hosts, wildcard=wildcard, max_body=max_body)
+    return Guard(app, hosts=hosts, wildcard=wildcard, max_body=max_body, token=token)
 
 
 def _index(static: Path) -> Any:

@@ -1,17 +1,20 @@
 // The studio page: wires the modules together and exposes `window.studio` (used by the
 // browser tests and the benchmark to read what the page did; nothing is evaluated from it).
 
-import { post } from "./api.js";
+import { connection, post } from "./api.js";
 import { ask } from "./dialog.js";
 import { exporter } from "./exporter.js";
 import { files } from "./files.js";
+import { journal } from "./journal.js";
 import { mountKeys, redo, undo } from "./keys.js";
 import { live } from "./live.js";
 import { clear, coreError, goTo, say } from "./messages.js";
 import { editTarget, mountPanels } from "./panels.js";
+import { pen } from "./pen.js";
 import { preview } from "./preview.js";
 import { mountShots } from "./shot.js";
 import * as reader from "./reader.js";
+import * as select from "./select.js";
 import { loadReference, stage } from "./stage.js";
 import { store } from "./store.js";
 import { timeline } from "./timeline.js";
@@ -19,6 +22,11 @@ import { $, $$, h, setChildren, setText } from "./util.js";
 
 function showSwitches() {
   for (const b of $$(".switches button")) b.setAttribute("aria-checked", String(b.dataset.kind === store.kind));
+}
+
+function showTool() {
+  for (const b of $$(".toolset button")) b.setAttribute("aria-checked", String(b.dataset.tool === store.tool));
+  $("#stage").classList.toggle("pen", store.tool === "pen");
 }
 
 function showMode() {
@@ -102,9 +110,20 @@ function showPaths(err) {
   if (name && store.doc.paths[name]) editTarget("path", name);
 }
 
+/** An empty key is a normal state (a new scene, a new key), not an error: say what to do. */
+function emptyKey(err) {
+  // (A drawing's name may hold spaces: the message names it when the location cannot.)
+  const named = /^drawings\.(.+)\.points: list should have at least 1 item/.exec(err?.message || "");
+  const loc = err?.loc?.length ? err.loc : named ? ["drawings", named[1], "points"] : [];
+  const d = loc[0] === "drawings" && loc[2] === "points" ? store.doc.drawings?.[loc[1]] : null;
+  return d && !(d.points || []).length ? loc[1] : null;
+}
+
 function onPreview() {
   const err = preview.error;
-  coreError(err, { align: alignKeys, paths: showPaths });
+  const empty = emptyKey(err);
+  if (empty) say("core", { level: "info", text: `${empty} is empty: pick a switch and click to place its first point, or draw with the Pen (F).` });
+  else coreError(err, { align: alignKeys, paths: showPaths });
   stage.errorPoint = null;
   if (err && err.point !== null && err.loc?.[0] === "layers") {
     const shot = store.doc.layers[err.loc[1]]?.shots?.[err.loc[3]];
@@ -129,6 +148,8 @@ async function boot() {
   exporter.mount();
   mountKeys();
   for (const b of $$(".switches button")) b.onclick = () => store.setKind(b.dataset.kind);
+  for (const b of $$(".toolset button")) b.onclick = () => store.setTool(b.dataset.tool);
+  pen.onChange(() => setText($("#pen-info"), pen.summary()));
   $("#undo").onclick = undo;
   $("#redo").onclick = redo;
   $("#mode-edit").onclick = () => store.setMode("edit");
@@ -162,6 +183,7 @@ async function boot() {
   preview.onion = $("#onion").checked;
 
   store.on("kind", showSwitches);
+  store.on("tool", showTool);
   store.on("mode", showMode);
   store.on("pick", () => {
     showStatus();
@@ -190,6 +212,10 @@ async function boot() {
     if (store.mode !== "preview") stage.invalidate();
     preview.update();
   });
+  connection.on("online", () => {
+    preview.update();
+    stage.invalidate();
+  });
   stage.afterDrawHook = showStatus;
   preview.onChange((what) => (what === "more" ? timeline.render() : onPreview()));
   const draw = stage.drawNow.bind(stage);
@@ -198,8 +224,9 @@ async function boot() {
     showStatus();
   };
   showSwitches();
+  showTool();
   showMode();
-  window.studio = { store, preview, stage, live, timeline, files, reader, ready: false };
+  window.studio = { store, preview, stage, live, timeline, files, reader, journal, connection, pen, select, ready: false };
   try {
     await files.start();
   } catch (e) {

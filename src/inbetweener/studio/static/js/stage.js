@@ -3,8 +3,10 @@
 
 import { smoothed } from "./curves.js";
 import * as paint from "./paint.js";
+import { pen } from "./pen.js";
 import { preview } from "./preview.js";
 import * as reader from "./reader.js";
+import * as select from "./select.js";
 import { store } from "./store.js";
 import { $, decodeF32, decodeLines } from "./util.js";
 import { View } from "./view.js";
@@ -165,6 +167,92 @@ class Stage {
         highlight: this.highlights(),
       });
     }
+    if (pen.ink) this.drawInk(ctx, pen.ink);
+    if (obj && (store.sel.points?.length || this.band)) this.drawSelection(ctx);
+  }
+
+  /** The select tool's press: a handle, a point (Shift: add or remove it), or a band. */
+  selectDown(e, sx, sy) {
+    const world = this.view.toWorld(sx, sy);
+    const handle = select.hitHandle(this.view, sx, sy);
+    if (handle) return { mode: "xform", xform: new select.Drag(handle, ...world) };
+    const hit = this.hitTest(sx, sy);
+    if (hit < 0) return { mode: "band", sx, sy, add: e.shiftKey, band: null };
+    const sel = select.selected();
+    if (e.shiftKey) {
+      select.setSelection(sel.includes(hit) ? sel.filter((i) => i !== hit) : [...sel, hit]);
+      return null;
+    }
+    if (!sel.includes(hit)) select.setSelection([hit]);
+    return { mode: "xform", xform: new select.Drag({ name: "move" }, ...world) };
+  }
+
+  selectBand([ax, ay, bx, by], add) {
+    const [x0, x1] = [Math.min(ax, bx), Math.max(ax, bx)];
+    const [y0, y1] = [Math.min(ay, by), Math.max(ay, by)];
+    const inside = [];
+    (store.targetPoints() || []).forEach(([x, y], i) => {
+      const [px, py] = this.view.toScreen(x, y);
+      if (px >= x0 && px <= x1 && py >= y0 && py <= y1) inside.push(i);
+    });
+    select.setSelection(add ? [...select.selected(), ...inside] : inside);
+  }
+
+  /** The selection: rings round its points, its box with handles, the band being drawn. */
+  drawSelection(ctx) {
+    const pts = store.targetPoints() || [];
+    ctx.save();
+    ctx.strokeStyle = paint.ACCENT;
+    ctx.lineWidth = 1.5;
+    for (const i of select.selected()) {
+      const [sx, sy] = this.view.toScreen(pts[i][0], pts[i][1]);
+      ctx.beginPath();
+      ctx.arc(sx, sy, 8, 0, 2 * Math.PI);
+      ctx.stroke();
+    }
+    const hs = select.handles(this.view);
+    if (hs.length) {
+      const [nw, , , se, rot] = hs;
+      ctx.setLineDash([4, 3]);
+      ctx.strokeRect(nw.sx, nw.sy, se.sx - nw.sx, se.sy - nw.sy);
+      ctx.setLineDash([]);
+      ctx.beginPath();
+      ctx.moveTo(rot.sx, nw.sy);
+      ctx.lineTo(rot.sx, rot.sy);
+      ctx.stroke();
+      ctx.fillStyle = "#fff";
+      for (const h of hs) {
+        ctx.beginPath();
+        if (h.name === "rotate") ctx.arc(h.sx, h.sy, 5, 0, 2 * Math.PI);
+        else ctx.rect(h.sx - 4, h.sy - 4, 8, 8);
+        ctx.fill();
+        ctx.stroke();
+      }
+    }
+    if (this.band) {
+      const [ax, ay, bx, by] = this.band;
+      ctx.fillStyle = "rgba(47, 111, 179, 0.08)";
+      ctx.fillRect(ax, ay, bx - ax, by - ay);
+      ctx.strokeRect(ax, ay, bx - ax, by - ay);
+    }
+    ctx.restore();
+  }
+
+  /** The stroke being drawn, as the pen laid it (wider where it pressed harder). */
+  drawInk(ctx, ink) {
+    ctx.save();
+    ctx.strokeStyle = paint.INK;
+    ctx.lineCap = "round";
+    for (let i = 1; i < ink.length; i++) {
+      const [ax, ay] = this.view.toScreen(ink[i - 1][0], ink[i - 1][1]);
+      const [bx, by] = this.view.toScreen(ink[i][0], ink[i][1]);
+      ctx.lineWidth = 1 + 3 * (ink[i][2] || 0.5);
+      ctx.beginPath();
+      ctx.moveTo(ax, ay);
+      ctx.lineTo(bx, by);
+      ctx.stroke();
+    }
+    ctx.restore();
   }
 
   /** Representative points of the selected shot's parts, the picked point, an error's point. */
@@ -239,6 +327,16 @@ class Stage {
       const panning = e.button === 1 || (e.button === 0 && (this.spaceDown || e.altKey));
       if (e.button !== 0 && !panning) return;
       cv.setPointerCapture(e.pointerId);
+      if (!panning && store.tool === "pen" && store.mode === "edit" && !store.pick) {
+        const [x, y] = this.view.toWorld(sx, sy);
+        pen.begin(x, y, e.pressure);
+        drag = { mode: "pen" };
+        return;
+      }
+      if (!panning && store.tool === "select" && store.mode === "edit" && !store.pick) {
+        drag = this.selectDown(e, sx, sy);
+        return;
+      }
       const hit = panning ? -1 : this.hitTest(sx, sy);
       if (hit >= 0 && store.pick) {
         reader.pickPoint(hit);
@@ -258,7 +356,21 @@ class Stage {
         this.setHover(this.hitTest(sx, sy), sx, sy);
         return;
       }
-      if (drag.mode === "point") {
+      if (drag.mode === "xform") {
+        drag.xform.move(...this.view.toWorld(sx, sy), { uniform: e.shiftKey });
+      } else if (drag.mode === "band") {
+        drag.band = [drag.sx, drag.sy, sx, sy];
+        this.band = drag.band;
+        this.invalidate();
+      } else if (drag.mode === "pen") {
+        // Every sample the device gave since the last event, not only the last one.
+        const r = this.canvas.getBoundingClientRect();
+        for (const c of e.getCoalescedEvents?.() || [e]) {
+          const [x, y] = this.view.toWorld(c.clientX - r.left, c.clientY - r.top);
+          pen.add(x, y, c.pressure);
+        }
+        this.invalidate();
+      } else if (drag.mode === "point") {
         const [x, y] = this.view.toWorld(sx, sy);
         reader.moveTo(drag.index, x, y);
         this.setHover(drag.index, sx, sy);
@@ -276,7 +388,17 @@ class Stage {
       if (!drag) return;
       const d = drag;
       drag = null;
-      if (d.mode === "point") reader.endMove();
+      if (d.mode === "xform") d.xform.end();
+      else if (d.mode === "band") {
+        this.band = null;
+        if (d.band) this.selectBand(d.band, d.add);
+        else if (!d.add) select.setSelection([]);
+        this.invalidate();
+      } else if (d.mode === "pen") {
+        if (e.type === "pointerup") pen.finish().then(() => this.invalidate());
+        else pen.cancel();
+        this.invalidate();
+      } else if (d.mode === "point") reader.endMove();
       else if (d.mode === "maybe-add" && e.type === "pointerup" && store.mode === "edit" && !store.pick) {
         const [x, y] = this.view.toWorld(d.sx, d.sy);
         reader.addPoint(x, y);
@@ -285,6 +407,11 @@ class Stage {
     cv.addEventListener("pointerup", finish);
     cv.addEventListener("pointercancel", finish);
     cv.addEventListener("pointerleave", () => this.setHover(-1));
+    cv.addEventListener("dblclick", (e) => {
+      if (store.tool !== "select" || store.mode !== "edit") return;
+      const hit = this.hitTest(...this.local(e));
+      if (hit >= 0) select.setSelection(select.strokePoints(hit)); // the whole stroke
+    });
     cv.addEventListener(
       "wheel",
       (e) => {
