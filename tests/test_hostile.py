@@ -538,3 +538,144 @@ def test_the_readme_says_where_frames_count_from_1_and_from_0() -> None:
     for surface in ("command line", "file names", "sheets", "Python API", "frames JSON"):
         assert surface in first, surface
     assert "count from 1" in first and "count from 0" in first
+
+
+# -- held-out classes (issue 23): runaway work refused at once, with what it would cost -------
+
+
+def hold_scene(
+    frames: int = 3, *, shots: int = 1, fps: float = 12, size: tuple[int, int] = (64, 48),
+    start: int | str = 0, points: int = 3,
+) -> dict[str, Any]:  # fmt: skip
+    rows = [[i % 50, i // 50, "smooth"] for i in range(points)]
+    rows[0][2], rows[-1][2] = "start", "end"
+    return {
+        "version": 2,
+        "canvas": {"width": size[0], "height": size[1], "fps": fps},
+        "drawings": {"a": {"points": rows}},
+        "layers": [{"name": "l", "start": start,
+                    "shots": [{"kind": "hold", "drawing": "a", "frames": frames}] * shots}],
+    }  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("out", "words"),
+    [
+        ("x.mp4", ["16384x16384", "1.0 GiB", "8192x8192"]),
+        ("x.png", ["16384x16384", "1.0 GiB", "8192x8192"]),
+    ],
+)
+def test_a_huge_canvas_is_refused_with_the_memory_it_needs(
+    tmp_path: Path, out: str, words: list[str]
+) -> None:
+    path = write_scene(tmp_path, hold_scene(size=(16384, 16384)))
+    result = cli("render", str(path), "-o", out, "--frames", "1", cwd=tmp_path, timeout=30)
+    refused(result, out, *words)
+    only(tmp_path, "s.json")
+
+
+@pytest.mark.parametrize(
+    ("out", "words"),
+    [("x.mp4", ["262,144 macroblocks", "H.264", "139,264"]), ("x.webm", ["VP9", "4096x4096"])],
+)
+def test_a_film_beyond_its_codec_is_refused(tmp_path: Path, out: str, words: list[str]) -> None:
+    path = write_scene(tmp_path, hold_scene())
+    result = cli("render", str(path), "-o", out, "--size", "8192x8192", cwd=tmp_path, timeout=30)
+    refused(result, out, "--size 8192x8192", *words)
+    only(tmp_path, "s.json")
+
+
+@pytest.mark.parametrize(
+    ("doc", "words"),
+    [
+        (hold_scene(start="100000000s"), ["layers[0].start", "1,200,000,000", "10,000,000"]),
+        (hold_scene(start="9" * 400 + "s"), ["layers[0].start", "at most 10,000,000 frames"]),
+        (hold_scene(100_000, shots=10_000), ["layers[0]:", "1,000,000,000", "10,000,000"]),
+        (hold_scene(100_000, shots=101), ["layers[0]:", "10,100,000", "10,000,000"]),
+    ],
+)
+@pytest.mark.parametrize("command", ["render", "check"])
+def test_a_scene_too_long_is_refused_when_it_loads(
+    tmp_path: Path, doc: dict[str, Any], words: list[str], command: str
+) -> None:
+    path = write_scene(tmp_path, doc)
+    args = ["-o", "x.mp4", "--frames", "1"] if command == "render" else []
+    refused(cli(command, str(path), *args, cwd=tmp_path, timeout=30), "s.json", *words)
+    only(tmp_path, "s.json")
+
+
+def test_a_thousand_keys_of_100000_frames_are_refused_at_once(tmp_path: Path) -> None:
+    keys = {f"k{i}": {"points": [[0, 0, "start"], [10, 5 + i % 3, "smooth"], [20, 0, "end"]]}
+            for i in range(1000)}  # fmt: skip
+    doc = {"version": 2, "drawings": keys,
+           "layers": [{"name": "l", "shots": [{"kind": "type1", "keys": list(keys),
+                                               "frames": 100_000}]}]}  # fmt: skip
+    path = write_scene(tmp_path, doc)
+    result = cli("render", str(path), "-o", "x.mp4", cwd=tmp_path, timeout=30)
+    refused(result, "s.json", "layers[0]", "99,899,002", "at most 10,000,000 frames")
+
+
+def test_a_slow_scene_at_a_fast_rate_is_refused_with_its_frame_count(tmp_path: Path) -> None:
+    path = write_scene(tmp_path, hold_scene(100_000, fps=0.01))
+    result = cli("render", str(path), "-o", "x.mp4", "--fps", "240", "--frames", "1",
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, "fps", "2,400,000,000 frames", "10,000,000")
+    only(tmp_path, "s.json")
+
+
+def test_the_last_frame_of_the_longest_scene_renders(tmp_path: Path) -> None:
+    """One bound for scenes and for --frames: every frame of an allowed scene can be named."""
+    path = write_scene(tmp_path, hold_scene(100_000, shots=100))
+    result = cli("render", str(path), "-o", "x.png", "--frames", "10000000", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    refused(cli("render", str(path), "-o", "x.png", "--frames", "10000001", cwd=tmp_path),
+            "--frames", "10,000,000")  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("out", "fps", "words"),
+    [("x.gif", "0.001", ["1,000 s", "655.34 s"]), ("x.apng", "0.01", ["100 s", "65.534 s"])],
+)
+def test_an_animation_frame_longer_than_its_format_stores(
+    tmp_path: Path, out: str, fps: str, words: list[str]
+) -> None:
+    path = write_scene(tmp_path, hold_scene())
+    result = cli("render", str(path), "-o", out, "--fps", fps, cwd=tmp_path, timeout=30)
+    refused(result, out, *words)
+    only(tmp_path, "s.json")
+
+
+def test_an_animation_that_would_not_fit_in_memory_is_refused(tmp_path: Path) -> None:
+    path = write_scene(tmp_path, hold_scene(100_000, shots=10))
+    result = cli("render", str(path), "-o", "x.gif", cwd=tmp_path, timeout=30)
+    refused(result, "x.gif", "1,000,000 frames of 64x48", "2.9 GiB")
+    only(tmp_path, "s.json")
+
+
+def test_frames_json_is_written_as_a_stream(tmp_path: Path) -> None:
+    """The first frames come out at once, long before a million frames are made."""
+    import selectors
+
+    path = write_scene(tmp_path, hold_scene(100_000, shots=10))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "frames", str(path)],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    try:
+        assert proc.stdout is not None
+        with selectors.DefaultSelector() as sel:
+            sel.register(proc.stdout, selectors.EVENT_READ)
+            assert sel.select(timeout=60), "nothing written in 60 s"
+        head = proc.stdout.read(4096)
+    finally:
+        proc.kill()
+        proc.wait()
+    assert head.startswith(b'{"format":"inbetweener/frames","version":2,')
+    assert b'"frame_count":1000000,"frames":[{"index":0,' in head
+
+
+def test_frames_json_too_large_is_refused_with_its_size(tmp_path: Path) -> None:
+    path = write_scene(tmp_path, hold_scene(100_000, points=2000))
+    result = cli("frames", str(path), "-o", "f.json", cwd=tmp_path, timeout=30)
+    refused(result, "s.json", "100,000 frames of 2,000 points", "5.6 GiB", "--frames")
+    only(tmp_path, "s.json")

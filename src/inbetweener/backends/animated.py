@@ -22,10 +22,21 @@ from ..errors import OptionError
 __all__ = ["GIF_MAX_FPS", "check_rate", "delays", "write_animation"]
 
 GIF_MAX_FPS = 50.0  # a delay of 2 hundredths of a second, the least players honour
+# The longest delay each format stores, in ms: GIF 16 bits of hundredths, APNG (as Pillow
+# writes it) 16 bits of milliseconds, WebP 24 bits of milliseconds. One unit is kept for
+# the carried remainder.
+_LONGEST_MS = {"gif": 65534 * 10, "apng": 65534, "webp": (1 << 24) - 2}
 
 
 def check_rate(path: Path, fps: float, *, kind: str) -> None:
-    """Refuse a rate the animation's format cannot show (a GIF above 50 frames a second)."""
+    """Refuse a rate the animation's format cannot show (a GIF above 50 frames a second, or
+    a frame longer than the format's longest delay)."""
+    longest = _LONGEST_MS.get(kind)
+    if longest is not None and 1000.0 / fps > longest:
+        raise OptionError(
+            f"{path}: at {fps:g} fps a frame lasts {1 / fps:,.6g} s; a frame of a .{kind} "
+            f"lasts at most {longest / 1000:,.6g} s: choose --fps {1000 / longest:.3g} or more"
+        )
     if kind == "gif" and fps > GIF_MAX_FPS:
         raise OptionError(
             f"{path}: a GIF shows at most {GIF_MAX_FPS:g} frames a second (players slow "

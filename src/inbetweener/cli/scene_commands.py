@@ -108,7 +108,7 @@ def frames_command(
     """Write every frame of SCENE (or --frames A-B) as typed points (and, with --smooth,
     polylines) in JSON."""
     from ..errors import OptionError
-    from ..formats.frames_json import frames_document
+    from ..formats.frames_json import write_frames
     from ..scene import load_scene
 
     if output is not None and _same_file(output, scene):
@@ -117,20 +117,45 @@ def frames_command(
         _output_folder(output)
     loaded = load_scene(scene)
     count = loaded.frame_count_at(fps)
-    doc: dict[str, Any] = frames_document(
-        loaded,
-        smooth_tolerance=tolerance if with_smooth else None,
-        fps=fps,
-        indices=frame_indices(frame_range, count) if frame_range else None,
-    )
-    text = json.dumps(doc, separators=(",", ":")) + "\n"
+    indices = frame_indices(frame_range, count) if frame_range else range(count)
+    check_frames_size(loaded, indices, fps=fps, smooth=with_smooth)
+    options: dict[str, Any] = {
+        "smooth_tolerance": tolerance if with_smooth else None,
+        "fps": fps,
+        "indices": indices,
+    }
     if output is None:
-        sys.stdout.write(text)
+        write_frames(sys.stdout, loaded, **options)
+        sys.stdout.flush()
         return
-    from ..formats.atomic import write_text_atomic
+    from ..formats.atomic import atomic_path
 
-    write_text_atomic(output, text)
-    click.echo(f"wrote {len(doc['frames'])} frames to {output}", err=True)
+    with atomic_path(output) as tmp, tmp.open("w", encoding="utf-8") as f:
+        written = write_frames(f, loaded, **options)
+    click.echo(f"wrote {written} frames to {output}", err=True)
+
+
+# What frames JSON may hold: about 30 bytes a point (more with --smooth's polylines).
+MAX_FRAMES_JSON = 4 << 30
+_BYTES_A_POINT = 30
+
+
+def check_frames_size(scene: Any, indices: range, *, fps: float | None, smooth: bool) -> None:
+    """Refuse, before any work, frames JSON that would exceed 4 GiB, saying how large."""
+    from ..errors import OptionError
+    from ..limits import describe_bytes
+
+    if not len(indices):
+        return
+    first = scene.frame(indices[0], fps=fps)
+    points = max(1, sum(len(layer.drawing) for layer in first.layers))
+    size = len(indices) * (points * _BYTES_A_POINT * (4 if smooth else 1) + 60)
+    if size > MAX_FRAMES_JSON:
+        raise OptionError(
+            f"{scene.source}: {len(indices):,} frames of {points:,} points would be about "
+            f"{describe_bytes(size)} of frames JSON; at most {describe_bytes(MAX_FRAMES_JSON)}: "
+            "choose fewer frames with --frames"
+        )
 
 
 COMMANDS = [check_command, upgrade_command, frames_command]

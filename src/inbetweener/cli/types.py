@@ -11,9 +11,9 @@ from typing import Any
 
 import click
 
-__all__ = ["FPS", "FRAMES", "PAPER", "SIZE", "FrameRange", "frame_indices", "tolerance_type"]
+from ..limits import MAX_SCENE_FRAMES, MAX_SIDE
 
-MAX_SIDE = 8192
+__all__ = ["FPS", "FRAMES", "PAPER", "SIZE", "FrameRange", "frame_indices", "tolerance_type"]
 
 
 class SizeType(click.ParamType):  # type: ignore[type-arg]
@@ -76,8 +76,10 @@ class FrameRangeType(click.ParamType):  # type: ignore[type-arg]
             self.fail(f"{text}: {a} is before the first frame; frames count from 1", param, ctx)
         if b < a:
             self.fail(f"{text} is an empty range (it ends before it starts)", param, ctx)
-        if b > 10_000_000:
-            self.fail(f"{text} goes past 10,000,000 frames", param, ctx)
+        if b > MAX_SCENE_FRAMES:
+            self.fail(
+                f"{text} goes past {MAX_SCENE_FRAMES:,} frames, the most a scene has", param, ctx
+            )
         return (a, b)
 
 

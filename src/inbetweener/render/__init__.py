@@ -19,6 +19,14 @@ from typing import Any
 
 from ..errors import OptionError
 from ..formats.atomic import check_writable, remove_stale_parts
+from ..limits import (
+    H264_MAX_MACROBLOCKS,
+    MAX_ANIMATION_BYTES,
+    MAX_FRAME_PIXELS,
+    MAX_SIDE,
+    VP9_MAX_PIXELS,
+    describe_bytes,
+)
 from ..scene import Scene
 from .pixels import FrameRenderer, RasterOptions, encode_png
 from .writers import (
@@ -101,6 +109,52 @@ def _check_output(out: Path, writer: Writer, scene: Scene, scene_path: Path | No
     check_writable(out)  # a read-only folder or file system, a folder that takes no files
 
 
+def _check_cost(out: Path, w: Writer, opts: Any, scene: Scene, count: int) -> None:
+    """Refuse, before any work, pixels that would not fit: a raster frame above 8192x8192,
+    a film above its codec's largest frame, an animation whose frames (all kept until it is
+    written) would not fit in memory. The message says what it would take."""
+    raster = getattr(opts, "raster", None)
+    if not isinstance(raster, RasterOptions):
+        return
+    if isinstance(opts, (ImageOptions, SequenceOptions)) and (
+        w.name == "svg" or getattr(opts, "format", "png") != "png"
+    ):
+        return  # vector or plotter files: no pixels
+    width, height = raster.size or (scene.width, scene.height)
+    pixels = width * height
+    given = "--size" if raster.size else "the canvas"
+    if pixels > MAX_FRAME_PIXELS:
+        raise OptionError(
+            f"{out}: {given} {width}x{height} needs {describe_bytes(4 * pixels)} of memory a "
+            f"frame (RGBA), several times over; a raster frame is at most "
+            f"{MAX_SIDE}x{MAX_SIDE} ({describe_bytes(4 * MAX_FRAME_PIXELS)}): choose a smaller "
+            "--size, or .svg"
+        )
+    if w.name == "mp4":
+        blocks = -(-width // 16) * -(-height // 16)
+        if blocks > H264_MAX_MACROBLOCKS:
+            raise OptionError(
+                f"{out}: {given} {width}x{height} is {blocks:,} macroblocks a frame; H.264 "
+                f"allows at most {H264_MAX_MACROBLOCKS:,} (level 6.2, e.g. 8192x4352): choose a "
+                "smaller --size, or a PNG sequence"
+            )
+    if w.name == "webm" and pixels > VP9_MAX_PIXELS:
+        raise OptionError(
+            f"{out}: {given} {width}x{height} would need about {describe_bytes(100 * pixels)} "
+            f"of memory in the VP9 encoder; a WebM film is at most {VP9_MAX_PIXELS:,} pixels "
+            "(4096x4096): choose a smaller --size, .mp4 or a PNG sequence"
+        )
+    if isinstance(opts, AnimationOptions):
+        kept = count * pixels * (1 if w.name == "gif" else 3)
+        if kept > MAX_ANIMATION_BYTES:
+            raise OptionError(
+                f"{out}: a .{w.name} keeps every frame until it is written: {count:,} frames "
+                f"of {width}x{height} need {describe_bytes(kept)}; at most "
+                f"{describe_bytes(MAX_ANIMATION_BYTES)}: choose fewer frames (--frames), a "
+                "smaller --size, or a film"
+            )
+
+
 def render(
     scene: Scene,
     out: str | os.PathLike[str],
@@ -134,10 +188,10 @@ def render(
     if not 1 <= workers <= 256:
         raise OptionError(f"workers: expected 1 to 256 processes, got {workers}")
     count = scene.frame_count_at(fps)
-    indices = list(range(count) if frames is None else frames)
+    indices: Sequence[int] = range(count) if frames is None else list(frames)
     if not indices:
         raise OptionError("frames: the selection holds no frame")
-    bad = [j for j in indices if not 0 <= j < count]
+    bad = [] if isinstance(indices, range) else [j for j in indices if not 0 <= j < count]
     if bad:
         raise OptionError(f"frames: frame {bad[0] + 1} does not exist; the scene has {count}")
     if w.holds == "one frame" and len(indices) != 1:
@@ -145,6 +199,7 @@ def render(
             f"{out}: a .{w.name} file holds one frame and {len(indices)} are selected; select "
             "one frame, or render to a folder for a sequence"
         )
+    _check_cost(out, w, opts, scene, len(indices))
     _check_output(out, w, scene, path)
     total = len(indices)
     job = WriteJob(scene, out, indices, fps, opts, workers, dask, path, lambda n: None)

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from ..limits import MAX_SCENE_FRAMES
 from .clips import Clip, MotionClip, TurnClip
 from .context import Context, Loc, Parsed
 from .model import CarryModel, LayerModel, SceneModel
@@ -33,10 +34,35 @@ SHOT_COMPILERS: dict[str, ShotCompiler] = {
 }
 
 
-def _start(ctx: Context, lm: LayerModel) -> float:
+def _start(ctx: Context, lm: LayerModel, loc: Loc) -> float:
+    """The layer's first frame at the scene's rate; one past the scene's last is refused
+    (a start of "100000000s" would be a scene of a billion frames)."""
     if isinstance(lm.start, str):
-        return float(lm.start[:-1]) * ctx.fps
+        seconds = float(lm.start[:-1])  # digits only (the model's pattern): inf at worst
+        start = seconds * ctx.fps
+        if not start < MAX_SCENE_FRAMES:
+            raise ctx.fail(
+                [*loc, "start"],
+                f"{lm.start[:20]}{'…' * (len(lm.start) > 20)} at {ctx.fps:g} fps is frame "
+                f"{_count(start)}; a scene has at most {MAX_SCENE_FRAMES:,} frames",
+            )
+        return start
     return float(lm.start)
+
+
+def _count(frames: float) -> str:
+    return f"{frames:,.0f}" if frames < 1e15 else "past 10^15"
+
+
+def _check_end(ctx: Context, layer: SceneLayer, loc: Loc) -> None:
+    if layer.end > MAX_SCENE_FRAMES:
+        raise ctx.fail(
+            loc,
+            f"the layer ends at frame {_count(layer.end)} (its shots last {layer.duration:,} "
+            f"frames from frame {_count(layer.start)}), {_count(layer.end / ctx.fps)} s at "
+            f"{ctx.fps:g} fps; a scene has at most "
+            f"{MAX_SCENE_FRAMES:,} frames",
+        )
 
 
 def _carry_points(
@@ -123,6 +149,7 @@ def compile_scene(
     for k in order:
         lm = layers_m[k]
         loc: Loc = ["layers", k]
+        start = _start(ctx, lm, loc)
         clips = tuple(
             SHOT_COMPILERS[shot.kind](ctx, shot, [*loc, "shots", i])
             for i, shot in enumerate(lm.shots)
@@ -151,9 +178,8 @@ def compile_scene(
                         f"({size} points)",
                     )
             carry = Carry(carrier_k, tip, base)
-        built[k] = SceneLayer(
-            lm.name, clips, _start(ctx, lm), lm.after, lm.opacity, lm.visible, carry
-        )
+        built[k] = SceneLayer(lm.name, clips, start, lm.after, lm.opacity, lm.visible, carry)
+        _check_end(ctx, built[k], loc)
     layers = tuple(built[k] for k in range(len(layers_m)))
     uses = {what: tuple(sorted(v)) for what, v in ctx.uses.items()}
     scene = Scene(

@@ -22,7 +22,9 @@ from numpy.typing import NDArray
 
 from .._types import ComplexArray, FloatArray
 from ..core.drawing import Drawing
+from ..errors import OptionError
 from ..frame import Frame, Layer
+from ..limits import MAX_SCENE_FRAMES
 from ..style import RGBA, Style, parse_colour
 from .clips import Clip
 from .model import SceneModel
@@ -165,7 +167,13 @@ class Scene:
         """Frames at ``fps`` (default: the scene's): the same duration in seconds."""
         if fps is None or fps == self.fps:
             return self.frame_count
-        return max(1, round(self.frame_count * fps / self.fps))
+        count = max(1, round(self.frame_count * fps / self.fps))
+        if count > MAX_SCENE_FRAMES:
+            raise OptionError(
+                f"fps: the scene's {self.duration:,.6g} s at {fps:g} fps are {count:,} frames; "
+                f"a scene has at most {MAX_SCENE_FRAMES:,}: choose a lower rate"
+            )
+        return count
 
     def frame(self, index: int, *, fps: float | None = None) -> Frame:
         count = self.frame_count_at(fps)
@@ -178,7 +186,9 @@ class Scene:
     ) -> Iterator[Frame]:
         """Frames at ``fps`` (default: the scene's), made a few at a time."""
         rate = self.fps if fps is None else float(fps)
-        items = list(range(self.frame_count_at(fps)) if indices is None else indices)
+        items: Sequence[int] = (
+            range(self.frame_count_at(fps)) if indices is None else _sequence(indices)
+        )
         for lo in range(0, len(items), _BATCH):
             yield from self._batch(items[lo : lo + _BATCH], rate)
 
@@ -238,6 +248,10 @@ class Scene:
     def motion_paths(self) -> list[FloatArray]:
         """Every motion path's smoothed line (for onion-skin sheets)."""
         return [line for layer in self.layers for line in layer.paths]
+
+
+def _sequence(indices: Iterable[int]) -> Sequence[int]:
+    return indices if isinstance(indices, (range, list, tuple)) else list(indices)
 
 
 def _moved(layer: Layer, a: complex, b: complex) -> Layer:
