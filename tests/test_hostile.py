@@ -679,3 +679,80 @@ def test_frames_json_too_large_is_refused_with_its_size(tmp_path: Path) -> None:
     result = cli("frames", str(path), "-o", "f.json", cwd=tmp_path, timeout=30)
     refused(result, "s.json", "100,000 frames of 2,000 points", "5.6 GiB", "--frames")
     only(tmp_path, "s.json")
+
+
+# -- held-out classes (issue 23): --dask addresses, one line within seconds -------------------
+
+
+@pytest.mark.parametrize(
+    ("address", "words"),
+    [
+        ("", ["--dask", "empty address"]),
+        ("localhost", ["--dask localhost", "no port", "tcp://localhost:8786"]),
+        ("http://localhost:8787", ["dashboard", "tcp://HOST:8786"]),
+        ("inproc://abc", ["inproc://", "same process"]),
+        ("tls://localhost:8786", ["tls://", "certificates"]),
+        ("ucx://localhost:8786", ["ucx://", "UCX"]),
+        ("gopher://localhost:70", ["gopher://", "expected tcp://HOST:PORT"]),
+        ("localhost:99999", ["localhost:99999", "out of range"]),
+        ("tcp://nowhere.invalid:8786", ["unknown host 'nowhere.invalid'"]),
+    ],
+)
+def test_bad_dask_addresses_are_one_line_at_once(
+    tmp_path: Path, address: str, words: list[str]
+) -> None:
+    result = cli("render", WAVE, "-o", "x.mp4", "--frames", "1-2", "-q", "--dask", address,
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, *words)
+    only(tmp_path)
+
+
+def free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def test_dask_to_a_closed_port_is_one_line_at_once(tmp_path: Path) -> None:
+    address = f"tcp://127.0.0.1:{free_port()}"
+    result = cli("render", WAVE, "-o", "x.mp4", "--frames", "1-2", "-q", "--dask", address,
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, address, "cannot connect")
+    only(tmp_path)
+
+
+def test_dask_to_a_web_server_is_refused_within_seconds(tmp_path: Path) -> None:
+    """An HTTP server's reply read as Dask's message length would be 3 EiB: the probe asks
+    for the scheduler's handshake first, and an HTTP server sends nothing until asked."""
+    import http.server
+    import threading
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.SimpleHTTPRequestHandler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        address = f"tcp://127.0.0.1:{server.server_address[1]}"
+        result = cli("render", WAVE, "-o", "x.mp4", "--frames", "1-2", "-q", "--dask", address,
+                     cwd=tmp_path, timeout=30)  # fmt: skip
+    finally:
+        server.shutdown()
+        server.server_close()
+    refused(result, address, "no Dask scheduler answered within 5 s")
+    only(tmp_path)
+
+
+def test_dask_to_a_real_scheduler_renders(tmp_path: Path) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0",
+        protocol="tcp://", host="127.0.0.1",
+    ) as cluster:  # fmt: skip
+        address = cluster.scheduler_address
+        result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "-q", "--size", "64x48",
+                     "--dask", address, cwd=tmp_path, timeout=120)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in (tmp_path / "seq").glob("*.png")) == [
+        "frame_00001.png", "frame_00002.png"
+    ]  # fmt: skip

@@ -187,6 +187,10 @@ def render(
         raise OptionError(f"fps: expected a rate above 0 and at most {MAX_FPS:g}, got {fps!r}")
     if not 1 <= workers <= 256:
         raise OptionError(f"workers: expected 1 to 256 processes, got {workers}")
+    if dask is not None:
+        from .cluster import check_dask_address
+
+        dask = check_dask_address(dask)  # in seconds, before any work
     count = scene.frame_count_at(fps)
     indices: Sequence[int] = range(count) if frames is None else list(frames)
     if not indices:

@@ -312,6 +312,9 @@ def dask_client(address: str) -> Any:
         raise OptionError(
             "dask: rendering on a cluster needs the optional extra: pip install 'inbetweener[dask]'"
         ) from None
+    from .cluster import CONNECT_SECONDS, check_dask_address
+
+    address = check_dask_address(address)
     client_type: Any = distributed.Client
     if address == "local":
         cluster_type: Any = distributed.LocalCluster
@@ -319,7 +322,10 @@ def dask_client(address: str) -> Any:
             n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         )
         return client_type(cluster)
-    return client_type(address)
+    try:
+        return client_type(address, timeout=2 * CONNECT_SECONDS)
+    except (OSError, TimeoutError) as exc:
+        raise OptionError(f"--dask {address}: cannot connect ({exc})") from None
 
 
 def _dask_pixels(
