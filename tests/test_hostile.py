@@ -756,3 +756,148 @@ def test_dask_to_a_real_scheduler_renders(tmp_path: Path) -> None:
     assert sorted(p.name for p in (tmp_path / "seq").glob("*.png")) == [
         "frame_00001.png", "frame_00002.png"
     ]  # fmt: skip
+
+
+# -- held-out classes (issue 23): outputs and special files -----------------------------------
+
+V1_WAVE = str(ROOT / "tests/data/v1/wave.json")
+WING_UP = str(EXAMPLES / "drawings/wing-up.json")
+WING_DOWN = str(EXAMPLES / "drawings/wing-down.json")
+
+
+def writing_commands(out: str) -> list[list[str]]:
+    return [
+        ["frames", WAVE, "--frames", "1", "-o", out],
+        ["upgrade", V1_WAVE, "-o", out],
+        ["import", str(EXAMPLES / "keys.svg"), "-o", out],
+        ["align", WING_UP, WING_DOWN, "-o", out, "other.json"],
+    ]
+
+
+@pytest.mark.parametrize("command", range(4), ids=["frames", "upgrade", "import", "align"])
+@pytest.mark.parametrize("special", ["fifo", "device"])
+def test_outputs_that_are_a_fifo_or_a_device_are_refused(
+    tmp_path: Path, command: int, special: str
+) -> None:
+    if special == "fifo":
+        out = tmp_path / "out.json"
+        os.mkfifo(out)
+        name = "out.json"
+    else:
+        out = Path("/dev/null")
+        name = str(out)
+    result = cli(*writing_commands(str(out))[command], cwd=tmp_path, timeout=30)
+    refused(result, name, "a FIFO" if special == "fifo" else "a device", "never replaced")
+    if special == "fifo":
+        assert out.is_fifo()
+        only(tmp_path, "out.json")
+    else:
+        assert Path("/dev/null").is_char_device()
+        only(tmp_path)
+
+
+def test_importing_a_fifo_is_refused_without_opening_it(tmp_path: Path) -> None:
+    os.mkfifo(tmp_path / "in.svg")
+    result = cli("import", "in.svg", cwd=tmp_path, timeout=30)
+    refused(result, "in.svg", "not a regular file")
+
+
+@pytest.mark.parametrize("command", range(4), ids=["frames", "upgrade", "import", "align"])
+def test_names_over_255_bytes_are_one_line(tmp_path: Path, command: int) -> None:
+    out = "a" * 300 + ".json"
+    refused(cli(*writing_commands(out)[command], cwd=tmp_path, timeout=30), "255")
+    only(tmp_path)
+
+
+def test_a_name_just_under_255_bytes_is_written(tmp_path: Path) -> None:
+    """The temporary beside it keeps only the first 100 bytes of the name."""
+    out = "b" * 250 + ".json"
+    result = cli("frames", WAVE, "--frames", "1", "-o", out, cwd=tmp_path, timeout=30)
+    assert result.returncode == 0, result.stderr
+    only(tmp_path, out)
+
+
+@pytest.mark.parametrize("what", ["manifest", "frame"])
+def test_a_sequence_whose_manifest_or_frame_is_a_fifo_does_not_block(
+    tmp_path: Path, what: str
+) -> None:
+    seq = tmp_path / "seq"
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    name = ".inbetweener-sequence.json" if what == "manifest" else "frame_00002.png"
+    (seq / name).unlink()
+    os.mkfifo(seq / name)
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48",
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, f"seq/{name}", "is a FIFO")
+
+
+def test_a_frame_of_a_resumed_sequence_replaced_by_a_folder(tmp_path: Path) -> None:
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    (tmp_path / "seq/frame_00002.png").unlink()
+    (tmp_path / "seq/frame_00002.png").mkdir()
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
+    refused(result, "seq/frame_00002.png", "is a folder")
+
+
+def closed_stdout(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    """The command run with its standard output closed (a shell's ``>&-``)."""
+    return subprocess.run(
+        [sys.executable, "-m", "inbetweener", *args], cwd=cwd, stdout=None, stderr=subprocess.PIPE,
+        stdin=subprocess.DEVNULL, text=True, timeout=60, pass_fds=(), close_fds=True,
+        preexec_fn=lambda: os.close(1),
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "args", [["frames", WAVE, "--frames", "1"], ["smooth", WING_UP], ["check", WAVE]]
+)
+def test_data_to_a_closed_standard_output_is_one_line(tmp_path: Path, args: list[str]) -> None:
+    refused(closed_stdout(*args, cwd=tmp_path), "standard output is closed")
+
+
+def test_frames_into_a_pipe_closed_early_stops_quietly(tmp_path: Path) -> None:
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "frames", str(EXAMPLES / "walk.json")],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    assert proc.stdout is not None and proc.stderr is not None
+    assert proc.stdout.read(10) == b'{"format":'
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 1
+    assert "Traceback" not in err and "Exception ignored" not in err, err
+
+
+# -- held-out classes (issue 23): a resumed frame matches the render ---------------------------
+
+
+@pytest.mark.parametrize("fmt", ["png", "svg"])
+def test_frames_of_another_size_are_refused_without_a_manifest(tmp_path: Path, fmt: str) -> None:
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48",
+                "--format", fmt, cwd=tmp_path)  # fmt: skip
+    assert first.returncode == 0, first.stderr
+    (tmp_path / "seq/.inbetweener-sequence.json").unlink()
+    again = cli("render", WAVE, "-o", "seq/", "--frames", "1-3", "--size", "80x60",
+                "--format", fmt, cwd=tmp_path)  # fmt: skip
+    refused(again, f"seq/frame_00001.{fmt}", "64x48", "80x60")
+    only(tmp_path / "seq", f"frame_00001.{fmt}", f"frame_00002.{fmt}")  # nothing claims 80x60
+
+
+def test_a_users_own_frame_of_another_size_is_not_kept(tmp_path: Path) -> None:
+    from PIL import Image
+
+    (tmp_path / "seq").mkdir()
+    Image.new("RGB", (33, 33)).save(tmp_path / "seq/frame_00001.png")
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-3", "--size", "64x48", cwd=tmp_path)
+    refused(result, "seq/frame_00001.png", "33x33", "64x48")
+
+
+def test_a_frame_in_another_format_under_a_frames_name_is_refused(tmp_path: Path) -> None:
+    from PIL import Image
+
+    (tmp_path / "seq").mkdir()
+    Image.new("RGB", (64, 48)).save(tmp_path / "seq/frame_00001.png", format="JPEG")
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
+    refused(result, "seq/frame_00001.png", "JPEG", "64x48 PNG")

@@ -29,7 +29,7 @@ import click
 from .. import __version__
 from ..errors import InbetweenerError
 
-__all__ = ["COMMAND_MODULES", "main"]
+__all__ = ["COMMAND_MODULES", "data_output", "main"]
 
 # Where each command lives (the module's COMMANDS list holds it).
 COMMAND_MODULES = {
@@ -88,8 +88,13 @@ class Group(click.Group):
             sys.exit(143 if _TERMINATED else 130)
         except InbetweenerError as exc:
             _fail(str(exc))
+        except BrokenPipeError:
+            # The reader of standard output went away (``inbetweener frames ... | head``):
+            # stop quietly, as other tools do, without a second error when Python flushes.
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            sys.exit(1)
         except OSError as exc:
-            if exc.errno in (errno.ENOSPC, errno.EDQUOT, errno.EACCES, errno.EROFS, errno.EPERM):
+            if exc.errno in _USER_ERRNOS:
                 where = f"{exc.filename}: " if exc.filename else ""
                 _fail(f"{where}{exc.strerror}")
             raise
@@ -121,6 +126,11 @@ def usage_line(exc: click.UsageError) -> str:
 
 
 _TERMINATED = False
+# OSErrors that bad input or a full or read-only place cause (the rest are bugs).
+_USER_ERRNOS = {
+    errno.ENOSPC, errno.EDQUOT, errno.EACCES, errno.EROFS, errno.EPERM, errno.ENAMETOOLONG,
+    errno.ENOTDIR, errno.EISDIR, errno.ELOOP, errno.EBADF,
+}  # fmt: skip
 
 
 def _terminated(signum: int, frame: Any) -> None:
@@ -132,8 +142,28 @@ def _terminated(signum: int, frame: Any) -> None:
 
 
 def _fail(message: str) -> NoReturn:
-    click.echo(f"error: {message}", err=True)
+    # One line, whatever the message holds: a file name with a newline or a control
+    # character is shown escaped, as Python's repr would.
+    line = "".join(c if c.isprintable() else repr(c)[1:-1] for c in message)
+    click.echo(f"error: {line}", err=True)
     sys.exit(2)
+
+
+def data_output() -> Any:
+    """Standard output, for a command's data; refused in one line if it is closed (a
+    command run with ``>&-``), instead of the data vanishing with exit code 0."""
+    from ..errors import OutputError
+
+    out = sys.stdout
+    if out is None:
+        raise OutputError("standard output is closed; give -o FILE, or redirect it to a file")
+    try:
+        os.fstat(out.fileno())
+    except (OSError, ValueError):
+        raise OutputError(
+            "standard output is closed; give -o FILE, or redirect it to a file"
+        ) from None
+    return out
 
 
 @click.group(cls=Group, context_settings={"help_option_names": ["-h", "--help"]})

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import click
@@ -55,14 +54,17 @@ def smooth_command(drawing: Path, method: str, tolerance: float) -> None:
     from ..core.smooth import smooth
     from ..errors import InbetweenerError, OptionError
     from ..formats.drawing_json import load_drawing
+    from . import data_output
 
+    out = data_output()
     d = load_drawing(drawing)
     try:
         lines = smooth(d, method=method, tolerance=tolerance)  # type: ignore[arg-type]
     except InbetweenerError as exc:
         raise OptionError(f"{drawing}: {exc}") from None
-    json.dump({"strokes": [line.tolist() for line in lines]}, sys.stdout)
-    sys.stdout.write("\n")
+    json.dump({"strokes": [line.tolist() for line in lines]}, out)
+    out.write("\n")
+    out.flush()
 
 
 def _pairs(text: str | None) -> list[tuple[int, int]]:
@@ -129,6 +131,10 @@ def align_command(
                 raise OptionError(f"{out}: is an input drawing; choose other outputs")
     if output[0].resolve() == output[1].resolve():
         raise OptionError(f"{output[0]}: given twice; the two outputs need two names")
+    from ..formats.atomic import check_output_file
+
+    for out in output:
+        check_output_file(out)
     try:
         kept = [int(k) for k in keep.split(",") if k.strip()]
     except ValueError:

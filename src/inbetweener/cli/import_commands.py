@@ -63,8 +63,11 @@ def import_command(
     the fewest points whose curves redraw the original within --tolerance. Colours, widths
     and fills become styles."""
     from ..errors import OptionError
+    from ..formats.atomic import check_output_file
+    from ..formats.jsonio import check_input_file
     from ..formats.svg_import import write_import
 
+    check_input_file(svg)  # a FIFO or a device is refused, never opened (it would block)
     if svg.suffix.lower() == ".json" or _starts_like_json(svg):
         raise OptionError(
             f"{svg}: import expects an SVG file and this is JSON (a scene or a drawing is "
@@ -73,8 +76,7 @@ def import_command(
     out = output or svg.with_suffix(".json")
     if out.resolve() == svg.resolve():
         raise OptionError(f"{out}: is the SVG itself; choose another output")
-    if not (out.parent if str(out.parent) else Path(".")).is_dir():
-        raise OptionError(f"{out}: the folder {out.parent} does not exist")
+    check_output_file(out)
     summary = write_import(
         svg, out, scene=scene, keys=None if scene and not layers else False,
         tolerance=tolerance, method=method, turn=turn,

@@ -22,13 +22,9 @@ def _same_file(a: Path, b: Path) -> bool:
 
 
 def _output_folder(output: Path) -> None:
-    from ..errors import OptionError
+    from ..formats.atomic import check_output_file
 
-    parent = output.parent if str(output.parent) else Path(".")
-    if not parent.is_dir():
-        raise OptionError(f"{output}: the folder {parent} does not exist")
-    if output.is_dir():
-        raise OptionError(f"{output}: is a folder; give a file name")
+    check_output_file(output)
 
 
 @click.command("check")
@@ -38,12 +34,13 @@ def check_command(scene: Path, as_json: bool) -> None:
     """Validate SCENE and summarise it: layers, shots, frames, duration, figures, surfaces."""
     from ..scene import load_scene
     from ..scene.summary import summary, summary_text
+    from . import data_output
 
+    out = data_output()
     info = summary(load_scene(scene))
-    if as_json:
-        click.echo(json.dumps(info, indent=1))
-    else:
-        click.echo(summary_text(info, name=str(scene)))
+    text = json.dumps(info, indent=1) if as_json else summary_text(info, name=str(scene))
+    out.write(text + "\n")
+    out.flush()
 
 
 @click.command("upgrade")
@@ -115,6 +112,10 @@ def frames_command(
         raise OptionError(f"{output}: is the scene itself; choose another output")
     if output is not None:
         _output_folder(output)
+    else:
+        from . import data_output
+
+        data_output()
     loaded = load_scene(scene)
     count = loaded.frame_count_at(fps)
     indices = frame_indices(frame_range, count) if frame_range else range(count)

@@ -13,17 +13,27 @@ import errno
 import os
 import re
 import socket
+import stat
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
 from ..errors import OutputError
 
-__all__ = ["atomic_path", "check_writable", "remove_stale_parts", "write_text_atomic"]
+__all__ = [
+    "atomic_path",
+    "check_output_file",
+    "check_writable",
+    "file_kind",
+    "remove_stale_parts",
+    "write_text_atomic",
+]
 
 _OUTPUT_ERRNOS = {
     errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EIO, errno.EFBIG,
+    errno.ENAMETOOLONG, errno.EISDIR, errno.ENOTDIR,
 }  # fmt: skip
+_NAME_IN_PART = 100  # bytes of the final name kept in a temporary's (names are at most 255)
 _HOST = re.sub(r"[^A-Za-z0-9_]", "_", socket.gethostname())[:40] or "host"
 _PART = re.compile(r"^\.(?P<name>.+)\.(?P<host>[A-Za-z0-9_]+)-(?P<pid>\d+)-[^.]*\.part(\.\w+)?$")
 
@@ -34,7 +44,7 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     target = Path(final)
     try:
         fd, tmp_name = tempfile.mkstemp(
-            prefix=f".{target.name}.{_HOST}-{os.getpid()}-",
+            prefix=f".{_short(target.name)}.{_HOST}-{os.getpid()}-",
             suffix=f".part{target.suffix}",
             dir=target.parent or ".",
         )
@@ -50,6 +60,7 @@ def atomic_path(final: str | os.PathLike[str]) -> Iterator[Path]:
     os.chmod(tmp, 0o666 & ~umask)
     try:
         yield tmp
+        _refuse_special(target)  # a device or a FIFO made there meanwhile is not replaced
         os.replace(tmp, target)
     except OSError as exc:
         if exc.errno in _OUTPUT_ERRNOS:
@@ -69,12 +80,67 @@ def check_writable(
     where = Path(folder) if folder is not None else (target.parent or Path("."))
     try:
         fd, name = tempfile.mkstemp(
-            prefix=f".{target.name}.{_HOST}-{os.getpid()}-", suffix=".part", dir=where
+            prefix=f".{_short(target.name)}.{_HOST}-{os.getpid()}-", suffix=".part", dir=where
         )
     except OSError as exc:
         raise OutputError(f"{target}: cannot be written in {where} ({exc.strerror})") from None
     os.close(fd)
     os.unlink(name)
+
+
+def _short(name: str) -> str:
+    """``name`` as a temporary's name holds it: its first 100 bytes (a temporary's name
+    must fit in 255 bytes too)."""
+    raw = os.fsencode(name)
+    if len(raw) <= _NAME_IN_PART:
+        return name
+    return os.fsdecode(raw[:_NAME_IN_PART]).rstrip("\udcff")
+
+
+def file_kind(mode: int) -> str:
+    """What a file of ``mode`` is, for messages: a folder, a device, a FIFO, a socket."""
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def _refuse_special(target: Path) -> None:
+    try:
+        mode = os.stat(target).st_mode
+    except FileNotFoundError:
+        return
+    except OSError as exc:
+        raise OutputError(f"{target}: cannot be written ({exc.strerror})") from None
+    if not stat.S_ISREG(mode):
+        raise OutputError(
+            f"{target}: is {file_kind(mode)}; an output is a regular file, and this is never "
+            "replaced: choose another name"
+        )
+
+
+def check_output_file(final: str | os.PathLike[str]) -> None:
+    """Refuse, before any work, a file output that cannot be written: a folder, a device, a
+    FIFO or a socket of that name, a folder that does not exist, a name too long, a
+    read-only place."""
+    target = Path(final)
+    if len(os.fsencode(target.name)) > 255:
+        raise OutputError(
+            f"{target}: the name is {len(os.fsencode(target.name))} bytes long; file names "
+            "are at most 255"
+        )
+    if str(target).endswith(("/", "\\")):
+        raise OutputError(f"{target}: names a folder; give a file name")
+    _refuse_special(target)
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputError(f"{target}: the folder {folder} does not exist")
+    check_writable(target)
 
 
 def write_text_atomic(final: str | os.PathLike[str], text: str) -> None:
@@ -110,7 +176,7 @@ def remove_stale_parts(folder: str | os.PathLike[str], *, name: str | None = Non
         return 0
     for entry in entries:
         m = _PART.match(entry.name)
-        if m is None or m["host"] != _HOST or (name is not None and m["name"] != name):
+        if m is None or m["host"] != _HOST or (name is not None and m["name"] != _short(name)):
             continue
         if _alive(int(m["pid"])):
             continue

@@ -11,7 +11,15 @@ from typing import Any
 
 from ..errors import InbetweenerError
 
-__all__ = ["COORD_LIMIT", "MAX_BYTES", "FormatError", "dumps_readable", "read_json", "where"]
+__all__ = [
+    "COORD_LIMIT",
+    "MAX_BYTES",
+    "FormatError",
+    "check_input_file",
+    "dumps_readable",
+    "read_json",
+    "where",
+]
 
 COORD_LIMIT = 1e6  # coordinates read from files lie within this distance of the origin
 MAX_BYTES = 64_000_000  # the largest drawing or scene file read
@@ -38,6 +46,23 @@ def _finite_float(text: str) -> float:
     if not math.isfinite(value):
         raise ValueError(f"the number {text[:30]} is too large; numbers must be finite")
     return value
+
+
+def check_input_file(source: str | os.PathLike[str]) -> os.stat_result:
+    """Refuse, without opening it, an input that is not a regular file (a folder, a FIFO or
+    a device, which could block or never end) or that does not exist."""
+    path = Path(source)
+    try:
+        info = path.stat()
+    except FileNotFoundError:
+        raise FormatError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise FormatError(f"{path}: cannot read ({exc.strerror})") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise FormatError(f"{path}: is a folder, not a file")
+    if not stat.S_ISREG(info.st_mode):
+        raise FormatError(f"{path}: is not a regular file (a FIFO or a device is never read)")
+    return info
 
 
 def read_json(source: str | os.PathLike[str], *, max_bytes: int = MAX_BYTES) -> Any:

@@ -12,12 +12,14 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
+import stat
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import OptionError
-from ..formats.atomic import atomic_path, remove_stale_parts, write_text_atomic
+from ..formats.atomic import atomic_path, file_kind, remove_stale_parts, write_text_atomic
 from .parallel import Finish, scene_source, write_files
 from .pixels import FrameRenderer
 
@@ -63,23 +65,52 @@ class SequenceFrame:
         return None
 
 
-def _complete(path: Path, fmt: str) -> bool:
-    """Whether a frame file already there is whole (a truncated one is redone)."""
+def _complete(path: Path, fmt: str, size: tuple[int, int]) -> bool:
+    """Whether a frame file already there is whole (a truncated one is redone). Something
+    else under a frame's name (a folder, a FIFO, a picture of another size or format) is
+    refused, whatever the manifest says: a sequence never mixes frames of two renders."""
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        return False
+    except OSError as exc:
+        raise OptionError(f"{path}: cannot be read ({exc.strerror})") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise OptionError(f"{path}: is {file_kind(info.st_mode)}, not a frame; remove it")
+    found: tuple[str, int, int] | None = None
     try:
         if fmt == "png":
             from PIL import Image
 
             with Image.open(path) as im:
+                found = (str(im.format), *im.size)
                 im.load()
-            return True
-        text = path.read_text(encoding="utf-8")
+        else:
+            text = path.read_text(encoding="utf-8")
     except (OSError, ValueError, SyntaxError):
-        return False
+        if found is None or found == ("PNG", *size):
+            return False  # a frame of this render, cut short: redone
+        text = ""
+    if fmt == "svg":
+        m = _SVG_SIZE.search(text[:1000])
+        if m is not None:
+            found = ("SVG", int(m[1]), int(m[2]))
+    if found is not None and found != (fmt.upper(), *size):
+        raise OptionError(
+            f"{path}: is a {found[1]}x{found[2]} {found[0]} picture; this render's frames are "
+            f"{size[0]}x{size[1]} {fmt.upper()} (a sequence never mixes two renders): render "
+            "into a new folder, or remove it"
+        )
+    if fmt == "png":
+        return True
     if fmt == "svg":
         return text.rstrip().endswith("</svg>")
     if fmt == "hpgl":
         return text.rstrip().endswith("SP0;")
     return text.rstrip().endswith("M2")
+
+
+_SVG_SIZE = re.compile(r'<svg\b[^>]*?\bwidth="(\d+)"[^>]*?\bheight="(\d+)"')
 
 
 def _manifest(job: Any) -> dict[str, Any]:
@@ -100,6 +131,11 @@ def _manifest(job: Any) -> dict[str, Any]:
 def _check_manifest(folder: Path, wanted: dict[str, Any], *, write: bool = True) -> None:
     """Refuse a folder of frames of another render (and record this one's, if ``write``)."""
     path = folder / MANIFEST
+    if path.exists() and not path.is_file():
+        raise OptionError(
+            f"{path}: is {file_kind(path.stat().st_mode)} (never read as a manifest); remove it "
+            "to render here"
+        )
     try:
         found = json.loads(path.read_text(encoding="utf-8"))
     except (FileNotFoundError, NotADirectoryError):
@@ -146,15 +182,12 @@ def write_sequence(job: Any) -> int:
     if not os.access(out, os.W_OK):
         raise OptionError(f"{out}: cannot write in this folder")
     remove_stale_parts(out)
-    _check_manifest(out, _manifest(job))
+    wanted = _manifest(job)
+    _check_manifest(out, wanted, write=False)
     fmt = opts.format
-    todo = [
-        j
-        for j in job.indices
-        if not (
-            (out / sequence_name(j, fmt)).exists() and _complete(out / sequence_name(j, fmt), fmt)
-        )
-    ]
+    size = tuple(opts.raster.size or (job.scene.width, job.scene.height))
+    todo = [j for j in job.indices if not _complete(out / sequence_name(j, fmt), fmt, size)]
+    _check_manifest(out, wanted)  # the frames there are this render's: it is recorded
     job.advance(len(job.indices) - len(todo))
     write = SequenceFrame(str(out.resolve()), fmt, opts.plotter)
     write_files(
