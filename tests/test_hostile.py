@@ -901,3 +901,37 @@ def test_a_frame_in_another_format_under_a_frames_name_is_refused(tmp_path: Path
     Image.new("RGB", (64, 48)).save(tmp_path / "seq/frame_00001.png", format="JPEG")
     result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
     refused(result, "seq/frame_00001.png", "JPEG", "64x48 PNG")
+
+
+# -- held-out classes (issue 23): written files load --------------------------------------------
+
+
+def wide_svg(label: str, width: float) -> str:
+    layer = (
+        '<g inkscape:groupmode="layer" inkscape:label="{label}"><path d="M10,{y} C50,{y0} '
+        '90,{y1} 120,{y2}" stroke="black" stroke-width="{width}" fill="none"/></g>'
+    )
+    return (
+        '<svg xmlns="http://www.w3.org/2000/svg" '
+        'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="200" height="200">'
+        + "".join(
+            layer.format(label=label + tail, y=10 + d, y0=d, y1=40 + d, y2=100 + d, width=width)
+            for d, tail in ((0, ""), (10, "x"))
+        )
+        + "</svg>"
+    )
+
+
+@pytest.mark.parametrize("layers", [False, True])
+def test_an_imported_scene_is_one_the_scene_model_loads(tmp_path: Path, layers: bool) -> None:
+    (tmp_path / "in.svg").write_text(wide_svg("L" * 150, 5000))
+    args = ["--layers"] if layers else []
+    result = cli("import", "in.svg", "--scene", *args, "-o", "s.json", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "stroke width 5000 is more than a scene allows; written as 1000" in result.stderr
+    assert "label of 150 characters" in result.stderr and "150" in result.stderr
+    check = cli("check", "s.json", cwd=tmp_path)
+    assert check.returncode == 0, check.stderr
+    doc = json.loads((tmp_path / "s.json").read_text())
+    assert all(len(name) <= 100 for name in doc["drawings"])
+    assert len(doc["drawings"]) == 2

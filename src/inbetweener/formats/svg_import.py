@@ -47,6 +47,10 @@ SCENE_VERSION = 2
 DEFAULT_TOLERANCE = 0.5
 # Decimals of the coordinates written to files (well below any useful tolerance).
 _DECIMALS = 3
+# What the scene model accepts (scene/model.py's StyleModel.width and fields.Name): a scene
+# file written here loads, with what had to change said.
+_SCENE_MAX_WIDTH = 1000.0
+_SCENE_MAX_NAME = 100
 
 
 @dataclass(frozen=True)
@@ -302,6 +306,26 @@ def _turn_notes(names: list[str], found: list[Alignment]) -> list[str]:
     return out
 
 
+def _scene_names(names: list[str], notes: list[str]) -> list[str]:
+    """Layer labels as scene names (at most 100 characters, unique): a longer one is cut,
+    and a note says so."""
+    out: list[str] = []
+    for name in names:
+        if len(name) <= _SCENE_MAX_NAME:
+            out.append(name)
+            continue
+        short, n = name[:_SCENE_MAX_NAME], 2
+        while short in out or short in names:
+            tail = f" {n}"
+            short, n = name[: _SCENE_MAX_NAME - len(tail)] + tail, n + 1
+        notes.append(
+            f"layer {name[:40]}…: its label of {len(name)} characters is longer than a scene "
+            f"name may be ({_SCENE_MAX_NAME}); written as {short[:40]}…"
+        )
+        out.append(short)
+    return out
+
+
 def svg_scene(
     imported: SvgImport, *, keys: bool = False, frames: int = 12, turn: float | None = None
 ) -> dict[str, Any]:
@@ -335,15 +359,24 @@ def _svg_scene(
         names = list(imported.drawings)
         drawings = [imported.drawings[n] for n in names]
         per_stroke = [imported.styles[n] for n in names]
+    names = _scene_names(names, notes)
     style_names: dict[Style, str] = {}
     for styles in per_stroke:
         for st in styles:
             style_names.setdefault(st, f"style{len(style_names) + 1}")
+    styles_json = {n: _style_json(st) for st, n in style_names.items()}
+    for n, entry in styles_json.items():
+        if entry["width"] > _SCENE_MAX_WIDTH:
+            notes.append(
+                f"{n}: stroke width {entry['width']:g} is more than a scene allows; written as "
+                f"{_SCENE_MAX_WIDTH:g}"
+            )
+            entry["width"] = _SCENE_MAX_WIDTH
     doc: dict[str, Any] = {
         "format": SCENE_FORMAT,
         "version": SCENE_VERSION,
         "canvas": {"width": width, "height": height, "fps": 12, "background": "#ffffff"},
-        "styles": {n: _style_json(st) for st, n in style_names.items()},
+        "styles": styles_json,
         "drawings": {
             n: _drawing_json(d, st, style_names)
             for n, d, st in zip(names, drawings, per_stroke, strict=True)
