@@ -935,3 +935,44 @@ def test_an_imported_scene_is_one_the_scene_model_loads(tmp_path: Path, layers: 
     doc = json.loads((tmp_path / "s.json").read_text())
     assert all(len(name) <= 100 for name in doc["drawings"])
     assert len(doc["drawings"]) == 2
+
+
+# -- held-out classes (issue 23): values refused well -------------------------------------------
+
+
+@pytest.mark.parametrize(("text", "kind"), [("[1, 2]", "a list"), ('"x"', "a string"),
+                                            ("null", "null"), ("3", "a number")])  # fmt: skip
+def test_upgrading_a_top_level_that_is_not_an_object(tmp_path: Path, text: str, kind: str) -> None:
+    (tmp_path / "old.json").write_text(text)
+    result = cli("upgrade", "old.json", "-o", "new.json", cwd=tmp_path)
+    refused(result, "old.json", "expected a JSON object", kind)
+    only(tmp_path, "old.json")
+
+
+@pytest.mark.parametrize("digits", [310, 400])
+def test_integers_with_no_float_in_a_drawing_are_refused_at_their_place(
+    tmp_path: Path, digits: int
+) -> None:
+    (tmp_path / "d.json").write_text(
+        '{"points": [[0, 0, "start"], [' + "9" * digits + ', 5, "smooth"], [20, 0, "end"]]}'
+    )
+    refused(cli("smooth", "d.json", cwd=tmp_path), "d.json", "points[1][0]", f"({digits} digits)")
+
+
+def test_a_thousand_carried_layers_load_and_render(tmp_path: Path) -> None:
+    """A chain of carried layers is placed without recursion (and in linear time)."""
+    doc = hold_scene()
+    for k in range(1, 1000):
+        doc["layers"].append({"name": f"l{k}", "shots": doc["layers"][0]["shots"],
+                              "carried_by": {"layer": doc["layers"][-1]["name"], "tip": 0,
+                                             "base": 2}})  # fmt: skip
+    path = write_scene(tmp_path, doc)
+    result = cli("render", str(path), "-o", "x.png", "--frames", "2", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "x.png").exists()
+
+
+def test_a_newline_in_a_file_name_stays_on_one_line(tmp_path: Path) -> None:
+    write_scene(tmp_path, "{ not json", name="new\nline.json")
+    result = cli("check", "new\nline.json", cwd=tmp_path)
+    refused(result, "new\\nline.json", "not valid JSON")

@@ -61,6 +61,11 @@ def upgrade_command(old: Path, output: Path) -> None:
         raise OptionError(f"{output}: is the scene being upgraded; choose another output")
     _output_folder(output)
     doc = read_json(old)
+    if not isinstance(doc, dict):
+        kind = {list: "a list", str: "a string", type(None): "null", bool: "a boolean"}.get(
+            type(doc), "a number"
+        )
+        raise OptionError(f"{old}: expected a JSON object (a version 1 scene), got {kind}")
     if not is_v1(doc):
         raise OptionError(f"{old}: is already a version {doc.get('version')} scene")
     scene_from_json(doc, source=str(old))  # refuse to write what does not load

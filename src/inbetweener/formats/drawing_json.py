@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from .._types import FloatArray
 from ..core.drawing import Drawing, DrawingError, PointKind
 from .atomic import write_text_atomic
-from .jsonio import COORD_LIMIT, FormatError, finite_number, read_json, where
+from .jsonio import COORD_LIMIT, FormatError, finite_number, read_json, short_json, where
 
 __all__ = [
     "DRAWING_FORMAT",
@@ -65,7 +65,7 @@ def parse_point_rows(
             if not finite_number(row[axis]) or abs(row[axis]) > COORD_LIMIT:
                 raise FormatError(
                     f"{source}: {locate([*path, i, axis])}: expected a finite number within "
-                    f"{COORD_LIMIT:g} of the origin, got {json.dumps(row[axis])}"
+                    f"{COORD_LIMIT:g} of the origin, got {short_json(row[axis])}"
                 )
         if not isinstance(row[2], str) or row[2] not in kinds:
             raise FormatError(

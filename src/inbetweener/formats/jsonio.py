@@ -18,6 +18,7 @@ __all__ = [
     "check_input_file",
     "dumps_readable",
     "read_json",
+    "short_json",
     "where",
 ]
 
@@ -101,11 +102,25 @@ def read_json(source: str | os.PathLike[str], *, max_bytes: int = MAX_BYTES) -> 
 
 
 def finite_number(value: Any) -> bool:
-    return (
-        isinstance(value, (int, float))
-        and not isinstance(value, bool)
-        and math.isfinite(float(value))
-    )
+    """A JSON number that is a finite float (an integer of 310 digits is not: it has no
+    float)."""
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
+
+
+def short_json(value: Any, limit: int = 40) -> str:
+    """``value`` as JSON for a message, cut to ``limit`` characters (a number of 400 digits
+    is said by its length)."""
+    text = json.dumps(value)
+    if len(text) <= limit:
+        return text
+    if isinstance(value, int):
+        return f"{text[:12]}… ({len(text.lstrip('-'))} digits)"
+    return text[:limit] + "…"
 
 
 def dumps_readable(obj: Any, *, indent: int = 1, width: int = 100) -> str:

@@ -195,6 +195,9 @@ def compile_scene(
     )
     # Where each carrier's points sit in its first frame: the pegs' reference.
     fixed = list(layers)
+    # The carriers' similarities at each first frame, kept: a chain of carried layers is
+    # placed in linear time (a carrier is placed before the layers it carries).
+    memos: dict[float, dict[int, Any]] = {}
     for k in order:
         layer = fixed[k]
         if layer.carry is None:
@@ -202,7 +205,10 @@ def compile_scene(
         carrier = fixed[layer.carry.layer]
         first = np.array([carrier.start])
         ref = _scene_with(scene, fixed).world_points(
-            layer.carry.layer, first, [layer.carry.tip, layer.carry.base]
+            layer.carry.layer,
+            first,
+            [layer.carry.tip, layer.carry.base],
+            memo=memos.setdefault(carrier.start, {}),
         )
         tip_z, base_z = complex(ref[0, 0]), complex(ref[0, 1])
         if tip_z == base_z:

@@ -31,6 +31,8 @@ from .model import SceneModel
 
 __all__ = ["Carry", "Scene", "SceneLayer"]
 
+Similarity = tuple[ComplexArray, ComplexArray]  # z ↦ a·z + b, a and b per position
+
 _BATCH = 32  # frames made together: one matrix product per shot, memory kept flat
 
 
@@ -198,6 +200,7 @@ class Scene:
         drawn: dict[int, list[Layer]] = {}
         shown: dict[int, NDArray[np.bool_]] = {}
         key = np.zeros(len(s), dtype=bool)
+        moves: dict[int, Similarity | None] = {}  # each layer's similarity at these s
         for k in self.order:
             layer = self.layers[k]
             u, visible = layer.local(s)
@@ -206,11 +209,11 @@ class Scene:
             if not len(rows):
                 continue
             made = layer.layers(u[rows])
-            if layer.carry is not None:
-                a, b = self._carry(layer.carry, s[rows])
+            sim = self._similarity(k, s, moves)
+            if sim is not None:
                 made = [
                     _moved(m, complex(ar), complex(br))
-                    for m, ar, br in zip(made, a, b, strict=True)
+                    for m, ar, br in zip(made, sim[0][rows], sim[1][rows], strict=True)
                 ]
             full: list[Layer] = [made[0]] * len(s)
             for r, m in zip(rows.tolist(), made, strict=True):
@@ -227,23 +230,53 @@ class Scene:
             frames.append(Frame(int(j), layers, bool(key[r]), float(j) / rate))
         return frames
 
-    def world_points(self, k: int, s: FloatArray, indices: Sequence[int]) -> ComplexArray:
+    def world_points(
+        self,
+        k: int,
+        s: FloatArray,
+        indices: Sequence[int],
+        *,
+        memo: dict[int, Similarity | None] | None = None,
+    ) -> ComplexArray:
         """Where layer ``k``'s points ``indices`` are on the canvas at scene positions ``s``
-        (its carrier's motion included)."""
+        (its carrier's motion included). ``memo`` keeps the layers' similarities at these
+        ``s`` between calls."""
         layer = self.layers[k]
         u, _ = layer.local(s)
         z = layer.points(u, indices)
-        if layer.carry is not None:
-            a, b = self._carry(layer.carry, s)
-            z = a[:, None] * z + b[:, None]
+        sim = self._similarity(k, s, {} if memo is None else memo)
+        if sim is not None:
+            z = sim[0][:, None] * z + sim[1][:, None]
         return z
 
-    def _carry(self, carry: Carry, s: FloatArray) -> tuple[ComplexArray, ComplexArray]:
-        """The peg's similarity z ↦ a·z + b at scene positions ``s``."""
-        now = self.world_points(carry.layer, s, [carry.tip, carry.base])
-        ref = carry.ref_tip - carry.ref_base
-        a = (now[:, 0] - now[:, 1]) / ref
-        return a, now[:, 1] - a * carry.ref_base
+    def _similarity(
+        self, k: int, s: FloatArray, memo: dict[int, Similarity | None]
+    ) -> Similarity | None:
+        """The similarity z ↦ a·z + b that carries layer ``k`` at scene positions ``s``
+        (None: not carried), its carriers' first: a chain of any length, without recursion,
+        each layer's similarity made once per ``memo``."""
+        chain: list[int] = []
+        j = k
+        while j not in memo:
+            carry = self.layers[j].carry
+            if carry is None:
+                memo[j] = None
+                break
+            chain.append(j)
+            j = carry.layer
+        for j in reversed(chain):
+            carry = self.layers[j].carry
+            assert carry is not None
+            carrier = self.layers[carry.layer]
+            u, _ = carrier.local(s)
+            now = carrier.points(u, [carry.tip, carry.base])
+            up = memo[carry.layer]
+            if up is not None:
+                now = up[0][:, None] * now + up[1][:, None]
+            ref = carry.ref_tip - carry.ref_base
+            a = (now[:, 0] - now[:, 1]) / ref
+            memo[j] = (a, now[:, 1] - a * carry.ref_base)
+        return memo[k]
 
     def motion_paths(self) -> list[FloatArray]:
         """Every motion path's smoothed line (for onion-skin sheets)."""
