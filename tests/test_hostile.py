@@ -976,3 +976,65 @@ def test_a_newline_in_a_file_name_stays_on_one_line(tmp_path: Path) -> None:
     write_scene(tmp_path, "{ not json", name="new\nline.json")
     result = cli("check", "new\nline.json", cwd=tmp_path)
     refused(result, "new\\nline.json", "not valid JSON")
+
+
+# -- held-out classes (issue 23): the Python API's inbetween names its argument --------------
+
+
+def api_keys(points: int = 3) -> tuple[Any, Any]:
+    from inbetweener import Drawing
+
+    def rows(dy: float) -> list[tuple[float, float, str]]:
+        out = [(float(i), float(i % 7) + dy, "smooth") for i in range(points)]
+        return [(out[0][0], out[0][1], "start"), *out[1:-1], (out[-1][0], out[-1][1], "end")]
+
+    return Drawing.from_rows(rows(0)), Drawing.from_rows(rows(10))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "words"),
+    [
+        ({"frames": 10**9}, ["frames:", "1,000,000,000", "10,000,000"]),
+        ({"frames": 10**30}, ["frames:", "1e+30"]),
+        ({"frames": 2.5}, ["frames:", "whole number"]),
+        ({"frames": "10"}, ["frames:", "whole number"]),
+        ({"frames": True}, ["frames:", "whole number"]),
+        ({"frames": 10, "at": "abc"}, ["at:", "frame positions"]),
+        ({"frames": 10, "at": [[1, 2], [3]]}, ["at:", "frame positions"]),
+        ({"frames": 10, "at": [object()]}, ["at:", "frame positions"]),
+        ({"frames": 10, "at": [10**400]}, ["at:", "frame positions"]),
+        ({"frames": 10, "at": [[1, 2], [3, 4]]}, ["at:", "flat list"]),
+        ({"frames": 10, "at": [1, float("nan")]}, ["at:", "at[1] is nan"]),
+        ({"frames": 10, "parts": [1]}, ["parts[0]:", "expected a Part"]),
+    ],
+)
+def test_inbetween_refuses_bad_arguments_naming_them(
+    kwargs: dict[str, Any], words: list[str]
+) -> None:
+    from inbetweener import DrawingError, inbetween
+
+    a, b = api_keys()
+    with pytest.raises(DrawingError) as info:
+        inbetween(a, b, **{"parts": [], **kwargs})
+    for w in words:
+        assert w in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("which", ["start", "end"])
+def test_inbetween_refuses_keys_that_are_not_drawings(which: str) -> None:
+    from inbetweener import DrawingError, inbetween
+
+    a, b = api_keys()
+    args = ([[0, 0]], b) if which == "start" else (a, "b")
+    with pytest.raises(DrawingError, match=f"^{which}: expected a Drawing"):
+        inbetween(*args, parts=[], frames=10)
+
+
+def test_inbetween_too_large_at_once_says_its_size_and_asks_for_at() -> None:
+    from inbetweener import DrawingError, inbetween
+
+    a, b = api_keys(10_000)
+    with pytest.raises(DrawingError, match=r"frames: 100,000 frames of 10,000 points .* 14.9 GiB"):
+        inbetween(a, b, parts=[], frames=100_000)
+    few = inbetween(a, b, parts=[], frames=100_000, at=[0, 50_000, 99_999])
+    assert len(few) == 3

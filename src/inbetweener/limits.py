@@ -10,6 +10,7 @@ __all__ = [
     "H264_MAX_MACROBLOCKS",
     "MAX_ANIMATION_BYTES",
     "MAX_FRAME_PIXELS",
+    "MAX_INBETWEEN_BYTES",
     "MAX_SCENE_FRAMES",
     "MAX_SIDE",
     "VP9_MAX_PIXELS",
@@ -26,6 +27,9 @@ MAX_FRAME_PIXELS = MAX_SIDE * MAX_SIDE  # 256 MiB of RGBA
 H264_MAX_MACROBLOCKS = 139_264
 # libvpx's VP9 encoder needs about 100 bytes a pixel: 4096x4096 is about 1.8 GB.
 VP9_MAX_PIXELS = 4096 * 4096
+# The points one call of the Python API's inbetween() returns at once (complex, 16 bytes a
+# point a frame): more is asked for a few positions at a time, with ``at``.
+MAX_INBETWEEN_BYTES = 2 << 30
 # GIF, APNG and WebP keep every frame until the file is written (Pillow).
 MAX_ANIMATION_BYTES = 2 << 30
 

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._types import ComplexArray, FloatArray
+from ..limits import MAX_INBETWEEN_BYTES, MAX_SCENE_FRAMES, describe_bytes
 from .drawing import Drawing, DrawingError, point_index
 from .paths import MotionPath, motion
 from .similarity import spiral, spiral_paths, to_complex
@@ -360,8 +361,55 @@ def _frame_count(parts: Sequence[Part], frames: int | None) -> int:
             raise DrawingError(f"the parts' paths have different frame counts ({sizes})")
         frames = next(iter(counts))
     if frames < 2:
-        raise DrawingError(f"an inbetween needs at least 2 frames, got {frames}")
+        raise DrawingError(f"frames: an inbetween needs at least 2 frames, got {frames}")
+    if frames > MAX_SCENE_FRAMES:
+        raise DrawingError(
+            f"frames: {frames:.3g} frames is more than a scene has ({MAX_SCENE_FRAMES:,})"
+            if frames > 1e15
+            else f"frames: {frames:,} frames is more than a scene has ({MAX_SCENE_FRAMES:,})"
+        )
     return frames
+
+
+def _check_frames_argument(frames: object) -> None:
+    if frames is None:
+        return
+    if isinstance(frames, (bool, np.bool_)) or not isinstance(frames, (int, np.integer)):
+        raise DrawingError(
+            f"frames: expected a whole number of frames, got {type(frames).__name__} "
+            f"{str(frames)[:40]!r}"
+        )
+
+
+def _positions(at: ArrayLike, m: int) -> FloatArray:
+    """``at`` as frame positions in 0 … m, or a DrawingError naming ``at``."""
+    try:
+        j = np.atleast_1d(np.asarray(at, dtype=np.float64))
+    except (TypeError, ValueError, OverflowError):
+        raise DrawingError(
+            f"at: expected frame positions (numbers in 0 … {m}), got {str(at)[:60]!r}"
+        ) from None
+    if j.ndim != 1:
+        raise DrawingError(f"at: expected a flat list of frame positions, got shape {j.shape}")
+    bad = ~np.isfinite(j) | (j < 0) | (j > m)
+    if np.any(bad):
+        raise DrawingError(
+            f"at: frame positions must lie in 0 … {m}; at[{int(np.argmax(bad))}] is "
+            f"{j[np.argmax(bad)]:g}"
+        )
+    return j
+
+
+def _check_drawings(start: object, end: object, parts: object) -> None:
+    if not isinstance(start, Drawing):
+        raise DrawingError(f"start: expected a Drawing, got {type(start).__name__}")
+    if end is not None and not isinstance(end, Drawing):
+        raise DrawingError(f"end: expected a Drawing or None, got {type(end).__name__}")
+    if isinstance(parts, (str, bytes)) or not isinstance(parts, Sequence):
+        raise DrawingError(f"parts: expected a list of Part, got {type(parts).__name__}")
+    for k, part in enumerate(parts):
+        if not isinstance(part, Part):
+            raise DrawingError(f"parts[{k}]: expected a Part, got {type(part).__name__}")
 
 
 def inbetween(
@@ -392,20 +440,24 @@ def inbetween(
     to a parent; a part held to its parent by both is left alone). With paths made from
     the keys it changes nothing.
     """
+    _check_drawings(start, end, parts)
+    _check_frames_argument(frames)
     n = len(start)
     if end is not None:
         _require_correspondence(start, end)
-    s = to_complex(start.points)
-    e = to_complex(end.points) if end is not None else s
     m1 = _frame_count(parts, frames)
     m = m1 - 1
-    j = (
-        np.arange(m1, dtype=np.float64)
-        if at is None
-        else np.atleast_1d(np.asarray(at, dtype=np.float64))
-    )
-    if j.ndim != 1 or not np.all(np.isfinite(j)) or np.any(j < 0) or np.any(j > m):
-        raise DrawingError(f"frame positions must lie in 0 … {m}")
+    given = None if at is None else _positions(at, m)
+    count = m1 if given is None else len(given)
+    if count * n * 16 > MAX_INBETWEEN_BYTES:
+        raise DrawingError(
+            f"{'frames' if at is None else 'at'}: {count:,} frames of {n:,} points would be "
+            f"{describe_bytes(count * n * 16)} at once; at most "
+            f"{describe_bytes(MAX_INBETWEEN_BYTES)}: ask for fewer positions at a time with at="
+        )
+    s = to_complex(start.points)
+    e = to_complex(end.points) if end is not None else s
+    j = np.arange(m1, dtype=np.float64) if given is None else given
     owner = _check_parts(parts, n, end is not None)
     order = _parent_first_order(parts)
     out = np.empty((len(j), n), dtype=np.complex128)
