@@ -1038,3 +1038,32 @@ def test_inbetween_too_large_at_once_says_its_size_and_asks_for_at() -> None:
         inbetween(a, b, parts=[], frames=100_000)
     few = inbetween(a, b, parts=[], frames=100_000, at=[0, 50_000, 99_999])
     assert len(few) == 3
+
+
+# -- held-out classes (issue 23): kills and signals ---------------------------------------------
+
+
+def test_a_worker_killed_by_sigkill_is_one_line(tmp_path: Path) -> None:
+    """As the OOM killer would: the render stops with one line and leaves no film."""
+    import signal
+    import time
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "render", str(EXAMPLES / "walk.json"), "-o", "w.mp4",
+         "--size", "1280x720", "--workers", "2", "-q"], cwd=tmp_path, stderr=subprocess.PIPE,
+        text=True,
+    )  # fmt: skip
+    children = Path(f"/proc/{proc.pid}/task/{proc.pid}/children")
+    end = time.monotonic() + 60
+    workers: list[int] = []
+    while len(workers) < 2 or not any(".part" in p.name for p in tmp_path.iterdir()):
+        assert time.monotonic() < end and proc.poll() is None, "the render did not start"
+        time.sleep(0.05)
+        workers = [int(pid) for pid in children.read_text().split()]
+    os.kill(workers[-1], signal.SIGKILL)
+    _, err = proc.communicate(timeout=60)
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert proc.returncode == 2, err
+    assert len(lines) == 1 and "a worker process ended" in lines[0], err
+    assert "Traceback" not in err
+    assert not (tmp_path / "w.mp4").exists()

@@ -12,12 +12,13 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import OptionError
+from ..errors import OptionError, OutputError
 from ..formats.atomic import check_writable, remove_stale_parts
 from ..limits import (
     H264_MAX_MACROBLOCKS,
@@ -220,5 +221,21 @@ def render(
     if w.holds != "folder":
         remove_stale_parts(out.parent, name=out.name)  # what a killed render of it left
         tick(0, total)  # checked: the work starts (a sequence ticks once it has checked its folder)
-    skipped = w.write(dataclasses.replace(job, advance=advance)) or 0
+    try:
+        skipped = w.write(dataclasses.replace(job, advance=advance)) or 0
+    except Exception as exc:
+        # Only worker pools import concurrent.futures.process (and multiprocessing): a
+        # render of one frame never does.
+        pool = sys.modules.get("concurrent.futures.process")
+        if pool is None or not isinstance(exc, pool.BrokenProcessPool):
+            raise
+        kept = (
+            "the frames already written are kept"
+            if w.holds == "folder"
+            else ("nothing was written under its name")
+        )
+        raise OutputError(
+            f"{out}: a worker process ended before its frames were done (killed by a signal, "
+            f"perhaps for lack of memory); {kept}: render again"
+        ) from None
     return RenderSummary(w.name, str(out), total, skipped)
