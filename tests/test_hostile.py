@@ -1067,3 +1067,13 @@ def test_a_worker_killed_by_sigkill_is_one_line(tmp_path: Path) -> None:
     assert len(lines) == 1 and "a worker process ended" in lines[0], err
     assert "Traceback" not in err
     assert not (tmp_path / "w.mp4").exists()
+
+
+def test_a_huge_sparse_manifest_is_not_read_whole(tmp_path: Path) -> None:
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1", "--size", "64x48", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    with open(tmp_path / "seq/.inbetweener-sequence.json", "r+b") as f:
+        f.truncate(3 << 30)  # 3 GB, sparse: nothing on disk
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48",
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, ".inbetweener-sequence.json", "3,221,225,472 bytes")

@@ -29,6 +29,7 @@ if TYPE_CHECKING:
 __all__ = ["MANIFEST", "check_sequence", "sequence_name", "write_sequence"]
 
 MANIFEST = ".inbetweener-sequence.json"
+_MANIFEST_MAX = 1 << 20
 
 
 def sequence_name(index: int, fmt: str) -> str:
@@ -135,6 +136,11 @@ def _check_manifest(folder: Path, wanted: dict[str, Any], *, write: bool = True)
         raise OptionError(
             f"{path}: is {file_kind(path.stat().st_mode)} (never read as a manifest); remove it "
             "to render here"
+        )
+    if path.is_file() and path.stat().st_size > _MANIFEST_MAX:
+        raise OptionError(
+            f"{path}: is {path.stat().st_size:,} bytes; a manifest is a few hundred (never read "
+            "whole above 1 MB): remove it to render here"
         )
     try:
         found = json.loads(path.read_text(encoding="utf-8"))
