@@ -779,21 +779,21 @@ def writing_commands(out: str) -> list[list[str]]:
 def test_outputs_that_are_a_fifo_or_a_device_are_refused(
     tmp_path: Path, command: int, special: str
 ) -> None:
+    """Never aimed at /dev/null itself: code that replaced it would break the machine."""
+    import stat
+
+    out = tmp_path / "out.json"
     if special == "fifo":
-        out = tmp_path / "out.json"
         os.mkfifo(out)
-        name = "out.json"
     else:
-        out = Path("/dev/null")
-        name = str(out)
+        try:  # a node like /dev/null's (character device 1, 3)
+            os.mknod(out, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+        except PermissionError:
+            pytest.skip("making a device node needs root")
     result = cli(*writing_commands(str(out))[command], cwd=tmp_path, timeout=30)
-    refused(result, name, "a FIFO" if special == "fifo" else "a device", "never replaced")
-    if special == "fifo":
-        assert out.is_fifo()
-        only(tmp_path, "out.json")
-    else:
-        assert Path("/dev/null").is_char_device()
-        only(tmp_path)
+    refused(result, "out.json", "a FIFO" if special == "fifo" else "a device", "never replaced")
+    assert out.is_fifo() if special == "fifo" else out.is_char_device()
+    only(tmp_path, "out.json")
 
 
 def test_importing_a_fifo_is_refused_without_opening_it(tmp_path: Path) -> None:
