@@ -538,3 +538,542 @@ def test_the_readme_says_where_frames_count_from_1_and_from_0() -> None:
     for surface in ("command line", "file names", "sheets", "Python API", "frames JSON"):
         assert surface in first, surface
     assert "count from 1" in first and "count from 0" in first
+
+
+# -- held-out classes (issue 23): runaway work refused at once, with what it would cost -------
+
+
+def hold_scene(
+    frames: int = 3, *, shots: int = 1, fps: float = 12, size: tuple[int, int] = (64, 48),
+    start: int | str = 0, points: int = 3,
+) -> dict[str, Any]:  # fmt: skip
+    rows = [[i % 50, i // 50, "smooth"] for i in range(points)]
+    rows[0][2], rows[-1][2] = "start", "end"
+    return {
+        "version": 2,
+        "canvas": {"width": size[0], "height": size[1], "fps": fps},
+        "drawings": {"a": {"points": rows}},
+        "layers": [{"name": "l", "start": start,
+                    "shots": [{"kind": "hold", "drawing": "a", "frames": frames}] * shots}],
+    }  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("out", "words"),
+    [
+        ("x.mp4", ["16384x16384", "1.0 GiB", "8192x8192"]),
+        ("x.png", ["16384x16384", "1.0 GiB", "8192x8192"]),
+    ],
+)
+def test_a_huge_canvas_is_refused_with_the_memory_it_needs(
+    tmp_path: Path, out: str, words: list[str]
+) -> None:
+    path = write_scene(tmp_path, hold_scene(size=(16384, 16384)))
+    result = cli("render", str(path), "-o", out, "--frames", "1", cwd=tmp_path, timeout=30)
+    refused(result, out, *words)
+    only(tmp_path, "s.json")
+
+
+@pytest.mark.parametrize(
+    ("out", "words"),
+    [("x.mp4", ["262,144 macroblocks", "H.264", "139,264"]), ("x.webm", ["VP9", "4096x4096"])],
+)
+def test_a_film_beyond_its_codec_is_refused(tmp_path: Path, out: str, words: list[str]) -> None:
+    path = write_scene(tmp_path, hold_scene())
+    result = cli("render", str(path), "-o", out, "--size", "8192x8192", cwd=tmp_path, timeout=30)
+    refused(result, out, "--size 8192x8192", *words)
+    only(tmp_path, "s.json")
+
+
+@pytest.mark.parametrize(
+    ("doc", "words"),
+    [
+        (hold_scene(start="100000000s"), ["layers[0].start", "1,200,000,000", "10,000,000"]),
+        (hold_scene(start="9" * 400 + "s"), ["layers[0].start", "at most 10,000,000 frames"]),
+        (hold_scene(100_000, shots=10_000), ["layers[0]:", "1,000,000,000", "10,000,000"]),
+        (hold_scene(100_000, shots=101), ["layers[0]:", "10,100,000", "10,000,000"]),
+    ],
+)
+@pytest.mark.parametrize("command", ["render", "check"])
+def test_a_scene_too_long_is_refused_when_it_loads(
+    tmp_path: Path, doc: dict[str, Any], words: list[str], command: str
+) -> None:
+    path = write_scene(tmp_path, doc)
+    args = ["-o", "x.mp4", "--frames", "1"] if command == "render" else []
+    refused(cli(command, str(path), *args, cwd=tmp_path, timeout=30), "s.json", *words)
+    only(tmp_path, "s.json")
+
+
+def test_a_thousand_keys_of_100000_frames_are_refused_at_once(tmp_path: Path) -> None:
+    keys = {f"k{i}": {"points": [[0, 0, "start"], [10, 5 + i % 3, "smooth"], [20, 0, "end"]]}
+            for i in range(1000)}  # fmt: skip
+    doc = {"version": 2, "drawings": keys,
+           "layers": [{"name": "l", "shots": [{"kind": "type1", "keys": list(keys),
+                                               "frames": 100_000}]}]}  # fmt: skip
+    path = write_scene(tmp_path, doc)
+    result = cli("render", str(path), "-o", "x.mp4", cwd=tmp_path, timeout=30)
+    refused(result, "s.json", "layers[0]", "99,899,002", "at most 10,000,000 frames")
+
+
+def test_a_slow_scene_at_a_fast_rate_is_refused_with_its_frame_count(tmp_path: Path) -> None:
+    path = write_scene(tmp_path, hold_scene(100_000, fps=0.01))
+    result = cli("render", str(path), "-o", "x.mp4", "--fps", "240", "--frames", "1",
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, "fps", "2,400,000,000 frames", "10,000,000")
+    only(tmp_path, "s.json")
+
+
+def test_the_last_frame_of_the_longest_scene_renders(tmp_path: Path) -> None:
+    """One bound for scenes and for --frames: every frame of an allowed scene can be named."""
+    path = write_scene(tmp_path, hold_scene(100_000, shots=100))
+    result = cli("render", str(path), "-o", "x.png", "--frames", "10000000", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    refused(cli("render", str(path), "-o", "x.png", "--frames", "10000001", cwd=tmp_path),
+            "--frames", "10,000,000")  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("out", "fps", "words"),
+    [("x.gif", "0.001", ["1,000 s", "655.34 s"]), ("x.apng", "0.01", ["100 s", "65.534 s"])],
+)
+def test_an_animation_frame_longer_than_its_format_stores(
+    tmp_path: Path, out: str, fps: str, words: list[str]
+) -> None:
+    path = write_scene(tmp_path, hold_scene())
+    result = cli("render", str(path), "-o", out, "--fps", fps, cwd=tmp_path, timeout=30)
+    refused(result, out, *words)
+    only(tmp_path, "s.json")
+
+
+def test_an_animation_that_would_not_fit_in_memory_is_refused(tmp_path: Path) -> None:
+    path = write_scene(tmp_path, hold_scene(100_000, shots=10))
+    result = cli("render", str(path), "-o", "x.gif", cwd=tmp_path, timeout=30)
+    refused(result, "x.gif", "1,000,000 frames of 64x48", "2.9 GiB")
+    only(tmp_path, "s.json")
+
+
+def test_frames_json_is_written_as_a_stream(tmp_path: Path) -> None:
+    """The first frames come out at once, long before a million frames are made."""
+    import selectors
+
+    path = write_scene(tmp_path, hold_scene(100_000, shots=10))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "frames", str(path)],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    try:
+        assert proc.stdout is not None
+        with selectors.DefaultSelector() as sel:
+            sel.register(proc.stdout, selectors.EVENT_READ)
+            assert sel.select(timeout=60), "nothing written in 60 s"
+        head = proc.stdout.read(4096)
+    finally:
+        proc.kill()
+        proc.wait()
+    assert head.startswith(b'{"format":"inbetweener/frames","version":2,')
+    assert b'"frame_count":1000000,"frames":[{"index":0,' in head
+
+
+def test_frames_json_too_large_is_refused_with_its_size(tmp_path: Path) -> None:
+    path = write_scene(tmp_path, hold_scene(100_000, points=2000))
+    result = cli("frames", str(path), "-o", "f.json", cwd=tmp_path, timeout=30)
+    refused(result, "s.json", "100,000 frames of 2,000 points", "5.6 GiB", "--frames")
+    only(tmp_path, "s.json")
+
+
+# -- held-out classes (issue 23): --dask addresses, one line within seconds -------------------
+
+
+@pytest.mark.parametrize(
+    ("address", "words"),
+    [
+        ("", ["--dask", "empty address"]),
+        ("localhost", ["--dask localhost", "no port", "tcp://localhost:8786"]),
+        ("http://localhost:8787", ["dashboard", "tcp://HOST:8786"]),
+        ("inproc://abc", ["inproc://", "same process"]),
+        ("tls://localhost:8786", ["tls://", "certificates"]),
+        ("ucx://localhost:8786", ["ucx://", "UCX"]),
+        ("gopher://localhost:70", ["gopher://", "expected tcp://HOST:PORT"]),
+        ("localhost:99999", ["localhost:99999", "out of range"]),
+        ("tcp://nowhere.invalid:8786", ["unknown host 'nowhere.invalid'"]),
+    ],
+)
+def test_bad_dask_addresses_are_one_line_at_once(
+    tmp_path: Path, address: str, words: list[str]
+) -> None:
+    result = cli("render", WAVE, "-o", "x.mp4", "--frames", "1-2", "-q", "--dask", address,
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, *words)
+    only(tmp_path)
+
+
+def free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def test_dask_to_a_closed_port_is_one_line_at_once(tmp_path: Path) -> None:
+    address = f"tcp://127.0.0.1:{free_port()}"
+    result = cli("render", WAVE, "-o", "x.mp4", "--frames", "1-2", "-q", "--dask", address,
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, address, "cannot connect")
+    only(tmp_path)
+
+
+def test_dask_to_a_web_server_is_refused_within_seconds(tmp_path: Path) -> None:
+    """An HTTP server's reply read as Dask's message length would be 3 EiB: the probe asks
+    for the scheduler's handshake first, and an HTTP server sends nothing until asked."""
+    import http.server
+    import threading
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.SimpleHTTPRequestHandler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        address = f"tcp://127.0.0.1:{server.server_address[1]}"
+        result = cli("render", WAVE, "-o", "x.mp4", "--frames", "1-2", "-q", "--dask", address,
+                     cwd=tmp_path, timeout=30)  # fmt: skip
+    finally:
+        server.shutdown()
+        server.server_close()
+    refused(result, address, "no Dask scheduler answered within 5 s")
+    only(tmp_path)
+
+
+def test_dask_to_a_real_scheduler_renders(tmp_path: Path) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0",
+        protocol="tcp://", host="127.0.0.1",
+    ) as cluster:  # fmt: skip
+        address = cluster.scheduler_address
+        result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "-q", "--size", "64x48",
+                     "--dask", address, cwd=tmp_path, timeout=120)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert sorted(p.name for p in (tmp_path / "seq").glob("*.png")) == [
+        "frame_00001.png", "frame_00002.png"
+    ]  # fmt: skip
+
+
+# -- held-out classes (issue 23): outputs and special files -----------------------------------
+
+V1_WAVE = str(ROOT / "tests/data/v1/wave.json")
+WING_UP = str(EXAMPLES / "drawings/wing-up.json")
+WING_DOWN = str(EXAMPLES / "drawings/wing-down.json")
+
+
+def writing_commands(out: str) -> list[list[str]]:
+    return [
+        ["frames", WAVE, "--frames", "1", "-o", out],
+        ["upgrade", V1_WAVE, "-o", out],
+        ["import", str(EXAMPLES / "keys.svg"), "-o", out],
+        ["align", WING_UP, WING_DOWN, "-o", out, "other.json"],
+    ]
+
+
+@pytest.mark.parametrize("command", range(4), ids=["frames", "upgrade", "import", "align"])
+@pytest.mark.parametrize("special", ["fifo", "device"])
+def test_outputs_that_are_a_fifo_or_a_device_are_refused(
+    tmp_path: Path, command: int, special: str
+) -> None:
+    """Never aimed at /dev/null itself: code that replaced it would break the machine."""
+    import stat
+
+    out = tmp_path / "out.json"
+    if special == "fifo":
+        os.mkfifo(out)
+    else:
+        try:  # a node like /dev/null's (character device 1, 3)
+            os.mknod(out, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+        except PermissionError:
+            pytest.skip("making a device node needs root")
+    result = cli(*writing_commands(str(out))[command], cwd=tmp_path, timeout=30)
+    refused(result, "out.json", "a FIFO" if special == "fifo" else "a device", "never replaced")
+    assert out.is_fifo() if special == "fifo" else out.is_char_device()
+    only(tmp_path, "out.json")
+
+
+def test_importing_a_fifo_is_refused_without_opening_it(tmp_path: Path) -> None:
+    os.mkfifo(tmp_path / "in.svg")
+    result = cli("import", "in.svg", cwd=tmp_path, timeout=30)
+    refused(result, "in.svg", "not a regular file")
+
+
+@pytest.mark.parametrize("command", range(4), ids=["frames", "upgrade", "import", "align"])
+def test_names_over_255_bytes_are_one_line(tmp_path: Path, command: int) -> None:
+    out = "a" * 300 + ".json"
+    refused(cli(*writing_commands(out)[command], cwd=tmp_path, timeout=30), "255")
+    only(tmp_path)
+
+
+def test_a_name_just_under_255_bytes_is_written(tmp_path: Path) -> None:
+    """The temporary beside it keeps only the first 100 bytes of the name."""
+    out = "b" * 250 + ".json"
+    result = cli("frames", WAVE, "--frames", "1", "-o", out, cwd=tmp_path, timeout=30)
+    assert result.returncode == 0, result.stderr
+    only(tmp_path, out)
+
+
+@pytest.mark.parametrize("what", ["manifest", "frame"])
+def test_a_sequence_whose_manifest_or_frame_is_a_fifo_does_not_block(
+    tmp_path: Path, what: str
+) -> None:
+    seq = tmp_path / "seq"
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    name = ".inbetweener-sequence.json" if what == "manifest" else "frame_00002.png"
+    (seq / name).unlink()
+    os.mkfifo(seq / name)
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48",
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, f"seq/{name}", "is a FIFO")
+
+
+def test_a_frame_of_a_resumed_sequence_replaced_by_a_folder(tmp_path: Path) -> None:
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    (tmp_path / "seq/frame_00002.png").unlink()
+    (tmp_path / "seq/frame_00002.png").mkdir()
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
+    refused(result, "seq/frame_00002.png", "is a folder")
+
+
+def closed_stdout(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    """The command run with its standard output closed (a shell's ``>&-``)."""
+    return subprocess.run(
+        [sys.executable, "-m", "inbetweener", *args], cwd=cwd, stdout=None, stderr=subprocess.PIPE,
+        stdin=subprocess.DEVNULL, text=True, timeout=60, pass_fds=(), close_fds=True,
+        preexec_fn=lambda: os.close(1),
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "args", [["frames", WAVE, "--frames", "1"], ["smooth", WING_UP], ["check", WAVE]]
+)
+def test_data_to_a_closed_standard_output_is_one_line(tmp_path: Path, args: list[str]) -> None:
+    refused(closed_stdout(*args, cwd=tmp_path), "standard output is closed")
+
+
+def test_frames_into_a_pipe_closed_early_stops_quietly(tmp_path: Path) -> None:
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "frames", str(EXAMPLES / "walk.json")],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    assert proc.stdout is not None and proc.stderr is not None
+    assert proc.stdout.read(10) == b'{"format":'
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 1
+    assert "Traceback" not in err and "Exception ignored" not in err, err
+
+
+# -- held-out classes (issue 23): a resumed frame matches the render ---------------------------
+
+
+@pytest.mark.parametrize("fmt", ["png", "svg"])
+def test_frames_of_another_size_are_refused_without_a_manifest(tmp_path: Path, fmt: str) -> None:
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48",
+                "--format", fmt, cwd=tmp_path)  # fmt: skip
+    assert first.returncode == 0, first.stderr
+    (tmp_path / "seq/.inbetweener-sequence.json").unlink()
+    again = cli("render", WAVE, "-o", "seq/", "--frames", "1-3", "--size", "80x60",
+                "--format", fmt, cwd=tmp_path)  # fmt: skip
+    refused(again, f"seq/frame_00001.{fmt}", "64x48", "80x60")
+    only(tmp_path / "seq", f"frame_00001.{fmt}", f"frame_00002.{fmt}")  # nothing claims 80x60
+
+
+def test_a_users_own_frame_of_another_size_is_not_kept(tmp_path: Path) -> None:
+    from PIL import Image
+
+    (tmp_path / "seq").mkdir()
+    Image.new("RGB", (33, 33)).save(tmp_path / "seq/frame_00001.png")
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-3", "--size", "64x48", cwd=tmp_path)
+    refused(result, "seq/frame_00001.png", "33x33", "64x48")
+
+
+def test_a_frame_in_another_format_under_a_frames_name_is_refused(tmp_path: Path) -> None:
+    from PIL import Image
+
+    (tmp_path / "seq").mkdir()
+    Image.new("RGB", (64, 48)).save(tmp_path / "seq/frame_00001.png", format="JPEG")
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48", cwd=tmp_path)
+    refused(result, "seq/frame_00001.png", "JPEG", "64x48 PNG")
+
+
+# -- held-out classes (issue 23): written files load --------------------------------------------
+
+
+def wide_svg(label: str, width: float) -> str:
+    layer = (
+        '<g inkscape:groupmode="layer" inkscape:label="{label}"><path d="M10,{y} C50,{y0} '
+        '90,{y1} 120,{y2}" stroke="black" stroke-width="{width}" fill="none"/></g>'
+    )
+    return (
+        '<svg xmlns="http://www.w3.org/2000/svg" '
+        'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="200" height="200">'
+        + "".join(
+            layer.format(label=label + tail, y=10 + d, y0=d, y1=40 + d, y2=100 + d, width=width)
+            for d, tail in ((0, ""), (10, "x"))
+        )
+        + "</svg>"
+    )
+
+
+@pytest.mark.parametrize("layers", [False, True])
+def test_an_imported_scene_is_one_the_scene_model_loads(tmp_path: Path, layers: bool) -> None:
+    (tmp_path / "in.svg").write_text(wide_svg("L" * 150, 5000))
+    args = ["--layers"] if layers else []
+    result = cli("import", "in.svg", "--scene", *args, "-o", "s.json", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "stroke width 5000 is more than a scene allows; written as 1000" in result.stderr
+    assert "label of 150 characters" in result.stderr and "150" in result.stderr
+    check = cli("check", "s.json", cwd=tmp_path)
+    assert check.returncode == 0, check.stderr
+    doc = json.loads((tmp_path / "s.json").read_text())
+    assert all(len(name) <= 100 for name in doc["drawings"])
+    assert len(doc["drawings"]) == 2
+
+
+# -- held-out classes (issue 23): values refused well -------------------------------------------
+
+
+@pytest.mark.parametrize(("text", "kind"), [("[1, 2]", "a list"), ('"x"', "a string"),
+                                            ("null", "null"), ("3", "a number")])  # fmt: skip
+def test_upgrading_a_top_level_that_is_not_an_object(tmp_path: Path, text: str, kind: str) -> None:
+    (tmp_path / "old.json").write_text(text)
+    result = cli("upgrade", "old.json", "-o", "new.json", cwd=tmp_path)
+    refused(result, "old.json", "expected a JSON object", kind)
+    only(tmp_path, "old.json")
+
+
+@pytest.mark.parametrize("digits", [310, 400])
+def test_integers_with_no_float_in_a_drawing_are_refused_at_their_place(
+    tmp_path: Path, digits: int
+) -> None:
+    (tmp_path / "d.json").write_text(
+        '{"points": [[0, 0, "start"], [' + "9" * digits + ', 5, "smooth"], [20, 0, "end"]]}'
+    )
+    refused(cli("smooth", "d.json", cwd=tmp_path), "d.json", "points[1][0]", f"({digits} digits)")
+
+
+def test_a_thousand_carried_layers_load_and_render(tmp_path: Path) -> None:
+    """A chain of carried layers is placed without recursion (and in linear time)."""
+    doc = hold_scene()
+    for k in range(1, 1000):
+        doc["layers"].append({"name": f"l{k}", "shots": doc["layers"][0]["shots"],
+                              "carried_by": {"layer": doc["layers"][-1]["name"], "tip": 0,
+                                             "base": 2}})  # fmt: skip
+    path = write_scene(tmp_path, doc)
+    result = cli("render", str(path), "-o", "x.png", "--frames", "2", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "x.png").exists()
+
+
+def test_a_newline_in_a_file_name_stays_on_one_line(tmp_path: Path) -> None:
+    write_scene(tmp_path, "{ not json", name="new\nline.json")
+    result = cli("check", "new\nline.json", cwd=tmp_path)
+    refused(result, "new\\nline.json", "not valid JSON")
+
+
+# -- held-out classes (issue 23): the Python API's inbetween names its argument --------------
+
+
+def api_keys(points: int = 3) -> tuple[Any, Any]:
+    from inbetweener import Drawing
+
+    def rows(dy: float) -> list[tuple[float, float, str]]:
+        out = [(float(i), float(i % 7) + dy, "smooth") for i in range(points)]
+        return [(out[0][0], out[0][1], "start"), *out[1:-1], (out[-1][0], out[-1][1], "end")]
+
+    return Drawing.from_rows(rows(0)), Drawing.from_rows(rows(10))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "words"),
+    [
+        ({"frames": 10**9}, ["frames:", "1,000,000,000", "10,000,000"]),
+        ({"frames": 10**30}, ["frames:", "1e+30"]),
+        ({"frames": 2.5}, ["frames:", "whole number"]),
+        ({"frames": "10"}, ["frames:", "whole number"]),
+        ({"frames": True}, ["frames:", "whole number"]),
+        ({"frames": 10, "at": "abc"}, ["at:", "frame positions"]),
+        ({"frames": 10, "at": [[1, 2], [3]]}, ["at:", "frame positions"]),
+        ({"frames": 10, "at": [object()]}, ["at:", "frame positions"]),
+        ({"frames": 10, "at": [10**400]}, ["at:", "frame positions"]),
+        ({"frames": 10, "at": [[1, 2], [3, 4]]}, ["at:", "flat list"]),
+        ({"frames": 10, "at": [1, float("nan")]}, ["at:", "at[1] is nan"]),
+        ({"frames": 10, "parts": [1]}, ["parts[0]:", "expected a Part"]),
+    ],
+)
+def test_inbetween_refuses_bad_arguments_naming_them(
+    kwargs: dict[str, Any], words: list[str]
+) -> None:
+    from inbetweener import DrawingError, inbetween
+
+    a, b = api_keys()
+    with pytest.raises(DrawingError) as info:
+        inbetween(a, b, **{"parts": [], **kwargs})
+    for w in words:
+        assert w in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("which", ["start", "end"])
+def test_inbetween_refuses_keys_that_are_not_drawings(which: str) -> None:
+    from inbetweener import DrawingError, inbetween
+
+    a, b = api_keys()
+    args = ([[0, 0]], b) if which == "start" else (a, "b")
+    with pytest.raises(DrawingError, match=f"^{which}: expected a Drawing"):
+        inbetween(*args, parts=[], frames=10)
+
+
+def test_inbetween_too_large_at_once_says_its_size_and_asks_for_at() -> None:
+    from inbetweener import DrawingError, inbetween
+
+    a, b = api_keys(10_000)
+    with pytest.raises(DrawingError, match=r"frames: 100,000 frames of 10,000 points .* 14.9 GiB"):
+        inbetween(a, b, parts=[], frames=100_000)
+    few = inbetween(a, b, parts=[], frames=100_000, at=[0, 50_000, 99_999])
+    assert len(few) == 3
+
+
+# -- held-out classes (issue 23): kills and signals ---------------------------------------------
+
+
+def test_a_worker_killed_by_sigkill_is_one_line(tmp_path: Path) -> None:
+    """As the OOM killer would: the render stops with one line and leaves no film."""
+    import signal
+    import time
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "render", str(EXAMPLES / "walk.json"), "-o", "w.mp4",
+         "--size", "1280x720", "--workers", "2", "-q"], cwd=tmp_path, stderr=subprocess.PIPE,
+        text=True,
+    )  # fmt: skip
+    children = Path(f"/proc/{proc.pid}/task/{proc.pid}/children")
+    end = time.monotonic() + 60
+    workers: list[int] = []
+    while len(workers) < 2 or not any(".part" in p.name for p in tmp_path.iterdir()):
+        assert time.monotonic() < end and proc.poll() is None, "the render did not start"
+        time.sleep(0.05)
+        workers = [int(pid) for pid in children.read_text().split()]
+    os.kill(workers[-1], signal.SIGKILL)
+    _, err = proc.communicate(timeout=60)
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert proc.returncode == 2, err
+    assert len(lines) == 1 and "a worker process ended" in lines[0], err
+    assert "Traceback" not in err
+    assert not (tmp_path / "w.mp4").exists()
+
+
+def test_a_huge_sparse_manifest_is_not_read_whole(tmp_path: Path) -> None:
+    first = cli("render", WAVE, "-o", "seq/", "--frames", "1", "--size", "64x48", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    with open(tmp_path / "seq/.inbetweener-sequence.json", "r+b") as f:
+        f.truncate(3 << 30)  # 3 GB, sparse: nothing on disk
+    result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48",
+                 cwd=tmp_path, timeout=30)  # fmt: skip
+    refused(result, ".inbetweener-sequence.json", "3,221,225,472 bytes")

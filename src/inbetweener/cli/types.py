@@ -12,6 +12,7 @@ from typing import Any, TypeVar
 
 import click
 
+from ..limits import MAX_SCENE_FRAMES, MAX_SIDE
 from ..records import FLAGS, Flag
 
 __all__ = [
@@ -25,8 +26,6 @@ __all__ = [
     "frame_indices",
     "tolerance_type",
 ]
-
-MAX_SIDE = 8192
 
 
 class SizeType(click.ParamType):  # type: ignore[type-arg]
@@ -89,8 +88,10 @@ class FrameRangeType(click.ParamType):  # type: ignore[type-arg]
             self.fail(f"{text}: {a} is before the first frame; frames count from 1", param, ctx)
         if b < a:
             self.fail(f"{text} is an empty range (it ends before it starts)", param, ctx)
-        if b > 10_000_000:
-            self.fail(f"{text} goes past 10,000,000 frames", param, ctx)
+        if b > MAX_SCENE_FRAMES:
+            self.fail(
+                f"{text} goes past {MAX_SCENE_FRAMES:,} frames, the most a scene has", param, ctx
+            )
         return (a, b)
 
 

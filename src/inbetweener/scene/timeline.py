@@ -22,12 +22,16 @@ from numpy.typing import NDArray
 
 from .._types import ComplexArray, FloatArray
 from ..core.drawing import Drawing
+from ..errors import OptionError
 from ..frame import Frame, Layer
+from ..limits import MAX_SCENE_FRAMES
 from ..style import RGBA, Style, parse_colour
 from .clips import Clip
 from .model import SceneModel
 
 __all__ = ["Carry", "Scene", "SceneLayer"]
+
+Similarity = tuple[ComplexArray, ComplexArray]  # z ↦ a·z + b, a and b per position
 
 _BATCH = 32  # frames made together: one matrix product per shot, memory kept flat
 
@@ -169,7 +173,13 @@ class Scene:
         """Frames at ``fps`` (default: the scene's): the same duration in seconds."""
         if fps is None or fps == self.fps:
             return self.frame_count
-        return max(1, round(self.frame_count * fps / self.fps))
+        count = max(1, round(self.frame_count * fps / self.fps))
+        if count > MAX_SCENE_FRAMES:
+            raise OptionError(
+                f"fps: the scene's {self.duration:,.6g} s at {fps:g} fps are {count:,} frames; "
+                f"a scene has at most {MAX_SCENE_FRAMES:,}: choose a lower rate"
+            )
+        return count
 
     def frame(self, index: int, *, fps: float | None = None) -> Frame:
         count = self.frame_count_at(fps)
@@ -182,7 +192,9 @@ class Scene:
     ) -> Iterator[Frame]:
         """Frames at ``fps`` (default: the scene's), made a few at a time."""
         rate = self.rate(fps)
-        items = list(range(self.frame_count_at(fps)) if indices is None else indices)
+        items: Sequence[int] = (
+            range(self.frame_count_at(fps)) if indices is None else _sequence(indices)
+        )
         for lo in range(0, len(items), _BATCH):
             yield from self._batch(items[lo : lo + _BATCH], rate)
 
@@ -192,6 +204,7 @@ class Scene:
         drawn: dict[int, list[Layer]] = {}
         shown: dict[int, NDArray[np.bool_]] = {}
         key = np.zeros(len(s), dtype=bool)
+        moves: dict[int, Similarity | None] = {}  # each layer's similarity at these s
         for k in self.order:
             layer = self.layers[k]
             u, visible = layer.local(s)
@@ -200,11 +213,11 @@ class Scene:
             if not len(rows):
                 continue
             made = layer.layers(u[rows])
-            if layer.carry is not None:
-                a, b = self._carry(layer.carry, s[rows])
+            sim = self._similarity(k, s, moves)
+            if sim is not None:
                 made = [
                     _moved(m, complex(ar), complex(br))
-                    for m, ar, br in zip(made, a, b, strict=True)
+                    for m, ar, br in zip(made, sim[0][rows], sim[1][rows], strict=True)
                 ]
             full: list[Layer] = [made[0]] * len(s)
             for r, m in zip(rows.tolist(), made, strict=True):
@@ -221,27 +234,61 @@ class Scene:
             frames.append(Frame(int(j), layers, bool(key[r]), float(j) / rate))
         return frames
 
-    def world_points(self, k: int, s: FloatArray, indices: Sequence[int]) -> ComplexArray:
+    def world_points(
+        self,
+        k: int,
+        s: FloatArray,
+        indices: Sequence[int],
+        *,
+        memo: dict[int, Similarity | None] | None = None,
+    ) -> ComplexArray:
         """Where layer ``k``'s points ``indices`` are on the canvas at scene positions ``s``
-        (its carrier's motion included)."""
+        (its carrier's motion included). ``memo`` keeps the layers' similarities at these
+        ``s`` between calls."""
         layer = self.layers[k]
         u, _ = layer.local(s)
         z = layer.points(u, indices)
-        if layer.carry is not None:
-            a, b = self._carry(layer.carry, s)
-            z = a[:, None] * z + b[:, None]
+        sim = self._similarity(k, s, {} if memo is None else memo)
+        if sim is not None:
+            z = sim[0][:, None] * z + sim[1][:, None]
         return z
 
-    def _carry(self, carry: Carry, s: FloatArray) -> tuple[ComplexArray, ComplexArray]:
-        """The peg's similarity z ↦ a·z + b at scene positions ``s``."""
-        now = self.world_points(carry.layer, s, [carry.tip, carry.base])
-        ref = carry.ref_tip - carry.ref_base
-        a = (now[:, 0] - now[:, 1]) / ref
-        return a, now[:, 1] - a * carry.ref_base
+    def _similarity(
+        self, k: int, s: FloatArray, memo: dict[int, Similarity | None]
+    ) -> Similarity | None:
+        """The similarity z ↦ a·z + b that carries layer ``k`` at scene positions ``s``
+        (None: not carried), its carriers' first: a chain of any length, without recursion,
+        each layer's similarity made once per ``memo``."""
+        chain: list[int] = []
+        j = k
+        while j not in memo:
+            carry = self.layers[j].carry
+            if carry is None:
+                memo[j] = None
+                break
+            chain.append(j)
+            j = carry.layer
+        for j in reversed(chain):
+            carry = self.layers[j].carry
+            assert carry is not None
+            carrier = self.layers[carry.layer]
+            u, _ = carrier.local(s)
+            now = carrier.points(u, [carry.tip, carry.base])
+            up = memo[carry.layer]
+            if up is not None:
+                now = up[0][:, None] * now + up[1][:, None]
+            ref = carry.ref_tip - carry.ref_base
+            a = (now[:, 0] - now[:, 1]) / ref
+            memo[j] = (a, now[:, 1] - a * carry.ref_base)
+        return memo[k]
 
     def motion_paths(self) -> list[FloatArray]:
         """Every motion path's smoothed line (for onion-skin sheets)."""
         return [line for layer in self.layers for line in layer.paths]
+
+
+def _sequence(indices: Iterable[int]) -> Sequence[int]:
+    return indices if isinstance(indices, (range, list, tuple)) else list(indices)
 
 
 def _moved(layer: Layer, a: complex, b: complex) -> Layer:
