@@ -202,8 +202,8 @@ def test_scene_with_layers_as_keys_inbetweens_them() -> None:
     assert len(a) == len(b)
     assert [p[2] for p in a] == [p[2] for p in b]
     part = shot["parts"][0]
-    tip_path = doc["paths"][part["tip_path"]]["points"]
-    assert tip_path[0][:2] == a[part["tip"]][:2] and tip_path[1][:2] == b[part["tip"]][:2]
+    # No paths drawn: Type I moves tip and base as the keys' similarity implies.
+    assert "tip_path" not in part and "base_path" not in part and not doc["paths"]
     # The second key's strokes were drawn in the other order: the circle still meets the
     # ellipse (first stroke with first stroke), the mouth the mouth.
     first_a = np.array([p[:2] for p in a[: len(a) // 2]])
@@ -212,6 +212,10 @@ def test_scene_with_layers_as_keys_inbetweens_them() -> None:
     assert scene.frame_count == 12
     mid = scene.frame(6).layers[0].drawing.points
     assert np.isfinite(mid).all()
+    # The tip reaches each key on its frame.
+    for frame, key in ((0, a), (12 - 1, b)):
+        got = scene.frame(frame).layers[0].drawing.points[part["tip"]]
+        np.testing.assert_allclose(got, key[part["tip"]][:2], atol=1e-6)
 
 
 def test_readable_json_keeps_one_point_per_line() -> None:

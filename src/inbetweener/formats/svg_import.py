@@ -225,26 +225,10 @@ def _drawing_json(
     }
 
 
-def _key_paths(keys: list[Drawing]) -> tuple[int, int, dict[str, Any], list[str], list[str]]:
-    """Base (point 0) and tip (the point farthest from it in the first key), and straight
-    two-point paths for both from each key to the next."""
+def _key_points(keys: list[Drawing]) -> tuple[int, int]:
+    """Base (point 0) and tip (the point farthest from it in the first key)."""
     first = keys[0].points
-    tip = int(np.argmax(np.hypot(*(first - first[0]).T)))
-    paths: dict[str, Any] = {}
-    tip_paths: list[str] = []
-    base_paths: list[str] = []
-    for j in range(len(keys) - 1):
-        for label, index, bucket in (("tip", tip, tip_paths), ("base", 0, base_paths)):
-            name = f"{label}_{j + 1}"
-            (x0, y0), (x1, y1) = keys[j].points[index], keys[j + 1].points[index]
-            paths[name] = {
-                "points": [
-                    [round(float(x0), _DECIMALS), round(float(y0), _DECIMALS), "start"],
-                    [round(float(x1), _DECIMALS), round(float(y1), _DECIMALS), "end"],
-                ]
-            }
-            bucket.append(name)
-    return tip, 0, paths, tip_paths, base_paths
+    return int(np.argmax(np.hypot(*(first - first[0]).T))), 0
 
 
 def aligned_keys(
@@ -335,8 +319,9 @@ def svg_scene(
     layers composite like the file's). With ``keys``, the drawings (two or more layers) are
     key drawings in layer order: they are aligned so that they correspond, and one layer
     holds a Type I shot through them, moving the whole picture with its base (point 0) and
-    tip (the point farthest from it) on straight paths from each key to the next; ``turn``
-    as in :func:`aligned_keys`.
+    tip (the point farthest from it), with no paths drawn: Type I moves them as the keys'
+    similarity implies (SPEC section 4; a turning figure keeps its size, where straight
+    paths from key to key shrank it mid-shot); ``turn`` as in :func:`aligned_keys`.
     """
     return _svg_scene(imported, keys=keys, frames=frames, turn=turn)[0]
 
@@ -388,16 +373,8 @@ def _svg_scene(
             {"name": n, "shots": [{"kind": "hold", "drawing": n, "frames": frames}]} for n in names
         ]
         return doc, notes
-    tip, base, paths, tip_paths, base_paths = _key_paths(drawings)
-    doc["paths"] = paths
-    part = {
-        "first": 0,
-        "last": len(drawings[0]) - 1,
-        "tip": tip,
-        "base": base,
-        "tip_path": tip_paths[0] if len(tip_paths) == 1 else tip_paths,
-        "base_path": base_paths[0] if len(base_paths) == 1 else base_paths,
-    }
+    tip, base = _key_points(drawings)
+    part = {"first": 0, "last": len(drawings[0]) - 1, "tip": tip, "base": base}
     shot = {"kind": "type1", "keys": names, "frames": frames, "parts": [part]}
     doc["layers"] = [{"name": "keys", "shots": [shot]}]
     return doc, notes
