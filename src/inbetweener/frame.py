@@ -24,12 +24,19 @@ class Layer:
 
     Opacity applies to the layer as a whole (strokes that overlap inside it do not show
     through each other), as an animator's cel would.
+
+    ``compound`` makes holes: per stroke, the index of the first stroke of the compound
+    fill it belongs to (its own index when it starts one or is filled alone); empty, every
+    stroke is filled alone. The closed strokes of one compound are consecutive and filled
+    as one path by the first one's fill and fill rule (an outline inside another cuts a
+    hole as the rule says), then each is inked with its own style.
     """
 
     drawing: Drawing
     styles: tuple[Style, ...]
     opacity: float = 1.0
     name: str = ""
+    compound: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         if len(self.styles) != len(self.drawing.strokes):
@@ -37,6 +44,30 @@ class Layer:
                 f"layer {self.name!r}: {len(self.styles)} styles for "
                 f"{len(self.drawing.strokes)} strokes"
             )
+        if self.compound:
+            if len(self.compound) != len(self.styles):
+                raise ValueError(
+                    f"layer {self.name!r}: {len(self.compound)} compound entries for "
+                    f"{len(self.styles)} strokes"
+                )
+            for i, first in enumerate(self.compound):
+                if first != i and (i == 0 or first != self.compound[i - 1]):
+                    raise ValueError(
+                        f"layer {self.name!r}: stroke {i} joins the fill of stroke {first}; "
+                        "expected its own index or the entry of the stroke before it"
+                    )
+
+    def fill_groups(self) -> list[range]:
+        """The strokes in drawing order as runs: each a compound fill, or one stroke."""
+        if not self.compound:
+            return [range(i, i + 1) for i in range(len(self.styles))]
+        out: list[range] = []
+        for i, first in enumerate(self.compound):
+            if first == i:
+                out.append(range(i, i + 1))
+            else:
+                out[-1] = range(out[-1].start, i + 1)
+        return out
 
 
 @dataclass(frozen=True)

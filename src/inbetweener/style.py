@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from .core.smooth import DEFAULT_METHOD, Method
 
@@ -11,13 +12,21 @@ __all__ = [
     "DEFAULT_COLOUR",
     "DEFAULT_CURVE",
     "DEFAULT_WIDTH",
+    "FILL_RULES",
     "GRID_STYLE",
     "RGBA",
+    "FillRule",
     "Style",
     "parse_colour",
 ]
 
 RGBA = tuple[float, float, float, float]
+FillRule = Literal["nonzero", "evenodd"]
+# SVG's fill rules: which points a compound fill (several closed strokes filled as one
+# path, see :attr:`inbetweener.frame.Layer.compound`) covers. "nonzero": where the outlines
+# wind round a point a non-zero number of times (a loop drawn the other way cuts a hole);
+# "evenodd": where a ray from it crosses the outlines an odd number of times.
+FILL_RULES: tuple[FillRule, ...] = ("nonzero", "evenodd")
 
 # The defaults of every style, here and nowhere else (scene files, figures and the
 # command line take them from these names).
@@ -44,13 +53,15 @@ _DEFAULT_RGBA = parse_colour(DEFAULT_COLOUR)
 @dataclass(frozen=True)
 class Style:
     """Ink for one stroke: width in pixels, colour, a fill for closed strokes, the curve
-    generator through its points, and whether its read points are marked."""
+    generator through its points, whether its read points are marked, and the fill rule of
+    a compound fill (a stroke filled alone is filled inside its outline either way)."""
 
     width: float = DEFAULT_WIDTH
     color: RGBA = _DEFAULT_RGBA
     fill: RGBA | None = None
     curve: Method = DEFAULT_CURVE
     marks: bool = False
+    fill_rule: FillRule = "nonzero"
 
 
 # The wireframe of a turning head (SPEC section 6), when the scene names no grid style.

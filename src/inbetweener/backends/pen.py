@@ -12,6 +12,7 @@ measurements and tests use :class:`RecordingPen`.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -63,6 +64,7 @@ class Pen(Protocol):
     def close_path(self) -> None: ...
     def end_path(self) -> None: ...
     def polyline(self, points: FloatArray, closed: bool) -> None: ...
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None: ...
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None: ...
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None: ...
     def pop_clip(self) -> None: ...
@@ -84,6 +86,12 @@ class BasePen:
             self.close_path()
         else:
             self.end_path()
+
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        """Fill closed ``lines`` as one path, by the style's ``fill`` and ``fill_rule`` (so
+        that an outline inside another cuts a hole where the rule says); no ink. Pens that
+        never fill (plotters) leave it out: the outlines come as strokes of their own."""
+        return None
 
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         return None
@@ -140,6 +148,9 @@ class RecordingPen(BasePen):
 
     def end_path(self) -> None:
         self.value.append(("end_path", ()))
+
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        self.value.append(("fill_compound", (len(lines),)))
 
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         self.value.append(("mark", (x, y, kind)))
@@ -200,6 +211,9 @@ class FilterPen(BasePen):
     def polyline(self, points: FloatArray, closed: bool) -> None:
         self.pen.polyline(points, closed)
 
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        self.pen.fill_compound(lines)
+
     def move_to(self, x: float, y: float) -> None:
         self.pen.move_to(x, y)
 
@@ -259,6 +273,9 @@ class TransformPen(FilterPen):
     def polyline(self, points: FloatArray, closed: bool) -> None:
         self.pen.polyline(self.transform.apply(points), closed)
 
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        self.pen.fill_compound([self.transform.apply(line) for line in lines])
+
     def move_to(self, x: float, y: float) -> None:
         self.pen.move_to(*self.transform.point(x, y))
 
@@ -295,15 +312,25 @@ def stroke_polylines(layer: Layer, *, tolerance: float) -> list[FloatArray]:
 
 def draw_layer(layer: Layer, pen: Pen, *, tolerance: float) -> None:
     """Smooth a layer (``tolerance`` in drawing units) and draw it into ``pen`` (fills,
-    marks and the layer's opacity included), in drawing units."""
+    compound fills with their holes, marks and the layer's opacity included), in drawing
+    units. A compound fill is filled first, as one path, then each of its outlines inked."""
     d = layer.drawing
     grouped = layer.opacity < 1.0
     if grouped:
         pen.push_group(layer.opacity)
     lines = stroke_polylines(layer, tolerance=tolerance)
-    for s, line in enumerate(lines):
-        pen.begin(layer.styles[s])
-        pen.polyline(line, d.closed[s])
+    for run in layer.fill_groups():
+        first = layer.styles[run.start]
+        if len(run) > 1 and first.fill is not None:
+            pen.begin(first)
+            pen.fill_compound([lines[s] for s in run if d.closed[s]])
+            for s in run:
+                pen.begin(dataclasses.replace(layer.styles[s], fill=None))
+                pen.polyline(lines[s], d.closed[s])
+            continue
+        for s in run:
+            pen.begin(layer.styles[s])
+            pen.polyline(lines[s], d.closed[s])
     for s in range(len(lines)):
         style = layer.styles[s]
         if not style.marks:

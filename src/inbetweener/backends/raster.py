@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -59,6 +60,25 @@ class SkiaPen(BasePen):
         if closed:
             path.close()
         self._draw(path, closed)
+
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        if self.style.fill is None or not lines:
+            return
+        path = skia.Path()
+        for line in lines:
+            xy = line.tolist()
+            path.moveTo(*xy[0])
+            for x, y in xy[1:]:
+                path.lineTo(x, y)
+            path.close()
+        even = self.style.fill_rule == "evenodd"
+        path.setFillType(skia.PathFillType.kEvenOdd if even else skia.PathFillType.kWinding)
+        bounds = path.getBounds()
+        self._touch(bounds.fTop, bounds.fBottom, 0.0)
+        paint = skia.Paint(
+            AntiAlias=True, Style=skia.Paint.kFill_Style, Color4f=_colour(self.style.fill)
+        )
+        self.canvas.drawPath(path, paint)
 
     def move_to(self, x: float, y: float) -> None:
         self._path = skia.Path()

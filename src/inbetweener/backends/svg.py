@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from xml.sax.saxutils import quoteattr
 
 from .._types import FloatArray
@@ -40,6 +41,19 @@ class SvgPen(BasePen):
             self._d.append("L" + coords.split(" ", 1)[1])
         self._emit(closed)
 
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        if self.style.fill is None or not lines:
+            return
+        d = " ".join(
+            "M" + " L".join(f"{_num(x)},{_num(y)}" for x, y in line.tolist()) + " Z"
+            for line in lines
+        )
+        colour, alpha = svg_colour(self.style.fill)
+        attrs = [f'd="{d}"', f'fill="{colour}"', f'fill-rule="{self.style.fill_rule}"']
+        if alpha < 1:
+            attrs.append(f'fill-opacity="{_num(alpha)}"')
+        self.elements.append(f"<path {' '.join(attrs)}/>")
+
     def move_to(self, x: float, y: float) -> None:
         self._d = [f"M{_num(x)},{_num(y)}"]
 
@@ -59,6 +73,8 @@ class SvgPen(BasePen):
 
     def _emit(self, closed: bool) -> None:
         s = self.style
+        if s.width <= 0 and not (closed and s.fill is not None):
+            return  # neither inked nor filled (an outline of a compound fill, no ink)
         d = " ".join(self._d) + (" Z" if closed else "")
         attrs = [f'd="{d}"']
         if closed and s.fill is not None:

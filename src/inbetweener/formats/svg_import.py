@@ -11,10 +11,17 @@ Units: coordinates, widths and the tolerance are in the user units of the outerm
 viewport (CSS pixels, 96 per inch), the units of the canvas; they are the file's own user
 units when it has no ``viewBox`` or one of the same size as its ``width``/``height``.
 
-What does not carry over: clipping, masks, patterns and text are left out (text and images
-are counted in :attr:`SvgImport.skipped`); a gradient paints in the mean of its stops; the
-holes of a compound path are filled (every closed stroke is filled on its own); an open
-subpath that is filled becomes a closed fill-only stroke plus the open stroke.
+Holes: the filled subpaths of one element become consecutive closed strokes of one
+compound fill (:attr:`inbetweener.frame.Layer.compound`, in :attr:`SvgImport.compound`)
+with the element's fill rule, so an outline inside another cuts a hole where the rule says
+(evenodd, or nonzero with the inner loop drawn the other way). An open subpath that is
+filled becomes a closed fill-only stroke plus the open stroke.
+
+What does not carry over is said, one line per file, in :attr:`SvgImport.warnings` (and by
+the command): text and images are left out (counted in :attr:`SvgImport.skipped`), and clip
+paths, masks, markers, patterns, dash arrays, caps and joins other than round,
+``paint-order`` and non-uniform scales of a stroke's width are approximated or left out
+(counted in :attr:`SvgImport.approximated`). A gradient paints in the mean of its stops.
 """
 
 from __future__ import annotations
@@ -22,7 +29,7 @@ from __future__ import annotations
 import math
 import os
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +40,7 @@ from ..core.align import Alignment
 from ..core.drawing import Drawing
 from ..core.smooth import DEFAULT_METHOD, METHODS, Method
 from ..errors import OptionError
+from ..frame import Layer
 from ..style import RGBA, Style
 from .atomic import write_text_atomic
 from .drawing_json import drawing_to_json
@@ -64,6 +72,25 @@ class SvgImport:
     tolerance: float
     method: str
     skipped: dict[str, int]
+    compound: dict[str, tuple[int, ...]] = field(default_factory=dict)
+    approximated: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """One line naming the file and what of it is not drawn as a browser draws it (no
+        line when everything is)."""
+        left = [f"{n} {tag} element{'s' if n > 1 else ''} (left out)" for tag, n in
+                sorted(self.skipped.items())]  # fmt: skip
+        left += [f"{n} × {what}" for what, n in sorted(self.approximated.items())]
+        return (f"{self.source}: warning: not as drawn: {'; '.join(left)}",) if left else ()
+
+    def layers(self) -> tuple[Layer, ...]:
+        """The drawings as the layers of one frame (bottom to top), with their styles and
+        compound fills: what the file shows."""
+        return tuple(
+            Layer(d, self.styles[n], name=n, compound=self.compound.get(n, ()))
+            for n, d in self.drawings.items()
+        )
 
     @property
     def error(self) -> float:
@@ -88,23 +115,47 @@ def _area(ctrl: ComplexArray) -> float:
     return float(abs((z.conjugate() * np.roll(z, -1)).imag.sum()) / 2)
 
 
-def _outlines(
-    shape: SvgShape, method: Method, tol: float
-) -> list[tuple[ComplexArray, bool, Style]]:
-    """The strokes of one shape with their styles (see the module docstring for fills)."""
-    out: list[tuple[ComplexArray, bool, Style]] = []
+_Outline = tuple[ComplexArray, bool, Style, bool]
+
+
+def _outlines(shape: SvgShape, method: Method, tol: float) -> list[_Outline]:
+    """The strokes of one shape with their styles, and whether each is in the shape's
+    compound fill (see the module docstring for fills): the filled ones first, in the
+    file's order, then the open strokes, as SVG paints the fill under the stroke."""
+    filled: list[tuple[ComplexArray, float]] = []
+    hollow: list[ComplexArray] = []
+    rest: list[ComplexArray] = []
     ink = shape.stroke or (0.0, 0.0, 0.0, 1.0)
     for ctrl, closed in shape.subpaths:
-        fill = shape.fill if (closed or _area(ctrl) > tol * tol) else None
-        if closed:
-            if shape.stroke is not None or fill is not None:
-                out.append((ctrl, True, Style(shape.width, ink, fill, method)))
-            continue
-        if fill is not None:
-            out.append((ctrl, True, Style(0.0, ink, fill, method)))
-        if shape.stroke is not None:
-            out.append((ctrl, False, Style(shape.width, ink, None, method)))
+        fills = shape.fill is not None and (closed or _area(ctrl) > tol * tol)
+        if closed and fills:
+            filled.append((ctrl, shape.width))
+        elif closed:
+            if shape.stroke is not None:
+                hollow.append(ctrl)
+        else:
+            if fills:
+                filled.append((ctrl, 0.0))
+            if shape.stroke is not None:
+                rest.append(ctrl)
+    compound = len(filled) > 1
+    rule = shape.fill_rule if compound else "nonzero"
+    out: list[_Outline] = [
+        (ctrl, True, Style(width, ink, shape.fill, method, fill_rule=rule), compound)
+        for ctrl, width in filled
+    ]
+    out += [(ctrl, True, Style(shape.width, ink, None, method), False) for ctrl in hollow]
+    out += [(ctrl, False, Style(shape.width, ink, None, method), False) for ctrl in rest]
     return out
+
+
+def _compound(groups: list[int | None]) -> tuple[int, ...]:
+    """:attr:`Layer.compound` from each kept stroke's shape number (None: filled alone)."""
+    out: list[int] = []
+    for i, g in enumerate(groups):
+        joins = g is not None and i > 0 and groups[i - 1] == g
+        out.append(out[-1] if joins else i)
+    return tuple(out) if any(c != i for i, c in enumerate(out)) else ()
 
 
 def _names(doc: SvgDocument) -> list[str]:
@@ -146,18 +197,21 @@ def import_svg(
     styles: dict[str, tuple[Style, ...]] = {}
     errors: dict[str, float] = {}
     stroke_errors: dict[str, tuple[float, ...]] = {}
+    compound: dict[str, tuple[int, ...]] = {}
     for name in names:
-        parts = [
-            o
-            for s in doc.shapes
-            if (s.layer if s.layer is not None else default) == name
-            for o in _outlines(s, curve, float(tolerance))
-        ]
+        parts: list[_Outline] = []
+        groups: list[int | None] = []
+        for k, shape in enumerate(doc.shapes):
+            if (shape.layer if shape.layer is not None else default) != name:
+                continue
+            for o in _outlines(shape, curve, float(tolerance)):
+                parts.append(o)
+                groups.append(k if o[3] else None)
         if not parts:
             continue
         try:
             fit = fit_outlines(
-                [(c, closed) for c, closed, _ in parts],
+                [(c, closed) for c, closed, _, _ in parts],
                 tolerance=float(tolerance),
                 method=curve,
                 corner_angle=corner_angle,
@@ -166,6 +220,9 @@ def import_svg(
             continue
         drawings[name] = fit.drawing
         styles[name] = tuple(parts[k][2] for k in fit.kept)
+        runs = _compound([groups[k] for k in fit.kept])
+        if runs:
+            compound[name] = runs
         errors[name] = fit.error
         stroke_errors[name] = tuple(float(e) for e in fit.errors)
     if not drawings:
@@ -184,6 +241,8 @@ def import_svg(
         tolerance=float(tolerance),
         method=method,
         skipped=dict(doc.skipped),
+        compound=compound,
+        approximated=dict(doc.approximated),
     )
 
 
@@ -386,14 +445,21 @@ class ImportSummary:
     drawings: dict[str, tuple[int, int, float]]
     # Keys: the turn each later key was matched at, and the turns that fit about as well.
     notes: tuple[str, ...] = ()
+    # What of the file is not drawn as a browser draws it (SvgImport.warnings).
+    warnings: tuple[str, ...] = ()
 
     def lines(self) -> list[str]:
-        """One line per drawing (and per later key, how it was matched), for a command."""
-        return [
-            f"{name}: {pts} points in {strokes} strokes, error {err:.3g} "
-            f"(tolerance {self.tolerance:g})"
-            for name, (pts, strokes, err) in self.drawings.items()
-        ] + list(self.notes)
+        """What of the file is not as drawn, then one line per drawing (and per later key,
+        how it was matched), for a command."""
+        return (
+            list(self.warnings)
+            + [
+                f"{name}: {pts} points in {strokes} strokes, error {err:.3g} "
+                f"(tolerance {self.tolerance:g})"
+                for name, (pts, strokes, err) in self.drawings.items()
+            ]
+            + list(self.notes)
+        )
 
 
 def write_import(
@@ -439,4 +505,5 @@ def write_import(
             n: (len(d), len(d.strokes), imported.errors[n]) for n, d in imported.drawings.items()
         },
         notes=tuple(notes),
+        warnings=imported.warnings,
     )

@@ -4,20 +4,29 @@ This is the first half of the SVG import (:mod:`inbetweener.formats.svg_import` 
 points to what it returns). The bytes, the XML and its structure are checked first by
 :mod:`inbetweener.formats.svg_guard` (size, entities, DTDs, depth, recursive ``<use>``,
 non-finite numbers); then geometry and styles are read by svgelements (imported only here,
-only when needed), with transforms, ``<use>``, arcs and basic shapes applied, bounded too:
+only when needed), with transforms, ``<use>`` (of a ``<symbol>`` with a ``viewBox`` scaled
+into the ``<use>``'s box, as browsers do), arcs and basic shapes applied, hidden shapes
+(``visibility="hidden"``) left out, the fill rule kept, bounded too:
 at most :data:`MAX_SEGMENTS` path segments, and every coordinate a finite number within
 ±:data:`MAX_COORDINATE` after the transforms. Every segment comes out as a cubic Bézier
 (lines and quadratics exactly, arcs as svgelements' cubic approximation). Every refusal is a
 :class:`FormatError` naming the file and the element.
+
+What the reader does not draw as a browser would is counted by kind in
+:attr:`SvgDocument.approximated` (clip paths, masks, markers, dash arrays drawn solid,
+patterns, caps and joins other than round, ``paint-order``, non-uniform scales of a stroke's
+width, which is their geometric mean), for the import to say so.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import math
 import os
 import re
-from dataclasses import dataclass
+from collections import Counter
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree as ET
@@ -25,7 +34,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 
 from .._types import ComplexArray
-from ..style import RGBA
+from ..style import RGBA, FillRule
 from .jsonio import FormatError
 from .svg_guard import check_structure, describe, href, local_name, parse_xml, read_bytes
 
@@ -46,6 +55,7 @@ _INKSCAPE_NS = "{http://www.inkscape.org/namespaces/inkscape}"
 _NOT_DRAWN = {"clipPath", "mask", "pattern", "marker", "metadata", "title", "desc"}
 _GRADIENTS = {"linearGradient", "radialGradient"}
 _LAYER_ID = "__inbetweener_layer_{}"
+_MARKERS = ("marker", "marker-start", "marker-mid", "marker-end")
 
 
 @dataclass(frozen=True)
@@ -54,7 +64,8 @@ class SvgShape:
     (P0, C1, C2, P3 per row) with a closed flag each, and its paint.
 
     ``stroke`` and ``fill`` are RGBA in 0..1 (alpha includes the opacities) or None;
-    ``width`` is the stroke width in user units of the outermost viewport.
+    ``width`` is the stroke width in user units of the outermost viewport; ``fill_rule``
+    is how its subpaths fill together ("nonzero" or "evenodd").
     """
 
     element: str
@@ -63,18 +74,22 @@ class SvgShape:
     stroke: RGBA | None
     width: float
     fill: RGBA | None
+    fill_rule: FillRule = "nonzero"
 
 
 @dataclass(frozen=True)
 class SvgDocument:
     """What the file draws: its shapes in document order, the canvas, and the layers
-    (Inkscape layer names in document order; empty without layers)."""
+    (Inkscape layer names in document order; empty without layers); ``skipped`` counts the
+    elements left out by tag (text, images), ``approximated`` the elements drawn otherwise
+    than a browser would, by feature (see the module docstring)."""
 
     source: str
     canvas: tuple[float, float]
     shapes: tuple[SvgShape, ...]
     layers: tuple[str, ...]
     skipped: dict[str, int]
+    approximated: dict[str, int] = field(default_factory=dict)
 
 
 def _prepare(root: ET.Element) -> tuple[dict[str, str], list[str]]:
@@ -113,6 +128,133 @@ def _prepare(root: ET.Element) -> tuple[dict[str, str], list[str]]:
     return layer_ids, order
 
 
+_PROPS_URL = re.compile(r"url\(\s*['\"]?#([^)'\"]+)")
+
+
+def _props(elem: ET.Element) -> dict[str, str]:
+    """An element's own presentation attributes and ``style`` properties (style wins)."""
+    out = {local_name(k): v.strip() for k, v in elem.attrib.items()}
+    for item in (elem.get("style") or "").split(";"):
+        if ":" in item:
+            key, value = item.split(":", 1)
+            out[key.strip()] = value.strip()
+    return out
+
+
+def _non_uniform(transform: str) -> bool:
+    """Whether a transform stretches one way more than another (beyond 1%)."""
+    from svgelements import Matrix
+
+    try:
+        m = Matrix(transform)
+        sv = np.linalg.svd(np.array([[m.a, m.c], [m.b, m.d]], dtype=np.float64), compute_uv=False)
+    except Exception:  # svgelements on hostile input; the reader refuses it later
+        return False
+    return bool(sv[1] > 0 and sv[0] / sv[1] > 1.01)
+
+
+def _approximations(root: ET.Element) -> dict[str, int]:
+    """How many elements use each feature that is not drawn as a browser would."""
+    patterns = {e.get("id") for e in root.iter() if local_name(e.tag) == "pattern"}
+    counts: Counter[str] = Counter()
+    stroked: dict[int, bool] = {}
+
+    def visit(elem: ET.Element, inherited: bool) -> bool:
+        props = _props(elem)
+        stroke = props.get("stroke")
+        here = inherited if stroke is None else stroke != "none"
+        below = any([visit(child, here) for child in elem])
+        stroked[id(elem)] = here or below
+        return here or below
+
+    visit(root, False)
+    for elem in root.iter():
+        props = _props(elem)
+        if _PROPS_URL.match(props.get("clip-path", "")):
+            counts["clip paths (ignored: drawn unclipped)"] += 1
+        if _PROPS_URL.match(props.get("mask", "")):
+            counts["masks (ignored: drawn unmasked)"] += 1
+        if any(_PROPS_URL.match(props.get(k, "")) for k in _MARKERS):
+            counts["markers (left out)"] += 1
+        if props.get("stroke-dasharray", "none") not in ("none", "", "0"):
+            counts["dash arrays (drawn solid)"] += 1
+        for key in ("fill", "stroke"):
+            m = _PROPS_URL.match(props.get(key, ""))
+            if m and m.group(1) in patterns:
+                counts["patterns (painted grey)"] += 1
+        if props.get("stroke-linecap", "round") not in ("round", "inherit"):
+            counts["butt or square caps (drawn round)"] += 1
+        if props.get("stroke-linejoin", "round") not in ("round", "inherit"):
+            counts["miter or bevel joins (drawn round)"] += 1
+        order = props.get("paint-order", "normal").split()
+        if order and order[0] in ("stroke", "markers") and order != ["normal"]:
+            counts["paint-order (fill drawn over the stroke as usual)"] += 1
+        if elem.get("transform") and stroked[id(elem)] and _non_uniform(elem.get("transform", "")):
+            counts["non-uniform scales of stroke widths (width averaged)"] += 1
+    return dict(counts)
+
+
+def _length(text: str | None, relative: float, default: float) -> float:
+    from svgelements import Length
+
+    if text is None or not text.strip():
+        return default
+    try:
+        value = float(Length(text.strip()).value(relative_length=relative, ppi=96))
+    except Exception:  # svgelements on hostile input
+        return default
+    return value if math.isfinite(value) else default
+
+
+def _viewport(root: ET.Element) -> tuple[float, float]:
+    view = root.get("viewBox")
+    nums = [float(v) for v in re.split(r"[\s,]+", view.strip()) if v] if view else []
+    if len(nums) == 4 and nums[2] > 0 and nums[3] > 0:
+        return nums[2], nums[3]
+    return _length(root.get("width"), 100.0, 100.0), _length(root.get("height"), 100.0, 100.0)
+
+
+def _scale_symbols(root: ET.Element) -> None:
+    """Give every ``<use>`` of a ``<symbol>`` with a ``viewBox`` the transform that maps the
+    viewBox into the ``<use>``'s box (x, y, width and height, by default the whole viewport)
+    by its ``preserveAspectRatio``, as browsers do (svgelements does not)."""
+    symbols = {
+        e.get("id"): e for e in root.iter() if local_name(e.tag) == "symbol" and e.get("viewBox")
+    }
+    if not symbols:
+        return
+    vw, vh = _viewport(root)
+    for use in root.iter():
+        ref = href(use) if local_name(use.tag) == "use" else None
+        symbol = symbols.get(ref[1:]) if ref and ref.startswith("#") else None
+        if symbol is None:
+            continue
+        try:
+            bx, by, bw, bh = (
+                float(v) for v in re.split(r"[\s,]+", symbol.get("viewBox", "").strip())
+            )
+        except ValueError:
+            continue
+        if not (bw > 0 and bh > 0 and all(map(math.isfinite, (bx, by, bw, bh)))):
+            continue
+        x, y = _length(use.get("x"), vw, 0.0), _length(use.get("y"), vh, 0.0)
+        w, h = _length(use.get("width"), vw, vw), _length(use.get("height"), vh, vh)
+        sx, sy = w / bw, h / bh
+        aspect = (symbol.get("preserveAspectRatio") or "xMidYMid meet").split()
+        tx, ty = x - bx * sx, y - by * sy
+        if aspect[0] != "none":
+            k = max(sx, sy) if aspect[-1] == "slice" else min(sx, sy)
+            fx = {"xMin": 0.0, "xMax": 1.0}.get(aspect[0][:4], 0.5)
+            fy = {"YMin": 0.0, "YMax": 1.0}.get(aspect[0][4:], 0.5)
+            sx = sy = k
+            tx = x - bx * k + (w - bw * k) * fx
+            ty = y - by * k + (h - bh * k) * fy
+        for key in ("x", "y", "width", "height"):
+            use.attrib.pop(key, None)
+        own = use.get("transform", "")
+        use.set("transform", f"{own} matrix({sx!r} 0 0 {sy!r} {tx!r} {ty!r})".strip())
+
+
 def _canvas_args(root: ET.Element) -> tuple[dict[str, float], bool]:
     """svgelements' viewport options, and whether the file states its size at all."""
     width, height = root.get("width"), root.get("height")
@@ -135,6 +277,8 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
     root = parse_xml(data, source)
     check_structure(root, source)
     gradients = _gradient_colours(root)
+    approximated = _approximations(root)
+    _scale_symbols(root)
     layer_ids, layer_order = _prepare(root)
     try:
         options, sized = _canvas_args(root)
@@ -144,11 +288,12 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
             "min-x min-y width height, with a positive width and height"
         ) from None
     try:
-        return _read_shapes(
+        doc = _read_shapes(
             ET.tostring(root), source, options, sized, layer_ids, tuple(layer_order), gradients
         )
     except _ParseFailure as failure:
         raise FormatError(f"{source}: {_culprit(root)}{failure}") from None
+    return dataclasses.replace(doc, approximated=approximated)
 
 
 class _ParseFailure(Exception):
@@ -327,6 +472,8 @@ def _read_shapes(
         elem, layer = stack.pop()
         if isinstance(elem, se.Shape):
             count += 1
+            if str(elem.values.get("visibility", "visible")).strip() in ("hidden", "collapse"):
+                continue
             shape = _read_shape(elem, layer, source, count, budget, gradients)
             if shape is not None:
                 shapes.append(shape)
@@ -373,6 +520,9 @@ def _read_shape(
     fill = _paint(elem, "fill", gradients, opacity)
     if not subpaths or (stroke is None and fill is None):
         return None
+    rule: FillRule = (
+        "evenodd" if str(elem.values.get("fill-rule", "")).strip() == "evenodd" else "nonzero"
+    )
     return SvgShape(
         element=where.split(": ", 1)[1],
         layer=layer,
@@ -380,6 +530,7 @@ def _read_shape(
         stroke=stroke,
         width=width if stroke is not None else 0.0,
         fill=fill,
+        fill_rule=rule,
     )
 
 

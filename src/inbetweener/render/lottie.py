@@ -6,6 +6,9 @@ stroke width and colour and, for closed strokes, its fill. Keyframes hold (``"h"
 a player shows exactly our frames at the scene's rate. A stroke missing from some frames (a
 layer not yet started, a feature hidden behind a turning head) is keyframed transparent
 there. Layers are Lottie shape layers, in the same order (Lottie lists the top one first).
+Colours keep their alpha (as the opacity of the stroke or the fill). The strokes of a
+compound fill (:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled
+together by its fill rule, so holes stay holes.
 """
 
 from __future__ import annotations
@@ -55,6 +58,10 @@ def _rgba(colour: tuple[float, float, float, float]) -> list[float]:
     return [round(c, 4) for c in colour[:3]] + [1]
 
 
+def _alpha(colour: tuple[float, float, float, float] | None) -> int:
+    return round(100 * colour[3]) if colour is not None else 0
+
+
 def _hold(frames: Sequence[int], values: Sequence[Any], *, shape: bool = False) -> dict[str, Any]:
     """A property keyframed at ``frames`` (holding each value), or static if it never moves.
 
@@ -84,10 +91,15 @@ def lottie_document(
     # slot (layer position, layer name, stroke) -> per frame: (polyline, closed, style) or None
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
+    runs: dict[tuple[int, str], list[range]] = {}  # each layer's compound fills, as first seen
     for k, frame in enumerate(frames):
         for li, layer in enumerate(frame.layers):
             if (li, layer.name) not in layer_names:
                 layer_names.append((li, layer.name))
+                runs[li, layer.name] = [
+                    r for r in layer.fill_groups()
+                    if len(r) > 1 and layer.styles[r.start].fill is not None
+                ]  # fmt: skip
             lines = stroke_polylines(layer, tolerance=tolerance)
             for s, line in enumerate(lines):
                 slot = slots.setdefault((li, layer.name, s), [None] * len(frames))
@@ -96,11 +108,14 @@ def lottie_document(
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
+        mine = {s: per for (sli, sname, s), per in slots.items() if (sli, sname) == (li, lname)}
+        together = {r.start: r for r in runs[li, lname]}
         groups = []
-        for (sli, sname, s), per_frame in sorted(slots.items()):
-            if (sli, sname) != (li, lname):
-                continue
-            groups.append(_group(per_frame, s, options.max_vertices, scale))
+        for s in sorted(mine):
+            run = together.get(s, range(s, s + 1))
+            if s in together or not any(s in r for r in together.values()):
+                members = [mine[m] for m in run if m in mine]
+                groups.append(_group(members, s, options.max_vertices, scale))
         groups.reverse()  # Lottie draws a list's first item on top
         layers.append(
             {
@@ -118,36 +133,52 @@ def lottie_document(
     }  # fmt: skip
 
 
-def _group(per_frame: list[Any], s: int, max_vertices: int, scale: float) -> dict[str, Any]:
+def _path(per_frame: list[Any], max_vertices: int) -> dict[str, Any]:
+    """One stroke's path keyframed at every frame (a frame without it holds the last)."""
     present = [p for p in per_frame if p is not None]
-    count = min(max_vertices, max(len(p[0]) for p in present))
-    count = max(count, 2)
-    first = present[0]
+    count = max(min(max_vertices, max(len(p[0]) for p in present)), 2)
+    shown = present[0]
+    paths = []
+    for p in per_frame:
+        shown = p if p is not None else shown
+        line, closed = shown[0], shown[1]
+        pts = _resample(line[:-1] if closed and len(line) > 2 else line, count)
+        zeros = [[0, 0]] * count
+        paths.append([{"i": zeros, "o": zeros, "v": np.round(pts, 2).tolist(), "c": bool(closed)}])
+    return _hold(list(range(len(per_frame))), paths, shape=True)
+
+
+def _group(members: list[list[Any]], s: int, max_vertices: int, scale: float) -> dict[str, Any]:
+    """The group of stroke ``s`` (and of the others of its compound fill, ``members``, the
+    first one's style inking and filling all of them, by its fill rule)."""
+    per_frame = members[0]
+    present = [p for p in per_frame if p is not None]
     times = list(range(len(per_frame)))
-    paths, widths, colours, fills, opacity = [], [], [], [], []
-    shown = first
+    widths, colours, inks, fills, fill_alpha, opacity = [], [], [], [], [], []
+    shown = present[0]
     for p in per_frame:
         if p is None:  # not in this frame: keep the shape shown last, transparent
             opacity.append(0)
         else:
             shown = p
             opacity.append(round(100 * p[3]))
-        line, closed, style, _ = shown
-        pts = _resample(line[:-1] if closed and len(line) > 2 else line, count)
-        zeros = [[0, 0]] * count
-        paths.append([{"i": zeros, "o": zeros, "v": np.round(pts, 2).tolist(), "c": bool(closed)}])
-        st: Style = style
+        st: Style = shown[2]
         widths.append(round(st.width * scale, 3))
         colours.append(_rgba(st.color))
+        inks.append(_alpha(st.color) if st.width > 0 else 0)
         fills.append(_rgba(st.fill) if st.fill is not None else None)
-    path = _hold(times, paths, shape=True)
-    items: list[dict[str, Any]] = [{"ty": "sh", "nm": f"stroke {s}", "ks": path}]
-    items.append({"ty": "st", "c": _hold(times, colours), "o": {"a": 0, "k": 100},
+        fill_alpha.append(_alpha(st.fill))
+    items: list[dict[str, Any]] = [
+        {"ty": "sh", "nm": f"stroke {s + m}", "ks": _path(member, max_vertices)}
+        for m, member in enumerate(members)
+    ]
+    items.append({"ty": "st", "c": _hold(times, colours), "o": _hold(times, inks),
                   "w": _hold(times, widths), "lc": 2, "lj": 2, "ml": 4})  # fmt: skip
     if any(f is not None for f in fills):
         solid = [f if f is not None else [0, 0, 0, 1] for f in fills]
-        shown = [100 if f is not None else 0 for f in fills]
-        items.append({"ty": "fl", "c": _hold(times, solid), "o": _hold(times, shown), "r": 1})
+        rule = 2 if len(members) > 1 and present[0][2].fill_rule == "evenodd" else 1
+        items.append({"ty": "fl", "c": _hold(times, solid), "o": _hold(times, fill_alpha),
+                      "r": rule})  # fmt: skip
     items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]},
                   "s": {"a": 0, "k": [100, 100]}, "r": {"a": 0, "k": 0},
                   "o": _hold(times, opacity)})  # fmt: skip
