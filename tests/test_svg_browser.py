@@ -274,3 +274,25 @@ def test_the_import_command_prints_the_warning(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     warning = [ln for ln in done.stderr.splitlines() if "warning" in ln]
     assert len(warning) == 1 and "features.svg" in warning[0] and "dash arrays" in warning[0]
+
+
+def test_our_own_svg_frame_imports_without_its_paper_as_a_stroke(tmp_path: Path) -> None:
+    body = '<path d="M10 10 L90 90" stroke="black" stroke-width="2" fill="none"/>'
+    frame = frame_of(tmp_path, body)
+    paper = (1.0, 1.0, 0.8, 1.0)
+    text = frame_svg(
+        frame,
+        size=(100, 100),
+        transform=RasterCanvas((100, 100), (100, 100), background=WHITE).transform,
+        background=paper,
+        tolerance=0.2,
+    )
+    out = tmp_path / "ours.svg"
+    out.write_text(text, encoding="utf-8")
+    again = import_svg(out)
+    assert again.background == pytest.approx((1.0, 1.0, 0.8, 1.0), abs=0.003)
+    (styles,) = again.styles.values()
+    assert [s.fill for s in styles] == [None]  # the line alone, not the paper
+    from inbetweener import svg_scene
+
+    assert svg_scene(again)["canvas"]["background"] == "#ffffcc"

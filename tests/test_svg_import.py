@@ -178,12 +178,13 @@ def test_scene_holds_each_layer() -> None:
     imp = import_svg(SVG_DIR / "fills.svg")
     doc = svg_scene(imp, keys=False)
     assert doc["format"] == "inbetweener/scene" and doc["version"] == 2
-    assert doc["canvas"] == {"width": 200, "height": 200, "fps": 12, "background": "#ffffff"}
+    # the file's first rectangle fills the canvas: it is the paper (issue 19)
+    assert doc["canvas"] == {"width": 200, "height": 200, "fps": 12, "background": "#fdf2e9"}
     assert [layer["name"] for layer in doc["layers"]] == ["fills"]
     d = doc["drawings"]["fills"]
     assert d["style"] in doc["styles"]
     assert all(s in doc["styles"] for s in d["stroke_styles"].values())
-    assert doc["styles"][d["stroke_styles"].get("1", d["style"])]["fill"] == "#e67e2299"
+    assert doc["styles"][d["stroke_styles"].get("0", d["style"])]["fill"] == "#e67e2299"
     scene = scene_from_json(doc, source="fills.json")
     assert scene.frame_count == 12
     # Coordinates are written to 1/1000 of a unit.

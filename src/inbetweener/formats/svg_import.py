@@ -74,6 +74,8 @@ class SvgImport:
     skipped: dict[str, int]
     compound: dict[str, tuple[int, ...]] = field(default_factory=dict)
     approximated: dict[str, int] = field(default_factory=dict)
+    # The paper: a first shape that only fills the whole canvas (not a stroke).
+    background: RGBA | None = None
 
     @property
     def warnings(self) -> tuple[str, ...]:
@@ -243,6 +245,7 @@ def import_svg(
         skipped=dict(doc.skipped),
         compound=compound,
         approximated=dict(doc.approximated),
+        background=doc.background,
     )
 
 
@@ -382,6 +385,7 @@ def _svg_scene(
     """:func:`svg_scene`, and what the alignment found (lines for a command to print)."""
     notes: list[str] = []
     width, height = (math.ceil(v) for v in imported.canvas)
+    paper = _hex(imported.background)[:7] if imported.background is not None else "#ffffff"
     if width > 16384 or height > 16384:
         raise FormatError(
             f"{imported.source}: <svg>: canvas {width} × {height}; scenes allow up to "
@@ -401,7 +405,7 @@ def _svg_scene(
     doc: dict[str, Any] = {
         "format": SCENE_FORMAT,
         "version": SCENE_VERSION,
-        "canvas": {"width": width, "height": height, "fps": 12, "background": "#ffffff"},
+        "canvas": {"width": width, "height": height, "fps": 12, "background": paper},
         "styles": {n: _style_json(st) for st, n in style_names.items()},
         "drawings": {
             n: _drawing_json(d, st, style_names)

@@ -82,7 +82,9 @@ class SvgDocument:
     """What the file draws: its shapes in document order, the canvas, and the layers
     (Inkscape layer names in document order; empty without layers); ``skipped`` counts the
     elements left out by tag (text, images), ``approximated`` the elements drawn otherwise
-    than a browser would, by feature (see the module docstring)."""
+    than a browser would, by feature (see the module docstring); ``background`` the colour
+    of a first shape that is only a fill covering the whole canvas (as our own SVG frames
+    and many editors write the paper), which is then not a shape."""
 
     source: str
     canvas: tuple[float, float]
@@ -90,6 +92,7 @@ class SvgDocument:
     layers: tuple[str, ...]
     skipped: dict[str, int]
     approximated: dict[str, int] = field(default_factory=dict)
+    background: RGBA | None = None
 
 
 def _prepare(root: ET.Element) -> tuple[dict[str, str], list[str]]:
@@ -293,7 +296,27 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
         )
     except _ParseFailure as failure:
         raise FormatError(f"{source}: {_culprit(root)}{failure}") from None
-    return dataclasses.replace(doc, approximated=approximated)
+    return _background(dataclasses.replace(doc, approximated=approximated))
+
+
+def _background(doc: SvgDocument) -> SvgDocument:
+    """The document with a first shape that fills the whole canvas as its background."""
+    if len(doc.shapes) < 2:  # a file that is only a filled rectangle draws that rectangle
+        return doc
+    first = doc.shapes[0]
+    if first.stroke is not None or first.fill is None or len(first.subpaths) != 1:
+        return doc
+    ctrl, _ = first.subpaths[0]
+    w, h = doc.canvas
+    x0, x1 = float(ctrl.real.min()), float(ctrl.real.max())
+    y0, y1 = float(ctrl.imag.min()), float(ctrl.imag.max())
+    nodes = ctrl[:, 0]
+    square = bool(np.all((np.abs(nodes.real - x0) < 1e-6) | (np.abs(nodes.real - x1) < 1e-6)))
+    square &= bool(np.all((np.abs(nodes.imag - y0) < 1e-6) | (np.abs(nodes.imag - y1) < 1e-6)))
+    covers = x0 <= 0.5 and y0 <= 0.5 and x1 >= w - 0.5 and y1 >= h - 0.5
+    if not (square and covers and first.fill[3] >= 1.0):
+        return doc
+    return dataclasses.replace(doc, shapes=doc.shapes[1:], background=first.fill)
 
 
 class _ParseFailure(Exception):
