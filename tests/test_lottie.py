@@ -26,7 +26,7 @@ CHROMIUM = Path("/usr/bin/chromium")
 
 
 def shapes(doc: dict[str, Any]) -> list[dict[str, Any]]:
-    return [g for layer in doc["layers"] for g in layer["shapes"]]
+    return [g for layer in doc["layers"] for g in layer.get("shapes", [])]
 
 
 def test_every_stroke_is_a_path_keyframed_per_frame_with_equal_vertex_counts(
@@ -43,9 +43,11 @@ def test_every_stroke_is_a_path_keyframed_per_frame_with_equal_vertex_counts(
         path = g["it"][0]["ks"]
         if path["a"] == 0:
             continue
-        assert len(path["k"]) == scene.frame_count and all(k["h"] == 1 for k in path["k"])
+        assert len(path["k"]) == scene.frame_count
         counts = {len(k["s"][0]["v"]) for k in path["k"]}
         assert len(counts) == 1
+        # frames of the same structure glide (linear), the others hold
+        assert all(k.get("h") == 1 or k["i"] == {"x": 1, "y": 1} for k in path["k"])
     stroke = groups[-1]["it"][1]  # the first stroke (Lottie lists the top one first)
     assert stroke["w"]["k"] == 4 and stroke["c"]["k"] == [
         round(0x2B / 255, 4),

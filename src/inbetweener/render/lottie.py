@@ -1,14 +1,18 @@
-"""Lottie animations (JSON, and the zipped .lottie): every stroke a path keyframed per frame.
+"""Lottie animations (JSON, and the zipped .lottie): every stroke a path of Bézier curves.
 
-Each stroke of each layer becomes a shape group whose path is keyframed at every frame with
-the same number of vertices (the smoothed polyline resampled along its length), with its
-stroke width and colour and, for closed strokes, its fill. Keyframes hold (``"h": 1``), so
-a player shows exactly our frames at the scene's rate. A stroke missing from some frames (a
-layer not yet started, a feature hidden behind a turning head) is keyframed transparent
-there. Layers are Lottie shape layers, in the same order (Lottie lists the top one first).
-Colours keep their alpha (as the opacity of the stroke or the fill). The strokes of a
-compound fill (:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled
-together by its fill rule, so holes stay holes.
+Each stroke of each layer becomes a shape group whose path is keyframed at every frame as
+the cubic Bézier pieces that redraw its smoothed curve within the tolerance
+(:mod:`inbetweener.backends.bezier`: a vertex at every typed point, corners kept, with in and
+out tangents), with the same number of vertices at every frame, and its stroke width and
+colour and, for closed strokes, its fill. Between two frames whose paths have the same
+structure the path is interpolated (a 60 Hz player moves it smoothly between the scene's
+frames, and shows exactly our frames at their times); elsewhere it holds (``"h": 1``). A
+stroke missing from some frames (a layer not yet started, a feature hidden behind a turning
+head) is keyframed transparent there. Layers are Lottie shape layers, in the same order
+(Lottie lists the top one first), over a solid layer of the canvas's background. Colours
+keep their alpha (as the opacity of the stroke or the fill). The strokes of a compound fill
+(:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled together by
+its fill rule, so holes stay holes.
 """
 
 from __future__ import annotations
@@ -18,16 +22,17 @@ import json
 import zipfile
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._types import FloatArray
+from .._types import BoolArray, FloatArray, IntArray
+from ..backends.bezier import fit_stroke, split_to, stroke_breaks_of
 from ..backends.pen import stroke_polylines
 from ..errors import OptionError
 from ..formats.atomic import atomic_path
 from ..frame import Frame
-from ..style import Style
+from ..style import RGBA, Style
 
 __all__ = ["LottieOptions", "check_lottie", "lottie_document", "write_lottie"]
 
@@ -36,22 +41,11 @@ LOTTIE_VERSION = "5.7.4"
 
 @dataclass(frozen=True)
 class LottieOptions:
-    """The output's size (default the scene's canvas) and the curve tolerance in pixels;
-    ``max_vertices`` bounds each stroke's path."""
+    """The output's size (default the scene's canvas) and the curve tolerance in pixels
+    (half of it for the smoothed curve, half for the Bézier fit to it)."""
 
     size: tuple[int, int] | None = None
     tolerance_px: float = 0.3
-    max_vertices: int = 400
-
-
-def _resample(line: FloatArray, count: int) -> FloatArray:
-    """``count`` points evenly along a polyline (its ends kept)."""
-    seg = np.hypot(*np.diff(line, axis=0).T)
-    arc = np.concatenate([[0.0], np.cumsum(seg)])
-    if arc[-1] == 0:
-        return np.repeat(line[:1], count, axis=0)
-    s = np.linspace(0.0, arc[-1], count)
-    return np.stack([np.interp(s, arc, line[:, 0]), np.interp(s, arc, line[:, 1])], axis=1)
 
 
 def _rgba(colour: tuple[float, float, float, float]) -> list[float]:
@@ -82,13 +76,15 @@ def lottie_document(
     fps: float,
     options: LottieOptions,
     name: str = "inbetweener",
+    background: RGBA | None = None,
 ) -> dict[str, Any]:
-    """The Lottie JSON of ``frames`` (consecutive, from frame 0 of the output)."""
+    """The Lottie JSON of ``frames`` (consecutive, from frame 0 of the output), over a
+    solid ``background`` layer when one is given."""
     width, height = options.size or (int(canvas[0]), int(canvas[1]))
     scale = min(width / canvas[0], height / canvas[1])
     dx, dy = (width - canvas[0] * scale) / 2, (height - canvas[1] * scale) / 2
-    tolerance = options.tolerance_px / scale
-    # slot (layer position, layer name, stroke) -> per frame: (polyline, closed, style) or None
+    tolerance = options.tolerance_px / 2 / scale
+    # slot (layer position, layer name, stroke) -> per frame: (fit, closed, style, opacity)
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
     runs: dict[tuple[int, str], list[range]] = {}  # each layer's compound fills, as first seen
@@ -100,11 +96,15 @@ def lottie_document(
                     r for r in layer.fill_groups()
                     if len(r) > 1 and layer.styles[r.start].fill is not None
                 ]  # fmt: skip
-            lines = stroke_polylines(layer, tolerance=tolerance)
-            for s, line in enumerate(lines):
+            own = stroke_polylines(layer, tolerance=tolerance)  # drawing units
+            lines = [line * scale + [dx, dy] for line in own]
+            for s, (line, where) in enumerate(zip(lines, stroke_breaks_of(layer, own),
+                                                  strict=True)):  # fmt: skip
+                ctrls, counts = fit_stroke(line, where.breaks, where.corners, closed=where.closed,
+                                           tolerance=options.tolerance_px / 2)  # fmt: skip
                 slot = slots.setdefault((li, layer.name, s), [None] * len(frames))
-                slot[k] = (line * scale + [dx, dy], layer.drawing.closed[s], layer.styles[s],
-                           layer.opacity)  # fmt: skip
+                fit = _Fit(line, where.breaks, where.corners, ctrls, counts)
+                slot[k] = (fit, where.closed, layer.styles[s], layer.opacity)
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
@@ -115,7 +115,7 @@ def lottie_document(
             run = together.get(s, range(s, s + 1))
             if s in together or not any(s in r for r in together.values()):
                 members = [mine[m] for m in run if m in mine]
-                groups.append(_group(members, s, options.max_vertices, scale))
+                groups.append(_group(members, s, options.tolerance_px / 2, scale))
         groups.reverse()  # Lottie draws a list's first item on top
         layers.append(
             {
@@ -126,6 +126,19 @@ def lottie_document(
                 "ao": 0, "shapes": groups, "ip": 0, "op": n, "st": 0, "bm": 0,
             }
         )  # fmt: skip
+    if background is not None:  # the bottom layer (the list is reversed below)
+        r, g, b, _ = (min(max(round(c * 255), 0), 255) for c in background)
+        layers.insert(
+            0,
+            {
+                "ddd": 0, "ind": len(layers) + 1, "ty": 1, "nm": "background", "sr": 1,
+                "ks": {"o": {"a": 0, "k": 100}, "r": {"a": 0, "k": 0},
+                       "p": {"a": 0, "k": [0, 0, 0]}, "a": {"a": 0, "k": [0, 0, 0]},
+                       "s": {"a": 0, "k": [100, 100, 100]}},
+                "ao": 0, "sc": f"#{r:02x}{g:02x}{b:02x}", "sw": width, "sh": height,
+                "ip": 0, "op": n, "st": 0, "bm": 0,
+            },
+        )  # fmt: skip
     layers.reverse()  # the top layer first
     return {
         "v": LOTTIE_VERSION, "fr": fps, "ip": 0, "op": n, "w": width, "h": height,
@@ -133,22 +146,77 @@ def lottie_document(
     }  # fmt: skip
 
 
-def _path(per_frame: list[Any], max_vertices: int) -> dict[str, Any]:
-    """One stroke's path keyframed at every frame (a frame without it holds the last)."""
+class _Fit(NamedTuple):
+    """One stroke at one frame: its polyline (output pixels), spans and Bézier pieces."""
+
+    line: FloatArray
+    breaks: IntArray
+    corners: BoolArray
+    ctrls: list[FloatArray]
+    counts: list[int]
+
+
+def _vertices(ctrls: list[FloatArray], closed: bool) -> dict[str, Any]:
+    """Lottie's shape of cubic pieces: vertices with in and out tangents (relative)."""
+    c = np.array(ctrls)  # (n, 4, 2)
+    if closed:
+        v, o, i = c[:, 0], c[:, 1] - c[:, 0], np.roll(c[:, 2] - c[:, 3], 1, axis=0)
+    else:
+        v = np.concatenate([c[:, 0], c[-1:, 3]])
+        o = np.concatenate([c[:, 1] - c[:, 0], [[0.0, 0.0]]])
+        i = np.concatenate([[[0.0, 0.0]], c[:, 2] - c[:, 3]])
+    return {
+        "i": np.round(i, 2).tolist(),
+        "o": np.round(o, 2).tolist(),
+        "v": np.round(v, 2).tolist(),
+        "c": bool(closed),
+    }
+
+
+def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
+    """One stroke's path at every frame, with the same vertex count throughout (a frame
+    without it holds the last); interpolated between frames of the same structure."""
     present = [p for p in per_frame if p is not None]
-    count = max(min(max_vertices, max(len(p[0]) for p in present)), 2)
-    shown = present[0]
-    paths = []
+    fits: list[_Fit] = [p[0] for p in present]
+    if len({len(f.counts) for f in fits}) == 1:  # the same spans: the same pieces in each
+        most = [int(k) for k in np.max([f.counts for f in fits], axis=0)]
+        fits = [
+            f if f.counts == most else _Fit(f.line, f.breaks, f.corners, *fit_stroke(
+                f.line, f.breaks, f.corners, closed=p[1], tolerance=tolerance, pieces=most))
+            for f, p in zip(fits, present, strict=True)
+        ]  # fmt: skip
+    count = max(len(f.ctrls) for f in fits)
+    made = iter(fits)
+    shapes: list[list[dict[str, Any]]] = []
+    keys: list[tuple[Any, ...] | None] = []
+    shown: tuple[list[dict[str, Any]], tuple[Any, ...] | None] | None = None
     for p in per_frame:
-        shown = p if p is not None else shown
-        line, closed = shown[0], shown[1]
-        pts = _resample(line[:-1] if closed and len(line) > 2 else line, count)
-        zeros = [[0, 0]] * count
-        paths.append([{"i": zeros, "o": zeros, "v": np.round(pts, 2).tolist(), "c": bool(closed)}])
-    return _hold(list(range(len(per_frame))), paths, shape=True)
+        if p is not None:
+            f = next(made)
+            pieces = split_to(f.ctrls, count)
+            key = (tuple(f.counts), len(f.ctrls)) if len(f.ctrls) == count else None
+            shown = ([_vertices(pieces, p[1])], key)
+            keys.append(key)
+        else:
+            keys.append(None)
+        assert shown is not None  # the first frame with the stroke comes before any hold
+        shapes.append(shown[0])
+    first = next(k for k, p in enumerate(per_frame) if p is not None)
+    for k in range(first):  # before the stroke appears: its first shape, transparent
+        shapes[k] = shapes[first]
+    if all(v == shapes[0] for v in shapes):
+        return {"a": 0, "k": shapes[0][0]}
+    out = []
+    for t, value in enumerate(shapes):
+        glide = t + 1 < len(shapes) and keys[t] is not None and keys[t] == keys[t + 1]
+        if glide:
+            out.append({"t": t, "s": value, "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}})
+        else:
+            out.append({"t": t, "s": value, "h": 1})
+    return {"a": 1, "k": out}
 
 
-def _group(members: list[list[Any]], s: int, max_vertices: int, scale: float) -> dict[str, Any]:
+def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> dict[str, Any]:
     """The group of stroke ``s`` (and of the others of its compound fill, ``members``, the
     first one's style inking and filling all of them, by its fill rule)."""
     per_frame = members[0]
@@ -169,7 +237,7 @@ def _group(members: list[list[Any]], s: int, max_vertices: int, scale: float) ->
         fills.append(_rgba(st.fill) if st.fill is not None else None)
         fill_alpha.append(_alpha(st.fill))
     items: list[dict[str, Any]] = [
-        {"ty": "sh", "nm": f"stroke {s + m}", "ks": _path(member, max_vertices)}
+        {"ty": "sh", "nm": f"stroke {s + m}", "ks": _path(member, tolerance)}
         for m, member in enumerate(members)
     ]
     items.append({"ty": "st", "c": _hold(times, colours), "o": _hold(times, inks),
@@ -200,7 +268,7 @@ def write_lottie(job: Any) -> int:
     frames = list(job.scene.frames(indices, fps=job.fps))
     doc = lottie_document(
         frames, canvas=(job.scene.width, job.scene.height), fps=job.rate, options=opts,
-        name=job.out.stem,
+        name=job.out.stem, background=job.scene.background,
     )  # fmt: skip
     text = json.dumps(doc, separators=(",", ":"))
     job.advance(len(indices))
