@@ -4,6 +4,7 @@ in every backend, and a warning naming what is not drawn as drawn."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -296,3 +297,34 @@ def test_our_own_svg_frame_imports_without_its_paper_as_a_stroke(tmp_path: Path)
     from inbetweener import svg_scene
 
     assert svg_scene(again)["canvas"]["background"] == "#ffffcc"
+
+
+def test_svg_frames_are_bezier_paths_within_the_tolerance(tmp_path: Path) -> None:
+    from inbetweener.scene import load_scene
+
+    scene = load_scene(Path(__file__).parent.parent / "examples" / "wave.json")
+    size = (scene.width, scene.height)
+    canvas = RasterCanvas(size, size, background=scene.background)
+    frame = scene.frame(10)
+    curves, lines = (
+        frame_svg(
+            frame,
+            size=size,
+            transform=canvas.transform,
+            background=scene.background,
+            tolerance=0.2,
+            curves=c,
+        )
+        for c in (True, False)
+    )
+    pieces = curves.count("C")
+    vertices = sum(len(d.split(" ")) for d in re.findall(r'd="M[^"]*L([^"]*)"', lines))
+    assert pieces > 0 and "L" not in curves.split("</title>", 1)[1]
+    assert pieces < vertices / 2  # about a piece per typed point, not a segment per sample
+    out = tmp_path / "frame.svg"
+    out.write_text(curves, encoding="utf-8")
+    theirs = reference_raster(out, size)[..., :3].astype(float)
+    ours_ = canvas.render(frame)[..., :3].astype(float)
+    ink = (ours_.min(axis=2) < 200) | (theirs.min(axis=2) < 200)
+    rms = float(np.sqrt(((theirs - ours_)[ink] ** 2).mean()))
+    assert rms < 12.0, f"RMS {rms:.1f} on the ink between the Bézier SVG and our raster"

@@ -6,8 +6,9 @@ lengths) that stay within ``tolerance`` of the polyline both ways (the largest d
 a sample of the one to the other). Each piece is the least-squares fit with fixed ends and
 fixed tangent directions (Schneider's method, chord-length parameters): at a smooth point
 the direction is the polyline's through it, so neighbouring pieces join smoothly; at a
-corner, at a start and an end, each side keeps its own. A span the fit cannot meet (a piece
-of a single polyline segment that still misses) is drawn straight, exactly the polyline.
+corner, at a start and an end, each side keeps its own. A piece that still misses after
+:data:`MAX_PIECES` is halved until it fits (a single polyline segment is drawn straight,
+exactly the polyline).
 
 Vertex counts are what outputs that interpolate paths need equal from frame to frame: the
 piece counts of a stroke can be imposed (``pieces``), and :func:`split_to` adds vertices by
@@ -209,11 +210,24 @@ def _span(
         end = t1 if b == len(p) - 1 else _direction(p, b, closed=False, side=0)
         ctrl, err = _fit(p[a : b + 1], start, end)
         if last and err > tolerance:
-            out.extend(_fit(p[j : j + 2], start, end)[0] for j in range(a, b))
+            out.extend(_bisect(p, a, b, start, end, tolerance))
             continue
         out.append(ctrl)
         worst = max(worst, err)
     return out, worst
+
+
+def _bisect(
+    p: FloatArray, a: int, b: int, start: FloatArray, end: FloatArray, tolerance: float
+) -> list[FloatArray]:
+    """Samples ``a``..``b`` of ``p`` in pieces within the tolerance, halved where they miss
+    (down to single segments, drawn straight: exactly the polyline)."""
+    ctrl, err = _fit(p[a : b + 1], start, end)
+    if err <= tolerance or b - a <= 1:  # a single segment is fitted straight, exactly
+        return [ctrl]
+    m = (a + b) // 2
+    through = _direction(p, m, closed=False, side=0)
+    return _bisect(p, a, m, start, through, tolerance) + _bisect(p, m, b, through, end, tolerance)
 
 
 def fit_stroke(

@@ -22,6 +22,7 @@ from .._types import FloatArray
 from ..core.smooth import smooth
 from ..frame import Frame, Layer
 from ..style import Style
+from .bezier import layer_pieces
 
 __all__ = [
     "BasePen",
@@ -310,15 +311,35 @@ def stroke_polylines(layer: Layer, *, tolerance: float) -> list[FloatArray]:
     return [by_method[layer.styles[s].curve][s] for s in range(len(d.strokes))]
 
 
-def draw_layer(layer: Layer, pen: Pen, *, tolerance: float) -> None:
+def draw_layer(layer: Layer, pen: Pen, *, tolerance: float, curves: bool = False) -> None:
     """Smooth a layer (``tolerance`` in drawing units) and draw it into ``pen`` (fills,
     compound fills with their holes, marks and the layer's opacity included), in drawing
-    units. A compound fill is filled first, as one path, then each of its outlines inked."""
+    units. A compound fill is filled first, as one path, then each of its outlines inked.
+
+    With ``curves``, every stroke is drawn as the cubic Bézier pieces that redraw its curve
+    within the tolerance (:mod:`inbetweener.backends.bezier`: half of it for the smoothing,
+    half for the fit) through ``move_to``/``curve_to``, instead of a polyline."""
     d = layer.drawing
     grouped = layer.opacity < 1.0
     if grouped:
         pen.push_group(layer.opacity)
-    lines = stroke_polylines(layer, tolerance=tolerance)
+    lines = stroke_polylines(layer, tolerance=tolerance / 2 if curves else tolerance)
+    pieces = layer_pieces(layer, lines, tolerance=tolerance / 2) if curves else []
+
+    def ink(s: int) -> None:
+        if not curves:
+            pen.polyline(lines[s], d.closed[s])
+            return
+        ctrls = pieces[s][0]
+        pen.move_to(float(ctrls[0][0, 0]), float(ctrls[0][0, 1]))
+        for c in ctrls:
+            pen.curve_to((float(c[1, 0]), float(c[1, 1])), (float(c[2, 0]), float(c[2, 1])),
+                         (float(c[3, 0]), float(c[3, 1])))  # fmt: skip
+        if d.closed[s]:
+            pen.close_path()
+        else:
+            pen.end_path()
+
     for run in layer.fill_groups():
         first = layer.styles[run.start]
         if len(run) > 1 and first.fill is not None:
@@ -326,11 +347,11 @@ def draw_layer(layer: Layer, pen: Pen, *, tolerance: float) -> None:
             pen.fill_compound([lines[s] for s in run if d.closed[s]])
             for s in run:
                 pen.begin(dataclasses.replace(layer.styles[s], fill=None))
-                pen.polyline(lines[s], d.closed[s])
+                ink(s)
             continue
         for s in run:
             pen.begin(layer.styles[s])
-            pen.polyline(lines[s], d.closed[s])
+            ink(s)
     for s in range(len(lines)):
         style = layer.styles[s]
         if not style.marks:
@@ -351,12 +372,14 @@ def draw_frame(
     tolerance: float,
     transform: Transform = Transform(),
     min_width: float = 0.0,
+    curves: bool = False,
 ) -> None:
-    """Draw every layer of ``frame`` into ``pen`` (in output units) through ``transform``.
+    """Draw every layer of ``frame`` into ``pen`` (in output units) through ``transform``
+    (with ``curves``, as Bézier pieces: see :func:`draw_layer`).
 
     ``tolerance`` is the largest distance between a drawn curve and the exact one, in
     output units (pixels, millimetres): this is the one place it becomes drawing units.
     """
     out = TransformPen(pen, transform, min_width=min_width)
     for layer in frame.layers:
-        draw_layer(layer, out, tolerance=tolerance / transform.scale)
+        draw_layer(layer, out, tolerance=tolerance / transform.scale, curves=curves)

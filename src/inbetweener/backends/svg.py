@@ -1,4 +1,6 @@
-"""Clean SVG frames: one <path> per stroke, styles as attributes, valid standalone files."""
+"""Clean SVG frames: one <path> per stroke (cubic Bézier pieces within the tolerance, see
+:mod:`inbetweener.backends.bezier`), styles as attributes, valid standalone files; a
+compound fill is one more <path> with its ``fill-rule``."""
 
 from __future__ import annotations
 
@@ -162,10 +164,12 @@ def frame_svg(
     transform: Transform,
     background: RGBA | None,
     tolerance: float,
+    curves: bool = True,
 ) -> str:
-    """One frame as a standalone SVG document (``tolerance`` in output units)."""
+    """One frame as a standalone SVG document (``tolerance`` in output units): each stroke
+    a path of cubic Bézier pieces within it (a polyline without ``curves``)."""
     pen = SvgPen()
-    draw_frame(frame, pen, tolerance=tolerance, transform=transform)
+    draw_frame(frame, pen, tolerance=tolerance, transform=transform, curves=curves)
     return svg_document(
         size[0], size[1], pen.elements, background=background, title=f"frame {frame.index + 1}"
     )

@@ -42,7 +42,8 @@ LOTTIE_VERSION = "5.7.4"
 @dataclass(frozen=True)
 class LottieOptions:
     """The output's size (default the scene's canvas) and the curve tolerance in pixels
-    (half of it for the smoothed curve, half for the Bézier fit to it)."""
+    (a third of it for the smoothed curve, a third for the Bézier fit to it, a third for
+    rounding and for the frames left to interpolation)."""
 
     size: tuple[int, int] | None = None
     tolerance_px: float = 0.3
@@ -64,7 +65,8 @@ def _hold(frames: Sequence[int], values: Sequence[Any], *, shape: bool = False) 
         return {"a": 0, "k": values[0] if not shape else values[0][0]}
     keys = [
         {"t": t, "s": v if isinstance(v, list) else [v], "h": 1}
-        for t, v in zip(frames, values, strict=True)
+        for j, (t, v) in enumerate(zip(frames, values, strict=True))
+        if j == 0 or v != values[j - 1]  # a held value needs no keyframe until it changes
     ]
     return {"a": 1, "k": keys}
 
@@ -83,7 +85,7 @@ def lottie_document(
     width, height = options.size or (int(canvas[0]), int(canvas[1]))
     scale = min(width / canvas[0], height / canvas[1])
     dx, dy = (width - canvas[0] * scale) / 2, (height - canvas[1] * scale) / 2
-    tolerance = options.tolerance_px / 2 / scale
+    tolerance = options.tolerance_px / 3 / scale
     # slot (layer position, layer name, stroke) -> per frame: (fit, closed, style, opacity)
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
@@ -101,7 +103,7 @@ def lottie_document(
             for s, (line, where) in enumerate(zip(lines, stroke_breaks_of(layer, own),
                                                   strict=True)):  # fmt: skip
                 ctrls, counts = fit_stroke(line, where.breaks, where.corners, closed=where.closed,
-                                           tolerance=options.tolerance_px / 2)  # fmt: skip
+                                           tolerance=options.tolerance_px / 3)  # fmt: skip
                 slot = slots.setdefault((li, layer.name, s), [None] * len(frames))
                 fit = _Fit(line, where.breaks, where.corners, ctrls, counts)
                 slot[k] = (fit, where.closed, layer.styles[s], layer.opacity)
@@ -115,7 +117,7 @@ def lottie_document(
             run = together.get(s, range(s, s + 1))
             if s in together or not any(s in r for r in together.values()):
                 members = [mine[m] for m in run if m in mine]
-                groups.append(_group(members, s, options.tolerance_px / 2, scale))
+                groups.append(_group(members, s, options.tolerance_px / 3, scale))
         groups.reverse()  # Lottie draws a list's first item on top
         layers.append(
             {
@@ -156,8 +158,9 @@ class _Fit(NamedTuple):
     counts: list[int]
 
 
-def _vertices(ctrls: list[FloatArray], closed: bool) -> dict[str, Any]:
-    """Lottie's shape of cubic pieces: vertices with in and out tangents (relative)."""
+def _vertices(ctrls: list[FloatArray], closed: bool) -> FloatArray:
+    """Lottie's shape of cubic pieces: per vertex its in and out tangents (relative to it)
+    and its position, as an (n, 3, 2) array."""
     c = np.array(ctrls)  # (n, 4, 2)
     if closed:
         v, o, i = c[:, 0], c[:, 1] - c[:, 0], np.roll(c[:, 2] - c[:, 3], 1, axis=0)
@@ -165,17 +168,42 @@ def _vertices(ctrls: list[FloatArray], closed: bool) -> dict[str, Any]:
         v = np.concatenate([c[:, 0], c[-1:, 3]])
         o = np.concatenate([c[:, 1] - c[:, 0], [[0.0, 0.0]]])
         i = np.concatenate([[[0.0, 0.0]], c[:, 2] - c[:, 3]])
-    return {
-        "i": np.round(i, 2).tolist(),
-        "o": np.round(o, 2).tolist(),
-        "v": np.round(v, 2).tolist(),
-        "c": bool(closed),
-    }
+    out: FloatArray = np.stack([i, o, v], axis=1)
+    return out
+
+
+def _shape(value: FloatArray, closed: bool) -> list[dict[str, Any]]:
+    i, o, v = (value[:, j].tolist() for j in range(3))
+    return [{"i": i, "o": o, "v": v, "c": bool(closed)}]
+
+
+def _kept(values: list[FloatArray], glide: list[bool], eps: float) -> list[int]:
+    """The frames that need a keyframe: a frame is left out when the keyframes around it
+    give its value anyway (held unchanged, or on the straight line of a glide, within
+    ``eps`` pixels)."""
+    kept = [0]
+    n = len(values)
+    for t in range(1, n):
+        a = kept[-1]
+        if t + 1 < n and all(glide[u] == glide[a] for u in range(a, t + 1)):
+            b = t + 1
+            ok = True
+            for u in range(a + 1, t + 1):
+                f = (u - a) / (b - a) if glide[a] else 0.0
+                guess = values[a] + (values[b] - values[a]) * f
+                if float(np.abs(guess - values[u]).max()) > eps:
+                    ok = False
+                    break
+            if ok:
+                continue
+        kept.append(t)
+    return kept
 
 
 def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     """One stroke's path at every frame, with the same vertex count throughout (a frame
-    without it holds the last); interpolated between frames of the same structure."""
+    without it holds the last); interpolated between frames of the same structure, with a
+    keyframe only where the motion needs one."""
     present = [p for p in per_frame if p is not None]
     fits: list[_Fit] = [p[0] for p in present]
     if len({len(f.counts) for f in fits}) == 1:  # the same spans: the same pieces in each
@@ -186,33 +214,35 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
             for f, p in zip(fits, present, strict=True)
         ]  # fmt: skip
     count = max(len(f.ctrls) for f in fits)
+    closed = bool(present[0][1])
+    decimals = 1 if tolerance >= 0.1 else 2  # rounding well within the fit's tolerance
     made = iter(fits)
-    shapes: list[list[dict[str, Any]]] = []
+    values: list[FloatArray] = []
     keys: list[tuple[Any, ...] | None] = []
-    shown: tuple[list[dict[str, Any]], tuple[Any, ...] | None] | None = None
     for p in per_frame:
-        if p is not None:
-            f = next(made)
-            pieces = split_to(f.ctrls, count)
-            key = (tuple(f.counts), len(f.ctrls)) if len(f.ctrls) == count else None
-            shown = ([_vertices(pieces, p[1])], key)
-            keys.append(key)
-        else:
+        if p is None:  # not in this frame: the shape shown last (or first), transparent
+            values.append(values[-1] if values else np.empty(0))
             keys.append(None)
-        assert shown is not None  # the first frame with the stroke comes before any hold
-        shapes.append(shown[0])
+            continue
+        f = next(made)
+        values.append(np.round(_vertices(split_to(f.ctrls, count), closed), decimals))
+        keys.append((tuple(f.counts), len(f.ctrls)) if len(f.ctrls) == count else None)
     first = next(k for k, p in enumerate(per_frame) if p is not None)
-    for k in range(first):  # before the stroke appears: its first shape, transparent
-        shapes[k] = shapes[first]
-    if all(v == shapes[0] for v in shapes):
-        return {"a": 0, "k": shapes[0][0]}
+    for k in range(first):
+        values[k] = values[first]
+    if all(np.array_equal(v, values[0]) for v in values):
+        return {"a": 0, "k": _shape(values[0], closed)[0]}
+    glide = [
+        t + 1 < len(values) and keys[t] is not None and keys[t] == keys[t + 1]
+        for t in range(len(values))
+    ]
     out = []
-    for t, value in enumerate(shapes):
-        glide = t + 1 < len(shapes) and keys[t] is not None and keys[t] == keys[t + 1]
-        if glide:
-            out.append({"t": t, "s": value, "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}})
+    for t in _kept(values, glide, eps=max(tolerance - 0.5 * 10.0**-decimals, 0.0)):
+        if glide[t]:
+            out.append({"t": t, "s": _shape(values[t], closed),
+                        "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}})  # fmt: skip
         else:
-            out.append({"t": t, "s": value, "h": 1})
+            out.append({"t": t, "s": _shape(values[t], closed), "h": 1})
     return {"a": 1, "k": out}
 
 
