@@ -258,7 +258,7 @@ def test_what_is_not_drawn_as_drawn_is_said_in_one_line(tmp_path: Path) -> None:
     path = write(tmp_path, UNSUPPORTED, "features.svg")
     (line,) = import_svg(path).warnings
     assert line.startswith(f"{path}: warning: not as drawn: ")
-    for what in ("1 text element (left out)", "1 × clip paths", "1 × masks", "1 × markers",
+    for what in ("1 × text drawn as outlines", "1 × clip paths", "1 × masks", "1 × markers",
                  "1 × dash arrays (drawn solid)", "1 × patterns", "butt or square caps",
                  "miter or bevel joins", "paint-order",
                  "non-uniform scales of stroke widths (width averaged)"):  # fmt: skip
@@ -273,7 +273,7 @@ def test_the_import_command_prints_the_warning(tmp_path: Path) -> None:
     path = write(tmp_path, UNSUPPORTED, "features.svg")
     done = run_cli("import", str(path), "-o", str(tmp_path / "out.json"))
     assert done.returncode == 0, done.stderr
-    warning = [ln for ln in done.stderr.splitlines() if "warning" in ln]
+    warning = [ln for ln in done.stderr.splitlines() if "not as drawn" in ln]
     assert len(warning) == 1 and "features.svg" in warning[0] and "dash arrays" in warning[0]
 
 
@@ -328,3 +328,31 @@ def test_svg_frames_are_bezier_paths_within_the_tolerance(tmp_path: Path) -> Non
     ink = (ours_.min(axis=2) < 200) | (theirs.min(axis=2) < 200)
     rms = float(np.sqrt(((theirs - ours_)[ink] ** 2).mean()))
     assert rms < 12.0, f"RMS {rms:.1f} on the ink between the Bézier SVG and our raster"
+
+
+def test_text_becomes_the_outlines_of_its_glyphs_with_their_holes(tmp_path: Path) -> None:
+    body = (
+        '<text x="50" y="70" font-size="60" text-anchor="middle" font-family="DejaVu Sans" '
+        'fill="#000">o</text>'
+    )
+    path = write(tmp_path, body)
+    imp = import_svg(path, tolerance=0.1)
+    (line,) = imp.warnings
+    assert "text drawn as outlines" in line
+    (drawing,) = imp.drawings.values()
+    assert len(drawing.strokes) == 2 and list(imp.compound.values()) == [(0, 0)]
+    x0, _ = drawing.points.min(axis=0)
+    x1, _ = drawing.points.max(axis=0)
+    assert (x0 + x1) / 2 == pytest.approx(50, abs=2)  # centred on x by text-anchor
+    pixels = ours(path)
+    ink = np.argwhere(pixels[..., :3].max(axis=2) < 128)
+    (y0, _), (y1, _) = ink.min(axis=0), ink.max(axis=0)
+    cy, cx = (y0 + y1) // 2, round((x0 + x1) / 2)
+    assert rgb(pixels, (cx, cy)) == (255, 255, 255)  # the hole of the "o"
+    assert rgb(pixels, (cx, y0 + 2)) == (0, 0, 0)  # its ring
+
+
+def test_text_with_tspans_is_left_out_and_said(tmp_path: Path) -> None:
+    body = '<text x="5" y="50">a<tspan>b</tspan></text><path d="M0 0L9 9" stroke="black"/>'
+    (line,) = import_svg(write(tmp_path, body)).warnings
+    assert "1 × text with <tspan> or <textPath> (left out)" in line

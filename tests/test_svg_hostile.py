@@ -116,7 +116,7 @@ CASES: dict[str, tuple[str | bytes, str]] = {
         r"unknown encoding: bogus-9",
     ),
     "nothing_drawn": (
-        S + "<text>only words</text><rect width='0' height='5'/></svg>",
+        S + "<text>   </text><rect width='0' height='5'/></svg>",  # text is drawn: blank
         r"nothing to import: no visible path or shape",
     ),
 }  # fmt: skip

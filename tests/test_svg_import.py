@@ -153,7 +153,7 @@ def test_canvas_from_viewbox_width_and_height(tmp_path: Path) -> None:
     assert import_svg(p3).canvas == (70.0, 30.0)
 
 
-def test_use_with_plain_href_and_text_is_counted(tmp_path: Path) -> None:
+def test_use_with_plain_href_and_text_as_outlines(tmp_path: Path) -> None:
     path = write(
         tmp_path,
         '<defs><path id="p" d="M 0 0 L 10 0" stroke="black"/></defs>'
@@ -161,9 +161,12 @@ def test_use_with_plain_href_and_text_is_counted(tmp_path: Path) -> None:
     )
     imp = import_svg(path)
     d = imp.drawings["d"]
-    assert len(d.strokes) == 2
+    # two lines, then the glyphs of "hello" (issue 19: text as outlines, said in the warning)
+    assert len(d.strokes) > 2 + 5
     assert d.points[0] == pytest.approx([20, 0]) and d.points[2] == pytest.approx([0, 20])
-    assert imp.skipped == {"text": 1}
+    assert imp.skipped == {} and imp.approximated == {
+        "text drawn as outlines in the fonts at hand": 1
+    }
 
 
 def test_bad_options_are_option_errors(tmp_path: Path) -> None:

@@ -18,10 +18,12 @@ with the element's fill rule, so an outline inside another cuts a hole where the
 filled becomes a closed fill-only stroke plus the open stroke.
 
 What does not carry over is said, one line per file, in :attr:`SvgImport.warnings` (and by
-the command): text and images are left out (counted in :attr:`SvgImport.skipped`), and clip
-paths, masks, markers, patterns, dash arrays, caps and joins other than round,
-``paint-order`` and non-uniform scales of a stroke's width are approximated or left out
-(counted in :attr:`SvgImport.approximated`). A gradient paints in the mean of its stops.
+the command): images are left out (counted in :attr:`SvgImport.skipped`), text is drawn as
+the outlines of its glyphs in the fonts at hand (skia's; a ``<text>`` holding ``<tspan>`` or
+``<textPath>`` is left out), and clip paths, masks, markers, patterns, dash arrays, caps
+and joins other than round, ``paint-order`` and non-uniform scales of a stroke's width are
+approximated or left out (counted in :attr:`SvgImport.approximated`). A gradient paints in
+the mean of its stops.
 """
 
 from __future__ import annotations
@@ -231,7 +233,7 @@ def import_svg(
         found = ", ".join(f"{n} {tag}" for tag, n in sorted(doc.skipped.items()))
         raise FormatError(
             f"{doc.source}: nothing to import: no visible path or shape with a stroke or a "
-            f"fill (text and images are not imported{'; the file has ' + found if found else ''})"
+            f"fill (images are not imported{'; the file has ' + found if found else ''})"
         )
     return SvgImport(
         source=doc.source,

@@ -197,6 +197,18 @@ def _approximations(root: ET.Element) -> dict[str, int]:
     return dict(counts)
 
 
+def _drop_nested_text(root: ET.Element) -> int:
+    """Remove the ``<text>`` elements that hold elements (``<tspan>``, ``<textPath>``),
+    whose layout we do not follow; how many."""
+    gone = 0
+    for elem in list(root.iter()):
+        for child in list(elem):
+            if local_name(child.tag) == "text" and len(child):
+                elem.remove(child)
+                gone += 1
+    return gone
+
+
 def _length(text: str | None, relative: float, default: float) -> float:
     from svgelements import Length
 
@@ -281,6 +293,9 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
     check_structure(root, source)
     gradients = _gradient_colours(root)
     approximated = _approximations(root)
+    nested = _drop_nested_text(root)
+    if nested:
+        approximated["text with <tspan> or <textPath> (left out)"] = nested
     _scale_symbols(root)
     layer_ids, layer_order = _prepare(root)
     try:
@@ -296,6 +311,7 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
         )
     except _ParseFailure as failure:
         raise FormatError(f"{source}: {_culprit(root)}{failure}") from None
+    approximated.update(doc.approximated)
     return _background(dataclasses.replace(doc, approximated=approximated))
 
 
@@ -490,7 +506,7 @@ def _read_shapes(
     skipped: dict[str, int] = {}
     budget = [0]
     stack: list[tuple[Any, str | None]] = [(svg, None)]
-    count = 0
+    count = texts = 0
     while stack:
         elem, layer = stack.pop()
         if isinstance(elem, se.Shape):
@@ -501,15 +517,24 @@ def _read_shapes(
             if shape is not None:
                 shapes.append(shape)
             continue
-        if isinstance(elem, (se.Text, se.Image)):
-            tag = "text" if isinstance(elem, se.Text) else "image"
-            skipped[tag] = skipped.get(tag, 0) + 1
+        if isinstance(elem, se.Text):
+            count += 1
+            if str(elem.values.get("visibility", "visible")).strip() in ("hidden", "collapse"):
+                continue
+            shape = _text_shape(elem, layer, source, count, gradients)
+            if shape is not None:
+                shapes.append(shape)
+                texts += 1
+            continue
+        if isinstance(elem, se.Image):
+            skipped["image"] = skipped.get("image", 0) + 1
             continue
         if isinstance(elem, (se.Group, se.Use)):  # SVG and Group are groups; Use holds its copy
             here = layer_ids.get(str(elem.id), layer) if elem.id is not None else layer
             stack.extend((child, here) for child in reversed(elem))
     canvas = _canvas(svg, sized, shapes, source)
-    return SvgDocument(source, canvas, tuple(shapes), layer_order, skipped)
+    approximated = {"text drawn as outlines in the fonts at hand": texts} if texts else {}
+    return SvgDocument(source, canvas, tuple(shapes), layer_order, skipped, approximated)
 
 
 def _read_shape(
@@ -555,6 +580,103 @@ def _read_shape(
         fill=fill,
         fill_rule=rule,
     )
+
+
+_WEIGHTS = {"normal": 400, "bold": 700, "bolder": 700, "lighter": 300}
+
+
+def _text_shape(
+    elem: Any, layer: str | None, source: str, count: int, gradients: dict[str, RGBA]
+) -> SvgShape | None:
+    """A ``<text>`` (without ``<tspan>``) as the outlines of its glyphs, by skia's fonts
+    (the family named, or the nearest one fontconfig finds), placed by ``x``, ``y`` and
+    ``text-anchor`` and carried by the element's transform."""
+    import skia
+
+    text = str(elem.text or "")
+    size = float(elem.font_size or 16.0)
+    if not text.strip() or not (math.isfinite(size) and 0 < size <= MAX_COORDINATE):
+        return None
+    family = str(elem.font_family or "sans-serif").split(",")[0].strip().strip("'\"")
+    raw = str(elem.font_weight or "normal").strip()
+    weight = _WEIGHTS.get(raw, int(raw) if raw.isdigit() else 400)
+    italic = str(elem.values.get("font-style", "")).strip() in ("italic", "oblique")
+    slant = skia.FontStyle.kItalic_Slant if italic else skia.FontStyle.kUpright_Slant
+    face = skia.Typeface.MakeFromName(
+        family, skia.FontStyle(weight, skia.FontStyle.kNormal_Width, slant)
+    )
+    font = skia.Font(face, size)
+    glyphs = font.textToGlyphs(text)
+    xs = font.getXPos(glyphs)
+    shift = {"middle": -0.5, "end": -1.0}.get(str(elem.anchor or "start"), 0.0)
+    x0 = float(elem.x or 0.0) + shift * font.measureText(text)
+    y0 = float(elem.y or 0.0)
+    m = elem.transform
+    out: list[tuple[ComplexArray, bool]] = []
+    for glyph, gx in zip(glyphs, xs, strict=True):
+        path = font.getPath(glyph)
+        if path is not None:
+            out.extend(_glyph_rows(path, x0 + gx, y0))
+    if not out:
+        return None
+    a, b, c, d, e, f = (float(v) for v in (m.a, m.b, m.c, m.d, m.e, m.f))
+    moved = [
+        (
+            (a * ctrl.real + c * ctrl.imag + e) + 1j * (b * ctrl.real + d * ctrl.imag + f),
+            closed,
+        )
+        for ctrl, closed in out
+    ]
+    opacity = _opacity(elem, "opacity")
+    fill = _paint(elem, "fill", gradients, opacity)
+    width = float(elem.implicit_stroke_width) if elem.stroke is not None else 0.0
+    stroke = _paint(elem, "stroke", gradients, opacity) if width > 0 else None
+    if fill is None and stroke is None:
+        return None
+    return SvgShape(
+        element=f"<text> (shape {count})",
+        layer=layer,
+        subpaths=tuple(moved),
+        stroke=stroke,
+        width=width if stroke is not None and math.isfinite(width) else 0.0,
+        fill=fill,
+    )
+
+
+def _glyph_rows(path: Any, dx: float, dy: float) -> list[tuple[ComplexArray, bool]]:
+    """A skia path's contours as cubic control rows (quadratics exactly, conics as
+    quadratics), moved by (dx, dy)."""
+    import skia
+
+    verbs = skia.Path.Verb
+    out: list[tuple[ComplexArray, bool]] = []
+    rows: list[tuple[complex, complex, complex, complex]] = []
+
+    def z(p: Any) -> complex:
+        return complex(p.fX + dx, p.fY + dy)
+
+    for verb, pts in skia.Path.Iter(path, False):
+        if verb == verbs.kMove_Verb:
+            if rows:
+                out.append((np.array(rows, dtype=np.complex128), False))
+            rows = []
+        elif verb == verbs.kLine_Verb:
+            p, q = z(pts[0]), z(pts[1])
+            rows.append((p, p + (q - p) / 3, p + 2 * (q - p) / 3, q))
+        elif verb in (verbs.kQuad_Verb, verbs.kConic_Verb):
+            p, k, q = z(pts[0]), z(pts[1]), z(pts[2])
+            rows.append((p, p + 2 * (k - p) / 3, q + 2 * (k - q) / 3, q))
+        elif verb == verbs.kCubic_Verb:
+            rows.append((z(pts[0]), z(pts[1]), z(pts[2]), z(pts[3])))
+        elif verb == verbs.kClose_Verb and rows:
+            first, last = rows[0][0], rows[-1][3]
+            if first != last:
+                rows.append((last, last + (first - last) / 3, last + 2 * (first - last) / 3, first))
+            out.append((np.array(rows, dtype=np.complex128), True))
+            rows = []
+    if rows:
+        out.append((np.array(rows, dtype=np.complex128), False))
+    return out
 
 
 def _canvas(svg: Any, sized: bool, shapes: list[SvgShape], source: str) -> tuple[float, float]:
