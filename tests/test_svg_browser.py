@@ -356,3 +356,11 @@ def test_text_with_tspans_is_left_out_and_said(tmp_path: Path) -> None:
     body = '<text x="5" y="50">a<tspan>b</tspan></text><path d="M0 0L9 9" stroke="black"/>'
     (line,) = import_svg(write(tmp_path, body)).warnings
     assert "1 × text with <tspan> or <textPath> (left out)" in line
+
+
+def test_text_carried_beyond_the_coordinate_limit_is_refused_in_one_line(tmp_path: Path) -> None:
+    from inbetweener import FormatError
+
+    body = '<g transform="scale(1e9)"><text x="5" y="50">far</text></g>'
+    with pytest.raises(FormatError, match=r"<text> \(shape 1\): coordinate .* after transforms"):
+        import_svg(write(tmp_path, body))

@@ -468,6 +468,12 @@ def _segments(path: Any, where: str, budget: list[int]) -> list[tuple[ComplexArr
             flush()
             rows, closed = [], False
     flush()
+    _check_rows(out, where)
+    return out
+
+
+def _check_rows(out: list[tuple[ComplexArray, bool]], where: str) -> None:
+    """Refuse coordinates that are not finite or beyond ±:data:`MAX_COORDINATE`."""
     for ctrl, _ in out:
         # Nodes first, then the controls between them (which a node far off drags along).
         values = np.concatenate([ctrl[:, [0, 3]].ravel(), ctrl[:, [1, 2]].ravel()])
@@ -479,7 +485,6 @@ def _segments(path: Any, where: str, budget: list[int]) -> list[tuple[ComplexArr
                 f"{where}: coordinate ({v.real:g}, {v.imag:g}) after transforms; expected "
                 f"finite numbers within ±{MAX_COORDINATE:g}"
             )
-    return out
 
 
 def _read_shapes(
@@ -521,7 +526,7 @@ def _read_shapes(
             count += 1
             if str(elem.values.get("visibility", "visible")).strip() in ("hidden", "collapse"):
                 continue
-            shape = _text_shape(elem, layer, source, count, gradients)
+            shape = _text_shape(elem, layer, source, count, gradients, budget)
             if shape is not None:
                 shapes.append(shape)
                 texts += 1
@@ -586,7 +591,12 @@ _WEIGHTS = {"normal": 400, "bold": 700, "bolder": 700, "lighter": 300}
 
 
 def _text_shape(
-    elem: Any, layer: str | None, source: str, count: int, gradients: dict[str, RGBA]
+    elem: Any,
+    layer: str | None,
+    source: str,
+    count: int,
+    gradients: dict[str, RGBA],
+    budget: list[int],
 ) -> SvgShape | None:
     """A ``<text>`` (without ``<tspan>``) as the outlines of its glyphs, by skia's fonts
     (the family named, or the nearest one fontconfig finds), placed by ``x``, ``y`` and
@@ -627,6 +637,14 @@ def _text_shape(
         )
         for ctrl, closed in out
     ]
+    where = f"{source}: <text> (shape {count})"
+    budget[0] += sum(len(ctrl) for ctrl, _ in moved)
+    if budget[0] > MAX_SEGMENTS:
+        raise FormatError(
+            f"{where}: the file has more than {MAX_SEGMENTS:,} path segments; "
+            "expected a drawing of reasonable size"
+        )
+    _check_rows(moved, where)
     opacity = _opacity(elem, "opacity")
     fill = _paint(elem, "fill", gradients, opacity)
     width = float(elem.implicit_stroke_width) if elem.stroke is not None else 0.0
