@@ -43,7 +43,9 @@ def test_every_stroke_is_a_path_keyframed_per_frame_with_equal_vertex_counts(
         path = g["it"][0]["ks"]
         if path["a"] == 0:
             continue
-        assert len(path["k"]) == scene.frame_count
+        times = [k["t"] for k in path["k"]]
+        # a keyframe where the motion needs one (the frames between come from interpolation)
+        assert times[0] == 0 and times == sorted(set(times)) and times[-1] < scene.frame_count
         counts = {len(k["s"][0]["v"]) for k in path["k"]}
         assert len(counts) == 1
         # frames of the same structure glide (linear), the others hold
