@@ -12,6 +12,7 @@ measurements and tests use :class:`RecordingPen`.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -21,6 +22,7 @@ from .._types import FloatArray
 from ..core.smooth import smooth
 from ..frame import Frame, Layer
 from ..style import Style
+from .bezier import layer_pieces
 
 __all__ = [
     "BasePen",
@@ -63,6 +65,7 @@ class Pen(Protocol):
     def close_path(self) -> None: ...
     def end_path(self) -> None: ...
     def polyline(self, points: FloatArray, closed: bool) -> None: ...
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None: ...
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None: ...
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None: ...
     def pop_clip(self) -> None: ...
@@ -84,6 +87,12 @@ class BasePen:
             self.close_path()
         else:
             self.end_path()
+
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        """Fill closed ``lines`` as one path, by the style's ``fill`` and ``fill_rule`` (so
+        that an outline inside another cuts a hole where the rule says); no ink. Pens that
+        never fill (plotters) leave it out: the outlines come as strokes of their own."""
+        return None
 
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         return None
@@ -140,6 +149,9 @@ class RecordingPen(BasePen):
 
     def end_path(self) -> None:
         self.value.append(("end_path", ()))
+
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        self.value.append(("fill_compound", (len(lines),)))
 
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None:
         self.value.append(("mark", (x, y, kind)))
@@ -200,6 +212,9 @@ class FilterPen(BasePen):
     def polyline(self, points: FloatArray, closed: bool) -> None:
         self.pen.polyline(points, closed)
 
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        self.pen.fill_compound(lines)
+
     def move_to(self, x: float, y: float) -> None:
         self.pen.move_to(x, y)
 
@@ -259,6 +274,9 @@ class TransformPen(FilterPen):
     def polyline(self, points: FloatArray, closed: bool) -> None:
         self.pen.polyline(self.transform.apply(points), closed)
 
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        self.pen.fill_compound([self.transform.apply(line) for line in lines])
+
     def move_to(self, x: float, y: float) -> None:
         self.pen.move_to(*self.transform.point(x, y))
 
@@ -293,17 +311,47 @@ def stroke_polylines(layer: Layer, *, tolerance: float) -> list[FloatArray]:
     return [by_method[layer.styles[s].curve][s] for s in range(len(d.strokes))]
 
 
-def draw_layer(layer: Layer, pen: Pen, *, tolerance: float) -> None:
+def draw_layer(layer: Layer, pen: Pen, *, tolerance: float, curves: bool = False) -> None:
     """Smooth a layer (``tolerance`` in drawing units) and draw it into ``pen`` (fills,
-    marks and the layer's opacity included), in drawing units."""
+    compound fills with their holes, marks and the layer's opacity included), in drawing
+    units. A compound fill is filled first, as one path, then each of its outlines inked.
+
+    With ``curves``, every stroke is drawn as the cubic Bézier pieces that redraw its curve
+    within the tolerance (:mod:`inbetweener.backends.bezier`: half of it for the smoothing,
+    half for the fit) through ``move_to``/``curve_to``, instead of a polyline."""
     d = layer.drawing
     grouped = layer.opacity < 1.0
     if grouped:
         pen.push_group(layer.opacity)
-    lines = stroke_polylines(layer, tolerance=tolerance)
-    for s, line in enumerate(lines):
-        pen.begin(layer.styles[s])
-        pen.polyline(line, d.closed[s])
+    lines = stroke_polylines(layer, tolerance=tolerance / 2 if curves else tolerance)
+    pieces = layer_pieces(layer, lines, tolerance=tolerance / 2) if curves else []
+
+    def ink(s: int) -> None:
+        if not curves:
+            pen.polyline(lines[s], d.closed[s])
+            return
+        ctrls = pieces[s][0]
+        pen.move_to(float(ctrls[0][0, 0]), float(ctrls[0][0, 1]))
+        for c in ctrls:
+            pen.curve_to((float(c[1, 0]), float(c[1, 1])), (float(c[2, 0]), float(c[2, 1])),
+                         (float(c[3, 0]), float(c[3, 1])))  # fmt: skip
+        if d.closed[s]:
+            pen.close_path()
+        else:
+            pen.end_path()
+
+    for run in layer.fill_groups():
+        first = layer.styles[run.start]
+        if len(run) > 1 and first.fill is not None:
+            pen.begin(first)
+            pen.fill_compound([lines[s] for s in run if d.closed[s]])
+            for s in run:
+                pen.begin(dataclasses.replace(layer.styles[s], fill=None))
+                ink(s)
+            continue
+        for s in run:
+            pen.begin(layer.styles[s])
+            ink(s)
     for s in range(len(lines)):
         style = layer.styles[s]
         if not style.marks:
@@ -324,12 +372,14 @@ def draw_frame(
     tolerance: float,
     transform: Transform = Transform(),
     min_width: float = 0.0,
+    curves: bool = False,
 ) -> None:
-    """Draw every layer of ``frame`` into ``pen`` (in output units) through ``transform``.
+    """Draw every layer of ``frame`` into ``pen`` (in output units) through ``transform``
+    (with ``curves``, as Bézier pieces: see :func:`draw_layer`).
 
     ``tolerance`` is the largest distance between a drawn curve and the exact one, in
     output units (pixels, millimetres): this is the one place it becomes drawing units.
     """
     out = TransformPen(pen, transform, min_width=min_width)
     for layer in frame.layers:
-        draw_layer(layer, out, tolerance=tolerance / transform.scale)
+        draw_layer(layer, out, tolerance=tolerance / transform.scale, curves=curves)

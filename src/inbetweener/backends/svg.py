@@ -1,7 +1,10 @@
-"""Clean SVG frames: one <path> per stroke, styles as attributes, valid standalone files."""
+"""Clean SVG frames: one <path> per stroke (cubic Bézier pieces within the tolerance, see
+:mod:`inbetweener.backends.bezier`), styles as attributes, valid standalone files; a
+compound fill is one more <path> with its ``fill-rule``."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from xml.sax.saxutils import quoteattr
 
 from .._types import FloatArray
@@ -40,6 +43,19 @@ class SvgPen(BasePen):
             self._d.append("L" + coords.split(" ", 1)[1])
         self._emit(closed)
 
+    def fill_compound(self, lines: Sequence[FloatArray]) -> None:
+        if self.style.fill is None or not lines:
+            return
+        d = " ".join(
+            "M" + " L".join(f"{_num(x)},{_num(y)}" for x, y in line.tolist()) + " Z"
+            for line in lines
+        )
+        colour, alpha = svg_colour(self.style.fill)
+        attrs = [f'd="{d}"', f'fill="{colour}"', f'fill-rule="{self.style.fill_rule}"']
+        if alpha < 1:
+            attrs.append(f'fill-opacity="{_num(alpha)}"')
+        self.elements.append(f"<path {' '.join(attrs)}/>")
+
     def move_to(self, x: float, y: float) -> None:
         self._d = [f"M{_num(x)},{_num(y)}"]
 
@@ -59,6 +75,8 @@ class SvgPen(BasePen):
 
     def _emit(self, closed: bool) -> None:
         s = self.style
+        if s.width <= 0 and not (closed and s.fill is not None):
+            return  # neither inked nor filled (an outline of a compound fill, no ink)
         d = " ".join(self._d) + (" Z" if closed else "")
         attrs = [f'd="{d}"']
         if closed and s.fill is not None:
@@ -146,10 +164,12 @@ def frame_svg(
     transform: Transform,
     background: RGBA | None,
     tolerance: float,
+    curves: bool = True,
 ) -> str:
-    """One frame as a standalone SVG document (``tolerance`` in output units)."""
+    """One frame as a standalone SVG document (``tolerance`` in output units): each stroke
+    a path of cubic Bézier pieces within it (a polyline without ``curves``)."""
     pen = SvgPen()
-    draw_frame(frame, pen, tolerance=tolerance, transform=transform)
+    draw_frame(frame, pen, tolerance=tolerance, transform=transform, curves=curves)
     return svg_document(
         size[0], size[1], pen.elements, background=background, title=f"frame {frame.index + 1}"
     )

@@ -4,20 +4,29 @@ This is the first half of the SVG import (:mod:`inbetweener.formats.svg_import` 
 points to what it returns). The bytes, the XML and its structure are checked first by
 :mod:`inbetweener.formats.svg_guard` (size, entities, DTDs, depth, recursive ``<use>``,
 non-finite numbers); then geometry and styles are read by svgelements (imported only here,
-only when needed), with transforms, ``<use>``, arcs and basic shapes applied, bounded too:
+only when needed), with transforms, ``<use>`` (of a ``<symbol>`` with a ``viewBox`` scaled
+into the ``<use>``'s box, as browsers do), arcs and basic shapes applied, hidden shapes
+(``visibility="hidden"``) left out, the fill rule kept, bounded too:
 at most :data:`MAX_SEGMENTS` path segments, and every coordinate a finite number within
 ±:data:`MAX_COORDINATE` after the transforms. Every segment comes out as a cubic Bézier
 (lines and quadratics exactly, arcs as svgelements' cubic approximation). Every refusal is a
 :class:`FormatError` naming the file and the element.
+
+What the reader does not draw as a browser would is counted by kind in
+:attr:`SvgDocument.approximated` (clip paths, masks, markers, dash arrays drawn solid,
+patterns, caps and joins other than round, ``paint-order``, non-uniform scales of a stroke's
+width, which is their geometric mean), for the import to say so.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import math
 import os
 import re
-from dataclasses import dataclass
+from collections import Counter
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree as ET
@@ -25,7 +34,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 
 from .._types import ComplexArray
-from ..style import RGBA
+from ..style import RGBA, FillRule
 from .jsonio import FormatError
 from .svg_guard import check_structure, describe, href, local_name, parse_xml, read_bytes
 
@@ -46,6 +55,7 @@ _INKSCAPE_NS = "{http://www.inkscape.org/namespaces/inkscape}"
 _NOT_DRAWN = {"clipPath", "mask", "pattern", "marker", "metadata", "title", "desc"}
 _GRADIENTS = {"linearGradient", "radialGradient"}
 _LAYER_ID = "__inbetweener_layer_{}"
+_MARKERS = ("marker", "marker-start", "marker-mid", "marker-end")
 
 
 @dataclass(frozen=True)
@@ -54,7 +64,8 @@ class SvgShape:
     (P0, C1, C2, P3 per row) with a closed flag each, and its paint.
 
     ``stroke`` and ``fill`` are RGBA in 0..1 (alpha includes the opacities) or None;
-    ``width`` is the stroke width in user units of the outermost viewport.
+    ``width`` is the stroke width in user units of the outermost viewport; ``fill_rule``
+    is how its subpaths fill together ("nonzero" or "evenodd").
     """
 
     element: str
@@ -63,18 +74,25 @@ class SvgShape:
     stroke: RGBA | None
     width: float
     fill: RGBA | None
+    fill_rule: FillRule = "nonzero"
 
 
 @dataclass(frozen=True)
 class SvgDocument:
     """What the file draws: its shapes in document order, the canvas, and the layers
-    (Inkscape layer names in document order; empty without layers)."""
+    (Inkscape layer names in document order; empty without layers); ``skipped`` counts the
+    elements left out by tag (text, images), ``approximated`` the elements drawn otherwise
+    than a browser would, by feature (see the module docstring); ``background`` the colour
+    of a first shape that is only a fill covering the whole canvas (as our own SVG frames
+    and many editors write the paper), which is then not a shape."""
 
     source: str
     canvas: tuple[float, float]
     shapes: tuple[SvgShape, ...]
     layers: tuple[str, ...]
     skipped: dict[str, int]
+    approximated: dict[str, int] = field(default_factory=dict)
+    background: RGBA | None = None
 
 
 def _prepare(root: ET.Element) -> tuple[dict[str, str], list[str]]:
@@ -113,6 +131,145 @@ def _prepare(root: ET.Element) -> tuple[dict[str, str], list[str]]:
     return layer_ids, order
 
 
+_PROPS_URL = re.compile(r"url\(\s*['\"]?#([^)'\"]+)")
+
+
+def _props(elem: ET.Element) -> dict[str, str]:
+    """An element's own presentation attributes and ``style`` properties (style wins)."""
+    out = {local_name(k): v.strip() for k, v in elem.attrib.items()}
+    for item in (elem.get("style") or "").split(";"):
+        if ":" in item:
+            key, value = item.split(":", 1)
+            out[key.strip()] = value.strip()
+    return out
+
+
+def _non_uniform(transform: str) -> bool:
+    """Whether a transform stretches one way more than another (beyond 1%)."""
+    from svgelements import Matrix
+
+    try:
+        m = Matrix(transform)
+        sv = np.linalg.svd(np.array([[m.a, m.c], [m.b, m.d]], dtype=np.float64), compute_uv=False)
+    except Exception:  # svgelements on hostile input; the reader refuses it later
+        return False
+    return bool(sv[1] > 0 and sv[0] / sv[1] > 1.01)
+
+
+def _approximations(root: ET.Element) -> dict[str, int]:
+    """How many elements use each feature that is not drawn as a browser would."""
+    patterns = {e.get("id") for e in root.iter() if local_name(e.tag) == "pattern"}
+    counts: Counter[str] = Counter()
+    stroked: dict[int, bool] = {}
+
+    def visit(elem: ET.Element, inherited: bool) -> bool:
+        props = _props(elem)
+        stroke = props.get("stroke")
+        here = inherited if stroke is None else stroke != "none"
+        below = any([visit(child, here) for child in elem])
+        stroked[id(elem)] = here or below
+        return here or below
+
+    visit(root, False)
+    for elem in root.iter():
+        props = _props(elem)
+        if _PROPS_URL.match(props.get("clip-path", "")):
+            counts["clip paths (ignored: drawn unclipped)"] += 1
+        if _PROPS_URL.match(props.get("mask", "")):
+            counts["masks (ignored: drawn unmasked)"] += 1
+        if any(_PROPS_URL.match(props.get(k, "")) for k in _MARKERS):
+            counts["markers (left out)"] += 1
+        if props.get("stroke-dasharray", "none") not in ("none", "", "0"):
+            counts["dash arrays (drawn solid)"] += 1
+        for key in ("fill", "stroke"):
+            m = _PROPS_URL.match(props.get(key, ""))
+            if m and m.group(1) in patterns:
+                counts["patterns (painted grey)"] += 1
+        if props.get("stroke-linecap", "round") not in ("round", "inherit"):
+            counts["butt or square caps (drawn round)"] += 1
+        if props.get("stroke-linejoin", "round") not in ("round", "inherit"):
+            counts["miter or bevel joins (drawn round)"] += 1
+        order = props.get("paint-order", "normal").split()
+        if order and order[0] in ("stroke", "markers") and order != ["normal"]:
+            counts["paint-order (fill drawn over the stroke as usual)"] += 1
+        if elem.get("transform") and stroked[id(elem)] and _non_uniform(elem.get("transform", "")):
+            counts["non-uniform scales of stroke widths (width averaged)"] += 1
+    return dict(counts)
+
+
+def _drop_nested_text(root: ET.Element) -> int:
+    """Remove the ``<text>`` elements that hold elements (``<tspan>``, ``<textPath>``),
+    whose layout we do not follow; how many."""
+    gone = 0
+    for elem in list(root.iter()):
+        for child in list(elem):
+            if local_name(child.tag) == "text" and len(child):
+                elem.remove(child)
+                gone += 1
+    return gone
+
+
+def _length(text: str | None, relative: float, default: float) -> float:
+    from svgelements import Length
+
+    if text is None or not text.strip():
+        return default
+    try:
+        value = float(Length(text.strip()).value(relative_length=relative, ppi=96))
+    except Exception:  # svgelements on hostile input
+        return default
+    return value if math.isfinite(value) else default
+
+
+def _viewport(root: ET.Element) -> tuple[float, float]:
+    view = root.get("viewBox")
+    nums = [float(v) for v in re.split(r"[\s,]+", view.strip()) if v] if view else []
+    if len(nums) == 4 and nums[2] > 0 and nums[3] > 0:
+        return nums[2], nums[3]
+    return _length(root.get("width"), 100.0, 100.0), _length(root.get("height"), 100.0, 100.0)
+
+
+def _scale_symbols(root: ET.Element) -> None:
+    """Give every ``<use>`` of a ``<symbol>`` with a ``viewBox`` the transform that maps the
+    viewBox into the ``<use>``'s box (x, y, width and height, by default the whole viewport)
+    by its ``preserveAspectRatio``, as browsers do (svgelements does not)."""
+    symbols = {
+        e.get("id"): e for e in root.iter() if local_name(e.tag) == "symbol" and e.get("viewBox")
+    }
+    if not symbols:
+        return
+    vw, vh = _viewport(root)
+    for use in root.iter():
+        ref = href(use) if local_name(use.tag) == "use" else None
+        symbol = symbols.get(ref[1:]) if ref and ref.startswith("#") else None
+        if symbol is None:
+            continue
+        try:
+            bx, by, bw, bh = (
+                float(v) for v in re.split(r"[\s,]+", symbol.get("viewBox", "").strip())
+            )
+        except ValueError:
+            continue
+        if not (bw > 0 and bh > 0 and all(map(math.isfinite, (bx, by, bw, bh)))):
+            continue
+        x, y = _length(use.get("x"), vw, 0.0), _length(use.get("y"), vh, 0.0)
+        w, h = _length(use.get("width"), vw, vw), _length(use.get("height"), vh, vh)
+        sx, sy = w / bw, h / bh
+        aspect = (symbol.get("preserveAspectRatio") or "xMidYMid meet").split()
+        tx, ty = x - bx * sx, y - by * sy
+        if aspect[0] != "none":
+            k = max(sx, sy) if aspect[-1] == "slice" else min(sx, sy)
+            fx = {"xMin": 0.0, "xMax": 1.0}.get(aspect[0][:4], 0.5)
+            fy = {"YMin": 0.0, "YMax": 1.0}.get(aspect[0][4:], 0.5)
+            sx = sy = k
+            tx = x - bx * k + (w - bw * k) * fx
+            ty = y - by * k + (h - bh * k) * fy
+        for key in ("x", "y", "width", "height"):
+            use.attrib.pop(key, None)
+        own = use.get("transform", "")
+        use.set("transform", f"{own} matrix({sx!r} 0 0 {sy!r} {tx!r} {ty!r})".strip())
+
+
 def _canvas_args(root: ET.Element) -> tuple[dict[str, float], bool]:
     """svgelements' viewport options, and whether the file states its size at all."""
     width, height = root.get("width"), root.get("height")
@@ -135,6 +292,11 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
     root = parse_xml(data, source)
     check_structure(root, source)
     gradients = _gradient_colours(root)
+    approximated = _approximations(root)
+    nested = _drop_nested_text(root)
+    if nested:
+        approximated["text with <tspan> or <textPath> (left out)"] = nested
+    _scale_symbols(root)
     layer_ids, layer_order = _prepare(root)
     try:
         options, sized = _canvas_args(root)
@@ -144,11 +306,33 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
             "min-x min-y width height, with a positive width and height"
         ) from None
     try:
-        return _read_shapes(
+        doc = _read_shapes(
             ET.tostring(root), source, options, sized, layer_ids, tuple(layer_order), gradients
         )
     except _ParseFailure as failure:
         raise FormatError(f"{source}: {_culprit(root)}{failure}") from None
+    approximated.update(doc.approximated)
+    return _background(dataclasses.replace(doc, approximated=approximated))
+
+
+def _background(doc: SvgDocument) -> SvgDocument:
+    """The document with a first shape that fills the whole canvas as its background."""
+    if len(doc.shapes) < 2:  # a file that is only a filled rectangle draws that rectangle
+        return doc
+    first = doc.shapes[0]
+    if first.stroke is not None or first.fill is None or len(first.subpaths) != 1:
+        return doc
+    ctrl, _ = first.subpaths[0]
+    w, h = doc.canvas
+    x0, x1 = float(ctrl.real.min()), float(ctrl.real.max())
+    y0, y1 = float(ctrl.imag.min()), float(ctrl.imag.max())
+    nodes = ctrl[:, 0]
+    square = bool(np.all((np.abs(nodes.real - x0) < 1e-6) | (np.abs(nodes.real - x1) < 1e-6)))
+    square &= bool(np.all((np.abs(nodes.imag - y0) < 1e-6) | (np.abs(nodes.imag - y1) < 1e-6)))
+    covers = x0 <= 0.5 and y0 <= 0.5 and x1 >= w - 0.5 and y1 >= h - 0.5
+    if not (square and covers and first.fill[3] >= 1.0):
+        return doc
+    return dataclasses.replace(doc, shapes=doc.shapes[1:], background=first.fill)
 
 
 class _ParseFailure(Exception):
@@ -284,6 +468,12 @@ def _segments(path: Any, where: str, budget: list[int]) -> list[tuple[ComplexArr
             flush()
             rows, closed = [], False
     flush()
+    _check_rows(out, where)
+    return out
+
+
+def _check_rows(out: list[tuple[ComplexArray, bool]], where: str) -> None:
+    """Refuse coordinates that are not finite or beyond ±:data:`MAX_COORDINATE`."""
     for ctrl, _ in out:
         # Nodes first, then the controls between them (which a node far off drags along).
         values = np.concatenate([ctrl[:, [0, 3]].ravel(), ctrl[:, [1, 2]].ravel()])
@@ -295,7 +485,6 @@ def _segments(path: Any, where: str, budget: list[int]) -> list[tuple[ComplexArr
                 f"{where}: coordinate ({v.real:g}, {v.imag:g}) after transforms; expected "
                 f"finite numbers within ±{MAX_COORDINATE:g}"
             )
-    return out
 
 
 def _read_shapes(
@@ -322,24 +511,35 @@ def _read_shapes(
     skipped: dict[str, int] = {}
     budget = [0]
     stack: list[tuple[Any, str | None]] = [(svg, None)]
-    count = 0
+    count = texts = 0
     while stack:
         elem, layer = stack.pop()
         if isinstance(elem, se.Shape):
             count += 1
+            if str(elem.values.get("visibility", "visible")).strip() in ("hidden", "collapse"):
+                continue
             shape = _read_shape(elem, layer, source, count, budget, gradients)
             if shape is not None:
                 shapes.append(shape)
             continue
-        if isinstance(elem, (se.Text, se.Image)):
-            tag = "text" if isinstance(elem, se.Text) else "image"
-            skipped[tag] = skipped.get(tag, 0) + 1
+        if isinstance(elem, se.Text):
+            count += 1
+            if str(elem.values.get("visibility", "visible")).strip() in ("hidden", "collapse"):
+                continue
+            shape = _text_shape(elem, layer, source, count, gradients, budget)
+            if shape is not None:
+                shapes.append(shape)
+                texts += 1
+            continue
+        if isinstance(elem, se.Image):
+            skipped["image"] = skipped.get("image", 0) + 1
             continue
         if isinstance(elem, (se.Group, se.Use)):  # SVG and Group are groups; Use holds its copy
             here = layer_ids.get(str(elem.id), layer) if elem.id is not None else layer
             stack.extend((child, here) for child in reversed(elem))
     canvas = _canvas(svg, sized, shapes, source)
-    return SvgDocument(source, canvas, tuple(shapes), layer_order, skipped)
+    approximated = {"text drawn as outlines in the fonts at hand": texts} if texts else {}
+    return SvgDocument(source, canvas, tuple(shapes), layer_order, skipped, approximated)
 
 
 def _read_shape(
@@ -373,6 +573,9 @@ def _read_shape(
     fill = _paint(elem, "fill", gradients, opacity)
     if not subpaths or (stroke is None and fill is None):
         return None
+    rule: FillRule = (
+        "evenodd" if str(elem.values.get("fill-rule", "")).strip() == "evenodd" else "nonzero"
+    )
     return SvgShape(
         element=where.split(": ", 1)[1],
         layer=layer,
@@ -380,7 +583,118 @@ def _read_shape(
         stroke=stroke,
         width=width if stroke is not None else 0.0,
         fill=fill,
+        fill_rule=rule,
     )
+
+
+_WEIGHTS = {"normal": 400, "bold": 700, "bolder": 700, "lighter": 300}
+
+
+def _text_shape(
+    elem: Any,
+    layer: str | None,
+    source: str,
+    count: int,
+    gradients: dict[str, RGBA],
+    budget: list[int],
+) -> SvgShape | None:
+    """A ``<text>`` (without ``<tspan>``) as the outlines of its glyphs, by skia's fonts
+    (the family named, or the nearest one fontconfig finds), placed by ``x``, ``y`` and
+    ``text-anchor`` and carried by the element's transform."""
+    import skia
+
+    text = str(elem.text or "")
+    size = float(elem.font_size or 16.0)
+    if not text.strip() or not (math.isfinite(size) and 0 < size <= MAX_COORDINATE):
+        return None
+    family = str(elem.font_family or "sans-serif").split(",")[0].strip().strip("'\"")
+    raw = str(elem.font_weight or "normal").strip()
+    weight = _WEIGHTS.get(raw, int(raw) if raw.isdigit() else 400)
+    italic = str(elem.values.get("font-style", "")).strip() in ("italic", "oblique")
+    slant = skia.FontStyle.kItalic_Slant if italic else skia.FontStyle.kUpright_Slant
+    face = skia.Typeface.MakeFromName(
+        family, skia.FontStyle(weight, skia.FontStyle.kNormal_Width, slant)
+    )
+    font = skia.Font(face, size)
+    glyphs = font.textToGlyphs(text)
+    xs = font.getXPos(glyphs)
+    shift = {"middle": -0.5, "end": -1.0}.get(str(elem.anchor or "start"), 0.0)
+    x0 = float(elem.x or 0.0) + shift * font.measureText(text)
+    y0 = float(elem.y or 0.0)
+    m = elem.transform
+    out: list[tuple[ComplexArray, bool]] = []
+    for glyph, gx in zip(glyphs, xs, strict=True):
+        path = font.getPath(glyph)
+        if path is not None:
+            out.extend(_glyph_rows(path, x0 + gx, y0))
+    if not out:
+        return None
+    a, b, c, d, e, f = (float(v) for v in (m.a, m.b, m.c, m.d, m.e, m.f))
+    moved = [
+        (
+            (a * ctrl.real + c * ctrl.imag + e) + 1j * (b * ctrl.real + d * ctrl.imag + f),
+            closed,
+        )
+        for ctrl, closed in out
+    ]
+    where = f"{source}: <text> (shape {count})"
+    budget[0] += sum(len(ctrl) for ctrl, _ in moved)
+    if budget[0] > MAX_SEGMENTS:
+        raise FormatError(
+            f"{where}: the file has more than {MAX_SEGMENTS:,} path segments; "
+            "expected a drawing of reasonable size"
+        )
+    _check_rows(moved, where)
+    opacity = _opacity(elem, "opacity")
+    fill = _paint(elem, "fill", gradients, opacity)
+    width = float(elem.implicit_stroke_width) if elem.stroke is not None else 0.0
+    stroke = _paint(elem, "stroke", gradients, opacity) if width > 0 else None
+    if fill is None and stroke is None:
+        return None
+    return SvgShape(
+        element=f"<text> (shape {count})",
+        layer=layer,
+        subpaths=tuple(moved),
+        stroke=stroke,
+        width=width if stroke is not None and math.isfinite(width) else 0.0,
+        fill=fill,
+    )
+
+
+def _glyph_rows(path: Any, dx: float, dy: float) -> list[tuple[ComplexArray, bool]]:
+    """A skia path's contours as cubic control rows (quadratics exactly, conics as
+    quadratics), moved by (dx, dy)."""
+    import skia
+
+    verbs = skia.Path.Verb
+    out: list[tuple[ComplexArray, bool]] = []
+    rows: list[tuple[complex, complex, complex, complex]] = []
+
+    def z(p: Any) -> complex:
+        return complex(p.fX + dx, p.fY + dy)
+
+    for verb, pts in skia.Path.Iter(path, False):
+        if verb == verbs.kMove_Verb:
+            if rows:
+                out.append((np.array(rows, dtype=np.complex128), False))
+            rows = []
+        elif verb == verbs.kLine_Verb:
+            p, q = z(pts[0]), z(pts[1])
+            rows.append((p, p + (q - p) / 3, p + 2 * (q - p) / 3, q))
+        elif verb in (verbs.kQuad_Verb, verbs.kConic_Verb):
+            p, k, q = z(pts[0]), z(pts[1]), z(pts[2])
+            rows.append((p, p + 2 * (k - p) / 3, q + 2 * (k - q) / 3, q))
+        elif verb == verbs.kCubic_Verb:
+            rows.append((z(pts[0]), z(pts[1]), z(pts[2]), z(pts[3])))
+        elif verb == verbs.kClose_Verb and rows:
+            first, last = rows[0][0], rows[-1][3]
+            if first != last:
+                rows.append((last, last + (first - last) / 3, last + 2 * (first - last) / 3, first))
+            out.append((np.array(rows, dtype=np.complex128), True))
+            rows = []
+    if rows:
+        out.append((np.array(rows, dtype=np.complex128), False))
+    return out
 
 
 def _canvas(svg: Any, sized: bool, shapes: list[SvgShape], source: str) -> tuple[float, float]:

@@ -1,11 +1,18 @@
-"""Lottie animations (JSON, and the zipped .lottie): every stroke a path keyframed per frame.
+"""Lottie animations (JSON, and the zipped .lottie): every stroke a path of Bézier curves.
 
-Each stroke of each layer becomes a shape group whose path is keyframed at every frame with
-the same number of vertices (the smoothed polyline resampled along its length), with its
-stroke width and colour and, for closed strokes, its fill. Keyframes hold (``"h": 1``), so
-a player shows exactly our frames at the scene's rate. A stroke missing from some frames (a
-layer not yet started, a feature hidden behind a turning head) is keyframed transparent
-there. Layers are Lottie shape layers, in the same order (Lottie lists the top one first).
+Each stroke of each layer becomes a shape group whose path is keyframed at every frame as
+the cubic Bézier pieces that redraw its smoothed curve within the tolerance
+(:mod:`inbetweener.backends.bezier`: a vertex at every typed point, corners kept, with in and
+out tangents), with the same number of vertices at every frame, and its stroke width and
+colour and, for closed strokes, its fill. Between two frames whose paths have the same
+structure the path is interpolated (a 60 Hz player moves it smoothly between the scene's
+frames, and shows exactly our frames at their times); elsewhere it holds (``"h": 1``). A
+stroke missing from some frames (a layer not yet started, a feature hidden behind a turning
+head) is keyframed transparent there. Layers are Lottie shape layers, in the same order
+(Lottie lists the top one first), over a solid layer of the canvas's background. Colours
+keep their alpha (as the opacity of the stroke or the fill). The strokes of a compound fill
+(:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled together by
+its fill rule, so holes stay holes.
 """
 
 from __future__ import annotations
@@ -15,16 +22,17 @@ import json
 import zipfile
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._types import FloatArray
+from .._types import BoolArray, FloatArray, IntArray
+from ..backends.bezier import fit_stroke, split_to, stroke_breaks_of
 from ..backends.pen import stroke_polylines
 from ..errors import OptionError
 from ..formats.atomic import atomic_path
 from ..frame import Frame
-from ..style import Style
+from ..style import RGBA, Style
 
 __all__ = ["LottieOptions", "check_lottie", "lottie_document", "write_lottie"]
 
@@ -33,26 +41,20 @@ LOTTIE_VERSION = "5.7.4"
 
 @dataclass(frozen=True)
 class LottieOptions:
-    """The output's size (default the scene's canvas) and the curve tolerance in pixels;
-    ``max_vertices`` bounds each stroke's path."""
+    """The output's size (default the scene's canvas) and the curve tolerance in pixels
+    (a third of it for the smoothed curve, a third for the Bézier fit to it, a third for
+    rounding and for the frames left to interpolation)."""
 
     size: tuple[int, int] | None = None
     tolerance_px: float = 0.3
-    max_vertices: int = 400
-
-
-def _resample(line: FloatArray, count: int) -> FloatArray:
-    """``count`` points evenly along a polyline (its ends kept)."""
-    seg = np.hypot(*np.diff(line, axis=0).T)
-    arc = np.concatenate([[0.0], np.cumsum(seg)])
-    if arc[-1] == 0:
-        return np.repeat(line[:1], count, axis=0)
-    s = np.linspace(0.0, arc[-1], count)
-    return np.stack([np.interp(s, arc, line[:, 0]), np.interp(s, arc, line[:, 1])], axis=1)
 
 
 def _rgba(colour: tuple[float, float, float, float]) -> list[float]:
     return [round(c, 4) for c in colour[:3]] + [1]
+
+
+def _alpha(colour: tuple[float, float, float, float] | None) -> int:
+    return round(100 * colour[3]) if colour is not None else 0
 
 
 def _hold(frames: Sequence[int], values: Sequence[Any], *, shape: bool = False) -> dict[str, Any]:
@@ -63,7 +65,8 @@ def _hold(frames: Sequence[int], values: Sequence[Any], *, shape: bool = False) 
         return {"a": 0, "k": values[0] if not shape else values[0][0]}
     keys = [
         {"t": t, "s": v if isinstance(v, list) else [v], "h": 1}
-        for t, v in zip(frames, values, strict=True)
+        for j, (t, v) in enumerate(zip(frames, values, strict=True))
+        if j == 0 or v != values[j - 1]  # a held value needs no keyframe until it changes
     ]
     return {"a": 1, "k": keys}
 
@@ -75,32 +78,46 @@ def lottie_document(
     fps: float,
     options: LottieOptions,
     name: str = "inbetweener",
+    background: RGBA | None = None,
 ) -> dict[str, Any]:
-    """The Lottie JSON of ``frames`` (consecutive, from frame 0 of the output)."""
+    """The Lottie JSON of ``frames`` (consecutive, from frame 0 of the output), over a
+    solid ``background`` layer when one is given."""
     width, height = options.size or (int(canvas[0]), int(canvas[1]))
     scale = min(width / canvas[0], height / canvas[1])
     dx, dy = (width - canvas[0] * scale) / 2, (height - canvas[1] * scale) / 2
-    tolerance = options.tolerance_px / scale
-    # slot (layer position, layer name, stroke) -> per frame: (polyline, closed, style) or None
+    tolerance = options.tolerance_px / 3 / scale
+    # slot (layer position, layer name, stroke) -> per frame: (fit, closed, style, opacity)
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
+    runs: dict[tuple[int, str], list[range]] = {}  # each layer's compound fills, as first seen
     for k, frame in enumerate(frames):
         for li, layer in enumerate(frame.layers):
             if (li, layer.name) not in layer_names:
                 layer_names.append((li, layer.name))
-            lines = stroke_polylines(layer, tolerance=tolerance)
-            for s, line in enumerate(lines):
+                runs[li, layer.name] = [
+                    r for r in layer.fill_groups()
+                    if len(r) > 1 and layer.styles[r.start].fill is not None
+                ]  # fmt: skip
+            own = stroke_polylines(layer, tolerance=tolerance)  # drawing units
+            lines = [line * scale + [dx, dy] for line in own]
+            for s, (line, where) in enumerate(zip(lines, stroke_breaks_of(layer, own),
+                                                  strict=True)):  # fmt: skip
+                ctrls, counts = fit_stroke(line, where.breaks, where.corners, closed=where.closed,
+                                           tolerance=options.tolerance_px / 3)  # fmt: skip
                 slot = slots.setdefault((li, layer.name, s), [None] * len(frames))
-                slot[k] = (line * scale + [dx, dy], layer.drawing.closed[s], layer.styles[s],
-                           layer.opacity)  # fmt: skip
+                fit = _Fit(line, where.breaks, where.corners, ctrls, counts)
+                slot[k] = (fit, where.closed, layer.styles[s], layer.opacity)
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
+        mine = {s: per for (sli, sname, s), per in slots.items() if (sli, sname) == (li, lname)}
+        together = {r.start: r for r in runs[li, lname]}
         groups = []
-        for (sli, sname, s), per_frame in sorted(slots.items()):
-            if (sli, sname) != (li, lname):
-                continue
-            groups.append(_group(per_frame, s, options.max_vertices, scale))
+        for s in sorted(mine):
+            run = together.get(s, range(s, s + 1))
+            if s in together or not any(s in r for r in together.values()):
+                members = [mine[m] for m in run if m in mine]
+                groups.append(_group(members, s, options.tolerance_px / 3, scale))
         groups.reverse()  # Lottie draws a list's first item on top
         layers.append(
             {
@@ -111,6 +128,19 @@ def lottie_document(
                 "ao": 0, "shapes": groups, "ip": 0, "op": n, "st": 0, "bm": 0,
             }
         )  # fmt: skip
+    if background is not None:  # the bottom layer (the list is reversed below)
+        r, g, b, _ = (min(max(round(c * 255), 0), 255) for c in background)
+        layers.insert(
+            0,
+            {
+                "ddd": 0, "ind": len(layers) + 1, "ty": 1, "nm": "background", "sr": 1,
+                "ks": {"o": {"a": 0, "k": 100}, "r": {"a": 0, "k": 0},
+                       "p": {"a": 0, "k": [0, 0, 0]}, "a": {"a": 0, "k": [0, 0, 0]},
+                       "s": {"a": 0, "k": [100, 100, 100]}},
+                "ao": 0, "sc": f"#{r:02x}{g:02x}{b:02x}", "sw": width, "sh": height,
+                "ip": 0, "op": n, "st": 0, "bm": 0,
+            },
+        )  # fmt: skip
     layers.reverse()  # the top layer first
     return {
         "v": LOTTIE_VERSION, "fr": fps, "ip": 0, "op": n, "w": width, "h": height,
@@ -118,36 +148,135 @@ def lottie_document(
     }  # fmt: skip
 
 
-def _group(per_frame: list[Any], s: int, max_vertices: int, scale: float) -> dict[str, Any]:
+class _Fit(NamedTuple):
+    """One stroke at one frame: its polyline (output pixels), spans and Bézier pieces."""
+
+    line: FloatArray
+    breaks: IntArray
+    corners: BoolArray
+    ctrls: list[FloatArray]
+    counts: list[int]
+
+
+def _vertices(ctrls: list[FloatArray], closed: bool) -> FloatArray:
+    """Lottie's shape of cubic pieces: per vertex its in and out tangents (relative to it)
+    and its position, as an (n, 3, 2) array."""
+    c = np.array(ctrls)  # (n, 4, 2)
+    if closed:
+        v, o, i = c[:, 0], c[:, 1] - c[:, 0], np.roll(c[:, 2] - c[:, 3], 1, axis=0)
+    else:
+        v = np.concatenate([c[:, 0], c[-1:, 3]])
+        o = np.concatenate([c[:, 1] - c[:, 0], [[0.0, 0.0]]])
+        i = np.concatenate([[[0.0, 0.0]], c[:, 2] - c[:, 3]])
+    out: FloatArray = np.stack([i, o, v], axis=1)
+    return out
+
+
+def _shape(value: FloatArray, closed: bool) -> list[dict[str, Any]]:
+    i, o, v = (value[:, j].tolist() for j in range(3))
+    return [{"i": i, "o": o, "v": v, "c": bool(closed)}]
+
+
+def _kept(values: list[FloatArray], glide: list[bool], eps: float) -> list[int]:
+    """The frames that need a keyframe: a frame is left out when the keyframes around it
+    give its value anyway (held unchanged, or on the straight line of a glide, within
+    ``eps`` pixels)."""
+    kept = [0]
+    n = len(values)
+    for t in range(1, n):
+        a = kept[-1]
+        if t + 1 < n and all(glide[u] == glide[a] for u in range(a, t + 1)):
+            b = t + 1
+            ok = True
+            for u in range(a + 1, t + 1):
+                f = (u - a) / (b - a) if glide[a] else 0.0
+                guess = values[a] + (values[b] - values[a]) * f
+                if float(np.abs(guess - values[u]).max()) > eps:
+                    ok = False
+                    break
+            if ok:
+                continue
+        kept.append(t)
+    return kept
+
+
+def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
+    """One stroke's path at every frame, with the same vertex count throughout (a frame
+    without it holds the last); interpolated between frames of the same structure, with a
+    keyframe only where the motion needs one."""
     present = [p for p in per_frame if p is not None]
-    count = min(max_vertices, max(len(p[0]) for p in present))
-    count = max(count, 2)
-    first = present[0]
+    fits: list[_Fit] = [p[0] for p in present]
+    if len({len(f.counts) for f in fits}) == 1:  # the same spans: the same pieces in each
+        most = [int(k) for k in np.max([f.counts for f in fits], axis=0)]
+        fits = [
+            f if f.counts == most else _Fit(f.line, f.breaks, f.corners, *fit_stroke(
+                f.line, f.breaks, f.corners, closed=p[1], tolerance=tolerance, pieces=most))
+            for f, p in zip(fits, present, strict=True)
+        ]  # fmt: skip
+    count = max(len(f.ctrls) for f in fits)
+    closed = bool(present[0][1])
+    decimals = 1 if tolerance >= 0.1 else 2  # rounding well within the fit's tolerance
+    made = iter(fits)
+    values: list[FloatArray] = []
+    keys: list[tuple[Any, ...] | None] = []
+    for p in per_frame:
+        if p is None:  # not in this frame: the shape shown last (or first), transparent
+            values.append(values[-1] if values else np.empty(0))
+            keys.append(None)
+            continue
+        f = next(made)
+        values.append(np.round(_vertices(split_to(f.ctrls, count), closed), decimals))
+        keys.append((tuple(f.counts), len(f.ctrls)) if len(f.ctrls) == count else None)
+    first = next(k for k, p in enumerate(per_frame) if p is not None)
+    for k in range(first):
+        values[k] = values[first]
+    if all(np.array_equal(v, values[0]) for v in values):
+        return {"a": 0, "k": _shape(values[0], closed)[0]}
+    glide = [
+        t + 1 < len(values) and keys[t] is not None and keys[t] == keys[t + 1]
+        for t in range(len(values))
+    ]
+    out = []
+    for t in _kept(values, glide, eps=max(tolerance - 0.5 * 10.0**-decimals, 0.0)):
+        if glide[t]:
+            out.append({"t": t, "s": _shape(values[t], closed),
+                        "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}})  # fmt: skip
+        else:
+            out.append({"t": t, "s": _shape(values[t], closed), "h": 1})
+    return {"a": 1, "k": out}
+
+
+def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> dict[str, Any]:
+    """The group of stroke ``s`` (and of the others of its compound fill, ``members``, the
+    first one's style inking and filling all of them, by its fill rule)."""
+    per_frame = members[0]
+    present = [p for p in per_frame if p is not None]
     times = list(range(len(per_frame)))
-    paths, widths, colours, fills, opacity = [], [], [], [], []
-    shown = first
+    widths, colours, inks, fills, fill_alpha, opacity = [], [], [], [], [], []
+    shown = present[0]
     for p in per_frame:
         if p is None:  # not in this frame: keep the shape shown last, transparent
             opacity.append(0)
         else:
             shown = p
             opacity.append(round(100 * p[3]))
-        line, closed, style, _ = shown
-        pts = _resample(line[:-1] if closed and len(line) > 2 else line, count)
-        zeros = [[0, 0]] * count
-        paths.append([{"i": zeros, "o": zeros, "v": np.round(pts, 2).tolist(), "c": bool(closed)}])
-        st: Style = style
+        st: Style = shown[2]
         widths.append(round(st.width * scale, 3))
         colours.append(_rgba(st.color))
+        inks.append(_alpha(st.color) if st.width > 0 else 0)
         fills.append(_rgba(st.fill) if st.fill is not None else None)
-    path = _hold(times, paths, shape=True)
-    items: list[dict[str, Any]] = [{"ty": "sh", "nm": f"stroke {s}", "ks": path}]
-    items.append({"ty": "st", "c": _hold(times, colours), "o": {"a": 0, "k": 100},
+        fill_alpha.append(_alpha(st.fill))
+    items: list[dict[str, Any]] = [
+        {"ty": "sh", "nm": f"stroke {s + m}", "ks": _path(member, tolerance)}
+        for m, member in enumerate(members)
+    ]
+    items.append({"ty": "st", "c": _hold(times, colours), "o": _hold(times, inks),
                   "w": _hold(times, widths), "lc": 2, "lj": 2, "ml": 4})  # fmt: skip
     if any(f is not None for f in fills):
         solid = [f if f is not None else [0, 0, 0, 1] for f in fills]
-        shown = [100 if f is not None else 0 for f in fills]
-        items.append({"ty": "fl", "c": _hold(times, solid), "o": _hold(times, shown), "r": 1})
+        rule = 2 if len(members) > 1 and present[0][2].fill_rule == "evenodd" else 1
+        items.append({"ty": "fl", "c": _hold(times, solid), "o": _hold(times, fill_alpha),
+                      "r": rule})  # fmt: skip
     items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]},
                   "s": {"a": 0, "k": [100, 100]}, "r": {"a": 0, "k": 0},
                   "o": _hold(times, opacity)})  # fmt: skip
@@ -169,7 +298,7 @@ def write_lottie(job: Any) -> int:
     frames = list(job.scene.frames(indices, fps=job.fps))
     doc = lottie_document(
         frames, canvas=(job.scene.width, job.scene.height), fps=job.rate, options=opts,
-        name=job.out.stem,
+        name=job.out.stem, background=job.scene.background,
     )  # fmt: skip
     text = json.dumps(doc, separators=(",", ":"))
     job.advance(len(indices))
