@@ -408,9 +408,13 @@ def inbetween(
         raise DrawingError(f"frame positions must lie in 0 … {m}")
     owner = _check_parts(parts, n, end is not None)
     order = _parent_first_order(parts)
-    out = np.empty((len(j), n), dtype=np.complex128)
     free = np.flatnonzero(owner < 0)
-    if len(free):
+    # Allocated on first need: a part spanning the whole picture (the usual Type I) is
+    # computed straight into its own array, which becomes the result without a copy.
+    out: ComplexArray | None = None
+    if len(free) or not any(p.first == 0 and p.last == n - 1 for p in parts):
+        out = np.empty((len(j), n), dtype=np.complex128)
+    if len(free) and out is not None:
         if end is None:
             out[:, free] = s[free]
         else:
@@ -473,7 +477,13 @@ def inbetween(
             mo.to_world = _compose(parent.to_world, own)
         else:
             mo.to_world = own
-        out[:, lo:hi] = local
+        if out is None and lo == 0 and hi == n:
+            out = local
+        else:
+            if out is None:
+                out = np.empty((len(j), n), dtype=np.complex128)
+            out[:, lo:hi] = local
+    assert out is not None
     return Frames(start, out)
 
 
@@ -481,7 +491,7 @@ def _resolve_motion(
     part: Part,
     parent: _PartMotion | None,
     parts: Sequence[Part],
-    out: ComplexArray,
+    out: ComplexArray | None,
     j: FloatArray,
     frames: int,
     *,
@@ -526,7 +536,7 @@ def _resolve_motion(
                 and point not in (owner.tip_point, owner.base_point)
             )
         ):
-            assert parent.to_world is not None
+            assert parent.to_world is not None and out is not None
             a, b = parent.to_world
             found[which] = (out[:, int(point)] - b) / a
             held.add(which)
