@@ -20,7 +20,10 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import sys
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -46,8 +49,20 @@ def random_walk(n: int) -> Drawing:
     return Drawing.from_arrays(pts, codes)
 
 
+def _best(fn: Callable[[], object], calls: int) -> tuple[float, float]:
+    """The best wall and best CPU (this thread's) seconds of ``calls`` calls."""
+    wall = cpu = float("inf")
+    for _ in range(1 if QUICK else calls):
+        w0, c0 = time.perf_counter(), time.thread_time()
+        fn()
+        cpu = min(cpu, time.thread_time() - c0)
+        wall = min(wall, time.perf_counter() - w0)
+    return wall, cpu
+
+
 def child(measure: str, calls: int) -> None:
-    """Time one measure in this process (the tree on PYTHONPATH); print the rate as JSON."""
+    """Time one measure in this process (the tree on PYTHONPATH); print the rates as JSON."""
+    fn: Callable[[], object]
     if measure == "type1":
         n, frames = TYPE1_POINTS, TYPE1_FRAMES
         s = common.wiggly_drawing(n, seed=3)
@@ -57,24 +72,16 @@ def child(measure: str, calls: int) -> None:
         u = np.linspace(0, 1, frames)[:, None]
         tp = (1 - u) * s.points[0] + u * e.points[0] + np.sin(np.pi * u) * [0, 80]
         bp = (1 - u) * s.points[-1] + u * e.points[-1]
-        t = common.best_time(
-            lambda: type1(s, e, tip=0, base=n - 1, tip_path=tp, base_path=bp), repeat=calls
-        )
-        rate = n * frames / t / 1e6
+        work = n * frames
+        fn = lambda: type1(s, e, tip=0, base=n - 1, tip_path=tp, base_path=bp)  # noqa: E731
     else:
-        n = WALK_POINTS
-        d = random_walk(n)
-        t = common.best_time(lambda: tangent_controls(d), repeat=calls)
-        rate = n / t / 1e6
-    print(
-        json.dumps(
-            {
-                "measure": measure,
-                "rate": rate,
-                "src": os.path.dirname(sys.modules["inbetweener"].__file__ or ""),
-            }
-        )
-    )
+        d = random_walk(WALK_POINTS)
+        work = WALK_POINTS
+        fn = lambda: tangent_controls(d)  # noqa: E731
+    fn()  # warm: lazy imports, first allocations
+    wall, cpu = _best(fn, calls)
+    src = os.path.dirname(sys.modules["inbetweener"].__file__ or "")
+    print(json.dumps({"rate": work / wall / 1e6, "cpu_rate": work / cpu / 1e6, "src": src}))
 
 
 def main() -> None:
@@ -92,6 +99,7 @@ def main() -> None:
         trees["the other tree"] = args.against.resolve()
     started = load()
     rates: dict[tuple[str, str], list[float]] = {(t, m): [] for t in trees for m in MEASURES}
+    cpu_rates: dict[tuple[str, str], list[float]] = {k: [] for k in rates}
     for _ in range(1 if QUICK else args.repeat):
         for measure in MEASURES:
             for tree, src in trees.items():
@@ -104,6 +112,7 @@ def main() -> None:
                 if not Path(result["src"]).resolve().is_relative_to(src):
                     raise SystemExit(f"{tree}: imported {result['src']}, not from {src}")
                 rates[tree, measure].append(result["rate"])
+                cpu_rates[tree, measure].append(result["cpu_rate"])
     units = {"type1": "M point-frames/s", "tangents": "M points/s"}
     names = {
         "type1": f"type1 {TYPE1_POINTS:,} x {TYPE1_FRAMES}",
@@ -112,17 +121,21 @@ def main() -> None:
     rows = []
     for measure in MEASURES:
         for tree in trees:
-            r = rates[tree, measure]
+            r, c = rates[tree, measure], cpu_rates[tree, measure]
             rows.append(
                 (
                     f"{names[measure]}, {tree}",
                     max(r),
-                    f"{units[measure]} best, {sorted(r)[len(r) // 2]:.1f} median",
+                    f"{units[measure]} best wall, {statistics.median(r):.1f} median; "
+                    f"CPU: {max(c):.1f} best, {statistics.median(c):.1f} median",
                 )
             )
         if args.against:
-            a, b = rates["this tree", measure], rates["the other tree", measure]
-            rows.append((f"{names[measure]}: this / other", max(a) / max(b), "x (best)"))
+            for label, rr in (("wall", rates), ("CPU", cpu_rates)):
+                a, b = rr["this tree", measure], rr["the other tree", measure]
+                rows.append(
+                    (f"{names[measure]}: this / other, {label}", max(a) / max(b), "x (best)")
+                )
     report(f"issue 22 regressions ({started}; after: {load()})", rows)
 
 
