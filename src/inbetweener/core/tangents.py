@@ -57,7 +57,13 @@ _EDGE = 1e-9
 REACH = 1.5
 # A parabola counts fully while its middle point projects at least this share of the chord
 # away from both ends, and fades linearly to nothing at an end (the hairpin rule, above).
+# Below _TAME_LO, so the fast path of two tame parabolas is untouched.
 HAIRPIN_BAND = 0.1
+# Middle points projecting inside this part of the chord give both meets within REACH
+# (|off| ≤ (ρ/2)·|segment| for L -> M and ≤ |segment|/(2ρ) for M -> R, ρ = s/(1 − s)): the
+# fast path needs no distances there.
+_TAME_LO = 1.0 / (1.0 + 2.0 * REACH)
+_TAME_HI = 2.0 * REACH / (1.0 + 2.0 * REACH)
 # Points per block: a block's temporaries (a few hundred kB) stay in the cache.
 _BLOCK = 8192
 
@@ -68,23 +74,13 @@ def as_complex(points: FloatArray) -> ComplexArray:
 
 
 class _ParabolaArrays(NamedTuple):
-    """Per middle point M of L, M, R: its parabola's two meets (offsets from the midpoints
-    of L -> M and M -> R) and how much each counts there (the bound and the hairpin fade);
-    an offset whose weight is 0 is set to 0."""
+    """Per middle point: the offsets of its parabola's two meets, and the flags."""
 
     off_in: ComplexArray
     off_out: ComplexArray
-    w_in: FloatArray
-    w_out: FloatArray
-
-
-def _new_parabolas(n: int) -> _ParabolaArrays:
-    return _ParabolaArrays(
-        np.empty(n, np.complex128),
-        np.empty(n, np.complex128),
-        np.empty(n, np.float64),
-        np.empty(n, np.float64),
-    )
+    ok: BoolArray
+    tame: BoolArray
+    edge: FloatArray  # the hairpin fade: 1 inside the chord, 0 at and beyond its ends
 
 
 def _parabolas(
@@ -107,8 +103,8 @@ def _parabolas(
 
     Since M = L + (R − L)(s + ih), these points are the segments' midpoints plus
     k·ρ and k/ρ, with k = i·h·(R − L)/2 and ρ = s/(1 − s). The two offsets are returned
-    (``off_in`` for L -> M, ``off_out`` for M -> R) with their weights (``w_in``, ``w_out``,
-    see :func:`_fade`), 0 where the parabola may not be used or is degenerate:
+    (``off_in`` for L -> M, ``off_out`` for M -> R), with ``ok`` False where the parabola may
+    not be used or is degenerate:
 
     - L = R: there is no chord;
     - M projects onto a chord end (s = 0 or 1, within ``_EDGE``): one of the two meets is
@@ -116,23 +112,29 @@ def _parabolas(
     - M projects beyond a chord end (s < 0 or s > 1, a hairpin): both meets are finite,
       but the parabola visits the points out of order along its axis (L, R, M for s > 1:
       it passes R before reaching M), so the arc it gives L -> M runs through R and swings
-      across the chord LR. Our rule, not the paper's: such a parabola is not used, and one
-      whose M projects within ``HAIRPIN_BAND`` of an end counts less and less.
+      across the chord LR. Our rule, not the paper's: such a parabola is not used.
 
     Close to a chord end (s → 0 or 1) one meet runs off towards infinity: the parabola is a
-    narrow spike, which the bound (``REACH``) fades out. Results go into ``out`` when given.
+    narrow spike. :func:`_combine` bounds that (``REACH``). ``tame`` marks the usable
+    parabolas whose two meets are certainly within ``REACH`` (``_TAME_LO ≤ s ≤ _TAME_HI``).
+    Results go into ``out`` when given.
     """
     if out is None:
-        out = _new_parabolas(len(z_m))
-    off_in, off_out, w_in, w_out = out
+        n = len(z_m)
+        out = _ParabolaArrays(
+            np.empty(n, np.complex128),
+            np.empty(n, np.complex128),
+            np.empty(n, bool),
+            np.empty(n, bool),
+            np.empty(n, np.float64),
+        )
+    off_in, off_out, ok, tame, edge = out
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # Written with out= into a few buffers: at 100,000 points, fresh temporaries cost
         # as much as the arithmetic.
         n = len(z_m)
         chord = np.subtract(z_r, z_l)
         w = np.subtract(z_m, z_l)
-        len_in = np.abs(w)  # |M − L|
-        len_out = np.abs(np.subtract(z_r, z_m))  # |R − M|
         np.divide(w, chord, out=w)
         s, h = w.real, w.imag
         one_minus_s = np.subtract(1.0, s)
@@ -141,68 +143,41 @@ def _parabolas(
         np.multiply(k, chord, out=k)
         np.multiply(k, np.divide(s, one_minus_s, out=ratio), out=off_in)
         np.multiply(k, np.divide(one_minus_s, s, out=ratio), out=off_out)
-        ok = np.logical_and(usable, s > _EDGE)
+        np.logical_and(usable, s > _EDGE, out=ok)
         ok &= one_minus_s > _EDGE
         # Finite inputs and s inside the chord give finite offsets; only overflow (points
         # near the float range's end) is left to catch.
         ok &= np.isfinite(k)
         ok &= np.isfinite(ratio)
-        # The hairpin fade: 1 inside the chord, 0 at and beyond its ends.
-        edge = np.minimum(s, one_minus_s, out=ratio)
+        np.greater_equal(s, _TAME_LO, out=tame)
+        tame &= s <= _TAME_HI
+        tame &= ok
+        np.minimum(s, one_minus_s, out=edge)
         edge *= 1.0 / HAIRPIN_BAND
-        np.clip(edge, 0.0, 1.0, out=edge)
-        np.copyto(edge, 0.0, where=~ok)  # s may be NaN there (L = R)
-        _fade(off_in, len_in, edge, out=w_in)
-        _fade(off_out, len_out, edge, out=w_out)
-        # An offset that does not count is 0, so that weighted sums need no masks.
-        np.copyto(off_in, 0.0, where=w_in == 0.0)
-        np.copyto(off_out, 0.0, where=w_out == 0.0)
+        # fmax first: a NaN s (L = R) gives 0; no masked writes (slow on rough drawings).
+        np.fmax(edge, 0.0, out=edge)
+        np.fmin(edge, 1.0, out=edge)
+        edge *= ok
     return out
 
 
-def _fade(
-    off: ComplexArray, length: FloatArray, edge: FloatArray, *, out: FloatArray
-) -> FloatArray:
+# One parabola's part in a segment: its meet's offset, ok, tame, and the hairpin fade.
+_Side = tuple[ComplexArray, BoolArray, BoolArray, FloatArray]
+
+
+def _fade(off: ComplexArray, length: FloatArray, ok: BoolArray, edge: FloatArray) -> FloatArray:
     """How much a parabola's point (``off`` from its segment's midpoint) counts: 1 within
-    ``REACH`` segment lengths, falling linearly to 0 at twice that; times the hairpin fade
-    ``edge`` (0 where the parabola is not usable).
+    ``REACH`` segment lengths, falling linearly to 0 at twice that; 0 where not ``ok``;
+    times the hairpin fade ``edge``.
 
     Our rule, not the paper's (SPEC section 2: "Q is bounded relative to the segment's
     length"). It is continuous in the points, so a curve does not jump between frames when
     a meet drifts past the bound; and the faded offset w·|off| never exceeds REACH·length.
     """
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        reach = np.abs(off, out=out)
-        reach /= np.multiply(length, REACH)
-        weight = np.subtract(2.0, reach, out=out)
-        # fmax/fmin: a NaN (0/0 on a zero-length segment) gives 0.
-        np.fmax(weight, 0.0, out=weight)
-        np.fmin(weight, 1.0, out=weight)
-        weight *= edge
-    return weight
-
-
-# One parabola's part in a segment: its meet's offset and its weight.
-_Side = tuple[ComplexArray, FloatArray]
-# Segments mended at once (below: by index; above: in dense blocks).
-_FEW = 1 / 8
-
-
-def _mend(
-    z_a: ComplexArray, z_b: ComplexArray, back: _Side, fwd: _Side, *, out: ComplexArray
-) -> ComplexArray:
-    """midpoint + (w_b·off_b + w_f·off_f) / max(w_b + w_f, 1), into ``out``."""
-    (off_b, wb), (off_f, wf) = back, fwd
-    d = np.add(wb, wf)
-    np.maximum(d, 1.0, out=d)
-    cb = np.divide(wb, d)
-    cf = np.divide(wf, d, out=d)
-    np.multiply(off_b, cb, out=out)
-    out += np.multiply(off_f, cf)
-    mid = np.add(z_a, z_b)
-    mid *= 0.5
-    out += mid
-    return out
+        reach = np.abs(off) / (REACH * length)
+        weight = np.clip(2.0 - reach, 0.0, 1.0)
+    return np.where(ok & (length > 0) & np.isfinite(weight), weight * edge, 0.0)
 
 
 def _combine(
@@ -213,7 +188,7 @@ def _combine(
 ) -> ComplexArray:
     """Q_i: the mean of the two parabolas' points, the one usable point, or the midpoint.
 
-    ``back`` and ``fwd`` are (offset, weight) of the backward and forward parabola, the
+    ``back`` and ``fwd`` are (offset, ok, tame, edge) of the backward and forward parabola, the
     offsets taken from the segment's midpoint. A zero-length segment (a repeated point)
     makes both its parabolas degenerate (s = 0 or 1), so its control is its midpoint: the
     point itself. A point far from the segment is faded out (:func:`_fade`); in general
@@ -223,44 +198,71 @@ def _combine(
     which for weights 0 or 1 is exactly the paper's rule (both: the mean; one: its point;
     none: the midpoint), and keeps |Q − midpoint| ≤ 2·REACH·|segment| in every case.
     """
-    off_back, w_back = back
-    off_fwd, w_fwd = fwd
+    off_back, ok_back, tame_back, edge_back = back
+    off_fwd, ok_fwd, tame_fwd, edge_fwd = fwd
     with np.errstate(invalid="ignore", over="ignore"):
         # Q = (P_a + P_b + off_back + off_fwd) / 2, in four passes without temporaries.
         q = z_a + z_b
         q += off_back
         q += off_fwd
         q *= 0.5
-    # Both parabolas fully counted: the paper's mean, bit for bit as computed above.
-    full = w_back == 1.0
-    full &= w_fwd == 1.0
+    # Most segments of a smooth drawing have two tame parabolas; mend the others one by one.
+    full = tame_back & tame_fwd
     odd = np.flatnonzero(~full)
     n = len(q)
     if len(odd) <= _FEW * n:
-        # Smooth drawings: few segments to mend, one by one.
         if len(odd):
             q[odd] = _mend(
+                q[odd],
                 z_a[odd],
                 z_b[odd],
-                (off_back[odd], w_back[odd]),
-                (off_fwd[odd], w_fwd[odd]),
-                out=np.empty(len(odd), np.complex128),
+                (off_back[odd], ok_back[odd], edge_back[odd]),
+                (off_fwd[odd], ok_fwd[odd], edge_fwd[odd]),
             )
         return q
-    # Rough drawings (many nearly collinear or doubled-back triples): mend every segment,
-    # in blocks that stay in the cache, and keep the mean where both count fully.
-    buf = np.empty(min(n, _BLOCK), np.complex128)
+    # Rough drawings (many nearly collinear or doubled-back triples): mend every segment in
+    # blocks that stay in the cache, rather than gather and scatter most of them.
     for lo in range(0, n, _BLOCK):
         hi = min(lo + _BLOCK, n)
+        sl = slice(lo, hi)
         mended = _mend(
-            z_a[lo:hi],
-            z_b[lo:hi],
-            (off_back[lo:hi], w_back[lo:hi]),
-            (off_fwd[lo:hi], w_fwd[lo:hi]),
-            out=buf[: hi - lo],
+            q[sl],
+            z_a[sl],
+            z_b[sl],
+            (off_back[sl], ok_back[sl], edge_back[sl]),
+            (off_fwd[sl], ok_fwd[sl], edge_fwd[sl]),
         )
-        np.copyto(q[lo:hi], mended, where=~full[lo:hi])
+        np.copyto(q[sl], mended, where=~full[sl])
     return q
+
+
+# Above this share of segments to mend, _combine mends all of them in blocks.
+_FEW = 1 / 8
+
+
+def _mend(
+    mean: ComplexArray,
+    z_a: ComplexArray,
+    z_b: ComplexArray,
+    back: tuple[ComplexArray, BoolArray, FloatArray],
+    fwd: tuple[ComplexArray, BoolArray, FloatArray],
+) -> ComplexArray:
+    """Q of segments by the faded rule (:func:`_combine`); ``mean`` where both count fully."""
+    (ob, okb, eb), (of, okf, ef) = back, fwd
+    length = np.abs(zb_za := z_b - z_a)
+    wb = _fade(ob, length, okb, eb)
+    wf = _fade(of, length, okf, ef)
+    with np.errstate(invalid="ignore", over="ignore"):
+        mid = np.multiply(zb_za, 0.5, out=zb_za)
+        mid += z_a
+        pull = np.where(wb > 0, wb * ob, 0.0)
+        pull += np.where(wf > 0, wf * of, 0.0)
+        d = np.add(wb, wf)
+        np.maximum(d, 1.0, out=d)
+        pull /= d
+        pull += mid
+    # Both parabolas fully counted: the paper's mean, bit for bit.
+    return np.where((wb == 1.0) & (wf == 1.0), mean, pull)
 
 
 @dataclass(frozen=True)
@@ -296,7 +298,7 @@ class Triangles(NamedTuple):
 
 
 def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
-    """The parabola centred on each point (n entries each; see :func:`_parabolas`).
+    """off_in, off_out, ok and tame of the parabola centred on each point (n entries each).
 
     A parabola is used only where its middle point is a smooth joint: a ``smooth`` point, or
     the ``start``/``end`` of a closed stroke, whose neighbours wrap around the loop.
@@ -304,9 +306,15 @@ def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
     z = as_complex(drawing.points)
     codes = drawing.codes
     n = len(z)
-    par = _new_parabolas(n)
-    for arr in par:
-        arr[[0, -1]] = 0.0
+    par = _ParabolaArrays(
+        np.empty(n, dtype=np.complex128),
+        np.empty(n, dtype=np.complex128),
+        np.empty(n, dtype=bool),
+        np.empty(n, dtype=bool),
+        np.empty(n, dtype=np.float64),
+    )
+    for arr, empty in zip(par, (0.0, 0.0, False, False, 0.0), strict=True):
+        arr[[0, -1]] = empty
     if n >= 3:
         smooth_mid = codes[1:-1] == SMOOTH
         # In blocks that keep the temporaries in the cache (see _BLOCK).
@@ -318,7 +326,11 @@ def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
                 z[lo + 1 : hi + 1],
                 smooth_mid[lo - 1 : hi - 1],
                 out=_ParabolaArrays(
-                    par.off_in[lo:hi], par.off_out[lo:hi], par.w_in[lo:hi], par.w_out[lo:hi]
+                    par.off_in[lo:hi],
+                    par.off_out[lo:hi],
+                    par.ok[lo:hi],
+                    par.tame[lo:hi],
+                    par.edge[lo:hi],
                 ),
             )
     if any(drawing.closed):
@@ -328,19 +340,19 @@ def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
         left = np.concatenate([last, last - 1])
         right = np.concatenate([first + 1, first])
         ends = _parabolas(z[left], z[mids], z[right], np.ones(len(mids), dtype=bool))
-        par.off_in[mids], par.off_out[mids] = ends.off_in, ends.off_out
-        par.w_in[mids], par.w_out[mids] = ends.w_in, ends.w_out
+        for arr, value in zip(par, ends, strict=True):
+            arr[mids] = value
     return par
 
 
 def _back(par: _ParabolaArrays, at: IntArray) -> _Side:
     """The backward parabolas of the segments starting at points ``at``."""
-    return par.off_out[at], par.w_out[at]
+    return par.off_out[at], par.ok[at], par.tame[at], par.edge[at]
 
 
 def _fwd(par: _ParabolaArrays, at: IntArray) -> _Side:
     """The forward parabolas of the segments ending at points ``at``."""
-    return par.off_in[at], par.w_in[at]
+    return par.off_in[at], par.ok[at], par.tame[at], par.edge[at]
 
 
 def tangent_controls(drawing: Drawing) -> FloatArray:
@@ -357,8 +369,8 @@ def tangent_controls(drawing: Drawing) -> FloatArray:
     par = _point_parabolas(drawing)
     n = len(z)
     # Slices, not index arrays: views cost nothing on the hot path.
-    back = (par.off_out[:-1], par.w_out[:-1])
-    fwd = (par.off_in[1:], par.w_in[1:])
+    back = (par.off_out[:-1], par.ok[:-1], par.tame[:-1], par.edge[:-1])
+    fwd = (par.off_in[1:], par.ok[1:], par.tame[1:], par.edge[1:])
     q = _combine(z[: n - 1], z[1:], back, fwd)
     q[drawing.codes[:-1] == END] = complex(np.nan, np.nan)
     return q.view(np.float64).reshape(-1, 2)
