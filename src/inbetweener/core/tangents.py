@@ -165,19 +165,25 @@ def _parabolas(
 _Side = tuple[ComplexArray, BoolArray, BoolArray, FloatArray]
 
 
-def _fade(off: ComplexArray, length: FloatArray, ok: BoolArray, edge: FloatArray) -> FloatArray:
+def _fade(off: ComplexArray, reach_len: FloatArray, edge: FloatArray) -> FloatArray:
     """How much a parabola's point (``off`` from its segment's midpoint) counts: 1 within
-    ``REACH`` segment lengths, falling linearly to 0 at twice that; 0 where not ``ok``;
-    times the hairpin fade ``edge``.
+    ``REACH`` segment lengths (``reach_len``: REACH times the length), falling linearly to 0
+    at twice that; times the hairpin fade ``edge``, which is 0 where the parabola is not
+    usable.
 
     Our rule, not the paper's (SPEC section 2: "Q is bounded relative to the segment's
     length"). It is continuous in the points, so a curve does not jump between frames when
     a meet drifts past the bound; and the faded offset w·|off| never exceeds REACH·length.
     """
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        reach = np.abs(off) / (REACH * length)
-        weight = np.clip(2.0 - reach, 0.0, 1.0)
-    return np.where(ok & (length > 0) & np.isfinite(weight), weight * edge, 0.0)
+        weight = np.abs(off)
+        weight /= reach_len
+        np.subtract(2.0, weight, out=weight)
+        # fmax first: a NaN (an unusable parabola, a zero-length segment) gives 0.
+        np.fmax(weight, 0.0, out=weight)
+        np.fmin(weight, 1.0, out=weight)
+        weight *= edge
+    return weight
 
 
 def _combine(
@@ -198,8 +204,8 @@ def _combine(
     which for weights 0 or 1 is exactly the paper's rule (both: the mean; one: its point;
     none: the midpoint), and keeps |Q − midpoint| ≤ 2·REACH·|segment| in every case.
     """
-    off_back, ok_back, tame_back, edge_back = back
-    off_fwd, ok_fwd, tame_fwd, edge_fwd = fwd
+    off_back, _, tame_back, edge_back = back
+    off_fwd, _, tame_fwd, edge_fwd = fwd
     with np.errstate(invalid="ignore", over="ignore"):
         # Q = (P_a + P_b + off_back + off_fwd) / 2, in four passes without temporaries.
         q = z_a + z_b
@@ -212,27 +218,26 @@ def _combine(
     n = len(q)
     if len(odd) <= _FEW * n:
         if len(odd):
-            q[odd] = _mend(
-                q[odd],
+            pull, both = _mend(
                 z_a[odd],
                 z_b[odd],
-                (off_back[odd], ok_back[odd], edge_back[odd]),
-                (off_fwd[odd], ok_fwd[odd], edge_fwd[odd]),
+                (off_back[odd], edge_back[odd]),
+                (off_fwd[odd], edge_fwd[odd]),
             )
+            q[odd] = np.where(both, q[odd], pull)
         return q
     # Rough drawings (many nearly collinear or doubled-back triples): mend every segment in
     # blocks that stay in the cache, rather than gather and scatter most of them.
     for lo in range(0, n, _BLOCK):
         hi = min(lo + _BLOCK, n)
-        sl = slice(lo, hi)
-        mended = _mend(
-            q[sl],
-            z_a[sl],
-            z_b[sl],
-            (off_back[sl], ok_back[sl], edge_back[sl]),
-            (off_fwd[sl], ok_fwd[sl], edge_fwd[sl]),
+        pull, both = _mend(
+            z_a[lo:hi],
+            z_b[lo:hi],
+            (off_back[lo:hi], edge_back[lo:hi]),
+            (off_fwd[lo:hi], edge_fwd[lo:hi]),
         )
-        np.copyto(q[sl], mended, where=~full[sl])
+        both |= full[lo:hi]
+        np.copyto(q[lo:hi], pull, where=~both)
     return q
 
 
@@ -241,28 +246,32 @@ _FEW = 1 / 8
 
 
 def _mend(
-    mean: ComplexArray,
     z_a: ComplexArray,
     z_b: ComplexArray,
-    back: tuple[ComplexArray, BoolArray, FloatArray],
-    fwd: tuple[ComplexArray, BoolArray, FloatArray],
-) -> ComplexArray:
-    """Q of segments by the faded rule (:func:`_combine`); ``mean`` where both count fully."""
-    (ob, okb, eb), (of, okf, ef) = back, fwd
-    length = np.abs(zb_za := z_b - z_a)
-    wb = _fade(ob, length, okb, eb)
-    wf = _fade(of, length, okf, ef)
+    back: tuple[ComplexArray, FloatArray],
+    fwd: tuple[ComplexArray, FloatArray],
+) -> tuple[ComplexArray, BoolArray]:
+    """Q of segments by the faded rule (:func:`_combine`), and where both parabolas count
+    fully (there the paper's mean stands, bit for bit)."""
+    (ob, eb), (of, ef) = back, fwd
+    half = np.subtract(z_b, z_a)
+    half *= 0.5
+    reach_len = np.abs(half)
+    reach_len *= 2.0 * REACH
+    wb = _fade(ob, reach_len, eb)
+    wf = _fade(of, reach_len, ef)
     with np.errstate(invalid="ignore", over="ignore"):
-        mid = np.multiply(zb_za, 0.5, out=zb_za)
-        mid += z_a
+        # An unusable parabola's offset may be infinite: where its weight is 0, not counted.
         pull = np.where(wb > 0, wb * ob, 0.0)
         pull += np.where(wf > 0, wf * of, 0.0)
-        d = np.add(wb, wf)
+        d = np.add(wb, wf, out=reach_len)
         np.maximum(d, 1.0, out=d)
         pull /= d
-        pull += mid
-    # Both parabolas fully counted: the paper's mean, bit for bit.
-    return np.where((wb == 1.0) & (wf == 1.0), mean, pull)
+        pull += half
+        pull += z_a
+    both = wb == 1.0
+    both &= wf == 1.0
+    return pull, both
 
 
 @dataclass(frozen=True)
