@@ -64,6 +64,7 @@ HAIRPIN_BAND = 0.1
 # fast path needs no distances there.
 _TAME_LO = 1.0 / (1.0 + 2.0 * REACH)
 _TAME_HI = 2.0 * REACH / (1.0 + 2.0 * REACH)
+assert _TAME_HI == 1.0 - _TAME_LO  # the band is symmetric (used in _parabolas)
 # Points per block: a block's temporaries (a few hundred kB) stay in the cache.
 _BLOCK = 8192
 
@@ -149,10 +150,11 @@ def _parabolas(
         # near the float range's end) is left to catch.
         ok &= np.isfinite(k)
         ok &= np.isfinite(ratio)
-        np.greater_equal(s, _TAME_LO, out=tame)
-        tame &= s <= _TAME_HI
-        tame &= ok
+        # min(s, 1 − s): 1 − s is exact for s in [1/2, 1], so s ≤ _TAME_HI = 1 − _TAME_LO
+        # is 1 − s ≥ _TAME_LO here.
         np.minimum(s, one_minus_s, out=edge)
+        np.greater_equal(edge, _TAME_LO, out=tame)
+        tame &= ok
         edge *= 1.0 / HAIRPIN_BAND
         # fmax first: a NaN s (L = R) gives 0; no masked writes (slow on rough drawings).
         np.fmax(edge, 0.0, out=edge)
