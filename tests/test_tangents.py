@@ -243,3 +243,39 @@ def test_the_bound_fades_continuously() -> None:
     # Out towards REACH segment lengths, then back as the hairpin fade takes it.
     assert 0.25 * REACH * length < far.max() <= REACH * length * 1.02
     assert far[-1] < 1e-3 * length  # faded out: the midpoint, a straight segment
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_rough_drawings_mended_in_blocks_as_one_by_one(
+    monkeypatch: pytest.MonkeyPatch, closed: bool
+) -> None:
+    """A drawing with many segments to mend (a random walk: nearly collinear and doubled-back
+    triples, repeated points) is mended densely in blocks; the result is the one-by-one
+    mending's, to rounding, and the paper's mean bit for bit where both parabolas count."""
+    from inbetweener.core import tangents
+
+    rng = np.random.default_rng(22)
+    n = 20_000  # more than two blocks
+    pts = np.cumsum(rng.normal(0.0, 4.0, (n, 2)), axis=0).round(0)
+    pts[500:505] = pts[500]  # repeated points
+    codes = np.ones(n, dtype=np.int8)
+    codes[::5000], codes[4999::5000] = 0, 3
+    codes[rng.integers(0, n, 200)] = 2
+    codes[::5000], codes[4999::5000] = 0, 3
+    d = Drawing.from_arrays(pts, codes, closed=(True, False, True, False) if closed else ())
+    few = tangents._FEW
+    # The dense path is the one taken: most segments need mending.
+    par = tangents._point_parabolas(d)
+    assert np.mean(~(par.tame[:-1] & par.tame[1:])) > 2 * few
+    dense = tangent_controls(d), closing_controls(d), drawn_segments(d).q
+    monkeypatch.setattr(tangents, "_FEW", 1.0)  # every drawing mended one by one
+    gathered = tangent_controls(d), closing_controls(d), drawn_segments(d).q
+    scale = np.abs(pts).max()
+    for a, b in zip(dense, gathered, strict=True):
+        assert np.array_equal(np.isnan(a), np.isnan(b))
+        np.testing.assert_allclose(np.nan_to_num(a), np.nan_to_num(b), rtol=0, atol=1e-12 * scale)
+    both_tame = par.tame[:-1] & par.tame[1:] & (codes[:-1] != 3)
+    assert both_tame.any()
+    mean = 0.5 * (d.points[:-1] + d.points[1:])
+    assert not np.allclose(dense[0][both_tame], mean[both_tame])  # curved, not straight
+    np.testing.assert_array_equal(dense[0][both_tame], gathered[0][both_tame])
