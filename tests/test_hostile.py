@@ -632,16 +632,21 @@ def test_the_last_frame_of_the_longest_scene_renders(tmp_path: Path) -> None:
             "--frames", "10,000,000")  # fmt: skip
 
 
+# (A GIF frame stores 655.35 s, longer than the slowest rate, 0.01 fps, lasts: `--fps 0.001`
+# is refused as a rate, before any writer.)
 @pytest.mark.parametrize(
     ("out", "fps", "words"),
-    [("x.gif", "0.001", ["1,000 s", "655.34 s"]), ("x.apng", "0.01", ["100 s", "65.534 s"])],
+    [
+        ("x.gif", "0.001", ["--fps", "0.01 to 240"]),
+        ("x.apng", "0.01", ["x.apng", "100 s", "65.534 s"]),
+    ],
 )
 def test_an_animation_frame_longer_than_its_format_stores(
     tmp_path: Path, out: str, fps: str, words: list[str]
 ) -> None:
     path = write_scene(tmp_path, hold_scene())
     result = cli("render", str(path), "-o", out, "--fps", fps, cwd=tmp_path, timeout=30)
-    refused(result, out, *words)
+    refused(result, *words)
     only(tmp_path, "s.json")
 
 
