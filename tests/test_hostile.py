@@ -1082,3 +1082,33 @@ def test_a_huge_sparse_manifest_is_not_read_whole(tmp_path: Path) -> None:
     result = cli("render", WAVE, "-o", "seq/", "--frames", "1-2", "--size", "64x48",
                  cwd=tmp_path, timeout=30)  # fmt: skip
     refused(result, ".inbetweener-sequence.json", "3,221,225,472 bytes")
+
+
+def test_the_studio_prints_its_address_on_stderr(tmp_path: Path) -> None:
+    """stdout is for data only: the studio's address and messages go to stderr."""
+    import queue
+    import threading
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "studio", "--port", "0"], cwd=tmp_path,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    lines: queue.Queue[str] = queue.Queue()
+    err = proc.stderr
+    assert err is not None
+
+    def read() -> None:
+        for x in err:
+            lines.put(x)
+
+    threading.Thread(target=read, daemon=True).start()
+    try:
+        while True:  # the server's own lines, waited on (at most a minute each)
+            line = lines.get(timeout=60)
+            if "http://127.0.0.1:" in line:
+                break
+    finally:
+        proc.terminate()
+        out = proc.stdout.read() if proc.stdout is not None else ""
+        proc.wait(timeout=30)
+    assert out == ""

@@ -111,9 +111,10 @@ def serve(
             err=True,
         )
     what = workspace.path or "the bundled example (save it under a name of your own)"
-    click.echo(f"inbetweener studio: {what} in {workspace.root}")
-    click.echo(f"open {url}  (Ctrl+C stops the studio)")
-    sys.stdout.flush()
+    # On stderr, as every command's messages (stdout is for data only).
+    click.echo(f"inbetweener studio: {what} in {workspace.root}", err=True)
+    click.echo(f"open {url}  (Ctrl+C stops the studio)", err=True)
+    sys.stderr.flush()
     config = uvicorn.Config(
         app,
         log_level="warning",
