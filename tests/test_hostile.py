@@ -283,6 +283,8 @@ def full_disk(tmp_path: Path):  # type: ignore[no-untyped-def]
 def test_a_full_disk_is_one_line_and_leaves_nothing(full_disk: Path, out: str) -> None:
     extra = ["--sheet", "contact"] if out == "sheet.png" else []
     extra += ["--frames", "3"] if out in ("x.png", "x.svg") else []
+    if out == "x.svg":  # a frame of Bézier paths (about 48 kB) fits in 64 kB: take 40 of them
+        (full_disk / "filler.json").write_bytes(b" " * 40_000)
     result = cli("render", str(EXAMPLES / "walk.json"), "-o", str(full_disk / out), "-q", "--size",
                  "1280x720", *extra, cwd=full_disk.parent)  # fmt: skip
     refused(result, "No space left on device")
