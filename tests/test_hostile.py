@@ -264,17 +264,22 @@ def test_read_only_folder(tmp_path: Path) -> None:
     refused(cli("render", str(EXAMPLES / "wave.json"), "-o", "ro/x.mp4", cwd=tmp_path), "ro")
 
 
-@pytest.fixture
-def full_disk(tmp_path: Path):  # type: ignore[no-untyped-def]
-    """A folder on a 64 kB file system (mounting needs root; skipped elsewhere)."""
-    mnt = tmp_path / "full"
-    mnt.mkdir()
-    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(mnt)],
-                          capture_output=True)  # fmt: skip
+def small_mount(folder: Path, options: str):  # type: ignore[no-untyped-def]
+    """A 64 kB tmpfs mounted on ``folder`` with ``options`` for the test's length (mounting
+    needs root; the test is skipped elsewhere)."""
+    folder.mkdir()
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", f"{options}size=64k", "tmpfs",
+                           str(folder)], capture_output=True)  # fmt: skip
     if done.returncode != 0:
         pytest.skip("cannot mount a small file system here")
-    yield mnt
-    subprocess.run(["umount", str(mnt)], check=False)
+    yield folder
+    subprocess.run(["umount", str(folder)], check=False)
+
+
+@pytest.fixture
+def full_disk(tmp_path: Path):  # type: ignore[no-untyped-def]
+    """A folder on a 64 kB file system."""
+    yield from small_mount(tmp_path / "full", "")
 
 
 @pytest.mark.parametrize(
@@ -370,14 +375,7 @@ def test_option_errors_are_one_line_in_the_project_form(
 @pytest.fixture
 def read_only_mount(tmp_path: Path):  # type: ignore[no-untyped-def]
     """A read-only file system (as root, a read-only folder is no obstacle)."""
-    mnt = tmp_path / "ro"
-    mnt.mkdir()
-    done = subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=64k", "tmpfs", str(mnt)],
-                          capture_output=True)  # fmt: skip
-    if done.returncode != 0:
-        pytest.skip("cannot mount a small file system here")
-    yield mnt
-    subprocess.run(["umount", str(mnt)], check=False)
+    yield from small_mount(tmp_path / "ro", "ro,")
 
 
 @pytest.mark.parametrize(
