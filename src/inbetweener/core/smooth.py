@@ -72,8 +72,6 @@ DEFAULT_METHOD: Method = "analog_landed"
 MAX_SAMPLES = 20_000_000
 # Coordinates beyond this are brought down by a power of two before smoothing.
 _HUGE = 1e70  # (a fourth power of it stays finite)
-# analog_smooth's least meet distance from an end, in segment lengths (joints.py).
-_SMOOTH_FRONT = 0.1
 # Share of the tolerance for the chords; the rest is for stopping the analog response early.
 _CHORD_SHARE = 0.75
 # Samples evaluated per block (a few hundred kB of temporaries, cache-resident).
@@ -262,14 +260,15 @@ def smooth_segments(
     if method not in ("analog_smooth", "analog_landed"):
         tri = Triangles(seg.p1, seg.q, seg.p2, seg.last_in_stroke)
         return _finish(_draw(method, seg, tri, tol))
-    front = LANDED_FRONT if method == "analog_landed" else _SMOOTH_FRONT
-    split = shared_triangles(drawing, segments=seg, front=front, band="split")
+    # analog_smooth takes joints.py's own least meet distance; analog_landed asks more.
+    front = {"front": LANDED_FRONT} if method == "analog_landed" else {}
+    split = shared_triangles(drawing, segments=seg, band="split", **front)
     drawn = _draw(method, seg, split.triangles, tol)
     band = np.flatnonzero((split.weight > 0.0) & (split.weight < 1.0))
     if len(band) == 0:
         return _finish(drawn)
     # Segments between one triangle and two are drawn both ways and blended (joints.py).
-    direct = shared_triangles(drawing, segments=seg, front=front, band="direct")
+    direct = shared_triangles(drawing, segments=seg, band="direct", **front)
     alt = _draw(method, seg, direct.triangles, tol)
     return _blend_bands(drawn, split.segment, alt, direct.segment, split.weight, band, seg)
 
