@@ -24,7 +24,7 @@ ROOT = Path(__file__).parent.parent
 README = ROOT / "README.md"
 FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
 INSTALL = "python3 -m pip install . && inbetweener demo"
-TEST = 'python3 -m pip install -c requirements/test.txt -e ".[test]" && python3 -m pytest'
+TEST = 'python3 -m pip install -c requirements/test.txt -e ".[test]" && python3 -m pytest -n auto'
 
 
 def blocks(lang: str) -> list[str]:
@@ -49,7 +49,7 @@ def test_the_two_setup_commands_are_the_ones_ci_runs() -> None:
     assert commands[:2] == [INSTALL, TEST]
     ci = (ROOT / ".ci" / "run").read_text()
     assert 'python3 -m pip install -c requirements/test.txt -e ".[test]"' in ci
-    assert "python3 -m pytest" in ci
+    assert "python3 -m pytest -n auto" in ci
     assert (
         'inbetweener" demo' in (ROOT / ".ci" / "wheel-check").read_text().replace('"$@"', "")
         or "run demo" in (ROOT / ".ci" / "wheel-check").read_text()
