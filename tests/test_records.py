@@ -1,4 +1,5 @@
-"""One record per kind (issue 21): writers and shot kinds, and what is derived from them.
+"""One record per kind (issue 21): writers, shot kinds and curve generators, and what is
+derived from them.
 
 Each fact has one owner: a writer is given the format its record fixes (it never reads the
 output's suffix), a suffix that is not its own is refused naming both, and the command
@@ -219,3 +220,74 @@ def test_an_unknown_shot_kind_names_every_kind_of_the_records() -> None:
     with pytest.raises(InbetweenerError) as caught:
         scene_from_json(doc, source="s.json")
     assert f"expected one of {', '.join(SHOT_KINDS)}" in str(caught.value)
+
+
+# -- curve generators: one record each, the dispatch and the choices read them ------------
+
+
+def test_the_curve_generators_are_the_records() -> None:
+    import typing
+
+    from inbetweener.core import smooth as smooth_module
+    from inbetweener.scene import fields
+
+    assert typing.get_args(smooth_module.Method) == tuple(records.CURVES)
+    assert smooth_module.METHODS == records.CURVE_NAMES
+    assert smooth_module.DEFAULT_METHOD == records.DEFAULT_CURVE in records.CURVE_NAMES
+    assert set(typing.get_args(fields.CurveName)) == set(records.CURVES)
+    for generator in records.CURVES.values():
+        if generator.rows is not None:
+            assert callable(resolve(generator.rows)), generator.name
+        if generator.front is not None:
+            assert isinstance(resolve(generator.front), float), generator.name
+        assert generator.shares_tangents or generator.front is None, generator.name
+    # core/smooth.py branches on no generator's name: it reads the records.
+    source = (SRC / "core" / "smooth.py").read_text()
+    for name in records.CURVES:
+        assert f'== "{name}"' not in source and f'("{name}"' not in source, name
+
+
+def test_the_smooth_and_import_commands_choices_and_help_are_the_records() -> None:
+    from inbetweener.cli.drawing_commands import smooth_command
+    from inbetweener.cli.import_commands import import_command
+
+    for command in (smooth_command, import_command):
+        (method,) = (p for p in command.params if p.name == "method")
+        assert isinstance(method.type, click.Choice)
+        assert tuple(method.type.choices) == records.CURVE_NAMES
+        assert method.default == records.DEFAULT_CURVE
+    (method,) = (p for p in smooth_command.params if p.name == "method")
+    assert isinstance(method, click.Option)
+    for generator in records.CURVES.values():
+        assert (generator.summary in str(method.help)) == generator.offered, generator.name
+    # No more parsing of core/smooth.py's source to learn the names.
+    assert "ast" not in (SRC / "cli" / "drawing_commands.py").read_text().split()
+
+
+def test_an_unknown_curve_generator_is_refused_naming_the_records() -> None:
+    from inbetweener import Drawing, smooth
+
+    d = Drawing.from_rows([(0, 0, "start"), (5, 3, "smooth"), (10, 0, "end")])
+    with pytest.raises(OptionError, match=f"expected one of {', '.join(records.CURVE_NAMES)}"):
+        smooth(d, method="bezier")  # type: ignore[arg-type]
+
+
+def test_a_new_curve_generator_is_one_record(monkeypatch: pytest.MonkeyPatch) -> None:
+    import numpy as np
+
+    from inbetweener import Drawing, smooth
+
+    # A record naming an existing rows function draws what that generator draws, through
+    # the same dispatch: adding a generator is its record (and its rows function).
+    twin = records.CurveGenerator("quadratic_twin", "a test", records.CURVES["quadratic"].rows, "")
+    monkeypatch.setitem(records.CURVES, twin.name, twin)
+    d = Drawing.from_rows([(0, 0, "start"), (5, 3, "smooth"), (10, 0, "smooth"), (12, 4, "end")])
+    got = smooth(d, method="quadratic_twin", tolerance=0.01)  # type: ignore[arg-type]
+    want = smooth(d, method="quadratic", tolerance=0.01)
+    assert len(got) == len(want) and all(np.array_equal(a, b) for a, b in zip(got, want))
+    # Sharing tangents is the record's: the same rows on shared triangles differ.
+    shared = records.CurveGenerator("quadratic_shared", "a test", twin.rows, "", shares_tangents=True)
+    monkeypatch.setitem(records.CURVES, shared.name, shared)
+    other = smooth(d, method="quadratic_shared", tolerance=0.01)  # type: ignore[arg-type]
+    assert not np.array_equal(other[0], want[0])
+    assert np.allclose(other[0][[0, -1]], want[0][[0, -1]])  # on the points still

@@ -1,4 +1,5 @@
-"""One record per kind: every output writer and every shot kind, and the limits they share.
+"""One record per kind: every output writer, shot kind and curve generator, and the limits
+they share.
 
 Each kind has one owner, here: what it is called, what it shows in the studio, which
 suffixes and flags it takes, which functions make it. Everything else is derived from
@@ -23,6 +24,9 @@ from typing import Any, Literal
 from .errors import OptionError
 
 __all__ = [
+    "CURVES",
+    "CURVE_NAMES",
+    "DEFAULT_CURVE",
     "FLAGS",
     "MAX_FPS",
     "MIN_FPS",
@@ -30,10 +34,12 @@ __all__ = [
     "TOLERANCE_PX",
     "TOLERANCE_RANGE",
     "WRITERS",
+    "CurveGenerator",
     "Flag",
     "ShotKind",
     "Writer",
     "check_fps",
+    "curve_generator",
     "resolve",
 ]
 
@@ -373,3 +379,107 @@ SHOT_KINDS: dict[str, ShotKind] = {
         ),
     )
 }
+
+
+# -- curve generators --------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CurveGenerator:
+    """A way to draw each segment P1 -> P2 of a stroke on its tangent control Q (SPEC 2, 3).
+
+    ``rows`` names the function that lays out its samples, ``(segments, triangles,
+    tolerance) -> rows`` in :mod:`inbetweener.core.smooth` (None: no curve, the points joined
+    by straight lines). ``shares_tangents``: drawn on the triangles of
+    :func:`inbetweener.core.joints.shared_triangles`, one tangent direction at each smooth
+    joint, whose tangent lines must meet ``front`` segment lengths in front of each end (a
+    reference; None: joints.py's own). ``fades`` says what it blends so that the curve moves
+    continuously as a point is dragged through one of its rules. ``offered``: among the
+    choices of the command line, the studio and the scene files' styles (``polyline`` is for
+    drawings that are already dense samples of a curve, analog figures and turned heads).
+    ``summary`` is the line the command line's help and the studio show, ``spec`` where the
+    method is written down."""
+
+    name: str
+    summary: str
+    rows: str | None
+    spec: str
+    shares_tangents: bool = False
+    front: str | None = None
+    fades: str = ""
+    offered: bool = True
+
+
+_S = "inbetweener.core.smooth:"
+
+CURVES: dict[str, CurveGenerator] = {
+    c.name: c
+    for c in (
+        CurveGenerator(
+            "analog",
+            "the paper's analog circuit response",
+            _S + "rows_analog",
+            "SPEC 3; core/curves.py analog_curve",
+        ),
+        CurveGenerator(
+            "analog_smooth",
+            "the analog response with one tangent shared at every smooth point",
+            _S + "rows_analog",
+            "SPEC 3 (beyond the paper); core/joints.py shared_triangles",
+            shares_tangents=True,
+            fades="a segment between one control triangle and two (drawn both ways, blended)",
+        ),
+        CurveGenerator(
+            "analog_landed",
+            "analog_smooth, landing on each point by a parabola instead of the response's hook",
+            _S + "rows_landed",
+            "SPEC 3 (beyond the paper); core/curves.py landed_weights",
+            shares_tangents=True,
+            front="inbetweener.core.joints:LANDED_FRONT",
+            fades="a segment between one control triangle and two (drawn both ways, blended)",
+        ),
+        CurveGenerator(
+            "quadratic",
+            "the parabola on Q, a quadratic Bezier P1 Q P2",
+            _S + "rows_quadratic",
+            "SPEC 2-3 (beyond the paper)",
+        ),
+        CurveGenerator(
+            "cubic",
+            "a cubic Hermite curve on Q, tangent-continuous at smooth points",
+            _S + "rows_cubic",
+            "SPEC 3 (beyond the paper)",
+            fades="the shared tangent at a hairpin joint, into each segment's own",
+        ),
+        CurveGenerator(
+            "catmull_rom",
+            "a uniform Catmull-Rom spline through each smooth run",
+            _S + "rows_catmull_rom",
+            "SPEC 3 (beyond the paper)",
+        ),
+        CurveGenerator(
+            "polyline",
+            "straight lines between the points",
+            None,
+            "none (drawings that are dense samples already)",
+            offered=False,
+        ),
+    )
+}
+# The generators offered wherever one is chosen (the command line, the studio, scene styles).
+CURVE_NAMES: tuple[str, ...] = tuple(c.name for c in CURVES.values() if c.offered)
+# The generator used where none is named: the paper's analog response with one tangent
+# shared at every smooth point, landing on each point without the response's hook (no turn
+# where the animator marked a point smooth, at the scale a person sees); the paper's own is
+# one word away, "analog".
+DEFAULT_CURVE = "analog_landed"
+
+
+def curve_generator(name: str) -> CurveGenerator:
+    """The record of the generator ``name``; another name is refused, naming the choices."""
+    generator = CURVES.get(name) if isinstance(name, str) else None
+    if generator is None:
+        raise OptionError(
+            f"method: unknown method {name!r}; expected one of {', '.join(CURVE_NAMES)}"
+        )
+    return generator

@@ -7,41 +7,25 @@ from pathlib import Path
 
 import click
 
-from ..records import FLAGS
+from ..records import CURVE_NAMES, CURVES, DEFAULT_CURVE, FLAGS
 from .types import flag_option
 
 __all__ = ["COMMANDS"]
 
 
-def _smooth_constant(name: str) -> object:
-    # The choices and the default come from the library (one owner for those facts), read
-    # without importing numpy at start-up.
-    import ast
-    from importlib import resources
-
-    text = resources.files("inbetweener").joinpath("core/smooth.py").read_text("utf-8")
-    for node in ast.parse(text).body:
-        if isinstance(node, ast.AnnAssign) and getattr(node.target, "id", "") == name:
-            return ast.literal_eval(node.value)  # type: ignore[arg-type]
-    raise RuntimeError(f"core/smooth.py defines no {name}")  # pragma: no cover
-
-
-def _methods() -> list[str]:
-    return [str(m) for m in _smooth_constant("METHODS")]  # type: ignore[attr-defined]
-
-
-def default_method() -> str:
-    return str(_smooth_constant("DEFAULT_METHOD"))
+def _method_help() -> str:
+    # The choices, the default and each one's line come from the records (one owner).
+    return "Curve generator: " + "; ".join(f"{n}, {CURVES[n].summary}" for n in CURVE_NAMES) + "."
 
 
 @click.command("smooth")
 @click.argument("drawing", type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
     "--method",
-    type=click.Choice(_methods()),
-    default=default_method(),
+    type=click.Choice(CURVE_NAMES),
+    default=DEFAULT_CURVE,
     show_default=True,
-    help="Curve generator (analog is the paper's own).",
+    help=_method_help(),
 )
 @flag_option(FLAGS["tolerance"], help="Largest distance from the exact curve, in drawing units.")
 def smooth_command(drawing: Path, method: str, tolerance: float) -> None:

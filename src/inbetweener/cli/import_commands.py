@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from .drawing_commands import _methods, default_method
+from ..records import CURVE_NAMES, DEFAULT_CURVE
 from .types import tolerance_type
 
 __all__ = ["COMMANDS"]
@@ -47,7 +47,7 @@ def _starts_like_json(path: Path) -> bool:
     help="Largest distance between the original and our redraw, in SVG user units.",
 )  # fmt: skip
 @click.option(
-    "--method", type=click.Choice(_methods()), default=default_method(), show_default=True,
+    "--method", type=click.Choice(CURVE_NAMES), default=DEFAULT_CURVE, show_default=True,
     help="The curve generator the points are fitted for.",
 )  # fmt: skip
 def import_command(

@@ -1,6 +1,10 @@
 """Smooth polylines through a drawing's points (SPEC section 3), sampled adaptively.
 
-Every method draws each segment P1 -> P2 on the tangent control Q of SPEC section 2:
+Every method draws each segment P1 -> P2 on the tangent control Q of SPEC section 2. Each
+has one record in :data:`inbetweener.records.CURVES` (its name, its ``rows_*`` function
+here, whether it shares tangents and what it fades, its SPEC reference), which the dispatch
+below reads; the command line's choices, the scene files' curve names and the studio's
+list come from the same records:
 
 - ``"analog"``: the paper's circuit response (:func:`inbetweener.core.curves.analog_curve`);
 - ``"analog_smooth"`` (ours): the same response on control triangles that share one tangent
@@ -28,22 +32,25 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable
-from typing import Any, Literal, NamedTuple
+from functools import cache
+from typing import Any, Literal, NamedTuple, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._types import BoolArray, ComplexArray, FloatArray, IntArray
 from ..errors import OptionError
+from ..records import CURVE_NAMES, DEFAULT_CURVE, curve_generator, resolve
 from .curves import analog_tail_parameter, landed_weights, landing
 from .drawing import Drawing
-from .joints import HAIRPIN_SUM, LANDED_FRONT, shared_triangles
+from .joints import HAIRPIN_SUM, shared_triangles
 from .tangents import Segments, Triangles, drawn_segments, unit_vectors
 
 __all__ = [
     "DEFAULT_METHOD",
     "METHODS",
     "Method",
+    "Rows",
     "analog_parameters",
     "smooth",
     "smooth_segments",
@@ -52,21 +59,11 @@ __all__ = [
 Method = Literal[
     "analog", "analog_smooth", "analog_landed", "quadratic", "cubic", "catmull_rom", "polyline"
 ]
-# The curve generators; "polyline" (straight lines between the points, for drawings that are
-# already dense samples of a curve, like analog figures and turned heads) is accepted too.
-METHODS: tuple[Method, ...] = (
-    "analog",
-    "analog_smooth",
-    "analog_landed",
-    "quadratic",
-    "cubic",
-    "catmull_rom",
-)
-# The generator used where none is named: the paper's analog response with one tangent
-# shared at every smooth point, landing on each point without the response's hook (no
-# turn where the animator marked a point smooth, at the scale a person sees); the paper's
-# own is one word away, "analog".
-DEFAULT_METHOD: Method = "analog_landed"
+# The names of records.CURVES, written out for mypy (a test ties the two); "polyline"
+# (straight lines between the points, for drawings that are already dense samples of a
+# curve, like analog figures and turned heads) is accepted but not offered.
+METHODS = cast(tuple[Method, ...], CURVE_NAMES)
+DEFAULT_METHOD = cast(Method, DEFAULT_CURVE)
 
 # The most samples one call may give (16 bytes each): a tolerance asking for more is refused.
 MAX_SAMPLES = 20_000_000
@@ -196,14 +193,18 @@ def _dist_to_segment(p: ComplexArray, a: ComplexArray, b: ComplexArray) -> Float
     return np.abs(p - a - u * ab)
 
 
-def _cubic_controls(method: Method, seg: Segments) -> tuple[ComplexArray, ComplexArray]:
-    """Inner Bézier controls (C1, C2) of each segment for the two cubic methods."""
+def _catmull_rom_controls(seg: Segments) -> tuple[ComplexArray, ComplexArray]:
+    """Inner Bézier controls (C1, C2) of each segment of a uniform Catmull-Rom spline."""
+    p1, p2 = seg.p1, seg.p2
+    # Outside a smooth run the missing neighbour is mirrored, which ends the run gently.
+    p0 = np.where(seg.back_ok, seg.prev, 2 * p1 - p2)
+    p3 = np.where(seg.fwd_ok, seg.next, 2 * p2 - p1)
+    return p1 + (p2 - p0) / 6.0, p2 - (p3 - p1) / 6.0
+
+
+def _hermite_controls(seg: Segments) -> tuple[ComplexArray, ComplexArray]:
+    """Inner Bézier controls (C1, C2) of each segment of the cubic Hermite curve on Q."""
     p1, p2, q = seg.p1, seg.p2, seg.q
-    if method == "catmull_rom":
-        # Outside a smooth run the missing neighbour is mirrored, which ends the run gently.
-        p0 = np.where(seg.back_ok, seg.prev, 2 * p1 - p2)
-        p3 = np.where(seg.fwd_ok, seg.next, 2 * p2 - p1)
-        return p1 + (p2 - p0) / 6.0, p2 - (p3 - p1) / 6.0
     # Cubic Hermite on Q: at each smooth joint the unit tangents of the segments arriving and
     # leaving are averaged, so both segments share one tangent there (G1 continuity).
     leave = unit_vectors(q - p1)
@@ -237,12 +238,9 @@ def smooth_segments(
     This is :func:`smooth` without the split into per-stroke arrays; renderers use it to
     draw a whole frame from one buffer.
     """
-    if method == "polyline":
+    generator = curve_generator(method)
+    if generator.rows is None:
         return _polylines(drawing)
-    if method not in METHODS:
-        raise OptionError(
-            f"method: unknown method {method!r}; expected one of {', '.join(METHODS)}"
-        )
     tol = float(tolerance)
     if not (np.isfinite(tol) and tol > 0):
         raise OptionError(f"tolerance: must be a positive number, got {tolerance!r}")
@@ -257,20 +255,30 @@ def smooth_segments(
         )
         return small / k, starts
     seg = drawn_segments(drawing)
-    if method not in ("analog_smooth", "analog_landed"):
+    rows = _rows_function(generator.name)
+    if not generator.shares_tangents:
         tri = Triangles(seg.p1, seg.q, seg.p2, seg.last_in_stroke)
-        return _finish(_draw(method, seg, tri, tol))
-    # analog_smooth takes joints.py's own least meet distance; analog_landed asks more.
-    front = {"front": LANDED_FRONT} if method == "analog_landed" else {}
+        return _finish(_draw(rows(seg, tri, tol)))
+    # A generator may ask more of the meet than joints.py's own least distance.
+    front = {"front": float(resolve(generator.front))} if generator.front else {}
     split = shared_triangles(drawing, segments=seg, band="split", **front)
-    drawn = _draw(method, seg, split.triangles, tol)
+    drawn = _draw(rows(seg, split.triangles, tol))
     band = np.flatnonzero((split.weight > 0.0) & (split.weight < 1.0))
     if len(band) == 0:
         return _finish(drawn)
     # Segments between one triangle and two are drawn both ways and blended (joints.py).
     direct = shared_triangles(drawing, segments=seg, band="direct", **front)
-    alt = _draw(method, seg, direct.triangles, tol)
+    alt = _draw(rows(seg, direct.triangles, tol))
     return _blend_bands(drawn, split.segment, alt, direct.segment, split.weight, band, seg)
+
+
+@cache
+def _rows_function(name: str) -> Callable[[Segments, Triangles, float], Rows]:
+    """The function of the generator ``name``'s record that lays out its rows."""
+    ref = curve_generator(name).rows
+    assert ref is not None
+    function: Callable[[Segments, Triangles, float], Rows] = resolve(ref)
+    return function
 
 
 class _Drawn(NamedTuple):
@@ -347,77 +355,181 @@ def _along(z: ComplexArray, m: int) -> ComplexArray:
     return np.interp(u, s, z.real) + 1j * np.interp(u, s, z.imag)
 
 
-def _draw(method: Method, seg: Segments, tri: Triangles, tol: float) -> _Drawn:
-    """Sample every row of ``tri`` by ``method`` (see :func:`smooth_segments`)."""
-    p1, q, p2, last_in_stroke = tri
-    chord_tol = _CHORD_SHARE * tol
-    row_triangle = np.arange(len(p1))
+class Rows(NamedTuple):
+    """What a generator gives the sampler (see :data:`inbetweener.records.CURVES`): one row
+    per drawn piece (its P1 and P2, whether it ends a stroke, its triangle), where its
+    parameter runs (``warp_t``, the flatness warps ``warp_phi`` and each row's ``choice`` of
+    them, ``t_end``), its curvature ``bound`` and whether it is ``straight``, and the curve
+    as ``base + Σ weights(t)_k · offsets_k``, sampled within ``chord_tol``."""
 
-    # Each method is a weighted sum of per-segment control points: base + Σ w_k(t)·offset_k.
+    p1: ComplexArray
+    p2: ComplexArray
+    last: BoolArray
+    triangle: IntArray
+    warp_t: FloatArray
+    warp_phi: FloatArray
+    choice: IntArray
+    t_end: FloatArray
+    bound: FloatArray
+    straight: BoolArray
+    base: ComplexArray
+    offsets: list[ComplexArray]
     weights: Callable[[FloatArray], list[FloatArray]]
-    if method in ("analog", "analog_smooth"):
-        d1, d2 = np.abs(p1 - p2), np.abs(q - p2)
-        with np.errstate(divide="ignore"):
-            t_end = analog_tail_parameter((1.0 - _CHORD_SHARE) * tol / np.maximum(d1, d2))
-        choice, bound = _analog_bound(p1, q, p2, t_end)
-        warp_t, warp_phi = _ANALOG_BREAKS, _ANALOG_WARPS
-        e1, e2 = p1 - p2, q - p2
-        straight = _dist_to_segment(q, p1, p2) <= tol
-        base, offsets = p2, [e1, e2]
+    chord_tol: float
 
-        def weights(t: FloatArray) -> list[FloatArray]:
-            # a = (1 + t)e^{-t}, b = (t²/2 + t³/6)e^{-t}, in place (no fresh temporaries)
-            e = np.negative(t)
-            np.exp(e, out=e)
-            wa = np.add(t, 1.0)
-            wa *= e
-            wb = np.multiply(t, 1.0 / 6.0)
-            wb += 0.5
-            wb *= t
-            wb *= t
-            wb *= e
-            return [wa, wb]
 
-    elif method == "analog_landed":
-        e1_own = p1 - p2
-        p1, q, p2, last_in_stroke, bound, straight, choice, t_end, of = _landed_rows(
-            p1, q, p2, last_in_stroke, tol
-        )
-        e1 = e1_own[of]  # the triangles' own P1 − P2, row by row
-        row_triangle = of
-        warp_t, warp_phi = _LANDED_BREAKS, _LANDED_WARPS
-        base, offsets = p2, [e1, q - p2]
-        chord_tol = tol  # the curve ends on P2: no share of the tolerance for a tail
+def rows_analog(seg: Segments, tri: Triangles, tol: float) -> Rows:
+    """The paper's response on each triangle, stopped where its tail is within the tolerance."""
+    p1, q, p2, last_in_stroke = tri
+    d1, d2 = np.abs(p1 - p2), np.abs(q - p2)
+    with np.errstate(divide="ignore"):
+        t_end = analog_tail_parameter((1.0 - _CHORD_SHARE) * tol / np.maximum(d1, d2))
+    choice, bound = _analog_bound(p1, q, p2, t_end)
+    e1, e2 = p1 - p2, q - p2
+    straight = _dist_to_segment(q, p1, p2) <= tol
 
-        def weights(t: FloatArray) -> list[FloatArray]:
-            wa, wb = landed_weights(t, land=_LAND)
-            return [wa, wb]
+    def weights(t: FloatArray) -> list[FloatArray]:
+        # a = (1 + t)e^{-t}, b = (t²/2 + t³/6)e^{-t}, in place (no fresh temporaries)
+        e = np.negative(t)
+        np.exp(e, out=e)
+        wa = np.add(t, 1.0)
+        wa *= e
+        wb = np.multiply(t, 1.0 / 6.0)
+        wb += 0.5
+        wb *= t
+        wb *= t
+        wb *= e
+        return [wa, wb]
 
-    elif method == "quadratic":
-        warp_t, warp_phi, t_end = _UNIT, _UNIT[None, :], np.ones(len(p1))
-        choice = np.zeros(len(p1), dtype=np.int64)
-        bound = 2.0 * np.abs(p1 - 2.0 * q + p2)
-        straight = _dist_to_segment(q, p1, p2) <= tol
-        base, offsets = p1, [q - p1, p2 - p1]
+    return Rows(
+        p1=p1,
+        p2=p2,
+        last=last_in_stroke,
+        triangle=np.arange(len(p1)),
+        warp_t=_ANALOG_BREAKS,
+        warp_phi=_ANALOG_WARPS,
+        choice=choice,
+        t_end=t_end,
+        bound=bound,
+        straight=straight,
+        base=p2,
+        offsets=[e1, e2],
+        weights=weights,
+        chord_tol=_CHORD_SHARE * tol,
+    )
 
-        def weights(t: FloatArray) -> list[FloatArray]:
-            return [2.0 * t * (1.0 - t), t * t]
 
-    else:
-        c1, c2 = _cubic_controls(method, seg)
-        warp_t, warp_phi, t_end = _UNIT, _UNIT[None, :], np.ones(len(p1))
-        choice = np.zeros(len(p1), dtype=np.int64)
-        bound = 6.0 * np.maximum(np.abs(p1 - 2 * c1 + c2), np.abs(c1 - 2 * c2 + p2))
-        straight = np.maximum(_dist_to_segment(c1, p1, p2), _dist_to_segment(c2, p1, p2)) <= tol
-        base, offsets = p1, [c1 - p1, c2 - p1, p2 - p1]
+def rows_landed(seg: Segments, tri: Triangles, tol: float) -> Rows:
+    """Each triangle's response up to t*, then its landing parabola (:func:`_landed_rows`)."""
+    p1, q, p2, last_in_stroke = tri
+    e1_own = p1 - p2
+    p1, q, p2, last_in_stroke, bound, straight, choice, t_end, of = _landed_rows(
+        p1, q, p2, last_in_stroke, tol
+    )
+    e1 = e1_own[of]  # the triangles' own P1 − P2, row by row
 
-        def weights(t: FloatArray) -> list[FloatArray]:
-            r = 1.0 - t
-            return [3.0 * r * r * t, 3.0 * r * t * t, t * t * t]
+    def weights(t: FloatArray) -> list[FloatArray]:
+        wa, wb = landed_weights(t, land=_LAND)
+        return [wa, wb]
 
-    rate = np.sqrt(_SAFETY * bound / (8.0 * chord_tol))
-    rate[straight] = 0.0
-    t, seg_of, seg_counts = _equidistribute(warp_t, warp_phi, choice, t_end, rate, last_in_stroke)
+    # The curve ends on P2: no share of the tolerance for a tail.
+    return Rows(
+        p1=p1,
+        p2=p2,
+        last=last_in_stroke,
+        triangle=of,
+        warp_t=_LANDED_BREAKS,
+        warp_phi=_LANDED_WARPS,
+        choice=choice,
+        t_end=t_end,
+        bound=bound,
+        straight=straight,
+        base=p2,
+        offsets=[e1, q - p2],
+        weights=weights,
+        chord_tol=tol,
+    )
+
+
+def rows_quadratic(seg: Segments, tri: Triangles, tol: float) -> Rows:
+    """The parabola P1 Q P2 of each triangle."""
+    p1, q, p2, last_in_stroke = tri
+    t_end = np.ones(len(p1))
+    choice = np.zeros(len(p1), dtype=np.int64)
+    bound = 2.0 * np.abs(p1 - 2.0 * q + p2)
+    straight = _dist_to_segment(q, p1, p2) <= tol
+
+    def weights(t: FloatArray) -> list[FloatArray]:
+        return [2.0 * t * (1.0 - t), t * t]
+
+    return Rows(
+        p1=p1,
+        p2=p2,
+        last=last_in_stroke,
+        triangle=np.arange(len(p1)),
+        warp_t=_UNIT,
+        warp_phi=_UNIT[None, :],
+        choice=choice,
+        t_end=t_end,
+        bound=bound,
+        straight=straight,
+        base=p1,
+        offsets=[q - p1, p2 - p1],
+        weights=weights,
+        chord_tol=_CHORD_SHARE * tol,
+    )
+
+
+def _cubic_rows(tri: Triangles, tol: float, controls: tuple[ComplexArray, ComplexArray]) -> Rows:
+    """The cubic Bézier P1 C1 C2 P2 of each triangle, given its inner controls."""
+    p1, _, p2, last_in_stroke = tri
+    c1, c2 = controls
+    t_end = np.ones(len(p1))
+    choice = np.zeros(len(p1), dtype=np.int64)
+    bound = 6.0 * np.maximum(np.abs(p1 - 2 * c1 + c2), np.abs(c1 - 2 * c2 + p2))
+    straight = np.maximum(_dist_to_segment(c1, p1, p2), _dist_to_segment(c2, p1, p2)) <= tol
+
+    def weights(t: FloatArray) -> list[FloatArray]:
+        r = 1.0 - t
+        return [3.0 * r * r * t, 3.0 * r * t * t, t * t * t]
+
+    return Rows(
+        p1=p1,
+        p2=p2,
+        last=last_in_stroke,
+        triangle=np.arange(len(p1)),
+        warp_t=_UNIT,
+        warp_phi=_UNIT[None, :],
+        choice=choice,
+        t_end=t_end,
+        bound=bound,
+        straight=straight,
+        base=p1,
+        offsets=[c1 - p1, c2 - p1, p2 - p1],
+        weights=weights,
+        chord_tol=_CHORD_SHARE * tol,
+    )
+
+
+def rows_cubic(seg: Segments, tri: Triangles, tol: float) -> Rows:
+    """The cubic Hermite curve on Q (:func:`_hermite_controls`)."""
+    return _cubic_rows(tri, tol, _hermite_controls(seg))
+
+
+def rows_catmull_rom(seg: Segments, tri: Triangles, tol: float) -> Rows:
+    """The uniform Catmull-Rom spline (:func:`_catmull_rom_controls`)."""
+    return _cubic_rows(tri, tol, _catmull_rom_controls(seg))
+
+
+def _draw(rows: Rows) -> _Drawn:
+    """Sample every row (see :func:`smooth_segments`)."""
+    p1, p2, last_in_stroke, row_triangle = rows.p1, rows.p2, rows.last, rows.triangle
+    base, offsets, weights = rows.base, rows.offsets, rows.weights
+    rate = np.sqrt(_SAFETY * rows.bound / (8.0 * rows.chord_tol))
+    rate[rows.straight] = 0.0
+    t, seg_of, seg_counts = _equidistribute(
+        rows.warp_t, rows.warp_phi, rows.choice, rows.t_end, rate, last_in_stroke
+    )
     samples = np.empty(len(t), dtype=np.complex128)
     # Evaluated in blocks that stay in the cache: whole-length temporaries would each cost
     # fresh memory (page faults) as much as the arithmetic itself.
