@@ -284,9 +284,11 @@ def test_a_new_curve_generator_is_one_record(monkeypatch: pytest.MonkeyPatch) ->
     d = Drawing.from_rows([(0, 0, "start"), (5, 3, "smooth"), (10, 0, "smooth"), (12, 4, "end")])
     got = smooth(d, method="quadratic_twin", tolerance=0.01)  # type: ignore[arg-type]
     want = smooth(d, method="quadratic", tolerance=0.01)
-    assert len(got) == len(want) and all(np.array_equal(a, b) for a, b in zip(got, want))
+    assert len(got) == len(want) and all(map(np.array_equal, got, want))
     # Sharing tangents is the record's: the same rows on shared triangles differ.
-    shared = records.CurveGenerator("quadratic_shared", "a test", twin.rows, "", shares_tangents=True)
+    shared = records.CurveGenerator(
+        "quadratic_shared", "a test", twin.rows, "", shares_tangents=True
+    )
     monkeypatch.setitem(records.CURVES, shared.name, shared)
     other = smooth(d, method="quadratic_shared", tolerance=0.01)  # type: ignore[arg-type]
     assert not np.array_equal(other[0], want[0])
