@@ -17,24 +17,36 @@ shrink a turning figure to a point at half a revolution). The similarity carryin
 key's base -> tip onto the second's is interpolated evenly: the reference vector turns and
 scales as a logarithmic spiral (:func:`.similarity.spiral_paths`), the shorter way or by
 the part's ``turn``. ``keep_size`` makes drawn paths that are out of step keep the size.
+
+The part tree (parts, their nesting and checks, the similarities composed down it) is in
+:mod:`.parts`, each part's motion (paths, timing, spirals made from the keys) in
+:mod:`.part_motion`; :class:`Part` is importable from here as before.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 from typing import Literal, overload
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from .._types import ComplexArray, FloatArray
-from ..limits import MAX_INBETWEEN_BYTES, MAX_SCENE_FRAMES, describe_bytes
+from ..limits import MAX_INBETWEEN_BYTES, describe_bytes
 from .drawing import Drawing, DrawingError, point_index
-from .paths import MotionPath, motion
-from .similarity import spiral, spiral_paths, to_complex
-from .timing import Linear, ReadPoints, Timing
+from .part_motion import KeyEnds, PartMotion, frame_count, log_linear_size, resolve_motion
+from .parts import (
+    Part,
+    PathLike,
+    check_parts,
+    compose,
+    parent_first_order,
+    part_similarity,
+    pull_back,
+    reference_vector,
+)
+from .similarity import to_complex
+from .timing import Timing
 
 __all__ = [
     "Frames",
@@ -45,7 +57,7 @@ __all__ = [
     "type2",
 ]
 
-PathLike = MotionPath | ArrayLike
+
 BlendMethod = Literal["similarity", "linear"]
 
 
@@ -90,50 +102,6 @@ class Frames(Sequence[Drawing]):
         return f"Frames({len(self)} frames of {len(self._template)} points)"
 
 
-@dataclass(frozen=True)
-class Part:
-    """A range of point indices (``first`` … ``last``) moving with its own representative
-    points and paths (SPEC section 4, "several moving parts").
-
-    ``tip`` and ``base`` are point indices for Type I; for Type II they may also be (x, y)
-    coordinates, the two ends of a reference vector. Left out, they are the range's first
-    and last points, as in the paper ("the first and the last point of the range").
-    ``parent`` is the index of an enclosing part (beyond the paper): this part's paths are
-    then drawn relative to the parent, in the parent's position in the first key, and the
-    parent's motion is composed on top. A representative point that is also a point of the
-    parent may have no path (``None``): it then follows the parent exactly, so the two stay
-    joined in every frame whatever their timings.
-
-    In Type I a path may be left out everywhere (beyond the paper, SPEC section 4): the
-    point then moves so that the part's reference vector turns and scales evenly between
-    the keys (see :func:`.similarity.spiral_paths`), around the other representative point
-    if that one has a path or follows the parent, else with its centre on a straight line.
-    There a nested part's tip follows the parent only if it is the parent's tip or base;
-    otherwise it turns about the base (an elbow bends evenly instead of the forearm being
-    blended point by point in the parent's frame, which shrank it).
-    ``turn`` (degrees) says which way and how far the vector turns, e.g. +270 for the long
-    way round; by default the shorter way (the keys fix it up to whole revolutions).
-    """
-
-    first: int
-    last: int
-    tip: int | tuple[float, float] | None = None
-    base: int | tuple[float, float] | None = None
-    tip_path: PathLike | None = None
-    base_path: PathLike | None = None
-    timing: Timing | None = None
-    parent: int | None = None
-    turn: float | None = None
-
-    @property
-    def tip_point(self) -> int | tuple[float, float]:
-        return self.first if self.tip is None else self.tip
-
-    @property
-    def base_point(self) -> int | tuple[float, float]:
-        return self.last if self.base is None else self.base
-
-
 def first_difference(a: Drawing, b: Drawing) -> str | None:
     """Why two drawings do not correspond point by point, or None if they do."""
     if a.same_structure(b):
@@ -167,22 +135,6 @@ def _ref_point(z: ComplexArray, point: int | tuple[float, float], *, what: str) 
     if xy.shape != (2,) or not np.isfinite(xy).all():
         raise DrawingError(f"{what}: expected a point index or finite (x, y), got {point!r}")
     return complex(xy[0], xy[1])
-
-
-def _reference_vector(
-    tip: complex, base: complex, *, key: str, part: str, tip_name: object, base_name: object
-) -> complex:
-    ref = tip - base
-    if ref == 0:
-        raise DrawingError(
-            f"{part}: tip {tip_name} and base {base_name} coincide in {key} "
-            f"(both at ({tip.real:g}, {tip.imag:g})): the reference vector needs a length"
-        )
-    return ref
-
-
-def _blend_weights(m: int) -> FloatArray:
-    return np.arange(m + 1) / m
 
 
 def _affine_frames(
@@ -224,10 +176,10 @@ def _type1_z(
     if method == "linear":
         return _affine_frames([1.0 - lam, lam], [s, e])
     (tip_s, base_s), (tip_e, base_e) = ends_s, ends_e
-    ref_s = _reference_vector(
+    ref_s = reference_vector(
         tip_s, base_s, key="the first key", part=label, tip_name=names[0], base_name=names[1]
     )
-    ref_e = _reference_vector(
+    ref_e = reference_vector(
         tip_e, base_e, key="the second key", part=label, tip_name=names[0], base_name=names[1]
     )
     v = pz - qz
@@ -323,54 +275,6 @@ def type2(
     )
 
 
-Similarity = tuple[ComplexArray, ComplexArray]  # z ↦ a·z + b, one (a, b) per frame
-
-
-@dataclass
-class _PartMotion:
-    """What is known of a part once its motion is resolved: the paths of its tip and base
-    (in its parent's first-key frame), its blend, and its similarity to the picture."""
-
-    tip: ComplexArray | None
-    base: ComplexArray | None
-    lam: FloatArray | None
-    to_world: Similarity | None = None
-    held: frozenset[str] = frozenset()  # which of "tip", "base" follow the parent
-
-
-_KeyEnds = tuple[tuple[complex, complex], tuple[complex, complex]]  # each key's (tip, base)
-
-
-def _frame_count(parts: Sequence[Part], frames: int | None) -> int:
-    """The motion's frame count: given, or that of the parts' paths (which must agree)."""
-    counts: dict[int, str] = {}
-    for k, part in enumerate(parts):
-        for which, path in (("tip_path", part.tip_path), ("base_path", part.base_path)):
-            if path is None:
-                continue
-            if isinstance(path, MotionPath):
-                if isinstance(part.timing, ReadPoints):
-                    counts.setdefault(len(path.drawing), f"part {k}: {which}")
-            else:
-                counts.setdefault(len(np.asarray(path)), f"part {k}: {which}")
-    if frames is None:
-        if not counts:
-            raise DrawingError("give the number of frames (no path fixes it)")
-        if len(counts) > 1:
-            sizes = ", ".join(f"{where} has {c}" for c, where in counts.items())
-            raise DrawingError(f"the parts' paths have different frame counts ({sizes})")
-        frames = next(iter(counts))
-    if frames < 2:
-        raise DrawingError(f"frames: an inbetween needs at least 2 frames, got {frames}")
-    if frames > MAX_SCENE_FRAMES:
-        raise DrawingError(
-            f"frames: {frames:.3g} frames is more than a scene has ({MAX_SCENE_FRAMES:,})"
-            if frames > 1e15
-            else f"frames: {frames:,} frames is more than a scene has ({MAX_SCENE_FRAMES:,})"
-        )
-    return frames
-
-
 def _check_frames_argument(frames: object) -> None:
     if frames is None:
         return
@@ -445,7 +349,7 @@ def inbetween(
     n = len(start)
     if end is not None:
         _require_correspondence(start, end)
-    m1 = _frame_count(parts, frames)
+    m1 = frame_count(parts, frames)
     m = m1 - 1
     given = None if at is None else _positions(at, m)
     count = m1 if given is None else len(given)
@@ -458,8 +362,8 @@ def inbetween(
     s = to_complex(start.points)
     e = to_complex(end.points) if end is not None else s
     j = np.arange(m1, dtype=np.float64) if given is None else given
-    owner = _check_parts(parts, n, end is not None)
-    order = _parent_first_order(parts)
+    owner = check_parts(parts, n, end is not None)
+    order = parent_first_order(parts)
     free = np.flatnonzero(owner < 0)
     # Allocated on first need: a part spanning the whole picture (the usual Type I) is
     # computed straight into its own array, which becomes the result without a copy.
@@ -472,7 +376,7 @@ def inbetween(
         else:
             lam = j / m
             out[:, free] = _affine_frames([1.0 - lam, lam], [s[free], e[free]])
-    motions: dict[int, _PartMotion] = {}
+    motions: dict[int, PartMotion] = {}
     for k in order:
         part = parts[k]
         label = f"part {k}"
@@ -481,20 +385,20 @@ def inbetween(
         tip_p, base_p = part.tip_point, part.base_point
         tip_s = _ref_point(s, tip_p, what=f"{label}: tip")
         base_s = _ref_point(s, base_p, what=f"{label}: base")
-        keys: _KeyEnds | None = None
+        keys: KeyEnds | None = None
         e_loc = e
         if end is not None:
             if part.parent is not None:
                 # Pull the second key back into the parent's first-key frame.
-                e_loc = _pull_back(parts[part.parent], s, e, n)
+                e_loc = pull_back(parts[part.parent], s, e, n)
             tip_i, base_i = int(tip_p), int(base_p)  # type: ignore[arg-type]
             keys = ((tip_s, base_s), (complex(e_loc[tip_i]), complex(e_loc[base_i])))
-        mo = _resolve_motion(part, parent, parts, out, j, m1, keys=keys, label=label)
+        mo = resolve_motion(part, parent, parts, out, j, m1, keys=keys, label=label)
         motions[k] = mo
         assert mo.tip is not None and mo.base is not None and mo.lam is not None
         pz, qz = mo.tip, mo.base
         if keep_size and keys is not None and len(mo.held) < 2:
-            pz, qz = _keep_size(pz, qz, keys, mo.lam, tip_held=mo.held == {"tip"})
+            pz, qz = log_linear_size(pz, qz, keys, mo.lam, tip_held=mo.held == {"tip"})
         same = np.flatnonzero(pz == qz)
         if len(same):
             r = int(same[0])
@@ -503,7 +407,7 @@ def inbetween(
                 f"({pz[r].real:g}, {pz[r].imag:g}); the reference vector would vanish"
             )
         if end is None:
-            ref = _reference_vector(
+            ref = reference_vector(
                 tip_s, base_s, key="the drawing", part=label, tip_name=tip_p, base_name=base_p
             )
             w = (pz - qz) / ref
@@ -521,12 +425,12 @@ def inbetween(
                 label=label,
                 names=(f"point {tip_i}", f"point {base_i}"),
             )
-        own = _similarity(pz, qz, tip_s, base_s, label=label)
+        own = part_similarity(pz, qz, tip_s, base_s, label=label)
         if parent is not None:
             assert parent.to_world is not None
             a, b = parent.to_world
             local = a[:, None] * local + b[:, None]
-            mo.to_world = _compose(parent.to_world, own)
+            mo.to_world = compose(parent.to_world, own)
         else:
             mo.to_world = own
         if out is None and lo == 0 and hi == n:
@@ -537,240 +441,3 @@ def inbetween(
             out[:, lo:hi] = local
     assert out is not None
     return Frames(start, out)
-
-
-def _resolve_motion(
-    part: Part,
-    parent: _PartMotion | None,
-    parts: Sequence[Part],
-    out: ComplexArray | None,
-    j: FloatArray,
-    frames: int,
-    *,
-    keys: _KeyEnds | None,
-    label: str,
-) -> _PartMotion:
-    """The tip's and base's positions (in the parent's first-key frame) and the blend.
-
-    A representative point without a path follows its parent if it is one of the parent's
-    points: its position is its place in the parent's frame, read off the parent's own
-    result and taken back by the parent's similarity, so that composing the parent's motion
-    again puts it exactly where the parent put it. In Type I (``keys``: each key's tip and
-    base in the parent's first-key frame) a tip follows the parent only if it is the
-    parent's tip or base; any other point without a path has its path made from the keys:
-    the reference vector turns and scales evenly (:func:`.similarity.spiral`) around the
-    other point if that one is known, else both move by :func:`.similarity.spiral_paths`.
-    """
-    found: dict[str, ComplexArray] = {}
-    held: set[str] = set()
-    lam: FloatArray | None = None
-    for which, point, path in (
-        ("tip", part.tip_point, part.tip_path),
-        ("base", part.base_point, part.base_path),
-    ):
-        if path is not None:
-            mo = motion(path, frames, part.timing, name=f"{label}: {which}_path", at=j)
-            found[which] = to_complex(mo.positions)
-            if lam is None:
-                lam = mo.fractions
-            continue
-        owner = parts[part.parent] if part.parent is not None else None
-        if (
-            parent is not None
-            and owner is not None
-            and isinstance(point, (int, np.integer))
-            and owner.first <= point <= owner.last
-            and not (
-                # In Type I a free tip (not one of the parent's own representative points)
-                # turns about the base instead of being blended with the parent's points.
-                keys is not None
-                and which == "tip"
-                and point not in (owner.tip_point, owner.base_point)
-            )
-        ):
-            assert parent.to_world is not None and out is not None
-            a, b = parent.to_world
-            found[which] = (out[:, int(point)] - b) / a
-            held.add(which)
-            continue
-        if keys is not None:
-            continue  # made from the keys below
-        if owner is None:
-            raise DrawingError(
-                f"{label}: {which}_path is missing (in Type II every part needs its paths, "
-                "but a nested part's points that belong to its parent may leave them out)"
-            )
-        raise DrawingError(
-            f"{label}: {which} {point!r} has no path and is not a point of its parent "
-            f"(part {part.parent}: points {owner.first}-{owner.last})"
-        )
-    if lam is None:
-        if parent is not None:
-            assert parent.lam is not None
-            lam = parent.lam
-        else:
-            timing = part.timing or Linear()
-            if isinstance(timing, ReadPoints):
-                raise DrawingError(
-                    f"{label}: read-points timing takes the frames from drawn paths; this "
-                    "part has none (choose another timing, or draw its paths)"
-                )
-            lam = timing.fractions_at(j, frames - 1)
-    if keys is not None and len(found) < 2:
-        (tip_s, base_s), (tip_e, base_e) = keys
-        ref_s, ref_e = tip_s - base_s, tip_e - base_e
-        for key, (tip_k, base_k) in (("the first key", keys[0]), ("the second key", keys[1])):
-            _reference_vector(
-                tip_k, base_k, key=key, part=label, tip_name=part.tip_point,
-                base_name=part.base_point,
-            )  # fmt: skip
-        if not found:
-            found["tip"], found["base"] = spiral_paths(
-                tip_s, base_s, tip_e, base_e, lam, turn=part.turn
-            )
-        elif "tip" in found:
-            found["base"] = found["tip"] - spiral(ref_s, ref_e, lam, turn=part.turn)
-        else:
-            found["tip"] = found["base"] + spiral(ref_s, ref_e, lam, turn=part.turn)
-    return _PartMotion(found["tip"], found["base"], lam, held=frozenset(held))
-
-
-def _keep_size(
-    pz: ComplexArray,
-    qz: ComplexArray,
-    keys: _KeyEnds,
-    lam: FloatArray,
-    *,
-    tip_held: bool,
-) -> tuple[ComplexArray, ComplexArray]:
-    """The reference vector q_j -> P_j with its length made log-linear between the keys'
-    (its direction kept), from the base, or from the tip when only the tip follows a parent.
-    (A part whose tip and base both follow its parent is left as the parent moves it.)"""
-    (tip_s, base_s), (tip_e, base_e) = keys
-    len_s, len_e = abs(tip_s - base_s), abs(tip_e - base_e)
-    if len_s == 0 or len_e == 0:
-        return pz, qz  # refused with the keys' names where the reference vectors are made
-    v = pz - qz
-    length = len_s * np.exp(lam * math.log(len_e / len_s))
-    w = np.where(np.abs(v) > 0, v / np.where(v == 0, 1, np.abs(v)) * length, 0)
-    if tip_held:
-        return pz, pz - w
-    return qz + w, qz
-
-
-def _similarity(
-    pz: ComplexArray, qz: ComplexArray, tip: complex, base: complex, *, label: str
-) -> Similarity:
-    """Per frame, the similarity carrying the first key's base -> tip onto q_j -> P_j."""
-    ref = _reference_vector(
-        tip, base, key="the first key", part=label, tip_name="tip", base_name="base"
-    )
-    a = (pz - qz) / ref
-    return a, qz - a * base
-
-
-def _compose(outer: Similarity, inner: Similarity) -> Similarity:
-    """outer ∘ inner, frame by frame."""
-    a1, b1 = outer
-    a2, b2 = inner
-    return a1 * a2, a1 * b2 + b1
-
-
-def _parent_first_order(parts: Sequence[Part]) -> list[int]:
-    order: list[int] = []
-    state: dict[int, int] = {}
-
-    def visit(k: int, chain: tuple[int, ...]) -> None:
-        if state.get(k) == 2:
-            return
-        if k in chain:
-            raise DrawingError(f"part {k}: parents form a cycle ({' -> '.join(map(str, chain))})")
-        parent = parts[k].parent
-        if parent is not None:
-            if not 0 <= parent < len(parts):
-                raise DrawingError(f"part {k}: parent {parent} does not exist")
-            visit(parent, (*chain, k))
-        state[k] = 2
-        order.append(k)
-
-    for k in range(len(parts)):
-        visit(k, ())
-    return order
-
-
-def _check_parts(parts: Sequence[Part], n: int, type1: bool) -> NDArray[np.int64]:
-    """Ranges inside the drawing; siblings overlap only at a shared representative point."""
-    owner = np.full(n, -1, dtype=np.int64)
-    for k, part in enumerate(parts):
-        label = f"part {k}"
-        first = point_index(part.first, n, what=f"{label}: first")
-        last = point_index(part.last, n, what=f"{label}: last")
-        if last < first:
-            raise DrawingError(f"{label}: last point {last} comes before first point {first}")
-        if type1:
-            point_index(part.tip_point, n, what=f"{label}: tip")
-            point_index(part.base_point, n, what=f"{label}: base")
-        if part.parent is not None:
-            if not (isinstance(part.parent, int) and 0 <= part.parent < len(parts)):
-                raise DrawingError(f"{label}: parent {part.parent} does not exist")
-            parent = parts[part.parent]
-            if first < parent.first or last > parent.last:
-                raise DrawingError(
-                    f"{label}: points {first}-{last} are not inside its parent "
-                    f"(part {part.parent}: points {parent.first}-{parent.last})"
-                )
-            continue
-        for which, path in (("tip_path", part.tip_path), ("base_path", part.base_path)):
-            if path is None and not type1:
-                raise DrawingError(
-                    f"{label}: {which} is missing (in Type II every part needs its paths; "
-                    "only a nested part's points that belong to its parent may leave it out)"
-                )
-        clash = np.flatnonzero(owner[first : last + 1] >= 0) + first
-        for i in clash.tolist():
-            other = parts[int(owner[i])]
-            reps_here = {part.tip_point, part.base_point}
-            reps_other = {other.tip_point, other.base_point}
-            if i not in reps_here or i not in reps_other:
-                raise DrawingError(
-                    f"{label} and part {owner[i]} overlap at point {i}; parts may share only "
-                    "a point that is a representative point (tip or base) of both"
-                )
-            if _path_for(part, i) is None or _path_for(other, i) is None:
-                raise DrawingError(
-                    f"point {i} is a representative point of part {owner[i]} and {label}: "
-                    "draw its path (the same in both); paths made from the keys would differ "
-                    "and the picture would tear apart"
-                )
-            if not _same_path(_path_for(part, i), _path_for(other, i)):
-                raise DrawingError(
-                    f"point {i} is a representative point of part {owner[i]} and {label} "
-                    "but follows a different path in each; the picture would tear apart"
-                )
-        owner[first : last + 1] = k
-    return owner
-
-
-def _path_for(part: Part, i: int) -> PathLike | None:
-    return part.tip_path if part.tip_point == i else part.base_path
-
-
-def _same_path(a: PathLike | None, b: PathLike | None) -> bool:
-    if a is b:
-        return True
-    if a is None or b is None or isinstance(a, MotionPath) or isinstance(b, MotionPath):
-        return False
-    aa, bb = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
-    return aa.shape == bb.shape and bool(np.array_equal(aa, bb))
-
-
-def _pull_back(parent: Part, s: ComplexArray, e: ComplexArray, n: int) -> ComplexArray:
-    """The second key seen from the parent's first-key position (undo the parent's move)."""
-    tip_i = point_index(parent.tip_point, n, what="parent: tip")
-    base_i = point_index(parent.base_point, n, what="parent: base")
-    ref_s = s[tip_i] - s[base_i]
-    ref_e = e[tip_i] - e[base_i]
-    if ref_s == 0 or ref_e == 0:
-        raise DrawingError(f"parent part: tip {tip_i} and base {base_i} coincide in a key")
-    pulled: ComplexArray = (e - e[base_i]) * (ref_s / ref_e) + s[base_i]
-    return pulled
