@@ -300,7 +300,7 @@ def test_the_response_curve_is_the_papers_generator_and_its_circuit() -> None:
     from inbetweener import analog_curve, simulate_analog_circuit
     from inbetweener.core.smooth import analog_parameters
 
-    fn, defaults, _ = primitives.PRIMITIVES["response"]
+    fn = primitives.PRIMITIVES["response"].fn
     params = {"x1": -1.0, "y1": 0.2, "qx": 0.3, "qy": 1.4, "x2": 1.2, "y2": -0.1, "t1": 15.0}
     u = np.linspace(0.0, 1.0, 31)
     z = fn({k: np.array([v]) for k, v in params.items()}, u)[0]
@@ -311,7 +311,7 @@ def test_the_response_curve_is_the_papers_generator_and_its_circuit() -> None:
     circuit = simulate_analog_circuit((-1.0, 0.2), (0.3, 1.4), (1.2, -0.1), t)
     np.testing.assert_allclose(np.c_[z.real, z.imag][:-1], circuit[:-1], atol=1e-6)
     assert z[0] == -1 + 0.2j and z[-1] == 1.2 - 0.1j  # from P1, and landing on P2 exactly
-    assert set(defaults) == set(params)
+    assert set(primitives.PRIMITIVES["response"].defaults) == set(params)
 
 
 @pytest.mark.parametrize("name", builtin_names())

@@ -9,6 +9,7 @@ axis. Each works on complex points (frames, samples) with per-frame constants.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -17,7 +18,15 @@ from .._types import ComplexArray, FloatArray
 Arr = FloatArray
 ComplexArr = ComplexArray
 
-__all__ = ["AFFINE", "TRANSFORMS", "affine_of", "apply_affine", "apply_transform", "compose"]
+__all__ = [
+    "AFFINE",
+    "TRANSFORMS",
+    "Transform",
+    "affine_of",
+    "apply_affine",
+    "apply_transform",
+    "compose",
+]
 
 
 def _move(z: ComplexArr, a: list[Arr]) -> ComplexArr:
@@ -48,21 +57,26 @@ def _taper_y(z: ComplexArr, a: list[Arr]) -> ComplexArr:
     return z.real + 1j * (z.imag * (1.0 + a[0][:, None] * z.real))
 
 
-# name -> (function, number of constants)
-TRANSFORMS: dict[str, tuple[Callable[[ComplexArr, list[Arr]], ComplexArr], int]] = {
-    "move": (_move, 2),
-    "rotate": (_rotate, 1),
-    "scale": (_scale, 2),
-    "bend_x": (_bend_x, 1),
-    "bend_y": (_bend_y, 1),
-    "taper_x": (_taper_x, 1),
-    "taper_y": (_taper_y, 1),
+class Transform(NamedTuple):
+    """A transformation of Figure 2: how it maps points, and how many constants it takes."""
+
+    fn: Callable[[ComplexArr, list[Arr]], ComplexArr]
+    constants: int
+
+
+TRANSFORMS: dict[str, Transform] = {
+    "move": Transform(_move, 2),
+    "rotate": Transform(_rotate, 1),
+    "scale": Transform(_scale, 2),
+    "bend_x": Transform(_bend_x, 1),
+    "bend_y": Transform(_bend_y, 1),
+    "taper_x": Transform(_taper_x, 1),
+    "taper_y": Transform(_taper_y, 1),
 }
 
 
 def apply_transform(name: str, z: ComplexArr, constants: list[Arr]) -> ComplexArr:
-    fn, _ = TRANSFORMS[name]
-    return fn(z, constants)
+    return TRANSFORMS[name].fn(z, constants)
 
 
 AFFINE = frozenset({"move", "rotate", "scale"})
