@@ -71,3 +71,28 @@ def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[
         cwd=cwd,
         timeout=600,
     )
+
+
+def unprivileged() -> list[str]:
+    """The prefix of a command that runs without the power to ignore file permissions.
+
+    CI runs as root, who reads every file and writes into every folder; the tests of
+    unreadable files and read-only folders would then show nothing. As root, the command
+    runs under ``setpriv`` with CAP_DAC_OVERRIDE and CAP_DAC_READ_SEARCH dropped (still
+    root, so it can read the source and the installed packages; the permissions of files
+    apply to it as to anyone). Anyone else needs no prefix. Without setpriv the test is
+    skipped, and fails in CI (where it must run)."""
+    import os
+    import shutil
+
+    import pytest
+
+    if os.geteuid() != 0:
+        return []
+    setpriv = shutil.which("setpriv")
+    if setpriv is None:
+        why = "setpriv (util-linux) is needed to run without root's file permissions"
+        if os.environ.get("CI"):
+            pytest.fail(why)
+        pytest.skip(why)
+    return [setpriv, "--bounding-set=-dac_override,-dac_read_search"]

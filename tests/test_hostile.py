@@ -17,6 +17,8 @@ from typing import Any
 
 import pytest
 
+from helpers import unprivileged
+
 ROOT = Path(__file__).parent.parent
 EXAMPLES = ROOT / "examples"
 
@@ -257,21 +259,30 @@ def test_output_to_dev_null_and_under_a_file(tmp_path: Path) -> None:
     only(tmp_path, "afile")
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
 def test_read_only_folder(tmp_path: Path) -> None:
+    """Run without root's power over permissions (CI runs as root): the folder is read-only."""
     ro = tmp_path / "ro"
     ro.mkdir(mode=0o555)
-    refused(cli("render", str(EXAMPLES / "wave.json"), "-o", "ro/x.mp4", cwd=tmp_path), "ro")
+    result = subprocess.run(
+        [*unprivileged(), sys.executable, "-m", "inbetweener", "render",
+         str(EXAMPLES / "wave.json"), "-o", "ro/x.mp4"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    refused(result, "ro")
+    assert list(ro.iterdir()) == []
 
 
 def small_mount(folder: Path, options: str):  # type: ignore[no-untyped-def]
     """A 64 kB tmpfs mounted on ``folder`` with ``options`` for the test's length (mounting
-    needs root; the test is skipped elsewhere)."""
+    needs root; the test is skipped elsewhere, and fails in CI, where it must run)."""
     folder.mkdir()
     done = subprocess.run(["mount", "-t", "tmpfs", "-o", f"{options}size=64k", "tmpfs",
                            str(folder)], capture_output=True)  # fmt: skip
     if done.returncode != 0:
-        pytest.skip("cannot mount a small file system here")
+        why = f"cannot mount a small file system here: {done.stderr.decode().strip()[:200]}"
+        if os.environ.get("CI"):
+            pytest.fail(why)
+        pytest.skip(why)
     yield folder
     subprocess.run(["umount", str(folder)], check=False)
 

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import gzip
-import os
 import re
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -12,6 +13,8 @@ import pytest
 
 from inbetweener import FormatError, import_svg
 from inbetweener.formats import svg_read
+
+from helpers import unprivileged
 
 S = (
     '<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" '
@@ -203,10 +206,19 @@ def test_standard_doctype_is_accepted_and_never_fetched(tmp_path: Path) -> None:
 
 
 def test_unreadable_file(tmp_path: Path) -> None:
-    if os.geteuid() == 0:
-        pytest.skip("root reads every file")
+    """Run without root's power over permissions (CI runs as root, who reads every file)."""
     path = tmp_path / "locked.svg"
     path.write_text(S + LINE + "</svg>")
     path.chmod(0)
-    with pytest.raises(FormatError, match="cannot read"):
-        import_svg(path)
+    probe = (
+        "import sys\n"
+        "from inbetweener import FormatError, import_svg\n"
+        "try:\n"
+        "    import_svg(sys.argv[1])\n"
+        "except FormatError as exc:\n"
+        "    print(exc)\n"
+    )
+    done = subprocess.run([*unprivileged(), sys.executable, "-c", probe, str(path)],
+                          capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "cannot read" in done.stdout and "locked.svg" in done.stdout, done.stdout
