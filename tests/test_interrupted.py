@@ -76,8 +76,8 @@ def test_workers_die_with_their_parent(tmp_path: Path, how: signal.Signals) -> N
 def test_a_killed_film_leaves_a_temporary_that_the_rerun_removes(tmp_path: Path) -> None:
     proc = start("render", str(EXAMPLES / "walk.json"), "-o", "walk.mp4", "--size", "1920x1080",
                  "-q", cwd=tmp_path)  # fmt: skip
+    # Killed as soon as its temporary exists (waited for; no sleep).
     wait_for(lambda: any(".part" in p.name for p in tmp_path.iterdir()))
-    time.sleep(0.5)
     proc.kill()
     proc.wait(timeout=30)
     assert not (tmp_path / "walk.mp4").exists()

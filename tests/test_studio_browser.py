@@ -120,10 +120,9 @@ def test_an_animator_draws_two_keys_and_a_path_and_renders_the_saved_scene(
         assert page.locator("#ruler .cell.key").count() == 2
         page.click("#ruler .cell[data-frame='6']")
         assert "frame 7 / 13" in page.text_content("#frame-label")
+        page.click("#play")  # playing shows frame after frame (waited for, not timed)
+        page.wait_for_function("() => window.studio.timeline.shown >= 8", timeout=30000)
         page.click("#play")
-        time.sleep(1.3)
-        page.click("#play")
-        assert page.evaluate("() => window.studio.timeline.shown") >= 8
         assert not page.errors
 
         # Save, reload: the same scene; then render the saved file from the command line.

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import inspect
+import itertools
 import json
 import os
 import time
@@ -13,6 +14,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from PIL import Image
 
 pytest.importorskip("starlette")
 pytest.importorskip("httpx")
@@ -22,7 +24,6 @@ with warnings.catch_warnings():  # newer starlette prefers httpx2; httpx still w
     from starlette.testclient import TestClient
 from starlette.websockets import WebSocketDisconnect
 
-from inbetweener.core.align import align
 from inbetweener.errors import InbetweenerError
 from inbetweener.studio.app import create_app
 from inbetweener.studio.security import PathError, allowed_hosts, confined
@@ -156,10 +157,6 @@ def test_preview_locates_mismatched_keys_and_offers_to_align(client: TestClient)
     assert len(r["a"]) == len(r["b"]) >= len(b["points"])
 
 
-@pytest.mark.skipif(
-    "pairs" not in inspect.signature(align).parameters,
-    reason="core.align.align has no pairs= yet (added on another branch)",
-)
 def test_align_with_named_pairs(client: TestClient) -> None:
     a = [[0, 0, "start"], [10, 5, "smooth"], [20, 0, "end"]]
     b = [[0, 0, "start"], [5, 5, "smooth"], [12, 6, "smooth"], [20, 0, "end"]]
@@ -336,20 +333,26 @@ def test_journal_requests_name_a_file_of_the_folder_and_a_tab(
 
 def test_export_renders_a_gif_with_progress(client: TestClient, wave: Path) -> None:
     doc = doc_of(client)["doc"]
-    doc["canvas"].update(width=96, height=72)
-    for layer in doc["layers"]:
-        layer["shots"] = layer["shots"][:1]
+    for layer in doc["layers"]:  # the wave itself (its Type I shot, short), not a hold
+        layer["shots"] = [dict(next(s for s in layer["shots"] if s["kind"] == "type1"), frames=4)]
     job = client.post(
         "/api/export", json={"doc": doc, "writer": "gif", "output": "out.gif"}, headers=ORIGIN
     ).json()
-    for _ in range(200):
-        job = client.get(f"/api/jobs/{job['id']}").json()
-        if job["state"] != "running":
-            break
+    end = time.monotonic() + 120  # a deadline, not a rate: the job is polled until it ends
+    while job["state"] == "running" and time.monotonic() < end:
         time.sleep(0.05)
+        job = client.get(f"/api/jobs/{job['id']}").json()
     assert job["state"] == "done", job
-    assert job["done"] == job["total"] == 4
-    assert (wave.parent / "out.gif").stat().st_size > 0
+    assert job["done"] == job["total"] == 7  # three keys, two legs of 4 sharing the middle key
+    # The file is a GIF of the scene's seven frames at the canvas's size, and they move.
+    with Image.open(wave.parent / "out.gif") as gif:
+        assert gif.format == "GIF" and gif.size == (640, 480)
+        assert gif.n_frames == 7
+        frames = []
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            frames.append(np.asarray(gif.convert("RGB"), dtype=np.int16))
+    assert any(np.abs(a - b).max() > 0 for a, b in itertools.pairwise(frames))
     bad = client.post(
         "/api/export", json={"doc": doc, "writer": "gif", "output": "out.mp4"}, headers=ORIGIN
     )

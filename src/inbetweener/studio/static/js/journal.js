@@ -78,6 +78,7 @@ class Journal {
     this.version = 0; // the store's version last journaled
     this.at = null; // Date of the last journal write
     this.sent = []; // [kind, bytes] of every request (read by the tests)
+    /** @type {(answer: any) => void} */
     this.onWritten = () => {};
     this.lane = new Latest(() => this._write());
     this.timer = null;

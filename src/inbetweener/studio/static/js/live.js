@@ -16,6 +16,7 @@ import { $, decodeLines, h } from "./util.js";
 
 const GLOW = "rgba(60, 255, 130, 0.28)";
 const SWEEP_STEPS = 200; // a slider's positions (the server's sweep.SWEEP_STEPS)
+/** @type {[number, number, string][]} */
 const BEAM = [
   [-0.8, -0.8, GLOW],
   [0.8, 0.8, GLOW],
@@ -301,6 +302,7 @@ class Live {
     this.sentKey = this.wantKey;
     const seq = ++this.seq;
     const asked = { ...this.values };
+    /** @type {Record<string, unknown>} */
     const values = { ...asked, frame: this.local() };
     if (this.dragging && this.dragPot) values.sweep = this.dragPot; // a head's: from its sweep
     try {

@@ -44,7 +44,7 @@ export function goTo(loc) {
   const part = loc[4] === "parts" && typeof loc[5] === "number" ? loc[5] : null;
   requestAnimationFrame(() => {
     const sel = part !== null ? `[data-part="${part}"]` : field ? `[data-field="${loc[4]}"]` : "#shot-panel";
-    const el = document.querySelector(sel) || document.querySelector("#shot-panel");
+    const el = /** @type {HTMLElement | null} */ (document.querySelector(sel) || document.querySelector("#shot-panel"));
     if (el) {
       el.classList.remove("flash");
       void el.offsetWidth;

@@ -27,6 +27,11 @@ class Stage {
     this.pending = false;
     this.drawn = 0;
     this.afterDraw = [];
+    // Set from other modules (types only; issue 21: view state should be the stage's own):
+    /** @type {boolean | undefined} keys.js: the space bar is held (drag to pan) */
+    this.spaceDown;
+    /** @type {(() => void) | undefined} main.js sets it; nothing reads it */
+    this.afterDrawHook;
   }
 
   mount(canvas, tip) {
@@ -280,7 +285,7 @@ class Stage {
     const f = store.frame;
     const frame = preview.frame(f);
     if (preview.onion) {
-      for (const [d, colour] of [[-2, ONION_BEFORE], [-1, ONION_BEFORE], [1, ONION_AFTER], [2, ONION_AFTER]]) {
+      for (const [d, colour] of /** @type {[number, string][]} */ ([[-2, ONION_BEFORE], [-1, ONION_BEFORE], [1, ONION_AFTER], [2, ONION_AFTER]])) {
         const other = preview.frameOrBefore(f + d);
         if (!other) continue;
         for (const enc of other.layers) paint.layer(ctx, enc, { tint: colour, alpha: Math.abs(d) === 1 ? 0.45 : 0.22 });
