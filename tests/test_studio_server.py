@@ -347,9 +347,10 @@ def test_export_renders_a_gif_with_progress(client: TestClient, wave: Path) -> N
     # The file is a GIF of the scene's seven frames at the canvas's size, and they move.
     with Image.open(wave.parent / "out.gif") as gif:
         assert gif.format == "GIF" and gif.size == (640, 480)
-        assert gif.n_frames == 7
+        count = getattr(gif, "n_frames", 1)
+        assert count == 7
         frames = []
-        for k in range(gif.n_frames):
+        for k in range(count):
             gif.seek(k)
             frames.append(np.asarray(gif.convert("RGB"), dtype=np.int16))
     assert any(np.abs(a - b).max() > 0 for a, b in itertools.pairwise(frames))
