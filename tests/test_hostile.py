@@ -985,7 +985,12 @@ def test_a_thousand_carried_layers_load_and_render(tmp_path: Path) -> None:
     path = write_scene(tmp_path, doc)
     result = cli("render", str(path), "-o", "x.png", "--frames", "2", cwd=tmp_path)
     assert result.returncode == 0, result.stderr
-    assert (tmp_path / "x.png").exists()
+    import numpy as np
+    from PIL import Image
+
+    with Image.open(tmp_path / "x.png") as im:  # a picture with the layers drawn on it
+        px = np.asarray(im.convert("RGB"))
+    assert (px != px[0, 0]).any(axis=-1).sum() > 20
 
 
 def test_a_newline_in_a_file_name_stays_on_one_line(tmp_path: Path) -> None:

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from PIL import Image
 
 from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle
 
@@ -165,7 +166,18 @@ def test_an_export_says_the_films_length_where_it_is_seen(chromium: Any, tmp_pat
         frames = page.evaluate("() => window.studio.preview.count")
         fps = doc["canvas"]["fps"]
         assert f"{frames} frames, {frames / fps:.2f} s at {fps} fps" in text
-        assert "rendered in" in text and (tmp_path / "wave.gif").exists()
+        assert "rendered in" in text
+        # The film itself: a GIF as long as the scene (its held frames merged into one each).
+        with Image.open(tmp_path / "wave.gif") as gif:
+            canvas = doc["canvas"]
+            assert gif.format == "GIF" and gif.size == (canvas["width"], canvas["height"])
+            count = getattr(gif, "n_frames", 1)
+            shown = 0
+            for k in range(count):
+                gif.seek(k)
+                shown += gif.info["duration"]
+        assert 1 < count <= frames
+        assert abs(shown - 1000 * frames / fps) <= 10 * count
         box = page.locator("#export-status").bounding_box()
         assert box is not None and box["y"] + box["height"] <= 600  # on screen
         assert not page.errors
