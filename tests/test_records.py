@@ -293,3 +293,14 @@ def test_a_new_curve_generator_is_one_record(monkeypatch: pytest.MonkeyPatch) ->
     other = smooth(d, method="quadratic_shared", tolerance=0.01)  # type: ignore[arg-type]
     assert not np.array_equal(other[0], want[0])
     assert np.allclose(other[0][[0, -1]], want[0][[0, -1]])  # on the points still
+
+
+def test_a_scene_naming_an_unknown_curve_is_refused_naming_the_records() -> None:
+    doc = json.loads((EXAMPLES / "wave.json").read_text())
+    doc["curve"] = "bezier"
+    with pytest.raises(InbetweenerError) as caught:
+        scene_from_json(doc, source="s.json")
+    message = str(caught.value)
+    assert message.startswith("s.json: curve:") and '"bezier"' in message
+    for name in records.CURVES:  # "polyline" too: scenes of figures name it
+        assert f"'{name}'" in message, name
