@@ -130,6 +130,80 @@ def _run(command: str, tmp_path: Path, env: dict[str, str]) -> None:
         )  # fmt: skip
         assert done.returncode == 0, f"{command}\n{done.stdout}\n{done.stderr}"
         assert "Traceback" not in done.stderr
+        _check_made(words, done.stdout, tmp_path)
+
+
+def _outputs(words: list[str]) -> list[str]:
+    """The files or folders a command names as its output: after ``-o`` (``align`` names
+    two), or vpype's ``write``."""
+    if "-o" in words:
+        at = words.index("-o") + 1
+        names = [words[at]]
+        if words[1] == "align":
+            names.append(words[at + 1])
+        return names
+    if words[0] == "vpype" and "write" in words:
+        return [next(w for w in words[words.index("write") + 1 :] if not w.startswith("-")
+                     and w not in ("hp7475a", "a4"))]  # fmt: skip
+    return []
+
+
+def _check_made(words: list[str], stdout: str, tmp: Path) -> None:
+    """What a command makes is what the README says it makes, not just an exit code of 0:
+    each output opens as its type and holds something; a command printing data prints it."""
+    import json
+    import zipfile
+    from xml.etree import ElementTree
+
+    import av
+    from PIL import Image
+
+    for name in _outputs(words):
+        path = tmp / name.lstrip("/") if name.startswith("/") else tmp / name
+        where = f"{' '.join(words)}: {name}"
+        if name.endswith("/"):
+            files = sorted(path.iterdir())
+            assert files, f"{where} is empty"
+            for f in files:
+                if f.suffix == ".png":
+                    with Image.open(f) as im:
+                        assert im.format == "PNG", where
+            continue
+        suffix = path.suffix
+        if suffix in (".png", ".gif", ".webp", ".apng"):
+            with Image.open(path) as im:
+                assert im.format in ("PNG", "GIF", "WEBP"), where
+                assert im.size[0] > 0 and im.size[1] > 0, where
+        elif suffix in (".mp4", ".webm"):
+            with av.open(str(path)) as film:
+                frames = sum(1 for _ in film.decode(video=0))
+            assert frames >= 1, where
+        elif suffix == ".lottie":
+            with zipfile.ZipFile(path) as z:
+                assert "manifest.json" in z.namelist(), where
+        elif suffix == ".json":
+            doc = json.loads(path.read_text())
+            if words[1] == "import":
+                assert doc["format"] == "inbetweener/scene" and doc["drawings"], where
+            elif "lottie" in words:
+                assert doc["layers"] and doc["op"] > doc["ip"], where
+            elif words[1] == "align":
+                assert len(doc["points"]) >= 2, where
+            else:
+                assert doc, where
+        elif suffix == ".svg":
+            root = ElementTree.parse(path).getroot()
+            assert root.tag.endswith("svg") and len(root) > 0, where
+        elif suffix in (".hpgl", ".gcode"):
+            text = path.read_text()
+            assert ("PD" in text) if suffix == ".hpgl" else ("G1" in text), where
+        else:
+            raise AssertionError(f"{where}: no check for this kind of output")
+    if words[1:2] == ["smooth"]:
+        strokes = json.loads(stdout)["strokes"]
+        assert strokes and all(len(s) >= 2 for s in strokes), stdout[:200]
+    if words[1:2] == ["check"]:
+        assert "frames" in stdout, stdout[:200]
 
 
 def test_the_python_snippets_in_the_readme_run(tmp_path: Path) -> None:
@@ -149,7 +223,14 @@ def test_the_demo_part_of_the_first_command_runs(tmp_path: Path) -> None:
         text=True, timeout=600,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
-    assert (tmp_path / "demo.mp4").stat().st_size > 10_000
+    # What the README says it makes: a film and a GIF of the bundled scene, every frame.
+    _check_made(["inbetweener", "render", "-o", "demo.mp4"], "", tmp_path)
+    _check_made(["inbetweener", "render", "-o", "demo.gif"], "", tmp_path)
+    import av
+
+    with av.open(str(tmp_path / "demo.mp4")) as film:
+        frames = sum(1 for _ in film.decode(video=0))
+    assert frames > 24, frames
 
 
 def test_every_picture_and_link_in_the_readme_exists() -> None:
