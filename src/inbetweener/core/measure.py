@@ -7,10 +7,21 @@ So the measure is taken at the scale of a pixel, off the drawn polyline:
 
 - the **turn** at arc position s is the angle between the chord from C(s − r) to C(s) and
   the chord from C(s) to C(s + r), r = ``reach`` (1 unit of arc: a pixel on the canvas);
-- the curve's **own bending** near the point is the same turn taken ``away`` (3 units) before
-  and after it, averaged;
+- the curve's **own bending** near the point is what the turn grows by when the chords
+  reach twice as far: turn(2r) − turn(r), the bending of the curve just outside the
+  point's pixel, on both sides (``bending="local"``, the default); or, as issue 18 first
+  put it, the turn taken ``away`` (3 units) before and after the point, averaged
+  (``bending="away"``);
 - the **visible turn** at a smooth point is its turn less its own bending. A curve of
-  even curvature through the point scores 0, a hook or a kink scores its extra degrees.
+  even curvature through the point scores 0 either way; a hook or a kink concentrated
+  within the pixel scores its extra degrees either way (2·turn(r) − turn(2r) is the turn
+  extrapolated to chords of no length: what is left is the kink).
+
+Why "local" is the default: 3 units away is far where the curvature changes within a few
+units, on small figures. At the end of the long axis of an exact 9 × 6 ellipse (radius of
+curvature 4) the "away" estimate scores 4.1° for the true curve, the local one 0.66°; on
+an exact circle both score 0. (A smooth curve's turn over chords of reach r grows as
+κ·r + O(r³): the local estimate is off by about κ''·r³, the "away" one by 4.5·κ''·away²·r.)
 """
 
 from __future__ import annotations
@@ -18,6 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -25,7 +37,9 @@ from .._types import FloatArray
 from .drawing import SMOOTH, Drawing
 from .smooth import DEFAULT_METHOD, Method, smooth
 
-__all__ = ["VisibleTurn", "visible_turns"]
+__all__ = ["Bending", "VisibleTurn", "visible_turns"]
+
+Bending = Literal["local", "away"]
 
 
 @dataclass(frozen=True)
@@ -82,16 +96,19 @@ def visible_turns(
     method: Method = DEFAULT_METHOD,
     reach: float = 1.0,
     away: float = 3.0,
+    bending: Bending = "local",
     tolerance: float = 1e-3,
     strokes: Sequence[int] | None = None,
 ) -> list[VisibleTurn]:
     """The visible turn at every smooth joint of ``drawing`` drawn by ``method``.
 
-    Smooth joints are the ``smooth`` points and the start and end of each closed stroke. Lengths are
-    in drawing units (``reach`` 1 and ``away`` 3: pixels on a canvas); ``tolerance`` is the
-    sampling tolerance, well below ``reach``. A point whose stroke has too little arc on
-    either side (a stroke end within ``away + reach``) is skipped. ``strokes`` limits the
-    measure to those strokes (default: all).
+    Smooth joints are the ``smooth`` points and the start and end of each closed stroke.
+    Lengths are in drawing units (``reach`` 1 and ``away`` 3: pixels on a canvas);
+    ``bending`` is how the curve's own bending is estimated (see the module's text);
+    ``tolerance`` is the sampling tolerance, well below ``reach``. A point whose stroke
+    has too little arc on either side (a stroke end within 2·``reach``, or ``away +
+    reach`` for "away") is skipped. ``strokes`` limits the measure to those strokes
+    (default: all).
     """
     lines = smooth(drawing, method=method, tolerance=tolerance)
     out: list[VisibleTurn] = []
@@ -106,9 +123,15 @@ def visible_turns(
             if not (codes[j] == SMOOTH or (closed and j in (0, len(where) - 1))):
                 continue
             here = arc.turn(s, reach)
-            around = [arc.turn(s + side * away, reach) for side in (-1.0, 1.0)]
-            if here is None or around[0] is None or around[1] is None:
-                continue
-            bending = 0.5 * (around[0] + around[1])
-            out.append(VisibleTurn(first + j, here - bending, here, bending))
+            if bending == "local":
+                wide = arc.turn(s, 2.0 * reach)
+                if here is None or wide is None:
+                    continue
+                own = wide - here
+            else:
+                around = [arc.turn(s + side * away, reach) for side in (-1.0, 1.0)]
+                if here is None or around[0] is None or around[1] is None:
+                    continue
+                own = 0.5 * (around[0] + around[1])
+            out.append(VisibleTurn(first + j, here - own, here, own))
     return out

@@ -35,7 +35,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._types import BoolArray, ComplexArray, FloatArray, IntArray
 from ..errors import OptionError
-from .curves import analog_tail_parameter, landed_weights, landing
+from .curves import (
+    analog_tail_parameter,
+    landed_weights,
+    landing,
+    landing_bend,
+    landing_derivatives,
+    start_curvature,
+)
 from .drawing import Drawing
 from .joints import HAIRPIN_SUM, LANDED_FRONT, shared_triangles
 from .tangents import Segments, Triangles, drawn_segments, unit_vectors
@@ -45,6 +52,7 @@ __all__ = [
     "METHODS",
     "Method",
     "analog_parameters",
+    "landed_bends",
     "smooth",
     "smooth_segments",
 ]
@@ -380,18 +388,19 @@ def _draw(method: Method, seg: Segments, tri: Triangles, tol: float) -> _Drawn:
 
     elif method == "analog_landed":
         e1_own = p1 - p2
+        bend_own = landed_bends(p1, q, p2, last_in_stroke)
         p1, q, p2, last_in_stroke, bound, straight, choice, t_end, of = _landed_rows(
-            p1, q, p2, last_in_stroke, tol
+            p1, q, p2, last_in_stroke, tol, bend_own
         )
         e1 = e1_own[of]  # the triangles' own P1 − P2, row by row
         row_triangle = of
         warp_t, warp_phi = _LANDED_BREAKS, _LANDED_WARPS
-        base, offsets = p2, [e1, q - p2]
+        base, offsets = p2, [e1, q - p2, (bend_own[of] - 1.0) * e1]
         chord_tol = tol  # the curve ends on P2: no share of the tolerance for a tail
 
         def weights(t: FloatArray) -> list[FloatArray]:
-            wa, wb = landed_weights(t, land=_LAND)
-            return [wa, wb]
+            wa, wb, wk = landed_weights(t, land=_LAND)
+            return [wa, wb, wk]
 
     elif method == "quadratic":
         warp_t, warp_phi, t_end = _UNIT, _UNIT[None, :], np.ones(len(p1))
@@ -454,8 +463,45 @@ def _analog_bounds(
     return sigma, np.where(np.isfinite(flat), flat, sigma)
 
 
+# Where the tangents arriving at and leaving a joint differ by more than this (radians),
+# the landing keeps its parabola's end curvature; it matches the next segment's fully where
+# they agree, fading linearly in between (a hairpin's faded shared direction, a corner).
+_G2_ANGLE = 0.01
+# Where the landing's bending is sampled to bound it (its derivatives are polynomials in s).
+_LANDING_GRID = np.linspace(0.0, 1.0, 17)
+_LANDING_D1, _LANDING_D2 = landing_derivatives(_LAND, _LANDING_GRID)
+
+
+def landed_bends(
+    p1: ComplexArray, q: ComplexArray, p2: ComplexArray, last: BoolArray
+) -> FloatArray:
+    """How curved each triangle lands on P2, relative to its parabola (:func:`landing_bend`):
+    with the curvature the next triangle leaves P2 with, where the two meet smoothly (the
+    next triangle in drawing order, or a closed stroke's first); else as its parabola."""
+    n = len(p1)
+    if n == 0:
+        return np.ones(0)
+    nxt = np.arange(1, n + 1)
+    ends = np.flatnonzero(last)
+    firsts = np.concatenate([[0], ends[:-1] + 1])
+    nxt[ends] = firsts
+    # A stroke's end meets its first segment only if it returns there (a closed stroke).
+    arrive = unit_vectors(p2 - q)
+    leave = unit_vectors(q[nxt] - p1[nxt])
+    joined = (p2 == p1[nxt]) & (arrive != 0) & (leave != 0)
+    joined[ends] &= p2[ends] == p1[firsts]
+    fit = np.where(joined, np.clip(1.0 - np.abs(arrive - leave) / _G2_ANGLE, 0.0, 1.0), 0.0)
+    wanted = landing_bend(p1, q, p2, start_curvature(p1[nxt], q[nxt], p2[nxt]), land=_LAND)
+    return 1.0 + fit * (wanted - 1.0)
+
+
 def _landed_rows(
-    p1: ComplexArray, q: ComplexArray, p2: ComplexArray, last: BoolArray, tol: float
+    p1: ComplexArray,
+    q: ComplexArray,
+    p2: ComplexArray,
+    last: BoolArray,
+    tol: float,
+    bend: FloatArray,
 ) -> tuple[
     ComplexArray,
     ComplexArray,
@@ -468,11 +514,11 @@ def _landed_rows(
     IntArray,
 ]:
     """``"analog_landed"``'s rows: each triangle's response up to t* (warp 0 or 1, whichever
-    needs fewer samples), then its landing parabola B(t*) → C → P2 (warp 2). Each row keeps
-    its triangle's P1, Q, P2 (the weights are the triangle's, by t), and starts at its own
-    first sample: P1, then B(t*). A straight triangle is one row, its chord. Returns the
-    rows' P1 (the first samples), Q, P2, last in stroke, bound, straight, warp choice, t_end
-    and the triangle of each row."""
+    needs fewer samples), then its landing quintic B(t*) → P2 (warp 2), ``bend`` times as
+    curved at P2 as its parabola. Each row keeps its triangle's P1, Q, P2 (the weights are
+    the triangle's, by t), and starts at its own first sample: P1, then B(t*). A straight
+    triangle is one row, its chord. Returns the rows' P1 (the first samples), Q, P2, last
+    in stroke, bound, straight, warp choice, t_end and the triangle of each row."""
     n = len(p1)
     e1, e2 = p1 - p2, q - p2
     sigma, flat = _analog_bounds(p1, q, p2)
@@ -481,14 +527,23 @@ def _landed_rows(
         [np.interp(t_switch, _LANDED_BREAKS, w) for w in _LANDED_WARPS[:2]]
     )
     choice_r = np.argmin(need, axis=0)
-    # The parabola's normal acceleration over its least speed: 2|U × V| / dist(0, [U, V]),
-    # U = C − B(t*), V = P2 − C (its velocity runs from 2U to 2V).
-    b_star = p2 + _LAND.a * e1 + _LAND.b * e2
-    c = p2 + _LAND.gamma * e2
-    u, v = c - b_star, p2 - c
+    # The landing's normal acceleration |X' × X''| / |X'| in s (X' = a'·e1 + b'·e2 + (bend −
+    # 1)·k'·e1, likewise X''), at most its largest on a grid 1/16 apart, with a margin.
+    bend_e1 = (bend - 1.0) * e1
+    d1 = (
+        _LANDING_D1[0] * e1[:, None]
+        + _LANDING_D1[1] * e2[:, None]
+        + _LANDING_D1[2] * bend_e1[:, None]
+    )
+    d2 = (
+        _LANDING_D2[0] * e1[:, None]
+        + _LANDING_D2[1] * e2[:, None]
+        + _LANDING_D2[2] * bend_e1[:, None]
+    )
     with np.errstate(divide="ignore", invalid="ignore"):
-        bend_p = 2.0 * np.abs((u.conjugate() * v).imag) / _dist_to_segment(0 * u, u, v)
-    bend_p = np.where(np.isfinite(bend_p), bend_p, 0.0)
+        normal = np.abs((d1.conjugate() * d2).imag) / np.abs(d1)
+    bend_p = 1.25 * np.where(np.isfinite(normal), normal, 0.0).max(axis=1, initial=0.0)
+    b_star = p2 + _LAND.a * e1 + _LAND.b * e2
     straight = _dist_to_segment(q, p1, p2) <= tol
 
     keep = np.stack([np.ones(n, dtype=bool), ~straight], axis=1).ravel()
