@@ -218,12 +218,18 @@ def ball(radius: float) -> Drawing:
 
 
 def visible(paths: list[Path]) -> None:
-    """The visible turn (issue 18): over 1 unit of arc either side of each smooth point, less
-    the same turn 3 units away; worst over every frame (every 4th in quick mode)."""
-    from inbetweener.core.measure import visible_turns
+    """The visible turn (issue 18): the turn over 1 unit of arc either side of each smooth
+    point less the curve's own bending there, read locally (the turn over 2 units less the
+    turn over 1, the default of ``visible_turns``) and, as the issue first put it, 3 units
+    away; worst (and flattest, the most negative) over every frame (every 8th in quick
+    mode), and on four-point balls."""
+    from inbetweener.core.measure import Bending, visible_turns
 
     t0 = time.perf_counter()
-    worst: dict[Method, Largest] = {m: Largest() for m in METHODS}
+    # (Quick mode, which the README test runs, reads the local bending only.)
+    kinds: tuple[Bending, ...] = ("local",) if common.QUICK else ("local", "away")
+    worst = {(m, b): Largest() for m in METHODS for b in kinds}
+    flattest = {m: 0.0 for m in METHODS}
     for path in paths:
         frames = list(load_scene(str(path)).frames())
         for frame in frames[:: 8 if common.QUICK else 1]:
@@ -232,14 +238,28 @@ def visible(paths: list[Path]) -> None:
                 if not keep:
                     continue
                 for method in METHODS:
-                    for v in visible_turns(layer.drawing, method=method, strokes=keep):
-                        where = f"{path.name} frame {frame.index} layer {li} point {v.point}"
-                        worst[method].update(v.excess, where)
-    print("\n## Visible turn at a smooth point (1 unit either side, less the bending 3 away)")
-    print(f"  {'generator':<14} {'examples':>9} {'ball r=20':>10} {'r=100':>7}  where (target 2°)")
-    for method, w in worst.items():
+                    for bending in kinds:
+                        turns = visible_turns(
+                            layer.drawing, method=method, strokes=keep, bending=bending
+                        )
+                        for v in turns:
+                            where = f"{path.name} frame {frame.index} layer {li} point {v.point}"
+                            worst[method, bending].update(v.excess, where)
+                            if bending == "local":
+                                flattest[method] = min(flattest[method], v.excess)
+    print("\n## Visible turn at a smooth point (1 unit either side, less the curve's own bending)")
+    print(
+        f"  {'generator':<14} {'examples':>9} {'ball r=20':>10} {'r=100':>7} {'flattest':>9}"
+        f" {'3 away':>8}  where the worst is (target 2°, local)"
+    )
+    for method in METHODS:
+        w = worst[method, "local"]
         balls = [max(v.excess for v in visible_turns(ball(r), method=method)) for r in (20, 100)]
-        print(f"  {method:<14} {w.value:>8.2f}° {balls[0]:>9.2f}° {balls[1]:>6.2f}°  {w.where}")
+        away = "-" if common.QUICK else f"{worst[method, 'away'].value:.2f}°"
+        print(
+            f"  {method:<14} {w.value:>8.2f}° {balls[0]:>9.2f}° {balls[1]:>6.2f}°"
+            f" {flattest[method]:>8.2f}° {away:>8}  {w.where}"
+        )
     print(f"  ({time.perf_counter() - t0:.1f} s)")
 
 
