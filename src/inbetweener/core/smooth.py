@@ -10,8 +10,9 @@ Every method draws each segment P1 -> P2 on the tangent control Q of SPEC sectio
   is drawn as two;
 - ``"analog_landed"`` (ours, the default): the triangles of ``"analog_smooth"``, each drawn
   by the paper's response until its remaining weight a + b falls to
-  :data:`~inbetweener.core.curves.LANDING_WEIGHT`, then by a parabola tangent to it there
-  that lands on P2 along QP2 (:func:`inbetweener.core.curves.landed_weights`): the
+  :data:`~inbetweener.core.curves.LANDING_WEIGHT`, then by a quintic that takes over with
+  the response's curvature and lands on P2 along QP2 with the curvature the next segment
+  leaves with (:func:`inbetweener.core.curves.landed_weights`, :func:`landed_bends`): the
   response alone settles into P2 like 6/t², a hook of unbounded curvature at every point;
 - ``"quadratic"``: the parabola itself, a quadratic Bézier P1 Q P2;
 - ``"cubic"``: a cubic Hermite curve on the same Q whose tangent at each smooth point is the
