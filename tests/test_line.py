@@ -146,10 +146,10 @@ def test_analog_landed_is_curvature_continuous_at_its_smooth_points(d: Drawing) 
     size = float(np.ptp(d.points, axis=0).max())
 
     def jumps(method: str) -> list[float]:
-        line = smooth(d, method=method, tolerance=1e-8 * size)[0]  # type: ignore[arg-type]
+        line = smooth(d, method=method, tolerance=1e-9 * size)[0]  # type: ignore[arg-type]
         z = line[:, 0] + 1j * line[:, 1]
         s = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z)))])
-        h = 2e-3 * size
+        h = 5e-4 * size
 
         def at(v: float) -> complex:
             v %= s[-1]
@@ -183,7 +183,8 @@ def test_analog_landed_is_curvature_continuous_at_its_smooth_points(d: Drawing) 
     landed = np.array(jumps("analog_landed"))[clear]
     # In units of 1/size; the ring's own curvature is about 2. (The response leaves its
     # start with a curvature that changes like the square root of the arc: the circles
-    # read it a few percent off.)
+    # read it a few percent off, less the closer they are: 0.26, 0.17, 0.09 at the worst
+    # joint seen, for arcs of 2e-3, 5e-4 and 1e-4 of the size.)
     assert landed.size == 0 or landed.max() < 0.25, landed
     assert max(jumps("analog_smooth")) > 1.0
 

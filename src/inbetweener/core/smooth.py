@@ -469,8 +469,12 @@ def _analog_bounds(
 # they agree, fading linearly in between (a hairpin's faded shared direction, a corner).
 _G2_ANGLE = 0.01
 # Where the landing's bending is sampled to bound it (its derivatives are polynomials in s).
-_LANDING_GRID = np.linspace(0.0, 1.0, 17)
+_LANDING_GRID = np.linspace(0.0, 1.0, 9)
 _LANDING_D1, _LANDING_D2 = landing_derivatives(_LAND, _LANDING_GRID)
+
+
+def _cross_c(u: ComplexArray, v: ComplexArray) -> FloatArray:
+    return np.asarray(u.real * v.imag - u.imag * v.real, dtype=np.float64)
 
 
 def landed_bends(
@@ -528,21 +532,18 @@ def _landed_rows(
         [np.interp(t_switch, _LANDED_BREAKS, w) for w in _LANDED_WARPS[:2]]
     )
     choice_r = np.argmin(need, axis=0)
-    # The landing's normal acceleration |X' × X''| / |X'| in s (X' = a'·e1 + b'·e2 + (bend −
-    # 1)·k'·e1, likewise X''), at most its largest on a grid 1/16 apart, with a margin.
-    bend_e1 = (bend - 1.0) * e1
-    d1 = (
-        _LANDING_D1[0] * e1[:, None]
-        + _LANDING_D1[1] * e2[:, None]
-        + _LANDING_D1[2] * bend_e1[:, None]
-    )
-    d2 = (
-        _LANDING_D2[0] * e1[:, None]
-        + _LANDING_D2[1] * e2[:, None]
-        + _LANDING_D2[2] * bend_e1[:, None]
-    )
+    # The landing's normal acceleration |X' × X''| / |X'| in s, at most its largest on a grid
+    # 1/8 apart, with a margin. X' = (a' + m·k')·e1 + b'·e2 with m = bend − 1 (likewise X''),
+    # so X' × X'' = (e1 × e2)·(g0 + m·g1), g0 = a'b'' − b'a'' and g1 = k'b'' − b'k'.
+    (da, db, dk), (dda, ddb, ddk) = _LANDING_D1, _LANDING_D2
+    m = (bend - 1.0)[:, None]
+    along = da + m * dk  # (n, grid)
+    dot = (e1.conjugate() * e2).real[:, None]
+    speed2 = along * along * (np.abs(e1) ** 2)[:, None] + db * db * (np.abs(e2) ** 2)[:, None]
+    speed2 += 2.0 * along * db * dot
+    cross = np.abs(_cross_c(e1, e2)[:, None] * ((da * ddb - db * dda) + m * (dk * ddb - db * ddk)))
     with np.errstate(divide="ignore", invalid="ignore"):
-        normal = np.abs((d1.conjugate() * d2).imag) / np.abs(d1)
+        normal = cross / np.sqrt(speed2)
     bend_p = 1.25 * np.where(np.isfinite(normal), normal, 0.0).max(axis=1, initial=0.0)
     b_star = p2 + _LAND.a * e1 + _LAND.b * e2
     straight = _dist_to_segment(q, p1, p2) <= tol
