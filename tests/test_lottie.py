@@ -92,7 +92,9 @@ def test_lottie_web_plays_what_we_draw(tmp_path: Path, name: str, frames: tuple[
     scene = load_scene(EXAMPLES / f"{name}.json")
     size = (scene.width // 2, scene.height // 2)
     out = tmp_path / f"{name}.json"
-    render(scene, out, writer="lottie", options=LottieOptions(size=size))
+    # The film up to the last frame looked at (a whole walk cycle's Lottie takes a minute).
+    render(scene, out, writer="lottie", options=LottieOptions(size=size),
+           frames=range(max(frames) + 1))  # fmt: skip
     page_html = tmp_path / "play.html"
     page_html.write_text(
         "<!doctype html><html><body style='margin:0;background:#"
@@ -127,9 +129,10 @@ def test_lottie_web_plays_what_we_draw(tmp_path: Path, name: str, frames: tuple[
 def test_the_command_line_writes_lottie(tmp_path: Path) -> None:
     from helpers import run_cli
 
-    done = run_cli("render", str(EXAMPLES / "obaq.json"), "-o", str(tmp_path / "o.json"),
+    done = run_cli("render", str(EXAMPLES / "wave.json"), "-o", str(tmp_path / "o.json"),
                    "--format", "lottie", "-q")  # fmt: skip
     assert done.returncode == 0, done.stderr
-    assert json.loads((tmp_path / "o.json").read_text())["op"] == 48
+    frames = load_scene(EXAMPLES / "wave.json").frame_count
+    assert json.loads((tmp_path / "o.json").read_text())["op"] == frames
     bare = run_cli("render", str(EXAMPLES / "obaq.json"), "-o", str(tmp_path / "x.json"))
     assert bare.returncode == 2 and "--format lottie" in bare.stderr
