@@ -279,3 +279,30 @@ def test_rough_drawings_mended_in_blocks_as_one_by_one(
     mean = 0.5 * (d.points[:-1] + d.points[1:])
     assert not np.allclose(dense[0][both_tame], mean[both_tame])  # curved, not straight
     np.testing.assert_array_equal(dense[0][both_tame], gathered[0][both_tame])
+
+
+@pytest.mark.parametrize("closed", [(), (True, False, True), (False, True, True)])
+def test_blocked_controls_are_the_drawn_segments_controls(closed: tuple[bool, ...]) -> None:
+    """tangent_controls works block by block (parabolas and mend fused in reused buffers);
+    drawn_segments works on whole arrays. They agree bit for bit, across block boundaries,
+    at stroke ends and beside closed strokes' wrapped parabolas."""
+    from inbetweener.core import tangents
+
+    rng = np.random.default_rng(2217)
+    n = 2 * tangents._BLOCK + 3  # a point on each side of every block boundary
+    pts = np.cumsum(rng.normal(0.0, 4.0, (n, 2)), axis=0)
+    pts[100:103] = pts[100]  # repeated points
+    codes = np.ones(n, dtype=np.int8)
+    codes[rng.integers(0, n, 300)] = 2
+    starts = [0, tangents._BLOCK - 2, tangents._BLOCK + 1]  # a short stroke at a boundary
+    ends = [s - 1 for s in starts[1:]] + [n - 1]
+    codes[starts], codes[ends] = 0, 3
+    d = Drawing.from_arrays(pts, codes, closed=closed)
+    q = tangent_controls(d)
+    seg = drawn_segments(d)
+    open_rows = seg.b == seg.a + 1
+    np.testing.assert_array_equal(
+        q[seg.a[open_rows]], seg.q[open_rows].view(np.float64).reshape(-1, 2)
+    )
+    gaps = codes[:-1] == 3
+    assert np.isnan(q[gaps]).all() and np.isfinite(q[~gaps]).all()

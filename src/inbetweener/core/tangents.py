@@ -83,6 +83,43 @@ class _ParabolaArrays(NamedTuple):
     tame: BoolArray
     edge: FloatArray  # the hairpin fade: 1 inside the chord, 0 at and beyond its ends
 
+    def part(self, lo: int, hi: int) -> _ParabolaArrays:
+        """Views of the entries lo..hi-1."""
+        return _ParabolaArrays(
+            self.off_in[lo:hi],
+            self.off_out[lo:hi],
+            self.ok[lo:hi],
+            self.tame[lo:hi],
+            self.edge[lo:hi],
+        )
+
+
+class _Work:
+    """Scratch buffers for one block of ``size`` points, reused by every block of a call.
+
+    At 100,000 points, fresh temporaries for each step cost page faults that took longer
+    than the arithmetic (the system time of a call was most of its time).
+    """
+
+    def __init__(self, size: int) -> None:
+        c, f, b = np.complex128, np.float64, np.bool_
+        self.chord, self.w, self.k = (np.empty(size, c) for _ in range(3))
+        self.oms, self.ratio, self.wf = (np.empty(size, f) for _ in range(3))
+        # The mend runs after the parabolas: it reuses their temporaries' memory, so that
+        # a block's buffers stay in the cache.
+        self.half, self.pull, self.term = self.chord, self.w, self.k
+        self.reach, self.wb = self.oms, self.ratio
+        self.flag, self.both, self.full = (np.empty(size, b) for _ in range(3))
+        self.usable = np.empty(size, b)
+        # The parabolas of a block's points (one more point than segments).
+        self.par = _ParabolaArrays(
+            np.empty(size + 1, c),
+            np.empty(size + 1, c),
+            np.empty(size + 1, b),
+            np.empty(size + 1, b),
+            np.empty(size + 1, f),
+        )
+
 
 def _parabolas(
     z_l: ComplexArray,
@@ -91,6 +128,7 @@ def _parabolas(
     usable: BoolArray,
     *,
     out: _ParabolaArrays | None = None,
+    work: _Work | None = None,
 ) -> _ParabolaArrays:
     """The parabola through L, M, R (axis perpendicular to LR) for each middle point M.
 
@@ -118,10 +156,10 @@ def _parabolas(
     Close to a chord end (s → 0 or 1) one meet runs off towards infinity: the parabola is a
     narrow spike. :func:`_combine` bounds that (``REACH``). ``tame`` marks the usable
     parabolas whose two meets are certainly within ``REACH`` (``_TAME_LO ≤ s ≤ _TAME_HI``).
-    Results go into ``out`` when given.
+    Results go into ``out`` when given, the temporaries into ``work``'s buffers.
     """
+    n = len(z_m)
     if out is None:
-        n = len(z_m)
         out = _ParabolaArrays(
             np.empty(n, np.complex128),
             np.empty(n, np.complex128),
@@ -130,36 +168,37 @@ def _parabolas(
             np.empty(n, np.float64),
         )
     off_in, off_out, ok, tame, edge = out
+    w_ = _Work(n) if work is None else work
+    chord, w, k = w_.chord[:n], w_.w[:n], w_.k[:n]
+    one_minus_s, ratio, flag = w_.oms[:n], w_.ratio[:n], w_.flag[:n]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        # Written with out= into a few buffers: at 100,000 points, fresh temporaries cost
-        # as much as the arithmetic.
-        n = len(z_m)
-        chord = np.subtract(z_r, z_l)
-        w = np.subtract(z_m, z_l)
+        # Written with out= into buffers reused block after block: at 100,000 points,
+        # fresh temporaries (page faults) cost as much as the arithmetic.
+        np.subtract(z_r, z_l, out=chord)
+        np.subtract(z_m, z_l, out=w)
         np.divide(w, chord, out=w)
         s, h = w.real, w.imag
-        one_minus_s = np.subtract(1.0, s)
-        ratio = np.empty(n)
-        k = np.multiply(h, 0.5j)  # k = i·h·(R − L)/2
+        np.subtract(1.0, s, out=one_minus_s)
+        np.multiply(h, 0.5j, out=k)  # k = i·h·(R − L)/2
         np.multiply(k, chord, out=k)
         np.multiply(k, np.divide(s, one_minus_s, out=ratio), out=off_in)
         np.multiply(k, np.divide(one_minus_s, s, out=ratio), out=off_out)
-        np.logical_and(usable, s > _EDGE, out=ok)
-        ok &= one_minus_s > _EDGE
-        # Finite inputs and s inside the chord give finite offsets; only overflow (points
-        # near the float range's end) is left to catch.
-        ok &= np.isfinite(k)
-        ok &= np.isfinite(ratio)
         # min(s, 1 − s): 1 − s is exact for s in [1/2, 1], so s ≤ _TAME_HI = 1 − _TAME_LO
-        # is 1 − s ≥ _TAME_LO here.
+        # is 1 − s ≥ _TAME_LO here. NaN (L = R) fails every comparison.
         np.minimum(s, one_minus_s, out=edge)
+        np.greater(edge, _EDGE, out=ok)
+        ok &= usable
+        # Finite inputs and s inside the chord give finite offsets; only overflow (points
+        # near the float range's end) is left to catch. Both ratios are finite here
+        # (s and 1 − s within (_EDGE, 1)).
+        ok &= np.isfinite(k, out=flag)
         np.greater_equal(edge, _TAME_LO, out=tame)
         tame &= ok
-        edge *= 1.0 / HAIRPIN_BAND
-        # fmax first: a NaN s (L = R) gives 0; no masked writes (slow on rough drawings).
+        # The hairpin fade: fmax first (a NaN s gives 0), then min(10·m, 1) where usable and
+        # min(10·m, 0) = 0 elsewhere; no masked writes (slow on rough drawings).
         np.fmax(edge, 0.0, out=edge)
-        np.fmin(edge, 1.0, out=edge)
-        edge *= ok
+        edge *= 1.0 / HAIRPIN_BAND
+        np.minimum(edge, ok, out=edge)
     return out
 
 
@@ -167,24 +206,26 @@ def _parabolas(
 _Side = tuple[ComplexArray, BoolArray, BoolArray, FloatArray]
 
 
-def _fade(off: ComplexArray, reach_len: FloatArray, edge: FloatArray) -> FloatArray:
+def _fade(
+    off: ComplexArray, reach_len: FloatArray, edge: FloatArray, *, out: FloatArray
+) -> FloatArray:
     """How much a parabola's point (``off`` from its segment's midpoint) counts: 1 within
     ``REACH`` segment lengths (``reach_len``: REACH times the length), falling linearly to 0
     at twice that; times the hairpin fade ``edge``, which is 0 where the parabola is not
-    usable.
+    usable. Written into ``out``.
 
     Our rule, not the paper's (SPEC section 2: "Q is bounded relative to the segment's
     length"). It is continuous in the points, so a curve does not jump between frames when
     a meet drifts past the bound; and the faded offset w·|off| never exceeds REACH·length.
+    Called within :func:`_combine`'s ``errstate``.
     """
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        weight = np.abs(off)
-        weight /= reach_len
-        np.subtract(2.0, weight, out=weight)
-        # fmax first: a NaN (an unusable parabola, a zero-length segment) gives 0.
-        np.fmax(weight, 0.0, out=weight)
-        np.fmin(weight, 1.0, out=weight)
-        weight *= edge
+    weight = np.abs(off, out=out)
+    weight /= reach_len
+    np.subtract(2.0, weight, out=weight)
+    # fmax first: a NaN (an unusable parabola, a zero-length segment) gives 0.
+    np.fmax(weight, 0.0, out=weight)
+    np.fmin(weight, 1.0, out=weight)
+    weight *= edge
     return weight
 
 
@@ -193,6 +234,9 @@ def _combine(
     z_b: ComplexArray,
     back: _Side,
     fwd: _Side,
+    *,
+    out: ComplexArray | None = None,
+    work: _Work | None = None,
 ) -> ComplexArray:
     """Q_i: the mean of the two parabolas' points, the one usable point, or the midpoint.
 
@@ -205,41 +249,48 @@ def _combine(
 
     which for weights 0 or 1 is exactly the paper's rule (both: the mean; one: its point;
     none: the midpoint), and keeps |Q − midpoint| ≤ 2·REACH·|segment| in every case.
+    Written into ``out`` when given; with ``work``, the segments are one block (at most
+    ``work``'s size) and its buffers hold the temporaries.
     """
     off_back, _, tame_back, edge_back = back
     off_fwd, _, tame_fwd, edge_fwd = fwd
-    with np.errstate(invalid="ignore", over="ignore"):
+    n = len(z_a)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # Q = (P_a + P_b + off_back + off_fwd) / 2, in four passes without temporaries.
-        q = z_a + z_b
+        q = np.add(z_a, z_b, out=out)
         q += off_back
         q += off_fwd
         q *= 0.5
-    # Most segments of a smooth drawing have two tame parabolas; mend the others one by one.
-    full = tame_back & tame_fwd
-    odd = np.flatnonzero(~full)
-    n = len(q)
-    if len(odd) <= _FEW * n:
-        if len(odd):
-            pull, both = _mend(
-                z_a[odd],
-                z_b[odd],
-                (off_back[odd], edge_back[odd]),
-                (off_fwd[odd], edge_fwd[odd]),
+        # Most segments of a smooth drawing have two tame parabolas; mend the others one
+        # by one.
+        full = np.logical_and(tame_back, tame_fwd, out=None if work is None else work.full[:n])
+        odd_count = n - np.count_nonzero(full)
+        if odd_count <= _FEW * n:
+            if odd_count:
+                odd = np.flatnonzero(~full)
+                pull, differs = _mend(
+                    z_a[odd],
+                    z_b[odd],
+                    (off_back[odd], edge_back[odd]),
+                    (off_fwd[odd], edge_fwd[odd]),
+                    _Work(len(odd)),
+                )
+                q[odd] = np.where(differs, pull, q[odd])
+            return q
+        # Rough drawings (many nearly collinear or doubled-back triples): mend every
+        # segment in blocks that stay in the cache, rather than gather and scatter most.
+        w = _Work(min(n, _BLOCK)) if work is None else work
+        for lo in range(0, n, _BLOCK):
+            hi = min(lo + _BLOCK, n)
+            pull, differs = _mend(
+                z_a[lo:hi],
+                z_b[lo:hi],
+                (off_back[lo:hi], edge_back[lo:hi]),
+                (off_fwd[lo:hi], edge_fwd[lo:hi]),
+                w,
             )
-            q[odd] = np.where(both, q[odd], pull)
-        return q
-    # Rough drawings (many nearly collinear or doubled-back triples): mend every segment in
-    # blocks that stay in the cache, rather than gather and scatter most of them.
-    for lo in range(0, n, _BLOCK):
-        hi = min(lo + _BLOCK, n)
-        pull, both = _mend(
-            z_a[lo:hi],
-            z_b[lo:hi],
-            (off_back[lo:hi], edge_back[lo:hi]),
-            (off_fwd[lo:hi], edge_fwd[lo:hi]),
-        )
-        both |= full[lo:hi]
-        np.copyto(q[lo:hi], pull, where=~both)
+            # differs and not full (True > False only).
+            np.copyto(q[lo:hi], pull, where=np.greater(differs, full[lo:hi], out=differs))
     return q
 
 
@@ -252,28 +303,42 @@ def _mend(
     z_b: ComplexArray,
     back: tuple[ComplexArray, FloatArray],
     fwd: tuple[ComplexArray, FloatArray],
+    work: _Work,
 ) -> tuple[ComplexArray, BoolArray]:
-    """Q of segments by the faded rule (:func:`_combine`), and where both parabolas count
-    fully (there the paper's mean stands, bit for bit)."""
+    """Q of segments by the faded rule (:func:`_combine`), and where it may differ from the
+    paper's mean (not both parabolas counting fully; elsewhere the mean stands, bit for
+    bit): views of ``work``'s buffers. Called within :func:`_combine`'s ``errstate``."""
     (ob, eb), (of, ef) = back, fwd
-    half = np.subtract(z_b, z_a)
+    n = len(z_a)
+    half, pull, term = work.half[:n], work.pull[:n], work.term[:n]
+    reach_len, flag, differs = work.reach[:n], work.flag[:n], work.both[:n]
+    np.subtract(z_b, z_a, out=half)
     half *= 0.5
-    reach_len = np.abs(half)
+    np.abs(half, out=reach_len)
     reach_len *= 2.0 * REACH
-    wb = _fade(ob, reach_len, eb)
-    wf = _fade(of, reach_len, ef)
-    with np.errstate(invalid="ignore", over="ignore"):
-        # An unusable parabola's offset may be infinite: where its weight is 0, not counted.
-        pull = np.where(wb > 0, wb * ob, 0.0)
-        pull += np.where(wf > 0, wf * of, 0.0)
-        d = np.add(wb, wf, out=reach_len)
-        np.maximum(d, 1.0, out=d)
-        pull /= d
-        pull += half
-        pull += z_a
-    both = wb == 1.0
-    both &= wf == 1.0
-    return pull, both
+    wb = _fade(ob, reach_len, eb, out=work.wb[:n])
+    wf = _fade(of, reach_len, ef, out=work.wf[:n])
+    np.multiply(wb, ob, out=pull)
+    pull += np.multiply(wf, of, out=term)
+    # An unusable parabola's offset may be infinite: where its weight is 0, not counted.
+    # A counted one is finite (w > 0 needs |off| < 2·REACH·length), so only 0·inf makes
+    # a NaN here: rare, and mended without masked writes on the whole block.
+    if np.isnan(pull, out=flag).any():
+        bad = np.flatnonzero(flag)
+        pull[bad] = np.where(wb[bad] > 0, wb[bad] * ob[bad], 0.0) + np.where(
+            wf[bad] > 0, wf[bad] * of[bad], 0.0
+        )
+    d = np.add(wb, wf, out=reach_len)
+    np.maximum(d, 1.0, out=d)
+    # pull / d as numpy divides a complex by a real (each part times 1/d), in reals.
+    np.divide(1.0, d, out=d)
+    pull.real *= d
+    pull.imag *= d
+    pull += half
+    pull += z_a
+    np.not_equal(wb, 1.0, out=differs)
+    differs |= np.not_equal(wf, 1.0, out=flag)
+    return pull, differs
 
 
 @dataclass(frozen=True)
@@ -328,6 +393,7 @@ def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
         arr[[0, -1]] = empty
     if n >= 3:
         smooth_mid = codes[1:-1] == SMOOTH
+        work = _Work(min(_BLOCK, n - 2))
         # In blocks that keep the temporaries in the cache (see _BLOCK).
         for lo in range(1, n - 1, _BLOCK):
             hi = min(lo + _BLOCK, n - 1)
@@ -343,6 +409,7 @@ def _point_parabolas(drawing: Drawing) -> _ParabolaArrays:
                     par.tame[lo:hi],
                     par.edge[lo:hi],
                 ),
+                work=work,
             )
     if any(drawing.closed):
         bounds = drawing.stroke_bounds[np.array(drawing.closed)]
@@ -377,14 +444,66 @@ def tangent_controls(drawing: Drawing) -> FloatArray:
     :func:`_combine`). The closing segments of closed strokes are in :func:`closing_controls`.
     """
     z = as_complex(drawing.points)
-    par = _point_parabolas(drawing)
+    codes = drawing.codes
     n = len(z)
-    # Slices, not index arrays: views cost nothing on the hot path.
-    back = (par.off_out[:-1], par.ok[:-1], par.tame[:-1], par.edge[:-1])
-    fwd = (par.off_in[1:], par.ok[1:], par.tame[1:], par.edge[1:])
-    q = _combine(z[: n - 1], z[1:], back, fwd)
-    q[drawing.codes[:-1] == END] = complex(np.nan, np.nan)
+    q = np.empty(max(n - 1, 0), np.complex128)
+    work = _Work(min(_BLOCK, n) + 1)  # a block's points
+    empty = (0.0, 0.0, False, False, 0.0)
+    # Block by block: the parabolas of the block's points (one more than its segments),
+    # then its segments' Q, all in the work buffers (see _Work).
+    for lo in range(0, n - 1, _BLOCK):
+        hi = min(lo + _BLOCK, n - 1)  # segments lo..hi-1, points lo..hi
+        par = work.par.part(0, hi - lo + 1)
+        first, stop = max(lo, 1), min(hi, n - 2) + 1  # the points with two neighbours
+        if stop > first:
+            _parabolas(
+                z[first - 1 : stop - 1],
+                z[first:stop],
+                z[first + 1 : stop + 1],
+                np.equal(codes[first:stop], SMOOTH, out=work.usable[: stop - first]),
+                out=par.part(first - lo, stop - lo),
+                work=work,
+            )
+        for at in {0, n - 1} & {lo, hi}:  # the drawing's first and last points
+            for arr, value in zip(par, empty, strict=True):
+                arr[at - lo] = value
+        back = (par.off_out[:-1], par.ok[:-1], par.tame[:-1], par.edge[:-1])
+        fwd = (par.off_in[1:], par.ok[1:], par.tame[1:], par.edge[1:])
+        _combine(z[lo:hi], z[lo + 1 : hi + 1], back, fwd, out=q[lo:hi], work=work)
+    if any(drawing.closed):
+        # The segments leaving a closed stroke's start and reaching its end use the
+        # parabolas that wrap around the loop.
+        bounds = drawing.stroke_bounds[np.array(drawing.closed)]
+        bounds = bounds[bounds[:, 1] > bounds[:, 0]]
+        a = np.concatenate([bounds[:, 0], bounds[:, 1] - 1])
+        par_a, par_b = _parabolas_at(drawing, a), _parabolas_at(drawing, a + 1)
+        all_a = np.arange(len(a))
+        q[a] = _combine(z[a], z[a + 1], _back(par_a, all_a), _fwd(par_b, all_a))
+    q[codes[:-1] == END] = complex(np.nan, np.nan)
     return q.view(np.float64).reshape(-1, 2)
+
+
+def _parabolas_at(drawing: Drawing, at: IntArray) -> _ParabolaArrays:
+    """The parabolas centred on the points ``at``, as :func:`_point_parabolas` has them."""
+    z = as_complex(drawing.points)
+    n = len(z)
+    left, right = at - 1, at + 1
+    usable = (drawing.codes[at] == SMOOTH) & (at > 0) & (at < n - 1)
+    bounds = drawing.stroke_bounds[np.array(drawing.closed, dtype=bool)]
+    # A closed stroke's start and end see the other end; an end wins (a one-point stroke).
+    for end, other, side in ((0, 1, left), (1, 0, right)):
+        k = np.searchsorted(bounds[:, end], at).clip(0, max(len(bounds) - 1, 0))
+        hit = (bounds[k, end] == at) if len(bounds) else np.zeros(len(at), dtype=bool)
+        side[hit] = bounds[k[hit], other]
+        usable |= hit
+        if end == 1:
+            left[hit] = at[hit] - 1
+    par = _parabolas(z[left % n], z[at], z[right % n], usable)
+    edge_points = (at == 0) | (at == n - 1)
+    edge_points &= ~usable
+    for arr, value in zip(par, (0.0, 0.0, False, False, 0.0), strict=True):
+        arr[edge_points] = value
+    return par
 
 
 def closing_controls(drawing: Drawing) -> FloatArray:
