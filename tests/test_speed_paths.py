@@ -135,6 +135,9 @@ def test_quiet_render_of_one_png_imports_only_what_it_draws_with(tmp_path: Path)
         "inbetweener.cli.scene_commands",
         "inbetweener.cli.drawing_commands",
         "inbetweener.scene.figure_model",  # built only for a scene with figures of its own
+        "inbetweener.render.lottie",  # Lottie's writer, and the worker pools
+        "inbetweener.render.parallel",
+        "concurrent.futures",
         "numpy.ma",  # np.unique's first call imports it
     }
     assert not (unused & mods)

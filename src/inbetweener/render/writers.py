@@ -22,12 +22,13 @@ from ..errors import OptionError
 from ..formats.atomic import atomic_path, write_text_atomic
 from ..records import FLAGS, PLOTTER_FLAGS, TOLERANCE_PX, WRITERS, Writer
 from ..scene import Scene
-from .lottie import LottieOptions
-from .parallel import Picture, picture_stream, scene_source
 from .pixels import FrameRenderer, RasterOptions
 
 if TYPE_CHECKING:
+    # Imported when used: one picture needs neither Lottie's writer nor the worker pools.
     from ..backends.plotter import PlotterSetup
+    from .lottie import LottieOptions
+    from .parallel import Picture
 
 __all__ = [
     "WRITERS",
@@ -123,6 +124,8 @@ class WriteJob:
 
     def pictures(self, raster: RasterOptions) -> Iterator[Picture]:
         """Each frame's pixels and the rows it drew on (see :func:`.parallel.picture_stream`)."""
+        from .parallel import picture_stream, scene_source
+
         return picture_stream(
             self.scene,
             scene_source(self.scene, self.scene_path),
@@ -160,6 +163,8 @@ def sheet_options(flags: Mapping[str, Any]) -> SheetOptions:
 
 
 def lottie_options(flags: Mapping[str, Any]) -> LottieOptions:
+    from .lottie import LottieOptions
+
     return LottieOptions(size=flags.get("size"), tolerance_px=_tolerance(flags))
 
 
