@@ -274,7 +274,7 @@ WRITERS: dict[str, Writer] = {
         Writer(
             "lottie",
             {".lottie": "dotlottie", ".json": "json"},
-            _W + "LottieOptions",
+            "inbetweener.render.lottie:LottieOptions",  # imported only for Lottie
             _W + "write_lottie",
             _W + "lottie_options",
             picked_by=(".lottie",),
