@@ -123,3 +123,18 @@ def test_hostile_and_malformed_expressions_are_refused(text: str, message: str) 
         compile_expr(text, names=NAMES, where="figure 'obaq', curve 'eye_l', ry")
     assert message in str(info.value)
     assert "figure 'obaq', curve 'eye_l', ry" in str(info.value)
+
+
+def test_number_is_a_call_for_one_setting_with_the_same_checks() -> None:
+    """Expr.number (figure.draw's path: one errstate held by the caller for many
+    expressions) gives the call's value as a float and refuses what a call refuses."""
+    e = compile_expr("0.5*sin(a) + b**2", names={"a", "b"})
+    env = {"a": 0.3, "b": -1.5}
+    assert e.number(env) == float(e(env))
+    assert isinstance(e.number(env), float)
+    assert compile_expr(2.5).number({}) == 2.5
+    bad = compile_expr("log(a)", names={"a"})
+    with np.errstate(all="ignore"), pytest.raises(ExprError, match="not finite"):
+        bad.number({"a": 0.0})
+    with pytest.raises(ExprError, match="not finite"):
+        bad({"a": 0.0})

@@ -79,6 +79,20 @@ class Expr:
             raise ExprError(f"{self.text!r} gives a value that is not finite")
         return value
 
+    def number(self, env: Env) -> float:
+        """The value for one setting of plain numbers, as a float, with the checks of a call;
+        without a call's ``np.errstate``: the caller holds one for many expressions (as
+        :meth:`inbetweener.analog.Figure.draw` does), which costs more than a small one."""
+        if self.constant is not None:
+            return self.constant
+        try:
+            value = float(self._fn(env))
+        except (ArithmeticError, ValueError) as exc:
+            raise ExprError(f"{self.text!r} cannot be evaluated ({exc})") from None
+        if not math.isfinite(value):
+            raise ExprError(f"{self.text!r} gives a value that is not finite")
+        return value
+
 
 def compile_expr(
     source: str | float | int,

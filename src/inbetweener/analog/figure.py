@@ -20,7 +20,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._types import ComplexArray, FloatArray
+from .._types import ComplexArray, FloatArray, IntArray
 from ..core.drawing import Drawing
 from ..core.timing import Linear, Timing, TimingError
 from ..expr import Expr, ExprError, compile_expr
@@ -30,6 +30,7 @@ from .transforms import AFFINE, TRANSFORMS, Affine, affine_of, apply_affine, com
 
 Arr = FloatArray
 ComplexArr = ComplexArray
+IntArr = IntArray
 
 __all__ = ["Curve", "Figure", "FigureDrawing", "FigureError", "Pot", "Track", "figure_from_json"]
 
@@ -252,15 +253,29 @@ class Figure:
         env: dict[str, float] = {"t": float(t), "f": 0.0}
         env |= self._pot_setting(values)
         known: dict[str, float] = {}
-        for e, curve, what in live.exprs:
-            try:
-                known[e.text] = float(e(env))
-            except ExprError as exc:
-                raise FigureError(f"figure {self.name!r}, curve {curve!r}, {what}: {exc}") from None
-        points = np.empty(live.size, dtype=np.complex128)
-        for c in live.curves:
-            c.place(points, known, self.place)
-        xy = points.view(np.float64).reshape(-1, 2)
+        with np.errstate(all="ignore"):  # once for all the expressions (see Expr.number)
+            for e, curve, what in live.exprs:
+                try:
+                    known[e.text] = e.number(env)
+                except ExprError as exc:
+                    raise FigureError(
+                        f"figure {self.name!r}, curve {curve!r}, {what}: {exc}"
+                    ) from None
+        # Every curve's points before its last affine steps, then all the curves' maps
+        # (those steps and the canvas's) applied at once: z ↦ a·z + b·z̄ + c per point.
+        points = live.shapes.copy()
+        a, b, c = (np.empty(len(live.curves), dtype=np.complex128) for _ in range(3))
+        place = self.place
+        for i, lc in enumerate(live.curves):
+            z, pending = lc.unplaced(known)
+            if z is not lc.shape:
+                points[lc.start : lc.stop] = z
+            a[i], b[i], c[i] = _then(pending, place)
+        owner = live.owner
+        out = points * a.take(owner)
+        out += np.conj(points) * b.take(owner)
+        out += c.take(owner)
+        xy = out.view(np.float64).reshape(-1, 2)
         return FigureDrawing(live.template.with_points(xy), live.styles)
 
     def _pot_setting(self, values: Mapping[str, float] | None) -> dict[str, float]:
@@ -351,21 +366,39 @@ class _LiveCurve:
     kind: str
     params: tuple[tuple[str, Expr], ...]
     u: Arr
-    steps: tuple[tuple[str, tuple[Expr, ...]], ...]
+    # Each step: its name and constants, with runs of constant affine steps as one map.
+    steps: tuple[tuple[str, tuple[Expr, ...], Scalar | None], ...]
     start: int
     stop: int
 
-    def place(self, out: ComplexArr, known: Mapping[str, float], place: Scalar) -> None:
+    # The last primitive made from changing parameters, by their values: a slider that
+    # moves another pot leaves it as it is.
+    made: dict[tuple[float, ...], ComplexArr] = field(default_factory=dict, compare=False)
+
+    def unplaced(self, known: Mapping[str, float]) -> tuple[ComplexArr, Scalar]:
+        """The curve's points before its trailing affine steps, and those steps composed
+        (``known``: the changing expressions' values)."""
+
         def value(e: Expr) -> float:
             return e.constant if e.constant is not None else known[e.text]
 
         if self.shape is not None:
             z = self.shape
         else:
-            params = {k: np.array([value(e)]) for k, e in self.params}
-            z = PRIMITIVES[self.kind][0](params, self.u)[0]
+            key = tuple(value(e) for _, e in self.params)
+            made = self.made.get(key)
+            if made is None:
+                params = {k: np.array([v]) for (k, _), v in zip(self.params, key, strict=True)}
+                made = PRIMITIVES[self.kind][0](params, self.u)[0]
+                made.setflags(write=False)
+                self.made.clear()
+                self.made[key] = made
+            z = made
         pending = _IDENTITY
-        for name, consts in self.steps:
+        for name, consts, fixed in self.steps:
+            if fixed is not None:  # a run of constant affine steps, composed once
+                pending = _then(pending, fixed)
+                continue
             values = [value(e) for e in consts]
             if name in AFFINE:
                 pending = _then(pending, _scalar_affine(name, values))
@@ -373,6 +406,10 @@ class _LiveCurve:
             z = _apply(pending, z)
             pending = _IDENTITY
             z = TRANSFORMS[name][0](z[None], [np.array([v]) for v in values])[0]
+        return z, pending
+
+    def place(self, out: ComplexArr, known: Mapping[str, float], place: Scalar) -> None:
+        z, pending = self.unplaced(known)
         out[self.start : self.stop] = _apply(_then(pending, place), z)
 
 
@@ -385,6 +422,8 @@ class _Live:
     template: Drawing
     styles: tuple[Style, ...]
     size: int
+    shapes: ComplexArr  # every curve's constant shape in its place (zeros for the others)
+    owner: IntArr  # each point's curve
 
     @classmethod
     def of(cls, fig: Figure) -> _Live:
@@ -412,13 +451,35 @@ class _Live:
                 shape.setflags(write=False)
             stop = start + curve.samples
             params_items = tuple(curve.params.items())
-            curves.append(_LiveCurve(shape, curve.kind, params_items, u, tuple(steps), start, stop))
+            curves.append(_LiveCurve(shape, curve.kind, params_items, u, _fold(steps), start, stop))
             start = stop
         template = fig._to_drawing(
             [np.zeros(c.samples, dtype=np.complex128) for c in fig.curves]
         ).drawing
         styles = tuple(c.style for c in fig.curves)
-        return cls(tuple(curves), tuple(exprs.values()), template, styles, start)
+        shapes = np.zeros(start, dtype=np.complex128)
+        owner = np.empty(start, dtype=np.int64)
+        for i, c in enumerate(curves):
+            if c.shape is not None:
+                shapes[c.start : c.stop] = c.shape
+            owner[c.start : c.stop] = i
+        return cls(tuple(curves), tuple(exprs.values()), template, styles, start, shapes, owner)
+
+
+def _fold(
+    steps: Sequence[tuple[str, tuple[Expr, ...]]],
+) -> tuple[tuple[str, tuple[Expr, ...], Scalar | None], ...]:
+    """The steps with each run of constant affine steps composed into one map."""
+    out: list[tuple[str, tuple[Expr, ...], Scalar | None]] = []
+    for name, consts in steps:
+        if name in AFFINE and all(e.constant is not None for e in consts):
+            m = _scalar_affine(name, [float(e.constant or 0.0) for e in consts])
+            if out and out[-1][2] is not None:
+                m = _then(out.pop()[2] or _IDENTITY, m)
+            out.append(("=", (), m))
+        else:
+            out.append((name, tuple(consts), None))
+    return tuple(out)
 
 
 def _per_frame(
