@@ -400,6 +400,9 @@ class _LiveCurve:
                 pending = _then(pending, fixed)
                 continue
             values = [value(e) for e in consts]
+            if name == "move":  # _then with (1, 0, c): the translation added
+                pending = (pending[0], pending[1], pending[2] + complex(values[0], values[1]))
+                continue
             if name in AFFINE:
                 pending = _then(pending, _scalar_affine(name, values))
                 continue

@@ -101,7 +101,7 @@ class _Work:
     than the arithmetic (the system time of a call was most of its time).
     """
 
-    def __init__(self, size: int) -> None:
+    def __init__(self, size: int, *, points: bool = False) -> None:
         c, f, b = np.complex128, np.float64, np.bool_
         self.chord, self.w, self.k = (np.empty(size, c) for _ in range(3))
         self.oms, self.ratio, self.wf = (np.empty(size, f) for _ in range(3))
@@ -110,14 +110,11 @@ class _Work:
         self.half, self.pull, self.term = self.chord, self.w, self.k
         self.reach, self.wb = self.oms, self.ratio
         self.flag, self.both, self.full = (np.empty(size, b) for _ in range(3))
-        self.usable = np.empty(size, b)
-        # The parabolas of a block's points (one more point than segments).
+        # With ``points``: the parabolas of a block's points (one more than its segments).
+        m = size + 1 if points else 0
+        self.usable = np.empty(m, b)
         self.par = _ParabolaArrays(
-            np.empty(size + 1, c),
-            np.empty(size + 1, c),
-            np.empty(size + 1, b),
-            np.empty(size + 1, b),
-            np.empty(size + 1, f),
+            np.empty(m, c), np.empty(m, c), np.empty(m, b), np.empty(m, b), np.empty(m, f)
         )
 
 
@@ -447,7 +444,7 @@ def tangent_controls(drawing: Drawing) -> FloatArray:
     codes = drawing.codes
     n = len(z)
     q = np.empty(max(n - 1, 0), np.complex128)
-    work = _Work(min(_BLOCK, n) + 1)  # a block's points
+    work = _Work(min(_BLOCK, n) + 1, points=True)  # a block's points
     empty = (0.0, 0.0, False, False, 0.0)
     # Block by block: the parabolas of the block's points (one more than its segments),
     # then its segments' Q, all in the work buffers (see _Work).
