@@ -137,6 +137,7 @@ def test_quiet_render_of_one_png_imports_only_what_it_draws_with(tmp_path: Path)
         "inbetweener.scene.figure_model",  # built only for a scene with figures of its own
         "inbetweener.render.lottie",  # Lottie's writer, and the worker pools
         "inbetweener.render.parallel",
+        "inbetweener.core.align",  # only for keys drawn separately
         "concurrent.futures",
         "numpy.ma",  # np.unique's first call imports it
     }

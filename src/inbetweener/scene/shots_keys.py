@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 
-from ..core.align import align
 from ..core.drawing import Drawing, DrawingError
 from ..core.inbetween import Part, first_difference, inbetween
 from ..core.paths import MotionPath, motion
@@ -174,6 +173,8 @@ def _aligned(
     pairs = [(int(i), int(j)) for i, j in shot.align.pairs]
     paired = {i for i, _ in pairs}
     keep = [i for i in anchors if i not in paired]
+    from ..core.align import align  # only for keys drawn separately (align in the shot)
+
     try:
         al = align(a, b, keep=keep, pairs=pairs)
     except DrawingError as exc:
