@@ -349,3 +349,28 @@ def test_live_draw_refuses_what_evaluate_refuses() -> None:
     }
     with pytest.raises(FigureError, match="figure 'f', curve 'c', r: "):
         figure_from_json(spec).draw({"k": 0.0})
+
+
+@pytest.mark.parametrize("kind", sorted(primitives.SCALED))
+def test_scaled_primitives_are_their_unit_shape_scaled(kind: str) -> None:
+    """figure.draw relies on it: such a primitive is its shape with the two parameters at 1,
+    scaled along x and y by them (negative and zero sizes included)."""
+    fn, defaults, _ = primitives.PRIMITIVES[kind]
+    sx_name, sy_name = primitives.SCALED[kind]
+    rng = np.random.default_rng(7)
+    u = np.linspace(0.0, 1.0, 41)
+    for _ in range(10):
+        p = {k: float(v + rng.uniform(-0.5, 0.5)) for k, v in defaults.items()}
+        p[sx_name], p[sy_name] = float(rng.uniform(-3, 3)), float(rng.uniform(-3, 3))
+        if sx_name == sy_name:
+            p[sy_name] = p[sx_name]
+        z = fn({k: np.array([v]) for k, v in p.items()}, u)[0]
+        unit = fn({k: np.array([1.0 if k in (sx_name, sy_name) else v]) for k, v in p.items()}, u)[
+            0
+        ]
+        expected = p[sx_name] * unit.real + 1j * p[sy_name] * unit.imag
+        np.testing.assert_allclose(z, expected, atol=1e-12, rtol=1e-12)
+    zero = fn(
+        {k: np.array([0.0 if k in (sx_name, sy_name) else v]) for k, v in defaults.items()}, u
+    )
+    assert np.all(zero == 0)

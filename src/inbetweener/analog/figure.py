@@ -25,7 +25,7 @@ from ..core.drawing import Drawing
 from ..core.timing import Linear, Timing, TimingError
 from ..expr import Expr, ExprError, compile_expr
 from ..style import Style, parse_colour
-from .primitives import PRIMITIVES
+from .primitives import PRIMITIVES, SCALED
 from .transforms import AFFINE, TRANSFORMS, Affine, affine_of, apply_affine, compose
 
 Arr = FloatArray
@@ -327,6 +327,7 @@ class Figure:
 
 
 Scalar = tuple[complex, complex, complex]  # z ↦ a·z + b·z̄ + c, one setting
+_ONE = compile_expr(1.0)
 _IDENTITY: Scalar = (1 + 0j, 0j, 0j)
 
 
@@ -370,6 +371,7 @@ class _LiveCurve:
     steps: tuple[tuple[str, tuple[Expr, ...], Scalar | None], ...]
     start: int
     stop: int
+    scale: tuple[Expr, Expr] | None = None  # a changing size along x and y (SCALED)
 
     # The last primitive made from changing parameters, by their values: a slider that
     # moves another pot leaves it as it is.
@@ -395,6 +397,8 @@ class _LiveCurve:
                 self.made[key] = made
             z = made
         pending = _IDENTITY
+        if self.scale is not None:
+            pending = _scalar_affine("scale", [value(self.scale[0]), value(self.scale[1])])
         for name, consts, fixed in self.steps:
             if fixed is not None:  # a run of constant affine steps, composed once
                 pending = _then(pending, fixed)
@@ -443,18 +447,26 @@ class _Live:
                         exprs.setdefault(e.text, (e, curve.name, name))
             u = np.linspace(0.0, 1.0, curve.samples, endpoint=not curve.closed)
             steps = list(curve.transforms)
+            params_items = tuple(curve.params.items())
+            scale: tuple[Expr, Expr] | None = None
+            axes = SCALED.get(curve.kind)
+            if axes is not None and any(curve.params[k].constant is None for k in axes):
+                # A changing size: the unit shape, scaled first in the curve's map.
+                scale = (curve.params[axes[0]], curve.params[axes[1]])
+                params_items = tuple((k, _ONE if k in axes else e) for k, e in params_items)
             shape = None
-            if all(e.constant is not None for e in curve.params.values()):
-                params = {k: np.array([e.constant]) for k, e in curve.params.items()}
+            if all(e.constant is not None for _, e in params_items):
+                params = {k: np.array([e.constant]) for k, e in params_items}
                 z = PRIMITIVES[curve.kind][0](params, u)
-                while steps and all(c.constant is not None for c in steps[0][1]):
+                while scale is None and steps and all(c.constant is not None for c in steps[0][1]):
                     name, consts = steps.pop(0)
                     z = TRANSFORMS[name][0](z, [np.array([c.constant]) for c in consts])
                 shape = z[0]
                 shape.setflags(write=False)
             stop = start + curve.samples
-            params_items = tuple(curve.params.items())
-            curves.append(_LiveCurve(shape, curve.kind, params_items, u, _fold(steps), start, stop))
+            curves.append(
+                _LiveCurve(shape, curve.kind, params_items, u, _fold(steps), start, stop, scale)
+            )
             start = stop
         template = fig._to_drawing(
             [np.zeros(c.samples, dtype=np.complex128) for c in fig.curves]

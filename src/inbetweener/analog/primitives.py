@@ -18,7 +18,7 @@ from ..core.smooth import analog_parameters
 Arr = FloatArray
 ComplexArr = ComplexArray
 
-__all__ = ["PRIMITIVES", "Primitive"]
+__all__ = ["PRIMITIVES", "SCALED", "Primitive"]
 
 Params = Mapping[str, Arr]
 
@@ -121,4 +121,14 @@ PRIMITIVES: dict[str, Primitive] = {
         {"x1": -1.0, "y1": 0.0, "qx": 0.0, "qy": 1.0, "x2": 1.0, "y2": 0.0, "t1": 15.0},
         False,
     ),
+}
+
+# Primitives that are their unit shape scaled along x and y by two of their parameters:
+# f(p) = scale(p[x], p[y]) applied to f(p with both at 1). A figure drawn live makes the
+# unit shape once and puts a changing scale into the curve's map.
+SCALED: dict[str, tuple[str, str]] = {
+    "circle": ("r", "r"),
+    "ellipse": ("rx", "ry"),
+    "spiral": ("r", "r"),
+    "hyperbola": ("a", "b"),
 }
