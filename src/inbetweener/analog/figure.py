@@ -415,10 +415,6 @@ class _LiveCurve:
             z = TRANSFORMS[name][0](z[None], [np.array([v]) for v in values])[0]
         return z, pending
 
-    def place(self, out: ComplexArr, known: Mapping[str, float], place: Scalar) -> None:
-        z, pending = self.unplaced(known)
-        out[self.start : self.stop] = _apply(_then(pending, place), z)
-
 
 @dataclass(frozen=True)
 class _Live:
