@@ -33,7 +33,8 @@ class ExprError(InbetweenerError):
 
 
 def _clamp(x: Value, lo: Value, hi: Value) -> Value:
-    return np.clip(x, lo, hi)
+    # np.clip's own steps without its Python wrapper (a few µs a call on one number).
+    return np.minimum(np.maximum(x, lo), hi)
 
 
 FUNCTIONS: dict[str, tuple[Callable[..., Value], int]] = {
