@@ -33,7 +33,8 @@ class ExprError(InbetweenerError):
 
 
 def _clamp(x: Value, lo: Value, hi: Value) -> Value:
-    return np.clip(x, lo, hi)
+    # np.clip's own steps without its Python wrapper (a few µs a call on one number).
+    return np.minimum(np.maximum(x, lo), hi)
 
 
 FUNCTIONS: dict[str, tuple[Callable[..., Value], int]] = {
@@ -76,6 +77,20 @@ class Expr:
         except (ArithmeticError, ValueError) as exc:
             raise ExprError(f"{self.text!r} cannot be evaluated ({exc})") from None
         if not np.all(np.isfinite(value)):
+            raise ExprError(f"{self.text!r} gives a value that is not finite")
+        return value
+
+    def number(self, env: Env) -> float:
+        """The value for one setting of plain numbers, as a float, with the checks of a call;
+        without a call's ``np.errstate``: the caller holds one for many expressions (as
+        :meth:`inbetweener.analog.Figure.draw` does), which costs more than a small one."""
+        if self.constant is not None:
+            return self.constant
+        try:
+            value = float(self._fn(env))
+        except (ArithmeticError, ValueError) as exc:
+            raise ExprError(f"{self.text!r} cannot be evaluated ({exc})") from None
+        if not math.isfinite(value):
             raise ExprError(f"{self.text!r} gives a value that is not finite")
         return value
 
