@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 from hypothesis import HealthCheck, settings
 
@@ -63,3 +65,13 @@ def pytest_sessionstart(session: pytest.Session) -> None:
     ]
     if missing:
         raise pytest.UsageError(f"CI needs {', '.join(missing)} (see .ci/run)")
+
+
+@pytest.fixture(scope="module")
+def chromium() -> Iterator[Any]:
+    """Debian's chromium (headless, through Playwright), one per test module; the studio's
+    browser tests open their pages in it (see studio_browser.py)."""
+    from studio_browser import browser
+
+    with browser() as b:
+        yield b

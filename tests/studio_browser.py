@@ -41,6 +41,15 @@ def browser_missing() -> str | None:
     return None
 
 
+def browser_marks() -> list[Any]:
+    """The marks of a browser test module (``pytestmark = browser_marks()``): marked
+    ``browser``, and skipped with the reason where Playwright or chromium is missing."""
+    import pytest
+
+    why = browser_missing()
+    return [pytest.mark.browser, pytest.mark.skipif(why is not None, reason=str(why))]
+
+
 class Studio:
     """``inbetweener studio SCENE`` running in a child process; ``url`` is where it listens."""
 
@@ -117,6 +126,24 @@ def open_page(b: Any, url: str, *, width: int = 1280, height: int = 800, ready: 
     if ready:
         page.wait_for_selector("body[data-ready=true]", timeout=15000)
     return page
+
+
+def doc(page: Any) -> Any:
+    """The scene document the page holds."""
+    return page.evaluate("() => window.studio.store.doc")
+
+
+def click_at(page: Any, x: float, y: float) -> None:
+    """Click at the scene point (x, y)."""
+    page.mouse.click(*on_screen(page, x, y))
+
+
+def drag(page: Any, a: tuple[float, float], b: tuple[float, float]) -> None:
+    """Press at the scene point ``a``, move to ``b`` in a few steps, lift."""
+    page.mouse.move(*on_screen(page, *a))
+    page.mouse.down()
+    page.mouse.move(*on_screen(page, *b), steps=6)
+    page.mouse.up()
 
 
 def on_screen(page: Any, x: float, y: float) -> tuple[float, float]:

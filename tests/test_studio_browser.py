@@ -11,7 +11,6 @@ import json
 import time
 import urllib.error
 import urllib.request
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -22,8 +21,10 @@ from PIL import Image
 from helpers import run_cli
 from studio_browser import (
     Studio,
-    browser,
-    browser_missing,
+    browser_marks,
+    click_at,
+    doc,
+    drag,
     drag_slider,
     drawn_frames,
     on_screen,
@@ -32,33 +33,9 @@ from studio_browser import (
 )
 from test_render import compare_golden
 
-pytestmark = [
-    pytest.mark.browser,
-    pytest.mark.skipif(browser_missing() is not None, reason=str(browser_missing())),
-]
+pytestmark = browser_marks()
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
-
-
-@pytest.fixture(scope="module")
-def chromium() -> Iterator[Any]:
-    with browser() as b:
-        yield b
-
-
-def doc(page: Any) -> Any:
-    return page.evaluate("() => window.studio.store.doc")
-
-
-def click_at(page: Any, x: float, y: float) -> None:
-    page.mouse.click(*on_screen(page, x, y))
-
-
-def drag(page: Any, a: tuple[float, float], b: tuple[float, float]) -> None:
-    page.mouse.move(*on_screen(page, *a))
-    page.mouse.down()
-    page.mouse.move(*on_screen(page, *b), steps=6)
-    page.mouse.up()
 
 
 def test_an_animator_draws_two_keys_and_a_path_and_renders_the_saved_scene(

@@ -6,24 +6,14 @@ Playwright drives Debian's chromium against the real ``inbetweener studio``.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle
+from studio_browser import Studio, browser_marks, on_screen, open_page, settle
 
-pytestmark = [
-    pytest.mark.browser,
-    pytest.mark.skipif(browser_missing() is not None, reason=str(browser_missing())),
-]
-
-
-@pytest.fixture(scope="module")
-def chromium() -> Iterator[Any]:
-    with browser() as b:
-        yield b
+pytestmark = browser_marks()
 
 
 def test_a_new_scene_shortcuts_in_fields_and_closing_a_loop(chromium: Any, tmp_path: Path) -> None:

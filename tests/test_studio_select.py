@@ -8,27 +8,17 @@ Playwright drives Debian's chromium against the real ``inbetweener studio``.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 
-from studio_browser import Studio, browser, browser_missing, on_screen, open_page
+from studio_browser import Studio, browser_marks, on_screen, open_page
 
-pytestmark = [
-    pytest.mark.browser,
-    pytest.mark.skipif(browser_missing() is not None, reason=str(browser_missing())),
-]
+pytestmark = browser_marks()
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
-
-
-@pytest.fixture(scope="module")
-def chromium() -> Iterator[Any]:
-    with browser() as b:
-        yield b
 
 
 def xy(page: Any, name: str) -> np.ndarray:

@@ -11,42 +11,21 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 from urllib.parse import urlparse
 
 import pytest
 
-from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle
+from studio_browser import Studio, browser_marks, doc, drag, on_screen, open_page, settle
 
-pytestmark = [
-    pytest.mark.browser,
-    pytest.mark.skipif(browser_missing() is not None, reason=str(browser_missing())),
-]
+pytestmark = browser_marks()
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 JOURNALED = (
     "() => !window.studio.store.dirty"
     " || window.studio.journal.version === window.studio.store.version"
 )
-
-
-@pytest.fixture(scope="module")
-def chromium() -> Iterator[Any]:
-    with browser() as b:
-        yield b
-
-
-def doc(page: Any) -> Any:
-    return page.evaluate("() => window.studio.store.doc")
-
-
-def drag(page: Any, a: tuple[float, float], b: tuple[float, float]) -> None:
-    page.mouse.move(*on_screen(page, *a))
-    page.mouse.down()
-    page.mouse.move(*on_screen(page, *b), steps=6)
-    page.mouse.up()
 
 
 def journal_of(folder: Path, scene: str, tab: str) -> Any:
