@@ -10,6 +10,7 @@ import { mountKeys, redo, undo } from "./keys.js";
 import { live } from "./live.js";
 import { clear, coreError, goTo, say } from "./messages.js";
 import { editTarget, mountPanels } from "./panels.js";
+import { onion } from "./onion.js";
 import { pen } from "./pen.js";
 import { preview } from "./preview.js";
 import { mountShots } from "./shot.js";
@@ -19,6 +20,7 @@ import { loadReference, stage } from "./stage.js";
 import { store } from "./store.js";
 import { timeline } from "./timeline.js";
 import { $, $$, h, setChildren, setText } from "./util.js";
+import { xsheet } from "./xsheet.js";
 
 function showSwitches() {
   for (const b of $$(".switches button")) b.setAttribute("aria-checked", String(b.dataset.kind === store.kind));
@@ -143,6 +145,7 @@ async function boot() {
   mountPanels();
   mountShots();
   timeline.mount();
+  xsheet.mount();
   live.mount();
   files.mount();
   exporter.mount();
@@ -160,12 +163,21 @@ async function boot() {
     stage.showGrid = e.target.checked;
     stage.invalidate();
   };
-  $("#onion").onchange = (e) => {
-    stage.onionKeys = e.target.checked;
-    preview.onion = e.target.checked;
+  $("#onion").onchange = (e) => onion.set({ on: e.target.checked });
+  $("#onion-range").onchange = (e) => onion.set({ range: e.target.value });
+  $("#onion-opacity").oninput = (e) => onion.set({ opacity: e.target.value });
+  const showOnion = () => {
+    $("#onion").checked = onion.on;
+    $("#onion-range").value = String(onion.range);
+    $("#onion-opacity").value = String(onion.opacity);
+    $("#onion-range").disabled = $("#onion-opacity").disabled = !onion.on;
+  };
+  onion.onChange(() => {
+    showOnion();
     preview.ensure();
     stage.invalidate();
-  };
+  });
+  showOnion();
   $("#show-points").onchange = (e) => {
     stage.showPoints = e.target.checked;
     stage.invalidate();
@@ -180,7 +192,6 @@ async function boot() {
     stage.invalidate();
   };
   $("#curve").onchange = (e) => store.change("choose the curve generator", (doc) => (doc.curve = e.target.value));
-  preview.onion = $("#onion").checked;
 
   store.on("kind", showSwitches);
   store.on("tool", showTool);
@@ -226,7 +237,7 @@ async function boot() {
   showSwitches();
   showTool();
   showMode();
-  window.studio = { store, preview, stage, live, timeline, files, reader, journal, connection, pen, select, ready: false };
+  window.studio = { store, preview, stage, live, timeline, files, reader, journal, connection, pen, select, onion, xsheet, ready: false };
   try {
     await files.start();
   } catch (e) {

@@ -3,6 +3,7 @@
 // shot, and the core's located error when it refuses the scene.
 
 import { ApiError, Latest, post, socket } from "./api.js";
+import { onion } from "./onion.js";
 import { store } from "./store.js";
 
 const CHUNK = 8;
@@ -17,7 +18,6 @@ class Preview {
     this.ticks = [];
     this.ticksFor = null; // the shot whose ticks were asked for last
     this.error = null;
-    this.onion = false;
     this.editStarted = 0; // performance.now() of the edit being previewed
     this.lastLatency = null; // ms from an edit to its preview drawn
     this.lane = new Latest((body) => this.ask(body));
@@ -39,7 +39,7 @@ class Preview {
   wanted() {
     const f = store.frame;
     const out = [f];
-    if (this.onion) out.push(f - 2, f - 1, f + 1, f + 2);
+    if (onion.on) out.push(...onion.offsets().map((d) => f + d));
     return out.filter((i) => i >= 0);
   }
 
@@ -94,7 +94,7 @@ class Preview {
     this._emit("frames");
     clearTimeout(this.quietTimer);
     if (!this.error) {
-      if (this.onion) this.onionFrames();
+      if (onion.on) this.onionFrames();
       this.quietTimer = setTimeout(() => this.prefetch(), QUIET);
     }
   }

@@ -2,6 +2,7 @@
 // or the preview of a frame; zoom, pan, the grid and a reference image to trace over.
 
 import { smoothed } from "./curves.js";
+import { onion } from "./onion.js";
 import * as paint from "./paint.js";
 import { pen } from "./pen.js";
 import { preview } from "./preview.js";
@@ -20,7 +21,7 @@ class Stage {
     this.view = new View();
     this.showGrid = true;
     this.showPoints = false; // in the preview: the typed points of each frame
-    this.onionKeys = true;
+    this.onionDrawn = []; // the onion skins of the last picture: [offset, name or frame, alpha]
     this.reference = null; // {image, opacity}
     this.hover = -1;
     this.errorPoint = null; // {target, index} named by the core's last error
@@ -109,17 +110,18 @@ class Stage {
     return smoothed(name, obj, method, () => this.invalidate());
   }
 
-  /** The keys before and after the target in the selected shot (the onion skin). */
+  /** The keys before and after the target in the selected shot, within the onion skin's
+   * range: [offset, name, colour], nearest first. */
   neighbours() {
     const shot = store.shot;
     const t = store.sel.target;
     if (!shot || !t || t.type !== "drawing" || !shot.keys) return [];
     const k = shot.keys.indexOf(t.name);
     if (k < 0) return [];
-    return [
-      [shot.keys[k - 1], ONION_BEFORE],
-      [shot.keys[k + 1], ONION_AFTER],
-    ].filter(([n]) => n && n !== t.name && store.doc.drawings[n]);
+    return onion
+      .offsets()
+      .map((d) => [d, shot.keys[k + d], d < 0 ? ONION_BEFORE : ONION_AFTER])
+      .filter(([, n]) => n && n !== t.name && store.doc.drawings[n]);
   }
 
   drawEdit(ctx) {
@@ -135,10 +137,18 @@ class Stage {
         if (a) paint.lines(ctx, decodeLines(a.lines), { color: "rgba(31,35,40,0.22)", width: 1.5 / this.view.scale + 1, closed: a.closed });
       }
     }
-    if (this.onionKeys) {
-      for (const [name, colour] of this.neighbours()) {
+    this.onionDrawn = [];
+    if (onion.on) {
+      for (const [d, name, colour] of this.neighbours().reverse()) {
         const a = this.curvesOf(name, doc.drawings[name], method);
-        if (a) paint.lines(ctx, decodeLines(a.lines), { color: colour, width: 1.5, closed: a.closed, dash: [6, 4] });
+        if (!a?.lines) continue;
+        // (Dashed keys are thinner than a frame's ink: twice the frames' opacity, at most 1.)
+        const alpha = Math.min(1, 2 * onion.alpha(d));
+        ctx.save();
+        ctx.globalAlpha = alpha;
+        paint.lines(ctx, decodeLines(a.lines), { color: colour, width: 1.5, closed: a.closed, dash: [6, 4] });
+        ctx.restore();
+        this.onionDrawn.push([d, name, alpha]);
       }
     }
     if (obj) {
@@ -279,11 +289,14 @@ class Stage {
   drawPreview(ctx) {
     const f = store.frame;
     const frame = preview.frame(f);
-    if (preview.onion) {
-      for (const [d, colour] of [[-2, ONION_BEFORE], [-1, ONION_BEFORE], [1, ONION_AFTER], [2, ONION_AFTER]]) {
+    this.onionDrawn = [];
+    if (onion.on) {
+      for (const d of onion.offsets().reverse()) {
         const other = preview.frameOrBefore(f + d);
         if (!other) continue;
-        for (const enc of other.layers) paint.layer(ctx, enc, { tint: colour, alpha: Math.abs(d) === 1 ? 0.45 : 0.22 });
+        const alpha = onion.alpha(d);
+        for (const enc of other.layers) paint.layer(ctx, enc, { tint: d < 0 ? ONION_BEFORE : ONION_AFTER, alpha });
+        this.onionDrawn.push([d, f + d, alpha]);
       }
     }
     if (frame) for (const enc of frame.layers) paint.layer(ctx, enc);
