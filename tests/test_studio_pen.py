@@ -9,25 +9,14 @@ from __future__ import annotations
 import itertools
 import json
 import math
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pytest
 
-from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle
+from studio_browser import Studio, browser_marks, on_screen, open_page, settle
 
-pytestmark = [
-    pytest.mark.browser,
-    pytest.mark.skipif(browser_missing() is not None, reason=str(browser_missing())),
-]
-
-
-@pytest.fixture(scope="module")
-def chromium() -> Iterator[Any]:
-    with browser() as b:
-        yield b
+pytestmark = browser_marks()
 
 
 def draw(page: Any, path: list[tuple[float, float]]) -> None:
@@ -135,35 +124,52 @@ def test_a_freehand_stroke_becomes_typed_points_within_the_tolerance(
         page.wait_for_selector("#file-state.saved")
         saved = json.loads((tmp_path / "pen.json").read_text())
         assert len(saved["drawings"]["key 1"]["points"]) == n
+        assert not saved["drawings"]["key 1"].get("stroke_styles")  # a mouse: no weight
         assert not page.errors
     finally:
         studio.stop()
 
 
+def pen_stroke(cdp: Any, page: Any, path: list[tuple[float, float]], forces: Any) -> None:
+    """A stylus's stroke (pointerType "pen", with its force) through Chrome's input protocol."""
+    for k, (p, force) in enumerate(zip(path, forces, strict=True)):
+        x, y = on_screen(page, *p)
+        kind = "mousePressed" if k == 0 else "mouseMoved"
+        cdp.send(
+            "Input.dispatchMouseEvent",
+            {"type": kind, "x": x, "y": y, "button": "left", "buttons": 1,
+             "clickCount": 1, "pointerType": "pen", "force": float(force)},
+        )  # fmt: skip
+    x, y = on_screen(page, *path[-1])
+    cdp.send(
+        "Input.dispatchMouseEvent",
+        {"type": "mouseReleased", "x": x, "y": y, "button": "left", "buttons": 0,
+         "clickCount": 1, "pointerType": "pen"},
+    )  # fmt: skip
+
+
+INK_ROWS = """([y0, y1]) => {
+    const c = document.querySelector('#canvas');
+    const r = c.getBoundingClientRect(), k = c.width / r.width;
+    const d = c.getContext('2d').getImageData(0, y0 * k, c.width, (y1 - y0) * k).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) n += d[i] + d[i + 1] + d[i + 2] < 200;
+    return n;
+}"""
+
+
 def test_the_pen_reads_the_pressure_of_a_pen_device(chromium: Any, tmp_path: Path) -> None:
-    """A stylus (Pointer Events with pointerType "pen") through Chrome's input protocol: the
-    stroke's samples carry the pressure it sent, and the stroke is fitted like any."""
+    """A stylus through Chrome's input protocol: the stroke's samples carry the pressure it
+    sent, the stroke is fitted like any, and its width follows the pressure (a style of
+    that width for the stroke), drawn so."""
     studio = Studio(tmp_path / "pen.json", cwd=tmp_path)
     try:
         page = open_page(chromium, studio.url)
         page.keyboard.press("f")
         cdp = page.context.new_cdp_session(page)
-        path = along([(150.0, 200.0), (450.0, 260.0)], 4.0)
+        path = along([(150.0, 150.0), (450.0, 210.0)], 4.0)
         pressures = np.linspace(0.2, 0.9, len(path))
-        for k, (p, force) in enumerate(zip(path, pressures, strict=True)):
-            x, y = on_screen(page, *p)
-            kind = "mousePressed" if k == 0 else "mouseMoved"
-            cdp.send(
-                "Input.dispatchMouseEvent",
-                {"type": kind, "x": x, "y": y, "button": "left", "buttons": 1,
-                 "clickCount": 1, "pointerType": "pen", "force": float(force)},
-            )  # fmt: skip
-        x, y = on_screen(page, *path[-1])
-        cdp.send(
-            "Input.dispatchMouseEvent",
-            {"type": "mouseReleased", "x": x, "y": y, "button": "left", "buttons": 0,
-             "clickCount": 1, "pointerType": "pen"},
-        )  # fmt: skip
+        pen_stroke(cdp, page, path, pressures)
         page.wait_for_function("() => window.studio.pen.strokes === 1")
         ink = page.evaluate("() => window.studio.pen.lastInk")
         got = np.array([s[2] for s in ink])
@@ -171,6 +177,25 @@ def test_the_pen_reads_the_pressure_of_a_pen_device(chromium: Any, tmp_path: Pat
         assert np.all(np.diff(got) >= -1e-6)  # as the pen pressed harder
         rows = page.evaluate("() => window.studio.store.doc.drawings['key 1'].points")
         assert [r[2] for r in rows] == ["start", "end"]  # a straight line: its two ends
+
+        # Line weight: a light stroke and a heavy one, each of the width its pressure makes.
+        light = along([(150.0, 300.0), (450.0, 300.0)], 4.0)
+        pen_stroke(cdp, page, light, np.full(len(light), 0.25))
+        page.wait_for_function("() => window.studio.pen.strokes === 2")
+        heavy = along([(150.0, 400.0), (450.0, 400.0)], 4.0)
+        pen_stroke(cdp, page, heavy, np.full(len(heavy), 1.0))
+        page.wait_for_function("() => window.studio.pen.strokes === 3")
+        d = page.evaluate("() => window.studio.store.doc")
+        key = d["drawings"]["key 1"]
+        width = {s: d["styles"][key["stroke_styles"][str(s)]]["width"] for s in range(3)}
+        base = d["styles"][key["style"]]["width"]  # the key's own style (a new scene's ink)
+        first = np.array([s[2] for s in ink])
+        assert width[0] == round(8 * base * first[first > 0].mean()) / 4
+        assert (width[1], width[2]) == (base / 2, base * 2)  # twice the mean pressure
+        page.evaluate("() => window.studio.stage.drawNow()")
+        rows_of = [on_screen(page, 150.0, y)[1] for y in (300.0, 400.0)]
+        light_px, heavy_px = (page.evaluate(INK_ROWS, [y - 12, y + 12]) for y in rows_of)
+        assert heavy_px > 2.5 * light_px > 0, (light_px, heavy_px)
         assert not page.errors
     finally:
         studio.stop()

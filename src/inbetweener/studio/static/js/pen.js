@@ -2,11 +2,39 @@
 // device has it) becomes typed points fitted by the server's core, by the same fitting the
 // SVG import uses: the fewest points within the tolerance, corners where the pen turned
 // sharply. The error reached is shown; the stroke is then an ordinary part of the key.
+// Line weight: where the device reads pressure, the stroke's width follows the pen's mean
+// pressure (a style of that width, named for the stroke: the scene's styles are per
+// stroke, so every renderer draws it; a width along the stroke is not in the scene model).
 
 import { ApiError, post } from "./api.js";
 import { say } from "./messages.js";
 import { ensureTarget } from "./reader.js";
 import { store } from "./store.js";
+
+const DEFAULT_WIDTH = 2; // the scene's default line width (style.py)
+
+/** The width a stroke drawn at these pressures gets, from the width it would have had:
+ * the mean pressure times two (0.5, a mouse's or a light pen's, keeps it), to a quarter
+ * pixel. Null where the device read no pressure (a mouse: 0.5 pressed, 0 hovering). */
+export function weightOf(samples, width) {
+  const ps = samples.map((s) => s[2]).filter((p) => p > 0);
+  if (!ps.length || ps.every((p) => p === 0.5)) return null;
+  const mean = ps.reduce((a, b) => a + b, 0) / ps.length;
+  return Math.min(1000, Math.max(0.25, Math.round(8 * width * mean) / 4));
+}
+
+/** The style of `base` (a style name or null) at `width`: an existing one, or a new one. */
+function weightStyle(doc, base, width) {
+  doc.styles = doc.styles || {};
+  const st = (base && doc.styles[base]) || {};
+  const name = `${(base || "pen").slice(0, 80)} ${width}px`;
+  const want = { ...st, width };
+  const same = (o) => o && JSON.stringify(Object.entries(o).sort()) === JSON.stringify(Object.entries(want).sort());
+  if (same(doc.styles[name])) return name;
+  const fresh = store.freshName(name, "styles");
+  doc.styles[fresh] = want;
+  return fresh;
+}
 
 class Pen {
   constructor() {
@@ -63,6 +91,10 @@ class Pen {
         const before = t.points.filter((p) => p[2] === "start").length;
         t.points.push(...r.points);
         if (r.closed) t.closed = [...(t.closed || []), before];
+        const base = t.stroke_styles?.[String(before)] || t.style || null;
+        const w = weightOf(samples, doc.styles?.[base]?.width ?? DEFAULT_WIDTH);
+        if (w !== null) t.stroke_styles = { ...(t.stroke_styles || {}), [String(before)]: weightStyle(doc, base, w) };
+        this.lastWidth = w;
       }
       store.sel.point = t.points.length - 1;
     });
