@@ -152,6 +152,48 @@ def preview_latency(b: Any, folder: Path) -> list[tuple[float, float, float]]:
         studio.stop()
 
 
+NUDGE = """() => new Promise((done) => {
+    const {store, stage, reader} = window.studio;
+    const t0 = performance.now();
+    reader.nudge(1, 0);  // the arrow key's edit: one point, one pixel
+    const sync = performance.now() - t0;  // the edit and what the page does at once
+    const version = store.version;
+    const wait = () => {
+        if (stage.drawnFresh >= version) done([performance.now() - t0, sync]);
+        else requestAnimationFrame(wait);
+    };
+    requestAnimationFrame(wait);
+})"""
+
+
+def dense_nudges(b: Any, folder: Path) -> list[tuple[float, float]]:
+    """A point of the 20,000-point drawing nudged in the editor (the issue's sketch): the
+    time from the edit to the drawing area drawn with the edited key's new curves."""
+    from test_studio_sessions import big_scene
+
+    path = folder / "dense.json"
+    path.write_text(json.dumps(big_scene()))
+    studio = Studio(path, cwd=folder)
+    try:
+        page = open_page(b, studio.url)
+        settle(page)
+        page.wait_for_function("() => window.studio.stage.drawnFresh > 0", timeout=60_000)
+        out = []
+        for k in range(EDITS):
+            page.evaluate("(k) => window.studio.store.select({point: 137 + 797 * k})", k)
+            page.wait_for_function(IDLE_EDIT, timeout=60_000)
+            total, sync = page.evaluate(NUDGE)
+            out.append((float(total), float(sync)))
+        return out
+    finally:
+        studio.stop()
+
+
+IDLE_EDIT = """() => { const {preview, journal, store} = window.studio;
+    return !preview.lane.busy && !preview.onionLane.busy
+        && (!store.dirty || journal.version === store.version); }"""
+
+
 def drag(page: Any, index: int, *, rested: bool) -> dict[str, Any]:
     out = drag_slider(page, index, warm=rested, ms=DRAG_MS)
     out["rate"] = len(out["moves"]) / (DRAG_MS / 1000)
@@ -195,14 +237,24 @@ def main() -> None:
     load0 = os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp, browser() as b:
         folder = Path(tmp)
-        edits = preview_latency(b, folder)
-        drags = sliders(b, folder)
+        dense = dense_nudges(b, folder)
+        edits = [] if "--dense" in sys.argv else preview_latency(b, folder)
+        drags = [] if "--dense" in sys.argv else sliders(b, folder)
     load1 = os.getloadavg()
+    print(f"load average {load0[0]:.2f} {load0[1]:.2f} before, {load1[0]:.2f} {load1[1]:.2f} after")
+    total, sync = [d[0] for d in dense], [d[1] for d in dense]
+    print(f"a point of a 20,000-point drawing nudged in the editor ({EDITS} edits):")
+    print(
+        f"  redrawn with its new curves: median {statistics.median(total):.1f} ms, 90th "
+        f"percentile {pct(total, 0.9):.1f} ms (target: about 50 ms); the edit's own work "
+        f"in the page: median {statistics.median(sync):.1f} ms"
+    )
+    if not edits:
+        return
     first = [e[0] for e in edits]
     onion = [e[1] for e in edits]
     server = [e[2] for e in edits]
     page = [e[0] - e[2] for e in edits]
-    print(f"load average {load0[0]:.2f} {load0[1]:.2f} before, {load1[0]:.2f} {load1[1]:.2f} after")
     print(f"preview after an edit (1,000 points, 48 frames; {EDITS} edits on an idle page):")
     print(
         f"  frame on screen: median {statistics.median(first):.1f} ms, 90th percentile "

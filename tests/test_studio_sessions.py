@@ -148,6 +148,17 @@ def test_the_page_waits_for_the_server_and_journals_when_it_answers(
             again.stop()
 
 
+def same_picture(a: bytes, b: bytes) -> bool:
+    """Two screenshots that differ nowhere by more than a rounding (of antialiasing)."""
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    pa, pb = (np.asarray(Image.open(io.BytesIO(x)).convert("RGB"), dtype=int) for x in (a, b))
+    return pa.shape == pb.shape and int(np.abs(pa - pb).max()) <= 8
+
+
 def big_scene(strokes: int = 100, per: int = 200) -> dict[str, Any]:
     """One key drawing of strokes x per points (20,000): open arcs, like a dense sketch."""
     rows: list[list[Any]] = []
@@ -185,11 +196,35 @@ def test_a_20000_point_drawing_autosaves_a_patch_of_what_changed(
                 else None
             ),
         )
+        smoothed: list[int] = []  # points sent to /api/smooth
+        page.on(
+            "request",
+            lambda r: (
+                smoothed.append(len(json.loads(r.post_data or "{}").get("points", [])))
+                if urlparse(r.url).path == "/api/smooth"
+                else None
+            ),
+        )
         tab = tab_of(page)
+        page.wait_for_function("() => window.studio.stage.drawnFresh > 0", timeout=60_000)
         page.evaluate("() => window.studio.store.select({point: 12345})")
         page.locator("#canvas").focus()
+        page.evaluate("() => window.studio.stage.drawNow()")
+        smoothed.clear()
+        parts = page.evaluate("() => window.studio.stage.drawnPart")
         page.keyboard.press("ArrowRight")  # a point nudged
         page.wait_for_function(JOURNALED)
+        page.wait_for_function(
+            "() => window.studio.stage.drawnFresh === window.studio.store.version"
+        )
+        # Redrawn in part: its stroke's curve asked for (200 points, not 20,000), and only
+        # the rectangle it covers painted again; the picture is the one a whole repaint makes.
+        assert smoothed and max(smoothed) == 200, smoothed
+        assert page.evaluate("() => window.studio.stage.drawnPart") > parts
+        painted = page.locator("#canvas").screenshot()
+        page.evaluate("() => { window.studio.stage.last = null; window.studio.stage.drawNow(); }")
+        whole = page.locator("#canvas").screenshot()
+        assert same_picture(painted, whole)
         got = doc(page)
         assert got["drawings"]["dense"]["points"][12345][0] == pytest.approx(
             big_scene()["drawings"]["dense"]["points"][12345][0] + 1, abs=0.01

@@ -191,13 +191,16 @@ export class LiveSocket {
     await this._open();
     const id = ++this.id;
     const msg = { id, ...fields };
+    let text = null;
     if (this.sentDoc !== version) {
-      msg.doc = doc;
+      // A document already serialised (the store's JSON of it) is sent as it is.
+      if (typeof doc === "string") text = `${JSON.stringify(msg).slice(0, -1)},"doc":${doc}}`;
+      else msg.doc = doc;
       this.sentDoc = version;
     }
     return new Promise((resolve, reject) => {
       this.waiting.set(id, { resolve, reject });
-      this.ws.send(JSON.stringify(msg));
+      this.ws.send(text ?? JSON.stringify(msg));
     });
   }
 }

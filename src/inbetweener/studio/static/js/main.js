@@ -220,7 +220,10 @@ async function boot() {
     if ($("#redo").disabled !== !store.redoStack.length) $("#redo").disabled = !store.redoStack.length;
     showTarget();
     // The preview shows what the server draws: its answer redraws the stage.
-    if (store.mode !== "preview") stage.invalidate();
+    if (store.mode !== "preview") {
+      stage.requestCurves();
+      stage.invalidate();
+    }
     preview.update();
   });
   connection.on("online", () => {

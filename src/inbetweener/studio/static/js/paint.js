@@ -38,31 +38,70 @@ export function grid(ctx, w, h, scale, step = 20) {
   ctx.restore();
 }
 
+// Each polyline's Path2D, made once: the curves of strokes that did not change are the same
+// arrays from one picture to the next (curves.js), so a redraw only strokes them.
+const paths = new WeakMap(); // Float32Array -> [open Path2D, closed Path2D]
+
+function pathOf(line, closed) {
+  let two = paths.get(line);
+  if (!two) paths.set(line, (two = [null, null]));
+  const k = closed ? 1 : 0;
+  if (!two[k]) {
+    const p = new Path2D();
+    trace(p, line, closed);
+    two[k] = p;
+  }
+  return two[k];
+}
+
+const boxes = new WeakMap(); // Float32Array -> [x0, y0, x1, y1]
+
+/** A polyline's bounding box (world units), computed once. */
+export function bboxOf(line) {
+  let b = boxes.get(line);
+  if (!b) {
+    b = [Infinity, Infinity, -Infinity, -Infinity];
+    for (let i = 0; i < line.length; i += 2) {
+      if (line[i] < b[0]) b[0] = line[i];
+      if (line[i] > b[2]) b[2] = line[i];
+      if (line[i + 1] < b[1]) b[1] = line[i + 1];
+      if (line[i + 1] > b[3]) b[3] = line[i + 1];
+    }
+    boxes.set(line, b);
+  }
+  return b;
+}
+
+/** Whether box `b` meets `cull` (both [x0, y0, x1, y1]; no cull: everything does). */
+export function meets(b, cull, pad = 0) {
+  return !cull || (b[0] - pad <= cull[2] && b[2] + pad >= cull[0] && b[1] - pad <= cull[3] && b[3] + pad >= cull[1]);
+}
+
 function trace(ctx, line, closed) {
   ctx.moveTo(line[0], line[1]);
   for (let i = 2; i < line.length; i += 2) ctx.lineTo(line[i], line[i + 1]);
   if (closed) ctx.closePath();
 }
 
-/** Lines (Float32Array each) in one colour and width (world units). */
-export function lines(ctx, list, { color = INK, width = 2, closed = [], fill = null, dash = null } = {}) {
+/** Lines (Float32Array each) in one colour and width (world units); `cull`: only those
+ * whose box meets that world rectangle (a redraw of part of the picture). */
+export function lines(ctx, list, { color = INK, width = 2, closed = [], fill = null, dash = null, cull = null } = {}) {
   ctx.save();
   ctx.lineJoin = "round";
   ctx.lineCap = "round";
   if (dash) ctx.setLineDash(dash);
   list.forEach((line, s) => {
-    if (line.length < 4) return;
+    if (line.length < 4 || !meets(bboxOf(line), cull, width)) return;
     const shut = closed.includes ? closed.includes(s) || closed[s] === true : false;
-    ctx.beginPath();
-    trace(ctx, line, shut);
+    const path = pathOf(line, shut);
     if (fill && shut) {
       ctx.fillStyle = fill;
-      ctx.fill();
+      ctx.fill(path);
     }
     if (width > 0) {
       ctx.strokeStyle = color;
       ctx.lineWidth = width;
-      ctx.stroke();
+      ctx.stroke(path);
     }
   });
   ctx.restore();
@@ -129,10 +168,12 @@ export function mark(ctx, sx, sy, kind, { color = INK, r = 4.5, selected = false
   ctx.restore();
 }
 
-/** Points of a drawing ([x, y, kind] rows) marked by kind, in screen units. */
-export function points(ctx, view, rows, { color = INK, selected = -1, highlight = new Map() } = {}) {
+/** Points of a drawing ([x, y, kind] rows) marked by kind, in screen units; `cull`: only
+ * those within that screen rectangle (and a mark's size). */
+export function points(ctx, view, rows, { color = INK, selected = -1, highlight = new Map(), cull = null } = {}) {
   rows.forEach(([x, y, kind], i) => {
     const [sx, sy] = view.toScreen(x, y);
+    if (cull && !meets([sx, sy, sx, sy], cull, 12)) return;
     const hi = highlight.get(i);
     mark(ctx, sx, sy, kind, { color: hi?.color || color, selected: i === selected });
     if (hi?.label) tag(ctx, sx + 9, sy - 9, hi.label, hi.color);

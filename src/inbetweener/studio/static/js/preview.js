@@ -46,7 +46,7 @@ class Preview {
   /** The preview of the document on the live socket (HTTP if the socket fails). */
   async ask({ version, ...body }) {
     try {
-      return await socket.preview(store.doc, version, body);
+      return await socket.preview(store.json(), version, body); // serialised once per edit
     } catch (e) {
       if (!(e instanceof ApiError) || e.status !== 0) throw e;
       return post("/api/preview", { doc: store.doc, ...body });

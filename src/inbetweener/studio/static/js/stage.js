@@ -1,7 +1,7 @@
 // The drawing area: the key drawing or motion path being edited, with its smoothed curve,
 // or the preview of a frame; zoom, pan, the grid and a reference image to trace over.
 
-import { smoothed } from "./curves.js";
+import { smoothed, smoothedNow } from "./curves.js";
 import { onion } from "./onion.js";
 import * as paint from "./paint.js";
 import { pen } from "./pen.js";
@@ -13,6 +13,9 @@ import { $, decodeF32, decodeLines } from "./util.js";
 import { View } from "./view.js";
 
 const HIT = 9; // screen pixels
+const idOf = new WeakMap(); // object -> a number, for signatures
+let lastId = 0;
+const SAME = { same: true }; // dirtyPart: nothing changed since the last picture
 const ONION_BEFORE = "rgba(200, 70, 60, 0.9)";
 const ONION_AFTER = "rgba(40, 130, 90, 0.9)";
 
@@ -27,6 +30,10 @@ class Stage {
     this.errorPoint = null; // {target, index} named by the core's last error
     this.pending = false;
     this.drawn = 0;
+    this.drawnFresh = -1; // the document version whose edited curves were last drawn
+    this.drawnPart = 0; // pictures painted only in part (the changed strokes' rectangle)
+    this.last = null; // what the last picture of the editor drew (see dirtyPart)
+    this.cull = null; // while painting in part: {screen, world} rectangles
     this.afterDraw = [];
   }
 
@@ -43,6 +50,7 @@ class Stage {
     const box = this.canvas.parentElement.getBoundingClientRect();
     const dpr = window.devicePixelRatio || 1;
     this.dpr = dpr;
+    this.canvasKept = false; // a resized canvas is blank: paint all of it
     this.canvas.width = Math.max(1, Math.round(box.width * dpr));
     this.canvas.height = Math.max(1, Math.round(box.height * dpr));
     this.canvas.style.width = `${box.width}px`;
@@ -68,25 +76,122 @@ class Stage {
     });
   }
 
-  /** Paint at once (the preview's latency is measured to the end of this). */
+  /** Paint at once (the preview's latency is measured to the end of this). In the editor,
+   * when only some strokes or points of the key changed since the last picture, only the
+   * rectangle they cover (before and after) is painted again (see dirtyPart). */
   drawNow() {
     if (!this.ctx || !store.doc) return;
-    const { ctx, dpr, view } = this;
     const c = store.doc.canvas || {};
     const w = c.width || 640;
     const hgt = c.height || 480;
+    let part = store.mode === "edit" ? this.dirtyPart() : (this.last = null);
+    const same = part === SAME && this.canvasKept; // the picture on the canvas is this one
+    if (part === SAME) part = null;
+    if (!same) this.paint(part, w, hgt);
+    else if (this.targetAnswer?.fresh) this.drawnFresh = store.version;
+    this.drawn++;
+    if (part || same) this.drawnPart++;
+    const done = this.afterDraw;
+    this.afterDraw = [];
+    for (const fn of done) fn();
+  }
+
+  /** Paint the picture; `part`: only that rectangle of it (see dirtyPart). */
+  paint(part, w, hgt) {
+    const { ctx, dpr, view } = this;
+    const c = store.doc.canvas || {};
+    this.cull = part;
     ctx.setTransform(1, 0, 0, 1, 0, 0);
-    ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+    if (part) {
+      // Whole device pixels: the edges of the part are painted as a whole picture paints them.
+      const [x0, y0] = part.screen.slice(0, 2).map((v) => Math.floor(v * dpr));
+      const [x1, y1] = part.screen.slice(2).map((v) => Math.ceil(v * dpr));
+      ctx.save();
+      ctx.beginPath();
+      ctx.rect(x0, y0, x1 - x0, y1 - y0);
+      ctx.clip();
+      ctx.clearRect(x0, y0, x1 - x0, y1 - y0);
+    } else ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
     view.apply(ctx, dpr);
     paint.paper(ctx, w, hgt, c.background);
     if (this.reference) this.drawReference(ctx, w, hgt);
     if (this.showGrid) paint.grid(ctx, w, hgt, view.scale);
     if (store.mode === "preview") this.drawPreview(ctx);
     else this.drawEdit(ctx);
-    this.drawn++;
-    const done = this.afterDraw;
-    this.afterDraw = [];
-    for (const fn of done) fn();
+    if (part) ctx.restore();
+    this.cull = null;
+    this.canvasKept = true;
+  }
+
+  /** What the picture shows besides the edited key's curves and points: when it is the
+   * same as last time, only the key's changed strokes and points need painting again. */
+  signature(t, obj) {
+    const ids = (list) => list.map((x) => (x ? idOf.get(x) || (idOf.set(x, ++lastId), lastId) : 0));
+    const onionAnswers = onion.on ? this.neighbours().map(([, name]) => smoothedNow(name)) : [];
+    const sig = JSON.stringify([
+      this.canvas.width, this.canvas.height, this.dpr, this.view.scale, this.view.ox, this.view.oy,
+      t.name, store.sel.layer, store.sel.shot, store.sel.point, store.sel.points, this.hover, this.band,
+      !!pen.ink, this.showGrid, ids([this.reference?.image]), this.reference?.opacity,
+      onion.on, onion.range, onion.opacity, ids(onionAnswers), store.doc.styles, store.doc.canvas,
+      obj.style, obj.stroke_styles, obj.closed, [...this.highlights()], store.pick, this.errorPoint,
+      store.sel.points?.length ? select.handles(this.view) : null,
+    ]);
+    return sig;
+  }
+
+  /** The part of the editor's picture to paint again, {screen, world} rectangles, or null
+   * for all of it: what the key's strokes whose curves changed covered, before and after,
+   * and the points that moved, their marks included. */
+  dirtyPart() {
+    const t = store.sel.target;
+    const obj = store.target();
+    if (!t || t.type !== "drawing" || !obj) return (this.last = null);
+    const a = this.curvesOf(t.name, obj, store.targetMethod());
+    this.targetAnswer = a;
+    const lines = a?.lines ? decodeLines(a.lines) : [];
+    const rows = obj.points;
+    const xy = new Float64Array(2 * rows.length);
+    for (let i = 0; i < rows.length; i++) {
+      xy[2 * i] = rows[i][0];
+      xy[2 * i + 1] = rows[i][1];
+    }
+    const sig = this.signature(t, obj);
+    const last = this.last;
+    this.last = { sig, lines, xy };
+    if (!last || last.sig !== sig || last.lines.length !== lines.length || last.xy.length !== xy.length) return null;
+    const v = this.view;
+    let box = null;
+    const grow = (x0, y0, x1, y1) => {
+      box = box ? [Math.min(box[0], x0), Math.min(box[1], y0), Math.max(box[2], x1), Math.max(box[3], y1)] : [x0, y0, x1, y1];
+    };
+    let widest = 0;
+    lines.forEach((line, s) => {
+      if (line === last.lines[s]) return;
+      widest = Math.max(widest, this.styleOf(obj, s).width);
+      for (const b of [paint.bboxOf(line), paint.bboxOf(last.lines[s])]) {
+        const [x0, y0] = v.toScreen(b[0], b[1]);
+        const [x1, y1] = v.toScreen(b[2], b[3]);
+        grow(x0, y0, x1, y1);
+      }
+    });
+    if (box) {
+      const pad = (widest * v.scale) / 2 + 2;
+      box = [box[0] - pad, box[1] - pad, box[2] + pad, box[3] + pad];
+    }
+    const marked = this.highlights();
+    for (let i = 0; i < rows.length; i++) {
+      if (xy[2 * i] === last.xy[2 * i] && xy[2 * i + 1] === last.xy[2 * i + 1]) continue;
+      if (marked.has(i)) return null; // its label reaches beyond the mark
+      for (const k of [xy, last.xy]) {
+        const [sx, sy] = v.toScreen(k[2 * i], k[2 * i + 1]);
+        grow(sx - 16, sy - 16, sx + 16, sy + 16);
+      }
+    }
+    if (!box) return SAME;
+    if ((box[2] - box[0]) * (box[3] - box[1]) > 0.4 * v.width * v.height) return null;
+    const [wx0, wy0] = v.toWorld(box[0], box[1]);
+    const [wx1, wy1] = v.toWorld(box[2], box[3]);
+    return { screen: box, world: [wx0, wy0, wx1, wy1] };
   }
 
   drawReference(ctx, w, hgt) {
@@ -104,6 +209,13 @@ class Stage {
     const name = drawing.stroke_styles?.[String(s)] || drawing.style;
     const st = (name && doc.styles?.[name]) || {};
     return { color: st.color || paint.INK, width: st.width ?? 2, fill: st.fill || null };
+  }
+
+  /** Ask for the edited drawing's curves at once: an edit's request for them goes before
+   * the preview's (a whole scene to compile), which would otherwise delay them. */
+  requestCurves() {
+    const obj = store.target();
+    if (obj && store.mode === "edit") this.curvesOf(store.sel.target.name, obj, store.targetMethod());
   }
 
   curvesOf(name, obj, method) {
@@ -146,7 +258,7 @@ class Stage {
         const alpha = Math.min(1, 2 * onion.alpha(d));
         ctx.save();
         ctx.globalAlpha = alpha;
-        paint.lines(ctx, decodeLines(a.lines), { color: colour, width: 1.5, closed: a.closed, dash: [6, 4] });
+        paint.lines(ctx, decodeLines(a.lines), { color: colour, width: 1.5, closed: a.closed, dash: [6, 4], cull: this.cull?.world });
         ctx.restore();
         this.onionDrawn.push([d, name, alpha]);
       }
@@ -154,14 +266,16 @@ class Stage {
     if (obj) {
       const a = this.curvesOf(t.name, obj, method);
       this.targetAnswer = a;
+      if (a?.fresh) this.drawnFresh = store.version;
       if (a && a.lines) {
         const list = decodeLines(a.lines);
         if (t.type === "path") {
           paint.lines(ctx, list, { color: paint.ACCENT, width: 2 / this.view.scale + 1 });
         } else {
+          const shut = new Set(a.closed);
           list.forEach((line, s) => {
             const st = this.styleOf(obj, s);
-            paint.lines(ctx, [line], { ...st, closed: a.closed.includes(s) ? [0] : [] });
+            paint.lines(ctx, [line], { ...st, closed: shut.has(s) ? [0] : [], cull: this.cull?.world });
           });
         }
       }
@@ -175,6 +289,7 @@ class Stage {
       paint.points(ctx, this.view, obj.points, {
         selected: store.sel.point,
         highlight: this.highlights(),
+        cull: this.cull?.screen,
       });
     }
     if (pen.ink) this.drawInk(ctx, pen.ink);

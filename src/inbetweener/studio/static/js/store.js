@@ -24,6 +24,7 @@ class Store {
     this.redoStack = [];
     this.listeners = new Map();
     this._gesture = null;
+    this._json = null; // the document as JSON after the last change (null: not known)
   }
 
   on(event, fn) {
@@ -38,6 +39,7 @@ class Store {
   /** Load a document (from a file, the example, or the journal): history starts anew. */
   load(doc, { path = this.path, revision = this.revision, dirty = false } = {}) {
     this.doc = doc;
+    this._json = null;
     this.path = path;
     this.revision = revision;
     this.undoStack = [];
@@ -62,12 +64,21 @@ class Store {
     this.emit("saved");
   }
 
+  /** The document as JSON (the undo history's form), kept from the last change: an edit
+   * serialises the document once, not before and after. */
+  json() {
+    if (this._json === null) this._json = JSON.stringify(this.doc);
+    return this._json;
+  }
+
   /** One undoable edit: `fn(doc)` changes the document in place. `pointsOnly`: it only
    * moved points (the panels, which show no coordinates, need not be redrawn). */
   change(label, fn, { pointsOnly = false } = {}) {
-    const before = JSON.stringify(this.doc);
+    const before = this.json();
     const result = fn(this.doc);
-    if (JSON.stringify(this.doc) === before) return result;
+    const after = JSON.stringify(this.doc);
+    if (after === before) return result;
+    this._json = after;
     this._push(before, label);
     this.version++;
     this.fixSelection();
@@ -77,10 +88,11 @@ class Store {
 
   /** A drag: many small changes, one undo step. */
   beginGesture(label) {
-    this._gesture = { before: JSON.stringify(this.doc), label };
+    this._gesture = { before: this.json(), label };
   }
   moveGesture(fn) {
     fn(this.doc);
+    this._json = null;
     this.version++;
     this.emit("doc", { live: true });
   }
@@ -88,7 +100,7 @@ class Store {
     if (!this._gesture) return;
     const { before, label } = this._gesture;
     this._gesture = null;
-    if (JSON.stringify(this.doc) !== before) this._push(before, label);
+    if (this.json() !== before) this._push(before, label);
     this.emit("doc", { label, endOfGesture: true });
   }
 
@@ -101,7 +113,7 @@ class Store {
   undo() {
     const step = this.undoStack.pop();
     if (!step) return false;
-    this.redoStack.push({ doc: JSON.stringify(this.doc), label: step.label, sel: clone(this.sel) });
+    this.redoStack.push({ doc: this.json(), label: step.label, sel: clone(this.sel) });
     this._restore(step);
     return step.label;
   }
@@ -109,13 +121,14 @@ class Store {
   redo() {
     const step = this.redoStack.pop();
     if (!step) return false;
-    this.undoStack.push({ doc: JSON.stringify(this.doc), label: step.label, sel: clone(this.sel) });
+    this.undoStack.push({ doc: this.json(), label: step.label, sel: clone(this.sel) });
     this._restore(step);
     return step.label;
   }
 
   _restore(step) {
     this.doc = JSON.parse(step.doc);
+    this._json = step.doc;
     this.sel = step.sel;
     this.version++;
     this.fixSelection();
