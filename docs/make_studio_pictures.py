@@ -1,5 +1,6 @@
 """Makes the README's pictures of the studio from the real thing: the ``inbetweener studio``
-command, driven in headless chromium by Playwright (run: python docs/make_studio_pictures.py).
+command, driven in headless chromium by Playwright (run: python docs/make_studio_pictures.py;
+``... tools`` makes only the pictures of the drawing tools and the exposure sheet).
 """
 
 from __future__ import annotations
@@ -68,14 +69,94 @@ def analog(b: object, folder: Path) -> None:
         studio.stop()
 
 
+def pen_stroke(page: object, points: list[tuple[float, float]], force: list[float]) -> None:
+    """A stylus's stroke, with its pressure, through Chrome's input protocol."""
+    cdp = page.context.new_cdp_session(page)  # type: ignore[attr-defined]
+    for k, (p, f) in enumerate(zip(points, force, strict=True)):
+        x, y = on_screen(page, *p)
+        cdp.send(
+            "Input.dispatchMouseEvent",
+            {"type": "mousePressed" if k == 0 else "mouseMoved", "x": x, "y": y,
+             "button": "left", "buttons": 1, "clickCount": 1, "pointerType": "pen", "force": f},
+        )  # fmt: skip
+    x, y = on_screen(page, *points[-1])
+    cdp.send(
+        "Input.dispatchMouseEvent",
+        {"type": "mouseReleased", "x": x, "y": y, "button": "left", "buttons": 0,
+         "clickCount": 1, "pointerType": "pen"},
+    )  # fmt: skip
+
+
+def tools(b: object, folder: Path) -> None:
+    """The pen (freehand strokes, their weight from the pressure), the select tool's box,
+    and the exposure sheet with a wide onion skin."""
+    import math
+
+    studio = Studio(folder / "sketch.json", cwd=folder)
+    try:
+        page = open_page(b, studio.url, **SIZE)
+        page.keyboard.press("f")
+        n = 160
+        head = [
+            (320 + 110 * math.cos(2 * math.pi * k / n), 210 + 95 * math.sin(2 * math.pi * k / n))
+            for k in range(n + 1)
+        ]
+        pen_stroke(page, head, [0.5] * len(head))
+        page.wait_for_function("() => window.studio.pen.strokes === 1")
+        for k, (y, f) in enumerate(((345, 0.2), (375, 0.55), (405, 1.0))):
+            line = [(200 + 3 * i, y + 8 * math.sin(i / 9)) for i in range(81)]
+            press = [f * (0.8 + 0.2 * math.sin(math.pi * i / 80)) for i in range(81)]
+            pen_stroke(page, line, press)
+            page.wait_for_function(f"() => window.studio.pen.strokes === {k + 2}")
+        settle(page)
+        time.sleep(0.4)
+        page.screenshot(path=str(OUT / "studio-pen.png"))
+    finally:
+        studio.stop()
+
+    scene = folder / "wave.json"
+    shutil.copy(ROOT / "examples" / "wave.json", scene)
+    studio = Studio(scene, cwd=folder)
+    try:
+        page = open_page(b, studio.url, **SIZE)
+        page.click("#shots li[data-shot='1']")
+        page.click("#drawings li[data-drawing='up_left']")
+        settle(page)
+        page.keyboard.press("v")
+        # A band round the raised arm, then a quarter turn less a little by the R key.
+        a, z = on_screen(page, 330, 60), on_screen(page, 470, 250)
+        page.mouse.move(*a)
+        page.mouse.down()
+        page.mouse.move(*z, steps=8)
+        page.mouse.up()
+        page.keyboard.press("r")
+        settle(page)
+        time.sleep(0.4)
+        page.screenshot(path=str(OUT / "studio-select.png"))
+        page.keyboard.press("Control+z")
+        page.fill("#onion-range", "3")
+        page.dispatch_event("#onion-range", "change")
+        page.click("#mode-preview")
+        page.evaluate("() => window.studio.timeline.go(20)")
+        settle(page)
+        page.wait_for_function("() => window.studio.stage.onionDrawn.length === 6")
+        page.locator("#xsheet tbody tr[data-frame='20']").scroll_into_view_if_needed()
+        time.sleep(0.4)
+        page.screenshot(path=str(OUT / "studio-xsheet.png"))
+    finally:
+        studio.stop()
+
+
 def main() -> None:
     why = browser_missing()
     if why:
         sys.exit(f"cannot make the pictures: {why}")
     OUT.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp, browser() as b:
-        edit_and_preview(b, Path(tmp))
-        analog(b, Path(tmp))
+        if sys.argv[1:] != ["tools"]:
+            edit_and_preview(b, Path(tmp))
+            analog(b, Path(tmp))
+        tools(b, Path(tmp))
     print("wrote", ", ".join(sorted(p.name for p in OUT.glob("studio-*.png"))))
 
 
