@@ -1074,6 +1074,157 @@ def test_a_worker_killed_by_sigkill_is_one_line(tmp_path: Path) -> None:
     assert not (tmp_path / "w.mp4").exists()
 
 
+def process_state(pid: int) -> str | None:
+    """A process's state letter from /proc (R, S, T stopped, Z ended), None when gone."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except (FileNotFoundError, ProcessLookupError):
+        return None
+    return stat[stat.rindex(")") + 2]
+
+
+def ended(pid: int) -> bool:
+    return process_state(pid) in (None, "Z")
+
+
+def group_members(pgid: int) -> list[int]:
+    """The live processes of a process group (a zombie has ended)."""
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except (FileNotFoundError, ProcessLookupError):
+            continue
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            out.append(int(stat.parent.name))
+    return out
+
+
+def wait_for(condition: Any, what: str, seconds: float = 60) -> None:
+    """Poll ``condition`` (a process's state, a file) until it holds, or fail saying what
+    was waited for."""
+    import time
+
+    end = time.monotonic() + seconds
+    while not condition():
+        assert time.monotonic() < end, f"waited {seconds} s for {what}"
+        time.sleep(0.01)
+
+
+def start_render(tmp_path: Path, *options: str) -> subprocess.Popen[str]:
+    """A render long enough to be stopped in, in a process group of its own (as a shell
+    starts a command: Ctrl-C reaches the whole group)."""
+    return subprocess.Popen(
+        [sys.executable, "-m", "inbetweener", "render", str(EXAMPLES / "walk.json"),
+         "--size", "1280x720", "-q", *options], cwd=tmp_path, stderr=subprocess.PIPE,
+        text=True, start_new_session=True,
+    )  # fmt: skip
+
+
+def workers_of(proc: subprocess.Popen[str]) -> list[int]:
+    children = Path(f"/proc/{proc.pid}/task/{proc.pid}/children")
+    try:
+        return [int(pid) for pid in children.read_text().split()]
+    except FileNotFoundError:
+        return []
+
+
+def started(pid: int) -> bool:
+    """Whether a render worker has set itself up: it ignores SIGINT (the parent's to
+    handle) once its parent-death signal is set."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except (FileNotFoundError, ProcessLookupError):
+        return False
+    ignored = next(line.split()[1] for line in status.splitlines() if line.startswith("SigIgn"))
+    return bool(int(ignored, 16) & (1 << (2 - 1)))  # SIGINT is signal 2
+
+
+def kill_group(proc: subprocess.Popen[str]) -> None:
+    """After a test: whatever is left of a render's group is killed (only that group)."""
+    import signal
+
+    for pid in group_members(proc.pid):
+        with __import__("contextlib").suppress(ProcessLookupError):
+            os.kill(pid, signal.SIGKILL)
+    if proc.poll() is None:
+        proc.kill()
+    proc.communicate()
+
+
+@pytest.mark.parametrize(
+    ("workers", "when"),
+    [("2", "the workers start"), ("2", "frames are drawn"), ("1", "frames are drawn")],
+)
+def test_ctrl_c_to_the_process_group_is_one_line(tmp_path: Path, workers: str, when: str) -> None:
+    """Ctrl-C in a terminal signals every process of the group, the workers too: the render
+    ends with exit code 130 and one line, whenever it lands (in a worker's start, in
+    Python's fork handlers, in an import), and leaves neither a film nor a process."""
+    import signal
+
+    proc = start_render(tmp_path, "-o", "w.mp4", "--workers", workers)
+    try:
+        if when == "the workers start":
+            wait_for(lambda: len(workers_of(proc)) >= 1 or proc.poll() is not None, when)
+        else:
+            wait_for(lambda: any(".part" in p.name for p in tmp_path.iterdir()), "the film")
+            if workers != "1":
+                wait_for(lambda: len(workers_of(proc)) == int(workers), "the workers")
+        assert proc.poll() is None, "the render ended before it was interrupted"
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+        lines = [line for line in err.splitlines() if line.strip()]
+        assert proc.returncode == 130, err
+        assert lines == ["interrupted"], err
+        wait_for(lambda: not group_members(proc.pid), "the workers to end", 30)
+        assert not (tmp_path / "w.mp4").exists()
+    finally:
+        kill_group(proc)
+
+
+@pytest.mark.parametrize("out", ["w.mp4", "seq/"])
+def test_sigterm_with_a_stopped_worker_does_not_hang(tmp_path: Path, out: str) -> None:
+    """A worker stopped by SIGSTOP acts on nothing but SIGKILL and SIGCONT: the parent
+    stopped by SIGTERM continues it and ends it, and exits 143 within seconds."""
+    import signal
+
+    proc = start_render(tmp_path, "-o", out, "--workers", "2")
+    try:
+        wait_for(lambda: len(workers_of(proc)) == 2, "the workers")
+        stopped = workers_of(proc)[0]
+        os.kill(stopped, signal.SIGSTOP)
+        wait_for(lambda: process_state(stopped) == "T", "the worker to stop")
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+        assert proc.returncode == 143, err
+        assert [line for line in err.splitlines() if line.strip()] == ["terminated"], err
+        wait_for(lambda: ended(stopped), "the stopped worker to end", 30)
+    finally:
+        kill_group(proc)
+
+
+def test_a_stopped_worker_ends_when_its_parent_is_killed(tmp_path: Path) -> None:
+    """kill -9 of the parent, a worker stopped: the worker's parent-death signal is SIGKILL,
+    which a stopped process acts on (SIGTERM would wait for a SIGCONT forever)."""
+    import signal
+
+    proc = start_render(tmp_path, "-o", "seq/", "--workers", "2")
+    try:
+        wait_for(lambda: len(workers_of(proc)) == 2, "the workers")
+        workers = workers_of(proc)
+        # Stopped once started: a process stopped before it runs a line of its own can
+        # ask for nothing when its parent dies.
+        wait_for(lambda: all(started(pid) for pid in workers), "the workers to start")
+        os.kill(workers[0], signal.SIGSTOP)
+        wait_for(lambda: process_state(workers[0]) == "T", "the worker to stop")
+        proc.kill()
+        proc.wait(timeout=60)
+        for pid in workers:
+            wait_for(lambda pid=pid: ended(pid), f"worker {pid} to end", 30)
+    finally:
+        kill_group(proc)
+
+
 def test_a_huge_sparse_manifest_is_not_read_whole(tmp_path: Path) -> None:
     first = cli("render", WAVE, "-o", "seq/", "--frames", "1", "--size", "64x48", cwd=tmp_path)
     assert first.returncode == 0, first.stderr

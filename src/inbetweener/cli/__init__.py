@@ -13,6 +13,7 @@ import importlib
 import os
 import signal
 import sys
+import threading
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
@@ -29,7 +30,7 @@ import click
 from .. import __version__
 from ..errors import InbetweenerError
 
-__all__ = ["COMMAND_MODULES", "data_output", "main"]
+__all__ = ["COMMAND_MODULES", "data_output", "main", "stop_requested"]
 
 # Where each command lives (the module's COMMANDS list holds it).
 COMMAND_MODULES = {
@@ -72,7 +73,7 @@ class Group(click.Group):
 
         click's own usage errors (an unknown option, a bad value) are shown in the project's
         form too: one line naming the option, exit code 2; the usage stays in ``--help``."""
-        signal.signal(signal.SIGTERM, _terminated)
+        previous = _catch_stops()
         try:
             code = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
         except click.UsageError as exc:
@@ -83,9 +84,8 @@ class Group(click.Group):
         except click.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
-        except click.Abort:  # Ctrl-C (click's name for it), or SIGTERM
-            click.echo("terminated" if _TERMINATED else "interrupted", err=True)
-            sys.exit(143 if _TERMINATED else 130)
+        except (click.Abort, KeyboardInterrupt):  # Ctrl-C (click's name for it), or SIGTERM
+            _stopped()
         except InbetweenerError as exc:
             _fail(str(exc))
         except BrokenPipeError:
@@ -103,12 +103,17 @@ class Group(click.Group):
         except RecursionError:
             _fail("the input is nested too deeply")
         except Exception:
-            # A SIGTERM that lands inside a module's initialisation (skia's, say) surfaces as
-            # that module's ImportError, not as the interrupt it raised: still a termination.
-            if _TERMINATED:
-                click.echo("terminated", err=True)
-                sys.exit(143)
+            # Ctrl-C or SIGTERM landing inside a module's initialisation (skia's, say) or a
+            # class's creation surfaces as that module's ImportError or a RuntimeError, not
+            # as the interrupt it raised: still a stop.
+            if _STOPS:
+                _stopped()
             raise
+        finally:
+            if not _STOPS:
+                _restore(previous)
+        if _STOPS:  # a stop that was lost on the way (see stop_requested) still stops
+            _stopped()
         if not standalone_mode:
             return code
         sys.exit(code if isinstance(code, int) else 0)  # --help and --version give 0
@@ -132,7 +137,9 @@ def usage_line(exc: click.UsageError) -> str:
     return message
 
 
-_TERMINATED = False
+# The signals that stopped the command (SIGINT, SIGTERM), in the order they came.
+_STOPS: list[int] = []
+_RAISED = False  # whether a KeyboardInterrupt was raised for them
 # OSErrors that bad input or a full or read-only place cause (the rest are bugs).
 _USER_ERRNOS = {
     errno.ENOSPC, errno.EDQUOT, errno.EACCES, errno.EROFS, errno.EPERM, errno.ENAMETOOLONG,
@@ -140,12 +147,73 @@ _USER_ERRNOS = {
 }  # fmt: skip
 
 
-def _terminated(signum: int, frame: Any) -> None:
-    # SIGTERM stops a render as Ctrl-C does (cleanly, nothing half-written), with the exit
-    # code of a process ended by SIGTERM (128 + 15; Ctrl-C's is 130).
-    global _TERMINATED
-    _TERMINATED = True
+def _stop(signum: int, frame: Any) -> None:
+    # Ctrl-C and SIGTERM stop a render alike (cleanly, nothing half-written), each with its
+    # exit code: 130 for Ctrl-C, 143 for SIGTERM (128 + the signal). Only the first raises:
+    # the ones after it (Ctrl-C reaches every process of the group, a user presses it
+    # twice) come while the stop is already under way, and are noted only.
+    global _RAISED
+    _STOPS.append(signum)
+    if _RAISED:
+        return
+    if _in_exec(frame):
+        # A KeyboardInterrupt leaving code that exec() runs from a string (a dataclass's
+        # methods, as a module is imported) marks the interpreter as interrupted, and
+        # ``python -m`` then ends by SIGINT whatever exit code it was given: the signal is
+        # sent again in a moment, once that code is left.
+        timer = threading.Timer(0.01, os.kill, (os.getpid(), signum))
+        timer.daemon = True
+        timer.start()
+        return
+    _RAISED = True
     raise KeyboardInterrupt
+
+
+def _in_exec(frame: Any) -> bool:
+    while frame is not None:
+        if frame.f_code.co_filename == "<string>":
+            return True
+        frame = frame.f_back
+    return False
+
+
+def _catch_stops() -> dict[int, Any]:
+    """Install :func:`_stop` for SIGINT and SIGTERM; the handlers it replaces."""
+    if threading.current_thread() is not threading.main_thread():
+        return {}  # a command run from a thread (a test's): signals are not its to take
+    global _RAISED
+    _STOPS.clear()
+    _RAISED = False
+    return {s: signal.signal(s, _stop) for s in (signal.SIGINT, signal.SIGTERM)}
+
+
+def _restore(previous: dict[int, Any]) -> None:
+    for s, handler in previous.items():
+        signal.signal(s, handler)
+
+
+def stop_requested() -> None:
+    """Raise KeyboardInterrupt if Ctrl-C or SIGTERM came and was lost on the way (a
+    KeyboardInterrupt raised inside a finaliser is printed and dropped by Python): the
+    progress of long work calls this."""
+    if _STOPS:
+        raise KeyboardInterrupt
+
+
+def _stopped() -> NoReturn:
+    """One line and the exit code of the first stopping signal. Signals still to come are
+    ignored from here on: the process is ending, and one landing in the interpreter's own
+    shutdown would print a traceback or kill it with another exit code."""
+    signum = _STOPS[0] if _STOPS else signal.SIGINT
+    if _STOPS and threading.current_thread() is threading.main_thread():
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, signal.SIG_IGN)
+        # Held, too: should a KeyboardInterrupt have passed through exec()'d code after
+        # all, the interpreter's closing SIGINT to itself is then held and the exit code
+        # is 130, instead of the process ending by the signal.
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    click.echo("terminated" if signum == signal.SIGTERM else "interrupted", err=True)
+    sys.exit(128 + signum)
 
 
 def _fail(message: str) -> NoReturn:

@@ -9,6 +9,7 @@ from typing import Any
 import click
 
 from ..records import FLAGS, SEQUENCE_FORMATS, WRITERS, Writer
+from . import stop_requested
 from .types import FPS, FRAMES, FrameRange, flag_option, frame_indices
 
 __all__ = ["COMMANDS"]
@@ -73,6 +74,7 @@ def render_with_progress(scene: Any, output: Path, *, quiet: bool, **kwargs: Any
         # The first call comes when the output and the options have been checked and the
         # work starts: a refused render draws no bar.
         nonlocal task
+        stop_requested()  # a Ctrl-C that Python dropped on the way stops at the next frame
         if task is None:
             bar.start()
             task = bar.add_task("render", total=total)

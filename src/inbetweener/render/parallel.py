@@ -2,14 +2,20 @@
 
 Rendering a frame range is a pure function of the scene and the range, so each worker loads
 the scene once (from its file, or from the validated document) and draws chunks of frames.
-Workers die with the process that started them (on Linux a parent-death signal is set in
-each), so a killed render leaves no orphans writing frames.
+Workers die with the process that started them (on Linux each asks for SIGKILL when its
+parent dies, which ends it even while it is stopped), so a killed render leaves no orphans
+writing frames or stopped forever; a render that is stopped ends its workers, stopped ones
+too. Ctrl-C and SIGTERM that come while the workers are being started wait until they are
+(a signal landing in Python's own fork handlers would be lost there).
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
+import threading
+import time
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -48,31 +54,76 @@ FrameWriter = Callable[[FrameRenderer, int], Finish | None]
 _WORKER: dict[str, Any] = {}
 
 
-def _die_with_parent() -> None:
-    """Ask Linux to send SIGTERM to this worker when its parent dies (prctl PDEATHSIG)."""
+# The signals that stop a render: the parent handles them, and holds them while it forks.
+_STOPS = {signal.SIGINT, signal.SIGTERM}
+# How long stopped workers are given to end on SIGTERM before they are killed.
+_END_SECONDS = 2.0
+
+
+def _die_with_parent(parent: int) -> None:
+    """Ask Linux to kill this worker when its parent dies (prctl PDEATHSIG). SIGKILL, not
+    SIGTERM: a stopped process (SIGSTOP, Ctrl-Z) acts on no other signal until it is
+    continued, and would stay stopped forever with its parent gone."""
     try:
         import ctypes
 
         libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
     except (OSError, AttributeError):  # pragma: no cover - not Linux
         return
-    if os.getppid() == 1:  # the parent died before the signal was set
+    if os.getppid() != parent:  # the parent died before the signal was set
         os._exit(1)
 
 
-def _init_worker(source: SceneSource, options: RasterOptions, fps: float | None) -> None:
-    # A forked worker inherits the parent's handlers: SIGTERM must end it at once, and Ctrl-C
-    # is the parent's to handle (it stops the workers).
+def _init_worker(
+    source: SceneSource, options: RasterOptions, fps: float | None, parent: int
+) -> None:
+    # A forked worker inherits the parent's handlers and its held signals (see _forking):
+    # SIGTERM must end it at once, and Ctrl-C is the parent's to handle (it stops the
+    # workers); a Ctrl-C held since the fork is dropped, a SIGTERM acted on.
+    _die_with_parent(parent)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _die_with_parent()
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOPS)
     scene = (
         scene_from_json(source, source="<scene>")
         if isinstance(source, dict)
         else load_scene(source)
     )
     _WORKER["renderer"] = FrameRenderer(scene, options, fps=fps)
+
+
+def _ready() -> None:
+    """A task that does nothing: submitting it starts the workers."""
+
+
+@contextlib.contextmanager
+def _forking() -> Iterator[None]:
+    """Hold Ctrl-C and SIGTERM while worker processes are forked, then act on them.
+
+    Python runs its own at-fork handlers (logging's locks, ...) in both processes, and a
+    KeyboardInterrupt raised inside one is printed as "Exception ignored" and lost: the
+    render would go on, or a worker hang with a lock held. So the signals are blocked in
+    the forking thread (a worker starts with them blocked, until ``_init_worker``) and the
+    parent's handlers only note them, to be run when the workers are started."""
+    if threading.current_thread() is not threading.main_thread():
+        yield  # handlers can be set from the main thread only; no Ctrl-C comes here
+        return
+    noted: list[int] = []
+    previous = {s: signal.signal(s, lambda signum, frame: noted.append(signum)) for s in _STOPS}
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    for signum in noted[:1]:
+        handler = previous[signal.Signals(signum)]
+        if callable(handler):
+            handler(signum, None)  # the command line's handler raises KeyboardInterrupt
+        elif handler == signal.SIG_DFL:
+            signal.raise_signal(signum)
 
 
 # What a worker sends back for a frame: its pixels, or only the rows it drew on, with one
@@ -134,12 +185,27 @@ def _chunk_files(indices: Sequence[int], write: FrameWriter) -> int:
 
 def stop(pool: ProcessPoolExecutor) -> None:
     """Stop a pool now (Ctrl-C, SIGTERM, an error): nothing more is started, and the
-    workers drawing frames are ended instead of being waited for."""
+    workers drawing frames are ended instead of being waited for. A stopped worker
+    (SIGSTOP) is continued so that it acts on SIGTERM, and one that has not ended within
+    two seconds is killed."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
+    manager = getattr(pool, "_executor_manager_thread", None)
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
-        if process.is_alive():
+        if process.is_alive() and process.pid is not None:
             process.terminate()
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(process.pid, signal.SIGCONT)
+    end = time.monotonic() + _END_SECONDS
+    for process in processes:
+        process.join(max(0.0, end - time.monotonic()))
+        if process.is_alive():
+            process.kill()
+            process.join(_END_SECONDS)
+    # The pool's own thread notices and closes its pipes: waited for here, or it races the
+    # interpreter's exit, which writes to one of them ("Bad file descriptor" at exit).
+    if manager is not None:
+        manager.join(_END_SECONDS)
 
 
 def write_frames(
@@ -185,7 +251,16 @@ def process_pool(
     # Imported here: one process never needs multiprocessing (20 ms of start-up).
     from concurrent.futures import ProcessPoolExecutor
 
-    return ProcessPoolExecutor(workers, initializer=_init_worker, initargs=(source, options, fps))
+    pool = ProcessPoolExecutor(
+        workers, initializer=_init_worker, initargs=(source, options, fps, os.getpid())
+    )
+    try:
+        with _forking():
+            pool.submit(_ready)  # forks the workers (all of them, with the fork start method)
+    except BaseException:
+        stop(pool)
+        raise
+    return pool
 
 
 def pixel_stream(
