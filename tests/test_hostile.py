@@ -1225,6 +1225,47 @@ def test_a_stopped_worker_ends_when_its_parent_is_killed(tmp_path: Path) -> None
         kill_group(proc)
 
 
+# -- held-out classes (issue 23): scale ----------------------------------------------------------
+
+
+def many_strokes(folder: Path, name: str, strokes: int, points: int, *, seed: int = 0) -> str:
+    """A drawing file of ``strokes`` open arcs of ``points`` points each, with a corner."""
+    import numpy as np
+
+    from inbetweener import Drawing
+    from inbetweener.formats.drawing_json import save_drawing
+
+    rng = np.random.default_rng(seed)
+    rows: list[tuple[float, float, str]] = []
+    for _ in range(strokes):
+        cx, cy = rng.uniform(0, 4000, 2)
+        r = rng.uniform(5, 40)
+        for k, t in enumerate(np.linspace(0, 3, points)):
+            kind = "start" if k == 0 else "end" if k == points - 1 else "smooth"
+            rows.append((cx + r * np.cos(t), cy + r * np.sin(t), "corner" if k == 2 else kind))
+    save_drawing(Drawing.from_rows(rows), folder / name)
+    return name
+
+
+def test_align_of_many_strokes_takes_time_linear_in_points(tmp_path: Path) -> None:
+    """Keys of 1,000 strokes (6,000 and 9,000 points) align by index at once: each
+    drawing is smoothed once, not once a stroke (which took the square of the strokes)."""
+    a = many_strokes(tmp_path, "a.json", 1000, 6)
+    b = many_strokes(tmp_path, "b.json", 1000, 9)
+    result = cli("align", a, b, "-o", "a2.json", "b2.json", cwd=tmp_path, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert "9000 corresponding points" in result.stderr, result.stderr
+
+
+def test_align_auto_of_too_many_strokes_is_refused_before_any_work(tmp_path: Path) -> None:
+    a = many_strokes(tmp_path, "a.json", 500, 6)
+    b = many_strokes(tmp_path, "b.json", 500, 6, seed=1)
+    result = cli("align", a, b, "-o", "a2.json", "b2.json", "--auto", cwd=tmp_path,
+                 timeout=30)  # fmt: skip
+    refused(result, "a.json and b.json", "500 and 500", "at most 50", "without auto")
+    only(tmp_path, "a.json", "b.json")
+
+
 def test_a_huge_sparse_manifest_is_not_read_whole(tmp_path: Path) -> None:
     first = cli("render", WAVE, "-o", "seq/", "--frames", "1", "--size", "64x48", cwd=tmp_path)
     assert first.returncode == 0, first.stderr

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 __all__ = [
     "H264_MAX_MACROBLOCKS",
+    "MAX_ALIGN_AUTO_STROKES",
     "MAX_ANIMATION_BYTES",
     "MAX_FRAME_PIXELS",
     "MAX_INBETWEEN_BYTES",
@@ -32,6 +33,12 @@ VP9_MAX_PIXELS = 4096 * 4096
 MAX_INBETWEEN_BYTES = 2 << 30
 # GIF, APNG and WebP keep every frame until the file is written (Pillow).
 MAX_ANIMATION_BYTES = 2 << 30
+# align(auto=True) measures every stroke of one key against every stroke of the other, in
+# every order (a loop: 96 orders of its 48 points), for each of some 100 turns tried: the
+# work grows with the product of the stroke counts (50 loops against 50: about 8 s on a
+# quiet machine, 100 against 100 four times that). Keys whose strokes correspond by index
+# align without auto, in time linear in their points.
+MAX_ALIGN_AUTO_STROKES = 50
 
 
 def describe_bytes(n: float) -> str:

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._types import FloatArray, IntArray
+from ..limits import MAX_ALIGN_AUTO_STROKES
 from .drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError, point_index
 from .smooth import smooth
 
@@ -49,20 +50,18 @@ class Alignment:
     rivals: tuple[tuple[float, float], ...] = ()
 
 
-def _anchors(d: Drawing, stroke: range, keep: set[int]) -> list[int]:
-    """A stroke's anchors: its ends, its corners and the points in ``keep``.
+def _anchors(d: Drawing, s: int, stroke: range, keep: set[int]) -> list[int]:
+    """Stroke ``s``'s anchors: its ends, its corners and the points in ``keep``.
 
     A loop's end point is no anchor (the loop is cut at its start only), unless it repeats
     the start point (a loop with a corner at its start), which it then must keep doing.
     """
-    s = list(d.strokes).index(stroke)
     last = stroke[-1]
     if d.closed[s] and not np.array_equal(d.points[last], d.points[stroke.start]):
         last = stroke.start
-    return [
-        i for i in stroke
-        if i in (stroke.start, last) or d.codes[i] == CORNER or i in keep
-    ]  # fmt: skip
+    inner = np.flatnonzero(d.codes[stroke.start : stroke.stop] == CORNER) + stroke.start
+    ends = {stroke.start, last}
+    return sorted(ends | {int(i) for i in inner} | {i for i in keep if i in stroke})
 
 
 def _section_points(d: Drawing, stroke: range, lo: int, hi: int | None) -> FloatArray:
@@ -81,17 +80,31 @@ def _resample(line: FloatArray, count: int) -> FloatArray:
     return np.stack([np.interp(s, arc, line[:, 0]), np.interp(s, arc, line[:, 1])], axis=1)
 
 
-def _section_lines(d: Drawing, stroke: range, anchors: list[int], tol: float) -> list[FloatArray]:
-    """The smoothed curve of a stroke cut at its anchors (closing part appended if closed)."""
-    line = smooth(d, tolerance=tol)[list(d.strokes).index(stroke)]
+def _section_lines(d: Drawing, s: int, line: FloatArray, anchors: list[int]) -> list[FloatArray]:
+    """The smoothed curve ``line`` of stroke ``s`` cut at its anchors (closing part appended
+    if closed)."""
     # Each anchor is looked for after the one before: a loop that repeats its start point
     # as its end has that point twice on its line.
     at: list[int] = []
     for i in anchors:
-        after = at[-1] + 1 if at else 0
-        at.append(after + int(np.flatnonzero((line[after:] == d.points[i]).all(axis=1))[0]))
-    cuts = [*at, len(line) - 1] if d.closed[list(d.strokes).index(stroke)] else at
+        at.append(_find_from(line, at[-1] + 1 if at else 0, d.points[i]))
+    cuts = [*at, len(line) - 1] if d.closed[s] else at
     return [line[a : b + 1] for a, b in itertools.pairwise(cuts)]
+
+
+def _find_from(line: FloatArray, after: int, point: FloatArray) -> int:
+    """The first row of ``line`` from ``after`` on equal to ``point``, looked for in windows
+    that double, so that finding every anchor of a long stroke costs its length, not its
+    length times the anchors."""
+    size = 64
+    while True:
+        hit = np.flatnonzero((line[after : after + size] == point).all(axis=1))
+        if hit.size:
+            return after + int(hit[0])
+        if after + size >= len(line):
+            raise ValueError("an anchor is not on its stroke's curve")  # pragma: no cover
+        after += size
+        size *= 2
 
 
 def _stroke_of(d: Drawing, i: int) -> int:
@@ -139,6 +152,8 @@ def align(
     to ``b``; it implies ``auto``); the result says which, and the others.
     """
     auto = auto or turn is not None
+    if auto:
+        _check_auto_size(a, b)
     keep_list = [point_index(k, min(len(a), len(b)), what="keep") for k in keep]
     pair_list = [
         (
@@ -160,8 +175,9 @@ def align(
         b, origin = reorder(b, match, a)
         # A loop of b restarted to match a loop of a with a corner at its start repeats its
         # start whatever it was: whether that start was a corner as b was drawn.
+        drawn_strokes = b_drawn.strokes
         b_corner_start = [
-            b.closed[s] and _drawn_corner(b_drawn, int(origin[r.start]))
+            b.closed[s] and _drawn_corner(b_drawn, int(origin[r.start]), drawn_strokes)
             for s, r in enumerate(b.strokes)
         ]
         strokes, reversed_ = match.partner, match.reverse
@@ -219,10 +235,21 @@ def align(
     )
 
 
-def _arc_fractions(d: Drawing, stroke: range) -> FloatArray:
-    """How far along its stroke each point is (by the polygon of its points), from 0 to 1."""
+def _check_auto_size(a: Drawing, b: Drawing) -> None:
+    """Refuse, before any work, keys with more strokes than matching them can take."""
+    more = max(len(a.strokes), len(b.strokes))
+    if more > MAX_ALIGN_AUTO_STROKES:
+        raise DrawingError(
+            f"auto: matching strokes measures every stroke of one key against every stroke "
+            f"of the other, and the keys have {len(a.strokes):,} and {len(b.strokes):,}; at "
+            f"most {MAX_ALIGN_AUTO_STROKES} each. Draw the keys with strokes in the same "
+            "order and align them without auto (which takes any number), or split them"
+        )
+
+
+def _arc_fractions(d: Drawing, s: int, stroke: range) -> FloatArray:
+    """How far along stroke ``s`` each point is (by the polygon of its points), 0 to 1."""
     pts = d.points[stroke.start : stroke.stop]
-    s = list(d.strokes).index(stroke)
     if d.closed[s]:
         pts = np.concatenate([pts, pts[:1]])
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
@@ -256,19 +283,20 @@ def _drop_repeated_start(d: Drawing, loops: list[int]) -> tuple[Drawing, IntArra
     and for each point of ``d`` its index in the result (a dropped end: its loop's start)."""
     keep = np.ones(len(d), dtype=bool)
     codes = d.codes.copy()
+    strokes = d.strokes
     for s in loops:
-        r = d.strokes[s]
+        r = strokes[s]
         keep[r[-1]] = False
         codes[r[-2]] = END
     new_at = np.cumsum(keep) - 1
     for s in loops:
-        r = d.strokes[s]
+        r = strokes[s]
         new_at[r[-1]] = new_at[r.start]
     out = Drawing.from_arrays(d.points[keep], codes[keep], closed=d.closed)
     return out, new_at.astype(np.int64)
 
 
-def _drawn_corner(d: Drawing, i: int) -> bool:
+def _drawn_corner(d: Drawing, i: int, strokes: tuple[range, ...]) -> bool:
     """Whether point ``i`` of ``d`` (-1: a point added on a curve) is a corner as drawn: a
     corner, or the start (or repeated end) of a loop that repeats its start."""
     if i < 0:
@@ -276,7 +304,7 @@ def _drawn_corner(d: Drawing, i: int) -> bool:
     if d.codes[i] == CORNER:
         return True
     s = _stroke_of(d, i)
-    r = d.strokes[s]
+    r = strokes[s]
     return bool(d.closed[s]) and i in (r.start, r[-1]) and _repeats_start(d, r)
 
 
@@ -299,12 +327,12 @@ def _reconcile_corners(
     each point of ``a`` and of ``b``, its index in the new one.
     """
     codes_a, codes_b = a.codes.copy(), b.codes.copy()
-    for ra, rb in zip(a.strokes, b.strokes, strict=False):
+    for s, (ra, rb) in enumerate(zip(a.strokes, b.strokes, strict=False)):
         ca = [i for i in ra if a.codes[i] == CORNER and i not in keep_a]
         cb = [i for i in rb if b.codes[i] == CORNER and i not in keep_b]
         if len(ca) == len(cb):
             continue
-        fa, fb = _arc_fractions(a, ra), _arc_fractions(b, rb)
+        fa, fb = _arc_fractions(a, s, ra), _arc_fractions(b, s, rb)
         # Index arrays in the stroke's own numbering (an empty list must stay integer).
         at_a = np.array(ca, dtype=np.int64) - ra.start
         at_b = np.array(cb, dtype=np.int64) - rb.start
@@ -359,18 +387,22 @@ def _align_by_index(
     codes: list[int] = []
     idx_a = np.full(len(a), -1, dtype=np.int64)
     idx_b = np.full(len(b), -1, dtype=np.int64)
+    # Each drawing is smoothed once, all its strokes together (a stroke's curve depends on
+    # that stroke alone), so the work grows with the points, not their square.
+    lines_a, lines_b = smooth(a, tolerance=tolerance), smooth(b, tolerance=tolerance)
     for s, (ra, rb) in enumerate(zip(a.strokes, b.strokes, strict=True)):
         if a.closed[s] != b.closed[s]:
             raise DrawingError(f"cannot align: stroke {s} is closed in one drawing only")
-        anc_a, anc_b = _anchors(a, ra, keep_a), _anchors(b, rb, keep_b)
+        anc_a, anc_b = _anchors(a, s, ra, keep_a), _anchors(b, s, rb, keep_b)
         if len(anc_a) != len(anc_b):
             raise DrawingError(
                 f"cannot align stroke {s}: it has {len(anc_a)} anchors (ends, corners, kept "
                 f"and paired points) in the first drawing and {len(anc_b)} in the second"
             )
-        sec_a = _section_lines(a, ra, anc_a, tolerance)
-        sec_b = _section_lines(b, rb, anc_b, tolerance)
-        pos_a, pos_b = np.searchsorted(list(ra), anc_a), np.searchsorted(list(rb), anc_b)
+        sec_a = _section_lines(a, s, lines_a[s], anc_a)
+        sec_b = _section_lines(b, s, lines_b[s], anc_b)
+        pos_a = np.asarray(anc_a, dtype=np.int64) - ra.start
+        pos_b = np.asarray(anc_b, dtype=np.int64) - rb.start
         offset = len(codes)
         n_out = 0
         for k, (la, lb) in enumerate(zip(sec_a, sec_b, strict=True)):

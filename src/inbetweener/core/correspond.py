@@ -49,6 +49,8 @@ NEAR_SIZE = 0.01
 _CLOSEST = 6
 # A stroke paired with one of the other kind (open with closed) costs this many sizes.
 _MISMATCH = 1e3
+# The most points one step of the open strokes' costs holds at once (16 bytes each).
+_CHUNK = 1 << 21
 
 
 @dataclass(frozen=True)
@@ -110,20 +112,24 @@ def _costs(
     pa: ComplexArray, pb: ComplexArray, ca: NDArray[np.bool_], cb: NDArray[np.bool_]
 ) -> tuple[FloatArray, IntArray]:
     """cost[p, q] and the best order code of q for p: 0..m-1 forward shift, m..2m-1 reversed
-    shift (open strokes: shift 0 only)."""
+    shift (open strokes: shift 0 only, so only those two orders are measured)."""
     m = pa.shape[1]
-    rev = pb[:, ::-1]
-    shifts = np.arange(m)
-    idx = (np.arange(m)[None, :] + shifts[:, None]) % m  # (shift, k)
-    # (q, 2m, k): every admissible order of every stroke of b
-    orders = np.concatenate([pb[:, idx], rev[:, idx]], axis=1)
-    # (p, q, 2m), one stroke of a at a time (the full array would be large)
-    diff = np.stack([np.abs(orders - row[None, None, :]).mean(axis=2) for row in pa])
-    allowed = np.zeros((len(cb), 2 * m), dtype=bool)
-    allowed[cb] = True
-    allowed[~cb, 0] = True
-    allowed[~cb, m] = True
-    diff = np.where(allowed[None, :, :], diff, np.inf)
+    diff = np.full((len(pa), len(pb), 2 * m), np.inf)
+    open_q, closed_q = np.flatnonzero(~cb), np.flatnonzero(cb)
+    if open_q.size:
+        fwd, rev = pb[open_q], pb[open_q, ::-1]
+        rows = max(1, _CHUNK // (len(open_q) * m))  # rows of a at a time: memory stays small
+        for lo in range(0, len(pa), rows):
+            block = pa[lo : lo + rows, None, :]
+            diff[lo : lo + rows, open_q, 0] = np.abs(block - fwd[None]).mean(axis=2)
+            diff[lo : lo + rows, open_q, m] = np.abs(block - rev[None]).mean(axis=2)
+    if closed_q.size:
+        idx = (np.arange(m)[None, :] + np.arange(m)[:, None]) % m  # (shift, k)
+        loops = pb[closed_q]
+        # (q, 2m, k): every admissible order of every loop of b
+        orders = np.concatenate([loops[:, idx], loops[:, ::-1][:, idx]], axis=1)
+        for p, row in enumerate(pa):
+            diff[p, closed_q, :] = np.abs(orders - row[None, None, :]).mean(axis=2)
     best = np.argmin(diff, axis=2)
     cost = np.take_along_axis(diff, best[..., None], axis=2)[..., 0]
     cost = np.where(ca[:, None] == cb[None, :], cost, cost + _MISMATCH)
