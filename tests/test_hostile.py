@@ -1266,6 +1266,49 @@ def test_align_auto_of_too_many_strokes_is_refused_before_any_work(tmp_path: Pat
     only(tmp_path, "a.json", "b.json")
 
 
+SVG_HEAD = (
+    '<svg xmlns="http://www.w3.org/2000/svg" '
+    'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="1000" height="1000">'
+)
+
+
+def test_repeated_closes_read_in_time_linear_in_the_file(tmp_path: Path) -> None:
+    """60,000 Z in a 120 kB file: svgelements took time growing with the path for each."""
+    (tmp_path / "z.svg").write_text(
+        SVG_HEAD + '<path d="M 10 10 L 20 20 ' + "Z " * 60_000 + '" stroke="black"/></svg>'
+    )
+    result = cli("import", "z.svg", "-o", "z.json", cwd=tmp_path, timeout=30)
+    assert result.returncode == 0, result.stderr
+
+
+@pytest.mark.parametrize(
+    ("body", "words"),
+    [
+        ('<path d="M 0 0 ' + "L 1 2 " * 100_000 + '"/>', ["300,003 commands and numbers"]),
+        ('<path d="' + "M 1 2 l 1 1 " * 100_000 + '"/>', ["600,000 commands and numbers"]),
+        ('<path d="M 1 2 h 1"/>' * 150_000, ["150,000 shapes"]),
+        (
+            "".join(f'<g inkscape:groupmode="layer" id="l{i}"><path d="M {i} 0 h 1"/></g>'
+                    for i in range(1500)),
+            ["1,500 Inkscape layers", "up to 500"],
+        ),
+        (
+            '<defs><g id="g">' + '<path d="M 1 2 h 1"/>' * 1000 + "</g></defs>"
+            + '<use href="#g"/>' * 30,
+            ["31,000 shapes", "<use> copies included"],
+        ),
+    ],
+    ids=["commands", "subpaths", "elements", "layers", "uses"],
+)  # fmt: skip
+def test_svg_beyond_its_bounds_is_refused_before_svgelements_parses(
+    tmp_path: Path, body: str, words: list[str]
+) -> None:
+    (tmp_path / "big.svg").write_text(SVG_HEAD + body + "</svg>")
+    result = cli("import", "big.svg", "-o", "big.json", cwd=tmp_path, timeout=30)
+    refused(result, "big.svg", *words)
+    only(tmp_path, "big.svg")
+
+
 def test_a_huge_sparse_manifest_is_not_read_whole(tmp_path: Path) -> None:
     first = cli("render", WAVE, "-o", "seq/", "--frames", "1", "--size", "64x48", cwd=tmp_path)
     assert first.returncode == 0, first.stderr

@@ -14,6 +14,9 @@ __all__ = [
     "MAX_INBETWEEN_BYTES",
     "MAX_SCENE_FRAMES",
     "MAX_SIDE",
+    "MAX_SVG_LAYERS",
+    "MAX_SVG_PATH_TOKENS",
+    "MAX_SVG_SHAPES",
     "VP9_MAX_PIXELS",
     "describe_bytes",
 ]
@@ -39,6 +42,13 @@ MAX_ANIMATION_BYTES = 2 << 30
 # quiet machine, 100 against 100 four times that). Keys whose strokes correspond by index
 # align without auto, in time linear in their points.
 MAX_ALIGN_AUTO_STROKES = 50
+
+# SVG files, counted on the raw XML before svgelements parses them (it reads some 20,000
+# path tokens, or 1,000 shapes, a second on a busy machine; Openclipart's files have
+# 35,000 tokens and 730 elements at the 99th percentile), <use> copies included.
+MAX_SVG_PATH_TOKENS = 250_000  # commands and numbers in path data and points
+MAX_SVG_SHAPES = 20_000
+MAX_SVG_LAYERS = 500  # Inkscape layers: each becomes a drawing, a key or a scene layer
 
 
 def describe_bytes(n: float) -> str:

@@ -34,6 +34,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 
 from .._types import ComplexArray
+from ..limits import MAX_SVG_LAYERS, MAX_SVG_PATH_TOKENS, MAX_SVG_SHAPES
 from ..style import RGBA, FillRule
 from .jsonio import FormatError
 from .svg_guard import check_structure, describe, href, local_name, parse_xml, read_bytes
@@ -290,7 +291,10 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
     source = str(path)
     data = read_bytes(Path(path), source)
     root = parse_xml(data, source)
+    _collapse_closes(root)
+    _check_size(root, source, expand=False)  # before anything costs: the elements as written
     check_structure(root, source)
+    _check_size(root, source, expand=True)  # and with every <use> drawn
     gradients = _gradient_colours(root)
     approximated = _approximations(root)
     nested = _drop_nested_text(root)
@@ -313,6 +317,91 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
         raise FormatError(f"{source}: {_culprit(root)}{failure}") from None
     approximated.update(doc.approximated)
     return _background(dataclasses.replace(doc, approximated=approximated))
+
+
+# A close-path followed by more close-paths: the ones after the first close empty subpaths
+# and draw nothing, and svgelements takes time growing with the path for each one.
+_REPEATED_CLOSE = re.compile(r"([Zz])(?:[\s,]*[Zz])+")
+_PATH_TOKEN = re.compile(r"[A-Za-z]|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+_SHAPES = {"path", "rect", "circle", "ellipse", "line", "polyline", "polygon", "text", "image"}
+
+
+def _collapse_closes(root: ET.Element) -> None:
+    """Each run of close-path commands becomes one (``Z Z Z`` draws what ``Z`` draws)."""
+    for elem in root.iter():
+        d = elem.get("d")
+        if d and ("Z" in d or "z" in d):
+            elem.set("d", _REPEATED_CLOSE.sub(r"\1", d))
+
+
+def _own_size(elem: ET.Element) -> tuple[int, int]:
+    """An element's own shapes (0 or 1) and path tokens."""
+    name = local_name(elem.tag)
+    d = elem.get("d") or ""
+    text = d + " " + (elem.get("points") or "") if name in ("polyline", "polygon") else d
+    # A token takes a character at least: only long path data is counted token by token.
+    tokens = len(_PATH_TOKEN.findall(text)) if len(text) > 64 else len(text.split())
+    return (1 if name in _SHAPES else 0), tokens
+
+
+def _check_size(root: ET.Element, source: str, *, expand: bool) -> None:
+    """Refuse, on the raw XML and before svgelements parses anything, files with more path
+    data, shapes or Inkscape layers than it reads in reasonable time: as written
+    (``expand`` False: one pass over the elements), or with ``<use>`` copies counted as
+    often as they are drawn (after check_structure has refused cycles)."""
+    if not expand:
+        sizes = [_own_size(e) for e in root.iter()]
+        _refuse_size(sum(s for s, _ in sizes), sum(t for _, t in sizes), source)
+        layers = sum(
+            1
+            for e in root.iter()
+            if local_name(e.tag) == "g" and e.get(f"{_INKSCAPE_NS}groupmode") == "layer"
+        )
+        if layers > MAX_SVG_LAYERS:
+            raise FormatError(
+                f"{source}: the file has {layers:,} Inkscape layers; SVG files are read with "
+                f"up to {MAX_SVG_LAYERS} (each becomes a drawing); expected fewer layers"
+            )
+        return
+    if not any(local_name(e.tag) == "use" for e in root.iter()):
+        return  # as written is as drawn
+    ids = {e.get("id"): e for e in root.iter() if e.get("id") is not None}
+    counts: dict[int, tuple[int, int]] = {}  # element -> (shapes, path tokens) below it
+    # Post-order without recursion (check_structure refused cycles and deep nesting).
+    stack: list[tuple[ET.Element, bool]] = [(root, False)]
+    while stack:
+        elem, done = stack.pop()
+        if id(elem) in counts:
+            continue
+        kids = list(elem)
+        if local_name(elem.tag) == "use":
+            ref = href(elem)
+            if ref and ref.startswith("#") and ref[1:] in ids:
+                kids.append(ids[ref[1:]])
+        if not done:
+            stack.append((elem, True))
+            stack.extend((k, False) for k in kids if id(k) not in counts)
+            continue
+        shapes, own = _own_size(elem)
+        for k in kids:
+            ks, kt = counts.get(id(k), (0, 0))
+            shapes, own = shapes + ks, own + kt
+        counts[id(elem)] = (shapes, own)
+    _refuse_size(*counts[id(root)], source)
+
+
+def _refuse_size(shapes: int, tokens: int, source: str) -> None:
+    if shapes > MAX_SVG_SHAPES:
+        raise FormatError(
+            f"{source}: the file has {shapes:,} shapes (<use> copies included); SVG files are "
+            f"read up to {MAX_SVG_SHAPES:,}; expected a drawing of reasonable size"
+        )
+    if tokens > MAX_SVG_PATH_TOKENS:
+        raise FormatError(
+            f"{source}: the file's paths hold {tokens:,} commands and numbers (<use> copies "
+            f"included); SVG files are read up to {MAX_SVG_PATH_TOKENS:,}; expected a drawing "
+            "of reasonable size (simplify its paths)"
+        )
 
 
 def _background(doc: SvgDocument) -> SvgDocument:
