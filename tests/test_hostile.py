@@ -299,8 +299,10 @@ def full_disk(tmp_path: Path):  # type: ignore[no-untyped-def]
 def test_a_full_disk_is_one_line_and_leaves_nothing(full_disk: Path, out: str) -> None:
     extra = ["--sheet", "contact"] if out == "sheet.png" else []
     extra += ["--frames", "3"] if out in ("x.png", "x.svg") else []
-    if out == "x.svg":  # a frame of Bézier paths (about 48 kB) fits in 64 kB: take 40 of them
-        (full_disk / "filler.json").write_bytes(b" " * 40_000)
+    extra += ["--frames", "1-24"] if out in ("x.gif", "x.hpgl") else []  # written at the end
+    # 40 of the 64 kB taken: a frame of Bézier paths (about 48 kB) must not fit, and a film
+    # fills the disk within its first frames.
+    (full_disk / "filler.json").write_bytes(b" " * 40_000)
     result = cli("render", str(EXAMPLES / "walk.json"), "-o", str(full_disk / out), "-q", "--size",
                  "1280x720", *extra, cwd=full_disk.parent)  # fmt: skip
     refused(result, "No space left on device")
