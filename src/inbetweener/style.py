@@ -14,8 +14,12 @@ __all__ = [
     "DEFAULT_WIDTH",
     "FILL_RULES",
     "GRID_STYLE",
+    "LINE_CAPS",
+    "LINE_JOINS",
     "RGBA",
     "FillRule",
+    "LineCap",
+    "LineJoin",
     "Style",
     "parse_colour",
 ]
@@ -27,6 +31,11 @@ FillRule = Literal["nonzero", "evenodd"]
 # wind round a point a non-zero number of times (a loop drawn the other way cuts a hole);
 # "evenodd": where a ray from it crosses the outlines an odd number of times.
 FILL_RULES: tuple[FillRule, ...] = ("nonzero", "evenodd")
+# SVG's ends and corners of an inked line (the paper's pen is round: the default).
+LineCap = Literal["round", "butt", "square"]
+LineJoin = Literal["round", "miter", "bevel"]
+LINE_CAPS: tuple[LineCap, ...] = ("round", "butt", "square")
+LINE_JOINS: tuple[LineJoin, ...] = ("round", "miter", "bevel")
 
 # The defaults of every style, here and nowhere else (scene files, figures and the
 # command line take them from these names).
@@ -54,7 +63,9 @@ _DEFAULT_RGBA = parse_colour(DEFAULT_COLOUR)
 class Style:
     """Ink for one stroke: width in pixels, colour, a fill for closed strokes, the curve
     generator through its points, whether its read points are marked, and the fill rule of
-    a compound fill (a stroke filled alone is filled inside its outline either way)."""
+    a compound fill (a stroke filled alone is filled inside its outline either way); the
+    ink's dashes (lengths of dash, gap, dash, … in the same units as the width, repeated;
+    empty: solid; ``dash_offset`` into the pattern at the start), caps and joins, as SVG's."""
 
     width: float = DEFAULT_WIDTH
     color: RGBA = _DEFAULT_RGBA
@@ -62,6 +73,10 @@ class Style:
     curve: Method = DEFAULT_CURVE
     marks: bool = False
     fill_rule: FillRule = "nonzero"
+    dash: tuple[float, ...] = ()
+    dash_offset: float = 0.0
+    cap: LineCap = "round"
+    join: LineJoin = "round"
 
 
 # The wireframe of a turning head (SPEC section 6), when the scene names no grid style.

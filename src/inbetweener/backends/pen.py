@@ -265,7 +265,11 @@ class TransformPen(FilterPen):
             width = style.width * self.transform.scale
             if style.width > 0:
                 width = max(width, self.min_width)
-            out = self._styles[style] = dataclasses.replace(style, width=width)
+            scale = self.transform.scale
+            dash = tuple(v * scale for v in style.dash)
+            out = self._styles[style] = dataclasses.replace(
+                style, width=width, dash=dash, dash_offset=style.dash_offset * scale
+            )
         return out
 
     def begin(self, style: Style) -> None:

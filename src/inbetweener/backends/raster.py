@@ -25,6 +25,27 @@ def _colour(rgba: tuple[float, float, float, float], alpha: float = 1.0) -> Any:
 
 # Antialiasing touches at most one pixel beyond the geometry; two keep a margin.
 _AA_MARGIN = 2.0
+_CAPS = {
+    "round": skia.Paint.kRound_Cap,
+    "butt": skia.Paint.kButt_Cap,
+    "square": skia.Paint.kSquare_Cap,
+}
+_JOINS = {
+    "round": skia.Paint.kRound_Join,
+    "miter": skia.Paint.kMiter_Join,
+    "bevel": skia.Paint.kBevel_Join,
+}
+
+
+def _dash(style: Style) -> Any:
+    """Skia's dash effect for the style's dashes (None: solid). An odd list repeats twice,
+    as in SVG; a pattern of zero length is solid."""
+    values = list(style.dash)
+    if len(values) % 2:
+        values += values
+    if not values or sum(values) <= 0:
+        return None
+    return skia.DashPathEffect.Make(values, style.dash_offset)
 
 
 class SkiaPen(BasePen):
@@ -102,7 +123,9 @@ class SkiaPen(BasePen):
     def _draw(self, path: Any, closed: bool) -> None:
         style = self.style
         bounds = path.getBounds()
-        self._touch(bounds.fTop, bounds.fBottom, max(style.width, 0.0) / 2)
+        # A miter reaches up to the miter limit (4) half-widths out; a square cap √2.
+        reach = 4.0 if style.join == "miter" else 1.5 if style.cap == "square" else 1.0
+        self._touch(bounds.fTop, bounds.fBottom, max(style.width, 0.0) / 2 * reach)
         if closed and style.fill is not None:
             fill = skia.Paint(
                 AntiAlias=True,
@@ -115,10 +138,15 @@ class SkiaPen(BasePen):
                 AntiAlias=True,
                 Style=skia.Paint.kStroke_Style,
                 StrokeWidth=style.width,
-                StrokeCap=skia.Paint.kRound_Cap,
-                StrokeJoin=skia.Paint.kRound_Join,
+                StrokeCap=_CAPS[style.cap],
+                StrokeJoin=_JOINS[style.join],
                 Color4f=_colour(style.color),
             )
+            if style.join == "miter":
+                ink.setStrokeMiter(4.0)  # SVG's default stroke-miterlimit
+            dash = _dash(style)
+            if dash is not None:
+                ink.setPathEffect(dash)
             self.canvas.drawPath(path, ink)
 
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:

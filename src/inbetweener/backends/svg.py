@@ -91,9 +91,13 @@ class SvgPen(BasePen):
             attrs += [
                 f'stroke="{colour}"',
                 f'stroke-width="{_num(s.width)}"',
-                'stroke-linecap="round"',
-                'stroke-linejoin="round"',
+                f'stroke-linecap="{s.cap}"',
+                f'stroke-linejoin="{s.join}"',
             ]
+            if s.dash and sum(s.dash) > 0:
+                attrs.append(f'stroke-dasharray="{" ".join(_num(v) for v in s.dash)}"')
+                if s.dash_offset:
+                    attrs.append(f'stroke-dashoffset="{_num(s.dash_offset)}"')
             if alpha < 1:
                 attrs.append(f'stroke-opacity="{_num(alpha)}"')
         self.elements.append(f"<path {' '.join(attrs)}/>")

@@ -264,29 +264,57 @@ def _hex(rgba: RGBA) -> str:
 
 
 def _style_json(style: Style) -> dict[str, Any]:
-    return {
+    """A style as the scene file writes it (what is the default left out)."""
+    out: dict[str, Any] = {
         "width": round(style.width, _DECIMALS),
         "color": _hex(style.color),
         "fill": _hex(style.fill) if style.fill is not None else None,
         "curve": style.curve,
     }
+    if style.fill_rule != "nonzero":
+        out["fill_rule"] = style.fill_rule
+    if style.dash:
+        out["dash"] = [round(v, _DECIMALS) for v in style.dash]
+        if style.dash_offset:
+            out["dash_offset"] = round(style.dash_offset, _DECIMALS)
+    if style.cap != "round":
+        out["cap"] = style.cap
+    if style.join != "round":
+        out["join"] = style.join
+    return out
 
 
 def _rows(drawing: Drawing) -> list[list[Any]]:
     return [[round(x, _DECIMALS), round(y, _DECIMALS), k] for x, y, k in drawing.rows()]
 
 
+def _runs(compound: tuple[int, ...]) -> list[list[int]]:
+    """A drawing's ``compound`` (scene files) from :attr:`Layer.compound`: the runs of
+    strokes filled as one path."""
+    runs: dict[int, list[int]] = {}
+    for i, first in enumerate(compound):
+        runs.setdefault(first, []).append(i)
+    return [run for run in runs.values() if len(run) > 1]
+
+
 def _drawing_json(
-    drawing: Drawing, styles: tuple[Style, ...], names: dict[Style, str]
+    drawing: Drawing,
+    styles: tuple[Style, ...],
+    names: dict[Style, str],
+    compound: tuple[int, ...] = (),
 ) -> dict[str, Any]:
     own = [names[s] for s in styles]
     common = Counter(own).most_common(1)[0][0] if own else None
-    return {
+    out: dict[str, Any] = {
         "points": _rows(drawing),
         "closed": [i for i, c in enumerate(drawing.closed) if c],
         "style": common,
         "stroke_styles": {str(i): n for i, n in enumerate(own) if n != common},
     }
+    runs = [r for r in _runs(compound) if all(drawing.closed[i] for i in r)]
+    if runs:
+        out["compound"] = runs
+    return out
 
 
 def _key_points(keys: list[Drawing]) -> tuple[int, int]:
@@ -405,10 +433,13 @@ def _svg_scene(
     if keys:
         names, drawings, per_stroke, found = aligned_keys(imported, turn=turn)
         notes = _turn_notes(names, found)
+        # Every frame is drawn in the first key's stroke order, so its holes are every key's.
+        holes = [imported.compound.get(names[0], ())] * len(names)
     else:
         names = list(imported.drawings)
         drawings = [imported.drawings[n] for n in names]
         per_stroke = [imported.styles[n] for n in names]
+        holes = [imported.compound.get(n, ()) for n in names]
     names = _scene_names(names, notes)
     style_names: dict[Style, str] = {}
     for styles in per_stroke:
@@ -428,8 +459,8 @@ def _svg_scene(
         "canvas": {"width": width, "height": height, "fps": 12, "background": paper},
         "styles": styles_json,
         "drawings": {
-            n: _drawing_json(d, st, style_names)
-            for n, d, st in zip(names, drawings, per_stroke, strict=True)
+            n: _drawing_json(d, st, style_names, h)
+            for n, d, st, h in zip(names, drawings, per_stroke, holes, strict=True)
         },
         "paths": {},
     }

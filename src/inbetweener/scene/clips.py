@@ -66,9 +66,10 @@ class StillClip:
     duration: int
     keys: frozenset[int] = frozenset({0})
     paths: tuple[FloatArray, ...] = ()
+    compound: tuple[int, ...] = ()  # frame.Layer.compound: the drawing's holes
 
     def layers(self, w: FloatArray) -> list[Layer]:
-        layer = Layer(self.drawing, self.styles)
+        layer = Layer(self.drawing, self.styles, compound=self.compound)
         return [layer] * len(w)
 
     def points(self, w: FloatArray, indices: Sequence[int]) -> ComplexArray:
@@ -117,6 +118,7 @@ class MotionClip:
     styles: tuple[tuple[Style, ...], ...]  # per transition
     keys: frozenset[int]
     paths: tuple[FloatArray, ...] = ()
+    compounds: tuple[tuple[int, ...], ...] = ()  # per transition (or none): Layer.compound
     _offsets: tuple[int, ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -145,8 +147,13 @@ class MotionClip:
             tr = self.transitions[t]
             z = tr.z(j)
             styles = self.styles[t]
+            holes = self.compounds[t] if self.compounds else ()
             for r, zr in zip(rows.tolist(), z, strict=True):
-                done[r] = Layer(tr.start.with_points(np.stack([zr.real, zr.imag], axis=1)), styles)
+                done[r] = Layer(
+                    tr.start.with_points(np.stack([zr.real, zr.imag], axis=1)),
+                    styles,
+                    compound=holes,
+                )
         return [done[k] for k in inverse.tolist()]
 
     def points(self, w: FloatArray, indices: Sequence[int]) -> ComplexArray:

@@ -33,6 +33,11 @@ def style_from_model(model: StyleModel, *, curve: str) -> Style:
         fill=parse_colour(model.fill) if model.fill else None,
         curve=model.curve or curve,  # type: ignore[arg-type]
         marks=model.marks,
+        fill_rule=model.fill_rule,
+        dash=tuple(model.dash),
+        dash_offset=model.dash_offset,
+        cap=model.cap,
+        join=model.join,
     )
 
 
@@ -63,6 +68,8 @@ class Context:
     styles: dict[str, Style] = field(default_factory=dict)
     drawings: dict[str, Drawing] = field(default_factory=dict)
     drawing_styles: dict[str, tuple[Style, ...]] = field(default_factory=dict)
+    # Per drawing with compound fills, frame.Layer.compound (the first stroke of each one's fill).
+    drawing_compound: dict[str, tuple[int, ...]] = field(default_factory=dict)
     paths: dict[str, MotionPath] = field(default_factory=dict)
     uses: dict[str, set[str]] = field(default_factory=dict)
     parsed: Parsed | None = None  # what earlier compiles parsed, reused where unchanged
@@ -106,6 +113,8 @@ class Context:
                     parsed.drawings[name] = (rows, d)
             self.drawings[name] = d
             self.drawing_styles[name] = self._stroke_styles(name, d)
+            if dm.compound:
+                self.drawing_compound[name] = self._compound(name, d)
         for name, pm in m.paths.items():
             curve = pm.curve or m.curve
             if curve == "polyline":
@@ -138,6 +147,31 @@ class Context:
                     f"stroke {key} does not exist; drawing {name!r} has {len(d.strokes)} strokes",
                 )
             out[int(key)] = self.style(style_name, here)
+        return tuple(out)
+
+    def _compound(self, name: str, d: Drawing) -> tuple[int, ...]:
+        """:attr:`~inbetweener.frame.Layer.compound` of a drawing's ``compound`` runs, each
+        checked: consecutive closed strokes that exist, no stroke in two."""
+        out = list(range(len(d.strokes)))
+        for k, run in enumerate(self.model.drawings[name].compound):
+            here: Loc = ["drawings", name, "compound", k]
+            if len(run) < 2 or run != list(range(run[0], run[0] + len(run))):
+                raise self.fail(
+                    here, f"expected two or more consecutive stroke indices, got {run[:8]}"
+                )
+            if run[-1] >= len(d.strokes):
+                raise self.fail(
+                    here,
+                    f"stroke {run[-1]} does not exist; drawing {name!r} has "
+                    f"{len(d.strokes)} strokes",
+                )
+            for i in run:
+                if not d.closed[i]:
+                    raise self.fail(here, f"stroke {i} is open; a compound fill is closed strokes")
+                if out[i] != i:
+                    raise self.fail(here, f"stroke {i} is in two compound fills")
+            for i in run[1:]:
+                out[i] = run[0]
         return tuple(out)
 
     # -- references ---------------------------------------------------------------------

@@ -17,7 +17,15 @@ from pydantic import ConfigDict, Discriminator, Field, Strict, Tag, model_valida
 
 from ..records import MAX_FPS, MIN_FPS
 from ..records import SHOT_KINDS as KINDS
-from ..style import DEFAULT_BACKGROUND, DEFAULT_COLOUR, DEFAULT_CURVE, DEFAULT_WIDTH
+from ..style import (
+    DEFAULT_BACKGROUND,
+    DEFAULT_COLOUR,
+    DEFAULT_CURVE,
+    DEFAULT_WIDTH,
+    FILL_RULES,
+    LINE_CAPS,
+    LINE_JOINS,
+)
 from .fields import (
     MAX_FRAMES,
     Colour,
@@ -82,13 +90,28 @@ class CanvasModel(Strict_):
 class StyleModel(Strict_):
     """How a stroke is inked: line width (pixels), colour, a fill for closed strokes, the
     curve generator (default: the scene's ``curve``), and whether to mark the read points
-    (as in the paper's Figure 10)."""
+    (as in the paper's Figure 10); the fill rule of a compound fill that this style starts
+    (see :attr:`DrawingModel.compound`), and dashes, caps and joins as SVG's."""
 
     width: Annotated[float, Strict(), Field(ge=0, le=1000, allow_inf_nan=False)] = DEFAULT_WIDTH
     color: Colour = DEFAULT_COLOUR
     fill: Colour | None = None
     curve: CurveName | None = None
     marks: bool = False
+    fill_rule: Literal[FILL_RULES] = Field(  # type: ignore[valid-type]
+        "nonzero",
+        description="compound fills: nonzero (a loop drawn the other way cuts a hole) or "
+        "evenodd (every inner loop cuts a hole)",
+    )
+    dash: list[Annotated[float, Strict(), Field(ge=0, le=1e5, allow_inf_nan=False)]] = Field(
+        default_factory=list,
+        max_length=64,
+        description="dash and gap lengths in pixels, repeated along the stroke (SVG's "
+        "stroke-dasharray); empty: solid",
+    )
+    dash_offset: Annotated[float, Strict(), Field(ge=-1e5, le=1e5, allow_inf_nan=False)] = 0.0
+    cap: Literal[LINE_CAPS] = "round"  # type: ignore[valid-type]
+    join: Literal[LINE_JOINS] = "round"  # type: ignore[valid-type]
 
 
 class DrawingModel(Strict_):
@@ -103,6 +126,12 @@ class DrawingModel(Strict_):
     style: Name | None = Field(None, description="name of the style for every stroke")
     stroke_styles: dict[Annotated[str, Field(pattern=r"^[0-9]{1,7}$")], Name] = Field(
         default_factory=dict, description="stroke index (as a string) -> style name"
+    )
+    compound: list[list[Index]] = Field(
+        default_factory=list,
+        max_length=1_000_000,
+        description="compound fills (holes): each a run of consecutive closed strokes filled "
+        "as one path by the first one's fill and fill rule, e.g. [[0, 1]] for a ring",
     )
 
 

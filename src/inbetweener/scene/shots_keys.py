@@ -28,7 +28,8 @@ __all__ = ["compile_hold", "compile_type1", "compile_type2"]
 
 def compile_hold(ctx: Context, shot: HoldShot, loc: Loc) -> StillClip:
     d = ctx.drawing(shot.drawing, [*loc, "drawing"])
-    return StillClip(d, ctx.drawing_styles[shot.drawing], shot.frames)
+    holes = ctx.drawing_compound.get(shot.drawing, ())
+    return StillClip(d, ctx.drawing_styles[shot.drawing], shot.frames, compound=holes)
 
 
 def _path(ctx: Context, ref: str | list[str] | None, transition: int, count: int, loc: Loc) -> Any:
@@ -202,6 +203,7 @@ def compile_type1(ctx: Context, shot: Type1Shot, loc: Loc) -> MotionClip:
         )
     transitions: list[Transition] = []
     styles: list[tuple[Style, ...]] = []
+    compounds: list[tuple[int, ...]] = []
     paths: list[Any] = []
     keys_at: set[int] = {0}
     offset = 0
@@ -231,10 +233,14 @@ def compile_type1(ctx: Context, shot: Type1Shot, loc: Loc) -> MotionClip:
         _check(ctx, tr, loc)
         transitions.append(tr)
         styles.append(ctx.drawing_styles[shot.keys[t]])
+        compounds.append(ctx.drawing_compound.get(shot.keys[t], ()))
         paths.extend(_lines(parts))
         offset += frames[t] - 1
         keys_at.add(offset)
-    return MotionClip(tuple(transitions), tuple(styles), frozenset(keys_at), tuple(paths))
+    return MotionClip(
+        tuple(transitions), tuple(styles), frozenset(keys_at), tuple(paths),
+        compounds=tuple(compounds) if any(compounds) else (),
+    )  # fmt: skip
 
 
 def compile_type2(ctx: Context, shot: Type2Shot, loc: Loc) -> MotionClip:
@@ -245,4 +251,8 @@ def compile_type2(ctx: Context, shot: Type2Shot, loc: Loc) -> MotionClip:
     )  # fmt: skip
     tr = Transition(d, None, tuple(parts), shot.frames, where=f"{ctx.source}: {ctx.where(loc)}")
     _check(ctx, tr, loc)
-    return MotionClip((tr,), (ctx.drawing_styles[shot.drawing],), frozenset({0}), _lines(parts))
+    holes = ctx.drawing_compound.get(shot.drawing, ())
+    return MotionClip(
+        (tr,), (ctx.drawing_styles[shot.drawing],), frozenset({0}), _lines(parts),
+        compounds=(holes,) if holes else (),
+    )  # fmt: skip

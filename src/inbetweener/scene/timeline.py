@@ -11,6 +11,7 @@ in the carrier's first frame to where they are now (an animator's peg).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -296,10 +297,11 @@ def _moved(layer: Layer, a: complex, b: complex) -> Layer:
         return layer
     p = layer.drawing.points
     z = a * (p[:, 0] + 1j * p[:, 1]) + b
-    return Layer(layer.drawing.with_points(np.stack([z.real, z.imag], axis=1)), layer.styles)
+    moved = layer.drawing.with_points(np.stack([z.real, z.imag], axis=1))
+    return dataclasses.replace(layer, drawing=moved)
 
 
 def _finish(layer: Layer, owner: SceneLayer) -> Layer:
     if layer.opacity == owner.opacity and layer.name == owner.name:
         return layer
-    return Layer(layer.drawing, layer.styles, owner.opacity, owner.name)
+    return dataclasses.replace(layer, opacity=owner.opacity, name=owner.name)
