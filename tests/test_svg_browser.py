@@ -246,7 +246,7 @@ UNSUPPORTED = (
     '<path d="M0 0L50 50" stroke="black" clip-path="url(#c)"/>'
     '<path d="M0 10L50 60" stroke="black" mask="url(#m)"/>'
     '<path d="M0 20L50 70" stroke="black" marker-end="url(#a)"/>'
-    '<path d="M0 30L50 80" style="stroke:black;stroke-dasharray:4 2;stroke-linecap:butt"/>'
+    '<path d="M0 30L50 80" style="stroke:black;stroke-dasharray:4% 2%;stroke-linecap:butt"/>'
     '<rect x="60" y="60" width="10" height="10" fill="url(#p)"/>'
     '<path d="M60 0L90 30" stroke="black" stroke-linejoin="miter" paint-order="stroke"/>'
     '<g transform="scale(3 1)"><path d="M0 90L20 90" stroke="black"/></g>'
@@ -259,10 +259,11 @@ def test_what_is_not_drawn_as_drawn_is_said_in_one_line(tmp_path: Path) -> None:
     (line,) = import_svg(path).warnings
     assert line.startswith(f"{path}: warning: not as drawn: ")
     for what in ("1 × text drawn as outlines", "1 × clip paths", "1 × masks", "1 × markers",
-                 "1 × dash arrays (drawn solid)", "1 × patterns", "butt or square caps",
-                 "miter or bevel joins", "paint-order",
+                 "1 × dash arrays in units not read (drawn solid)", "1 × patterns",
+                 "paint-order",
                  "non-uniform scales of stroke widths (width averaged)"):  # fmt: skip
         assert what in line, what
+    assert "caps" not in line and "joins" not in line  # drawn as drawn (styles)
     plain = write(tmp_path, '<path d="M0 0L50 50" stroke="black" fill="none"/>', "plain.svg")
     assert import_svg(plain).warnings == ()
 

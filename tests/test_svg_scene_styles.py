@@ -164,3 +164,82 @@ def test_a_layer_compound_is_kept_when_carried_and_given_its_opacity() -> None:
     owner = SceneLayer("x", (), opacity=0.5)
     finished = _finish(layer, owner)
     assert finished.compound == (0, 0) and finished.opacity == 0.5
+
+
+# -- dashes, caps and joins -------------------------------------------------------------------
+
+# A dashed line (dashes 10 long from x=10, gaps 10; width 6, scaled 2x by its group) and a
+# wedge whose apex at (50, 60) is joined as the file says.
+LINE = (
+    '<g transform="scale(2)"><path d="M5 10 H45" stroke="black" stroke-width="3" fill="none" '
+    'stroke-dasharray="5 5" stroke-linecap="{cap}"/></g>'
+)
+WEDGE = (
+    '<path d="M10 120 L50 60 L90 120" stroke="black" stroke-width="10" fill="none" '
+    'stroke-linejoin="{join}"/>'
+)
+TALL = HEAD.replace('height="100" viewBox="0 0 100 100"', 'height="130" viewBox="0 0 100 130"')
+
+
+def scene_pixels(tmp_path: Path, body: str, name: str) -> tuple[NDArray[np.uint8], Path]:
+    """The file imported as a scene and its first frame rendered (library calls), and the
+    file (for a reference renderer)."""
+    path = tmp_path / name
+    path.write_text(TALL + body + "</svg>", encoding="utf-8")
+    scene = scene_from_json(json.loads(json.dumps(svg_scene(import_svg(path, tolerance=0.1)))))
+    canvas = RasterCanvas((100, 130), (100, 130), background=WHITE)
+    return canvas.render(scene.frame(0)).copy(), path
+
+
+@pytest.mark.parametrize("cap", ["butt", "square", "round"])
+def test_dashes_and_caps_are_drawn_as_the_file_says(tmp_path: Path, cap: str) -> None:
+    pixels, path = scene_pixels(tmp_path, LINE.format(cap=cap), f"{cap}.svg")
+    row = pixels[20, :, :3].mean(axis=1)
+    assert row[15] == 0 and row[35] == 0  # in the dashes (10..20, 30..40)
+    assert row[25] == 255 and row[45] == 255  # in the gaps: a cap reaches 3 px (half-width)
+    assert (row[21] == 255) == (cap == "butt")  # after a dash: its cap, if any
+    assert (row[7] == 255) == (cap == "butt")  # before the first dash
+    assert row[2] == 255
+    theirs = reference_raster(path, (100, 130))[..., :3].astype(float)
+    rms = float(np.sqrt(((pixels[..., :3].astype(float) - theirs) ** 2).mean()))
+    assert rms < 8.0
+
+
+@pytest.mark.parametrize("join", ["miter", "bevel", "round"])
+def test_joins_are_drawn_as_the_file_says(tmp_path: Path, join: str) -> None:
+    pixels, path = scene_pixels(tmp_path, WEDGE.format(join=join), f"{join}.svg")
+    # the miter's tip is 9 px above the apex, a round join's top 5, a bevel's 2.8
+    column = pixels[:, 50, :3].mean(axis=1)
+    assert (column[53] < 128) == (join == "miter")
+    assert (column[56] < 128) == (join != "bevel")
+    theirs = reference_raster(path, (100, 130))[..., :3].astype(float)
+    rms = float(np.sqrt(((pixels[..., :3].astype(float) - theirs) ** 2).mean()))
+    assert rms < 8.0
+
+
+def test_dashes_survive_the_scene_file_and_every_writer(tmp_path: Path) -> None:
+    path = tmp_path / "d.svg"
+    path.write_text(TALL + LINE.format(cap="square") + WEDGE.format(join="bevel") + "</svg>")
+    doc = svg_scene(import_svg(path))
+    styles = list(doc["styles"].values())
+    assert {"dash": [10.0, 10.0], "cap": "square"}.items() <= styles[0].items()
+    assert styles[1]["join"] == "bevel" and "dash" not in styles[1]
+    scene_path = tmp_path / "d.json"
+    scene_path.write_text(json.dumps(doc), encoding="utf-8")
+    svg_out = tmp_path / "out.svg"
+    done = run_cli("render", str(scene_path), "-o", str(svg_out), "--frames", "1")
+    assert done.returncode == 0, done.stderr
+    text = svg_out.read_text()
+    assert 'stroke-dasharray="10 10"' in text and 'stroke-linecap="square"' in text
+    assert 'stroke-linejoin="bevel"' in text
+    from inbetweener.render.lottie import LottieOptions, lottie_document
+
+    scene = scene_from_json(doc)
+    lottie = lottie_document([scene.frame(0)], canvas=(100, 130), fps=12, options=LottieOptions())
+    strokes = [
+        item for group in lottie["layers"][0]["shapes"] for item in group["it"]
+        if item["ty"] == "st"
+    ]  # fmt: skip
+    dashed = next(st for st in strokes if "d" in st)
+    assert dashed["lc"] == 3 and [d["v"]["k"] for d in dashed["d"]] == [10, 10, 0]
+    assert any(st["lj"] == 3 for st in strokes)

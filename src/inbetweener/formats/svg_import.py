@@ -20,14 +20,16 @@ filled becomes a closed fill-only stroke plus the open stroke.
 What does not carry over is said, one line per file, in :attr:`SvgImport.warnings` (and by
 the command): images are left out (counted in :attr:`SvgImport.skipped`), text is drawn as
 the outlines of its glyphs in the fonts at hand (skia's; a ``<text>`` holding ``<tspan>`` or
-``<textPath>`` is left out), and clip paths, masks, markers, patterns, dash arrays, caps
-and joins other than round, ``paint-order`` and non-uniform scales of a stroke's width are
-approximated or left out (counted in :attr:`SvgImport.approximated`). A gradient paints in
-the mean of its stops.
+``<textPath>`` is left out), and clip paths, masks, markers, patterns, dash arrays in
+units not read (drawn solid), ``paint-order`` and non-uniform scales of a stroke's width
+are approximated or left out (counted in :attr:`SvgImport.approximated`). A gradient paints
+in the mean of its stops.
+Dashes, caps and joins are the strokes' styles (SVG's defaults: butt caps, miter joins).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections import Counter
@@ -148,12 +150,17 @@ def _outlines(shape: SvgShape, method: Method, tol: float) -> list[_Outline]:
                 rest.append(ctrl)
     compound = len(filled) > 1
     rule = shape.fill_rule if compound else "nonzero"
+    pen = Style(shape.width, ink, None, method)
+    if shape.stroke is not None:
+        pen = dataclasses.replace(
+            pen, dash=shape.dash, dash_offset=shape.dash_offset, cap=shape.cap, join=shape.join
+        )
     out: list[_Outline] = [
-        (ctrl, True, Style(width, ink, shape.fill, method, fill_rule=rule), compound)
-        for ctrl, width in filled
+        (ctrl, True, dataclasses.replace(pen, width=w, fill=shape.fill, fill_rule=rule), compound)
+        for ctrl, w in filled
     ]
-    out += [(ctrl, True, Style(shape.width, ink, None, method), False) for ctrl in hollow]
-    out += [(ctrl, False, Style(shape.width, ink, None, method), False) for ctrl in rest]
+    out += [(ctrl, True, pen, False) for ctrl in hollow]
+    out += [(ctrl, False, pen, False) for ctrl in rest]
     return out
 
 

@@ -12,9 +12,11 @@ at most :data:`MAX_SEGMENTS` path segments, and every coordinate a finite number
 (lines and quadratics exactly, arcs as svgelements' cubic approximation). Every refusal is a
 :class:`FormatError` naming the file and the element.
 
-What the reader does not draw as a browser would is counted by kind in
-:attr:`SvgDocument.approximated` (clip paths, masks, markers, dash arrays drawn solid,
-patterns, caps and joins other than round, ``paint-order``, non-uniform scales of a stroke's
+Dashes (``stroke-dasharray``, ``stroke-dashoffset``, scaled by the transforms as the width
+is), caps and joins are kept (:attr:`SvgShape.dash`, ``cap``, ``join``; SVG's defaults are
+butt caps and miter joins). What the reader does not draw as a browser would is counted by
+kind in :attr:`SvgDocument.approximated` (clip paths, masks, markers, dash arrays in units
+it cannot read, drawn solid, patterns, ``paint-order``, non-uniform scales of a stroke's
 width, which is their geometric mean), for the import to say so.
 """
 
@@ -34,7 +36,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 
 from .._types import ComplexArray
-from ..style import RGBA, FillRule
+from ..style import LINE_CAPS, LINE_JOINS, RGBA, FillRule, LineCap, LineJoin
 from .jsonio import FormatError
 from .svg_guard import check_structure, describe, href, local_name, parse_xml, read_bytes
 
@@ -65,7 +67,8 @@ class SvgShape:
 
     ``stroke`` and ``fill`` are RGBA in 0..1 (alpha includes the opacities) or None;
     ``width`` is the stroke width in user units of the outermost viewport; ``fill_rule``
-    is how its subpaths fill together ("nonzero" or "evenodd").
+    is how its subpaths fill together ("nonzero" or "evenodd"); ``dash`` (lengths in the
+    width's units; empty: solid), ``dash_offset``, ``cap`` and ``join`` how it is inked.
     """
 
     element: str
@@ -75,6 +78,10 @@ class SvgShape:
     width: float
     fill: RGBA | None
     fill_rule: FillRule = "nonzero"
+    dash: tuple[float, ...] = ()
+    dash_offset: float = 0.0
+    cap: LineCap = "butt"
+    join: LineJoin = "miter"
 
 
 @dataclass(frozen=True)
@@ -179,22 +186,70 @@ def _approximations(root: ET.Element) -> dict[str, int]:
             counts["masks (ignored: drawn unmasked)"] += 1
         if any(_PROPS_URL.match(props.get(k, "")) for k in _MARKERS):
             counts["markers (left out)"] += 1
-        if props.get("stroke-dasharray", "none") not in ("none", "", "0"):
-            counts["dash arrays (drawn solid)"] += 1
+        if _dashes(props.get("stroke-dasharray", "none")) is None:
+            counts["dash arrays in units not read (drawn solid)"] += 1
         for key in ("fill", "stroke"):
             m = _PROPS_URL.match(props.get(key, ""))
             if m and m.group(1) in patterns:
                 counts["patterns (painted grey)"] += 1
-        if props.get("stroke-linecap", "round") not in ("round", "inherit"):
-            counts["butt or square caps (drawn round)"] += 1
-        if props.get("stroke-linejoin", "round") not in ("round", "inherit"):
-            counts["miter or bevel joins (drawn round)"] += 1
+        if props.get("stroke-linejoin", "miter") in ("miter-clip", "arcs"):
+            counts["miter-clip or arcs joins (drawn as miter)"] += 1
         order = props.get("paint-order", "normal").split()
         if order and order[0] in ("stroke", "markers") and order != ["normal"]:
             counts["paint-order (fill drawn over the stroke as usual)"] += 1
         if elem.get("transform") and stroked[id(elem)] and _non_uniform(elem.get("transform", "")):
             counts["non-uniform scales of stroke widths (width averaged)"] += 1
     return dict(counts)
+
+
+_LENGTH = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?(px)?$")
+
+
+def _user_length(text: str) -> float | None:
+    """A length in user units ("4", "4px"), or None (percentages, other units)."""
+    text = text.strip()
+    if _LENGTH.match(text) is None:
+        return None
+    v = float(text.removesuffix("px"))
+    return v if math.isfinite(v) and abs(v) <= MAX_COORDINATE else None
+
+
+def _dashes(text: str) -> tuple[float, ...] | None:
+    """A ``stroke-dasharray`` as lengths (empty: solid), or None for one we cannot read
+    (percentages, other units, negative lengths), which is drawn solid and said."""
+    text = text.strip()
+    if text in ("none", "", "inherit", "initial"):
+        return ()
+    out: list[float] = []
+    for part in re.split(r"[\s,]+", text):
+        v = _user_length(part)
+        if v is None or v < 0:
+            return None
+        out.append(v)
+    if sum(out) <= 0:
+        return ()  # all zero: solid, as SVG says
+    return tuple(out * 2 if len(out) % 2 else out)
+
+
+def _line_style(elem: Any, width: float) -> dict[str, Any]:
+    """A shape's dashes (scaled as its ``width`` was by the transforms), caps and joins."""
+    values = elem.values
+    cap = str(values.get("stroke-linecap", "butt")).strip()
+    join = str(values.get("stroke-linejoin", "miter")).strip()
+    join = "miter" if join in ("miter-clip", "arcs") else join
+    out: dict[str, Any] = {
+        "cap": cap if cap in LINE_CAPS else "butt",
+        "join": join if join in LINE_JOINS else "miter",
+    }
+    dash = _dashes(str(values.get("stroke-dasharray", "none")))
+    if dash:
+        # the width before the transforms: the dashes scale as it did
+        raw = _user_length(str(values.get("stroke-width", "1"))) or 0.0
+        scale = width / raw if raw > 0 and width > 0 else 1.0
+        offset = _user_length(str(values.get("stroke-dashoffset", "0"))) or 0.0
+        out["dash"] = tuple(v * scale for v in dash)
+        out["dash_offset"] = offset * scale
+    return out
 
 
 def _drop_nested_text(root: ET.Element) -> int:
@@ -584,6 +639,7 @@ def _read_shape(
         width=width if stroke is not None else 0.0,
         fill=fill,
         fill_rule=rule,
+        **(_line_style(elem, width) if stroke is not None else {}),
     )
 
 

@@ -12,7 +12,8 @@ head) is keyframed transparent there. Layers are Lottie shape layers, in the sam
 (Lottie lists the top one first), over a solid layer of the canvas's background. Colours
 keep their alpha (as the opacity of the stroke or the fill). The strokes of a compound fill
 (:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled together by
-its fill rule, so holes stay holes.
+its fill rule, so holes stay holes. Caps, joins and dashes are the stroke's (its first
+frame's style).
 """
 
 from __future__ import annotations
@@ -246,6 +247,11 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     return {"a": 1, "k": out}
 
 
+# Lottie's caps (1 butt, 2 round, 3 square) and joins (1 miter, 2 round, 3 bevel).
+_CAPS = {"butt": 1, "round": 2, "square": 3}
+_JOINS = {"miter": 1, "round": 2, "bevel": 3}
+
+
 def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> dict[str, Any]:
     """The group of stroke ``s`` (and of the others of its compound fill, ``members``, the
     first one's style inking and filling all of them, by its fill rule)."""
@@ -270,8 +276,16 @@ def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> 
         {"ty": "sh", "nm": f"stroke {s + m}", "ks": _path(member, tolerance)}
         for m, member in enumerate(members)
     ]
-    items.append({"ty": "st", "c": _hold(times, colours), "o": _hold(times, inks),
-                  "w": _hold(times, widths), "lc": 2, "lj": 2, "ml": 4})  # fmt: skip
+    first: Style = present[0][2]
+    ink = {"ty": "st", "c": _hold(times, colours), "o": _hold(times, inks),
+           "w": _hold(times, widths), "lc": _CAPS[first.cap], "lj": _JOINS[first.join],
+           "ml": 4}  # fmt: skip
+    if first.dash and sum(first.dash) > 0:
+        ink["d"] = [{"n": "d" if j % 2 == 0 else "g", "nm": f"{j}", "v": {"a": 0, "k": round(
+            v * scale, 3)}} for j, v in enumerate(first.dash)] + [
+            {"n": "o", "nm": "offset", "v": {"a": 0, "k": round(first.dash_offset * scale, 3)}}
+        ]  # fmt: skip
+    items.append(ink)
     if any(f is not None for f in fills):
         solid = [f if f is not None else [0, 0, 0, 1] for f in fills]
         rule = 2 if len(members) > 1 and present[0][2].fill_rule == "evenodd" else 1
