@@ -133,3 +133,37 @@ def test_the_command_line_writes_lottie(tmp_path: Path) -> None:
     assert json.loads((tmp_path / "o.json").read_text())["op"] == 48
     bare = run_cli("render", str(EXAMPLES / "obaq.json"), "-o", str(tmp_path / "x.json"))
     assert bare.returncode == 2 and "--format lottie" in bare.stderr
+
+
+def test_a_stroke_that_only_moves_is_one_path_carried_by_its_group() -> None:
+    """Keyframes only where a shape changes: a stroke translated from frame to frame is its
+    first shape, static, under a group position keyframed per frame (issue 19: Oba-Q's
+    spiral eyes and the walker were a full path per frame); one that changes shape is not."""
+    from inbetweener.core.drawing import Drawing
+    from inbetweener.frame import Frame, Layer
+    from inbetweener.render.lottie import lottie_document
+    from inbetweener.style import Style
+
+    both = Drawing.from_rows(
+        [(0, 0, "start"), (40, 10, "smooth"), (50, 50, "smooth"), (10, 40, "end"),
+         (0, 80, "start"), (30, 60, "smooth"), (60, 80, "end")],
+        closed=[0],
+    )  # fmt: skip
+    frames = []
+    for k in range(6):
+        move = np.zeros((7, 2))
+        move[:4] = [7.25 * k, 3.5 * k]  # the loop moves
+        move[5] = [0, 4 * k]  # the wave bends
+        layer = Layer(both.with_points(both.points + move), (Style(width=3),) * 2)
+        frames.append(Frame(k, (layer,)))
+    doc = lottie_document(frames, canvas=(200, 150), fps=12, options=LottieOptions())
+    bent_group, loop_group = doc["layers"][0]["shapes"]  # the top stroke first
+    path = loop_group["it"][0]["ks"]
+    assert path["a"] == 0  # one shape for all frames
+    position = loop_group["it"][-1]["p"]
+    assert position["a"] == 1
+    assert [k["s"] for k in position["k"]] == [[7.25 * k, 3.5 * k] for k in range(6)]
+    # where the shape is drawn: its first vertex, carried, is the moved drawing's point 0
+    assert path["k"]["v"][0] == [0, 0]
+    assert bent_group["it"][0]["ks"]["a"] == 1  # the bending stroke changes: keyframed
+    assert bent_group["it"][-1]["p"] == {"a": 0, "k": [0, 0]}

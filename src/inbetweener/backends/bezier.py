@@ -2,11 +2,12 @@
 
 A stroke's smoothed polyline (SPEC section 3) passes through every typed point; here each
 span between two typed points becomes the fewest cubic Bézier pieces (split at equal arc
-lengths) that stay within ``tolerance`` of the polyline both ways (the largest distance from
-a sample of the one to the other). Each piece is the least-squares fit with fixed ends and
-fixed tangent directions (Schneider's method, chord-length parameters): at a smooth point
-the direction is the polyline's through it, so neighbouring pieces join smoothly; at a
-corner, at a start and an end, each side keeps its own. A piece that still misses after
+lengths; their count found by doubling, then by bisection) that stay within ``tolerance``
+of the polyline both ways (the largest distance from a sample of the one to the other).
+Each piece is the least-squares fit with fixed ends and fixed tangent directions
+(Schneider's method, chord-length parameters): at a smooth point the direction is the
+polyline's through it, so neighbouring pieces join smoothly; at a corner, at a start and
+an end, each side keeps its own. A piece that still misses after
 :data:`MAX_PIECES` is halved until it fits (a single polyline segment is drawn straight,
 exactly the polyline).
 
@@ -37,6 +38,8 @@ __all__ = [
 
 # A span split into more pieces than this is drawn as its polyline's segments.
 MAX_PIECES = 512
+# Halvings of the gap between too few pieces and enough, after doubling.
+_SEARCH = 3
 _CORNER = 2
 _SMOOTH = 1
 # A polyline stroke's typed point where it turns by more than this is kept as a vertex.
@@ -201,7 +204,8 @@ def _span(
     p: FloatArray, t0: FloatArray, t1: FloatArray, k: int, tolerance: float, *, last: bool
 ) -> tuple[list[FloatArray], float]:
     """Span ``p`` in ``k`` pieces, and the largest error; on the ``last`` try a piece still
-    beyond the tolerance is drawn as its polyline's segments."""
+    beyond the tolerance is drawn as its polyline's segments, on another the first piece
+    beyond it ends the try (its pieces are not used)."""
     cuts = _cuts(p, k)
     out: list[FloatArray] = []
     worst = 0.0
@@ -214,6 +218,8 @@ def _span(
             continue
         out.append(ctrl)
         worst = max(worst, err)
+        if not last and err > tolerance:
+            break
     return out, worst
 
 
@@ -263,9 +269,20 @@ def fit_stroke(
         else:
             k = min(max(1, (len(p) - 1) // 48), most)  # long spans: start near the answer
             got, err = _span(p, t0, t1, k, tolerance, last=k == most)
+            low = 0  # the most pieces known to miss
             while err > tolerance and k < most:
-                k = min(k * 2, most)
+                low, k = k, min(k * 2, most)
                 got, err = _span(p, t0, t1, k, tolerance, last=k == most)
+            # Fewer, between the last miss and the first fit: three halvings of the gap
+            # (within an eighth of it of the fewest, at a third of a full search's cost).
+            for _ in range(_SEARCH if err <= tolerance else 0):
+                if k - low > 1:
+                    mid = (low + k) // 2
+                    g, e = _span(p, t0, t1, mid, tolerance, last=False)
+                    if e <= tolerance:
+                        k, got = mid, g
+                    else:
+                        low = mid
         out.extend(got)
         counts.append(k)
     if not out:  # every typed point in one place: a dot

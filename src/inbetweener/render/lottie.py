@@ -91,6 +91,7 @@ def lottie_document(
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
     runs: dict[tuple[int, str], list[range]] = {}  # each layer's compound fills, as first seen
+    shapes: dict[tuple[int, str, int], _Fit] = {}  # each stroke's first fit
     for k, frame in enumerate(frames):
         for li, layer in enumerate(frame.layers):
             if (li, layer.name) not in layer_names:
@@ -101,13 +102,25 @@ def lottie_document(
                 ]  # fmt: skip
             own = stroke_polylines(layer, tolerance=tolerance)  # drawing units
             lines = [line * scale + [dx, dy] for line in own]
+            joined = {i for r in runs[li, layer.name] for i in r}
             for s, (line, where) in enumerate(zip(lines, stroke_breaks_of(layer, own),
                                                   strict=True)):  # fmt: skip
-                ctrls, counts = fit_stroke(line, where.breaks, where.corners, closed=where.closed,
-                                           tolerance=options.tolerance_px / 3)  # fmt: skip
-                slot = slots.setdefault((li, layer.name, s), [None] * len(frames))
-                fit = _Fit(line, where.breaks, where.corners, ctrls, counts)
-                slot[k] = (fit, where.closed, layer.styles[s], layer.opacity)
+                key = (li, layer.name, s)
+                # A stroke that only moves is its first shape (fitted once) carried by its
+                # group's position (not in a compound fill, whose group carries several).
+                first = shapes.get(key)
+                alone = first is not None and s not in joined
+                shift = line[0] - first.line[0] if alone and first is not None else np.zeros(2)
+                if first is None or not alone or not _moved(first, line - shift, where):
+                    ctrls, counts = fit_stroke(line - shift, where.breaks, where.corners,
+                                               closed=where.closed,
+                                               tolerance=options.tolerance_px / 3)  # fmt: skip
+                    fit = _Fit(line - shift, where.breaks, where.corners, ctrls, counts)
+                    shapes.setdefault(key, fit)
+                else:
+                    fit = first
+                slot = slots.setdefault(key, [None] * len(frames))
+                slot[k] = (fit, where.closed, layer.styles[s], layer.opacity, shift)
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
@@ -150,13 +163,25 @@ def lottie_document(
 
 
 class _Fit(NamedTuple):
-    """One stroke at one frame: its polyline (output pixels), spans and Bézier pieces."""
+    """One stroke at one frame: its polyline (output pixels, less the group's position),
+    spans and Bézier pieces."""
 
     line: FloatArray
     breaks: IntArray
     corners: BoolArray
     ctrls: list[FloatArray]
     counts: list[int]
+
+
+def _moved(first: _Fit, line: FloatArray, where: Any) -> bool:
+    """Whether ``line`` (a frame's stroke less its shift) is the stroke's first shape, to
+    a millionth of a pixel, with the same spans."""
+    return (
+        line.shape == first.line.shape
+        and np.array_equal(where.breaks, first.breaks)
+        and np.array_equal(where.corners, first.corners)
+        and bool(np.abs(line - first.line).max() < 1e-6)
+    )
 
 
 def _vertices(ctrls: list[FloatArray], closed: bool) -> FloatArray:
@@ -174,7 +199,8 @@ def _vertices(ctrls: list[FloatArray], closed: bool) -> FloatArray:
 
 
 def _shape(value: FloatArray, closed: bool) -> list[dict[str, Any]]:
-    i, o, v = (value[:, j].tolist() for j in range(3))
+    rows = _compact(value)
+    i, o, v = ([row[j] for row in rows] for j in range(3))
     return [{"i": i, "o": o, "v": v, "c": bool(closed)}]
 
 
@@ -201,6 +227,22 @@ def _kept(values: list[FloatArray], glide: list[bool], eps: float) -> list[int]:
     return kept
 
 
+def _refit(f: _Fit, pieces: list[int], closed: bool, tolerance: float) -> _Fit:
+    """The stroke in the given pieces per span, if they fit as they are (a piece halved to
+    fit would add vertices to every frame); else its own fit."""
+    ctrls, counts = fit_stroke(
+        f.line, f.breaks, f.corners, closed=closed, tolerance=tolerance, pieces=pieces
+    )
+    return _Fit(f.line, f.breaks, f.corners, ctrls, counts) if len(ctrls) == sum(pieces) else f
+
+
+def _compact(value: FloatArray) -> list[Any]:
+    """Rounded numbers as JSON writes them shortest: whole ones as integers (``12`` for
+    ``12.0``, ``0`` for ``-0.0``)."""
+    return [[[int(x) if x == int(x) else x for x in pair] for pair in row]
+            for row in value.tolist()]  # fmt: skip
+
+
 def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     """One stroke's path at every frame, with the same vertex count throughout (a frame
     without it holds the last); interpolated between frames of the same structure, with a
@@ -208,12 +250,10 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     present = [p for p in per_frame if p is not None]
     fits: list[_Fit] = [p[0] for p in present]
     if len({len(f.counts) for f in fits}) == 1:  # the same spans: the same pieces in each
+        # (so that frames glide), where that many equal pieces fit without halving any
         most = [int(k) for k in np.max([f.counts for f in fits], axis=0)]
-        fits = [
-            f if f.counts == most else _Fit(f.line, f.breaks, f.corners, *fit_stroke(
-                f.line, f.breaks, f.corners, closed=p[1], tolerance=tolerance, pieces=most))
-            for f, p in zip(fits, present, strict=True)
-        ]  # fmt: skip
+        fits = [f if f.counts == most else _refit(f, most, p[1], tolerance)
+                for f, p in zip(fits, present, strict=True)]  # fmt: skip
     count = max(len(f.ctrls) for f in fits)
     closed = bool(present[0][1])
     decimals = 1 if tolerance >= 0.1 else 2  # rounding well within the fit's tolerance
@@ -291,10 +331,29 @@ def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> 
         rule = 2 if len(members) > 1 and present[0][2].fill_rule == "evenodd" else 1
         items.append({"ty": "fl", "c": _hold(times, solid), "o": _hold(times, fill_alpha),
                       "r": rule})  # fmt: skip
-    items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]},
+    items.append({"ty": "tr", "p": _position(per_frame), "a": {"a": 0, "k": [0, 0]},
                   "s": {"a": 0, "k": [100, 100]}, "r": {"a": 0, "k": 0},
                   "o": _hold(times, opacity)})  # fmt: skip
     return {"ty": "gr", "nm": f"stroke {s}", "it": items}
+
+
+def _position(per_frame: list[Any]) -> dict[str, Any]:
+    """The group's position at every frame (what its path is carried by), gliding from
+    frame to frame as the path does; a frame without the stroke holds the last."""
+    shifts: list[list[float]] = []
+    for p in per_frame:
+        here = [round(float(v), 3) for v in p[4]] if p is not None else None
+        shifts.append(here if here is not None else (shifts[-1] if shifts else []))
+    start = next(v for v in shifts if v)
+    shifts = [v or start for v in shifts]
+    if all(v == shifts[0] for v in shifts):
+        return {"a": 0, "k": shifts[0]}
+    keys = [
+        {"t": t, "s": v, "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}}
+        for t, v in enumerate(shifts)
+        if t in (0, len(shifts) - 1) or not (shifts[t - 1] == v == shifts[t + 1])
+    ]
+    return {"a": 1, "k": keys}
 
 
 def check_lottie(job: Any) -> None:
