@@ -8,8 +8,9 @@ colour and, for closed strokes, its fill. Between two frames whose paths have th
 structure the path is interpolated (a 60 Hz player moves it smoothly between the scene's
 frames, and shows exactly our frames at their times); elsewhere it holds (``"h": 1``). A
 stroke that only moves (its first shape translated, with the same spans) is that shape once,
-carried by its group's position keyframed per frame. A stroke missing from some frames (a layer not yet started, a feature hidden behind a turning
-head) is keyframed transparent there. Layers are Lottie shape layers, in the same order
+carried by its group's position keyframed per frame. A stroke missing from some frames (a
+layer not yet started, a feature hidden behind a turning head) is keyframed transparent
+there. Layers are Lottie shape layers, in the same order
 (Lottie lists the top one first), over a solid layer of the canvas's background. Colours
 keep their alpha (as the opacity of the stroke or the fill). The strokes of a compound fill
 (:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled together by
