@@ -326,3 +326,25 @@ def test_symmetric_stars_are_matched_at_the_smallest_turn(
     other = align(a, b, turn=wanted)
     assert other.turn is not None
     assert abs(((other.turn - wanted + 180.0) % 360.0) - 180.0) < 1.0
+
+
+def test_keys_drawn_separately_with_equal_counts_still_correspond_along_the_curve() -> None:
+    """Two fits made separately of one curve may have the same point count by chance, with
+    their points at other places: they correspond along the curve, not index by index
+    (issue 19: the 20-figure set's spiral and leaf lost ground when a new generator moved
+    the fitted points of one key). A copy spaced alike keeps its points."""
+    from inbetweener.core.align import align
+
+    def arc(shares: list[float], turn: float = 0.0) -> Drawing:
+        z = 100 * np.exp(1j * (np.array(shares) * np.pi + turn))
+        kinds = ["start"] + ["smooth"] * (len(shares) - 2) + ["end"]
+        return Drawing.from_rows([(p.real, p.imag, k) for p, k in zip(z, kinds, strict=True)])
+
+    a, b = arc([0, 0.1, 0.5, 0.9, 1]), arc([0, 0.4, 0.5, 0.6, 1])
+    got = align(a, b, auto=True)
+    assert np.abs(got.start.points - got.end.points).max() < 3.0  # was 64 (index by index)
+    assert np.abs(align(a, b).start.points - align(a, b).end.points).max() > 50  # as asked
+    copy = arc([0, 0.1, 0.5, 0.9, 1], turn=0.3)
+    kept = align(a, copy, auto=True)
+    assert np.array_equal(kept.start.points, a.points)  # spaced alike: points kept
+    assert np.array_equal(kept.end.points, copy.points)

@@ -127,7 +127,9 @@ def align(
     land on the same new index. The k-th section of ``a`` is matched with the k-th section of
     ``b``, and both get the larger of their point counts, evenly spaced along the smoothed
     curve; sections with equal counts already correspond and keep their points, so aligning
-    two keys that correspond changes neither. The strokes and their anchors must match in number.
+    two keys that correspond changes neither (with ``auto``, keys drawn separately, only
+    when their points are spaced alike along the section, within 2% of its length: two fits
+    of one curve made separately agree in count by chance). The strokes and their anchors must match in number.
 
     With ``auto``, the strokes of ``b`` are first paired with those of ``a`` up to a
     similarity (a turned, moved or scaled key still pairs right), reordered, reversed and
@@ -191,6 +193,7 @@ def align(
         keep_a=set(keep_a) | {ia for ia, _ in pair_list},
         keep_b=set(keep_b) | {ib for _, ib in pair_list},
         tolerance=tolerance,
+        separate=auto,
     )
     for k, (ia, ib) in enumerate(pair_list):
         if al.start_index[ia] != al.end_index[ib]:
@@ -345,10 +348,33 @@ def _repeats_start(d: Drawing, r: range) -> bool:
     return len(r) >= 3 and bool(np.array_equal(d.points[r.start], d.points[r[-1]]))
 
 
+# Sections of keys drawn separately keep their points when their points' spacing along
+# the section (chord lengths, as shares of the whole) agrees within this.
+_SPACING_AGREES = 0.02
+
+
+def _spaced_alike(pa: FloatArray, pb: FloatArray) -> bool:
+    """Whether two sections' points (the same count) sit at the same shares of their
+    lengths: a key and its turned, scaled or moved copy do; two fits made separately of
+    one curve (``import --scene``'s keys) mostly do not, though their counts agree."""
+    fa, fb = (np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))]) for p in (pa, pb))
+    if fa[-1] == 0 or fb[-1] == 0:
+        return True
+    return bool(np.abs(fa / fa[-1] - fb / fb[-1]).max() <= _SPACING_AGREES)
+
+
 def _align_by_index(
-    a: Drawing, b: Drawing, *, keep_a: set[int], keep_b: set[int], tolerance: float
+    a: Drawing,
+    b: Drawing,
+    *,
+    keep_a: set[int],
+    keep_b: set[int],
+    tolerance: float,
+    separate: bool = False,
 ) -> Alignment:
-    """:func:`align` for strokes that already correspond by index."""
+    """:func:`align` for strokes that already correspond by index; ``separate``: keys
+    drawn separately, whose sections of equal counts keep their points only when they are
+    spaced alike."""
     if len(a.strokes) != len(b.strokes):
         raise DrawingError(
             f"cannot align: the first drawing has {len(a.strokes)} strokes, "
@@ -383,9 +409,12 @@ def _align_by_index(
             count = max(na, nb)
             hi_a = anc_a[k + 1] if inner else None
             hi_b = anc_b[k + 1] if inner else None
-            same = na == nb  # sections that already correspond keep their points
-            ra_pts = _section_points(a, ra, anc_a[k], hi_a) if same else _resample(la, count)
-            rb_pts = _section_points(b, rb, anc_b[k], hi_b) if same else _resample(lb, count)
+            own_a = _section_points(a, ra, anc_a[k], hi_a)
+            own_b = _section_points(b, rb, anc_b[k], hi_b)
+            # sections that already correspond keep their points
+            same = na == nb and (not separate or _spaced_alike(own_a, own_b))
+            ra_pts = own_a if same else _resample(la, count)
+            rb_pts = own_b if same else _resample(lb, count)
             # Anchors land exactly on the original points.
             ra_pts[0], rb_pts[0] = a.points[anc_a[k]], b.points[anc_b[k]]
             idx_a[anc_a[k]] = offset + n_out
