@@ -129,7 +129,8 @@ def align(
     curve; sections with equal counts already correspond and keep their points, so aligning
     two keys that correspond changes neither (with ``auto``, keys drawn separately, only
     when their points are spaced alike along the section, within 2% of its length: two fits
-    of one curve made separately agree in count by chance). The strokes and their anchors must match in number.
+    of one curve made separately agree in count by chance). The strokes and their anchors
+    must match in number.
 
     With ``auto``, the strokes of ``b`` are first paired with those of ``a`` up to a
     similarity (a turned, moved or scaled key still pairs right), reordered, reversed and
