@@ -258,7 +258,7 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
                 for f, p in zip(fits, present, strict=True)]  # fmt: skip
     count = max(len(f.ctrls) for f in fits)
     closed = bool(present[0][1])
-    decimals = 1 if tolerance >= 0.1 else 2  # rounding well within the fit's tolerance
+    decimals = 1 if tolerance >= 0.05 else 2  # rounding: at most 0.05 px a coordinate
     made = iter(fits)
     values: list[FloatArray] = []
     keys: list[tuple[Any, ...] | None] = []
