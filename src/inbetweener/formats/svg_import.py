@@ -20,14 +20,16 @@ filled becomes a closed fill-only stroke plus the open stroke.
 What does not carry over is said, one line per file, in :attr:`SvgImport.warnings` (and by
 the command): images are left out (counted in :attr:`SvgImport.skipped`), text is drawn as
 the outlines of its glyphs in the fonts at hand (skia's; a ``<text>`` holding ``<tspan>`` or
-``<textPath>`` is left out), and clip paths, masks, markers, patterns, dash arrays, caps
-and joins other than round, ``paint-order`` and non-uniform scales of a stroke's width are
-approximated or left out (counted in :attr:`SvgImport.approximated`). A gradient paints in
-the mean of its stops.
+``<textPath>`` is left out), and clip paths, masks, markers, patterns, dash arrays in
+units not read (drawn solid), ``paint-order`` and non-uniform scales of a stroke's width
+are approximated or left out (counted in :attr:`SvgImport.approximated`). A gradient paints
+in the mean of its stops.
+Dashes, caps and joins are the strokes' styles (SVG's defaults: butt caps, miter joins).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections import Counter
@@ -148,12 +150,17 @@ def _outlines(shape: SvgShape, method: Method, tol: float) -> list[_Outline]:
                 rest.append(ctrl)
     compound = len(filled) > 1
     rule = shape.fill_rule if compound else "nonzero"
+    pen = Style(shape.width, ink, None, method)
+    if shape.stroke is not None:
+        pen = dataclasses.replace(
+            pen, dash=shape.dash, dash_offset=shape.dash_offset, cap=shape.cap, join=shape.join
+        )
     out: list[_Outline] = [
-        (ctrl, True, Style(width, ink, shape.fill, method, fill_rule=rule), compound)
-        for ctrl, width in filled
+        (ctrl, True, dataclasses.replace(pen, width=w, fill=shape.fill, fill_rule=rule), compound)
+        for ctrl, w in filled
     ]
-    out += [(ctrl, True, Style(shape.width, ink, None, method), False) for ctrl in hollow]
-    out += [(ctrl, False, Style(shape.width, ink, None, method), False) for ctrl in rest]
+    out += [(ctrl, True, pen, False) for ctrl in hollow]
+    out += [(ctrl, False, pen, False) for ctrl in rest]
     return out
 
 
@@ -264,29 +271,57 @@ def _hex(rgba: RGBA) -> str:
 
 
 def _style_json(style: Style) -> dict[str, Any]:
-    return {
+    """A style as the scene file writes it (what is the default left out)."""
+    out: dict[str, Any] = {
         "width": round(style.width, _DECIMALS),
         "color": _hex(style.color),
         "fill": _hex(style.fill) if style.fill is not None else None,
         "curve": style.curve,
     }
+    if style.fill_rule != "nonzero":
+        out["fill_rule"] = style.fill_rule
+    if style.dash:
+        out["dash"] = [round(v, _DECIMALS) for v in style.dash]
+        if style.dash_offset:
+            out["dash_offset"] = round(style.dash_offset, _DECIMALS)
+    if style.cap != "round":
+        out["cap"] = style.cap
+    if style.join != "round":
+        out["join"] = style.join
+    return out
 
 
 def _rows(drawing: Drawing) -> list[list[Any]]:
     return [[round(x, _DECIMALS), round(y, _DECIMALS), k] for x, y, k in drawing.rows()]
 
 
+def _runs(compound: tuple[int, ...]) -> list[list[int]]:
+    """A drawing's ``compound`` (scene files) from :attr:`Layer.compound`: the runs of
+    strokes filled as one path."""
+    runs: dict[int, list[int]] = {}
+    for i, first in enumerate(compound):
+        runs.setdefault(first, []).append(i)
+    return [run for run in runs.values() if len(run) > 1]
+
+
 def _drawing_json(
-    drawing: Drawing, styles: tuple[Style, ...], names: dict[Style, str]
+    drawing: Drawing,
+    styles: tuple[Style, ...],
+    names: dict[Style, str],
+    compound: tuple[int, ...] = (),
 ) -> dict[str, Any]:
     own = [names[s] for s in styles]
     common = Counter(own).most_common(1)[0][0] if own else None
-    return {
+    out: dict[str, Any] = {
         "points": _rows(drawing),
         "closed": [i for i, c in enumerate(drawing.closed) if c],
         "style": common,
         "stroke_styles": {str(i): n for i, n in enumerate(own) if n != common},
     }
+    runs = [r for r in _runs(compound) if all(drawing.closed[i] for i in r)]
+    if runs:
+        out["compound"] = runs
+    return out
 
 
 def _key_points(keys: list[Drawing]) -> tuple[int, int]:
@@ -405,10 +440,13 @@ def _svg_scene(
     if keys:
         names, drawings, per_stroke, found = aligned_keys(imported, turn=turn)
         notes = _turn_notes(names, found)
+        # Every frame is drawn in the first key's stroke order, so its holes are every key's.
+        holes = [imported.compound.get(names[0], ())] * len(names)
     else:
         names = list(imported.drawings)
         drawings = [imported.drawings[n] for n in names]
         per_stroke = [imported.styles[n] for n in names]
+        holes = [imported.compound.get(n, ()) for n in names]
     names = _scene_names(names, notes)
     style_names: dict[Style, str] = {}
     for styles in per_stroke:
@@ -428,8 +466,8 @@ def _svg_scene(
         "canvas": {"width": width, "height": height, "fps": 12, "background": paper},
         "styles": styles_json,
         "drawings": {
-            n: _drawing_json(d, st, style_names)
-            for n, d, st in zip(names, drawings, per_stroke, strict=True)
+            n: _drawing_json(d, st, style_names, h)
+            for n, d, st, h in zip(names, drawings, per_stroke, holes, strict=True)
         },
         "paths": {},
     }

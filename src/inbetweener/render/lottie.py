@@ -7,12 +7,15 @@ out tangents), with the same number of vertices at every frame, and its stroke w
 colour and, for closed strokes, its fill. Between two frames whose paths have the same
 structure the path is interpolated (a 60 Hz player moves it smoothly between the scene's
 frames, and shows exactly our frames at their times); elsewhere it holds (``"h": 1``). A
-stroke missing from some frames (a layer not yet started, a feature hidden behind a turning
-head) is keyframed transparent there. Layers are Lottie shape layers, in the same order
+stroke that only moves (its first shape translated, with the same spans) is that shape once,
+carried by its group's position keyframed per frame. A stroke missing from some frames (a
+layer not yet started, a feature hidden behind a turning head) is keyframed transparent
+there. Layers are Lottie shape layers, in the same order
 (Lottie lists the top one first), over a solid layer of the canvas's background. Colours
 keep their alpha (as the opacity of the stroke or the fill). The strokes of a compound fill
 (:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled together by
-its fill rule, so holes stay holes.
+its fill rule, so holes stay holes. Caps, joins and dashes are the stroke's (its first
+frame's style).
 """
 
 from __future__ import annotations
@@ -90,6 +93,7 @@ def lottie_document(
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
     runs: dict[tuple[int, str], list[range]] = {}  # each layer's compound fills, as first seen
+    shapes: dict[tuple[int, str, int], _Fit] = {}  # each stroke's first fit
     for k, frame in enumerate(frames):
         for li, layer in enumerate(frame.layers):
             if (li, layer.name) not in layer_names:
@@ -100,13 +104,25 @@ def lottie_document(
                 ]  # fmt: skip
             own = stroke_polylines(layer, tolerance=tolerance)  # drawing units
             lines = [line * scale + [dx, dy] for line in own]
+            joined = {i for r in runs[li, layer.name] for i in r}
             for s, (line, where) in enumerate(zip(lines, stroke_breaks_of(layer, own),
                                                   strict=True)):  # fmt: skip
-                ctrls, counts = fit_stroke(line, where.breaks, where.corners, closed=where.closed,
-                                           tolerance=options.tolerance_px / 3)  # fmt: skip
-                slot = slots.setdefault((li, layer.name, s), [None] * len(frames))
-                fit = _Fit(line, where.breaks, where.corners, ctrls, counts)
-                slot[k] = (fit, where.closed, layer.styles[s], layer.opacity)
+                key = (li, layer.name, s)
+                # A stroke that only moves is its first shape (fitted once) carried by its
+                # group's position (not in a compound fill, whose group carries several).
+                first = shapes.get(key)
+                alone = first is not None and s not in joined
+                shift = line[0] - first.line[0] if alone and first is not None else np.zeros(2)
+                if first is None or not alone or not _moved(first, line - shift, where):
+                    ctrls, counts = fit_stroke(line - shift, where.breaks, where.corners,
+                                               closed=where.closed,
+                                               tolerance=options.tolerance_px / 3)  # fmt: skip
+                    fit = _Fit(line - shift, where.breaks, where.corners, ctrls, counts)
+                    shapes.setdefault(key, fit)
+                else:
+                    fit = first
+                slot = slots.setdefault(key, [None] * len(frames))
+                slot[k] = (fit, where.closed, layer.styles[s], layer.opacity, shift)
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
@@ -149,13 +165,25 @@ def lottie_document(
 
 
 class _Fit(NamedTuple):
-    """One stroke at one frame: its polyline (output pixels), spans and Bézier pieces."""
+    """One stroke at one frame: its polyline (output pixels, less the group's position),
+    spans and Bézier pieces."""
 
     line: FloatArray
     breaks: IntArray
     corners: BoolArray
     ctrls: list[FloatArray]
     counts: list[int]
+
+
+def _moved(first: _Fit, line: FloatArray, where: Any) -> bool:
+    """Whether ``line`` (a frame's stroke less its shift) is the stroke's first shape, to
+    a millionth of a pixel, with the same spans."""
+    return (
+        line.shape == first.line.shape
+        and np.array_equal(where.breaks, first.breaks)
+        and np.array_equal(where.corners, first.corners)
+        and bool(np.abs(line - first.line).max() < 1e-6)
+    )
 
 
 def _vertices(ctrls: list[FloatArray], closed: bool) -> FloatArray:
@@ -173,7 +201,8 @@ def _vertices(ctrls: list[FloatArray], closed: bool) -> FloatArray:
 
 
 def _shape(value: FloatArray, closed: bool) -> list[dict[str, Any]]:
-    i, o, v = (value[:, j].tolist() for j in range(3))
+    rows = _compact(value)
+    i, o, v = ([row[j] for row in rows] for j in range(3))
     return [{"i": i, "o": o, "v": v, "c": bool(closed)}]
 
 
@@ -200,6 +229,22 @@ def _kept(values: list[FloatArray], glide: list[bool], eps: float) -> list[int]:
     return kept
 
 
+def _refit(f: _Fit, pieces: list[int], closed: bool, tolerance: float) -> _Fit:
+    """The stroke in the given pieces per span, if they fit as they are (a piece halved to
+    fit would add vertices to every frame); else its own fit."""
+    ctrls, counts = fit_stroke(
+        f.line, f.breaks, f.corners, closed=closed, tolerance=tolerance, pieces=pieces
+    )
+    return _Fit(f.line, f.breaks, f.corners, ctrls, counts) if len(ctrls) == sum(pieces) else f
+
+
+def _compact(value: FloatArray) -> list[Any]:
+    """Rounded numbers as JSON writes them shortest: whole ones as integers (``12`` for
+    ``12.0``, ``0`` for ``-0.0``)."""
+    return [[[int(x) if x == int(x) else x for x in pair] for pair in row]
+            for row in value.tolist()]  # fmt: skip
+
+
 def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     """One stroke's path at every frame, with the same vertex count throughout (a frame
     without it holds the last); interpolated between frames of the same structure, with a
@@ -207,15 +252,13 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     present = [p for p in per_frame if p is not None]
     fits: list[_Fit] = [p[0] for p in present]
     if len({len(f.counts) for f in fits}) == 1:  # the same spans: the same pieces in each
+        # (so that frames glide), where that many equal pieces fit without halving any
         most = [int(k) for k in np.max([f.counts for f in fits], axis=0)]
-        fits = [
-            f if f.counts == most else _Fit(f.line, f.breaks, f.corners, *fit_stroke(
-                f.line, f.breaks, f.corners, closed=p[1], tolerance=tolerance, pieces=most))
-            for f, p in zip(fits, present, strict=True)
-        ]  # fmt: skip
+        fits = [f if f.counts == most else _refit(f, most, p[1], tolerance)
+                for f, p in zip(fits, present, strict=True)]  # fmt: skip
     count = max(len(f.ctrls) for f in fits)
     closed = bool(present[0][1])
-    decimals = 1 if tolerance >= 0.1 else 2  # rounding well within the fit's tolerance
+    decimals = 1 if tolerance >= 0.05 else 2  # rounding: at most 0.05 px a coordinate
     made = iter(fits)
     values: list[FloatArray] = []
     keys: list[tuple[Any, ...] | None] = []
@@ -246,6 +289,11 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     return {"a": 1, "k": out}
 
 
+# Lottie's caps (1 butt, 2 round, 3 square) and joins (1 miter, 2 round, 3 bevel).
+_CAPS = {"butt": 1, "round": 2, "square": 3}
+_JOINS = {"miter": 1, "round": 2, "bevel": 3}
+
+
 def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> dict[str, Any]:
     """The group of stroke ``s`` (and of the others of its compound fill, ``members``, the
     first one's style inking and filling all of them, by its fill rule)."""
@@ -270,17 +318,44 @@ def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> 
         {"ty": "sh", "nm": f"stroke {s + m}", "ks": _path(member, tolerance)}
         for m, member in enumerate(members)
     ]
-    items.append({"ty": "st", "c": _hold(times, colours), "o": _hold(times, inks),
-                  "w": _hold(times, widths), "lc": 2, "lj": 2, "ml": 4})  # fmt: skip
+    first: Style = present[0][2]
+    ink = {"ty": "st", "c": _hold(times, colours), "o": _hold(times, inks),
+           "w": _hold(times, widths), "lc": _CAPS[first.cap], "lj": _JOINS[first.join],
+           "ml": 4}  # fmt: skip
+    if first.dash and sum(first.dash) > 0:
+        ink["d"] = [{"n": "d" if j % 2 == 0 else "g", "nm": f"{j}", "v": {"a": 0, "k": round(
+            v * scale, 3)}} for j, v in enumerate(first.dash)] + [
+            {"n": "o", "nm": "offset", "v": {"a": 0, "k": round(first.dash_offset * scale, 3)}}
+        ]  # fmt: skip
+    items.append(ink)
     if any(f is not None for f in fills):
         solid = [f if f is not None else [0, 0, 0, 1] for f in fills]
         rule = 2 if len(members) > 1 and present[0][2].fill_rule == "evenodd" else 1
         items.append({"ty": "fl", "c": _hold(times, solid), "o": _hold(times, fill_alpha),
                       "r": rule})  # fmt: skip
-    items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]},
+    items.append({"ty": "tr", "p": _position(per_frame), "a": {"a": 0, "k": [0, 0]},
                   "s": {"a": 0, "k": [100, 100]}, "r": {"a": 0, "k": 0},
                   "o": _hold(times, opacity)})  # fmt: skip
     return {"ty": "gr", "nm": f"stroke {s}", "it": items}
+
+
+def _position(per_frame: list[Any]) -> dict[str, Any]:
+    """The group's position at every frame (what its path is carried by), gliding from
+    frame to frame as the path does; a frame without the stroke holds the last."""
+    shifts: list[list[float]] = []
+    for p in per_frame:
+        here = [round(float(v), 3) for v in p[4]] if p is not None else None
+        shifts.append(here if here is not None else (shifts[-1] if shifts else []))
+    start = next(v for v in shifts if v)
+    shifts = [v or start for v in shifts]
+    if all(v == shifts[0] for v in shifts):
+        return {"a": 0, "k": shifts[0]}
+    keys = [
+        {"t": t, "s": v, "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}}
+        for t, v in enumerate(shifts)
+        if t in (0, len(shifts) - 1) or not (shifts[t - 1] == v == shifts[t + 1])
+    ]
+    return {"a": 1, "k": keys}
 
 
 def check_lottie(job: Any) -> None:
