@@ -65,21 +65,26 @@ def loads_or_refuses(doc: Any) -> None:
             assert np.isfinite(layer.drawing.points).all()
 
 
+def with_value(name: str, data: Any, value: Any) -> Any:
+    """The bundled scene ``name`` with ``value`` put at a place drawn from its places (the
+    whole document where the place is empty)."""
+    doc = copy.deepcopy(BASES[name])
+    place = data.draw(st.sampled_from(PLACES[name]))
+    if not place:
+        return value
+    target = doc
+    for key in place[:-1]:
+        target = target[key]
+    target[place[-1]] = value
+    return doc
+
+
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(sorted(BASES)), st.data(), json_values)
 def test_a_scene_with_any_value_anywhere_loads_or_is_refused(
     name: str, data: Any, value: Any
 ) -> None:
-    doc = copy.deepcopy(BASES[name])
-    place = data.draw(st.sampled_from(PLACES[name]))
-    if not place:
-        doc = value
-    else:
-        target = doc
-        for key in place[:-1]:
-            target = target[key]
-        target[place[-1]] = value
-    loads_or_refuses(doc)
+    loads_or_refuses(with_value(name, data, value))
 
 
 @settings(max_examples=100, deadline=None)
@@ -220,15 +225,7 @@ def test_frames_takes_any_scene_file_or_refuses_it_in_one_line(
     name: str, data: Any, value: Any
 ) -> None:
     """(``check`` prints to standard output: it runs as a child process below.)"""
-    doc = copy.deepcopy(BASES[name])
-    place = data.draw(st.sampled_from(PLACES[name]))
-    if not place:
-        doc = value
-    else:
-        target = doc
-        for key in place[:-1]:
-            target = target[key]
-        target[place[-1]] = value
+    doc = with_value(name, data, value)
     with in_folder(json.dumps(doc, allow_nan=True), "s.json"):
         run_cli(["frames", "s.json", "--frames", "1", "-o", "f.json"], "s.json")
 

@@ -463,15 +463,34 @@ def rows_landed(seg: Segments, tri: Triangles, tol: float) -> Rows:
 
 def rows_quadratic(seg: Segments, tri: Triangles, tol: float) -> Rows:
     """The parabola P1 Q P2 of each triangle."""
-    p1, q, p2, last_in_stroke = tri
-    t_end = np.ones(len(p1))
-    choice = np.zeros(len(p1), dtype=np.int64)
-    bound = 2.0 * np.abs(p1 - 2.0 * q + p2)
-    straight = _dist_to_segment(q, p1, p2) <= tol
+    p1, q, p2, _ = tri
 
     def weights(t: FloatArray) -> list[FloatArray]:
         return [2.0 * t * (1.0 - t), t * t]
 
+    return _polynomial_rows(
+        tri,
+        tol,
+        bound=2.0 * np.abs(p1 - 2.0 * q + p2),
+        straight=_dist_to_segment(q, p1, p2) <= tol,
+        base=p1,
+        offsets=[q - p1, p2 - p1],
+        weights=weights,
+    )
+
+
+def _polynomial_rows(
+    tri: Triangles,
+    tol: float,
+    *,
+    bound: FloatArray,
+    straight: BoolArray,
+    base: ComplexArray,
+    offsets: list[ComplexArray],
+    weights: Callable[[FloatArray], list[FloatArray]],
+) -> Rows:
+    """One row per triangle of a polynomial curve: its parameter runs evenly over [0, 1]."""
+    p1, _, p2, last_in_stroke = tri
     return Rows(
         p1=p1,
         p2=p2,
@@ -479,12 +498,12 @@ def rows_quadratic(seg: Segments, tri: Triangles, tol: float) -> Rows:
         triangle=np.arange(len(p1)),
         warp_t=_UNIT,
         warp_phi=_UNIT[None, :],
-        choice=choice,
-        t_end=t_end,
+        choice=np.zeros(len(p1), dtype=np.int64),
+        t_end=np.ones(len(p1)),
         bound=bound,
         straight=straight,
-        base=p1,
-        offsets=[q - p1, p2 - p1],
+        base=base,
+        offsets=offsets,
         weights=weights,
         chord_tol=_CHORD_SHARE * tol,
     )
@@ -492,32 +511,21 @@ def rows_quadratic(seg: Segments, tri: Triangles, tol: float) -> Rows:
 
 def _cubic_rows(tri: Triangles, tol: float, controls: tuple[ComplexArray, ComplexArray]) -> Rows:
     """The cubic Bézier P1 C1 C2 P2 of each triangle, given its inner controls."""
-    p1, _, p2, last_in_stroke = tri
+    p1, _, p2, _ = tri
     c1, c2 = controls
-    t_end = np.ones(len(p1))
-    choice = np.zeros(len(p1), dtype=np.int64)
-    bound = 6.0 * np.maximum(np.abs(p1 - 2 * c1 + c2), np.abs(c1 - 2 * c2 + p2))
-    straight = np.maximum(_dist_to_segment(c1, p1, p2), _dist_to_segment(c2, p1, p2)) <= tol
 
     def weights(t: FloatArray) -> list[FloatArray]:
         r = 1.0 - t
         return [3.0 * r * r * t, 3.0 * r * t * t, t * t * t]
 
-    return Rows(
-        p1=p1,
-        p2=p2,
-        last=last_in_stroke,
-        triangle=np.arange(len(p1)),
-        warp_t=_UNIT,
-        warp_phi=_UNIT[None, :],
-        choice=choice,
-        t_end=t_end,
-        bound=bound,
-        straight=straight,
+    return _polynomial_rows(
+        tri,
+        tol,
+        bound=6.0 * np.maximum(np.abs(p1 - 2 * c1 + c2), np.abs(c1 - 2 * c2 + p2)),
+        straight=np.maximum(_dist_to_segment(c1, p1, p2), _dist_to_segment(c2, p1, p2)) <= tol,
         base=p1,
         offsets=[c1 - p1, c2 - p1, p2 - p1],
         weights=weights,
-        chord_tol=_CHORD_SHARE * tol,
     )
 
 
