@@ -107,11 +107,20 @@ def _serves(words: list[str], cwd: Path, env: dict[str, str]) -> None:
         proc.wait(timeout=30)
 
 
-@pytest.mark.parametrize(
-    "block",
-    [b for b in ([c for c in block if c not in (INSTALL, TEST)] for block in shell_blocks()) if b],
-    ids=lambda b: b[0][:60],
-)
+def runnable_blocks() -> list[list[str]]:
+    """The blocks to run, without the setup commands; a block of benchmarks (each stands
+    alone) is split into one block per benchmark, so that pytest-xdist's workers share them."""
+    out = []
+    for block in shell_blocks():
+        block = [c for c in block if c not in (INSTALL, TEST)]
+        if block and all(c.startswith("python benchmarks/") for c in block):
+            out += [[c] for c in block]
+        elif block:
+            out.append(block)
+    return out
+
+
+@pytest.mark.parametrize("block", runnable_blocks(), ids=lambda b: b[0][:60])
 def test_every_shell_command_in_the_readme_runs(block: list[str], tmp_path: Path) -> None:
     env = _prepare(tmp_path)
     for command in block:

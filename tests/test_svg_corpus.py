@@ -34,12 +34,19 @@ pytestmark = [
 ]
 
 
-def test_clip_art_imports_without_crashes_or_hangs() -> None:
+# The sample in parts, so that pytest-xdist's workers share it (each part one process).
+PARTS = 6
+
+
+@pytest.mark.parametrize("part", range(PARTS))
+def test_clip_art_imports_without_crashes_or_hangs(part: int) -> None:
     assert CORPUS is not None
     sample = int(os.environ.get("INBETWEENER_SVG_CORPUS_SAMPLE", "300"))
-    files = corpus_files(Path(CORPUS), sample)
-    assert len(files) >= min(sample, 50), f"only {len(files)} SVG files under {CORPUS}"
-    outcomes = run(files, workers=os.cpu_count() or 2, limit=60.0, tolerance=1.0, memory=3000)
+    every = corpus_files(Path(CORPUS), sample)
+    assert len(every) >= min(sample, 50), f"only {len(every)} SVG files under {CORPUS}"
+    files = every[part::PARTS]
+    workers = 1 if os.environ.get("PYTEST_XDIST_WORKER") else os.cpu_count() or 2
+    outcomes = run(files, workers=workers, limit=60.0, tolerance=1.0, memory=3000)
     crashes = [f"{o.path}: {o.message}" for o in outcomes if o.status in ("crash", "hang")]
     assert not crashes, "\n".join(crashes)
     imported = sum(o.status == "ok" for o in outcomes) / len(outcomes)
