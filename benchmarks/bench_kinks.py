@@ -157,7 +157,7 @@ def measure(paths: list[Path]) -> dict[Method, Tally]:
     tallies = {m: Tally() for m in METHODS}
     for path in paths:
         scene = load_scene(str(path))
-        for frame in list(scene.frames())[:: 8 if common.QUICK else 1]:
+        for frame in list(scene.frames())[:: 24 if common.QUICK else 1]:
             for li, layer in enumerate(frame.layers):
                 keep = [st.curve != "polyline" for st in layer.styles]
                 if not any(keep):
@@ -232,7 +232,7 @@ def visible(paths: list[Path]) -> None:
     flattest = {m: 0.0 for m in METHODS}
     for path in paths:
         frames = list(load_scene(str(path)).frames())
-        for frame in frames[:: 8 if common.QUICK else 1]:
+        for frame in frames[:: 24 if common.QUICK else 1]:
             for li, layer in enumerate(frame.layers):
                 keep = [k for k, st in enumerate(layer.styles) if st.curve != "polyline"]
                 if not keep:

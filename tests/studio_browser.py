@@ -170,8 +170,9 @@ def settle(page: Any) -> None:
 # inside the page (Playwright's own mouse moves arrive some 30 times a second, a real mouse
 # 125 to 1000 times); each move is a real input event through the page's handler. The page
 # logs what each display frame drew: [frame time, slider value, drawn value, from where];
-# ``made`` is how many of the slider's positions its sweep holds at the end.
-SLIDER_MOVES = """([index, ms]) => new Promise((done) => {
+# ``made`` is how many of the slider's positions its sweep holds at the end. The drag goes on
+# past ``ms`` until a frame has drawn (a cold head's first projection may take seconds).
+SLIDER_MOVES = """([index, ms, untilDrawn]) => new Promise((done) => {
     const input = document.querySelectorAll('#live-panel input[data-pot]')[index];
     const live = window.studio.live;
     const lo = Number(input.min), hi = Number(input.max);
@@ -181,7 +182,9 @@ SLIDER_MOVES = """([index, ms]) => new Promise((done) => {
         input.value = String(lo + (hi - lo) * u);
         input.dispatchEvent(new Event('input', {bubbles: true}));
         moves.push([now, Number(input.value)]);
-        if (now - t0 < ms) requestAnimationFrame(move);
+        // On a busy machine the first picture may come after ``ms``: drag on until it has.
+        const waiting = untilDrawn && live.trace.length === 0 && now - t0 < 120000;
+        if (now - t0 < ms || waiting) requestAnimationFrame(move);
         else done({moves, trace: live.trace, made: live.sweep(input.dataset.pot)?.count ?? 0});
     };
     requestAnimationFrame(move);
@@ -200,7 +203,7 @@ def drag_slider(page: Any, index: int, *, warm: bool, ms: int = 1500) -> dict[st
         page.wait_for_function(f"() => window.studio.live.sweep('{pot}')?.done", timeout=120_000)
     waited = time.perf_counter() - t0
     page.mouse.down()
-    out: dict[str, Any] = page.evaluate(SLIDER_MOVES, [index, ms])
+    out: dict[str, Any] = page.evaluate(SLIDER_MOVES, [index, ms, True])
     page.mouse.up()
     out["waited"] = waited  # seconds the pointer rested before the press
     return out

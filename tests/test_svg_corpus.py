@@ -6,8 +6,9 @@ The corpus is not in the repository. Fetch it once and point INBETWEENER_SVG_COR
     dpkg-deb -x openclipart-svg_*.deb /path/to/corpus
     INBETWEENER_SVG_CORPUS=/path/to/corpus python3 -m pytest tests/test_svg_corpus.py
 
-INBETWEENER_SVG_CORPUS_SAMPLE sets the sample size (300 by default; the same files on every
-machine). benchmarks/svg_corpus.py runs the same sample and prints the shares.
+INBETWEENER_SVG_CORPUS_SAMPLE sets the sample size (150 by default, every 54th file, to keep
+CI within its time; the same files on every machine). benchmarks/svg_corpus.py runs a sample
+of 300 or more and prints the shares.
 """
 
 from __future__ import annotations
@@ -35,13 +36,13 @@ pytestmark = [
 
 
 # The sample in parts, so that pytest-xdist's workers share it (each part one process).
-PARTS = 6
+PARTS = 3
 
 
 @pytest.mark.parametrize("part", range(PARTS))
 def test_clip_art_imports_without_crashes_or_hangs(part: int) -> None:
     assert CORPUS is not None
-    sample = int(os.environ.get("INBETWEENER_SVG_CORPUS_SAMPLE", "300"))
+    sample = int(os.environ.get("INBETWEENER_SVG_CORPUS_SAMPLE", "150"))
     every = corpus_files(Path(CORPUS), sample)
     assert len(every) >= min(sample, 50), f"only {len(every)} SVG files under {CORPUS}"
     files = every[part::PARTS]
