@@ -318,6 +318,9 @@ def _blend_bands(
     """``main`` (band segments as two triangles) with each band segment's samples replaced
     by its blend with ``alt`` (as one): both resampled evenly along their arc, weighted by
     how fully the segment is one triangle, so the curve moves continuously through the rule.
+
+    All band segments at once (issue 23: a loop over them took most of a 10^6-point
+    drawing's time); each segment's numbers are the ones a loop over segments gives.
     """
 
     def ranges(d: _Drawn, of: IntArray) -> tuple[IntArray, IntArray]:
@@ -329,39 +332,108 @@ def _blend_bands(
         np.maximum.at(hi, segment_of_row, d.starts + d.counts)
         return lo, hi
 
+    def pieces(d: _Drawn, lo: IntArray, hi: IntArray) -> tuple[ComplexArray, IntArray]:
+        # Each band segment's samples and then its P2 (a stroke's last sample is P2 already).
+        own = hi[band] - lo[band]
+        counts = own + (~ends).astype(np.int64)
+        z = seg.p2[np.repeat(band, counts)]
+        local = np.arange(int(own.sum())) - np.repeat(np.cumsum(own) - own, own)
+        z[np.repeat(np.cumsum(counts) - counts, own) + local] = d.samples[
+            np.repeat(lo[band], own) + local
+        ]
+        return z, counts
+
     lo_m, hi_m = ranges(main, main_segment)
     lo_a, hi_a = ranges(alt, alt_segment)
-    chunks: list[ComplexArray] = []
+    ends = seg.last_in_stroke[band]
+    a, count_a = pieces(main, lo_m, hi_m)
+    b, count_b = pieces(alt, lo_a, hi_a)
+    m = np.maximum(count_a, count_b)
+    w = np.repeat(weight[band], m)
+    mixed = (1.0 - w) * _along(a, count_a, m) + w * _along(b, count_b, m)
+    # On the points exactly, not within round-off.
+    out_first = np.cumsum(m) - m
+    a_first = np.cumsum(count_a) - count_a
+    mixed[out_first] = a[a_first]
+    mixed[out_first + m - 1] = a[a_first + count_a - 1]
+    # A segment that does not end its stroke leaves its P2 to the next one.
+    kept = m - ~ends
+    keep = np.ones(len(mixed), dtype=bool)
+    keep[(out_first + m - 1)[~ends]] = False
+    mixed = mixed[keep]
     grown = np.zeros(len(seg.p1), dtype=np.int64)  # samples a band segment gained
-    at = 0
-    for k in band.tolist():
-        chunks.append(main.samples[at : lo_m[k]])
-        a = np.append(main.samples[lo_m[k] : hi_m[k]], seg.p2[k])
-        b = np.append(alt.samples[lo_a[k] : hi_a[k]], seg.p2[k])
-        if seg.last_in_stroke[k]:  # the stroke's last sample is P2 already
-            a, b = a[:-1], b[:-1]
-        m = max(len(a), len(b))
-        w = float(weight[k])
-        mixed = (1.0 - w) * _along(a, m) + w * _along(b, m)
-        mixed[0], mixed[-1] = a[0], a[-1]  # on the points exactly, not within round-off
-        mixed = mixed if seg.last_in_stroke[k] else mixed[:-1]
-        chunks.append(mixed)
-        grown[k] = len(mixed) - (hi_m[k] - lo_m[k])
-        at = hi_m[k]
-    chunks.append(main.samples[at:])
-    samples = np.concatenate(chunks)
+    grown[band] = kept - (hi_m[band] - lo_m[band])
+    # Every sample outside the band segments stays, moved by what the bands before it gained.
+    inside = np.zeros(len(main.samples) + 1, dtype=np.int64)
+    np.add.at(inside, lo_m[band], 1)
+    np.add.at(inside, hi_m[band], -1)
+    outside = np.flatnonzero(np.cumsum(inside[:-1]) == 0)
+    gained = np.concatenate([[0], np.cumsum(grown[band])])
+    before = np.searchsorted(hi_m[band], outside, side="right")
+    samples = np.empty(len(main.samples) + int(gained[-1]), dtype=np.complex128)
+    samples[outside + gained[before]] = main.samples[outside]
+    dest = np.repeat(lo_m[band] + gained[:-1] - (np.cumsum(kept) - kept), kept)
+    samples[dest + np.arange(len(mixed))] = mixed
     first = np.flatnonzero(np.concatenate([[True], seg.last_in_stroke[:-1]]))
     shift = np.concatenate([[0], np.cumsum(grown)[:-1]])
     return _as_xy(samples), lo_m[first] + shift[first]
 
 
-def _along(z: ComplexArray, m: int) -> ComplexArray:
-    """``m`` points evenly spaced by arc length along the polyline ``z`` (its ends kept)."""
-    s = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z)))])
-    if s[-1] <= 0:
-        return np.full(m, z[0])
-    u = np.linspace(0.0, s[-1], m)
-    return np.interp(u, s, z.real) + 1j * np.interp(u, s, z.imag)
+def _along(z: ComplexArray, counts: IntArray, m: IntArray) -> ComplexArray:
+    """For each polyline of ``z`` (``counts`` points each, one after another), ``m`` points
+    evenly spaced by arc length along it (its ends kept), all polylines' one after another.
+
+    The numbers are those of ``np.interp`` on each polyline's own cumulative arc length and
+    ``np.linspace`` (the arc lengths summed in the same order), without a loop over
+    polylines but over the points of the longest.
+    """
+    n = len(counts)
+    first = np.cumsum(counts) - counts
+    step = np.abs(np.diff(z, prepend=z[:1]))
+    # Each polyline's arc length from its own start, added point by point as np.cumsum does.
+    s = np.zeros(len(z))
+    order = np.argsort(-counts, kind="stable")
+    longest = counts[order]
+    for j in range(1, int(longest[0]) if n else 0):
+        active = first[order[: int(np.searchsorted(-longest, -j, side="left"))]] + j
+        s[active] = s[active - 1] + step[active]
+    total = s[first + counts - 1]
+    # np.linspace(0, total, m): k * (total / (m - 1)), the last exactly total.
+    group = np.repeat(np.arange(n), m)
+    k = np.arange(int(m.sum())) - np.repeat(np.cumsum(m) - m, m)
+    div = np.maximum(m - 1, 1).astype(np.float64)
+    step_u = total / div
+    tiny = step_u == 0  # (np.linspace's way with denormal steps)
+    u = np.where(tiny[group], k / div[group] * total[group], k * step_u[group])
+    last = np.cumsum(m) - 1
+    u[last] = total
+    # np.interp: the last arc point at or below u in its own polyline (complex keys sort by
+    # the polyline first, then the arc length).
+    keys_s = np.repeat(np.arange(n), counts) + 1j * s
+    j = np.searchsorted(keys_s, group + 1j * u, side="right") - 1
+    end = (first + counts - 1)[group]
+    j = np.minimum(j, end)
+    nxt = np.minimum(j + 1, end)
+    x0, x1 = s[j], s[nxt]
+    at_point = (j == end) | (x0 == u)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = np.empty(len(u), dtype=np.complex128)
+        for part, values in ((0, z.real), (1, z.imag)):
+            y0, y1 = values[j], values[nxt]
+            slope = (y1 - y0) / (x1 - x0)
+            res = slope * (u - x0) + y0
+            bad = np.isnan(res)
+            res[bad] = (slope * (u - x1) + y1)[bad]
+            still = bad & np.isnan(res) & (y0 == y1)
+            res[still] = y0[still]
+            res[at_point] = y0[at_point]
+            if part == 0:
+                out.real = res
+            else:
+                out.imag = res
+    flat = (total <= 0)[group]
+    out[flat] = z[first[group[flat]]]
+    return out
 
 
 class Rows(NamedTuple):
