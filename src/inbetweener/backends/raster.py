@@ -48,6 +48,54 @@ def _dash(style: Style) -> Any:
     return skia.DashPathEffect.Make(values, style.dash_offset)
 
 
+# SkPath's serialised form (SkPath::writeToMemory, version 5): a header of four int32 (the
+# version with the fill type above it, the counts of points, conic weights and verbs), the
+# points as float32 pairs, then one byte a verb, padded to four bytes.
+_PATH_VERSION = 5
+_MOVE, _LINE, _CLOSE = 0, 1, 5
+
+
+def _lines_loop(lines: Sequence[FloatArray], closed: bool) -> Any:
+    path = skia.Path()
+    for line in lines:
+        xy = line.tolist()
+        path.moveTo(*xy[0])
+        for x, y in xy[1:]:
+            path.lineTo(x, y)
+        if closed:
+            path.close()
+    return path
+
+
+def _lines_path(lines: Sequence[FloatArray], *, closed: bool) -> Any:
+    """One skia path of the polylines ``lines`` (each a contour: a move, a line to every
+    further point, a close if ``closed``), the path that moveTo/lineTo/close make.
+
+    skia-python takes points only as Python objects, one call a point (a million points
+    took seconds); the path is read from its serialised form in one call instead. Should
+    skia refuse it (another format), the calls one by one make it.
+    """
+    counts = np.array([len(line) for line in lines], dtype=np.int64)
+    # (skia folds a move followed by a move into one: a lone open point before another line)
+    if len(lines) == 0 or counts.min() == 0 or (not closed and (counts[:-1] == 1).any()):
+        return _lines_loop(lines, closed)
+    with np.errstate(over="ignore"):  # beyond float32 is infinite, as skia's own cast
+        xy = np.concatenate(lines).astype(np.float32)
+    per = counts + int(closed)
+    total = int(per.sum())
+    verbs = np.full(total, _LINE, dtype=np.uint8)
+    first = np.cumsum(per) - per
+    verbs[first] = _MOVE
+    if closed:
+        verbs[first + per - 1] = _CLOSE
+    header = np.array([_PATH_VERSION, len(xy), 0, total], dtype=np.int32)
+    data = header.tobytes() + xy.tobytes() + verbs.tobytes() + bytes(-total % 4)
+    path = skia.Path()
+    if path.readFromMemory(data) != len(data):
+        return _lines_loop(lines, closed)
+    return path
+
+
 class SkiaPen(BasePen):
     """Draws strokes (and fills of closed strokes) onto a skia canvas, in pixels.
 
@@ -70,28 +118,12 @@ class SkiaPen(BasePen):
         self.style = style
 
     def polyline(self, points: FloatArray, closed: bool) -> None:
-        # moveTo/lineTo calls make the same path as addPoly, in half the time of building
-        # its list of skia.Point.
-        path = skia.Path()
-        xy = points.tolist()
-        path.moveTo(*xy[0])
-        line_to = path.lineTo
-        for x, y in xy[1:]:
-            line_to(x, y)
-        if closed:
-            path.close()
-        self._draw(path, closed)
+        self._draw(_lines_path([points], closed=closed), closed)
 
     def fill_compound(self, lines: Sequence[FloatArray]) -> None:
         if self.style.fill is None or not lines:
             return
-        path = skia.Path()
-        for line in lines:
-            xy = line.tolist()
-            path.moveTo(*xy[0])
-            for x, y in xy[1:]:
-                path.lineTo(x, y)
-            path.close()
+        path = _lines_path(lines, closed=True)
         even = self.style.fill_rule == "evenodd"
         path.setFillType(skia.PathFillType.kEvenOdd if even else skia.PathFillType.kWinding)
         bounds = path.getBounds()
