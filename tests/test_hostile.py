@@ -1284,6 +1284,37 @@ def test_align_auto_of_too_many_strokes_is_refused_before_any_work(tmp_path: Pat
     only(tmp_path, "a.json", "b.json")
 
 
+def test_a_drawing_of_a_million_points_renders_one_png(tmp_path: Path) -> None:
+    """1,000 spirals of 1,000 points (the size a drawing may have): one PNG well within the
+    timeout (it took over a minute when the shared joints were blended segment by segment
+    and the path was built one point a call), with ink on it."""
+    import numpy as np
+    from PIL import Image
+
+    rng = np.random.default_rng(0)
+    t = np.linspace(0, 6 * np.pi, 1000)
+    centre = rng.uniform(100, 3900, (1000, 1, 2))
+    r = (20 + 30 * t)[None, :, None] + rng.normal(0, 2, (1000, 1000, 1))
+    xy = (centre + r * np.stack([np.cos(t), np.sin(t)], axis=-1)[None]).reshape(-1, 2)
+    kinds = np.full((1000, 1000), "smooth", dtype=object)
+    kinds[:, 5::37], kinds[:, 0], kinds[:, -1] = "corner", "start", "end"
+    points = ",".join(
+        f'[{x!r},{y!r},"{k}"]' for (x, y), k in zip(xy.tolist(), kinds.ravel(), strict=True)
+    )
+    write_scene(
+        tmp_path,
+        '{"version": 2, "canvas": {"width": 960, "height": 540, "fps": 12},'
+        f' "drawings": {{"a": {{"points": [{points}]}}}},'
+        ' "layers": [{"name": "l", "shots": [{"kind": "hold", "drawing": "a", "frames": 1}]}]}',
+    )
+    result = cli("render", "s.json", "-o", "one.png", "-q", cwd=tmp_path, timeout=90)
+    assert result.returncode == 0, result.stderr
+    with Image.open(tmp_path / "one.png") as im:
+        pixels = np.asarray(im.convert("L"))
+    assert pixels.shape == (540, 960)
+    assert (pixels != pixels[0, 0]).sum() > 10_000  # the spirals' ink, not a blank page
+
+
 SVG_HEAD = (
     '<svg xmlns="http://www.w3.org/2000/svg" '
     'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" width="1000" height="1000">'
