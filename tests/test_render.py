@@ -390,3 +390,33 @@ def test_contact_sheet_cells_clip_what_leaves_the_canvas(tmp_path: Path) -> None
     # The gutter between the first two cells of the first row stays empty.
     gutter = px[15:160, 233:247]
     assert np.abs(gutter - background).max() <= 2
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_a_path_read_in_one_call_is_the_one_line_calls_make(closed: bool) -> None:
+    """The raster pen's path from arrays (issue 23) against moveTo/lineTo/close point by
+    point: the same verbs, points (float32-rounded), bounds and serialised bytes, lone
+    points and coordinates beyond float32 included."""
+    import skia
+
+    from inbetweener.backends.raster import _lines_path
+
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        lines = [
+            rng.normal(0, 10.0 ** rng.integers(-3, 8), (int(rng.integers(1, 7)), 2))
+            for _ in range(int(rng.integers(1, 4)))
+        ]
+        if rng.random() < 0.1:
+            lines[0][0, 0] = 1e300
+        want = skia.Path()
+        for line in lines:
+            want.moveTo(*line[0])
+            for x, y in line[1:]:
+                want.lineTo(x, y)
+            if closed:
+                want.close()
+        got = _lines_path(lines, closed=closed)
+        assert bytes(got.serialize()) == bytes(want.serialize())
+        assert got.getBounds() == want.getBounds()
+        assert got.getSegmentMasks() == want.getSegmentMasks()

@@ -327,3 +327,39 @@ def test_curves_at_the_float_range_end_and_runaway_tolerances() -> None:
                tolerance=1e-12)  # fmt: skip
     with pytest.raises(OptionError, match="tolerance: must be a positive number"):
         smooth(d, tolerance=float("nan"))
+
+
+def _along_one(z: np.ndarray, m: int) -> np.ndarray:
+    """The per-polyline resampling that the band blend did in a loop (issue 23)."""
+    s = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z)))])
+    if s[-1] <= 0:
+        return np.full(m, z[0])
+    u = np.linspace(0.0, s[-1], m)
+    out: np.ndarray = np.interp(u, s, z.real) + 1j * np.interp(u, s, z.imag)
+    return out
+
+
+@given(
+    st.lists(
+        st.tuples(
+            st.lists(st.tuples(st.integers(-4, 4), st.floats(-1e3, 1e3)), min_size=1, max_size=12),
+            st.integers(0, 6),
+        ),
+        min_size=1,
+        max_size=8,
+    )
+)
+def test_resampling_all_polylines_at_once_is_each_one_exactly(
+    polylines: list[tuple[list[tuple[int, float]], int]],
+) -> None:
+    """Repeated points (zero steps), one-point polylines and as many outputs as points or
+    more (as the blend asks): the batched ``_along`` gives each polyline's numbers bit for bit."""
+    from inbetweener.core.smooth import _along
+
+    zs = [np.array([complex(x, y) for x, y in pts]) for pts, _ in polylines]
+    m = np.array(
+        [max(len(z) + extra - 3, len(z), 1) for z, (_, extra) in zip(zs, polylines, strict=True)]
+    )
+    got = _along(np.concatenate(zs), np.array([len(z) for z in zs]), m)
+    want = np.concatenate([_along_one(z, int(k)) for z, k in zip(zs, m, strict=True)])
+    assert got.tobytes() == want.tobytes()

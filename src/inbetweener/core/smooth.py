@@ -416,9 +416,9 @@ def _along(z: ComplexArray, counts: IntArray, m: IntArray) -> ComplexArray:
     nxt = np.minimum(j + 1, end)
     x0, x1 = s[j], s[nxt]
     at_point = (j == end) | (x0 == u)
+    parts = []
     with np.errstate(divide="ignore", invalid="ignore"):
-        out = np.empty(len(u), dtype=np.complex128)
-        for part, values in ((0, z.real), (1, z.imag)):
+        for values in (z.real, z.imag):
             y0, y1 = values[j], values[nxt]
             slope = (y1 - y0) / (x1 - x0)
             res = slope * (u - x0) + y0
@@ -427,10 +427,8 @@ def _along(z: ComplexArray, counts: IntArray, m: IntArray) -> ComplexArray:
             still = bad & np.isnan(res) & (y0 == y1)
             res[still] = y0[still]
             res[at_point] = y0[at_point]
-            if part == 0:
-                out.real = res
-            else:
-                out.imag = res
+            parts.append(res)
+    out: ComplexArray = parts[0] + 1j * parts[1]  # (as the loop made it, signed zeros too)
     flat = (total <= 0)[group]
     out[flat] = z[first[group[flat]]]
     return out
