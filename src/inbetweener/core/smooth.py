@@ -357,7 +357,7 @@ def _blend_bands(
     mixed[out_first] = a[a_first]
     mixed[out_first + m - 1] = a[a_first + count_a - 1]
     # A segment that does not end its stroke leaves its P2 to the next one.
-    kept = m - ~ends
+    kept = m - (~ends).astype(np.int64)
     keep = np.ones(len(mixed), dtype=bool)
     keep[(out_first + m - 1)[~ends]] = False
     mixed = mixed[keep]
