@@ -143,7 +143,9 @@ def test_hostile_file_gives_one_clear_line(name: str, tmp_path: Path) -> None:
         assert re.search(expected, message), message
     else:
         pytest.fail(f"{name} was imported")
-    assert time.perf_counter() - start < 5.0
+    # A guard against runaway work (an entity expansion, a quadratic parse), not a latency:
+    # the refusals take well under a second on an idle machine.
+    assert time.perf_counter() - start < 30.0
 
 
 def test_zero_radius_arc_is_a_line(tmp_path: Path) -> None:
@@ -159,12 +161,11 @@ def test_30_megabyte_file_is_refused_before_reading(tmp_path: Path) -> None:
     path = tmp_path / "big.svg"
     with path.open("wb") as fh:
         fh.write(S.encode())
-        fh.write(b" " * (30 * 1024 * 1024))
+        fh.write(b"\xff<" * (15 * 1024 * 1024))  # not XML: a parse would fail on it at once
         fh.write(b"</svg>")
-    start = time.perf_counter()
+    # The size is the reason given, not the broken XML: the file was refused before parsing.
     with pytest.raises(FormatError, match=r"big.svg: the file has 31,457,\d+ bytes; .* 20 MB"):
         import_svg(path)
-    assert time.perf_counter() - start < 1.0
 
 
 def test_gzip_bomb_is_refused(tmp_path: Path) -> None:
