@@ -15,7 +15,15 @@ ROOT = Path(__file__).parent.parent
 OUT = ROOT / "docs" / "images"
 sys.path.insert(0, str(ROOT / "tests"))
 
-from studio_browser import Studio, browser, browser_missing, on_screen, open_page, settle  # noqa: E402
+from studio_browser import (  # noqa: E402
+    Studio,
+    browser,
+    browser_missing,
+    on_screen,
+    open_page,
+    pen_stroke,
+    settle,
+)
 
 SIZE = {"width": 1440, "height": 900}
 
@@ -69,24 +77,6 @@ def analog(b: object, folder: Path) -> None:
         studio.stop()
 
 
-def pen_stroke(page: object, points: list[tuple[float, float]], force: list[float]) -> None:
-    """A stylus's stroke, with its pressure, through Chrome's input protocol."""
-    cdp = page.context.new_cdp_session(page)  # type: ignore[attr-defined]
-    for k, (p, f) in enumerate(zip(points, force, strict=True)):
-        x, y = on_screen(page, *p)
-        cdp.send(
-            "Input.dispatchMouseEvent",
-            {"type": "mousePressed" if k == 0 else "mouseMoved", "x": x, "y": y,
-             "button": "left", "buttons": 1, "clickCount": 1, "pointerType": "pen", "force": f},
-        )  # fmt: skip
-    x, y = on_screen(page, *points[-1])
-    cdp.send(
-        "Input.dispatchMouseEvent",
-        {"type": "mouseReleased", "x": x, "y": y, "button": "left", "buttons": 0,
-         "clickCount": 1, "pointerType": "pen"},
-    )  # fmt: skip
-
-
 def tools(b: object, folder: Path) -> None:
     """The pen (freehand strokes, their weight from the pressure), the select tool's box,
     and the exposure sheet with a wide onion skin."""
@@ -96,17 +86,18 @@ def tools(b: object, folder: Path) -> None:
     try:
         page = open_page(b, studio.url, **SIZE)
         page.keyboard.press("f")
+        cdp = page.context.new_cdp_session(page)  # type: ignore[attr-defined]
         n = 160
         head = [
             (320 + 110 * math.cos(2 * math.pi * k / n), 210 + 95 * math.sin(2 * math.pi * k / n))
             for k in range(n + 1)
         ]
-        pen_stroke(page, head, [0.5] * len(head))
+        pen_stroke(cdp, page, head, [0.5] * len(head))
         page.wait_for_function("() => window.studio.pen.strokes === 1")
         for k, (y, f) in enumerate(((345, 0.2), (375, 0.55), (405, 1.0))):
             line = [(200 + 3 * i, y + 8 * math.sin(i / 9)) for i in range(81)]
             press = [f * (0.8 + 0.2 * math.sin(math.pi * i / 80)) for i in range(81)]
-            pen_stroke(page, line, press)
+            pen_stroke(cdp, page, line, press)
             page.wait_for_function(f"() => window.studio.pen.strokes === {k + 2}")
         settle(page)
         time.sleep(0.4)

@@ -248,3 +248,21 @@ def mean_offset(out: dict[str, Any]) -> float:
     drawn = {t[0]: t for t in out["trace"]}
     off = [abs(drawn[now][2] - drawn[now][1]) for now, _ in out["moves"] if now in drawn]
     return sum(off) / len(off) if off else float("nan")
+
+
+def pen_stroke(cdp: Any, page: Any, path: list[tuple[float, float]], forces: Any) -> None:
+    """A stylus's stroke (pointerType "pen", with its force) through Chrome's input protocol."""
+    for k, (p, force) in enumerate(zip(path, forces, strict=True)):
+        x, y = on_screen(page, *p)
+        kind = "mousePressed" if k == 0 else "mouseMoved"
+        cdp.send(
+            "Input.dispatchMouseEvent",
+            {"type": kind, "x": x, "y": y, "button": "left", "buttons": 1,
+             "clickCount": 1, "pointerType": "pen", "force": float(force)},
+        )  # fmt: skip
+    x, y = on_screen(page, *path[-1])
+    cdp.send(
+        "Input.dispatchMouseEvent",
+        {"type": "mouseReleased", "x": x, "y": y, "button": "left", "buttons": 0,
+         "clickCount": 1, "pointerType": "pen"},
+    )  # fmt: skip

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from studio_browser import Studio, browser_marks, on_screen, open_page, settle
+from studio_browser import Studio, browser_marks, on_screen, open_page, pen_stroke, settle
 
 pytestmark = browser_marks()
 
@@ -128,24 +128,6 @@ def test_a_freehand_stroke_becomes_typed_points_within_the_tolerance(
         assert not page.errors
     finally:
         studio.stop()
-
-
-def pen_stroke(cdp: Any, page: Any, path: list[tuple[float, float]], forces: Any) -> None:
-    """A stylus's stroke (pointerType "pen", with its force) through Chrome's input protocol."""
-    for k, (p, force) in enumerate(zip(path, forces, strict=True)):
-        x, y = on_screen(page, *p)
-        kind = "mousePressed" if k == 0 else "mouseMoved"
-        cdp.send(
-            "Input.dispatchMouseEvent",
-            {"type": kind, "x": x, "y": y, "button": "left", "buttons": 1,
-             "clickCount": 1, "pointerType": "pen", "force": float(force)},
-        )  # fmt: skip
-    x, y = on_screen(page, *path[-1])
-    cdp.send(
-        "Input.dispatchMouseEvent",
-        {"type": "mouseReleased", "x": x, "y": y, "button": "left", "buttons": 0,
-         "clickCount": 1, "pointerType": "pen"},
-    )  # fmt: skip
 
 
 INK_ROWS = """([y0, y1]) => {
