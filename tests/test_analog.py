@@ -13,6 +13,7 @@ import pytest
 from inbetweener import Drawing, Ease
 from inbetweener.analog import Track, builtin, builtin_names, circuit, figure_from_json, primitives
 from inbetweener.analog.figure import FigureError
+from inbetweener.analog.model import default_params
 from inbetweener.analog.transforms import apply_transform
 from inbetweener.backends.raster import RasterCanvas
 from inbetweener.expr import ExprError
@@ -212,12 +213,20 @@ def test_pots_out_of_range_can_be_refused() -> None:
             {"name": "eye", "kind": "circle", "params": {"r": "k + nope"}},
             "figure 'f', curve 'eye', r: unknown name 'nope'",
         ),
-        ({"name": "eye", "kind": "blob"}, "curve 'eye': unknown kind 'blob'"),
-        ({"name": "eye", "kind": "circle", "params": {"rr": 1}}, "unknown parameter 'rr'"),
-        ({"name": "eye", "kind": "circle", "transforms": [["twist", 1]]}, "transformation"),
+        # The shape of a figure is checked by its one model (analog/model.py), located as a
+        # scene's errors are (the CLI gives the same, below the scene's path).
+        ({"name": "eye", "kind": "blob"}, "figure: curves[0]: unknown curve kind 'blob'"),
         (
-            {"name": "eye", "kind": "circle", "transforms": [["move", 1]]},
-            "move takes 2 constant(s), got 1",
+            {"name": "eye", "kind": "circle", "params": {"rr": 1}},
+            "figure: curves[0].params.rr: unknown field",
+        ),
+        (
+            {"name": "eye", "kind": "circle", "transforms": [["twist", 1]]},
+            "figure: curves[0].transforms[0]: expected [name, constants…]",
+        ),
+        (
+            {"name": "eye", "kind": "circle", "samples": 2},
+            "figure: curves[0].samples: expected greater than or equal to 3, got 2",
         ),
     ],
 )
@@ -311,7 +320,7 @@ def test_the_response_curve_is_the_papers_generator_and_its_circuit() -> None:
     circuit = simulate_analog_circuit((-1.0, 0.2), (0.3, 1.4), (1.2, -0.1), t)
     np.testing.assert_allclose(np.c_[z.real, z.imag][:-1], circuit[:-1], atol=1e-6)
     assert z[0] == -1 + 0.2j and z[-1] == 1.2 - 0.1j  # from P1, and landing on P2 exactly
-    assert set(primitives.PRIMITIVES["response"].defaults) == set(params)
+    assert set(default_params("response")) == set(params)
 
 
 @pytest.mark.parametrize("name", builtin_names())
@@ -355,7 +364,8 @@ def test_live_draw_refuses_what_evaluate_refuses() -> None:
 def test_scaled_primitives_are_their_unit_shape_scaled(kind: str) -> None:
     """figure.draw relies on it: such a primitive is its shape with the two parameters at 1,
     scaled along x and y by them (negative and zero sizes included)."""
-    fn, defaults, _ = primitives.PRIMITIVES[kind]
+    fn = primitives.PRIMITIVES[kind].fn
+    defaults = {k: float(v) for k, v in default_params(kind).items()}
     sx_name, sy_name = primitives.SCALED[kind]
     rng = np.random.default_rng(7)
     u = np.linspace(0.0, 1.0, 41)

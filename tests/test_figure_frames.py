@@ -122,7 +122,7 @@ def test_bundled_figures_say_what_they_are() -> None:
     """Each bundled figure is a figure of the scene model, with a description (which notes
     how its curves are tied together)."""
     from inbetweener.analog.library import builtin_names
-    from inbetweener.scene.figure_model import FigureModel
+    from inbetweener.analog.model import FigureModel
 
     folder = Path(__file__).parent.parent / "src" / "inbetweener" / "data" / "figures"
     for name in builtin_names():

@@ -134,7 +134,7 @@ def test_quiet_render_of_one_png_imports_only_what_it_draws_with(tmp_path: Path)
         "inbetweener.backends.svg",
         "inbetweener.cli.scene_commands",
         "inbetweener.cli.drawing_commands",
-        "inbetweener.scene.figure_model",  # built only for a scene with figures of its own
+        "inbetweener.analog.model",  # built only for a scene with figures of its own
         "inbetweener.render.lottie",  # Lottie's writer, and the worker pools
         "inbetweener.render.parallel",
         "inbetweener.core.align",  # only for keys drawn separately
@@ -149,7 +149,7 @@ def test_a_scene_with_figures_of_its_own_builds_their_model_and_checks_them(
 ) -> None:
     """The figures' model is imported lazily (``LazyModel``), and still validates."""
     mods = imported_by(["check", str(EXAMPLES / "spirals.json")])
-    assert "inbetweener.scene.figure_model" in mods
+    assert "inbetweener.analog.model" in mods
     doc = json.loads((EXAMPLES / "spirals.json").read_text())
     name = next(iter(doc["figures"]))
     doc["figures"][name]["curves"][0]["kind"] = "blob"

@@ -5,15 +5,19 @@ conics, lines) and bent by coordinate transformations whose constants are potent
 Turning the pots a little per frame makes the figure move.
 """
 
-from .figure import Figure, FigureDrawing, Pot, Track, figure_from_json
+from .figure import Figure, FigureDrawing
 from .library import builtin, builtin_names
+from .load import figure_from_json, figure_from_model
+from .pots import FigureError, Pot, Track
 
 __all__ = [
     "Figure",
     "FigureDrawing",
+    "FigureError",
     "Pot",
     "Track",
     "builtin",
     "builtin_names",
     "figure_from_json",
+    "figure_from_model",
 ]

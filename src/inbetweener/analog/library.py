@@ -5,7 +5,9 @@ from __future__ import annotations
 import json
 from importlib import resources
 
-from .figure import Figure, FigureError, figure_from_json
+from .figure import Figure
+from .load import figure_from_json
+from .pots import FigureError
 
 __all__ = ["builtin", "builtin_names"]
 

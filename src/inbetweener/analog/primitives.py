@@ -101,26 +101,22 @@ def response(p: Params, u: Arr) -> ComplexArr:
 
 
 class Primitive(NamedTuple):
-    """A curve of the analog computer: how it is evaluated, its parameters with their
-    defaults, and whether a full sweep closes it."""
+    """A curve of the analog computer: how it is evaluated, and whether a full sweep closes
+    it. Its parameters and their defaults are the figure model's (:mod:`.model`, one
+    ``*Params`` class per kind; :func:`.model.default_params`)."""
 
     fn: Callable[[Params, Arr], ComplexArr]
-    defaults: dict[str, float]
     closable: bool
 
 
 PRIMITIVES: dict[str, Primitive] = {
-    "circle": Primitive(circle, {"r": 1.0, "a0": 0.0, "sweep": 360.0}, True),
-    "ellipse": Primitive(ellipse, {"rx": 1.0, "ry": 0.5, "a0": 0.0, "sweep": 360.0}, True),
-    "spiral": Primitive(spiral, {"r": 1.0, "zeta": 0.02, "turns": 12.0}, False),
-    "parabola": Primitive(parabola, {"a": 1.0, "x0": -1.0, "x1": 1.0}, False),
-    "hyperbola": Primitive(hyperbola, {"a": 1.0, "b": 1.0, "s0": -1.0, "s1": 1.0}, False),
-    "line": Primitive(line, {"x0": 0.0, "y0": 0.0, "x1": 1.0, "y1": 0.0}, False),
-    "response": Primitive(
-        response,
-        {"x1": -1.0, "y1": 0.0, "qx": 0.0, "qy": 1.0, "x2": 1.0, "y2": 0.0, "t1": 15.0},
-        False,
-    ),
+    "circle": Primitive(circle, closable=True),
+    "ellipse": Primitive(ellipse, closable=True),
+    "spiral": Primitive(spiral, closable=False),
+    "parabola": Primitive(parabola, closable=False),
+    "hyperbola": Primitive(hyperbola, closable=False),
+    "line": Primitive(line, closable=False),
+    "response": Primitive(response, closable=False),
 }
 
 # Primitives that are their unit shape scaled along x and y by two of their parameters:

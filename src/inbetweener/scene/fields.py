@@ -13,7 +13,6 @@ from typing import Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
-    ConfigDict,
     Discriminator,
     Field,
     GetCoreSchemaHandler,
@@ -26,6 +25,7 @@ from pydantic_core import CoreSchema, core_schema
 
 from ..core.smooth import METHODS
 from ..core.timing import EASE_FAMILIES
+from ..formats.fields import Colour, Coord, Name, PlaceModel, Positive, Strict_
 from ..formats.jsonio import COORD_LIMIT
 
 __all__ = [
@@ -48,28 +48,8 @@ __all__ = [
 MAX_FRAMES = 100_000  # per shot: over two hours at 12 frames per second
 
 
-class Strict_(BaseModel):
-    """Unknown fields are errors, and models are immutable."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-Coord = Annotated[
-    float,
-    Strict(),
-    Field(ge=-COORD_LIMIT, le=COORD_LIMIT, allow_inf_nan=False),
-]
 Finite = Annotated[float, Strict(), Field(allow_inf_nan=False, ge=-1e9, le=1e9)]
-Positive = Annotated[float, Strict(), Field(gt=0, le=COORD_LIMIT, allow_inf_nan=False)]
 Count = Annotated[int, Strict(), Field(ge=1, le=MAX_FRAMES)]
-Colour = Annotated[
-    str,
-    Field(
-        pattern=r"^#([0-9a-fA-F]{3}|[0-9a-fA-F]{6}|[0-9a-fA-F]{8})$",
-        description="#rgb, #rrggbb or #rrggbbaa",
-    ),
-]
-Name = Annotated[str, Field(min_length=1, max_length=100)]
 CurveName = Literal[(*METHODS, "polyline")]  # type: ignore[valid-type]
 Kind = Literal["start", "smooth", "corner", "end"]
 Row = tuple[Coord, Coord, Kind]
@@ -125,14 +105,6 @@ class TrackModel(Strict_):
 
     keys: list[TrackKey] = Field(min_length=1, max_length=10_000)
     timing: TimingSpec | None = None
-
-
-class PlaceModel(Strict_):
-    """Where a figure stands on the canvas: its origin in pixels and pixels per unit."""
-
-    x: Coord
-    y: Coord
-    scale: Positive
 
 
 @dataclass(frozen=True)

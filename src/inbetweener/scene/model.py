@@ -43,9 +43,9 @@ from .fields import TrackModel as TrackModel
 from .surface_model import SurfaceSpec
 
 if TYPE_CHECKING:
-    from .figure_model import FigureModel
+    from ..analog.model import FigureModel
 else:  # built only when a scene has a figure of its own (see LazyModel)
-    FigureModel = Annotated[Any, LazyModel("inbetweener.scene.figure_model", "FigureModel")]
+    FigureModel = Annotated[Any, LazyModel("inbetweener.analog.model", "FigureModel")]
 
 __all__ = [
     "SCENE_FORMAT",
@@ -368,7 +368,7 @@ def _figure_model_as_def(schema: dict[str, Any]) -> dict[str, Any]:
     """The figures' model is lazy (see :class:`.fields.LazyModel`), so its schema comes
     inline wherever it is used: it is put back among the ``$defs`` once, and referred to,
     as pydantic does for the other models."""
-    from .figure_model import FigureModel as Figure
+    from ..analog.model import FigureModel as Figure
 
     own = Figure.model_json_schema()
     own.pop("$defs", None)

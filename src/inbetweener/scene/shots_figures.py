@@ -26,8 +26,8 @@ from .model import AnalogShot, TrackModel, TurnShot
 from .surface_model import EllipsoidModel, ExpressionSurfaceModel, SamplesModel
 
 if TYPE_CHECKING:
+    from ..analog.model import FigureModel
     from ..surface import Projected
-    from .figure_model import FigureModel
 
 __all__ = ["compile_analog", "compile_turn", "turned_layer"]
 
@@ -52,7 +52,7 @@ def _tracks(
 
 
 def _figure(ctx: Context, spec: str | FigureModel, loc: Loc) -> Any:
-    from ..analog import builtin, builtin_names, figure_from_json
+    from ..analog import builtin, builtin_names, figure_from_model
 
     if isinstance(spec, str):
         if spec in ctx.model.figures:
@@ -66,7 +66,7 @@ def _figure(ctx: Context, spec: str | FigureModel, loc: Loc) -> Any:
             raise ctx.fail(loc, f"figure {spec!r} does not exist (figures: {', '.join(known)})")
     ctx.use("figures", spec.name)
     try:
-        return figure_from_json(spec.model_dump(mode="json", exclude_none=True), where="figure")
+        return figure_from_model(spec)
     except InbetweenerError as exc:
         raise ctx.fail(loc, str(exc)) from None
 

@@ -12,14 +12,14 @@ The scene model refers to this module through :class:`.fields.LazyModel`: it is 
 from __future__ import annotations
 
 import keyword
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, get_args
 
 from pydantic import Discriminator, Field, Strict, Tag, field_validator, model_validator
 
 from ..expr import CONSTANTS, FUNCTIONS
-from .fields import Colour, Name, PlaceModel, Strict_
+from ..formats.fields import Colour, Name, PlaceModel, Strict_
 
-__all__ = ["FigureModel"]
+__all__ = ["CURVE_KINDS", "FigureModel", "default_params"]
 
 Number = Annotated[float, Strict(), Field(allow_inf_nan=False, ge=-1e9, le=1e9)]
 ExprText = Annotated[str, Field(min_length=1, max_length=400)]
@@ -222,3 +222,18 @@ class FigureModel(Strict_):
                     f"curves[{k}].style: style {curve.style!r} does not exist (styles: {known})"
                 )
         return self
+
+
+def default_params(kind: str) -> dict[str, float | str]:
+    """The parameters of a curve kind with their defaults, from its ``*Params`` model (the one
+    place they are written; :data:`.primitives.PRIMITIVES` evaluates them)."""
+    for member in get_args(get_args(Curve)[0]):
+        if get_args(member.model_fields["kind"].annotation) == (kind,):
+            params: dict[str, float | str] = member.model_fields["params"].default.model_dump()
+            return params
+    raise KeyError(kind)
+
+
+CURVE_KINDS: tuple[str, ...] = tuple(
+    get_args(member.model_fields["kind"].annotation)[0] for member in get_args(get_args(Curve)[0])
+)
