@@ -15,14 +15,14 @@ import operator
 import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .errors import InbetweenerError
 
-__all__ = ["CONSTANTS", "FUNCTIONS", "Expr", "ExprError", "compile_expr"]
+__all__ = ["CONSTANTS", "FUNCTIONS", "Expr", "ExprError", "Function", "compile_expr"]
 
 Value = float | NDArray[np.float64]
 Env = Mapping[str, Value]
@@ -37,13 +37,22 @@ def _clamp(x: Value, lo: Value, hi: Value) -> Value:
     return np.minimum(np.maximum(x, lo), hi)
 
 
-FUNCTIONS: dict[str, tuple[Callable[..., Value], int]] = {
-    "sin": (np.sin, 1), "cos": (np.cos, 1), "tan": (np.tan, 1),
-    "asin": (np.arcsin, 1), "acos": (np.arccos, 1), "atan": (np.arctan, 1),
-    "atan2": (np.arctan2, 2), "sqrt": (np.sqrt, 1), "exp": (np.exp, 1), "log": (np.log, 1),
-    "abs": (np.abs, 1), "floor": (np.floor, 1), "ceil": (np.ceil, 1),
-    "min": (np.minimum, 2), "max": (np.maximum, 2), "clamp": (_clamp, 3),
-    "radians": (np.radians, 1), "degrees": (np.degrees, 1),
+class Function(NamedTuple):
+    """A math function an expression may call: what it computes, and how many arguments."""
+
+    fn: Callable[..., Value]
+    arity: int
+
+
+FUNCTIONS: dict[str, Function] = {
+    "sin": Function(np.sin, 1), "cos": Function(np.cos, 1), "tan": Function(np.tan, 1),
+    "asin": Function(np.arcsin, 1), "acos": Function(np.arccos, 1),
+    "atan": Function(np.arctan, 1), "atan2": Function(np.arctan2, 2),
+    "sqrt": Function(np.sqrt, 1), "exp": Function(np.exp, 1), "log": Function(np.log, 1),
+    "abs": Function(np.abs, 1), "floor": Function(np.floor, 1), "ceil": Function(np.ceil, 1),
+    "min": Function(np.minimum, 2), "max": Function(np.maximum, 2),
+    "clamp": Function(_clamp, 3), "radians": Function(np.radians, 1),
+    "degrees": Function(np.degrees, 1),
 }  # fmt: skip
 CONSTANTS = {"pi": math.pi, "tau": math.tau, "e": math.e}
 
@@ -181,9 +190,12 @@ def compile_expr(
                 raise fail(f"unknown function {what!r} (known: {', '.join(sorted(FUNCTIONS))})")
             if node.keywords:
                 raise fail("functions take no keyword arguments")
-            fn, arity = FUNCTIONS[node.func.id]
-            if len(node.args) != arity:
-                raise fail(f"{node.func.id} takes {arity} argument(s), got {len(node.args)}")
+            function = FUNCTIONS[node.func.id]
+            fn = function.fn
+            if len(node.args) != function.arity:
+                raise fail(
+                    f"{node.func.id} takes {function.arity} argument(s), got {len(node.args)}"
+                )
             args = [build(a, depth + 1) for a in node.args]
             return lambda env: fn(*(a(env) for a in args))
         kind = type(node).__name__

@@ -17,16 +17,24 @@ import threading
 from fractions import Fraction
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import Any, NamedTuple
 
 import av
 import numpy as np
 from av.video.reformatter import VideoReformatter
 from numpy.typing import NDArray
 
-__all__ = ["CODECS", "X264_LINE_ART", "VideoWriter", "even_size"]
+__all__ = ["CODECS", "X264_LINE_ART", "Codec", "VideoWriter", "even_size"]
 
-CODECS = {".mp4": ("libx264", "yuv420p"), ".webm": ("libvpx-vp9", "yuv420p")}
+
+class Codec(NamedTuple):
+    """The FFmpeg encoder of a film's suffix, and the pixel format it is given."""
+
+    name: str
+    pix_fmt: str
+
+
+CODECS = {".mp4": Codec("libx264", "yuv420p"), ".webm": Codec("libvpx-vp9", "yuv420p")}
 
 # x264 for flat colours and thin lines, measured in benchmarks/bench_mp4.py (RESULTS.md):
 # "superfast" analysis with the macroblock tree and a short lookahead back on (they cost
@@ -60,21 +68,21 @@ class VideoWriter:
         crf: int | None = None,
     ) -> None:
         suffix = (suffix or path.suffix).lower()
-        codec, pix_fmt = CODECS[suffix]
+        codec = CODECS[suffix]
         self.size = even_size(size)
         fmt = "mp4" if suffix == ".mp4" else "webm"
         self.container: Any = av.open(str(path), mode="w", format=fmt)
         rate = Fraction(fps).limit_denominator(1001)
-        stream: Any = self.container.add_stream(codec, rate=rate)
+        stream: Any = self.container.add_stream(codec.name, rate=rate)
         stream.width, stream.height = self.size
-        stream.pix_fmt = pix_fmt
+        stream.pix_fmt = codec.pix_fmt
         # Frame threads, as the ffmpeg command has them (PyAV asks for slices by default),
         # as many as cores: x264's own choice (1.5 a core) competes with the drawing thread
         # (measured: 8% less time with 2 than with 3 on 2 cores).
         stream.codec_context.thread_type = "AUTO"
         stream.codec_context.thread_count = os.cpu_count() or 1
         self.stream = stream
-        if codec == "libx264":
+        if codec.name == "libx264":
             self.stream.options = {
                 "crf": str(X264_CRF if crf is None else crf),
                 "preset": "superfast",

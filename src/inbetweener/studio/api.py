@@ -147,7 +147,7 @@ class Api:
             "methods": list(METHODS),
             "default_curve": DEFAULT_CURVE,  # a scene that names no curve is drawn with it
             "ease_families": list(EASE_FAMILIES),
-            "exports": {k: {"label": v[0], "suffix": v[1]} for k, v in EXPORTS.items()},
+            "exports": {k: e._asdict() for k, e in EXPORTS.items()},
             "turn_axes": TURN_AXES,
             "shot_kinds": {
                 k.name: {
@@ -410,7 +410,7 @@ class Api:
         if writer not in EXPORTS:
             raise BadRequest(f"writer: expected one of {', '.join(EXPORTS)}")
         output = data.get("output")
-        target = confined(self.ws.root, str(output), suffixes=(EXPORTS[writer][1],))
+        target = confined(self.ws.root, str(output), suffixes=(EXPORTS[writer].suffix,))
         _, compiled, err = await run_in_threadpool(self.previewer.compile, data.get("doc"))
         if compiled is None:
             return JSONResponse({"error": err}, status_code=400)

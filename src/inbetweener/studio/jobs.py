@@ -7,16 +7,24 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from ..errors import InbetweenerError
 from ..records import WRITERS
 
-__all__ = ["EXPORTS", "Job", "Jobs"]
+__all__ = ["EXPORTS", "Export", "Job", "Jobs"]
 
-# What the export panel offers, from the writers' records: name -> (label, suffix written).
-EXPORTS: dict[str, tuple[str, str]] = {
-    w.name: (w.label, w.suffixes[0]) for w in WRITERS.values() if w.label is not None
+
+class Export(NamedTuple):
+    """One choice of the export panel: its label, and the suffix of the file it writes."""
+
+    label: str
+    suffix: str
+
+
+# What the export panel offers, from the writers' records, by writer name.
+EXPORTS: dict[str, Export] = {
+    w.name: Export(w.label, w.suffixes[0]) for w in WRITERS.values() if w.label is not None
 }
 
 
