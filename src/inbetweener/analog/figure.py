@@ -23,7 +23,7 @@ from .._types import ComplexArray, FloatArray
 from ..core.drawing import Drawing
 from ..expr import Expr, ExprError
 from ..style import Style
-from .live import Live, then
+from .live import Live
 from .pots import FigureError, Pot, Track
 from .primitives import PRIMITIVES
 from .transforms import AFFINE, TRANSFORMS, Affine, affine_of, apply_affine, compose
@@ -32,6 +32,8 @@ Arr = FloatArray
 ComplexArr = ComplexArray
 
 __all__ = ["Curve", "Figure", "FigureDrawing", "FigureError", "Pot", "Track"]
+
+_ZERO = np.float64(0.0)
 
 
 @dataclass(frozen=True)
@@ -178,32 +180,21 @@ class Figure:
         checked then): thousands of figures a second.
         """
         live = self._live
-        env: dict[str, float] = {"t": float(t), "f": 0.0}
-        env |= self._pot_setting(values)
-        known: dict[str, float] = {}
+        # numpy floats, so one setting's arithmetic is a batch's (1/0 is inf, refused), and
+        # each name is read as it is (no array made of it: see Expr.number)
+        env = {"t": np.float64(t), "f": _ZERO}
+        for k, v in self._pot_setting(values).items():
+            env[k] = np.float64(v)
+        changing = []
         with np.errstate(all="ignore"):  # once for all the expressions (see Expr.number)
             for e, curve, what in live.exprs:
                 try:
-                    known[e.text] = e.number(env)
+                    changing.append(e.number(env))
                 except ExprError as exc:
                     raise FigureError(
                         f"figure {self.name!r}, curve {curve!r}, {what}: {exc}"
                     ) from None
-        # Every curve's points before its last affine steps, then all the curves' maps
-        # (those steps and the canvas's) applied at once: z ↦ a·z + b·z̄ + c per point.
-        points = live.shapes.copy()
-        a, b, c = (np.empty(len(live.curves), dtype=np.complex128) for _ in range(3))
-        place = self.place
-        for i, lc in enumerate(live.curves):
-            z, pending = lc.unplaced(known)
-            if z is not lc.shape:
-                points[lc.start : lc.stop] = z
-            a[i], b[i], c[i] = then(pending, place)
-        owner = live.owner
-        out = points * a.take(owner)
-        out += np.conj(points) * b.take(owner)
-        out += c.take(owner)
-        xy = out.view(np.float64).reshape(-1, 2)
+        xy = live.points(changing)
         return FigureDrawing(live.template.with_points(xy), live.styles)
 
     def _pot_setting(self, values: Mapping[str, float] | None) -> dict[str, float]:

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import cmath
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -27,10 +27,11 @@ if TYPE_CHECKING:
     from .figure import Figure
 
 Arr = FloatArray
+FloatArr = FloatArray
 ComplexArr = ComplexArray
 IntArr = IntArray
 
-__all__ = ["Live", "LiveCurve", "Scalar", "then"]
+__all__ = ["Live", "LiveCurve", "Scalar", "Step", "then"]
 
 
 Scalar = tuple[complex, complex, complex]  # z ↦ a·z + b·z̄ + c, one setting
@@ -64,6 +65,38 @@ def _apply(m: Scalar, z: ComplexArr) -> ComplexArr:
     return out
 
 
+class Step(NamedTuple):
+    """One step of a curve's chain, made ready: an affine step is ``map`` (the map so far and
+    the values to the map after the step); any other is ``transform``, the name of a step of
+    :data:`.transforms.TRANSFORMS` applied to the points. ``at`` indexes its constants in the
+    values :meth:`Live.points` is given."""
+
+    map: Callable[[Scalar, Sequence[float]], Scalar] | None
+    transform: str | None
+    at: tuple[int, ...]
+
+
+def _fixed(m: Scalar) -> Callable[[Scalar, Sequence[float]], Scalar]:
+    return lambda p, v: then(p, m)
+
+
+def _move(ix: int, iy: int) -> Callable[[Scalar, Sequence[float]], Scalar]:
+    # then() with (1, 0, c): the translation added
+    return lambda p, v: (p[0], p[1], p[2] + complex(v[ix], v[iy]))
+
+
+def _rotate(i: int) -> Callable[[Scalar, Sequence[float]], Scalar]:
+    def rotate(p: Scalar, v: Sequence[float]) -> Scalar:
+        r = cmath.exp(1j * math.radians(v[i]))  # then() with (r, 0, 0)
+        return p[0] * r, p[1] * r, p[2] * r
+
+    return rotate
+
+
+def _scale(ix: int, iy: int) -> Callable[[Scalar, Sequence[float]], Scalar]:
+    return lambda p, v: then(p, _scalar_affine("scale", (v[ix], v[iy])))
+
+
 @dataclass(frozen=True)
 class LiveCurve:
     """One curve made ready for single settings: its shape when its constants never change
@@ -72,29 +105,23 @@ class LiveCurve:
 
     shape: ComplexArr | None
     kind: str
-    params: tuple[tuple[str, Expr], ...]
+    params: tuple[tuple[str, int], ...]  # each parameter's index in the values
     u: Arr
-    # Each step: its name and constants, with runs of constant affine steps as one map.
-    steps: tuple[tuple[str, tuple[Expr, ...], Scalar | None], ...]
+    steps: tuple[Step, ...]  # runs of constant affine steps composed into one map
     start: int
     stop: int
-    scale: tuple[Expr, Expr] | None = None  # a changing size along x and y (SCALED)
 
     # The last primitive made from changing parameters, by their values: a slider that
     # moves another pot leaves it as it is.
     made: dict[tuple[float, ...], ComplexArr] = field(default_factory=dict, compare=False)
 
-    def unplaced(self, known: Mapping[str, float]) -> tuple[ComplexArr, Scalar]:
-        """The curve's points before its trailing affine steps, and those steps composed
-        (``known``: the changing expressions' values)."""
-
-        def value(e: Expr) -> float:
-            return e.constant if e.constant is not None else known[e.text]
-
+    def unplaced(self, values: Sequence[float]) -> tuple[ComplexArr, Scalar]:
+        """The curve's points before its trailing affine steps, and those steps and the
+        canvas's map composed (``values``: as :meth:`Live.points` has them)."""
         if self.shape is not None:
             z = self.shape
         else:
-            key = tuple(value(e) for _, e in self.params)
+            key = tuple(values[i] for _, i in self.params)
             made = self.made.get(key)
             if made is None:
                 params = {k: np.array([v]) for (k, _), v in zip(self.params, key, strict=True)}
@@ -104,22 +131,15 @@ class LiveCurve:
                 self.made[key] = made
             z = made
         pending = _IDENTITY
-        if self.scale is not None:
-            pending = _scalar_affine("scale", [value(self.scale[0]), value(self.scale[1])])
-        for name, consts, fixed in self.steps:
-            if fixed is not None:  # a run of constant affine steps, composed once
-                pending = then(pending, fixed)
-                continue
-            values = [value(e) for e in consts]
-            if name == "move":  # _then with (1, 0, c): the translation added
-                pending = (pending[0], pending[1], pending[2] + complex(values[0], values[1]))
-                continue
-            if name in AFFINE:
-                pending = then(pending, _scalar_affine(name, values))
+        for step in self.steps:
+            if step.map is not None:
+                pending = step.map(pending, values)
                 continue
             z = _apply(pending, z)
             pending = _IDENTITY
-            z = TRANSFORMS[name].fn(z[None], [np.array([v]) for v in values])[0]
+            z = TRANSFORMS[step.transform or ""].fn(
+                z[None], [np.array([values[i]]) for i in step.at]
+            )[0]
         return z, pending
 
 
@@ -129,17 +149,59 @@ class Live:
 
     curves: tuple[LiveCurve, ...]
     exprs: tuple[tuple[Expr, str, str], ...]  # each distinct changing one, and where it is
+    constants: tuple[float, ...]  # the values after the changing ones' (see `points`)
     template: Drawing
     styles: tuple[Style, ...]
     size: int
     shapes: ComplexArr  # every curve's constant shape in its place (zeros for the others)
     owner: IntArr  # each point's curve
+    all_constant: bool  # every curve's shape never changes, and its steps only map
+    # When all_constant: the shapes one row a curve (zeros after a shorter one's end), their
+    # conjugates, and where the points are in those rows (None when every row is full).
+    rows: ComplexArr
+    conj_rows: ComplexArr
+    kept: IntArr | None
+
+    def points(self, changing: Sequence[float]) -> FloatArr:
+        """Every point of the figure on the canvas, (n, 2), for the values of the changing
+        expressions (in the order of ``exprs``)."""
+        values = [*changing, *self.constants]
+        maps = []
+        if self.all_constant:
+            for lc in self.curves:  # each chain only maps: the points stay as they are
+                pending = _IDENTITY
+                for step in lc.steps:
+                    pending = step.map(pending, values)  # type: ignore[misc]
+                maps.append(pending)
+            # Each curve's map z ↦ a·z + b·z̄ + c (its last steps and the canvas's) applied
+            # to its row of points, all the rows at once.
+            k = np.array(maps)
+            rows = self.rows * k[:, :1]
+            if k[:, 1].any():
+                rows += self.conj_rows * k[:, 1:2]
+            rows += k[:, 2:]
+            flat = rows.reshape(-1) if self.kept is None else rows.reshape(-1).take(self.kept)
+        else:
+            points = self.shapes.copy()
+            for lc in self.curves:
+                z, pending = lc.unplaced(values)
+                if z is not lc.shape:
+                    points[lc.start : lc.stop] = z
+                maps.append(pending)
+            # The same, each point given its curve's map.
+            a, b, c = np.array(maps).T.copy()
+            owner = self.owner
+            flat = points * a.take(owner)
+            if b.any():
+                flat += np.conj(points) * b.take(owner)
+            flat += c.take(owner)
+        xy: FloatArr = flat.view(np.float64).reshape(-1, 2)
+        return xy
 
     @classmethod
     def of(cls, fig: Figure) -> Live:
-        curves = []
+        """Made once per figure; the canvas's map (``fig.place``) ends every chain."""
         exprs: dict[str, tuple[Expr, str, str]] = {}
-        start = 0
         for curve in fig.curves:
             for k, e in curve.params.items():
                 if e.constant is None:
@@ -148,28 +210,40 @@ class Live:
                 for e in consts:
                     if e.constant is None:
                         exprs.setdefault(e.text, (e, curve.name, name))
+        index = {text: i for i, text in enumerate(exprs)}
+        constants: list[float] = []
+
+        def at(e: Expr) -> int:
+            if e.constant is None:
+                return index[e.text]
+            constants.append(e.constant)
+            return len(exprs) + len(constants) - 1
+
+        curves = []
+        start = 0
+        for curve in fig.curves:
             u = np.linspace(0.0, 1.0, curve.samples, endpoint=not curve.closed)
             steps = list(curve.transforms)
             params_items = tuple(curve.params.items())
-            scale: tuple[Expr, Expr] | None = None
             axes = SCALED.get(curve.kind)
-            if axes is not None and any(curve.params[k].constant is None for k in axes):
+            scaled = axes is not None and any(curve.params[k].constant is None for k in axes)
+            if axes is not None and scaled:
                 # A changing size: the unit shape, scaled first in the curve's map.
-                scale = (curve.params[axes[0]], curve.params[axes[1]])
+                steps.insert(0, ("scale", (curve.params[axes[0]], curve.params[axes[1]])))
                 params_items = tuple((k, _ONE if k in axes else e) for k, e in params_items)
             shape = None
             if all(e.constant is not None for _, e in params_items):
                 params = {k: np.array([e.constant]) for k, e in params_items}
                 z = PRIMITIVES[curve.kind].fn(params, u)
-                while scale is None and steps and all(c.constant is not None for c in steps[0][1]):
+                while not scaled and steps and all(c.constant is not None for c in steps[0][1]):
                     name, consts = steps.pop(0)
                     z = TRANSFORMS[name].fn(z, [np.array([c.constant]) for c in consts])
                 shape = z[0]
                 shape.setflags(write=False)
             stop = start + curve.samples
-            curves.append(
-                LiveCurve(shape, curve.kind, params_items, u, _fold(steps), start, stop, scale)
-            )
+            made = tuple((k, at(e)) for k, e in params_items)
+            ready = _fold(steps, at, fig.place)
+            curves.append(LiveCurve(shape, curve.kind, made, u, ready, start, stop))
             start = stop
         template = fig._to_drawing(
             [np.zeros(c.samples, dtype=np.complex128) for c in fig.curves]
@@ -181,20 +255,55 @@ class Live:
             if c.shape is not None:
                 shapes[c.start : c.stop] = c.shape
             owner[c.start : c.stop] = i
-        return cls(tuple(curves), tuple(exprs.values()), template, styles, start, shapes, owner)
+        shapes.setflags(write=False)
+        sizes = np.array([c.stop - c.start for c in curves])
+        width = int(sizes.max())
+        rows = np.zeros((len(curves), width), dtype=np.complex128)
+        for i, c in enumerate(curves):
+            if c.shape is not None:
+                rows[i, : sizes[i]] = c.shape
+        inside = np.arange(width) < sizes[:, None]
+        kept = None if inside.all() else np.flatnonzero(inside)
+        return cls(
+            tuple(curves),
+            tuple(exprs.values()),
+            tuple(constants),
+            template,
+            styles,
+            start,
+            shapes,
+            owner,
+            all(c.shape is not None and all(s.map for s in c.steps) for c in curves),
+            rows,
+            np.conj(rows),
+            kept,
+        )
 
 
 def _fold(
-    steps: Sequence[tuple[str, tuple[Expr, ...]]],
-) -> tuple[tuple[str, tuple[Expr, ...], Scalar | None], ...]:
-    """The steps with each run of constant affine steps composed into one map."""
-    out: list[tuple[str, tuple[Expr, ...], Scalar | None]] = []
+    steps: Sequence[tuple[str, tuple[Expr, ...]]], at: Callable[[Expr], int], place: Scalar
+) -> tuple[Step, ...]:
+    """The steps made ready, then ``place``, each run of constant affine steps composed into
+    one map."""
+    out: list[Step] = []
+    run: Scalar | None = None  # the constant affine steps not yet written out
     for name, consts in steps:
         if name in AFFINE and all(e.constant is not None for e in consts):
             m = _scalar_affine(name, [float(e.constant or 0.0) for e in consts])
-            if out and out[-1][2] is not None:
-                m = then(out.pop()[2] or _IDENTITY, m)
-            out.append(("=", (), m))
+            run = m if run is None else then(run, m)
+            continue
+        if run is not None:
+            out.append(Step(_fixed(run), None, ()))
+            run = None
+        idx = tuple(at(e) for e in consts)
+        if name == "move":
+            out.append(Step(_move(*idx), None, idx))
+        elif name == "rotate":
+            out.append(Step(_rotate(*idx), None, idx))
+        elif name == "scale":
+            out.append(Step(_scale(*idx), None, idx))
         else:
-            out.append((name, tuple(consts), None))
+            out.append(Step(None, name, idx))
+    run = place if run is None else then(run, place)
+    out.append(Step(_fixed(run), None, ()))
     return tuple(out)
