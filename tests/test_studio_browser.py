@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import io
 import json
-import time
 import urllib.error
 import urllib.request
 from pathlib import Path
@@ -368,6 +367,23 @@ def test_the_real_server_refuses_foreign_hosts_and_origins(tmp_path: Path) -> No
         studio.stop()
 
 
+# Events the goldens wait on (never a sleep): every curve the editor draws has its answer for
+# the points as they are, and no redraw is pending; the CRT has the live answer for the
+# sliders' values and no request is in flight.
+EDIT_CURVES_HERE = """() => {
+    const { stage, store } = window.studio;
+    const names = [store.sel.target.name, ...stage.neighbours().map(([, n]) => n)];
+    const method = store.targetMethod();
+    return !stage.pending
+        && names.every((n) => stage.curvesOf(n, store.doc.drawings[n], method)?.fresh);
+}"""
+LIVE_ANSWERED = """() => {
+    const live = window.studio.live;
+    return live.redraws > 0 && live.inFlight === 0 && live.wantKey === live.sentKey
+        && live.fresh?.key === live.wantKey;
+}"""
+
+
 @pytest.mark.parametrize("view", ["edit", "preview", "crt"])
 def test_main_views_match_the_goldens(
     chromium: Any, tmp_path: Path, view: str, update_goldens: bool
@@ -382,7 +398,10 @@ def test_main_views_match_the_goldens(
             page.click("#shots li[data-shot='1']")
             page.click("#drawings li[data-drawing='up_left']")
             settle(page)
-            time.sleep(0.3)
+            # The edited drawing's curves and its onion-skin neighbours' have come, then a
+            # picture made with them all.
+            page.wait_for_function(EDIT_CURVES_HERE, timeout=30_000)
+            page.evaluate("() => window.studio.stage.drawNow()")
             target = "#stage"
         elif view == "preview":
             page.click("#shots li[data-shot='1']")
@@ -394,8 +413,8 @@ def test_main_views_match_the_goldens(
             target = "#stage"
         else:
             page.wait_for_selector("#live-panel input[data-pot]")
-            page.wait_for_function("() => window.studio.live.redraws > 0")
-            time.sleep(0.3)
+            # The answer for the sliders as they are has come, and nothing more is asked.
+            page.wait_for_function(LIVE_ANSWERED, timeout=30_000)
             page.evaluate("() => window.studio.live.settleScreen()")
             target = "#crt"
         png = page.locator(target).screenshot()

@@ -230,7 +230,6 @@ async function boot() {
     preview.update();
     stage.invalidate();
   });
-  stage.afterDrawHook = showStatus;
   preview.onChange((what) => (what === "more" ? timeline.render() : onPreview()));
   const draw = stage.drawNow.bind(stage);
   stage.drawNow = () => {

@@ -38,8 +38,6 @@ class Stage {
     // Set from other modules (types only; issue 21: view state should be the stage's own):
     /** @type {boolean | undefined} keys.js: the space bar is held (drag to pan) */
     this.spaceDown;
-    /** @type {(() => void) | undefined} main.js sets it; nothing reads it */
-    this.afterDrawHook;
   }
 
   mount(canvas, tip) {
