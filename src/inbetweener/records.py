@@ -214,6 +214,20 @@ def _animation(name: str, description: str, label: str | None = None) -> Writer:
     )
 
 
+def _image(name: str, description: str) -> Writer:
+    return Writer(
+        name,
+        {f".{name}": name},
+        _W + "ImageOptions",
+        _W + "write_image",
+        _W + "image_options",
+        picked_by=(f".{name}",),
+        flags=RASTER_FLAGS,
+        holds="one frame",
+        description=description,
+    )
+
+
 def _plotter(name: str, formats: Mapping[str, str], description: str, label: str) -> Writer:
     return Writer(
         name,
@@ -250,28 +264,8 @@ WRITERS: dict[str, Writer] = {
         _animation("gif", "animated GIF", "Animated GIF"),
         _animation("apng", "animated PNG"),
         _animation("webp", "animated WebP"),
-        Writer(
-            "png",
-            {".png": "png"},
-            _W + "ImageOptions",
-            _W + "write_image",
-            _W + "image_options",
-            picked_by=(".png",),
-            flags=RASTER_FLAGS,
-            holds="one frame",
-            description="one frame, pixels",
-        ),
-        Writer(
-            "svg",
-            {".svg": "svg"},
-            _W + "ImageOptions",
-            _W + "write_image",
-            _W + "image_options",
-            picked_by=(".svg",),
-            flags=RASTER_FLAGS,
-            holds="one frame",
-            description="one frame, vector",
-        ),
+        _image("png", "one frame, pixels"),
+        _image("svg", "one frame, vector"),
         _plotter("hpgl", {".hpgl": "hpgl", ".plt": "hpgl"}, "HPGL", "Plotter, HPGL"),
         _plotter("gcode", {".gcode": "gcode", ".nc": "gcode"}, "G-code", "Plotter, G-code"),
         _plotter("plotter-svg", {".svg": "svg"}, "plotter SVG, mm", "Plotter SVG (mm)"),

@@ -12,6 +12,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -26,6 +27,12 @@ GIF_MAX_FPS = 50.0  # a delay of 2 hundredths of a second, the least players hon
 # writes it) 16 bits of milliseconds, WebP 24 bits of milliseconds. One unit is kept for
 # the carried remainder.
 _LONGEST_MS = {"gif": 65534 * 10, "apng": 65534, "webp": (1 << 24) - 2}
+# What each kind's file is saved with, beyond every animation's frames, delays and loop.
+_SAVE: dict[str, dict[str, Any]] = {
+    "gif": {"format": "GIF", "disposal": 1, "optimize": False},
+    "apng": {"format": "PNG", "default_image": False},
+    "webp": {"format": "WEBP", "lossless": False, "quality": 90, "method": 4},
+}
 
 
 def check_rate(path: Path, fps: float, *, kind: str) -> None:
@@ -74,39 +81,8 @@ def write_animation(
     check_rate(path, fps, kind=kind)
     duration = delays(len(images), fps, unit_ms=10 if kind == "gif" else 1)
     first, rest = images[0], images[1:]
-    if kind == "gif":
-        first.save(
-            path,
-            format="GIF",
-            save_all=True,
-            append_images=rest,
-            duration=duration,
-            loop=0,
-            disposal=1,
-            optimize=False,
-        )
-    elif kind == "apng":
-        first.save(
-            path,
-            format="PNG",
-            save_all=True,
-            append_images=rest,
-            duration=duration,
-            loop=0,
-            default_image=False,
-        )
-    elif kind == "webp":
-        first.save(
-            path,
-            format="WEBP",
-            save_all=True,
-            append_images=rest,
-            duration=duration,
-            loop=0,
-            lossless=False,
-            quality=90,
-            method=4,
-        )
-    else:
+    own = _SAVE.get(kind)
+    if own is None:
         raise ValueError(f"unknown animation kind {kind!r}")
+    first.save(path, save_all=True, append_images=rest, duration=duration, loop=0, **own)
     return len(images)

@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from ..records import CURVE_NAMES, CURVES, DEFAULT_CURVE, FLAGS
-from .types import flag_option
+from .types import flag_option, turn_option
 
 __all__ = ["COMMANDS"]
 
@@ -81,11 +81,7 @@ def _pairs(text: str | None) -> list[tuple[int, int]]:
     help="Keys drawn separately: first find which strokes correspond, up to a similarity "
     "(strokes reordered, reversed, loops restarted).",
 )  # fmt: skip
-@click.option(
-    "--turn", type=click.FloatRange(-360, 360), default=None, metavar="DEGREES",
-    help="With --auto (implied): of the matches that fit about as well (a symmetric figure "
-    "turned), take the one nearest this turn from FIRST (default: the smallest).",
-)  # fmt: skip
+@turn_option(needs="--auto (implied)", first="FIRST")
 def align_command(
     first: Path,
     second: Path,

@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from ..records import CURVE_NAMES, DEFAULT_CURVE
-from .types import tolerance_type
+from .types import tolerance_type, turn_option
 
 __all__ = ["COMMANDS"]
 
@@ -37,11 +37,7 @@ def _starts_like_json(path: Path) -> bool:
     "--layers", is_flag=True,
     help="With --scene: keep each Inkscape layer a layer of its own (held), not a key.",
 )  # fmt: skip
-@click.option(
-    "--turn", type=click.FloatRange(-360, 360), default=None, metavar="DEGREES",
-    help="With --scene (keys): of the matches that fit about as well (a symmetric figure "
-    "turned), take the one nearest this turn from the first key (default: the smallest).",
-)  # fmt: skip
+@turn_option(needs="--scene (keys)", first="the first key")
 @click.option(
     "--tolerance", type=tolerance_type(1e-3, 1e4), default=0.5, show_default=True,
     help="Largest distance between the original and our redraw, in SVG user units.",

@@ -25,6 +25,7 @@ __all__ = [
     "flag_option",
     "frame_indices",
     "tolerance_type",
+    "turn_option",
 ]
 
 
@@ -180,3 +181,15 @@ def flag_option(flag: Flag, *, help: str | None = None, also: str = "") -> Calla
 
 
 TOLERANCE = flag_option(FLAGS["tolerance"])
+
+
+def turn_option(*, needs: str, first: str) -> Callable[[F], F]:
+    """``--turn DEGREES``, of the keys matched up to a similarity (``align --auto``,
+    ``import --scene``): ``needs`` is the flag it goes with, ``first`` the drawing the turn
+    is measured from."""
+    option: Callable[[F], F] = click.option(
+        "--turn", type=click.FloatRange(-360, 360), default=None, metavar="DEGREES",
+        help=f"With {needs}: of the matches that fit about as well (a symmetric figure "
+        f"turned), take the one nearest this turn from {first} (default: the smallest).",
+    )  # fmt: skip
+    return option
