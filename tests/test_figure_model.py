@@ -147,3 +147,37 @@ def test_a_figure_built_from_the_model_keeps_its_defaults() -> None:
     assert {k: e.constant for k, e in fig.curves[0].params.items()} == default_params("circle")
     assert fig.curves[0].closed and fig.curves[0].name == "curve 0" and fig.name == "figure"
     np.testing.assert_allclose(np.abs(fig.evaluate()[0]), 1.0)
+
+
+@pytest.mark.parametrize("kind", CURVE_KINDS)
+def test_live_draw_gives_the_batched_curves_for_every_kind_and_step(kind: str) -> None:
+    """figure.draw's own path for one setting (analog/live.py) draws what evaluate draws,
+    for each primitive with a changing parameter and each transformation, changing or
+    constant, before and after the steps that are not affine."""
+    names = list(default_params(kind))
+    params: dict[str, Any] = {names[0]: f"{default_params(kind)[names[0]]} + 0.5 * k"}
+    steps = [
+        ["move", 0.25, "k"],
+        ["bend_x", "0.3 * k"],
+        ["rotate", 30],
+        ["scale", "1 + k", 0.5],
+        ["taper_y", 0.2],
+        ["bend_y", "k - 0.5"],
+        ["taper_x", "0.1 * j"],
+        ["move", 1, 2],
+    ]
+    spec = {
+        "pots": {"k": {"range": [0, 1]}, "j": {"range": [-1, 1]}},
+        "curves": [
+            {"kind": kind, "samples": 33, "params": params, "transforms": steps},
+            {"kind": kind, "samples": 17, "transforms": [["rotate", "90 * j"], ["move", "k", 0]]},
+        ],
+        "place": {"x": 10, "y": 20, "scale": 3},
+    }
+    fig = figure_from_json(spec)
+    for k, j in [(0.0, 0.0), (0.3, -0.7), (1.0, 1.0), (0.3, 0.2)]:
+        live = fig.draw({"k": k, "j": j})
+        batched = np.concatenate(fig.evaluate({"k": [k], "j": [j]}, frames=1), axis=1)[0]
+        np.testing.assert_allclose(
+            live.drawing.points, np.c_[batched.real, batched.imag], atol=1e-9, rtol=0
+        )

@@ -76,24 +76,33 @@ class Step(NamedTuple):
     at: tuple[int, ...]
 
 
-def _fixed(m: Scalar) -> Callable[[Scalar, Sequence[float]], Scalar]:
-    return lambda p, v: then(p, m)
+Map = Callable[[Scalar, Sequence[float]], Scalar]
 
 
-def _move(ix: int, iy: int) -> Callable[[Scalar, Sequence[float]], Scalar]:
-    # then() with (1, 0, c): the translation added
-    return lambda p, v: (p[0], p[1], p[2] + complex(v[ix], v[iy]))
+def _affine_step(name: str, at: tuple[int, ...], fixed: Scalar | None, *, first: bool) -> Map:
+    """The map of an affine step: the map so far and the values to the map after it. The
+    ``first`` step of a chain is given the identity, so it is the step's own map."""
+    if fixed is not None:
+        m = fixed
+        return (lambda p, v: m) if first else (lambda p, v: then(p, m))
+    if name == "move":  # then() with (1, 0, c): the translation added
+        ix, iy = at
+        if first:
+            return lambda p, v: (1 + 0j, 0j, complex(v[ix], v[iy]))
+        return lambda p, v: (p[0], p[1], p[2] + complex(v[ix], v[iy]))
+    if name == "rotate":  # then() with (r, 0, 0)
+        (i,) = at
+        if first:
+            return lambda p, v: (cmath.exp(1j * math.radians(v[i])), 0j, 0j)
 
+        def rotate(p: Scalar, v: Sequence[float]) -> Scalar:
+            r = cmath.exp(1j * math.radians(v[i]))
+            return p[0] * r, p[1] * r, p[2] * r
 
-def _rotate(i: int) -> Callable[[Scalar, Sequence[float]], Scalar]:
-    def rotate(p: Scalar, v: Sequence[float]) -> Scalar:
-        r = cmath.exp(1j * math.radians(v[i]))  # then() with (r, 0, 0)
-        return p[0] * r, p[1] * r, p[2] * r
-
-    return rotate
-
-
-def _scale(ix: int, iy: int) -> Callable[[Scalar, Sequence[float]], Scalar]:
+        return rotate
+    ix, iy = at  # scale
+    if first:
+        return lambda p, v: _scalar_affine("scale", (v[ix], v[iy]))
     return lambda p, v: then(p, _scalar_affine("scale", (v[ix], v[iy])))
 
 
@@ -156,10 +165,9 @@ class Live:
     shapes: ComplexArr  # every curve's constant shape in its place (zeros for the others)
     owner: IntArr  # each point's curve
     all_constant: bool  # every curve's shape never changes, and its steps only map
-    # When all_constant: the shapes one row a curve (zeros after a shorter one's end), their
-    # conjugates, and where the points are in those rows (None when every row is full).
-    rows: ComplexArr
-    conj_rows: ComplexArr
+    # When all_constant: for each curve its shape z, z̄ and 1 as three rows (zeros after a
+    # shorter shape's end), and where the points are in the rows (None when all are full).
+    basis: ComplexArr
     kept: IntArr | None
 
     def points(self, changing: Sequence[float]) -> FloatArr:
@@ -174,13 +182,9 @@ class Live:
                     pending = step.map(pending, values)  # type: ignore[misc]
                 maps.append(pending)
             # Each curve's map z ↦ a·z + b·z̄ + c (its last steps and the canvas's) applied
-            # to its row of points, all the rows at once.
-            k = np.array(maps)
-            rows = self.rows * k[:, :1]
-            if k[:, 1].any():
-                rows += self.conj_rows * k[:, 1:2]
-            rows += k[:, 2:]
-            flat = rows.reshape(-1) if self.kept is None else rows.reshape(-1).take(self.kept)
+            # to its points: (a, b, c) times its basis (z, z̄, 1), one product for them all.
+            rows = np.matmul(np.array(maps)[:, None, :], self.basis).reshape(-1)
+            flat = rows if self.kept is None else rows.take(self.kept)
         else:
             points = self.shapes.copy()
             for lc in self.curves:
@@ -258,10 +262,12 @@ class Live:
         shapes.setflags(write=False)
         sizes = np.array([c.stop - c.start for c in curves])
         width = int(sizes.max())
-        rows = np.zeros((len(curves), width), dtype=np.complex128)
+        basis = np.zeros((len(curves), 3, width), dtype=np.complex128)
         for i, c in enumerate(curves):
             if c.shape is not None:
-                rows[i, : sizes[i]] = c.shape
+                basis[i, 0, : sizes[i]] = c.shape
+                basis[i, 1, : sizes[i]] = np.conj(c.shape)
+                basis[i, 2, : sizes[i]] = 1.0
         inside = np.arange(width) < sizes[:, None]
         kept = None if inside.all() else np.flatnonzero(inside)
         return cls(
@@ -274,8 +280,7 @@ class Live:
             shapes,
             owner,
             all(c.shape is not None and all(s.map for s in c.steps) for c in curves),
-            rows,
-            np.conj(rows),
+            basis,
             kept,
         )
 
@@ -285,7 +290,7 @@ def _fold(
 ) -> tuple[Step, ...]:
     """The steps made ready, then ``place``, each run of constant affine steps composed into
     one map."""
-    out: list[Step] = []
+    ready: list[tuple[str, tuple[int, ...], Scalar | None]] = []
     run: Scalar | None = None  # the constant affine steps not yet written out
     for name, consts in steps:
         if name in AFFINE and all(e.constant is not None for e in consts):
@@ -293,17 +298,13 @@ def _fold(
             run = m if run is None else then(run, m)
             continue
         if run is not None:
-            out.append(Step(_fixed(run), None, ()))
+            ready.append(("=", (), run))
             run = None
-        idx = tuple(at(e) for e in consts)
-        if name == "move":
-            out.append(Step(_move(*idx), None, idx))
-        elif name == "rotate":
-            out.append(Step(_rotate(*idx), None, idx))
-        elif name == "scale":
-            out.append(Step(_scale(*idx), None, idx))
-        else:
-            out.append(Step(None, name, idx))
-    run = place if run is None else then(run, place)
-    out.append(Step(_fixed(run), None, ()))
-    return tuple(out)
+        ready.append((name, tuple(at(e) for e in consts), None))
+    ready.append(("=", (), place if run is None else then(run, place)))
+    return tuple(
+        Step(_affine_step(name, idx, fixed, first=k == 0), None, idx)
+        if name == "=" or name in AFFINE
+        else Step(None, name, idx)
+        for k, (name, idx, fixed) in enumerate(ready)
+    )
