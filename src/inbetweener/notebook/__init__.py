@@ -27,7 +27,7 @@ the formatters by hand (in a shell started after ``import inbetweener``).
 from __future__ import annotations
 
 import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from .._lazy import lazy_names
 from ..errors import InbetweenerError
@@ -58,14 +58,27 @@ _WHERE = {
     "interact_head": "widgets",
 }
 
-# (mime type, module, class name) -> the function of this package's modules that formats it.
-FORMATTERS: tuple[tuple[str, str, str, str], ...] = (
-    ("image/svg+xml", "inbetweener.core.drawing", "Drawing", "pictures:drawing_svg"),
-    ("image/svg+xml", "inbetweener.frame", "Frame", "pictures:frame_svg"),
-    ("image/svg+xml", "inbetweener.analog.figure", "Figure", "pictures:figure_svg"),
-    ("image/svg+xml", "inbetweener.analog.figure", "FigureDrawing", "pictures:figure_drawing_svg"),
-    ("text/html", "inbetweener.core.inbetween", "Frames", "previews:frames_html"),
-    ("text/html", "inbetweener.scene.timeline", "Scene", "previews:scene_html"),
+
+class Formatter(NamedTuple):
+    """A display of a core type in a notebook: the class (by its module and name, so that
+    nothing is imported before IPython asks), its mime type, and this package's function
+    (``"module:function"``) that formats it."""
+
+    mime: str
+    module: str
+    cls: str
+    function: str
+
+
+FORMATTERS: tuple[Formatter, ...] = (
+    Formatter("image/svg+xml", "inbetweener.core.drawing", "Drawing", "pictures:drawing_svg"),
+    Formatter("image/svg+xml", "inbetweener.frame", "Frame", "pictures:frame_svg"),
+    Formatter("image/svg+xml", "inbetweener.analog.figure", "Figure", "pictures:figure_svg"),
+    Formatter(
+        "image/svg+xml", "inbetweener.analog.figure", "FigureDrawing", "pictures:figure_drawing_svg"
+    ),
+    Formatter("text/html", "inbetweener.core.inbetween", "Frames", "previews:frames_html"),
+    Formatter("text/html", "inbetweener.scene.timeline", "Scene", "previews:scene_html"),
 )
 
 
@@ -88,8 +101,8 @@ def register(shell: Any = None) -> None:
         if shell is None:
             return
     formatters = shell.display_formatter.formatters
-    for mime, module, cls, target in FORMATTERS:
-        formatters[mime].for_type_by_name(module, cls, _formatter(target))
+    for f in FORMATTERS:
+        formatters[f.mime].for_type_by_name(f.module, f.cls, _formatter(f.function))
 
 
 def load_ipython_extension(shell: Any) -> None:
