@@ -176,15 +176,17 @@ class Live:
         values = [*changing, *self.constants]
         maps = []
         if self.all_constant:
+            flat: list[complex] = []  # every curve's (a, b, c) in turn (a flat list: faster)
             for lc in self.curves:  # each chain only maps: the points stay as they are
                 pending = _IDENTITY
                 for step in lc.steps:
                     pending = step.map(pending, values)  # type: ignore[misc]
-                maps.append(pending)
+                flat.extend(pending)
             # Each curve's map z ↦ a·z + b·z̄ + c (its last steps and the canvas's) applied
             # to its points: (a, b, c) times its basis (z, z̄, 1), one product for them all.
-            rows = np.matmul(np.array(maps)[:, None, :], self.basis).reshape(-1)
-            flat = rows if self.kept is None else rows.take(self.kept)
+            k = np.array(flat, dtype=np.complex128).reshape(-1, 1, 3)
+            rows = np.matmul(k, self.basis).reshape(-1)
+            out = rows if self.kept is None else rows.take(self.kept)
         else:
             points = self.shapes.copy()
             for lc in self.curves:
@@ -195,11 +197,11 @@ class Live:
             # The same, each point given its curve's map.
             a, b, c = np.array(maps).T.copy()
             owner = self.owner
-            flat = points * a.take(owner)
+            out = points * a.take(owner)
             if b.any():
-                flat += np.conj(points) * b.take(owner)
-            flat += c.take(owner)
-        xy: FloatArr = flat.view(np.float64).reshape(-1, 2)
+                out += np.conj(points) * b.take(owner)
+            out += c.take(owner)
+        xy: FloatArr = out.view(np.float64).reshape(-1, 2)
         return xy
 
     @classmethod
