@@ -366,6 +366,45 @@ def test_import_scene_says_the_turn_and_takes_another(tmp_path: Path) -> None:
     assert "turned -166.0°" in other.stderr
 
 
+def test_imported_keys_move_as_their_similarity_carried_evenly(tmp_path: Path) -> None:
+    """Issue 19: keys drawn separately (a house turned -150° about a point beside it and
+    scaled) move through ``import --scene`` as that similarity carried evenly, about its
+    fixed point: the middle frame is the truth within 1% of the figure's size, where the
+    centre moving straight (a rig's default) puts it far off the arc."""
+    from helpers import run_cli
+
+    house = np.array([0, 60, 60 - 40j, 30 - 70j, -40j]) + 100 + 160j
+    pivot, mult = 170 + 130j, 1.1 * np.exp(1j * np.radians(-150))
+
+    def polygon(z: np.ndarray) -> str:
+        return '<path d="M ' + " L ".join(f"{p.real:.4f} {p.imag:.4f}" for p in z) + ' Z"/>'
+
+    svg = write(
+        tmp_path,
+        f'<g inkscape:groupmode="layer" inkscape:label="key 1">{polygon(house)}</g>'
+        f'<g inkscape:groupmode="layer" inkscape:label="key 2">'
+        f"{polygon(pivot + mult * (house - pivot))}</g>",
+    )
+    out = tmp_path / "s.json"
+    done = run_cli("import", str(svg), "--scene", "--turn", "-150", "-o", str(out))
+    assert done.returncode == 0, done.stderr
+    doc = json.loads(out.read_text())
+    assert doc["layers"][0]["shots"][0]["paths_about"] == "fixed_point"
+    half = pivot + np.sqrt(abs(mult)) * np.exp(0.5j * np.angle(mult)) * (house - pivot)
+    size = float(np.ptp(house.real))
+
+    def error(document: dict[str, object]) -> float:
+        scene = scene_from_json(document, source="s.json")
+        frames = doc["layers"][0]["shots"][0]["frames"]
+        mid = scene.frame(frames - 1, fps=2 * doc["canvas"]["fps"]).layers[0].drawing
+        z = mid.points @ np.array([1.0, 1j])
+        return max(float(np.abs(z - h).min()) for h in half) / size
+
+    assert error(doc) < 0.01
+    doc["layers"][0]["shots"][0]["paths_about"] = "centre"
+    assert error(doc) > 0.05
+
+
 def test_keys_that_cannot_match_name_the_file_layers_and_layers_option(tmp_path: Path) -> None:
     from helpers import run_cli
 

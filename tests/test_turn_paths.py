@@ -117,6 +117,58 @@ def test_without_paths_every_frame_is_the_keys_similarity_interpolated_evenly(
     np.testing.assert_allclose(frames[-1].points, e.points, rtol=0, atol=1e-9 * size)
 
 
+@given(
+    drawings(),
+    st.floats(-179, 179, exclude_min=True, exclude_max=True),
+    st.floats(0.5, 2),
+    st.floats(-200, 200),
+    st.floats(-200, 200),
+    st.integers(2, 12),
+)
+def test_about_the_fixed_point_every_frame_is_the_keys_similarity_carried_evenly(
+    d: Drawing, degrees: float, k: float, dx: float, dy: float, m1: int
+) -> None:
+    """``paths_about="fixed_point"``: frame λ is c + m^λ·(z − c) for the similarity
+    z ↦ c + m·(z − c) carrying key A onto key B, whatever the turn and the pivot."""
+    tip, base = far_apart(d)
+    z = as_z(d)
+    assume(abs(z[tip] - z[base]) > 1.0)
+    mult = k * cmath.exp(1j * math.radians(degrees))
+    pivot = complex(dx, dy)
+    e = from_z(d, pivot + mult * (z - pivot))
+    frames = type1(d, e, tip=tip, base=base, frames=m1, paths_about="fixed_point")
+    lam = np.linspace(0, 1, m1)
+    size = float(np.abs(z - pivot).max()) * 4 + 1.0
+    for j, f in enumerate(frames):
+        step = k ** lam[j] * cmath.exp(1j * math.radians(degrees) * lam[j])
+        np.testing.assert_allclose(as_z(f), pivot + step * (z - pivot), rtol=0, atol=1e-8 * size)
+    np.testing.assert_allclose(frames[-1].points, e.points, rtol=0, atol=1e-9 * size)
+
+
+@given(st.floats(-1e-5, 1e-5), st.floats(-50, 50), st.floats(-50, 50), st.floats(0, 1))
+def test_about_the_fixed_point_a_vanishing_turn_tends_to_the_straight_paths(
+    radians: float, dx: float, dy: float, lam: float
+) -> None:
+    """The fixed point goes to infinity as the turn goes to 0: the paths stay finite and
+    tend to the straight ones (no 0/0 near a pure translation)."""
+    ta, ba = 10 + 3j, -7 - 2j
+    m = cmath.exp(1j * radians)
+    shift = complex(dx, dy)
+    tb, bb = m * ta + shift, m * ba + shift
+    tip, base = spiral_paths(ta, ba, tb, bb, [lam], about="fixed_point")
+    assert np.isfinite(tip).all() and np.isfinite(base).all()
+    bound = 1e-4 * (abs(shift) + 20) + 1e-9
+    assert abs(tip[0] - ((1 - lam) * ta + lam * tb)) <= bound
+    assert abs(base[0] - ((1 - lam) * ba + lam * bb)) <= bound
+
+
+def test_about_the_fixed_point_a_whole_spin_has_no_fixed_point_and_moves_straight() -> None:
+    tip, base = spiral_paths(1, -1, 11, 9, [0.5], turn=360, about="fixed_point")
+    centre = spiral_paths(1, -1, 11, 9, [0.5], turn=360, about="centre")
+    np.testing.assert_allclose(tip, centre[0])
+    np.testing.assert_allclose(base, centre[1])
+
+
 def test_a_half_turn_keeps_its_area_where_the_linear_blend_collapses() -> None:
     d = face()
     z = as_z(d)

@@ -45,7 +45,7 @@ from .parts import (
     pull_back,
     reference_vector,
 )
-from .similarity import to_complex
+from .similarity import PathsAbout, to_complex
 from .timing import Timing
 
 __all__ = [
@@ -202,6 +202,7 @@ def type1(
     timing: Timing | None = None,
     method: BlendMethod = "similarity",
     turn: float | None = None,
+    paths_about: PathsAbout = "centre",
     keep_size: bool = False,
     at: ArrayLike | None = None,
 ) -> Frames:
@@ -212,8 +213,10 @@ def type1(
     ``frames`` frames. The keys' shapes blend by the same timing as the points move.
     A path left out is made from the keys (beyond the paper: the paper's paths are always
     drawn): the reference vector turns and scales evenly, the shorter way or by ``turn``
-    degrees (see :class:`Part`); with neither path, every frame is the even interpolation
-    of the similarity carrying the first key onto the second. ``keep_size`` (see
+    degrees (see :class:`Part`); with neither path, the reference vector's centre moves on
+    a straight line, or with ``paths_about="fixed_point"`` every frame is the similarity
+    carrying the first key onto the second carried evenly about its fixed point
+    (:func:`.similarity.spiral_paths`). ``keep_size`` (see
     :func:`inbetween`) keeps the reference vector's length log-linear along drawn paths.
     ``method="linear"`` is the plain point-by-point blend, for comparison. ``at`` evaluates
     only the given frame positions (reals in [0, m]).
@@ -231,6 +234,7 @@ def type1(
                 base_path=base_path,
                 timing=timing,
                 turn=turn,
+                about=paths_about,
             )
         ],
         frames=frames,

@@ -155,7 +155,7 @@ def resolve_motion(
             )  # fmt: skip
         if not found:
             found["tip"], found["base"] = spiral_paths(
-                tip_s, base_s, tip_e, base_e, lam, turn=part.turn
+                tip_s, base_s, tip_e, base_e, lam, turn=part.turn, about=part.about
             )
         elif "tip" in found:
             found["base"] = found["tip"] - spiral(ref_s, ref_e, lam, turn=part.turn)

@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._types import ComplexArray
 from .drawing import DrawingError, point_index
 from .paths import MotionPath
+from .similarity import PathsAbout
 from .timing import Timing
 
 __all__ = [
@@ -58,6 +59,9 @@ class Part:
     blended point by point in the parent's frame, which shrank it).
     ``turn`` (degrees) says which way and how far the vector turns, e.g. +270 for the long
     way round; by default the shorter way (the keys fix it up to whole revolutions).
+    ``about``: where a part with neither path goes while its vector turns (see
+    :func:`.similarity.spiral_paths`): its centre on a straight line, or every point about
+    the keys' similarity's fixed point.
     """
 
     first: int
@@ -69,6 +73,7 @@ class Part:
     timing: Timing | None = None
     parent: int | None = None
     turn: float | None = None
+    about: PathsAbout = "centre"
 
     @property
     def tip_point(self) -> int | tuple[float, float]:

@@ -7,13 +7,17 @@ m = (d − c)/(b − a). The paper writes m as the matrix k·W.
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .._types import ComplexArray, FloatArray
 
+PathsAbout = Literal["centre", "fixed_point"]
+
 __all__ = [
+    "PathsAbout",
     "carry",
     "paper_matrix",
     "spiral",
@@ -120,17 +124,33 @@ def spiral_paths(
     fractions: ArrayLike,
     *,
     turn: float | None = None,
+    about: PathsAbout = "centre",
 ) -> tuple[ComplexArray, ComplexArray]:
     """Where a tip and a base go when nobody drew their paths (SPEC section 4, our default).
 
     The keys say how the figure turns: by the similarity carrying the first key's
     base -> tip onto the second's. The reference vector follows :func:`spiral` (it turns and
-    scales evenly) and its centre moves on a straight line. A vector that neither turns nor
-    scales gives exactly the straight paths. Returns the (tip, base) positions at each
-    fraction, complex; the keys' own points exactly at λ = 0 and 1.
+    scales evenly) either way; ``about`` says where it goes meanwhile:
+
+    - ``"centre"``: its centre moves on a straight line (for a figure travelling while it
+      turns, as a drawn rig would move);
+    - ``"fixed_point"``: tip and base, and so every point of the figure, move as that one
+      similarity carried evenly, z ↦ c + m^λ·(z − c) about its fixed point c (the arcs the
+      keys' similarity implies, for keys with nothing else to say how they move, such as
+      keys drawn separately and imported).
+
+    A vector that neither turns nor scales gives exactly the straight paths either way.
+    Returns the (tip, base) positions at each fraction, complex; the keys' own points
+    exactly at λ = 0 and 1.
+
+    >>> tip, base = spiral_paths(1, -1, 1j, -1j, [0.5], about="fixed_point")  # about 0
+    >>> complex(tip[0].round(6)), complex(base[0].round(6))
+    ((0.707107+0.707107j), (-0.707107-0.707107j))
     """
     lam = np.asarray(fractions, dtype=np.float64)
     ta, ba, tb, bb = (complex(v) for v in (tip_a, base_a, tip_b, base_b))
+    if about == "fixed_point":
+        return _fixed_point_paths(ta, ba, tb, bb, lam, turn=turn)
     tip_line = (1.0 - lam) * ta + lam * tb
     base_line = (1.0 - lam) * ba + lam * bb
     if ta - ba == tb - bb:
@@ -140,3 +160,28 @@ def spiral_paths(
     half = 0.5 * (spiral(ta - ba, tb - bb, lam, turn=turn) - (tip_line - base_line))
     half = np.where((lam == 0.0) | (lam == 1.0), 0.0, half)
     return np.asarray(tip_line + half, np.complex128), np.asarray(base_line - half, np.complex128)
+
+
+def _fixed_point_paths(
+    ta: complex, ba: complex, tb: complex, bb: complex, lam: FloatArray, *, turn: float | None
+) -> tuple[ComplexArray, ComplexArray]:
+    """Tip and base under the keys' similarity z ↦ m·z + t carried evenly about its fixed
+    point c = t/(1 − m): z(λ) = c + m^λ·(z − c) = z_a + g(λ)·(z_b − z_a) with
+    g(λ) = (m^λ − 1)/(m − 1), written so for a turn near zero, where c goes far away and
+    g tends to λ (the straight paths). A whole number of revolutions with no scale (m = 1
+    but the animator asked for the spin) has no fixed point: the centre then moves straight.
+    """
+    ref_a, ref_b = ta - ba, tb - bb
+    log_m = complex(math.log(abs(ref_b) / abs(ref_a)), turn_angle(ref_a, ref_b, turn=turn))
+    m_less_1 = complex(np.exp(log_m)) - 1.0
+    if abs(log_m) < 1e-6:
+        # (e^{λL} − 1)/(e^L − 1) = λ·(1 + (λ − 1)·L/2 + O(L²))
+        g = lam * (1.0 + 0.5 * (lam - 1.0) * log_m)
+    elif abs(m_less_1) < 1e-9 * abs(log_m):
+        return spiral_paths(ta, ba, tb, bb, lam, turn=turn, about="centre")
+    else:
+        g = (np.exp(lam * log_m) - 1.0) / m_less_1
+    g = np.where(lam == 0.0, 0.0, np.where(lam == 1.0, 1.0, g))
+    tip = np.asarray(ta + g * (tb - ta), np.complex128)
+    base = np.asarray(ba + g * (bb - ba), np.complex128)
+    return tip, base

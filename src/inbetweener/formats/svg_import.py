@@ -419,8 +419,9 @@ def svg_scene(
     key drawings in layer order: they are aligned so that they correspond, and one layer
     holds a Type I shot through them, moving the whole picture with its base (point 0) and
     tip (the point farthest from it), with no paths drawn: Type I moves them as the keys'
-    similarity implies (SPEC section 4; a turning figure keeps its size, where straight
-    paths from key to key shrank it mid-shot); ``turn`` as in :func:`aligned_keys`.
+    similarity implies, about its fixed point (``paths_about``; SPEC section 4: a turning
+    figure keeps its size, where straight paths from key to key shrank it mid-shot);
+    ``turn`` as in :func:`aligned_keys`.
     """
     return _svg_scene(imported, keys=keys, frames=frames, turn=turn)[0]
 
@@ -478,7 +479,13 @@ def _svg_scene(
         return doc, notes
     tip, base = _key_points(drawings)
     part = {"first": 0, "last": len(drawings[0]) - 1, "tip": tip, "base": base}
-    shot = {"kind": "type1", "keys": names, "frames": frames, "parts": [part]}
+    # Keys drawn separately say nothing of how the figure travels but the similarity
+    # between them: every point moves as that similarity carried evenly (about its fixed
+    # point), where a rig's default (the centre moving straight) swings the figure off it.
+    shot = {
+        "kind": "type1", "keys": names, "frames": frames, "parts": [part],
+        "paths_about": "fixed_point",
+    }  # fmt: skip
     doc["layers"] = [{"name": "keys", "shots": [shot]}]
     return doc, notes
 

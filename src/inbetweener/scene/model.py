@@ -208,6 +208,13 @@ class Type1Shot(Strict_):
         description="the turn (degrees) of the parts without a parent and a turn of their "
         "own, where their paths are made from the keys; one per transition of chained keys",
     )
+    paths_about: Literal["centre", "fixed_point"] = Field(
+        "centre",
+        description="where a part without a parent and without paths goes while it turns: "
+        "'centre', its reference vector's centre on a straight line; 'fixed_point', every "
+        "point as the keys' similarity carried evenly about its fixed point (the arcs the "
+        "keys imply; what `import --scene` writes)",
+    )
     keep_size: bool = Field(
         False,
         description="drawn paths whose timings disagree make the figure's size pulse: keep "

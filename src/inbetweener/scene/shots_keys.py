@@ -16,6 +16,7 @@ import numpy as np
 from ..core.drawing import Drawing, DrawingError
 from ..core.inbetween import Part, first_difference, inbetween
 from ..core.paths import MotionPath, motion
+from ..core.similarity import PathsAbout
 from ..core.timing import TimingError
 from ..style import Style
 from .clips import MotionClip, StillClip, Transition
@@ -68,6 +69,7 @@ def compile_parts(
     shot_timing: Any,
     coords_ok: bool,
     shot_turn: Any = None,
+    about: PathsAbout = "centre",
 ) -> list[Part]:
     """The shot's parts for transition ``transition`` of ``count``. In Type I (no
     coordinates for tip and base) a path may be left out: it is made from the keys (SPEC
@@ -116,6 +118,7 @@ def compile_parts(
                 timing=ctx.timing(spec, timing_loc),
                 parent=parent,
                 turn=_turn(ctx, turn_ref, transition, count, turn_loc),
+                about=about if parent is None else "centre",
             )
         )
     return out
@@ -214,6 +217,7 @@ def compile_type1(ctx: Context, shot: Type1Shot, loc: Loc) -> MotionClip:
             ctx, shot.parts, a, shot.keys[t], loc,
             transition=t, count=count, shot_timing=shot.timing, coords_ok=False,
             shot_turn=shot.turn,
+            about=shot.paths_about,
         )  # fmt: skip
         index_map = None
         if shot.align is not None:
