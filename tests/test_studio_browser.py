@@ -18,6 +18,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from inbetweener.core.similarity import PathsAbout
+
 from helpers import run_cli
 from studio_browser import (
     Studio,
@@ -120,11 +122,14 @@ def test_an_animator_draws_two_keys_and_a_path_and_renders_the_saved_scene(
         studio.stop()
 
 
+@pytest.mark.parametrize("about", ["centre", "fixed_point"])
 def test_a_new_part_on_turned_keys_starts_from_the_arcs_type1_makes(
-    chromium: Any, tmp_path: Path
+    chromium: Any, tmp_path: Path, about: PathsAbout
 ) -> None:
     """Keys turned half round: "+ Part with paths" draws the tip's and base's paths on the
-    core's arcs (similarity.spiral_paths), a point every 30 degrees, not straight lines."""
+    core's arcs (similarity.spiral_paths, about the centre or, as the shot's
+    ``paths_about`` says, the keys' fixed point), a point every 30 degrees, not straight
+    lines."""
     from inbetweener.core.similarity import spiral_paths
 
     xy = [(200, 200), (260, 170), (320, 200), (380, 230)]
@@ -138,7 +143,8 @@ def test_a_new_part_on_turned_keys_starts_from_the_arcs_type1_makes(
         "format": "inbetweener/scene", "version": 2,
         "drawings": {"a": {"points": rows}, "b": {"points": turned}},
         "layers": [{"name": "spin", "shots": [
-            {"kind": "type1", "keys": ["a", "b"], "frames": 13, "turn": -180}]}],
+            {"kind": "type1", "keys": ["a", "b"], "frames": 13, "turn": -180,
+             "paths_about": about}]}],
     }))  # fmt: skip
     studio = Studio(scene, cwd=tmp_path)
     try:
@@ -151,7 +157,9 @@ def test_a_new_part_on_turned_keys_starts_from_the_arcs_type1_makes(
         assert (part["first"], part["last"]) == (0, 3)  # tip 0, base 3
         za = [complex(x, y) for x, y in xy]
         zb = [complex(460 - x, 420 - y) for x, y in xy]
-        tip, base = spiral_paths(za[0], za[3], zb[0], zb[3], np.linspace(0, 1, 7), turn=-180)
+        tip, base = spiral_paths(
+            za[0], za[3], zb[0], zb[3], np.linspace(0, 1, 7), turn=-180, about=about
+        )
         for name, truth in ((part["tip_path"], tip), (part["base_path"], base)):
             points = d["paths"][name]["points"]
             assert [p[2] for p in points] == ["start"] + ["smooth"] * 5 + ["end"]

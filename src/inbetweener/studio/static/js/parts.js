@@ -28,11 +28,16 @@ export function turnAngle(a, b, turn) {
 
 /**
  * Where a tip and a base go when the reference vector (base -> tip) turns and scales evenly
- * from one key to the next, its centre on a straight line: the core's
- * similarity.spiral_paths (SPEC 4, the paths Type I makes where none is drawn). Returns
+ * from one key to the next: the core's similarity.spiral_paths (SPEC 4, the paths Type I
+ * makes where none is drawn), its centre on a straight line, or with `about` "fixed_point"
+ * every point as the keys' similarity carried evenly about its fixed point. Returns
  * [tip, base] at each fraction, or null if a key's tip and base coincide.
+ * @param {number[]} ta @param {number[]} ba @param {number[]} tb @param {number[]} bb
+ * @param {number[]} fractions @param {number | undefined} turn
+ * @param {string} [about]
+ * @returns {number[][][] | null}
  */
-export function spiralPaths(ta, ba, tb, bb, fractions, turn) {
+export function spiralPaths(ta, ba, tb, bb, fractions, turn, about = "centre") {
   const ra = [ta[0] - ba[0], ta[1] - ba[1]];
   const rb = [tb[0] - bb[0], tb[1] - bb[1]];
   const la = Math.hypot(ra[0], ra[1]);
@@ -40,6 +45,10 @@ export function spiralPaths(ta, ba, tb, bb, fractions, turn) {
   if (!la || !lb) return null;
   const theta = turnAngle(ra, rb, turn);
   const logK = Math.log(lb / la);
+  if (about === "fixed_point") {
+    const fixed = fixedPointPaths(ta, ba, tb, bb, fractions, logK, theta);
+    if (fixed) return fixed;
+  }
   return fractions.map((f) => {
     const tip = [(1 - f) * ta[0] + f * tb[0], (1 - f) * ta[1] + f * tb[1]];
     const base = [(1 - f) * ba[0] + f * bb[0], (1 - f) * ba[1] + f * bb[1]];
@@ -56,6 +65,38 @@ export function spiralPaths(ta, ba, tb, bb, fractions, turn) {
   });
 }
 
+/**
+ * z(λ) = z_a + g(λ)·(z_b − z_a), g = (m^λ − 1)/(m − 1) for the similarity's multiplier
+ * m = exp(logK + iθ) (similarity.py's _fixed_point_paths); null for a whole spin with no
+ * scale (no fixed point: the centre then moves straight).
+ * @param {number[]} ta @param {number[]} ba @param {number[]} tb @param {number[]} bb
+ * @param {number[]} fractions @param {number} logK @param {number} theta
+ * @returns {number[][][] | null}
+ */
+function fixedPointPaths(ta, ba, tb, bb, fractions, logK, theta) {
+  const size = Math.hypot(logK, theta);
+  const ek = Math.exp(logK);
+  const m1 = [ek * Math.cos(theta) - 1, ek * Math.sin(theta)];
+  const d = m1[0] * m1[0] + m1[1] * m1[1];
+  if (size >= 1e-6 && Math.sqrt(d) < 1e-9 * size) return null;
+  return fractions.map((f) => {
+    let g;
+    if (f === 0 || f === 1) g = [f, 0];
+    else if (size < 1e-6) g = [f * (1 + 0.5 * (f - 1) * logK), f * 0.5 * (f - 1) * theta];
+    else {
+      const ef = Math.exp(f * logK);
+      const n = [ef * Math.cos(f * theta) - 1, ef * Math.sin(f * theta)];
+      g = [(n[0] * m1[0] + n[1] * m1[1]) / d, (n[1] * m1[0] - n[0] * m1[1]) / d];
+    }
+    /** @param {number[]} a @param {number[]} b */
+    const along = (a, b) => {
+      const w = [b[0] - a[0], b[1] - a[1]];
+      return [a[0] + g[0] * w[0] - g[1] * w[1], a[1] + g[0] * w[1] + g[1] * w[0]];
+    };
+    return [along(ta, tb), along(ba, bb)];
+  });
+}
+
 function turnFor(shot, part, t) {
   const pick = (v) => (Array.isArray(v) ? v[t] : v);
   const own = pick(part.turn);
@@ -68,9 +109,9 @@ function turnFor(shot, part, t) {
  * where no path is drawn: on the arc of the keys' turn (sampled every 30 degrees of it), or
  * two points where that arc is within half a pixel of the straight line.
  */
-function arcPoints(ends, which, turn) {
+function arcPoints(ends, which, turn, about) {
   const [[ta, ba], [tb, bb]] = ends;
-  const at = (fs) => spiralPaths(ta, ba, tb, bb, fs, turn)?.map((pair) => pair[which === "tip" ? 0 : 1]);
+  const at = (fs) => spiralPaths(ta, ba, tb, bb, fs, turn, about)?.map((pair) => pair[which === "tip" ? 0 : 1]);
   const fine = at(Array.from({ length: 65 }, (_, i) => i / 64));
   const a = which === "tip" ? ta : ba;
   const b = which === "tip" ? tb : bb;
@@ -108,7 +149,7 @@ export function makePaths(doc, shot, k, which, layerName) {
     let points = [a, b];
     if (shot.kind === "type1" && part.parent === undefined) {
       const ends = [keys[t], keys[t + 1]].map((key) => [pointOf(doc, key, tipIndex), pointOf(doc, key, baseIndex)]);
-      if (ends.every((e) => e[0] && e[1])) points = arcPoints(ends, which, turnFor(shot, part, t));
+      if (ends.every((e) => e[0] && e[1])) points = arcPoints(ends, which, turnFor(shot, part, t), shot.paths_about);
     }
     const name = store.freshName(`${layerName} ${which}${shot.parts.length > 1 ? k + 1 : ""}${transitions > 1 ? `.${t + 1}` : ""}`, "paths");
     const last = points.length - 1;
