@@ -150,3 +150,68 @@ def test_resume_redoes_broken_frames_and_refuses_another_render(tmp_path: Path) 
     assert changed.returncode == 2 and "the scene has changed" in changed.stderr
     assert "Traceback" not in changed.stderr
     assert {p.name: p.read_bytes() for p in out.glob("*.png")} == before
+
+
+# What pip writes as the ``inbetweener`` console script (its wrapper for an entry point).
+CONSOLE_SCRIPT = "import sys\nfrom {module} import {name}\nsys.exit({name}())\n"
+
+
+def _catches(pid: int, signum: int) -> bool:
+    """Whether process ``pid`` has a handler of its own for ``signum`` (/proc's SigCgt)."""
+    try:
+        status = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return False
+    caught = next(line for line in status.splitlines() if line.startswith("SigCgt:"))
+    return bool(int(caught.split()[1], 16) & (1 << (signum - 1)))
+
+
+def test_the_console_script_guards_the_import_of_the_command_line() -> None:
+    """The installed ``inbetweener`` command's entry point takes the signals over before it
+    imports the command line, as ``python -m inbetweener`` does: importing it imports
+    nothing of ours but itself and the package's lazy name table (so a Ctrl-C cannot land
+    in our imports unguarded)."""
+    import tomllib
+
+    project = tomllib.loads((Path(__file__).parent.parent / "pyproject.toml").read_text())
+    entry = project["project"]["scripts"]["inbetweener"]
+    module, name = entry.split(":")
+    probe = (
+        f"import sys\nfrom {module} import {name}\n"
+        "print(sorted(m for m in sys.modules if m.startswith('inbetweener.')))"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          timeout=120, check=True)  # fmt: skip
+    assert done.stdout.strip() == repr(sorted([module, "inbetweener._lazy"])), done.stdout
+
+
+@pytest.mark.parametrize("trial", range(3))
+def test_a_signal_as_soon_as_the_console_script_catches_it_is_one_line(
+    tmp_path: Path, trial: int
+) -> None:
+    """SIGTERM sent the moment the console script's entry point has taken the signals over
+    (while the command line is still being imported, or already rendering): exit 143 and
+    one line, never a traceback."""
+    project = __import__("tomllib").loads(
+        (Path(__file__).parent.parent / "pyproject.toml").read_text()
+    )
+    module, name = project["project"]["scripts"]["inbetweener"].split(":")
+    script = CONSOLE_SCRIPT.format(module=module, name=name)
+    scene = tmp_path / "wave.json"
+    scene.write_text((EXAMPLES / "wave.json").read_text())
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script, "render", str(scene), "-o", str(tmp_path / "w.mp4")],
+        cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        wait_for(lambda: _catches(proc.pid, signal.SIGTERM) or proc.poll() is not None)
+        assert proc.poll() is None, "the render ended before it was signalled"
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 143, err
+    assert [line for line in err.splitlines() if line.strip()] == ["terminated"], err
+    assert not (tmp_path / "w.mp4").exists()
