@@ -235,7 +235,7 @@ class Live:
             scaled = axes is not None and any(curve.params[k].constant is None for k in axes)
             if axes is not None and scaled:
                 # A changing size: the unit shape, scaled first in the curve's map.
-                steps.insert(0, ("scale", (curve.params[axes[0]], curve.params[axes[1]])))
+                steps.insert(0, ("scale", (curve.params[axes.x], curve.params[axes.y])))
                 params_items = tuple((k, _ONE if k in axes else e) for k, e in params_items)
             shape = None
             if all(e.constant is not None for _, e in params_items):

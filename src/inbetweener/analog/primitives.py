@@ -18,7 +18,7 @@ from ..core.smooth import analog_parameters
 Arr = FloatArray
 ComplexArr = ComplexArray
 
-__all__ = ["PRIMITIVES", "SCALED", "Primitive"]
+__all__ = ["PRIMITIVES", "SCALED", "Primitive", "Size"]
 
 Params = Mapping[str, Arr]
 
@@ -119,12 +119,20 @@ PRIMITIVES: dict[str, Primitive] = {
     "response": Primitive(response, closable=False),
 }
 
+
+class Size(NamedTuple):
+    """The parameters of a primitive that scale it along x and along y."""
+
+    x: str
+    y: str
+
+
 # Primitives that are their unit shape scaled along x and y by two of their parameters:
 # f(p) = scale(p[x], p[y]) applied to f(p with both at 1). A figure drawn live makes the
 # unit shape once and puts a changing scale into the curve's map.
-SCALED: dict[str, tuple[str, str]] = {
-    "circle": ("r", "r"),
-    "ellipse": ("rx", "ry"),
-    "spiral": ("r", "r"),
-    "hyperbola": ("a", "b"),
+SCALED: dict[str, Size] = {
+    "circle": Size("r", "r"),
+    "ellipse": Size("rx", "ry"),
+    "spiral": Size("r", "r"),
+    "hyperbola": Size("a", "b"),
 }
