@@ -78,7 +78,9 @@ def test_errors_name_the_file_and_the_place(tmp_path: Path, content: object, mes
         ([1, float("inf"), "end"], r"p\[2\]\[1\]: expected a finite number .* got Infinity"),
         ([1, 2e6, "end"], r"p\[2\]\[1\]: expected a finite number within 1e\+06"),
         ([1, 0, ["end"]], r"p\[2\]\[2\]: unknown point kind \[\"end\"\]"),
-        ([1, 0, "end", 4], r"p\[2\]: expected \[x, y, kind\]"),
+        ([1, 0, "end", 4, 5], r"p\[2\]: expected \[x, y, kind\]"),
+        ([1, 0, "end", -1], r"p\[2\]\[3\]: expected a width factor, a number in 0 … 100"),
+        ([1, 0, "end", "1"], r"p\[2\]\[3\]: expected a width factor"),
         ({"x": 1}, r"p\[2\]: expected \[x, y, kind\]"),
     ],
 )

@@ -65,7 +65,14 @@ class Style:
     generator through its points, whether its read points are marked, and the fill rule of
     a compound fill (a stroke filled alone is filled inside its outline either way); the
     ink's dashes (lengths of dash, gap, dash, … in the same units as the width, repeated;
-    empty: solid; ``dash_offset`` into the pattern at the start), caps and joins, as SVG's."""
+    empty: solid; ``dash_offset`` into the pattern at the start), caps and joins, as SVG's.
+
+    Line weight along the stroke (beyond SVG's strokes): ``taper_start`` and ``taper_end``
+    are the fractions of the stroke's length over which its width grows from nothing at its
+    start and falls to nothing at its end (0: none), as a brush's stroke; with the points'
+    width factors (:attr:`inbetweener.core.drawing.Drawing.widths`) they make the stroke's
+    width profile (:mod:`inbetweener.backends.weight`). A stroke with neither is drawn as
+    a plain stroke of ``width``."""
 
     width: float = DEFAULT_WIDTH
     color: RGBA = _DEFAULT_RGBA
@@ -77,6 +84,12 @@ class Style:
     dash_offset: float = 0.0
     cap: LineCap = "round"
     join: LineJoin = "round"
+    taper_start: float = 0.0
+    taper_end: float = 0.0
+
+    @property
+    def tapered(self) -> bool:
+        return self.taper_start > 0 or self.taper_end > 0
 
 
 # The wireframe of a turning head (SPEC section 6), when the scene names no grid style.

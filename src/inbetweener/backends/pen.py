@@ -23,6 +23,7 @@ from ..core.smooth import smooth
 from ..frame import Frame, Layer
 from ..style import Style
 from .bezier import layer_pieces
+from .weight import profiled, stroke_weights
 
 __all__ = [
     "BasePen",
@@ -65,6 +66,7 @@ class Pen(Protocol):
     def close_path(self) -> None: ...
     def end_path(self) -> None: ...
     def polyline(self, points: FloatArray, closed: bool) -> None: ...
+    def weighted_polyline(self, points: FloatArray, widths: FloatArray, closed: bool) -> None: ...
     def fill_compound(self, lines: Sequence[FloatArray]) -> None: ...
     def mark(self, x: float, y: float, kind: int, mark: Mark) -> None: ...
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None: ...
@@ -87,6 +89,13 @@ class BasePen:
             self.close_path()
         else:
             self.end_path()
+
+    def weighted_polyline(self, points: FloatArray, widths: FloatArray, closed: bool) -> None:
+        """A stroke whose width varies along it: ``widths`` the full width at each of
+        ``points`` (see :mod:`inbetweener.backends.weight`), filled as one outline with
+        round ends by the backends that can. By default (pens that cannot vary a width)
+        the centre line, drawn as the style says."""
+        self.polyline(points, closed)
 
     def fill_compound(self, lines: Sequence[FloatArray]) -> None:
         """Fill closed ``lines`` as one path, by the style's ``fill`` and ``fill_rule`` (so
@@ -212,6 +221,9 @@ class FilterPen(BasePen):
     def polyline(self, points: FloatArray, closed: bool) -> None:
         self.pen.polyline(points, closed)
 
+    def weighted_polyline(self, points: FloatArray, widths: FloatArray, closed: bool) -> None:
+        self.pen.weighted_polyline(points, widths, closed)
+
     def fill_compound(self, lines: Sequence[FloatArray]) -> None:
         self.pen.fill_compound(lines)
 
@@ -278,6 +290,12 @@ class TransformPen(FilterPen):
     def polyline(self, points: FloatArray, closed: bool) -> None:
         self.pen.polyline(self.transform.apply(points), closed)
 
+    def weighted_polyline(self, points: FloatArray, widths: FloatArray, closed: bool) -> None:
+        out = widths * self.transform.scale
+        if self.min_width > 0:
+            out = np.maximum(out, self.min_width)
+        self.pen.weighted_polyline(self.transform.apply(points), out, closed)
+
     def fill_compound(self, lines: Sequence[FloatArray]) -> None:
         self.pen.fill_compound([self.transform.apply(line) for line in lines])
 
@@ -322,7 +340,11 @@ def draw_layer(layer: Layer, pen: Pen, *, tolerance: float, curves: bool = False
 
     With ``curves``, every stroke is drawn as the cubic Bézier pieces that redraw its curve
     within the tolerance (:mod:`inbetweener.backends.bezier`: half of it for the smoothing,
-    half for the fit) through ``move_to``/``curve_to``, instead of a polyline."""
+    half for the fit) through ``move_to``/``curve_to``, instead of a polyline.
+
+    A stroke with a width profile (width factors on its points, or tapered ends: see
+    :mod:`inbetweener.backends.weight`) goes to ``weighted_polyline`` with its width at
+    every sample, in either case."""
     d = layer.drawing
     grouped = layer.opacity < 1.0
     if grouped:
@@ -331,6 +353,11 @@ def draw_layer(layer: Layer, pen: Pen, *, tolerance: float, curves: bool = False
     pieces = layer_pieces(layer, lines, tolerance=tolerance / 2) if curves else []
 
     def ink(s: int) -> None:
+        style = layer.styles[s]
+        if profiled(d, style):  # a line weight along the stroke: an outline, never curves
+            widths = stroke_weights(lines[s], d, s, style)
+            pen.weighted_polyline(lines[s], widths, d.closed[s])
+            return
         if not curves:
             pen.polyline(lines[s], d.closed[s])
             return

@@ -8,6 +8,7 @@ with margins; devices and papers are data (``data/plotters.json``), not code.
 from __future__ import annotations
 
 import json
+import logging
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -25,6 +26,8 @@ from .pen import BasePen, Transform, draw_frame, fit_transform
 from .svg import _num, svg_colour
 
 __all__ = ["PlotterSetup", "devices", "gcode", "hpgl", "paper_size", "plotter_svg"]
+
+logger = logging.getLogger(__name__)
 
 
 @cache
@@ -103,6 +106,11 @@ class StrokeCollector(BasePen):
     def polyline(self, points: FloatArray, closed: bool) -> None:
         self.strokes.append((self.style, np.asarray(points, dtype=np.float64)))
 
+    def weighted_polyline(self, points: FloatArray, widths: FloatArray, closed: bool) -> None:
+        """A pen cannot vary its width: the centre line, and a warning, once."""
+        _say_no_weight()
+        self.polyline(points, closed)
+
     def move_to(self, x: float, y: float) -> None:
         self._pts = [(x, y)]
 
@@ -115,6 +123,14 @@ class StrokeCollector(BasePen):
 
     def end_path(self) -> None:
         self.strokes.append((self.style, np.array(self._pts)))
+
+
+@cache
+def _say_no_weight() -> None:
+    logger.warning(
+        "line weight: a plotter's pen cannot vary its width; strokes with a width profile "
+        "(width factors, tapered ends) are plotted as their centre lines"
+    )
 
 
 def _collect(frame: Frame, transform: Transform, tolerance_mm: float) -> StrokeCollector:

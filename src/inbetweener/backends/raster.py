@@ -14,6 +14,7 @@ from .._types import FloatArray
 from ..frame import Frame
 from ..style import Style
 from .pen import BasePen, Mark, Transform, draw_frame, fit_transform
+from .weight import weight_outline
 
 __all__ = ["RasterCanvas", "SkiaPen"]
 
@@ -120,6 +121,26 @@ class SkiaPen(BasePen):
     def polyline(self, points: FloatArray, closed: bool) -> None:
         self._draw(_lines_path([points], closed=closed), closed)
 
+    def weighted_polyline(self, points: FloatArray, widths: FloatArray, closed: bool) -> None:
+        """The outline of a varying width (:func:`.weight.weight_outline`), filled by the
+        nonzero rule in the ink's colour (dashes, caps and joins do not apply: its ends and
+        joins are round); a closed stroke's fill first."""
+        style = self.style
+        if closed and style.fill is not None:
+            self._draw(_lines_path([points], closed=True), True, ink=False)
+        discs, hulls = weight_outline(points, widths)
+        path = _lines_path(list(hulls), closed=True) if len(hulls) else skia.Path()
+        for x, y, r in discs.tolist():
+            if r > 0:
+                path.addCircle(x, y, r, skia.PathDirection.kCCW)
+        path.setFillType(skia.PathFillType.kWinding)
+        bounds = path.getBounds()
+        self._touch(bounds.fTop, bounds.fBottom, 0.0)
+        paint = skia.Paint(
+            AntiAlias=True, Style=skia.Paint.kFill_Style, Color4f=_colour(style.color)
+        )
+        self.canvas.drawPath(path, paint)
+
     def fill_compound(self, lines: Sequence[FloatArray]) -> None:
         if self.style.fill is None or not lines:
             return
@@ -152,7 +173,7 @@ class SkiaPen(BasePen):
     def end_path(self) -> None:
         self._draw(self._path, False)
 
-    def _draw(self, path: Any, closed: bool) -> None:
+    def _draw(self, path: Any, closed: bool, *, ink: bool = True) -> None:
         style = self.style
         bounds = path.getBounds()
         # A miter reaches up to the miter limit (4) half-widths out; a square cap √2.
@@ -165,8 +186,8 @@ class SkiaPen(BasePen):
                 Color4f=_colour(style.fill),
             )
             self.canvas.drawPath(path, fill)
-        if style.width > 0:
-            ink = skia.Paint(
+        if style.width > 0 and ink:
+            ink_paint = skia.Paint(
                 AntiAlias=True,
                 Style=skia.Paint.kStroke_Style,
                 StrokeWidth=style.width,
@@ -175,11 +196,11 @@ class SkiaPen(BasePen):
                 Color4f=_colour(style.color),
             )
             if style.join == "miter":
-                ink.setStrokeMiter(4.0)  # SVG's default stroke-miterlimit
+                ink_paint.setStrokeMiter(4.0)  # SVG's default stroke-miterlimit
             dash = _dash(style)
             if dash is not None:
-                ink.setPathEffect(dash)
-            self.canvas.drawPath(path, ink)
+                ink_paint.setPathEffect(dash)
+            self.canvas.drawPath(path, ink_paint)
 
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
         self.canvas.save()

@@ -4,6 +4,7 @@ compound fill is one more <path> with its ``fill-rule``."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from xml.sax.saxutils import quoteattr
 
@@ -11,6 +12,7 @@ from .._types import FloatArray
 from ..frame import Frame
 from ..style import RGBA, Style
 from .pen import BasePen, Mark, Transform, draw_frame
+from .weight import weight_outline
 
 __all__ = ["SvgPen", "frame_svg", "svg_colour"]
 
@@ -42,6 +44,31 @@ class SvgPen(BasePen):
         if len(points) > 1:
             self._d.append("L" + coords.split(" ", 1)[1])
         self._emit(closed)
+
+    def weighted_polyline(self, points: FloatArray, widths: FloatArray, closed: bool) -> None:
+        """A varying width as one filled outline path (:func:`.weight.weight_outline`: the
+        hulls between the round pen's discs and the discs, all turning one way, filled by
+        the nonzero rule), after the fill of a closed stroke."""
+        s = self.style
+        if closed and s.fill is not None:
+            self.style = dataclasses.replace(s, width=0.0)
+            self.polyline(points, True)
+            self.style = s
+        discs, hulls = weight_outline(points, widths)
+        d = [
+            "M" + " L".join(f"{_num(x)},{_num(y)}" for x, y in hull.tolist()) + " Z"
+            for hull in hulls
+        ]
+        for x, y, r in discs.tolist():
+            if r > 0:  # two half-circle arcs, sweep 0: the hulls' turning sense
+                a, b, yy, rr = _num(x + r), _num(x - r), _num(y), _num(r)
+                arc = f"A{rr},{rr} 0 1 0"
+                d.append(f"M{a},{yy} {arc} {b},{yy} {arc} {a},{yy} Z")
+        colour, alpha = svg_colour(s.color)
+        attrs = [f'd="{" ".join(d)}"', f'fill="{colour}"', 'fill-rule="nonzero"']
+        if alpha < 1:
+            attrs.append(f'fill-opacity="{_num(alpha)}"')
+        self.elements.append(f'<path class="weighted" {" ".join(attrs)}/>')
 
     def fill_compound(self, lines: Sequence[FloatArray]) -> None:
         if self.style.fill is None or not lines:

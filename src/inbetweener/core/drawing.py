@@ -19,7 +19,11 @@ from numpy.typing import ArrayLike, NDArray
 from .._types import CodeArray, FloatArray
 from ..errors import InbetweenerError
 
-__all__ = ["Drawing", "DrawingError", "PointKind", "point_index"]
+__all__ = ["MAX_WIDTH_FACTOR", "Drawing", "DrawingError", "PointKind", "point_index"]
+
+# The largest width factor a point may carry (the line weight of a stroke along it, as a
+# multiple of its style's width).
+MAX_WIDTH_FACTOR = 100.0
 
 
 class DrawingError(InbetweenerError):
@@ -81,15 +85,23 @@ class Drawing:
     2 corner, 3 end) and ``closed`` one flag per stroke. Build one with :meth:`from_rows`
     or :meth:`from_arrays`; both validate the grammar of SPEC section 1 and raise
     :class:`DrawingError` naming the first point that breaks it.
+
+    ``widths`` (beyond the paper, optional) is the line weight along the strokes: one factor
+    per point (0 … :data:`MAX_WIDTH_FACTOR`) by which the stroke's style width is multiplied
+    there, e.g. from a pen's pressure; between points the weight goes linearly along the
+    curve. None is a factor of one everywhere (the stroke drawn as its style says).
     """
 
     points: FloatArray
     codes: CodeArray
     closed: tuple[bool, ...]
+    widths: FloatArray | None = None
     stroke_bounds: NDArray[np.int64] = field(init=False)
 
     def __post_init__(self) -> None:
         bounds = _validate(self.points, self.codes)
+        if self.widths is not None:
+            _check_widths(self.widths, len(self.points))
         if len(self.closed) != len(bounds):
             raise DrawingError(f"closed flags: {len(self.closed)} given for {len(bounds)} strokes")
         for s, is_closed in enumerate(self.closed):
@@ -109,10 +121,12 @@ class Drawing:
         kinds: ArrayLike | Sequence[PointKind | str],
         *,
         closed: Iterable[int] | Sequence[bool] = (),
+        widths: ArrayLike | None = None,
     ) -> Drawing:
         """Build from an (n, 2) array and n kinds (PointKind, strings, or integer codes).
 
-        ``closed`` is either the indices of the closed strokes or one bool per stroke.
+        ``closed`` is either the indices of the closed strokes or one bool per stroke;
+        ``widths`` the optional width factor of every point (see :class:`Drawing`).
         """
         pts = np.array(points, dtype=np.float64, copy=True)
         if pts.ndim != 2 or pts.shape[1:] != (2,):
@@ -120,7 +134,7 @@ class Drawing:
         codes = _kind_codes(kinds, len(pts))
         bounds = _validate(pts, codes)
         flags = _closed_flags(closed, len(bounds))
-        return cls(_frozen(pts), _frozen(codes), flags)
+        return cls(_frozen(pts), _frozen(codes), flags, _widths_array(widths, len(pts)))
 
     @classmethod
     def from_rows(
@@ -129,7 +143,8 @@ class Drawing:
         *,
         closed: Iterable[int] | Sequence[bool] = (),
     ) -> Drawing:
-        """Build from (x, y, kind) rows, e.g. ``[(0, 0, "start"), (1, 0, "end")]``.
+        """Build from (x, y, kind) rows, e.g. ``[(0, 0, "start"), (1, 0, "end")]``; a row may
+        end with a width factor, (x, y, kind, width) (rows without one have a factor of 1).
 
         >>> d = Drawing.from_rows([(0, 0, "start"), (40, 30, "smooth"), (90, 20, "end")])
         >>> d.points.tolist(), len(d.strokes)
@@ -137,20 +152,27 @@ class Drawing:
         """
         xy: list[tuple[float, float]] = []
         codes: list[int] = []
+        weights: list[float] = []
+        weighted = False
         for i, row in enumerate(rows):
-            if len(row) != 3:
+            if len(row) not in (3, 4):
                 raise DrawingError(f"point {i}: expected a row (x, y, kind), got {row!r}")
-            x, y, kind = row
+            x, y, kind = row[:3]
             try:
                 xy.append((float(x), float(y)))
+                weights.append(float(row[3]) if len(row) == 4 else 1.0)
             except (TypeError, ValueError):
                 raise DrawingError(f"point {i}: coordinates must be numbers, got {row!r}") from None
+            weighted = weighted or len(row) == 4
             code = _CODE_OF_NAME.get(kind) if isinstance(kind, str) else None
             if code is None:
                 code = PointKind.parse(kind, where=f"point {i}").code
             codes.append(code)
         return cls.from_arrays(
-            np.array(xy, dtype=np.float64).reshape(-1, 2), np.array(codes, np.int8), closed=closed
+            np.array(xy, dtype=np.float64).reshape(-1, 2),
+            np.array(codes, np.int8),
+            closed=closed,
+            widths=weights if weighted else None,
         )
 
     @classmethod
@@ -184,10 +206,24 @@ class Drawing:
             ("points", _frozen(pts)),
             ("codes", self.codes),
             ("closed", self.closed),
+            ("widths", self.widths),
             ("stroke_bounds", self.stroke_bounds),
         ):
             object.__setattr__(new, name, value)
         return new
+
+    def with_widths(self, widths: ArrayLike | None) -> Drawing:
+        """The same points with these width factors (one per point, or None for none)."""
+        new = self.with_points(self.points)
+        object.__setattr__(new, "widths", _widths_array(widths, len(self.points)))
+        return new
+
+    @property
+    def width_factors(self) -> FloatArray:
+        """The width factor of every point (ones where the drawing carries none)."""
+        if self.widths is None:
+            return np.ones(len(self.points), dtype=np.float64)
+        return self.widths
 
     # -- views --------------------------------------------------------------------------
     @property
@@ -218,12 +254,38 @@ class Drawing:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Drawing):
             return NotImplemented
-        return self.same_structure(other) and bool(np.array_equal(self.points, other.points))
+        return (
+            self.same_structure(other)
+            and bool(np.array_equal(self.points, other.points))
+            and (
+                self.widths is other.widths
+                or bool(np.array_equal(self.width_factors, other.width_factors))
+            )
+        )
 
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
         return f"Drawing({len(self)} points, {len(self.stroke_bounds)} strokes)"
+
+
+def _widths_array(widths: ArrayLike | None, n: int) -> FloatArray | None:
+    if widths is None:
+        return None
+    out = np.array(widths, dtype=np.float64, copy=True)
+    _check_widths(out, n)
+    return _frozen(out)
+
+
+def _check_widths(widths: FloatArray, n: int) -> None:
+    if widths.shape != (n,):
+        raise DrawingError(f"widths: {widths.size} width factors given for {n} points")
+    bad = np.flatnonzero(~(np.isfinite(widths) & (widths >= 0) & (widths <= MAX_WIDTH_FACTOR)))
+    if len(bad):
+        i = int(bad[0])
+        raise DrawingError(
+            f"point {i}: width factor {widths[i]!r} is not a number in 0 … {MAX_WIDTH_FACTOR:g}"
+        )
 
 
 def _kind_codes(kinds: ArrayLike | Sequence[PointKind | str], n: int) -> CodeArray:

@@ -62,11 +62,22 @@ BlendMethod = Literal["similarity", "linear"]
 
 
 class Frames(Sequence[Drawing]):
-    """m+1 frames backed by one (m+1, n) complex array; indexing builds a Drawing."""
+    """m+1 frames backed by one (m+1, n) complex array; indexing builds a Drawing.
 
-    def __init__(self, template: Drawing, z: ComplexArray) -> None:
+    ``widths`` are the frames' width factors, (m+1, n), where the keys' line weights blend
+    (Type I keys that carry :attr:`Drawing.widths`); None: each frame has the template's."""
+
+    def __init__(
+        self, template: Drawing, z: ComplexArray, widths: FloatArray | None = None
+    ) -> None:
         self._template = template
         self._z = z
+        self._widths = widths
+
+    @property
+    def widths(self) -> FloatArray | None:
+        """The width factors of every frame, (m+1, n), or None (the template's in each)."""
+        return self._widths
 
     @property
     def points(self) -> FloatArray:
@@ -92,7 +103,8 @@ class Frames(Sequence[Drawing]):
         if isinstance(j, slice):
             return [self[k] for k in range(*j.indices(len(self)))]
         zj = self._z[j]
-        return self._template.with_points(np.stack([zj.real, zj.imag], axis=-1))
+        out = self._template.with_points(np.stack([zj.real, zj.imag], axis=-1))
+        return out if self._widths is None else out.with_widths(self._widths[j])
 
     def __iter__(self) -> Iterator[Drawing]:
         for j in range(len(self)):
@@ -376,6 +388,15 @@ def inbetween(
         else:
             lam = j / m
             out[:, free] = _affine_frames([1.0 - lam, lam], [s[free], e[free]])
+    # The line weights blend as the points do: by each part's timing, linearly in time
+    # for points in no part (beyond the paper; only when a key carries width factors).
+    weights: FloatArray | None = None
+    if end is not None and (start.widths is not None or end.widths is not None):
+        ws, we = start.width_factors, end.width_factors
+        weights = np.empty((len(j), n), dtype=np.float64)
+        if len(free):
+            lam_free = (j / m)[:, None]
+            weights[:, free] = (1.0 - lam_free) * ws[free] + lam_free * we[free]
     motions: dict[int, PartMotion] = {}
     for k in order:
         part = parts[k]
@@ -396,6 +417,9 @@ def inbetween(
         mo = resolve_motion(part, parent, parts, out, j, m1, keys=keys, label=label)
         motions[k] = mo
         assert mo.tip is not None and mo.base is not None and mo.lam is not None
+        if weights is not None:
+            lam_part = np.broadcast_to(np.asarray(mo.lam, dtype=np.float64), (len(j),))[:, None]
+            weights[:, lo:hi] = (1.0 - lam_part) * ws[lo:hi] + lam_part * we[lo:hi]
         pz, qz = mo.tip, mo.base
         if keep_size and keys is not None and len(mo.held) < 2:
             pz, qz = log_linear_size(pz, qz, keys, mo.lam, tip_held=mo.held == {"tip"})
@@ -440,4 +464,4 @@ def inbetween(
                 out = np.empty((len(j), n), dtype=np.complex128)
             out[:, lo:hi] = local
     assert out is not None
-    return Frames(start, out)
+    return Frames(start, out, weights)

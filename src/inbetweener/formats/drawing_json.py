@@ -7,8 +7,10 @@
      "closed": []}
 
 ``points`` are (x, y, kind) rows with kinds ``start``, ``smooth``, ``corner``, ``end``;
-``closed`` lists the indices of closed strokes (optional). Coordinates are written with
-Python's shortest exact float repr, so save-then-load gives back the same bits.
+a row may end with the point's width factor, (x, y, kind, width): the line weight there as
+a multiple of the stroke's style width (rows without one: 1). ``closed`` lists the indices
+of closed strokes (optional). Coordinates are written with Python's shortest exact float
+repr, so save-then-load gives back the same bits.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._types import FloatArray
-from ..core.drawing import Drawing, DrawingError, PointKind
+from ..core.drawing import MAX_WIDTH_FACTOR, Drawing, DrawingError, PointKind
 from .atomic import write_text_atomic
 from .jsonio import COORD_LIMIT, FormatError, finite_number, read_json, short_json, where
 
@@ -33,6 +35,7 @@ __all__ = [
     "drawing_to_json",
     "load_drawing",
     "parse_point_rows",
+    "point_rows",
     "save_drawing",
 ]
 
@@ -48,8 +51,9 @@ def parse_point_rows(
     path: list[str | int],
     locate: Callable[[list[str | int]], str] = where,
 ) -> Drawing:
-    """Validate (x, y, kind) rows (lists, or tuples as a validated model holds them) at
-    ``path`` of ``source`` into a Drawing, or FormatError.
+    """Validate (x, y, kind) rows, each with an optional fourth element, the point's width
+    factor (lists, or tuples as a validated model holds them) at ``path`` of ``source``
+    into a Drawing, or FormatError.
 
     ``locate`` writes a JSON path as the message shows it (``where`` by default)."""
     loc = f"{source}: {locate(path)}"
@@ -58,9 +62,14 @@ def parse_point_rows(
     checked = _well_formed(rows)
     kinds = {k.value for k in PointKind}
     for i, row in enumerate(rows if checked is None else ()):
-        if not isinstance(row, (list, tuple)) or len(row) != 3:
+        if not isinstance(row, (list, tuple)) or len(row) not in (3, 4):
             here = f"{source}: {locate([*path, i])}"  # written only when it is needed
             raise FormatError(f"{here}: expected [x, y, kind], got {json.dumps(row)}")
+        if len(row) == 4 and (not finite_number(row[3]) or not 0 <= row[3] <= MAX_WIDTH_FACTOR):
+            raise FormatError(
+                f"{source}: {locate([*path, i, 3])}: expected a width factor, a number in "
+                f"0 … {MAX_WIDTH_FACTOR:g}, got {short_json(row[3])}"
+            )
         for axis in (0, 1):
             if not finite_number(row[axis]) or abs(row[axis]) > COORD_LIMIT:
                 raise FormatError(
@@ -81,7 +90,7 @@ def parse_point_rows(
         raise FormatError(f"{source}: {locate(cpath)}: expected a list of stroke indices")
     try:
         if checked is not None:
-            return Drawing.from_arrays(checked[0], checked[1], closed=closed)
+            return Drawing.from_arrays(checked[0], checked[1], closed=closed, widths=checked[2])
         return Drawing.from_rows(rows, closed=closed)
     except DrawingError as exc:
         raise FormatError(f"{loc}: {exc}") from None
@@ -90,12 +99,29 @@ def parse_point_rows(
 _CODES = {k.value: k.code for k in PointKind}
 
 
-def _well_formed(rows: list[Any]) -> tuple[FloatArray, NDArray[np.int8]] | None:
-    """The coordinates and kind codes of rows that are all ``[x, y, kind]`` with finite
-    numbers within :data:`COORD_LIMIT` and known kinds, checked a column at a time (a
-    drawing of thousands of points in a fraction of a millisecond); None if any row is not,
-    and the row-by-row check then names the first one that is wrong."""
-    if not set(map(type, rows)) <= {list, tuple} or set(map(len, rows)) != {3}:
+def _well_formed(
+    rows: list[Any],
+) -> tuple[FloatArray, NDArray[np.int8], FloatArray | None] | None:
+    """The coordinates, kind codes and width factors (None: no row has one) of rows that
+    are all ``[x, y, kind]`` (or all ``[x, y, kind, width]``) with finite numbers within
+    :data:`COORD_LIMIT` and known kinds, checked a column at a time (a drawing of thousands
+    of points in a fraction of a millisecond); None if any row is not, and the row-by-row
+    check then names the first one that is wrong (or reads a mixture)."""
+    if not set(map(type, rows)) <= {list, tuple}:
+        return None
+    lengths = set(map(len, rows))
+    if lengths == {4}:
+        base = _well_formed([row[:3] for row in rows])
+        ws = [row[3] for row in rows]
+        if base is None or not set(map(type, ws)) <= {int, float}:
+            return None
+        factors = np.array(ws, dtype=np.float64)
+        if not (np.isfinite(factors).all() and (factors >= 0).all()):
+            return None
+        if factors.max() > MAX_WIDTH_FACTOR:
+            return None
+        return base[0], base[1], factors
+    if lengths != {3}:
         return None
     xs, ys, names = zip(*rows, strict=True)
     if not {type(v) for v in xs}.union(map(type, ys)) <= {int, float}:  # no bool, no text
@@ -111,7 +137,7 @@ def _well_formed(rows: list[Any]) -> tuple[FloatArray, NDArray[np.int8]] | None:
     codes = list(map(_CODES.get, names))
     if None in codes:
         return None
-    return xy, np.array(codes, dtype=np.int8)
+    return xy, np.array(codes, dtype=np.int8), None
 
 
 def drawing_from_json(obj: Any, *, source: str = "<data>") -> Drawing:
@@ -132,11 +158,22 @@ def drawing_from_json(obj: Any, *, source: str = "<data>") -> Drawing:
     return parse_point_rows(obj.get("points"), obj.get("closed"), source=source, path=["points"])
 
 
+def point_rows(drawing: Drawing) -> list[list[Any]]:
+    """The drawing's rows as JSON: [x, y, kind], each with its width factor where the
+    drawing carries them."""
+    if drawing.widths is None:
+        return [[x, y, kind] for x, y, kind in drawing.rows()]
+    return [
+        [x, y, kind, w]
+        for (x, y, kind), w in zip(drawing.rows(), drawing.widths.tolist(), strict=True)
+    ]
+
+
 def drawing_to_json(drawing: Drawing) -> dict[str, Any]:
     return {
         "format": DRAWING_FORMAT,
         "version": DRAWING_VERSION,
-        "points": [[x, y, kind] for x, y, kind in drawing.rows()],
+        "points": point_rows(drawing),
         "closed": [i for i, c in enumerate(drawing.closed) if c],
     }
 

@@ -93,17 +93,28 @@ class Transition:
 
     def z(self, j: FloatArray) -> ComplexArray:
         """Frames at positions ``j``, a few at a time (a few million points per product)."""
+        return self.frames_at(j)[0]
+
+    def frames_at(self, j: FloatArray) -> tuple[ComplexArray, FloatArray | None]:
+        """The points of the frames at positions ``j`` and their width factors (None:
+        the first key's, in every frame), a few frames at a time."""
         rows = max(1, _POINTS_PER_PRODUCT // max(1, len(self.start)))
         out = np.empty((len(j), len(self.start)), dtype=np.complex128)
+        weights: FloatArray | None = None
         try:
             for lo in range(0, len(j), rows):
-                out[lo : lo + rows] = inbetween(
+                got = inbetween(
                     self.start, self.end, parts=self.parts, frames=self.frames,
                     method=self.method, keep_size=self.keep_size, at=j[lo : lo + rows],
-                ).complex  # fmt: skip
+                )  # fmt: skip
+                out[lo : lo + rows] = got.complex
+                if got.widths is not None:
+                    if weights is None:
+                        weights = np.empty((len(j), len(self.start)), dtype=np.float64)
+                    weights[lo : lo + rows] = got.widths
         except InbetweenerError as exc:
             raise FormatError(f"{self.where}: {exc}") from None
-        return out
+        return out, weights
 
 
 @dataclass(frozen=True)
@@ -145,15 +156,14 @@ class MotionClip:
         done: list[Layer | None] = [None] * len(values)
         for t, rows, j in self._split(values):
             tr = self.transitions[t]
-            z = tr.z(j)
+            z, weights = tr.frames_at(j)
             styles = self.styles[t]
             holes = self.compounds[t] if self.compounds else ()
-            for r, zr in zip(rows.tolist(), z, strict=True):
-                done[r] = Layer(
-                    tr.start.with_points(np.stack([zr.real, zr.imag], axis=1)),
-                    styles,
-                    compound=holes,
-                )
+            for k, (r, zr) in enumerate(zip(rows.tolist(), z, strict=True)):
+                drawing = tr.start.with_points(np.stack([zr.real, zr.imag], axis=1))
+                if weights is not None:
+                    drawing = drawing.with_widths(weights[k])
+                done[r] = Layer(drawing, styles, compound=holes)
         return [done[k] for k in inverse.tolist()]
 
     def points(self, w: FloatArray, indices: Sequence[int]) -> ComplexArray:

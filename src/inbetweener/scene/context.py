@@ -38,6 +38,8 @@ def style_from_model(model: StyleModel, *, curve: str) -> Style:
         dash_offset=model.dash_offset,
         cap=model.cap,
         join=model.join,
+        taper_start=model.taper_start,
+        taper_end=model.taper_end,
     )
 
 
@@ -119,9 +121,9 @@ class Context:
             curve = pm.curve or m.curve
             if curve == "polyline":
                 curve = "analog"
-            rows = (pm.points, curve)
+            path_rows = (pm.points, curve)
             hit_path = parsed.paths.get(name) if parsed is not None else None
-            if hit_path is not None and hit_path[0] == rows:
+            if hit_path is not None and hit_path[0] == path_rows:
                 self.paths[name] = hit_path[1]
                 continue
             loc: Loc = ["paths", name, "points"]
@@ -130,7 +132,7 @@ class Context:
                 raise self.fail(loc, f"a motion path is one stroke; this one has {len(d.strokes)}")
             self.paths[name] = MotionPath(d, method=curve, tolerance=PATH_TOLERANCE)
             if parsed is not None:
-                parsed.paths[name] = (rows, self.paths[name])
+                parsed.paths[name] = (path_rows, self.paths[name])
         if parsed is not None:
             parsed.forget_all_but(m.drawings, m.paths)
 

@@ -37,12 +37,14 @@ __all__ = [
     "CurveName",
     "LazyModel",
     "Name",
+    "PathRow",
     "PlaceModel",
     "Positive",
     "Row",
     "Strict_",
     "TimingSpec",
     "TrackModel",
+    "WidthFactor",
 ]
 
 MAX_FRAMES = 100_000  # per shot: over two hours at 12 frames per second
@@ -72,7 +74,11 @@ Colour = Annotated[
 Name = Annotated[str, Field(min_length=1, max_length=100)]
 CurveName = Literal[(*METHODS, "polyline")]  # type: ignore[valid-type]
 Kind = Literal["start", "smooth", "corner", "end"]
-Row = tuple[Coord, Coord, Kind]
+# The line weight at a point, as a multiple of its stroke's style width (core.drawing).
+WidthFactor = Annotated[float, Strict(), Field(ge=0, le=100, allow_inf_nan=False)]
+# [x, y, kind], or [x, y, kind, width factor] for a stroke of varying line weight.
+Row = tuple[Coord, Coord, Kind] | tuple[Coord, Coord, Kind, WidthFactor]
+PathRow = tuple[Coord, Coord, Kind]
 
 
 class EaseModel(Strict_):

@@ -34,6 +34,7 @@ from .fields import (
     CurveName,
     LazyModel,
     Name,
+    PathRow,
     PlaceModel,
     Row,
     Strict_,
@@ -91,7 +92,8 @@ class StyleModel(Strict_):
     """How a stroke is inked: line width (pixels), colour, a fill for closed strokes, the
     curve generator (default: the scene's ``curve``), and whether to mark the read points
     (as in the paper's Figure 10); the fill rule of a compound fill that this style starts
-    (see :attr:`DrawingModel.compound`), and dashes, caps and joins as SVG's."""
+    (see :attr:`DrawingModel.compound`), and dashes, caps and joins as SVG's; tapered ends
+    (line weight along the stroke, with the points' width factors)."""
 
     width: Annotated[float, Strict(), Field(ge=0, le=1000, allow_inf_nan=False)] = DEFAULT_WIDTH
     color: Colour = DEFAULT_COLOUR
@@ -112,6 +114,16 @@ class StyleModel(Strict_):
     dash_offset: Annotated[float, Strict(), Field(ge=-1e5, le=1e5, allow_inf_nan=False)] = 0.0
     cap: Literal[LINE_CAPS] = "round"  # type: ignore[valid-type]
     join: Literal[LINE_JOINS] = "round"  # type: ignore[valid-type]
+    taper_start: Annotated[float, Strict(), Field(ge=0, le=1, allow_inf_nan=False)] = Field(
+        0.0,
+        description="tapered start: the fraction of the stroke's length over which the line "
+        "weight grows from nothing to full (0: no taper)",
+    )
+    taper_end: Annotated[float, Strict(), Field(ge=0, le=1, allow_inf_nan=False)] = Field(
+        0.0,
+        description="tapered end: the fraction of the stroke's length over which the line "
+        "weight falls to nothing (0: no taper)",
+    )
 
 
 class DrawingModel(Strict_):
@@ -120,7 +132,9 @@ class DrawingModel(Strict_):
     points: list[Row] = Field(
         min_length=1,
         max_length=1_000_000,
-        description="[x, y, kind] rows; kind is start/smooth/corner/end",
+        description="[x, y, kind] rows; kind is start/smooth/corner/end; a row may end with "
+        "the point's width factor, [x, y, kind, width]: the line weight there as a multiple "
+        "of the stroke's style width (rows without one: 1)",
     )
     closed: list[Index] = Field(default_factory=list, description="indices of closed strokes")
     style: Name | None = Field(None, description="name of the style for every stroke")
@@ -138,7 +152,7 @@ class DrawingModel(Strict_):
 class PathModel(Strict_):
     """A motion path: a one-stroke drawing of typed points, and how it is smoothed."""
 
-    points: list[Row] = Field(min_length=2, max_length=1_000_000)
+    points: list[PathRow] = Field(min_length=2, max_length=1_000_000)
     curve: CurveName | None = None
 
 
