@@ -284,7 +284,8 @@ def _check_widths(widths: FloatArray, n: int) -> None:
     if len(bad):
         i = int(bad[0])
         raise DrawingError(
-            f"point {i}: width factor {widths[i]!r} is not a number in 0 … {MAX_WIDTH_FACTOR:g}"
+            f"point {i}: width factor {float(widths[i])!r} is not a number in "
+            f"0 … {MAX_WIDTH_FACTOR:g}"
         )
 
 
