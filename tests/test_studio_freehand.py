@@ -96,6 +96,9 @@ def test_the_fit_endpoint_refuses_what_is_not_a_stroke(tmp_path: object) -> None
     h = {"Origin": "http://127.0.0.1:8123"}
     ok = c.post("/api/fit", json={"points": [[0, 0], [50, 0], [100, 0]]}, headers=h)
     assert ok.status_code == 200 and [r[2] for r in ok.json()["points"]] == ["start", "end"]
+    pressed = {"points": [[0, 0], [50, 0], [100, 0]], "pressures": [0.2, 0.5, 0.8]}
+    ok = c.post("/api/fit", json=pressed, headers=h)
+    assert ok.status_code == 200 and [r[3] for r in ok.json()["points"]] == [0.4, 1.6]
     for body in (
         {"points": [[0, 0]]},
         {"points": [[0, 0], [0.1, 0]]},
@@ -103,7 +106,36 @@ def test_the_fit_endpoint_refuses_what_is_not_a_stroke(tmp_path: object) -> None
         {"points": [[0, 0], [1e300, 0]]},
         {"points": [[0, 0], [5, 5]], "tolerance": 0},
         {"points": [[0, 0], [50, 5]], "method": "nope"},
+        {"points": [[0, 0], [50, 5]], "pressures": [0.5]},
+        {"points": [[0, 0], [50, 5]], "pressures": [0.5, "hard"]},
     ):
         r = c.post("/api/fit", json=body, headers=h)
         assert r.status_code == 400, (body, r.text)
         assert r.json()["error"]["message"]
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    radius=st.floats(40, 200),
+    turn=st.floats(0.5, 5.5),
+    p0=st.floats(0.05, 1),
+    p1=st.floats(0.05, 1),
+)
+def test_the_pens_pressure_becomes_each_typed_points_width_factor(
+    radius: float, turn: float, p0: float, p1: float
+) -> None:
+    """Along an arc pressed from p0 to p1: each typed point's factor is twice the pressure
+    where the ink passed it (the pressure at its angle along the arc), within the few
+    samples the pressure is averaged over."""
+    n = max(40, int(radius * turn / 3))
+    t = np.linspace(0, turn, n)
+    xy = np.c_[300 + radius * np.cos(t), 300 + radius * np.sin(t)]
+    pressure = np.linspace(p0, p1, n)
+    out = fit_pen(xy.tolist(), tolerance=1.0, method="analog", pressures=pressure.tolist())
+    rows = out["points"]
+    assert all(len(r) == 4 for r in rows)
+    for x, y, _, factor in rows:
+        at = np.arctan2(y - 300, x - 300) % (2 * math.pi)
+        want = 2 * np.interp(at, t, pressure)
+        step = 2 * abs(p1 - p0) * 3 / n  # the average over five samples, at the ends
+        assert abs(factor - want) <= step + 2e-3, (at, factor, want)

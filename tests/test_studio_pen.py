@@ -142,8 +142,8 @@ INK_ROWS = """([y0, y1]) => {
 
 def test_the_pen_reads_the_pressure_of_a_pen_device(chromium: Any, tmp_path: Path) -> None:
     """A stylus through Chrome's input protocol: the stroke's samples carry the pressure it
-    sent, the stroke is fitted like any, and its width follows the pressure (a style of
-    that width for the stroke), drawn so."""
+    sent, the stroke is fitted like any, and its width follows the pressure (its points'
+    width factors), drawn so."""
     studio = Studio(tmp_path / "pen.json", cwd=tmp_path)
     try:
         page = open_page(chromium, studio.url)
@@ -160,7 +160,9 @@ def test_the_pen_reads_the_pressure_of_a_pen_device(chromium: Any, tmp_path: Pat
         rows = page.evaluate("() => window.studio.store.doc.drawings['key 1'].points")
         assert [r[2] for r in rows] == ["start", "end"]  # a straight line: its two ends
 
-        # Line weight: a light stroke and a heavy one, each of the width its pressure makes.
+        # Line weight: a light stroke and a heavy one, each of the width its pressure makes
+        # (its points' width factors, twice the pressure: 0.5 keeps the style's width).
+        assert rows[0][3] < 0.6 < 1.6 < rows[1][3]  # as the pen pressed harder
         light = along([(150.0, 300.0), (450.0, 300.0)], 4.0)
         pen_stroke(cdp, page, light, np.full(len(light), 0.25))
         page.wait_for_function("() => window.studio.pen.strokes === 2")
@@ -169,11 +171,8 @@ def test_the_pen_reads_the_pressure_of_a_pen_device(chromium: Any, tmp_path: Pat
         page.wait_for_function("() => window.studio.pen.strokes === 3")
         d = page.evaluate("() => window.studio.store.doc")
         key = d["drawings"]["key 1"]
-        width = {s: d["styles"][key["stroke_styles"][str(s)]]["width"] for s in range(3)}
-        base = d["styles"][key["style"]]["width"]  # the key's own style (a new scene's ink)
-        first = np.array([s[2] for s in ink])
-        assert width[0] == round(8 * base * first[first > 0].mean()) / 4
-        assert (width[1], width[2]) == (base / 2, base * 2)  # twice the mean pressure
+        assert [r[3] for r in key["points"][2:]] == [0.5, 0.5, 2.0, 2.0]
+        assert not key.get("stroke_styles")  # one ink for the key: its weight is the points'
         page.evaluate("() => window.studio.stage.drawNow()")
         rows_of = [on_screen(page, 150.0, y)[1] for y in (300.0, 400.0)]
         light_px, heavy_px = (page.evaluate(INK_ROWS, [y - 12, y + 12]) for y in rows_of)

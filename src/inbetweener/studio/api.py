@@ -267,8 +267,9 @@ class Api:
         return JSONResponse(out)
 
     async def fit(self, request: Request) -> Response:
-        """A freehand stroke: the pen's samples {points: [[x, y], …], tolerance, method}
-        fitted with typed points (see :mod:`.freehand`), with the error reached."""
+        """A freehand stroke: the pen's samples {points: [[x, y], …], tolerance, method,
+        pressures (optional, one a sample)} fitted with typed points (see :mod:`.freehand`),
+        with the error reached; with pressures, the rows carry their line weight."""
         from .freehand import fit_pen
 
         data = await _body(request)
@@ -281,9 +282,21 @@ class Api:
             isinstance(p, list) and len(p) >= 2 and all(_number(v) for v in p[:2]) for p in samples
         ):
             raise BadRequest("points: expected the pen's samples, [x, y] rows")
+        pressures = data.get("pressures")
+        if pressures is not None and not (
+            isinstance(pressures, list)
+            and len(pressures) == len(samples)
+            and all(_number(v) for v in pressures)
+        ):
+            raise BadRequest("pressures: expected one number a sample, 0 to 1")
         try:
             out = await run_in_threadpool(
-                lambda: fit_pen([p[:2] for p in samples], tolerance=float(tol), method=method)
+                lambda: fit_pen(
+                    [p[:2] for p in samples],
+                    tolerance=float(tol),
+                    method=method,
+                    pressures=pressures,
+                )
             )
         except ValueError as exc:
             raise BadRequest(str(exc)) from None

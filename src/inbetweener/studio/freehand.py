@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .._types import ComplexArray
+from .._types import ComplexArray, FloatArray
 from ..core.smooth import METHODS, Method
 from ..formats.svg_fit import fit_outlines
 
@@ -92,11 +92,45 @@ def pen_outline(
     return ctrl, corners
 
 
+def pressure_factors(
+    ink: FloatArray, pressure: FloatArray, points: FloatArray, *, tolerance: float
+) -> FloatArray:
+    """The line weight the pen's pressure gives each typed point (``points``, fitted to the
+    ``ink`` samples): twice the pressure where the ink passed the point (the nearest sample,
+    found in order along the ink, a few samples averaged), so that a pressure of 0.5 (a
+    mouse's, a light pen's) keeps the style's width."""
+    # Averaged over up to five samples centred on each, fewer near the ends (which keep their
+    # own pressure: a tapering pen's lift is not pulled towards the middle).
+    n = len(pressure)
+    half = np.minimum(2, np.minimum(np.arange(n), n - 1 - np.arange(n)))
+    total = np.concatenate([[0.0], np.cumsum(pressure)])
+    idx = np.arange(n)
+    p = (total[idx + half + 1] - total[idx - half]) / (2 * half + 1)
+    seg = np.abs(np.diff(ink[:, 0] + 1j * ink[:, 1]))
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    at, out = 0, np.empty(len(points))
+    for k, q in enumerate(points):
+        # The next point lies at most a few times its chord further along the ink.
+        reach = s[at] + 3.0 * (float(np.hypot(*(q - points[k - 1]))) if k else 0.0) + 4 * tolerance
+        hi = max(at + 1, int(np.searchsorted(s, reach, side="right")))
+        d = np.hypot(*(ink[at:hi] - q).T)
+        at += int(np.argmin(d))
+        out[k] = 2.0 * p[at]
+    return np.clip(np.round(out, 3), 0.05, 100.0)
+
+
 def fit_pen(
-    samples: Any, *, tolerance: float, method: Method, close_reach: float = CLOSE_REACH
+    samples: Any,
+    *,
+    tolerance: float,
+    method: Method,
+    close_reach: float = CLOSE_REACH,
+    pressures: Any = None,
 ) -> dict[str, Any]:
     """Typed points for a pen stroke ``samples`` ([[x, y], …] in scene pixels): {points
-    (rows), closed (bool), error (reached, pixels), tolerance, corners (how many)}.
+    (rows), closed (bool), error (reached, pixels), tolerance, corners (how many)}. With
+    the pen's ``pressures`` (one a sample), each row ends with its point's width factor
+    (:func:`pressure_factors`).
     Raises ValueError for samples that are not a stroke."""
     if method not in METHODS:
         raise ValueError(f"method: expected one of {', '.join(METHODS)}")
@@ -113,7 +147,15 @@ def fit_pen(
     spacing = max(1.0, min(2.0 * tolerance, length / 8))
     ctrl, corners = pen_outline(z, spacing=spacing, closed=closed)
     fit = fit_outlines([(ctrl, closed)], tolerance=tolerance, method=method)
-    rows = [[round(x, 2), round(y, 2), kind] for x, y, kind in fit.drawing.rows()]
+    rows: list[list[Any]] = [[round(x, 2), round(y, 2), kind] for x, y, kind in fit.drawing.rows()]
+    if pressures is not None:
+        pressure = np.asarray(pressures, dtype=np.float64)
+        if pressure.shape != (len(xy),) or not np.isfinite(pressure).all():
+            raise ValueError("pressures: expected one number a sample")
+        factors = pressure_factors(
+            xy[:, :2], np.clip(pressure, 0, 1), fit.drawing.points, tolerance=tolerance
+        )
+        rows = [[*row, float(f)] for row, f in zip(rows, factors, strict=True)]
     return {
         "points": rows,
         "closed": bool(fit.drawing.closed[0]),

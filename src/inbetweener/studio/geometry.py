@@ -123,9 +123,9 @@ def _rows_kinds(rows: Sequence[Any]) -> tuple[FloatArray, list[int]]:
     xy = np.zeros((len(rows), 2))
     kinds = []
     for i, row in enumerate(rows):
-        if not (isinstance(row, (list, tuple)) and len(row) == 3):
+        if not (isinstance(row, (list, tuple)) and len(row) in (3, 4)):
             raise DrawingError(f"point {i}: expected [x, y, kind], got {str(row)[:40]}")
-        x, y, kind = row
+        x, y, kind = row[:3]  # (a fourth element, the line weight, draws no other curve)
         if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (x, y)):
             raise DrawingError(f"point {i}: coordinates must be numbers")
         if not (abs(x) <= COORD_LIMIT and abs(y) <= COORD_LIMIT):  # (False for NaN too)

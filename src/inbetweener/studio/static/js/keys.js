@@ -81,6 +81,7 @@ export function mountKeys() {
     if (k === "l") return reader.toggleClosed();
     if (k === "d") return duplicateDrawing();
     if (k === "g") return $("#grid").click();
+    if (e.key === "K" && e.shiftKey) return $("#onion-fix").click();
     if (k === "k") return $("#onion").click();
     if (k === "0") return stage.fit();
     if (e.key === "+" || e.key === "=") return stage.zoomBy(1.25);

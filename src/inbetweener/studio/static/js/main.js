@@ -10,7 +10,7 @@ import { mountKeys, redo, undo } from "./keys.js";
 import { live } from "./live.js";
 import { clear, coreError, goTo, say } from "./messages.js";
 import { editTarget, mountPanels } from "./panels.js";
-import { onion } from "./onion.js";
+import { MAX_FIXED, onion } from "./onion.js";
 import { pen } from "./pen.js";
 import { preview } from "./preview.js";
 import { mountShots } from "./shot.js";
@@ -166,18 +166,29 @@ async function boot() {
   $("#onion").onchange = (e) => onion.set({ on: e.target.checked });
   $("#onion-range").onchange = (e) => onion.set({ range: e.target.value });
   $("#onion-opacity").oninput = (e) => onion.set({ opacity: e.target.value });
+  $("#onion-fix").onclick = () => {
+    if (!onion.toggleFixed(store.path, store.frame)) say("onion", { level: "warn", text: `At most ${MAX_FIXED} fixed onion frames` });
+  };
   const showOnion = () => {
     $("#onion").checked = onion.on;
     $("#onion-range").value = String(onion.range);
     $("#onion-opacity").value = String(onion.opacity);
     $("#onion-range").disabled = $("#onion-opacity").disabled = !onion.on;
+    const fixed = onion.fixed(store.path);
+    const pressed = fixed.includes(store.frame);
+    $("#onion-fix").setAttribute("aria-pressed", String(pressed));
+    $("#onion-fix").textContent = fixed.length ? `Fix (${fixed.length})` : "Fix";
+    $("#onion-fix").title = `${pressed ? "Unfix" : "Fix"} frame ${store.frame + 1} as onion skin: shown always, whatever frame is on screen (Shift+K)${fixed.length ? `; fixed: ${fixed.map((f) => f + 1).join(", ")}` : ""}`;
   };
   onion.onChange(() => {
     showOnion();
     preview.ensure();
     stage.invalidate();
+    timeline.render();
   });
   showOnion();
+  store.on("frame", showOnion);
+  store.on("doc", (d) => !d?.live && !d?.pointsOnly && showOnion()); // (another file's fixed frames)
   $("#show-points").onchange = (e) => {
     stage.showPoints = e.target.checked;
     stage.invalidate();

@@ -4,6 +4,7 @@
 import { ask, askName } from "./dialog.js";
 import { say } from "./messages.js";
 import { store } from "./store.js";
+import { renderStyleEditor } from "./styleedit.js";
 import { $, checkedInt, clone, h } from "./util.js";
 
 // -- references by name, kept whole through renames ---------------------------------
@@ -360,6 +361,7 @@ export function mountPanels() {
     if (!store.doc) return;
     renderLayers();
     renderDrawings();
+    renderStyleEditor();
   };
   store.on("doc", (d) => !d?.live && !d?.pointsOnly && all());
   store.on("sel", all);

@@ -2,38 +2,21 @@
 // device has it) becomes typed points fitted by the server's core, by the same fitting the
 // SVG import uses: the fewest points within the tolerance, corners where the pen turned
 // sharply. The error reached is shown; the stroke is then an ordinary part of the key.
-// Line weight: where the device reads pressure, the stroke's width follows the pen's mean
-// pressure (a style of that width, named for the stroke: the scene's styles are per
-// stroke, so every renderer draws it; a width along the stroke is not in the scene model).
+// Line weight: where the device reads pressure, the stroke's width follows it along the
+// stroke: the server carries the pen's pressure to each typed point by where the ink passed
+// it, and the row ends with its width factor, twice the pressure there ([x, y, kind,
+// factor]: 0.5, a mouse's or a light pen's, keeps the style's width), the scene model's
+// line weight, drawn by every renderer and blended between keys like the points.
 
 import { ApiError, post } from "./api.js";
 import { say } from "./messages.js";
 import { ensureTarget } from "./reader.js";
 import { store } from "./store.js";
 
-const DEFAULT_WIDTH = 2; // the scene's default line width (style.py)
-
-/** The width a stroke drawn at these pressures gets, from the width it would have had:
- * the mean pressure times two (0.5, a mouse's or a light pen's, keeps it), to a quarter
- * pixel. Null where the device read no pressure (a mouse: 0.5 pressed, 0 hovering). */
-export function weightOf(samples, width) {
+/** Whether the device read pressure for these samples (a mouse: 0.5 pressed, 0 hovering). */
+export function pressed(samples) {
   const ps = samples.map((s) => s[2]).filter((p) => p > 0);
-  if (!ps.length || ps.every((p) => p === 0.5)) return null;
-  const mean = ps.reduce((a, b) => a + b, 0) / ps.length;
-  return Math.min(1000, Math.max(0.25, Math.round(8 * width * mean) / 4));
-}
-
-/** The style of `base` (a style name or null) at `width`: an existing one, or a new one. */
-function weightStyle(doc, base, width) {
-  doc.styles = doc.styles || {};
-  const st = (base && doc.styles[base]) || {};
-  const name = `${(base || "pen").slice(0, 80)} ${width}px`;
-  const want = { ...st, width };
-  const same = (o) => o && JSON.stringify(Object.entries(o).sort()) === JSON.stringify(Object.entries(want).sort());
-  if (same(doc.styles[name])) return name;
-  const fresh = store.freshName(name, "styles");
-  doc.styles[fresh] = want;
-  return fresh;
+  return ps.length > 0 && !ps.every((p) => p === 0.5);
 }
 
 class Pen {
@@ -72,17 +55,19 @@ class Pen {
       return;
     }
     const method = store.targetMethod();
+    const path = store.sel.target?.type === "path";
     this.lastInk = samples;
     let r;
     try {
-      r = await post("/api/fit", { points: samples.map(([x, y]) => [x, y]), tolerance: this.tolerance, method });
+      const body = { points: samples.map(([x, y]) => [x, y]), tolerance: this.tolerance, method };
+      if (!path && pressed(samples)) body.pressures = samples.map((s) => Math.max(0, Math.min(1, s[2])));
+      r = await post("/api/fit", body);
     } catch (e) {
       this.ink = null;
       if (e instanceof ApiError) say("pen", { level: "warn", text: `The stroke was not kept: ${e.message}` });
       return;
     }
     this.ink = null;
-    const path = store.sel.target?.type === "path";
     store.change(path ? "draw the motion path" : "draw a freehand stroke", (doc) => {
       const t = ensureTarget(doc);
       if (path) {
@@ -91,10 +76,6 @@ class Pen {
         const before = t.points.filter((p) => p[2] === "start").length;
         t.points.push(...r.points);
         if (r.closed) t.closed = [...(t.closed || []), before];
-        const base = t.stroke_styles?.[String(before)] || t.style || null;
-        const w = weightOf(samples, doc.styles?.[base]?.width ?? DEFAULT_WIDTH);
-        if (w !== null) t.stroke_styles = { ...(t.stroke_styles || {}), [String(before)]: weightStyle(doc, base, w) };
-        this.lastWidth = w;
       }
       store.sel.point = t.points.length - 1;
     });

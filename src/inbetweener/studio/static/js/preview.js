@@ -40,7 +40,7 @@ class Preview {
   wanted() {
     const f = store.frame;
     const out = [f];
-    if (onion.on) out.push(...onion.offsets().map((d) => f + d));
+    if (onion.on) out.push(...onion.offsets().map((d) => f + d), ...onion.fixed(store.path));
     return out.filter((i) => i >= 0);
   }
 

@@ -5,6 +5,7 @@ import { smoothed, smoothedNow } from "./curves.js";
 import { onion } from "./onion.js";
 import * as paint from "./paint.js";
 import { pen } from "./pen.js";
+import { fillWeighted, profiled, widthsAlong } from "./weight.js";
 import { preview } from "./preview.js";
 import * as reader from "./reader.js";
 import * as select from "./select.js";
@@ -18,6 +19,21 @@ let lastId = 0;
 const SAME = { same: true }; // dirtyPart: nothing changed since the last picture
 const ONION_BEFORE = "rgba(200, 70, 60, 0.9)";
 const ONION_AFTER = "rgba(40, 130, 90, 0.9)";
+/** The [first, last] rows of every whole stroke of `rows`, in order. */
+function strokeSpans(rows) {
+  const out = [];
+  let from = -1;
+  for (let i = 0; i < rows.length; i++) {
+    if (rows[i][2] === "start") from = i;
+    else if (rows[i][2] === "end" && from >= 0) {
+      out.push([from, i]);
+      from = -1;
+    }
+  }
+  return out;
+}
+
+const ONION_FIXED = "rgba(60, 90, 200, 0.9)"; // the fixed onion frames
 
 class Stage {
   constructor() {
@@ -138,6 +154,7 @@ class Stage {
       t.name, store.sel.layer, store.sel.shot, store.sel.point, store.sel.points, this.hover, this.band,
       !!pen.ink, this.showGrid, ids([this.reference?.image]), this.reference?.opacity,
       onion.on, onion.range, onion.opacity, ids(onionAnswers), store.doc.styles, store.doc.canvas,
+      onion.on ? this.fixedSkins(null).map(([f, enc]) => [f, ids([enc])]) : null,
       obj.style, obj.stroke_styles, obj.closed, [...this.highlights()], store.pick, this.errorPoint,
       store.sel.points?.length ? select.handles(this.view) : null,
     ]);
@@ -156,9 +173,11 @@ class Stage {
     const lines = a?.lines ? decodeLines(a.lines) : [];
     const rows = obj.points;
     const xy = new Float64Array(2 * rows.length);
+    let heaviest = 1; // the largest line weight factor (the ink's reach)
     for (let i = 0; i < rows.length; i++) {
       xy[2 * i] = rows[i][0];
       xy[2 * i + 1] = rows[i][1];
+      if (rows[i].length > 3) heaviest = Math.max(heaviest, rows[i][3]);
     }
     const sig = this.signature(t, obj);
     const last = this.last;
@@ -172,7 +191,7 @@ class Stage {
     let widest = 0;
     lines.forEach((line, s) => {
       if (line === last.lines[s]) return;
-      widest = Math.max(widest, this.styleOf(obj, s).width);
+      widest = Math.max(widest, this.styleOf(obj, s).width * heaviest);
       for (const b of [paint.bboxOf(line), paint.bboxOf(last.lines[s])]) {
         const [x0, y0] = v.toScreen(b[0], b[1]);
         const [x1, y1] = v.toScreen(b[2], b[3]);
@@ -213,7 +232,7 @@ class Stage {
     const doc = store.doc;
     const name = drawing.stroke_styles?.[String(s)] || drawing.style;
     const st = (name && doc.styles?.[name]) || {};
-    return { color: st.color || paint.INK, width: st.width ?? 2, fill: st.fill || null };
+    return { color: st.color || paint.INK, width: st.width ?? 2, fill: st.fill || null, taper_start: st.taper_start || 0, taper_end: st.taper_end || 0 };
   }
 
   /** Ask for the edited drawing's curves at once: an edit's request for them goes before
@@ -241,6 +260,24 @@ class Stage {
       .filter(([, n]) => n && n !== t.name && store.doc.drawings[n]);
   }
 
+  /** The fixed onion frames to show besides frame `now` (null: none is on screen): [frame,
+   * its encoded frame] for those fetched, not `now` itself. */
+  fixedSkins(now) {
+    return onion
+      .fixed(store.path)
+      .filter((f) => f !== now && f < (preview.count || Infinity))
+      .map((f) => [f, preview.frameOrBefore(f)])
+      .filter(([, enc]) => enc);
+  }
+
+  /** The fixed onion frames, under everything else (the key's strokes, the range's skins). */
+  drawFixed(ctx, now) {
+    for (const [f, enc] of this.fixedSkins(now)) {
+      for (const layer of enc.layers) paint.layer(ctx, layer, { tint: ONION_FIXED, alpha: onion.opacity });
+      this.onionDrawn.push(["fixed", f, onion.opacity]);
+    }
+  }
+
   drawEdit(ctx) {
     const doc = store.doc;
     const t = store.sel.target;
@@ -256,6 +293,7 @@ class Stage {
     }
     this.onionDrawn = [];
     if (onion.on) {
+      this.drawFixed(ctx, null);
       for (const [d, name, colour] of this.neighbours().reverse()) {
         const a = this.curvesOf(name, doc.drawings[name], method);
         if (!a?.lines) continue;
@@ -278,8 +316,22 @@ class Stage {
           paint.lines(ctx, list, { color: paint.ACCENT, width: 2 / this.view.scale + 1 });
         } else {
           const shut = new Set(a.closed);
+          const rows = obj.points;
+          const spans = strokeSpans(rows);
           list.forEach((line, s) => {
             const st = this.styleOf(obj, s);
+            const span = spans.length === list.length ? spans[s] : null;
+            if (span && profiled(rows, span[0], span[1], st) && line.length >= 4) {
+              // A line weight along the stroke: its fill, then its outline.
+              const { taper_start, taper_end, ...plain } = st;
+              if (st.fill && shut.has(s)) paint.lines(ctx, [line], { ...plain, width: 0, closed: [0], cull: this.cull?.world });
+              if (!paint.meets(paint.bboxOf(line), this.cull?.world, 4 * st.width)) return;
+              ctx.save();
+              ctx.fillStyle = st.color;
+              fillWeighted(ctx, line, widthsAlong(line, rows, span[0], span[1], shut.has(s), st));
+              ctx.restore();
+              return;
+            }
             paint.lines(ctx, [line], { ...st, closed: shut.has(s) ? [0] : [], cull: this.cull?.world });
           });
         }
@@ -411,6 +463,7 @@ class Stage {
     const frame = preview.frame(f);
     this.onionDrawn = [];
     if (onion.on) {
+      this.drawFixed(ctx, f);
       for (const d of onion.offsets().reverse()) {
         const other = preview.frameOrBefore(f + d);
         if (!other) continue;

@@ -3,6 +3,7 @@
 
 import { post } from "./api.js";
 import { say } from "./messages.js";
+import { onion } from "./onion.js";
 import { preview } from "./preview.js";
 import { stage } from "./stage.js";
 import { store } from "./store.js";
@@ -106,7 +107,8 @@ class Timeline {
     );
     if (!n) return setChildren(this.ruler, "");
     const keys = new Set(preview.summary.keys);
-    const cls = (i) => `cell${keys.has(i) ? " key" : ""}${i === f ? " now" : ""}${preview.frames.has(i) ? " ready" : ""}`;
+    const fixed = new Set(onion.on ? onion.fixed(store.path) : []); // fixed onion frames
+    const cls = (i) => `cell${keys.has(i) ? " key" : ""}${i === f ? " now" : ""}${preview.frames.has(i) ? " ready" : ""}${fixed.has(i) ? " fixed" : ""}`;
     const span = preview.summary.layers?.[store.sel.layer];
     const shape = JSON.stringify([n, preview.summary.keys, span, store.sel.shot, store.shot?.tracks]);
     if (this.ruler.dataset.shows === shape) {
