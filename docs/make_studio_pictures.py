@@ -78,8 +78,9 @@ def analog(b: object, folder: Path) -> None:
 
 
 def tools(b: object, folder: Path) -> None:
-    """The pen (freehand strokes, their weight from the pressure), the select tool's box,
-    and the exposure sheet with a wide onion skin."""
+    """The pen (freehand strokes, their line weight along them from the pressure, the ink's
+    tapered ends), the select tool's box, and the exposure sheet with a wide onion skin and
+    a fixed onion frame."""
     import math
 
     studio = Studio(folder / "sketch.json", cwd=folder)
@@ -94,11 +95,16 @@ def tools(b: object, folder: Path) -> None:
         ]
         pen_stroke(cdp, page, head, [0.5] * len(head))
         page.wait_for_function("() => window.studio.pen.strokes === 1")
-        for k, (y, f) in enumerate(((345, 0.2), (375, 0.55), (405, 1.0))):
+        for k, (y, f) in enumerate(((345, 0.35), (380, 0.65), (420, 1.0))):
             line = [(200 + 3 * i, y + 8 * math.sin(i / 9)) for i in range(81)]
-            press = [f * (0.8 + 0.2 * math.sin(math.pi * i / 80)) for i in range(81)]
+            press = [f * (0.15 + 0.85 * math.sin(math.pi * i / 80)) for i in range(81)]
             pen_stroke(cdp, page, line, press)
             page.wait_for_function(f"() => window.studio.pen.strokes === {k + 2}")
+        page.fill("#style-taper-start", "15")  # the key's ink: tapered ends
+        page.dispatch_event("#style-taper-start", "change")
+        page.fill("#style-taper-end", "30")
+        page.dispatch_event("#style-taper-end", "change")
+        page.focus("#canvas")
         settle(page)
         time.sleep(0.4)
         page.screenshot(path=str(OUT / "studio-pen.png"))
@@ -128,9 +134,11 @@ def tools(b: object, folder: Path) -> None:
         page.fill("#onion-range", "3")
         page.dispatch_event("#onion-range", "change")
         page.click("#mode-preview")
+        page.evaluate("() => window.studio.timeline.go(3)")
+        page.click("#onion-fix")  # frame 4, a fixed onion frame (blue)
         page.evaluate("() => window.studio.timeline.go(20)")
         settle(page)
-        page.wait_for_function("() => window.studio.stage.onionDrawn.length === 6")
+        page.wait_for_function("() => window.studio.stage.onionDrawn.length === 7")
         page.locator("#xsheet tbody tr[data-frame='20']").scroll_into_view_if_needed()
         time.sleep(0.4)
         page.screenshot(path=str(OUT / "studio-xsheet.png"))

@@ -4,6 +4,7 @@ by the plotter."""
 
 from __future__ import annotations
 
+import base64
 import json
 import logging
 import xml.etree.ElementTree as ET
@@ -270,3 +271,16 @@ def test_a_scene_with_factors_and_tapers_renders_its_inbetweens_blended(tmp_path
     canvas = RasterCanvas((200, 100), (200, 100), background=WHITE)
     sums = [ink(canvas.render(s.frame(j)).copy()).sum() for j in (0, 2, 4)]
     assert sums[0] < sums[1] < sums[2]  # heavier as the factor grows from 0.5 to 2
+
+
+def test_the_studio_receives_each_profiled_strokes_widths() -> None:
+    from inbetweener.studio.geometry import encode_layer
+
+    frame = tapered_frame()
+    layer = frame.layers[0]
+    enc = encode_layer(layer, tolerance=0.25)
+    (line,) = stroke_polylines(layer, tolerance=0.25)
+    got = np.frombuffer(base64.b64decode(enc["weights"]["0"]), dtype="<f4")
+    assert np.allclose(got, stroke_weights(line, layer.drawing, 0, layer.styles[0]), atol=1e-4)
+    plain = encode_layer(Layer(Drawing.from_rows(WAVE), (Style(),)), tolerance=0.25)
+    assert "weights" not in plain

@@ -108,6 +108,17 @@ def test_a_pressure_stroke_gets_a_width_profile_that_varies(chromium: Any, tmp_p
             pixels[:350, int(path[k][0]) - 2 : int(path[k][0]) + 2].sum() for k in (8, 55, 99)
         )  # (above the flat stroke)
         assert heavy > 2.5 * light > 0 and tip < light, (light, heavy, tip)  # the end tapered
+        # The preview draws the frames' line weights as the server sends them.
+        page.click("#mode-preview")
+        page.wait_for_function("() => window.studio.preview.frame(0)")
+        weights = page.evaluate("() => window.studio.preview.frame(0).layers[0].weights")
+        assert sorted(weights) == ["0", "1"]
+        page.evaluate("() => window.studio.stage.drawNow()")
+        ends = []
+        for x, y in (path[8], path[55]):
+            sx, sy = on_screen(page, x, y)
+            ends.append(page.evaluate(INK_IN, [sx - 2, sx + 2, sy - 30, sy + 30]))
+        assert ends[1] > 1.5 * ends[0] > 0, ends
         assert not page.errors
     finally:
         studio.stop()

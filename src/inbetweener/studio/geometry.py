@@ -22,6 +22,7 @@ import numpy as np
 
 from .._types import FloatArray
 from ..backends.pen import stroke_polylines
+from ..backends.weight import profiled, stroke_weights
 from ..core.drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError
 from ..core.smooth import DEFAULT_METHOD, METHODS, smooth
 from ..errors import InbetweenerError
@@ -82,6 +83,14 @@ def _layer_parts(layer: Layer, tolerance: float) -> tuple[dict[str, Any], FloatA
         "closed": list(layer.drawing.closed),
         "counts": [len(line) for line in lines],
     }
+    d = layer.drawing
+    weights = {
+        str(k): b64(stroke_weights(lines[k], d, k, st))
+        for k, st in enumerate(layer.styles)
+        if profiled(d, st)
+    }
+    if weights:  # a line weight along these strokes: the full width at every sample
+        head["weights"] = weights
     return head, (np.concatenate(lines) if lines else np.zeros((0, 2)))
 
 

@@ -2,7 +2,8 @@
 // points marked by kind as in the paper's Figure 10 (start and end: dots, smooth: hollow
 // circles, corner: squares). Geometry comes from the server; this only strokes it.
 
-import { decodeLines, decodePoints } from "./util.js";
+import { decodeF32, decodeLines, decodePoints } from "./util.js";
+import { fillWeighted } from "./weight.js";
 
 export const INK = "#1f2328";
 export const ACCENT = "#d2553a";
@@ -124,7 +125,12 @@ export function layer(ctx, enc, { tint = null, alpha = 1, minWidth = 0 } = {}) {
       ctx.fillStyle = st.fill;
       ctx.fill();
     }
-    if (st.width > 0 || tint) {
+    const weights = enc.weights?.[String(s)];
+    if (weights) {
+      // A line weight along the stroke: the full width at every sample (the server's).
+      ctx.fillStyle = tint || st.color;
+      fillWeighted(ctx, line, decodeF32(weights));
+    } else if (st.width > 0 || tint) {
       ctx.strokeStyle = tint || st.color;
       ctx.lineWidth = Math.max(st.width || 1, minWidth);
       ctx.stroke();
