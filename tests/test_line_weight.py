@@ -284,3 +284,29 @@ def test_the_studio_receives_each_profiled_strokes_widths() -> None:
     assert np.allclose(got, stroke_weights(line, layer.drawing, 0, layer.styles[0]), atol=1e-4)
     plain = encode_layer(Layer(Drawing.from_rows(WAVE), (Style(),)), tolerance=0.25)
     assert "weights" not in plain
+
+
+@pytest.mark.parametrize(
+    ("row", "message"),
+    [
+        ([10, 0, "end", -2], r"points\[1\]\[3\]: expected greater than or equal to 0, got -2"),
+        ([10, 0, "end", "x"], r"points\[1\]\[3\]: expected a valid number"),
+        ([10, 0, "end", 1e9], r"points\[1\]\[3\]: expected less than or equal to 100"),
+        ([10, 0, "end", 1, 2], r"points\[1\]: tuple should have at most 3 items"),
+    ],
+)
+def test_a_scenes_bad_width_factor_is_named(
+    tmp_path: Path, row: list[object], message: str
+) -> None:
+    from inbetweener.formats.jsonio import FormatError
+
+    scene = {
+        "format": "inbetweener/scene",
+        "version": 2,
+        "drawings": {"a": {"points": [[0, 0, "start"], row]}},
+        "layers": [{"name": "l", "shots": [{"kind": "hold", "drawing": "a", "frames": 2}]}],
+    }
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(scene))
+    with pytest.raises(FormatError, match=r"drawings\.a\." + message):
+        load_scene(path)

@@ -77,7 +77,11 @@ Kind = Literal["start", "smooth", "corner", "end"]
 # The line weight at a point, as a multiple of its stroke's style width (core.drawing).
 WidthFactor = Annotated[float, Strict(), Field(ge=0, le=100, allow_inf_nan=False)]
 # [x, y, kind], or [x, y, kind, width factor] for a stroke of varying line weight.
-Row = tuple[Coord, Coord, Kind] | tuple[Coord, Coord, Kind, WidthFactor]
+# (left to right: most rows have three elements, and are taken by the first try)
+Row = Annotated[
+    tuple[Coord, Coord, Kind] | tuple[Coord, Coord, Kind, WidthFactor],
+    Field(union_mode="left_to_right"),
+]
 PathRow = tuple[Coord, Coord, Kind]
 
 

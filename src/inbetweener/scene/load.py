@@ -86,6 +86,10 @@ def _sentence(err: Any) -> str:
 def _message(doc: Any, exc: ValidationError) -> tuple[Loc, str]:
     """Where the first problem is, and what it is, in the user's words."""
     errors = exc.errors()
+    if errors[0]["type"] == "too_long" and any(e["type"] != "too_long" for e in errors):
+        # A row of four fails the rows of three for its length: say what the row of four's
+        # own member says (a point's width factor).
+        errors = sorted(errors, key=lambda e: e["type"] == "too_long")
     err = errors[0]
     kind = err["type"]
     loc = _user_path(doc, err["loc"], missing=kind == "missing")
