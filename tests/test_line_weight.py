@@ -310,3 +310,32 @@ def test_a_scenes_bad_width_factor_is_named(
     path.write_text(json.dumps(scene))
     with pytest.raises(FormatError, match=r"drawings\.a\." + message):
         load_scene(path)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    fa=st.lists(factor, min_size=4, max_size=4),
+    fb=st.lists(factor, min_size=5, max_size=5),
+    auto=st.booleans(),
+)
+def test_an_alignment_carries_the_width_factors(
+    fa: list[float], fb: list[float], auto: bool
+) -> None:
+    """Resampled keys keep each anchor's factor, and between anchors the factors run between
+    their section's own (linear along the curve)."""
+    from inbetweener.core.align import align
+
+    a = Drawing.from_rows([(*r, f) for r, f in zip(WAVE, fa, strict=True)])
+    rows_b = [(20, 65, "start"), (45, 40, "smooth"), (70, 25, "smooth"), (120, 75, "corner")]
+    b = Drawing.from_rows([(*r, f) for r, f in zip([*rows_b, (170, 35, "end")], fb, strict=True)])
+    al = align(a, b, auto=auto)
+    assert al.start.widths is not None and al.end.widths is not None
+    for d, own, index in ((a, fa, al.start_index), (b, fb, al.end_index)):
+        new = al.start if d is a else al.end
+        for i, j in enumerate(index.tolist()):
+            if j >= 0:
+                assert new.width_factors[j] == pytest.approx(own[i])
+        assert np.all(new.width_factors >= min(own) - 1e-9)
+        assert np.all(new.width_factors <= max(own) + 1e-9)
+    plain = align(Drawing.from_rows(WAVE), Drawing.from_rows([*rows_b, (170, 35, "end")]))
+    assert plain.start.widths is None and plain.end.widths is None

@@ -80,6 +80,24 @@ def _resample(line: FloatArray, count: int) -> FloatArray:
     return np.stack([np.interp(s, arc, line[:, 0]), np.interp(s, arc, line[:, 1])], axis=1)
 
 
+def _section_factors(
+    d: Drawing, stroke: range, lo: int, hi: int | None, line: FloatArray, count: int, same: bool
+) -> FloatArray:
+    """The width factors of a section's ``count`` new points: the drawing's own where the
+    section keeps its points, else its own points' factors interpolated by arc length along
+    the section's curve ``line`` (evenly resampled, as :func:`_resample`), between where the
+    curve passes them."""
+    f = d.width_factors
+    own = np.arange(lo, hi + 1) if hi is not None else np.r_[lo : stroke.stop, stroke.start]
+    if same:
+        return f[own].copy()
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(line, axis=0).T))])
+    at = [0]
+    for i in own[1:]:
+        at.append(_find_from(line, at[-1], d.points[i]))
+    return np.interp(np.linspace(0.0, arc[-1], count), arc[at], f[own])
+
+
 def _section_lines(d: Drawing, s: int, line: FloatArray, anchors: list[int]) -> list[FloatArray]:
     """The smoothed curve ``line`` of stroke ``s`` cut at its anchors (closing part appended
     if closed)."""
@@ -296,7 +314,8 @@ def _drop_repeated_start(d: Drawing, loops: list[int]) -> tuple[Drawing, IntArra
     for s in loops:
         r = strokes[s]
         new_at[r[-1]] = new_at[r.start]
-    out = Drawing.from_arrays(d.points[keep], codes[keep], closed=d.closed)
+    widths = None if d.widths is None else d.widths[keep]
+    out = Drawing.from_arrays(d.points[keep], codes[keep], closed=d.closed, widths=widths)
     return out, new_at.astype(np.int64)
 
 
@@ -350,8 +369,8 @@ def _reconcile_corners(
                 codes_b[j] = SMOOTH
     same_a, same_b = np.arange(len(a), dtype=np.int64), np.arange(len(b), dtype=np.int64)
     if not (np.array_equal(codes_a, a.codes) and np.array_equal(codes_b, b.codes)):
-        a = Drawing.from_arrays(a.points, codes_a, closed=a.closed)
-        b = Drawing.from_arrays(b.points, codes_b, closed=b.closed)
+        a = Drawing.from_arrays(a.points, codes_a, closed=a.closed, widths=a.widths)
+        b = Drawing.from_arrays(b.points, codes_b, closed=b.closed, widths=b.widths)
     drop_a: list[int] = []
     drop_b: list[int] = []
     for s, (ra, rb) in enumerate(zip(a.strokes, b.strokes, strict=False)):
@@ -411,6 +430,9 @@ def _align_by_index(
         )
     pts_a: list[FloatArray] = []
     pts_b: list[FloatArray] = []
+    weighted = a.widths is not None or b.widths is not None  # line weights carried along
+    wid_a: list[FloatArray] = []
+    wid_b: list[FloatArray] = []
     codes: list[int] = []
     idx_a = np.full(len(a), -1, dtype=np.int64)
     idx_b = np.full(len(b), -1, dtype=np.int64)
@@ -457,6 +479,11 @@ def _align_by_index(
                 idx_b[anc_b[k] : anc_b[k] + count - 1] = offset + n_out + np.arange(count - 1)
             pts_a.append(ra_pts[:-1])
             pts_b.append(rb_pts[:-1])
+            if weighted:
+                fa = _section_factors(a, ra, anc_a[k], hi_a, la, count, same)
+                fb = _section_factors(b, rb, anc_b[k], hi_b, lb, count, same)
+                wid_a.append(fa[:-1])
+                wid_b.append(fb[:-1])
             # Inner points of a section are smooth: corners are anchors.
             kinds = [CORNER if a.codes[anc_a[k]] == CORNER else SMOOTH] + [SMOOTH] * (count - 2)
             codes.extend(kinds)
@@ -464,6 +491,9 @@ def _align_by_index(
         if not a.closed[s]:
             pts_a.append(a.points[anc_a[-1]][None, :])
             pts_b.append(b.points[anc_b[-1]][None, :])
+            if weighted:
+                wid_a.append(a.width_factors[anc_a[-1] : anc_a[-1] + 1])
+                wid_b.append(b.width_factors[anc_b[-1] : anc_b[-1] + 1])
             idx_a[anc_a[-1]] = offset + n_out
             idx_b[anc_b[-1]] = offset + n_out
             codes.append(END)
@@ -471,6 +501,16 @@ def _align_by_index(
             codes[-1] = END
         codes[offset] = START
     closed = [s for s in range(len(a.strokes)) if a.closed[s]]
-    start = Drawing.from_arrays(np.concatenate(pts_a), np.array(codes, np.int8), closed=closed)
-    end = Drawing.from_arrays(np.concatenate(pts_b), np.array(codes, np.int8), closed=closed)
+    start = Drawing.from_arrays(
+        np.concatenate(pts_a),
+        np.array(codes, np.int8),
+        closed=closed,
+        widths=np.concatenate(wid_a) if weighted else None,
+    )
+    end = Drawing.from_arrays(
+        np.concatenate(pts_b),
+        np.array(codes, np.int8),
+        closed=closed,
+        widths=np.concatenate(wid_b) if weighted else None,
+    )
     return Alignment(start, end, idx_a, idx_b)

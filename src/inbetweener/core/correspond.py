@@ -414,4 +414,23 @@ def reorder(b: Drawing, match: StrokeMatch, a: Drawing) -> tuple[Drawing, IntArr
         np.concatenate(codes).astype(np.int8),
         closed=[b.closed[c] for c in match.partner],
     )
-    return out, np.concatenate(origin)
+    at = np.concatenate(origin)
+    if b.widths is not None:
+        out = out.with_widths(_carried_widths(b.widths, at, out))
+    return out, at
+
+
+def _carried_widths(widths: FloatArray, origin: IntArray, out: Drawing) -> FloatArray:
+    """The width factors of a reordered drawing: each point's own, and for a point made
+    where a loop restarts (origin −1) the mean of its stroke's nearest points either side."""
+    w = widths[np.maximum(origin, 0)]
+    for r in out.strokes:
+        own = origin[r.start : r.stop] >= 0
+        if own.all() or not own.any():
+            continue
+        kept = np.flatnonzero(own)
+        for j in np.flatnonzero(~own):
+            after = kept[np.searchsorted(kept, j) % len(kept)]
+            before = kept[np.searchsorted(kept, j) - 1]
+            w[r.start + j] = (w[r.start + after] + w[r.start + before]) / 2
+    return w
