@@ -414,10 +414,10 @@ def reorder(b: Drawing, match: StrokeMatch, a: Drawing) -> tuple[Drawing, IntArr
         np.concatenate(codes).astype(np.int8),
         closed=[b.closed[c] for c in match.partner],
     )
-    at = np.concatenate(origin)
+    came_from: IntArray = np.concatenate(origin)
     if b.widths is not None:
-        out = out.with_widths(_carried_widths(b.widths, at, out))
-    return out, at
+        out = out.with_widths(_carried_widths(b.widths, came_from, out))
+    return out, came_from
 
 
 def _carried_widths(widths: FloatArray, origin: IntArray, out: Drawing) -> FloatArray:
