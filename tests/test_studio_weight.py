@@ -176,3 +176,40 @@ def test_fixed_onion_frames_are_shown_whatever_frame_is_on_screen(
         assert not page.errors
     finally:
         studio.stop()
+
+
+def test_the_editors_widths_are_the_renderers(chromium: Any, tmp_path: Path) -> None:
+    """weight.js (the editor's picture of a key) gives the widths backends/weight.py gives
+    the renderers, for the same curve: factors along it, tapers at its ends, a loop."""
+    from inbetweener.backends.pen import stroke_polylines
+    from inbetweener.backends.weight import stroke_weights
+    from inbetweener.core.drawing import Drawing
+    from inbetweener.frame import Layer
+    from inbetweener.style import Style
+
+    cases = [
+        ([[20, 60, "start", 0.4], [70, 20, "smooth", 1.6], [120, 70, "corner"],
+          [170, 30, "end", 0.2]], [], Style(width=6, taper_start=0.25, taper_end=0.1)),
+        ([[50, 20, "start", 2], [80, 50, "smooth", 0.5], [50, 80, "smooth", 1], [20, 50, "end", 3]],
+         [0], Style(width=3, taper_end=0.3)),
+    ]  # fmt: skip
+    studio = Studio(tmp_path / "w.json", cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        for rows, closed, style in cases:
+            d = Drawing.from_rows(rows, closed=closed)
+            (line,) = stroke_polylines(Layer(d, (style,)), tolerance=0.25)
+            want = stroke_weights(line, d, 0, style)
+            got = page.evaluate(
+                """async ([line, rows, shut, style]) => {
+                    const w = await import('/static/js/weight.js');
+                    return Array.from(w.widthsAlong(line, rows, 0, rows.length - 1, shut, style));
+                }""",
+                [line.ravel().tolist(), rows, bool(closed),
+                 {"width": style.width, "taper_start": style.taper_start,
+                  "taper_end": style.taper_end}],
+            )  # fmt: skip
+            assert np.allclose(got, want, atol=1e-6), np.abs(np.array(got) - want).max()
+        assert not page.errors
+    finally:
+        studio.stop()
