@@ -13,11 +13,20 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 
 from inbetweener.backends.raster import RasterCanvas
 from inbetweener.scene import load_scene
 
-from studio_browser import Studio, browser_marks, on_screen, open_page, pen_stroke, settle
+from studio_browser import (
+    Studio,
+    browser_marks,
+    click_at,
+    on_screen,
+    open_page,
+    pen_stroke,
+    settle,
+)
 
 pytestmark = browser_marks()
 
@@ -78,6 +87,20 @@ def test_a_pressure_stroke_gets_a_width_profile_that_varies(chromium: Any, tmp_p
         rows = page.evaluate("() => window.studio.store.doc.drawings['key 1'].points")
         assert [r[2:] for r in rows[-2:]] == [["start", 1.4], ["end", 1.4]]
         assert not page.evaluate("() => window.studio.store.doc.drawings['key 1'].stroke_styles")
+
+        # A point clicked into the weighted stroke takes its neighbours' weight.
+        page.keyboard.press("p")
+        page.evaluate("() => window.studio.store.select({point: 1})")
+        page.keyboard.press("2")
+        before = page.evaluate("() => window.studio.store.doc.drawings['key 1'].points")
+        click_at(page, 266, 150)
+        page.wait_for_function(
+            f"() => window.studio.store.doc.drawings['key 1'].points.length === {len(before) + 1}"
+        )
+        rows = page.evaluate("() => window.studio.store.doc.drawings['key 1'].points")
+        assert rows[2][2] == "smooth"
+        assert rows[2][3] == pytest.approx((before[1][3] + before[2][3]) / 2, abs=1e-3)
+        page.keyboard.press("Control+z")
 
         # The key's ink: tapered ends from the style editor, kept in the scene's style.
         page.fill("#style-taper-end", "40")

@@ -20,12 +20,23 @@ export function ensureTarget(doc) {
   return doc.drawings[name];
 }
 
+/** `row`, placed at `at` inside a stroke whose points carry line weights (a pen's), with the
+ * weight of its neighbours in the stroke (their mean), so that the line does not jump to the
+ * style's width there; as it is elsewhere. */
+function withWeight(rows, at, row) {
+  const before = rows[at - 1];
+  if (row[2] === "start" || !before || before[2] === "end" || before.length < 4) return row;
+  const after = rows[at];
+  const next = after && after[2] !== "start" && after.length > 3 ? after[3] : before[3];
+  return [...row, Math.round(500 * (before[3] + next)) / 1000];
+}
+
 export function addPoint(x, y) {
   const kind = store.kind;
   store.change(`add a ${kind} point`, (doc) => {
     const t = ensureTarget(doc);
     const at = Math.min(store.sel.point + 1, t.points.length);
-    t.points.splice(at, 0, [round2(x), round2(y), kind]);
+    t.points.splice(at, 0, withWeight(t.points, at, [round2(x), round2(y), kind]));
     shiftClosed(t, at);
     store.sel.point = at;
   });
