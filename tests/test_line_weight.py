@@ -339,3 +339,27 @@ def test_an_alignment_carries_the_width_factors(
         assert np.all(new.width_factors <= max(own) + 1e-9)
     plain = align(Drawing.from_rows(WAVE), Drawing.from_rows([*rows_b, (170, 35, "end")]))
     assert plain.start.widths is None and plain.end.widths is None
+
+
+def test_the_frames_json_carries_the_blended_factors(tmp_path: Path) -> None:
+    from inbetweener.render.frames_json import frames_document
+
+    scene = {
+        "format": "inbetweener/scene",
+        "version": 2,
+        "drawings": {
+            "a": {"points": [[*r, 1.0] for r in WAVE]},
+            "b": {"points": [[x, y + 5, k, 3.0] for x, y, k in WAVE]},
+            "c": {"points": [list(r) for r in WAVE]},
+        },
+        "layers": [
+            {"name": "ink", "shots": [{"kind": "type1", "keys": ["a", "b"], "frames": 3}]},
+            {"name": "plain", "shots": [{"kind": "hold", "drawing": "c", "frames": 3}]},
+        ],
+    }
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(scene))
+    doc = frames_document(load_scene(path))
+    ink, plain = doc["frames"][1]["layers"]
+    assert [r[3] for r in ink["points"]] == [2.0] * 4
+    assert all(len(r) == 3 for r in plain["points"])

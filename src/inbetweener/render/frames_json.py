@@ -11,6 +11,7 @@ from collections.abc import Iterable, Iterator
 from typing import IO, Any
 
 from ..backends.pen import stroke_polylines
+from ..formats.drawing_json import point_rows
 from ..frame import Frame, Layer
 from ..scene import Scene
 
@@ -24,7 +25,7 @@ def _layer_entry(layer: Layer, smooth_tolerance: float | None) -> dict[str, Any]
     entry: dict[str, Any] = {
         "layer": layer.name,
         "opacity": layer.opacity,
-        "points": [[x, y, k] for x, y, k in d.rows()],
+        "points": point_rows(d),  # [x, y, kind], with the width factor where there is one
         "closed": [i for i, c in enumerate(d.closed) if c],
     }
     if smooth_tolerance is not None:
