@@ -271,6 +271,18 @@ def test_a_scene_with_factors_and_tapers_renders_its_inbetweens_blended(tmp_path
     canvas = RasterCanvas((200, 100), (200, 100), background=WHITE)
     sums = [ink(canvas.render(s.frame(j)).copy()).sum() for j in (0, 2, 4)]
     assert sums[0] < sums[1] < sums[2]  # heavier as the factor grows from 0.5 to 2
+    # The PNG sequence and the SVG frames the render command writes draw them so too.
+    from PIL import Image
+
+    from inbetweener.render import SequenceOptions, render
+
+    render(s, tmp_path / "png", options=SequenceOptions("png"), frames=[0, 4])
+    pngs = sorted((tmp_path / "png").glob("*.png"))
+    drawn = [ink(np.asarray(Image.open(p).convert("RGBA"))).sum() for p in pngs]
+    assert np.allclose(drawn, [sums[0], sums[2]], rtol=0.01)
+    render(s, tmp_path / "svg", options=SequenceOptions("svg"), frames=[0])
+    (svg,) = (tmp_path / "svg").glob("*.svg")
+    assert 'class="weighted"' in svg.read_text()
 
 
 def test_the_studio_receives_each_profiled_strokes_widths() -> None:
