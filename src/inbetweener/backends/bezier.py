@@ -1,19 +1,20 @@
 """Smoothed strokes as cubic Bézier pieces within a tolerance (SVG paths and Lottie shapes).
 
 A stroke's smoothed polyline (SPEC section 3) passes through every typed point; here each
-span between two typed points becomes the fewest cubic Bézier pieces (split at equal arc
-lengths; their count found by doubling, then by bisection) that stay within ``tolerance``
-of the polyline both ways (the largest distance from a sample of the one to the other).
-Each piece is the least-squares fit with fixed ends and fixed tangent directions
-(Schneider's method, chord-length parameters): at a smooth point the direction is the
-polyline's through it, so neighbouring pieces join smoothly; at a corner, at a start and
-an end, each side keeps its own. A piece that still misses after
-:data:`MAX_PIECES` is halved until it fits (a single polyline segment is drawn straight,
-exactly the polyline).
+span between two typed points becomes the fewest cubic Bézier pieces a greedy walk finds
+that stay within ``tolerance`` of the polyline both ways (the largest distance from a
+sample of the one to the other): from the span's start, the longest piece that fits (its
+end found by doubling, then by bisection), then on from its end. Each piece is the
+least-squares fit with fixed ends and fixed tangent directions (Schneider's method,
+chord-length parameters): at a smooth point the direction is the polyline's through it,
+so neighbouring pieces join smoothly; at a corner, at a start and an end, each side keeps
+its own. A single polyline segment is drawn straight (exactly the polyline), so every walk
+ends. The fits are numpy batches: every span of every stroke given to :func:`fit_strokes`
+advances by one batch of fits a step.
 
-Vertex counts are what outputs that interpolate paths need equal from frame to frame: the
-piece counts of a stroke can be imposed (``pieces``), and :func:`split_to` adds vertices by
-splitting pieces in two (exactly, by de Casteljau) without changing the curve.
+Vertex counts are what outputs that interpolate paths need equal from frame to frame: a
+stroke's spans can be asked for more pieces (``pieces``), and :func:`split_to` adds
+vertices by splitting pieces in two (exactly, by de Casteljau) without changing the curve.
 """
 
 from __future__ import annotations
@@ -28,18 +29,14 @@ from .._types import BoolArray, CodeArray, FloatArray, IntArray
 from ..frame import Layer
 
 __all__ = [
-    "MAX_PIECES",
     "fit_stroke",
+    "fit_strokes",
     "layer_pieces",
     "split_to",
     "stroke_breaks",
     "stroke_breaks_of",
 ]
 
-# A span split into more pieces than this is drawn as its polyline's segments.
-MAX_PIECES = 512
-# Halvings of the gap between too few pieces and enough, after doubling.
-_SEARCH = 3
 _CORNER = 2
 _SMOOTH = 1
 # A polyline stroke's typed point where it turns by more than this is kept as a vertex.
@@ -58,6 +55,12 @@ def stroke_breaks(
     """The polyline vertex of each typed point (searched in order: the polyline passes
     through every point) and whether it is a corner."""
     out = np.empty(len(points), dtype=np.int64)
+    n = len(points)
+    if 1 < n <= len(line) and np.array_equal(line[:n], points):  # a polyline: the points
+        out[:] = np.arange(n)
+        if not closed:
+            out[-1] = len(line) - 1
+        return out, np.asarray(codes) == _CORNER
     at = 0
     for k, p in enumerate(points):
         rest = line[at:]
@@ -139,101 +142,275 @@ def _direction(line: FloatArray, i: int, *, closed: bool, side: int) -> FloatArr
     return _unit(at(k + 1) - at(k - 1))
 
 
-def _bezier(ctrl: FloatArray, u: FloatArray) -> FloatArray:
-    b = np.stack([(1 - u) ** 3, 3 * u * (1 - u) ** 2, 3 * u**2 * (1 - u), u**3], axis=1)
-    out: FloatArray = b @ ctrl
+def _unit_rows(v: FloatArray) -> FloatArray:
+    n = np.hypot(v[:, 0], v[:, 1])
+    out: FloatArray = np.where(n[:, None] > 1e-12, v / np.maximum(n, 1e-300)[:, None], 0.0)
     return out
 
 
-def _to_polyline(q: FloatArray, poly: FloatArray) -> FloatArray:
-    """The distance from every point of ``q`` to the polyline ``poly``."""
-    if len(poly) == 1:
-        alone: FloatArray = np.hypot(*(q - poly[0]).T)
-        return alone
-    a, b = poly[:-1], poly[1:]
-    ab = b - a
-    denom = np.maximum((ab**2).sum(axis=1), 1e-300)
-    t = ((q[:, None, :] - a[None]) * ab[None]).sum(axis=2) / denom[None]
-    t = np.clip(t, 0.0, 1.0)
-    near = a[None] + t[..., None] * ab[None]
-    out: FloatArray = np.sqrt(((q[:, None, :] - near) ** 2).sum(axis=2)).min(axis=1)
+def _at(ctrl: FloatArray, u: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Rows at once: the cubics ``ctrl`` (r, 4, 2) at parameters ``u`` (r, n): points and
+    first and second derivatives, each (r, n, 2)."""
+    c0, c1, c2, c3 = (ctrl[:, None, j] for j in range(4))
+    w = u[..., None]
+    v = 1 - w
+    vv, vw, ww = v * v, v * w, w * w
+    point = vv * v * c0 + 3 * vv * w * c1 + 3 * vw * w * c2 + ww * w * c3
+    d0, d1, d2 = c1 - c0, c2 - c1, c3 - c2
+    first = 3 * (vv * d0 + 2 * vw * d1 + ww * d2)
+    second = 6 * (v * (d1 - d0) + w * (d2 - d1))
+    return point, first, second
+
+
+# Points of a piece measured against each polyline segment it spans (its ends included).
+_BETWEEN = np.linspace(0.0, 1.0, 9)
+
+
+def _misses(ctrl: FloatArray, p: FloatArray, u: FloatArray, last: IntArray) -> FloatArray:
+    """Rows at once: how far the cubics ``ctrl`` stray from the polylines ``p`` (r, n, 2;
+    sample ``last[r]`` the last, any after it repeating it) both ways, measured from
+    above (never less than the truth, so a piece said to fit does). Each sample's
+    distance is to the curve's nearest point that Newton's method finds from its
+    chord-length parameter ``u``; the curve between two samples' parameters is measured
+    (at nine points, plus what can lie between them) against the segment between them."""
+    t = u.copy()
+    for _ in range(3):
+        point, first, second = _at(ctrl, t)
+        gap = point - p
+        slope = (gap * first).sum(axis=2)
+        bend = (first * first).sum(axis=2) + (gap * second).sum(axis=2)
+        t = np.clip(t - slope / np.where(bend > 1e-12, bend, np.inf), 0.0, 1.0)
+    rows = np.arange(len(p))
+    t[:, 0] = 0.0
+    t[rows, last] = 1.0
+    t = np.where(np.arange(p.shape[1])[None] > last[:, None], 1.0, t)
+    point, _, _ = _at(ctrl, t)
+    to_curve = np.hypot(*(point - p).transpose(2, 0, 1)).max(axis=1)
+    t = np.maximum.accumulate(t, axis=1)
+    lo, hi = t[:, :-1], t[:, 1:]  # (r, n-1) each segment's span of the curve
+    at = lo[..., None] + (hi - lo)[..., None] * _BETWEEN  # (r, n-1, 4)
+    q, _, _ = _at(ctrl, at.reshape(len(p), -1))
+    q = q.reshape(len(p), -1, len(_BETWEEN), 2)
+    a, ab = p[:, :-1, None], (p[:, 1:] - p[:, :-1])[:, :, None]
+    rel = q - a
+    s = np.clip((rel * ab).sum(axis=3) / np.maximum((ab**2).sum(axis=3), 1e-300), 0.0, 1.0)
+    off = rel - s[..., None] * ab
+    # Between two of the points the curve is within h² max|B''| / 8 of their chord, whose
+    # distance to the segment is at most theirs (a distance to a convex set is convex).
+    d0, d1, d2 = (ctrl[:, j + 1] - ctrl[:, j] for j in range(3))
+    bend = 6 * np.maximum(np.hypot(*(d1 - d0).T), np.hypot(*(d2 - d1).T))
+    h = (hi - lo) / (len(_BETWEEN) - 1)
+    to_line = (np.sqrt((off**2).sum(axis=3)).max(axis=2) + h * h * bend[:, None] / 8).max(axis=1)
+    out: FloatArray = np.maximum(to_curve, to_line)
     return out
 
 
-def _fit(p: FloatArray, t0: FloatArray, t1: FloatArray) -> tuple[FloatArray, float]:
-    """The cubic through p[0] and p[-1] leaving along ``t0`` and arriving along ``t1`` that
-    fits the samples ``p`` best, and its distance from them (both ways)."""
-    p0, p3 = p[0], p[-1]
-    chord = float(np.hypot(*(p3 - p0)))
-    straight = np.array([p0, p0 + (p3 - p0) / 3, p3 - (p3 - p0) / 3, p3])
-    if len(p) <= 2 or chord == 0.0:
-        return straight, (0.0 if len(p) <= 2 else float(_to_polyline(p, straight[[0, 3]]).max()))
-    seg = np.hypot(*np.diff(p, axis=0).T)
-    u = np.concatenate([[0.0], np.cumsum(seg)])
-    u /= u[-1]
+# Rows times samples evaluated in one go (memory, not speed).
+_BATCH = 1 << 16
+
+
+def _fit_many(
+    pts: FloatArray, a: IntArray, b: IntArray, t0: FloatArray, t1: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`_fit` for many pieces at once: the samples ``pts[a[r] : b[r] + 1]`` (b > a)
+    leaving along ``t0[r]`` and arriving along ``t1[r]``; their controls (r, 4, 2) and
+    errors (r,)."""
+    m = len(a)
+    ctrls = np.empty((m, 4, 2))
+    errs = np.zeros(m)
+    if m == 0:
+        return ctrls, errs
+    order = np.argsort(a - b, kind="stable")  # the longest first
+    lengths = (b - a + 1)[order]
+    start = 0
+    while start < m:
+        longest = int(lengths[start])
+        stop = min(m, start + max(1, _BATCH // longest))
+        # rows of about the same length together (a row is padded to the longest)
+        stop = start + max(1, int(np.searchsorted(-lengths[start:stop], -(longest // 2))))
+        pick = order[start:stop]
+        c, e = _fit_rows(pts, a[pick], b[pick], t0[pick], t1[pick], longest)
+        ctrls[pick], errs[pick] = c, e
+        start = stop
+    return ctrls, errs
+
+
+def _fit_rows(
+    pts: FloatArray, a: IntArray, b: IntArray, t0: FloatArray, t1: FloatArray, n: int
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`_fit_many` for rows of at most ``n`` samples (padded with their last)."""
+    idx = np.minimum(a[:, None] + np.arange(n)[None], b[:, None])
+    p = pts[idx]  # (r, n, 2); a padded sample repeats the last: weight 0 in the fit
+    p0, p3 = p[:, 0], p[np.arange(len(a)), b - a]
+    chord = np.hypot(*(p3 - p0).T)
+    seg = np.hypot(*np.diff(p, axis=1).transpose(2, 0, 1))
+    u = np.concatenate([np.zeros((len(a), 1)), np.cumsum(seg, axis=1)], axis=1)
+    total = u[:, -1:]
+    u = np.where(total > 0, u / np.maximum(total, 1e-300), 0.0)
     b0, b1, b2, b3 = (1 - u) ** 3, 3 * u * (1 - u) ** 2, 3 * u**2 * (1 - u), u**3
-    a1, a2 = b1[:, None] * t0, b2[:, None] * (-t1)
-    c00, c01, c11 = (a1 * a1).sum(), (a1 * a2).sum(), (a2 * a2).sum()
-    rest = p - (b0 + b1)[:, None] * p0 - (b2 + b3)[:, None] * p3
-    x0, x1 = (rest * a1).sum(), (rest * a2).sum()
+    a1, a2 = b1[..., None] * t0[:, None], b2[..., None] * (-t1[:, None])
+    c00, c01, c11 = (
+        (a1 * a1).sum(axis=(1, 2)),
+        (a1 * a2).sum(axis=(1, 2)),
+        (a2 * a2).sum(axis=(1, 2)),
+    )
+    rest = p - (b0 + b1)[..., None] * p0[:, None] - (b2 + b3)[..., None] * p3[:, None]
+    x0, x1 = (rest * a1).sum(axis=(1, 2)), (rest * a2).sum(axis=(1, 2))
     det = c00 * c11 - c01 * c01
-    l1 = l2 = chord / 3
-    if abs(det) > 1e-12 * max(c00 * c11, 1e-300):
-        s1, s2 = (x0 * c11 - x1 * c01) / det, (c00 * x1 - c01 * x0) / det
-        if s1 > 1e-6 * chord and s2 > 1e-6 * chord and s1 < 3 * chord and s2 < 3 * chord:
-            l1, l2 = s1, s2
-    ctrl = np.array([p0, p0 + l1 * t0, p3 - l2 * t1, p3])
-    dense = _bezier(ctrl, np.linspace(0.0, 1.0, 2 * len(p) + 8))
-    err = max(float(_to_polyline(dense, p).max()), float(_to_polyline(p, dense).max()))
+    safe = np.where(det != 0, det, 1.0)
+    s1, s2 = (x0 * c11 - x1 * c01) / safe, (c00 * x1 - c01 * x0) / safe
+    good = (
+        (np.abs(det) > 1e-12 * np.maximum(c00 * c11, 1e-300))
+        & (s1 > 1e-6 * chord) & (s2 > 1e-6 * chord) & (s1 < 3 * chord) & (s2 < 3 * chord)
+    )  # fmt: skip
+    l1, l2 = np.where(good, s1, chord / 3), np.where(good, s2, chord / 3)
+    curved = np.stack([p0, p0 + l1[:, None] * t0, p3 - l2[:, None] * t1, p3], axis=1)
+    straight = np.stack([p0, p0 + (p3 - p0) / 3, p3 - (p3 - p0) / 3, p3], axis=1)
+    flat = (chord == 0.0) | (b - a <= 1)
+    ctrl = np.where(flat[:, None, None], straight, curved)
+    err = _misses(ctrl, p, u, b - a)
+    err = np.where(b - a <= 1, 0.0, err)
     return ctrl, err
 
 
-def _cuts(p: FloatArray, k: int) -> list[int]:
-    """Vertex indices splitting ``p`` into ``k`` pieces of about equal arc length."""
-    seg = np.hypot(*np.diff(p, axis=0).T)
-    arc = np.concatenate([[0.0], np.cumsum(seg)])
-    at = [0]
-    for j in range(1, k):
-        i = int(np.searchsorted(arc, arc[-1] * j / k))
-        at.append(min(max(i, at[-1] + 1), len(p) - 1))
-    at.append(len(p) - 1)
-    return sorted(set(at))
+class _Span(NamedTuple):
+    """A span's samples ``a`` to ``b`` of the points fitted, and its end tangents."""
+
+    a: int
+    b: int
+    t0: FloatArray
+    t1: FloatArray
 
 
-def _span(
-    p: FloatArray, t0: FloatArray, t1: FloatArray, k: int, tolerance: float, *, last: bool
-) -> tuple[list[FloatArray], float]:
-    """Span ``p`` in ``k`` pieces, and the largest error; on the ``last`` try a piece still
-    beyond the tolerance is drawn as its polyline's segments, on another the first piece
-    beyond it ends the try (its pieces are not used)."""
-    cuts = _cuts(p, k)
-    out: list[FloatArray] = []
-    worst = 0.0
-    for a, b in pairwise(cuts):
-        start = t0 if a == 0 else _direction(p, a, closed=False, side=0)
-        end = t1 if b == len(p) - 1 else _direction(p, b, closed=False, side=0)
-        ctrl, err = _fit(p[a : b + 1], start, end)
-        if last and err > tolerance:
-            out.extend(_bisect(p, a, b, start, end, tolerance))
+def _spans(line: FloatArray, breaks: IntArray, corners: BoolArray, *, closed: bool) -> list[_Span]:
+    """The spans of one stroke between its typed points (in its own sample indices)."""
+    idx = [int(i) for i in breaks]
+    flags = [bool(c) for c in corners]
+    if closed:
+        idx.append(len(line) - 1)
+        flags.append(flags[0])
+    out = []
+    for s, (a, b) in enumerate(pairwise(idx)):
+        if b <= a:
             continue
-        out.append(ctrl)
-        worst = max(worst, err)
-        if not last and err > tolerance:
-            break
-    return out, worst
+        start_side = 1 if flags[s] or (a == 0 and not closed) else 0
+        end_side = -1 if flags[s + 1] or (b == len(line) - 1 and not closed) else 0
+        out.append(_Span(a, b, _direction(line, a, closed=closed, side=start_side),
+                         _direction(line, b, closed=closed, side=end_side)))  # fmt: skip
+    return out
 
 
-def _bisect(
-    p: FloatArray, a: int, b: int, start: FloatArray, end: FloatArray, tolerance: float
-) -> list[FloatArray]:
-    """Samples ``a``..``b`` of ``p`` in pieces within the tolerance, halved where they miss
-    (down to single segments, drawn straight: exactly the polyline)."""
-    ctrl, err = _fit(p[a : b + 1], start, end)
-    if err <= tolerance or b - a <= 1:  # a single segment is fitted straight, exactly
-        return [ctrl]
-    m = (a + b) // 2
-    through = _direction(p, m, closed=False, side=0)
-    return _bisect(p, a, m, start, through, tolerance) + _bisect(p, m, b, through, end, tolerance)
+def _through(pts: FloatArray) -> FloatArray:
+    """The direction through every sample (its neighbours' chord; at the ends, the end
+    segment's), as unit rows."""
+    ahead = np.concatenate([pts[1:], pts[-1:]])
+    behind = np.concatenate([pts[:1], pts[:-1]])
+    return _unit_rows(ahead - behind)
+
+
+def _greedy(
+    pts: FloatArray, spans: Sequence[_Span], tolerance: FloatArray
+) -> list[list[FloatArray]]:
+    """Every span of ``pts`` (global sample indices) as the fewest pieces a greedy walk
+    finds: from the span's start, the longest piece within the tolerance (found by
+    doubling from the last piece's length, then by bisection), then on from its end.
+    All spans advance together, one batch of fits a step (``tolerance`` one a span)."""
+    count = len(spans)
+    out: list[list[FloatArray]] = [[] for _ in range(count)]
+    if count == 0:
+        return out
+    through = _through(pts)
+    s0 = np.array([s.a for s in spans], dtype=np.int64)
+    s1 = np.array([s.b for s in spans], dtype=np.int64)
+    t0 = np.array([s.t0 for s in spans]).reshape(count, 2)
+    t1 = np.array([s.t1 for s in spans]).reshape(count, 2)
+    cur = s0.copy()
+    lo = cur + 1  # the farthest end known to fit (a single segment, drawn straight, does)
+    fail = np.full(count, -1, dtype=np.int64)  # the nearest end known to miss (-1: none)
+    step = np.ones(count, dtype=np.int64)  # the last piece's length: the first guess
+    guess = np.ones(count, dtype=bool)
+    best = np.stack([pts[cur], pts[cur] * 2 / 3 + pts[lo] / 3, pts[cur] / 3 + pts[lo] * 2 / 3,
+                     pts[lo]], axis=1)  # fmt: skip
+    active = np.ones(count, dtype=bool)
+    while active.any():
+        # Spans whose piece is settled emit it and start the next.
+        settled = active & ((lo == s1) | ((fail >= 0) & (fail - lo <= 1)))
+        for r in np.flatnonzero(settled):
+            out[r].append(best[r].copy())
+        if settled.any():
+            step = np.where(settled, lo - cur, step)
+            cur = np.where(settled, lo, cur)
+            active &= ~(settled & (cur == s1))
+            fresh = settled & active
+            lo = np.where(fresh, cur + 1, lo)
+            fail = np.where(fresh, -1, fail)
+            guess = np.where(fresh, True, guess)
+            f = np.flatnonzero(fresh)
+            if len(f):
+                p0, p1 = pts[cur[f]], pts[lo[f]]
+                best[f] = np.stack([p0, p0 * 2 / 3 + p1 / 3, p0 / 3 + p1 * 2 / 3, p1], axis=1)
+            if not active.any():
+                break
+        rows = np.flatnonzero(active)
+        c, known, fl = cur[rows], lo[rows], fail[rows]
+        e = np.where(
+            fl >= 0,
+            (known + fl) // 2,
+            np.where(guess[rows], c + np.maximum(step[rows], 2), c + 2 * (known - c)),
+        )
+        e = np.minimum(np.maximum(e, known + 1), s1[rows])
+        if (fl >= 0).any():
+            e = np.where(fl >= 0, np.minimum(e, fl - 1), e)
+        start = np.where((c == s0[rows])[:, None], t0[rows], through[c])
+        end = np.where((e == s1[rows])[:, None], t1[rows], through[e])
+        ctrl, err = _fit_many(pts, c, e, start, end)
+        ok = err <= tolerance[rows]
+        guess[rows] = False
+        lo[rows] = np.where(ok, e, known)
+        fail[rows] = np.where(ok, fl, e)
+        best[rows[ok]] = ctrl[ok]
+    return out
+
+
+class _Stroke(NamedTuple):
+    """What :func:`fit_strokes` fits: a smoothed stroke and where it breaks into spans."""
+
+    line: FloatArray
+    breaks: IntArray
+    corners: BoolArray
+    closed: bool
+
+
+def fit_strokes(
+    strokes: Sequence[tuple[FloatArray, IntArray, BoolArray, bool]],
+    *,
+    tolerance: float | Sequence[float],
+) -> list[tuple[list[FloatArray], list[int]]]:
+    """:func:`fit_stroke` for many strokes at once (one batch of fits a step for all of
+    them): each given as (line, breaks, corners, closed); ``tolerance`` for all or one a
+    stroke."""
+    tol = np.broadcast_to(np.asarray(tolerance, dtype=np.float64), (len(strokes),))
+    offsets = np.cumsum([0] + [len(s[0]) for s in strokes])
+    pts = (
+        np.concatenate([np.asarray(s[0], dtype=np.float64) for s in strokes])
+        if strokes else np.zeros((0, 2))
+    )  # fmt: skip
+    spans: list[_Span] = []
+    owner: list[int] = []
+    for k, (line, breaks, corners, closed) in enumerate(strokes):
+        for sp in _spans(line, breaks, corners, closed=closed):
+            o = int(offsets[k])
+            spans.append(_Span(sp.a + o, sp.b + o, sp.t0, sp.t1))
+            owner.append(k)
+    fitted = _greedy(pts, spans, tol[np.asarray(owner, dtype=np.int64)])
+    out: list[tuple[list[FloatArray], list[int]]] = [([], []) for _ in strokes]
+    for k, got in zip(owner, fitted, strict=True):
+        out[k][0].extend(got)
+        out[k][1].append(len(got))
+    for k, (line, _, _, _) in enumerate(strokes):
+        if not out[k][0]:  # every typed point in one place: a dot
+            out[k][0].append(np.array([line[0], line[0], line[-1], line[-1]], dtype=np.float64))
+    return out
 
 
 def fit_stroke(
@@ -246,48 +423,20 @@ def fit_stroke(
     pieces: Sequence[int] | None = None,
 ) -> tuple[list[FloatArray], list[int]]:
     """The cubic pieces ((4, 2) control arrays, in order) of one smoothed stroke, and how
-    many pieces each span between typed points took (``pieces`` imposes them)."""
-    idx = [int(i) for i in breaks]
-    flags = [bool(c) for c in corners]
-    if closed:
-        idx.append(len(line) - 1)
-        flags.append(flags[0])
+    many pieces each span between typed points took; ``pieces`` asks for at least so many
+    in each span (pieces split in two, the curve unchanged)."""
+    ((ctrls, counts),) = fit_strokes([(line, breaks, corners, closed)], tolerance=tolerance)
+    if pieces is None:
+        return ctrls, counts
     out: list[FloatArray] = []
-    counts: list[int] = []
-    for s, (a, b) in enumerate(pairwise(idx)):
-        if b <= a:
-            continue
-        p = line[a : b + 1]
-        start_side = 1 if flags[s] or (a == 0 and not closed) else 0
-        t0 = _direction(line, a, closed=closed, side=start_side)
-        end_side = -1 if flags[s + 1] or (b == len(line) - 1 and not closed) else 0
-        t1 = _direction(line, b, closed=closed, side=end_side)
-        most = min(MAX_PIECES, len(p) - 1)
-        if pieces is not None and len(counts) < len(pieces):
-            k = min(max(int(pieces[len(counts)]), 1), most)
-            got, _ = _span(p, t0, t1, k, tolerance, last=True)
-        else:
-            k = min(max(1, (len(p) - 1) // 48), most)  # long spans: start near the answer
-            got, err = _span(p, t0, t1, k, tolerance, last=k == most)
-            low = 0  # the most pieces known to miss
-            while err > tolerance and k < most:
-                low, k = k, min(k * 2, most)
-                got, err = _span(p, t0, t1, k, tolerance, last=k == most)
-            # Fewer, between the last miss and the first fit: three halvings of the gap
-            # (within an eighth of it of the fewest, at a third of a full search's cost).
-            for _ in range(_SEARCH if err <= tolerance else 0):
-                if k - low > 1:
-                    mid = (low + k) // 2
-                    g, e = _span(p, t0, t1, mid, tolerance, last=False)
-                    if e <= tolerance:
-                        k, got = mid, g
-                    else:
-                        low = mid
-        out.extend(got)
-        counts.append(k)
-    if not out:  # every typed point in one place: a dot
-        out.append(np.array([line[0], line[0], line[-1], line[-1]], dtype=np.float64))
-    return out, counts
+    got: list[int] = []
+    at = 0
+    for s, k in enumerate(counts):
+        span = split_to(ctrls[at : at + k], max(k, int(pieces[s]) if s < len(pieces) else k))
+        out.extend(span)
+        got.append(len(span))
+        at += k
+    return out or ctrls, got
 
 
 def split_to(ctrls: list[FloatArray], count: int) -> list[FloatArray]:

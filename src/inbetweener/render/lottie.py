@@ -30,7 +30,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._types import BoolArray, FloatArray, IntArray
-from ..backends.bezier import fit_stroke, split_to, stroke_breaks_of
+from ..backends.bezier import fit_strokes, split_to, stroke_breaks_of
 from ..backends.pen import stroke_polylines
 from ..errors import OptionError
 from ..formats.atomic import atomic_path
@@ -46,7 +46,8 @@ LOTTIE_VERSION = "5.7.4"
 class LottieOptions:
     """The output's size (default the scene's canvas) and the curve tolerance in pixels
     (a third of it for the smoothed curve, a third for the Bézier fit to it, a third for
-    rounding and for the frames left to interpolation)."""
+    rounding and for the frames left to interpolation; a ``polyline`` stroke, its typed
+    points as they are, gives the smoothing's third to the fit)."""
 
     size: tuple[int, int] | None = None
     tolerance_px: float = 0.3
@@ -93,7 +94,9 @@ def lottie_document(
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
     runs: dict[tuple[int, str], list[range]] = {}  # each layer's compound fills, as first seen
-    shapes: dict[tuple[int, str, int], _Fit] = {}  # each stroke's first fit
+    firsts: dict[tuple[int, str, int], int] = {}  # each stroke's first fit (its job)
+    jobs: list[tuple[FloatArray, IntArray, BoolArray, bool]] = []  # strokes to fit
+    fit_px: list[float] = []  # and their tolerances
     for k, frame in enumerate(frames):
         for li, layer in enumerate(frame.layers):
             if (li, layer.name) not in layer_names:
@@ -110,19 +113,24 @@ def lottie_document(
                 key = (li, layer.name, s)
                 # A stroke that only moves is its first shape (fitted once) carried by its
                 # group's position (not in a compound fill, whose group carries several).
-                first = shapes.get(key)
+                first = firsts.get(key)
                 alone = first is not None and s not in joined
-                shift = line[0] - first.line[0] if alone and first is not None else np.zeros(2)
-                if first is None or not alone or not _moved(first, line - shift, where):
-                    ctrls, counts = fit_stroke(line - shift, where.breaks, where.corners,
-                                               closed=where.closed,
-                                               tolerance=options.tolerance_px / 3)  # fmt: skip
-                    fit = _Fit(line - shift, where.breaks, where.corners, ctrls, counts)
-                    shapes.setdefault(key, fit)
+                shift = line[0] - jobs[first][0][0] if alone and first is not None else np.zeros(2)
+                if first is None or not alone or not _moved(jobs[first], line - shift, where):
+                    job = len(jobs)
+                    jobs.append((line - shift, where.breaks, where.corners, where.closed))
+                    exact = layer.styles[s].curve == "polyline"  # no smoothing: no error
+                    fit_px.append(options.tolerance_px / 3 * (2 if exact else 1))
+                    firsts.setdefault(key, job)
                 else:
-                    fit = first
+                    job = first
                 slot = slots.setdefault(key, [None] * len(frames))
-                slot[k] = (fit, where.closed, layer.styles[s], layer.opacity, shift)
+                slot[k] = (job, where.closed, layer.styles[s], layer.opacity, shift)
+    # Every stroke of every frame fitted together (one batch of fits a step for all).
+    fitted = fit_strokes(jobs, tolerance=fit_px)
+    fits = [_Fit(j[0], j[1], j[2], *got) for j, got in zip(jobs, fitted, strict=True)]
+    for per in slots.values():
+        per[:] = [None if p is None else (fits[p[0]], *p[1:]) for p in per]
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
@@ -175,14 +183,15 @@ class _Fit(NamedTuple):
     counts: list[int]
 
 
-def _moved(first: _Fit, line: FloatArray, where: Any) -> bool:
+def _moved(first: tuple[FloatArray, IntArray, BoolArray, bool], line: FloatArray,
+           where: Any) -> bool:  # fmt: skip
     """Whether ``line`` (a frame's stroke less its shift) is the stroke's first shape, to
     a millionth of a pixel, with the same spans."""
     return (
-        line.shape == first.line.shape
-        and np.array_equal(where.breaks, first.breaks)
-        and np.array_equal(where.corners, first.corners)
-        and bool(np.abs(line - first.line).max() < 1e-6)
+        line.shape == first[0].shape
+        and np.array_equal(where.breaks, first[1])
+        and np.array_equal(where.corners, first[2])
+        and bool(np.abs(line - first[0]).max() < 1e-6)
     )
 
 
@@ -229,13 +238,17 @@ def _kept(values: list[FloatArray], glide: list[bool], eps: float) -> list[int]:
     return kept
 
 
-def _refit(f: _Fit, pieces: list[int], closed: bool, tolerance: float) -> _Fit:
-    """The stroke in the given pieces per span, if they fit as they are (a piece halved to
-    fit would add vertices to every frame); else its own fit."""
-    ctrls, counts = fit_stroke(
-        f.line, f.breaks, f.corners, closed=closed, tolerance=tolerance, pieces=pieces
+def _spread(f: _Fit, pieces: list[int]) -> _Fit:
+    """The stroke with at least ``pieces`` in each span: its pieces split in two (the
+    curve unchanged) where it has fewer."""
+    out: list[FloatArray] = []
+    at = 0
+    for k, want in zip(f.counts, pieces, strict=True):
+        out.extend(split_to(f.ctrls[at : at + k], want))
+        at += k
+    return _Fit(
+        f.line, f.breaks, f.corners, out, [max(k, w) for k, w in zip(f.counts, pieces, strict=True)]
     )
-    return _Fit(f.line, f.breaks, f.corners, ctrls, counts) if len(ctrls) == sum(pieces) else f
 
 
 def _compact(value: FloatArray) -> list[Any]:
@@ -252,10 +265,9 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     present = [p for p in per_frame if p is not None]
     fits: list[_Fit] = [p[0] for p in present]
     if len({len(f.counts) for f in fits}) == 1:  # the same spans: the same pieces in each
-        # (so that frames glide), where that many equal pieces fit without halving any
+        # (so that frames glide), the pieces split where a frame has fewer
         most = [int(k) for k in np.max([f.counts for f in fits], axis=0)]
-        fits = [f if f.counts == most else _refit(f, most, p[1], tolerance)
-                for f, p in zip(fits, present, strict=True)]  # fmt: skip
+        fits = [f if f.counts == most else _spread(f, most) for f in fits]
     count = max(len(f.ctrls) for f in fits)
     closed = bool(present[0][1])
     decimals = 1 if tolerance >= 0.05 else 2  # rounding: at most 0.05 px a coordinate
