@@ -51,7 +51,9 @@ def test_every_stroke_is_a_path_keyframed_per_frame_with_equal_vertex_counts(
         # frames of the same structure glide (linear), the others hold
         assert all(k.get("h") == 1 or k["i"] == {"x": 1, "y": 1} for k in path["k"])
     stroke = groups[-1]["it"][1]  # the first stroke (Lottie lists the top one first)
-    assert stroke["w"]["k"] == 4 and stroke["c"]["k"] == [
+    # shape layers draw in units of 0.1 px, scaled back by the layer
+    assert doc["layers"][0]["ks"]["s"]["k"] == [10, 10, 100]
+    assert stroke["w"]["k"] == 40 and stroke["c"]["k"] == [
         round(0x2B / 255, 4),
         round(0x21 / 255, 4),
         round(0x18 / 255, 4),
@@ -165,7 +167,7 @@ def test_a_stroke_that_only_moves_is_one_path_carried_by_its_group() -> None:
     assert path["a"] == 0  # one shape for all frames
     position = loop_group["it"][-1]["p"]
     assert position["a"] == 1
-    assert [k["s"] for k in position["k"]] == [[7.25 * k, 3.5 * k] for k in range(6)]
+    assert [k["s"] for k in position["k"]] == [[72.5 * k, 35 * k] for k in range(6)]  # 0.1 px
     # where the shape is drawn: its first vertex, carried, is the moved drawing's point 0
     assert path["k"]["v"][0] == [0, 0]
     assert bent_group["it"][0]["ks"]["a"] == 1  # the bending stroke changes: keyframed

@@ -90,6 +90,9 @@ def lottie_document(
     scale = min(width / canvas[0], height / canvas[1])
     dx, dy = (width - canvas[0] * scale) / 2, (height - canvas[1] * scale) / 2
     tolerance = options.tolerance_px / 3 / scale
+    # Shape layers draw in units of 0.1 px (0.01 px below a third of a tolerance of 0.15),
+    # scaled back by the layer: coordinates rounded to whole units, written as integers.
+    unit = 10 if options.tolerance_px / 3 >= 0.05 else 100
     # slot (layer position, layer name, stroke) -> per frame: (fit, closed, style, opacity)
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
@@ -106,7 +109,7 @@ def lottie_document(
                     if len(r) > 1 and layer.styles[r.start].fill is not None
                 ]  # fmt: skip
             own = stroke_polylines(layer, tolerance=tolerance)  # drawing units
-            lines = [line * scale + [dx, dy] for line in own]
+            lines = [(line * scale + [dx, dy]) * unit for line in own]
             joined = {i for r in runs[li, layer.name] for i in r}
             for s, (line, where) in enumerate(zip(lines, stroke_breaks_of(layer, own),
                                                   strict=True)):  # fmt: skip
@@ -120,7 +123,7 @@ def lottie_document(
                     job = len(jobs)
                     jobs.append((line - shift, where.breaks, where.corners, where.closed))
                     exact = layer.styles[s].curve == "polyline"  # no smoothing: no error
-                    fit_px.append(options.tolerance_px / 3 * (2 if exact else 1))
+                    fit_px.append(options.tolerance_px / 3 * (2 if exact else 1) * unit)
                     firsts.setdefault(key, job)
                 else:
                     job = first
@@ -129,8 +132,12 @@ def lottie_document(
     # Every stroke of every frame fitted together (one batch of fits a step for all).
     fitted = fit_strokes(jobs, tolerance=fit_px)
     fits = [_Fit(j[0], j[1], j[2], *got) for j, got in zip(jobs, fitted, strict=True)]
-    for per in slots.values():
-        per[:] = [None if p is None else (fits[p[0]], *p[1:]) for p in per]
+    for key, per in slots.items():
+        if sum(p is not None and p[0] == firsts[key] for p in per) > 1:
+            per[:] = [None if p is None else (fits[p[0]], *p[1:]) for p in per]
+        else:  # a stroke that never only moves: its own path at every frame, not carried
+            per[:] = [None if p is None else (_moved_by(fits[p[0]], p[4]), *p[1:4], np.zeros(2))
+                      for p in per]  # fmt: skip
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
@@ -141,14 +148,14 @@ def lottie_document(
             run = together.get(s, range(s, s + 1))
             if s in together or not any(s in r for r in together.values()):
                 members = [mine[m] for m in run if m in mine]
-                groups.append(_group(members, s, options.tolerance_px / 3, scale))
+                groups.append(_group(members, s, options.tolerance_px / 3 * unit, scale * unit))
         groups.reverse()  # Lottie draws a list's first item on top
         layers.append(
             {
                 "ddd": 0, "ind": index + 1, "ty": 4, "nm": lname or f"layer {li}", "sr": 1,
                 "ks": {"o": {"a": 0, "k": 100}, "r": {"a": 0, "k": 0},
                        "p": {"a": 0, "k": [0, 0, 0]}, "a": {"a": 0, "k": [0, 0, 0]},
-                       "s": {"a": 0, "k": [100, 100, 100]}},
+                       "s": {"a": 0, "k": [100 / unit, 100 / unit, 100]}},
                 "ao": 0, "shapes": groups, "ip": 0, "op": n, "st": 0, "bm": 0,
             }
         )  # fmt: skip
@@ -193,6 +200,11 @@ def _moved(first: tuple[FloatArray, IntArray, BoolArray, bool], line: FloatArray
         and np.array_equal(where.corners, first[2])
         and bool(np.abs(line - first[0]).max() < 1e-6)
     )
+
+
+def _moved_by(f: _Fit, shift: FloatArray) -> _Fit:
+    """The stroke carried by ``shift`` (exactly: a fit moves with its polyline)."""
+    return _Fit(f.line + shift, f.breaks, f.corners, [c + shift for c in f.ctrls], f.counts)
 
 
 def _vertices(ctrls: list[FloatArray], closed: bool) -> FloatArray:
@@ -251,6 +263,11 @@ def _spread(f: _Fit, pieces: list[int]) -> _Fit:
     )
 
 
+def _number(x: float) -> float:
+    """A whole number as an integer (JSON's shortest), others as they are."""
+    return int(x) if x == int(x) else x
+
+
 def _compact(value: FloatArray) -> list[Any]:
     """Rounded numbers as JSON writes them shortest: whole ones as integers (``12`` for
     ``12.0``, ``0`` for ``-0.0``)."""
@@ -270,7 +287,6 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
         fits = [f if f.counts == most else _spread(f, most) for f in fits]
     count = max(len(f.ctrls) for f in fits)
     closed = bool(present[0][1])
-    decimals = 1 if tolerance >= 0.05 else 2  # rounding: at most 0.05 px a coordinate
     made = iter(fits)
     values: list[FloatArray] = []
     keys: list[tuple[Any, ...] | None] = []
@@ -280,7 +296,7 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
             keys.append(None)
             continue
         f = next(made)
-        values.append(np.round(_vertices(split_to(f.ctrls, count), closed), decimals))
+        values.append(np.round(_vertices(split_to(f.ctrls, count), closed)))  # whole units
         keys.append((tuple(f.counts), len(f.ctrls)) if len(f.ctrls) == count else None)
     first = next(k for k, p in enumerate(per_frame) if p is not None)
     for k in range(first):
@@ -292,7 +308,7 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
         for t in range(len(values))
     ]
     out = []
-    for t in _kept(values, glide, eps=max(tolerance - 0.5 * 10.0**-decimals, 0.0)):
+    for t in _kept(values, glide, eps=max(tolerance - 0.5, 0.0)):
         if glide[t]:
             out.append({"t": t, "s": _shape(values[t], closed),
                         "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}})  # fmt: skip
@@ -321,7 +337,7 @@ def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> 
             shown = p
             opacity.append(round(100 * p[3]))
         st: Style = shown[2]
-        widths.append(round(st.width * scale, 3))
+        widths.append(_number(round(st.width * scale, 3)))
         colours.append(_rgba(st.color))
         inks.append(_alpha(st.color) if st.width > 0 else 0)
         fills.append(_rgba(st.fill) if st.fill is not None else None)
@@ -356,7 +372,7 @@ def _position(per_frame: list[Any]) -> dict[str, Any]:
     frame to frame as the path does; a frame without the stroke holds the last."""
     shifts: list[list[float]] = []
     for p in per_frame:
-        here = [round(float(v), 3) for v in p[4]] if p is not None else None
+        here = [_number(round(float(v), 1)) for v in p[4]] if p is not None else None
         shifts.append(here if here is not None else (shifts[-1] if shifts else []))
     start = next(v for v in shifts if v)
     shifts = [v or start for v in shifts]
