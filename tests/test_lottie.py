@@ -38,7 +38,13 @@ def test_every_stroke_is_a_path_keyframed_per_frame_with_equal_vertex_counts(
     doc = json.loads(out.read_text())
     assert (doc["w"], doc["h"], doc["fr"], doc["op"]) == (640, 480, 12, scene.frame_count)
     groups = shapes(doc)
-    assert len(groups) == len(scene.frame(0).layers[0].drawing.strokes)
+    # every stroke a path (a stroke that is the one before it moved: a repeater's copy)
+    drawn = sum(
+        len([i for i in g["it"] if i["ty"] == "sh"])
+        * next((i["c"]["k"] for i in g["it"] if i["ty"] == "rp"), 1)
+        for g in groups
+    )
+    assert drawn == len(scene.frame(0).layers[0].drawing.strokes)
     for g in groups:
         path = g["it"][0]["ks"]
         if path["a"] == 0:

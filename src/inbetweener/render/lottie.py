@@ -132,12 +132,17 @@ def lottie_document(
     # Every stroke of every frame fitted together (one batch of fits a step for all).
     fitted = fit_strokes(jobs, tolerance=fit_px)
     fits = [_Fit(j[0], j[1], j[2], *got) for j, got in zip(jobs, fitted, strict=True)]
+    # A stroke that sometimes only moves may be carried by its group's position; its own
+    # path at every frame instead (``uncarried``) when that is shorter (written below).
+    uncarried: dict[tuple[int, str, int], list[Any]] = {}
     for key, per in slots.items():
+        paths = [None if p is None else (_moved_by(fits[p[0]], p[4]), *p[1:4], np.zeros(2))
+                 for p in per]  # fmt: skip
         if sum(p is not None and p[0] == firsts[key] for p in per) > 1:
             per[:] = [None if p is None else (fits[p[0]], *p[1:]) for p in per]
-        else:  # a stroke that never only moves: its own path at every frame, not carried
-            per[:] = [None if p is None else (_moved_by(fits[p[0]], p[4]), *p[1:4], np.zeros(2))
-                      for p in per]  # fmt: skip
+            uncarried[key] = paths
+        else:  # a stroke that never only moves is never carried
+            per[:] = paths
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
@@ -148,7 +153,13 @@ def lottie_document(
             run = together.get(s, range(s, s + 1))
             if s in together or not any(s in r for r in together.values()):
                 members = [mine[m] for m in run if m in mine]
-                groups.append(_group(members, s, options.tolerance_px / 3 * unit, scale * unit))
+                group = _group(members, s, options.tolerance_px / 3 * unit, scale * unit)
+                if len(run) == 1 and (li, lname, s) in uncarried:
+                    other = _group([uncarried[li, lname, s]], s,
+                                   options.tolerance_px / 3 * unit, scale * unit)  # fmt: skip
+                    group = min(group, other, key=_length)
+                groups.append(group)
+        groups = _repeated(groups)
         groups.reverse()  # Lottie draws a list's first item on top
         layers.append(
             {
@@ -200,6 +211,86 @@ def _moved(first: tuple[FloatArray, IntArray, BoolArray, bool], line: FloatArray
         and np.array_equal(where.corners, first[2])
         and bool(np.abs(line - first[0]).max() < 1e-6)
     )
+
+
+def _length(item: Any) -> int:
+    return len(json.dumps(item, separators=(",", ":")))
+
+
+def _repeated(groups: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Groups in drawing order, where a group that is the one before it moved by a constant
+    offset (the same path and styles and opacity, moved: see :func:`_offset`) is a
+    repeater's second copy of that one."""
+    out: list[dict[str, Any]] = []
+    for g in groups:
+        before = out[-1] if out else None
+        offset = _offset(before, g) if before is not None else None
+        if before is None or offset is None:
+            out.append(g)
+            continue
+        copies = {"ty": "rp", "nm": f"{g['nm']} repeated", "c": {"a": 0, "k": 2},
+                  "o": {"a": 0, "k": 0}, "m": 1,
+                  "tr": {"ty": "tr", "p": {"a": 0, "k": offset}, "a": {"a": 0, "k": [0, 0]},
+                         "s": {"a": 0, "k": [100, 100]}, "r": {"a": 0, "k": 0},
+                         "so": {"a": 0, "k": 100}, "eo": {"a": 0, "k": 100}}}  # fmt: skip
+        before["it"] = [*before["it"][:-1], copies, before["it"][-1]]
+        before["nm"] = f"{before['nm']}, {g['nm']}"
+    return out
+
+
+def _offset(a: dict[str, Any], b: dict[str, Any]) -> list[float] | None:
+    """The constant offset from group ``a`` to ``b`` if ``b`` is ``a`` moved by it (see
+    :func:`_repeated`), else None: the paths' vertices the same moved by a constant (to
+    a tenth of a pixel: each is rounded), the positions too (to a hundredth of a pixel)."""
+    ia, ib = a["it"], b["it"]
+    if len(ia) != len(ib) or any(x.get("ty") == "rp" for x in ia) or len(ia) < 2:
+        return None
+    if ia[0].get("ty") != "sh" or any(x.get("ty") == "sh" for x in ia[1:]):
+        return None  # one path a group (not a compound fill)
+    if not all(x == y for x, y in zip(ia[1:-1], ib[1:-1], strict=True)):
+        return None
+    shape = _path_offset(ia[0]["ks"], ib[0]["ks"])
+    ta, tb = ia[-1], ib[-1]
+    if shape is None or ta["o"] != tb["o"]:
+        return None
+    pa, pb = ta["p"], tb["p"]
+    if pa["a"] == 0 and pb["a"] == 0:
+        tracks = [(pa["k"], pb["k"])]
+    elif pa["a"] == 1 and pb["a"] == 1 and [k["t"] for k in pa["k"]] == [k["t"] for k in pb["k"]]:
+        tracks = [(x["s"], y["s"]) for x, y in zip(pa["k"], pb["k"], strict=True)]
+    else:
+        return None
+    d = np.array([[q - p for p, q in zip(x, y, strict=True)] for x, y in tracks])
+    if np.abs(d - d[0]).max() > 0.11:  # positions rounded to 0.1 units each
+        return None
+    return [_number(round(float(v), 1)) for v in d.mean(axis=0) + shape]
+
+
+def _path_offset(ka: dict[str, Any], kb: dict[str, Any]) -> FloatArray | None:
+    """The offset by which every vertex of path ``kb`` is path ``ka``'s moved (its tangents
+    and keyframes the same; the vertices, rounded, within a unit of it), or None."""
+    if ka["a"] != kb["a"]:
+        return None
+    if ka["a"] == 0:
+        pairs = [(ka["k"], kb["k"])]
+    else:
+        if len(ka["k"]) != len(kb["k"]):
+            return None
+        pairs = []
+        for x, y in zip(ka["k"], kb["k"], strict=True):
+            if {k: v for k, v in x.items() if k != "s"} != {k: v for k, v in y.items() if k != "s"}:
+                return None
+            pairs.append((x["s"][0], y["s"][0]))
+    moves = []
+    for x, y in pairs:
+        if x["i"] != y["i"] or x["o"] != y["o"] or x["c"] != y["c"] or len(x["v"]) != len(y["v"]):
+            return None
+        moves.append(np.asarray(y["v"], dtype=np.float64) - np.asarray(x["v"], dtype=np.float64))
+    d = np.concatenate(moves)
+    if len(d) == 0 or (d.max(axis=0) - d.min(axis=0)).max() > 1:  # each vertex rounded
+        return None
+    out: FloatArray = d.mean(axis=0)
+    return out
 
 
 def _moved_by(f: _Fit, shift: FloatArray) -> _Fit:
