@@ -15,6 +15,7 @@ import pytest
 from PIL import Image
 
 from inbetweener.backends.raster import RasterCanvas
+from inbetweener.records import TOLERANCE_PX
 from inbetweener.render import render
 from inbetweener.render.lottie import LottieOptions
 from inbetweener.scene import load_scene
@@ -57,9 +58,9 @@ def test_every_stroke_is_a_path_keyframed_per_frame_with_equal_vertex_counts(
         # frames of the same structure glide (linear), the others hold
         assert all(k.get("h") == 1 or k["i"] == {"x": 1, "y": 1} for k in path["k"])
     stroke = groups[-1]["it"][1]  # the first stroke (Lottie lists the top one first)
-    # shape layers draw in units of 0.1 px, scaled back by the layer
-    assert doc["layers"][0]["ks"]["s"]["k"] == [10, 10, 100]
-    assert stroke["w"]["k"] == 40 and stroke["c"]["k"] == [
+    # shape layers draw in units of 0.05 px, scaled back by the layer
+    assert doc["layers"][0]["ks"]["s"]["k"] == [5, 5, 100]
+    assert stroke["w"]["k"] == 80 and stroke["c"]["k"] == [
         round(0x2B / 255, 4),
         round(0x21 / 255, 4),
         round(0x18 / 255, 4),
@@ -98,10 +99,11 @@ def test_lottie_web_plays_what_we_draw(tmp_path: Path, name: str, frames: tuple[
         pytest.skip("Debian's chromium is not installed")
     player = lottie_web()
     scene = load_scene(EXAMPLES / f"{name}.json")
-    size = (scene.width // 2, scene.height // 2)
+    size = (scene.width, scene.height)  # full size: the issue's measure (issue 19)
     out = tmp_path / f"{name}.json"
-    # The film up to the last frame looked at (a whole walk cycle's Lottie takes a minute).
-    render(scene, out, writer="lottie", options=LottieOptions(size=size),
+    # The film up to the last frame looked at, at the command's default tolerance (where
+    # the issue's target is measured).
+    render(scene, out, writer="lottie", options=LottieOptions(size=size, tolerance_px=TOLERANCE_PX),
            frames=range(max(frames) + 1))  # fmt: skip
     page_html = tmp_path / "play.html"
     page_html.write_text(
@@ -129,8 +131,13 @@ def test_lottie_web_plays_what_we_draw(tmp_path: Path, name: str, frames: tuple[
             page.locator("#c").screenshot(path=str(shot))
             theirs = np.asarray(Image.open(shot).convert("RGB")).astype(float)
             ours = canvas.render(scene.frame(j))[:, :, :3].astype(float)
-            rms = float(np.sqrt(np.mean((theirs - ours) ** 2)))
-            assert rms < 10.0, f"{name} frame {j}: RMS {rms:.1f} between lottie-web and our raster"
+            # on the ink alone (where either is not the paper): the background hides errors
+            paper = np.array([round(c * 255) for c in scene.background[:3]], dtype=float)
+            ink = (np.abs(theirs - paper).max(axis=2) > 16) | (
+                np.abs(ours - paper).max(axis=2) > 16
+            )
+            rms = float(np.sqrt(np.mean((theirs - ours)[ink] ** 2)))
+            assert rms < 10.0, f"{name} frame {j}: RMS {rms:.1f} on the ink, lottie-web to ours"
         browser.close()
 
 
@@ -173,7 +180,7 @@ def test_a_stroke_that_only_moves_is_one_path_carried_by_its_group() -> None:
     assert path["a"] == 0  # one shape for all frames
     position = loop_group["it"][-1]["p"]
     assert position["a"] == 1
-    assert [k["s"] for k in position["k"]] == [[72.5 * k, 35 * k] for k in range(6)]  # 0.1 px
+    assert [k["s"] for k in position["k"]] == [[145 * k, 70 * k] for k in range(6)]  # 0.05 px
     # where the shape is drawn: its first vertex, carried, is the moved drawing's point 0
     assert path["k"]["v"][0] == [0, 0]
     assert bent_group["it"][0]["ks"]["a"] == 1  # the bending stroke changes: keyframed

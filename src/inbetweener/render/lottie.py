@@ -3,19 +3,23 @@
 Each stroke of each layer becomes a shape group whose path is keyframed at every frame as
 the cubic Bézier pieces that redraw its smoothed curve within the tolerance
 (:mod:`inbetweener.backends.bezier`: a vertex at every typed point, corners kept, with in and
-out tangents), with the same number of vertices at every frame, and its stroke width and
+out tangents, the fewest pieces between), with the same number of vertices at every frame
+(a frame with fewer has pieces split in two, the curve unchanged), and its stroke width and
 colour and, for closed strokes, its fill. Between two frames whose paths have the same
 structure the path is interpolated (a 60 Hz player moves it smoothly between the scene's
-frames, and shows exactly our frames at their times); elsewhere it holds (``"h": 1``). A
-stroke that only moves (its first shape translated, with the same spans) is that shape once,
-carried by its group's position keyframed per frame. A stroke missing from some frames (a
-layer not yet started, a feature hidden behind a turning head) is keyframed transparent
-there. Layers are Lottie shape layers, in the same order
-(Lottie lists the top one first), over a solid layer of the canvas's background. Colours
-keep their alpha (as the opacity of the stroke or the fill). The strokes of a compound fill
-(:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled together by
-its fill rule, so holes stay holes. Caps, joins and dashes are the stroke's (its first
-frame's style).
+frames, and shows exactly our frames at their times), with a keyframe only where that
+interpolation misses; elsewhere it holds (``"h": 1``). A stroke that only moves (its first
+shape translated, with the same spans) is that shape once, carried by its group's position
+keyframed per frame, where that is shorter than its own path at every frame. A group that
+is the one before it moved by a constant offset is a repeater's second copy of that one
+(Oba-Q's two eyes). A stroke missing from some frames (a layer not yet started, a feature
+hidden behind a turning head) is keyframed transparent there. Layers are Lottie shape
+layers, in the same order (Lottie lists the top one first), drawing in units of 0.05 px
+(coordinates as integers) scaled back by the layer, over a solid layer of the canvas's
+background. Colours keep their alpha (as the opacity of the stroke or the fill). The
+strokes of a compound fill (:attr:`inbetweener.frame.Layer.compound`) are the paths of one
+group, filled together by its fill rule, so holes stay holes. Caps, joins and dashes are
+the stroke's (its first frame's style).
 """
 
 from __future__ import annotations
@@ -47,7 +51,7 @@ class LottieOptions:
     """The output's size (default the scene's canvas) and the curve tolerance in pixels
     (a third of it for the smoothed curve, a third for the Bézier fit to it, a third for
     rounding and for the frames left to interpolation; a ``polyline`` stroke, its typed
-    points as they are, gives the smoothing's third to the fit)."""
+    points as they are, gives half the smoothing's third to the fit)."""
 
     size: tuple[int, int] | None = None
     tolerance_px: float = 0.3
@@ -90,9 +94,10 @@ def lottie_document(
     scale = min(width / canvas[0], height / canvas[1])
     dx, dy = (width - canvas[0] * scale) / 2, (height - canvas[1] * scale) / 2
     tolerance = options.tolerance_px / 3 / scale
-    # Shape layers draw in units of 0.1 px (0.01 px below a third of a tolerance of 0.15),
-    # scaled back by the layer: coordinates rounded to whole units, written as integers.
-    unit = 10 if options.tolerance_px / 3 >= 0.05 else 100
+    # Shape layers draw in units of 0.05 px (0.005 px below a third of a tolerance of 0.15),
+    # scaled back by the layer: coordinates rounded to whole units, written as integers
+    # (at most 0.025 px a coordinate; what is left of the third, for interpolation).
+    unit = 20 if options.tolerance_px / 3 >= 0.05 else 200
     # slot (layer position, layer name, stroke) -> per frame: (fit, closed, style, opacity)
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
@@ -123,7 +128,7 @@ def lottie_document(
                     job = len(jobs)
                     jobs.append((line - shift, where.breaks, where.corners, where.closed))
                     exact = layer.styles[s].curve == "polyline"  # no smoothing: no error
-                    fit_px.append(options.tolerance_px / 3 * (2 if exact else 1) * unit)
+                    fit_px.append(options.tolerance_px / 3 * (1.5 if exact else 1) * unit)
                     firsts.setdefault(key, job)
                 else:
                     job = first
