@@ -185,3 +185,16 @@ def test_a_stroke_that_only_moves_is_one_path_carried_by_its_group() -> None:
     assert path["k"]["v"][0] == [0, 0]
     assert bent_group["it"][0]["ks"]["a"] == 1  # the bending stroke changes: keyframed
     assert bent_group["it"][-1]["p"] == {"a": 0, "k": [0, 0]}
+
+
+def test_the_canvas_background_is_the_bottom_layer(tmp_path: Path) -> None:
+    """A solid layer of the canvas's colour and size under the drawing (issue 19)."""
+    scene = load_scene(EXAMPLES / "glide.json")
+    out = tmp_path / "glide.json"
+    render(scene, out, writer="lottie", frames=range(2))
+    doc = json.loads(out.read_text())
+    bottom = doc["layers"][-1]  # Lottie lists the top layer first
+    assert bottom["ty"] == 1 and bottom["nm"] == "background"
+    assert (bottom["sw"], bottom["sh"]) == (doc["w"], doc["h"])
+    assert bottom["sc"] == scene.model.canvas.background.lower()
+    assert all(layer["ty"] == 4 for layer in doc["layers"][:-1])
