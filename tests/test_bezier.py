@@ -19,7 +19,10 @@ def dense(ctrls: list[np.ndarray], n: int = 200) -> np.ndarray:
     return np.concatenate([sum(b * c[j] for j, b in enumerate(basis)) for c in ctrls])
 
 
-def strokes(d: Drawing, method: str, tolerance: float) -> list[tuple]:
+Stroke = tuple[np.ndarray, np.ndarray, np.ndarray, bool]
+
+
+def strokes(d: Drawing, method: str, tolerance: float) -> list[Stroke]:
     lines = smooth(d, method=method, tolerance=tolerance)  # type: ignore[arg-type]
     out = []
     for s, line in enumerate(lines):
