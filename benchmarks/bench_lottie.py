@@ -109,19 +109,19 @@ def main() -> None:
         if args.old:
             trees.append((args.old, old_tree(args.old, work / "old")))
         times: dict[str, list[float]] = {name: [] for name, _ in trees}
+        sizes: dict[str, int] = {}
         for _ in range(args.repeat):
-            for name, src in trees:
-                out = work / f"{len(times[name])}-{trees.index((name, src))}.json"
+            for k, (name, src) in enumerate(trees):  # one after the other, each repeat
+                out = work / f"{k}.json"
                 times[name].append(run(src, "render", str(args.scene), "-o", str(out),
                                        "--format", "lottie", "-q", *extra))  # fmt: skip
-                times[name].append(out.stat().st_size)  # sizes after times, split below
+                sizes[name] = out.stat().st_size
         print(f"load average {os.getloadavg()[0]:.2f}; MP4 {mp4:,} bytes")
-        for name, got in times.items():
-            secs, size = got[0::2], int(got[1])
-            print(f"{name}: {size:,} bytes, {size / mp4:.2f}x the MP4, "
+        for name, secs in times.items():
+            print(f"{name}: {sizes[name]:,} bytes, {sizes[name] / mp4:.2f}x the MP4, "
                   f"{min(secs):.1f} s (best of {len(secs)})")  # fmt: skip
         if args.old:
-            a, b = min(times["this tree"][0::2]), min(times[args.old][0::2])
+            a, b = min(times["this tree"]), min(times[args.old])
             print(f"export {b / a:.1f}x faster than {args.old}")
         if PLAYER.exists() and CHROMIUM.exists():
             from inbetweener.scene import load_scene
@@ -129,7 +129,7 @@ def main() -> None:
             count = load_scene(args.scene).frame_count
             frames = sorted({0, count // 4, count // 2, 3 * count // 4, count - 1})
             for k, (name, _) in enumerate(trees):
-                rms = ink_rms(args.scene, work / f"0-{k}.json", frames, work)
+                rms = ink_rms(args.scene, work / f"{k}.json", frames, work)
                 shown = ", ".join(f"{j}: {r:.1f}" for j, r in zip(frames, rms, strict=True))
                 print(f"{name}: lottie-web against our raster, RMS on the ink, frame {shown}")
         else:

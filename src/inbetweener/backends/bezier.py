@@ -212,9 +212,11 @@ _BATCH = 1 << 16
 def _fit_many(
     pts: FloatArray, a: IntArray, b: IntArray, t0: FloatArray, t1: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
-    """:func:`_fit` for many pieces at once: the samples ``pts[a[r] : b[r] + 1]`` (b > a)
-    leaving along ``t0[r]`` and arriving along ``t1[r]``; their controls (r, 4, 2) and
-    errors (r,)."""
+    """Many pieces at once: for each row r, the cubic through ``pts[a[r]]`` and
+    ``pts[b[r]]`` (b > a) leaving along ``t0[r]`` and arriving along ``t1[r]`` that fits
+    the samples between best (least squares, chord-length parameters; a single segment
+    drawn straight), and how far it strays from them (see :func:`_misses`): controls
+    (r, 4, 2) and errors (r,)."""
     m = len(a)
     ctrls = np.empty((m, 4, 2))
     errs = np.zeros(m)
