@@ -40,7 +40,7 @@ __all__ = [
 _CORNER = 2
 _SMOOTH = 1
 # A polyline stroke's typed point where it turns by more than this is kept as a vertex.
-_KINK_DEGREES = 30.0
+_KINK_DEGREES = 45.0
 
 
 class _Breaks(NamedTuple):
@@ -79,7 +79,10 @@ def stroke_breaks_of(layer: Layer, lines: Sequence[FloatArray]) -> list[_Breaks]
     A stroke drawn with a curve generator breaks at every typed point (a vertex per typed
     point); a ``polyline`` stroke, whose typed points are often the dense samples of a
     figure, breaks only at its starts, ends, corners and points where it turns by more than
-    30 degrees, and is fitted across the rest."""
+    45 degrees, and is fitted across the rest (within the tolerance all the same: a smaller
+    turn is rounded off by at most the tolerance). Not 30: the walk's turning head draws its
+    eyes as 20-gons turning by up to 33 degrees, whose breaks came and went from frame to
+    frame, so their frames could not be interpolated."""
     d = layer.drawing
     out = []
     for s, line in enumerate(lines):
