@@ -39,6 +39,7 @@ from ..backends.pen import stroke_polylines
 from ..errors import OptionError
 from ..formats.atomic import atomic_path
 from ..frame import Frame
+from ..records import TOLERANCE_PX
 from ..style import RGBA, Style
 
 __all__ = ["LottieOptions", "check_lottie", "lottie_document", "write_lottie"]
@@ -54,7 +55,7 @@ class LottieOptions:
     points as they are, gives half the smoothing's third to the fit)."""
 
     size: tuple[int, int] | None = None
-    tolerance_px: float = 0.3
+    tolerance_px: float = TOLERANCE_PX
 
 
 def _rgba(colour: tuple[float, float, float, float]) -> list[float]:

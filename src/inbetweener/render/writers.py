@@ -99,7 +99,7 @@ class SheetOptions:
     is laid out from the frame count)."""
 
     size: tuple[int, int] | None = None
-    tolerance_px: float = 0.3
+    tolerance_px: float = TOLERANCE_PX
 
 
 @dataclass(frozen=True)
