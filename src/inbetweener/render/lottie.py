@@ -3,19 +3,23 @@
 Each stroke of each layer becomes a shape group whose path is keyframed at every frame as
 the cubic Bézier pieces that redraw its smoothed curve within the tolerance
 (:mod:`inbetweener.backends.bezier`: a vertex at every typed point, corners kept, with in and
-out tangents), with the same number of vertices at every frame, and its stroke width and
+out tangents, the fewest pieces between), with the same number of vertices at every frame
+(a frame with fewer has pieces split in two, the curve unchanged), and its stroke width and
 colour and, for closed strokes, its fill. Between two frames whose paths have the same
 structure the path is interpolated (a 60 Hz player moves it smoothly between the scene's
-frames, and shows exactly our frames at their times); elsewhere it holds (``"h": 1``). A
-stroke that only moves (its first shape translated, with the same spans) is that shape once,
-carried by its group's position keyframed per frame. A stroke missing from some frames (a
-layer not yet started, a feature hidden behind a turning head) is keyframed transparent
-there. Layers are Lottie shape layers, in the same order
-(Lottie lists the top one first), over a solid layer of the canvas's background. Colours
-keep their alpha (as the opacity of the stroke or the fill). The strokes of a compound fill
-(:attr:`inbetweener.frame.Layer.compound`) are the paths of one group, filled together by
-its fill rule, so holes stay holes. Caps, joins and dashes are the stroke's (its first
-frame's style).
+frames, and shows exactly our frames at their times), with a keyframe only where that
+interpolation misses; elsewhere it holds (``"h": 1``). A stroke that only moves (its first
+shape translated, with the same spans) is that shape once, carried by its group's position
+keyframed per frame, where that is shorter than its own path at every frame. A group that
+is the one before it moved by a constant offset is a repeater's second copy of that one
+(Oba-Q's two eyes). A stroke missing from some frames (a layer not yet started, a feature
+hidden behind a turning head) is keyframed transparent there. Layers are Lottie shape
+layers, in the same order (Lottie lists the top one first), drawing in units of 0.05 px
+(coordinates as integers) scaled back by the layer, over a solid layer of the canvas's
+background. Colours keep their alpha (as the opacity of the stroke or the fill). The
+strokes of a compound fill (:attr:`inbetweener.frame.Layer.compound`) are the paths of one
+group, filled together by its fill rule, so holes stay holes. Caps, joins and dashes are
+the stroke's (its first frame's style).
 """
 
 from __future__ import annotations
@@ -30,11 +34,12 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._types import BoolArray, FloatArray, IntArray
-from ..backends.bezier import fit_stroke, split_to, stroke_breaks_of
+from ..backends.bezier import fit_strokes, split_to, stroke_breaks_of
 from ..backends.pen import stroke_polylines
 from ..errors import OptionError
 from ..formats.atomic import atomic_path
 from ..frame import Frame
+from ..records import TOLERANCE_PX
 from ..style import RGBA, Style
 
 __all__ = ["LottieOptions", "check_lottie", "lottie_document", "write_lottie"]
@@ -46,10 +51,11 @@ LOTTIE_VERSION = "5.7.4"
 class LottieOptions:
     """The output's size (default the scene's canvas) and the curve tolerance in pixels
     (a third of it for the smoothed curve, a third for the Bézier fit to it, a third for
-    rounding and for the frames left to interpolation)."""
+    rounding and for the frames left to interpolation; a ``polyline`` stroke, its typed
+    points as they are, gives half the smoothing's third to the fit)."""
 
     size: tuple[int, int] | None = None
-    tolerance_px: float = 0.3
+    tolerance_px: float = TOLERANCE_PX
 
 
 def _rgba(colour: tuple[float, float, float, float]) -> list[float]:
@@ -89,11 +95,17 @@ def lottie_document(
     scale = min(width / canvas[0], height / canvas[1])
     dx, dy = (width - canvas[0] * scale) / 2, (height - canvas[1] * scale) / 2
     tolerance = options.tolerance_px / 3 / scale
+    # Shape layers draw in units of 0.05 px (0.005 px below a third of a tolerance of 0.15),
+    # scaled back by the layer: coordinates rounded to whole units, written as integers
+    # (at most 0.025 px a coordinate; what is left of the third, for interpolation).
+    unit = 20 if options.tolerance_px / 3 >= 0.05 else 200
     # slot (layer position, layer name, stroke) -> per frame: (fit, closed, style, opacity)
     slots: dict[tuple[int, str, int], list[Any]] = {}
     layer_names: list[tuple[int, str]] = []
     runs: dict[tuple[int, str], list[range]] = {}  # each layer's compound fills, as first seen
-    shapes: dict[tuple[int, str, int], _Fit] = {}  # each stroke's first fit
+    firsts: dict[tuple[int, str, int], int] = {}  # each stroke's first fit (its job)
+    jobs: list[tuple[FloatArray, IntArray, BoolArray, bool]] = []  # strokes to fit
+    fit_px: list[float] = []  # and their tolerances
     for k, frame in enumerate(frames):
         for li, layer in enumerate(frame.layers):
             if (li, layer.name) not in layer_names:
@@ -103,26 +115,40 @@ def lottie_document(
                     if len(r) > 1 and layer.styles[r.start].fill is not None
                 ]  # fmt: skip
             own = stroke_polylines(layer, tolerance=tolerance)  # drawing units
-            lines = [line * scale + [dx, dy] for line in own]
+            lines = [(line * scale + [dx, dy]) * unit for line in own]
             joined = {i for r in runs[li, layer.name] for i in r}
             for s, (line, where) in enumerate(zip(lines, stroke_breaks_of(layer, own),
                                                   strict=True)):  # fmt: skip
                 key = (li, layer.name, s)
                 # A stroke that only moves is its first shape (fitted once) carried by its
                 # group's position (not in a compound fill, whose group carries several).
-                first = shapes.get(key)
+                first = firsts.get(key)
                 alone = first is not None and s not in joined
-                shift = line[0] - first.line[0] if alone and first is not None else np.zeros(2)
-                if first is None or not alone or not _moved(first, line - shift, where):
-                    ctrls, counts = fit_stroke(line - shift, where.breaks, where.corners,
-                                               closed=where.closed,
-                                               tolerance=options.tolerance_px / 3)  # fmt: skip
-                    fit = _Fit(line - shift, where.breaks, where.corners, ctrls, counts)
-                    shapes.setdefault(key, fit)
+                shift = line[0] - jobs[first][0][0] if alone and first is not None else np.zeros(2)
+                if first is None or not alone or not _moved(jobs[first], line - shift, where):
+                    job = len(jobs)
+                    jobs.append((line - shift, where.breaks, where.corners, where.closed))
+                    exact = layer.styles[s].curve == "polyline"  # no smoothing: no error
+                    fit_px.append(options.tolerance_px / 3 * (1.5 if exact else 1) * unit)
+                    firsts.setdefault(key, job)
                 else:
-                    fit = first
+                    job = first
                 slot = slots.setdefault(key, [None] * len(frames))
-                slot[k] = (fit, where.closed, layer.styles[s], layer.opacity, shift)
+                slot[k] = (job, where.closed, layer.styles[s], layer.opacity, shift)
+    # Every stroke of every frame fitted together (one batch of fits a step for all).
+    fitted = fit_strokes(jobs, tolerance=fit_px)
+    fits = [_Fit(j[0], j[1], j[2], *got) for j, got in zip(jobs, fitted, strict=True)]
+    # A stroke that sometimes only moves may be carried by its group's position; its own
+    # path at every frame instead (``uncarried``) when that is shorter (written below).
+    uncarried: dict[tuple[int, str, int], list[Any]] = {}
+    for key, per in slots.items():
+        paths = [None if p is None else (_moved_by(fits[p[0]], p[4]), *p[1:4], np.zeros(2))
+                 for p in per]  # fmt: skip
+        if sum(p is not None and p[0] == firsts[key] for p in per) > 1:
+            per[:] = [None if p is None else (fits[p[0]], *p[1:]) for p in per]
+            uncarried[key] = paths
+        else:  # a stroke that never only moves is never carried
+            per[:] = paths
     n = len(frames)
     layers = []
     for index, (li, lname) in enumerate(sorted(layer_names)):
@@ -133,14 +159,20 @@ def lottie_document(
             run = together.get(s, range(s, s + 1))
             if s in together or not any(s in r for r in together.values()):
                 members = [mine[m] for m in run if m in mine]
-                groups.append(_group(members, s, options.tolerance_px / 3, scale))
+                group = _group(members, s, options.tolerance_px / 3 * unit, scale * unit)
+                if len(run) == 1 and (li, lname, s) in uncarried:
+                    other = _group([uncarried[li, lname, s]], s,
+                                   options.tolerance_px / 3 * unit, scale * unit)  # fmt: skip
+                    group = min(group, other, key=_length)
+                groups.append(group)
+        groups = _repeated(groups)
         groups.reverse()  # Lottie draws a list's first item on top
         layers.append(
             {
                 "ddd": 0, "ind": index + 1, "ty": 4, "nm": lname or f"layer {li}", "sr": 1,
                 "ks": {"o": {"a": 0, "k": 100}, "r": {"a": 0, "k": 0},
                        "p": {"a": 0, "k": [0, 0, 0]}, "a": {"a": 0, "k": [0, 0, 0]},
-                       "s": {"a": 0, "k": [100, 100, 100]}},
+                       "s": {"a": 0, "k": [100 / unit, 100 / unit, 100]}},
                 "ao": 0, "shapes": groups, "ip": 0, "op": n, "st": 0, "bm": 0,
             }
         )  # fmt: skip
@@ -175,15 +207,101 @@ class _Fit(NamedTuple):
     counts: list[int]
 
 
-def _moved(first: _Fit, line: FloatArray, where: Any) -> bool:
+def _moved(first: tuple[FloatArray, IntArray, BoolArray, bool], line: FloatArray,
+           where: Any) -> bool:  # fmt: skip
     """Whether ``line`` (a frame's stroke less its shift) is the stroke's first shape, to
     a millionth of a pixel, with the same spans."""
     return (
-        line.shape == first.line.shape
-        and np.array_equal(where.breaks, first.breaks)
-        and np.array_equal(where.corners, first.corners)
-        and bool(np.abs(line - first.line).max() < 1e-6)
+        line.shape == first[0].shape
+        and np.array_equal(where.breaks, first[1])
+        and np.array_equal(where.corners, first[2])
+        and bool(np.abs(line - first[0]).max() < 1e-6)
     )
+
+
+def _length(item: Any) -> int:
+    return len(json.dumps(item, separators=(",", ":")))
+
+
+def _repeated(groups: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Groups in drawing order, where a group that is the one before it moved by a constant
+    offset (the same path and styles and opacity, moved: see :func:`_offset`) is a
+    repeater's second copy of that one."""
+    out: list[dict[str, Any]] = []
+    for g in groups:
+        before = out[-1] if out else None
+        offset = _offset(before, g) if before is not None else None
+        if before is None or offset is None:
+            out.append(g)
+            continue
+        copies = {"ty": "rp", "nm": f"{g['nm']} repeated", "c": {"a": 0, "k": 2},
+                  "o": {"a": 0, "k": 0}, "m": 1,
+                  "tr": {"ty": "tr", "p": {"a": 0, "k": offset}, "a": {"a": 0, "k": [0, 0]},
+                         "s": {"a": 0, "k": [100, 100]}, "r": {"a": 0, "k": 0},
+                         "so": {"a": 0, "k": 100}, "eo": {"a": 0, "k": 100}}}  # fmt: skip
+        before["it"] = [*before["it"][:-1], copies, before["it"][-1]]
+        before["nm"] = f"{before['nm']}, {g['nm']}"
+    return out
+
+
+def _offset(a: dict[str, Any], b: dict[str, Any]) -> list[float] | None:
+    """The constant offset from group ``a`` to ``b`` if ``b`` is ``a`` moved by it (see
+    :func:`_repeated`), else None: the paths' vertices the same moved by a constant (to
+    a tenth of a pixel: each is rounded), the positions too (to a hundredth of a pixel)."""
+    ia, ib = a["it"], b["it"]
+    if len(ia) != len(ib) or any(x.get("ty") == "rp" for x in ia) or len(ia) < 2:
+        return None
+    if ia[0].get("ty") != "sh" or any(x.get("ty") == "sh" for x in ia[1:]):
+        return None  # one path a group (not a compound fill)
+    if not all(x == y for x, y in zip(ia[1:-1], ib[1:-1], strict=True)):
+        return None
+    shape = _path_offset(ia[0]["ks"], ib[0]["ks"])
+    ta, tb = ia[-1], ib[-1]
+    if shape is None or ta["o"] != tb["o"]:
+        return None
+    pa, pb = ta["p"], tb["p"]
+    if pa["a"] == 0 and pb["a"] == 0:
+        tracks = [(pa["k"], pb["k"])]
+    elif pa["a"] == 1 and pb["a"] == 1 and [k["t"] for k in pa["k"]] == [k["t"] for k in pb["k"]]:
+        tracks = [(x["s"], y["s"]) for x, y in zip(pa["k"], pb["k"], strict=True)]
+    else:
+        return None
+    d = np.array([[q - p for p, q in zip(x, y, strict=True)] for x, y in tracks])
+    if np.abs(d - d[0]).max() > 0.11:  # positions rounded to 0.1 units each
+        return None
+    return [_number(round(float(v), 1)) for v in d.mean(axis=0) + shape]
+
+
+def _path_offset(ka: dict[str, Any], kb: dict[str, Any]) -> FloatArray | None:
+    """The offset by which every vertex of path ``kb`` is path ``ka``'s moved (its tangents
+    and keyframes the same; the vertices, rounded, within a unit of it), or None."""
+    if ka["a"] != kb["a"]:
+        return None
+    if ka["a"] == 0:
+        pairs = [(ka["k"], kb["k"])]
+    else:
+        if len(ka["k"]) != len(kb["k"]):
+            return None
+        pairs = []
+        for x, y in zip(ka["k"], kb["k"], strict=True):
+            if {k: v for k, v in x.items() if k != "s"} != {k: v for k, v in y.items() if k != "s"}:
+                return None
+            pairs.append((x["s"][0], y["s"][0]))
+    moves = []
+    for x, y in pairs:
+        if x["i"] != y["i"] or x["o"] != y["o"] or x["c"] != y["c"] or len(x["v"]) != len(y["v"]):
+            return None
+        moves.append(np.asarray(y["v"], dtype=np.float64) - np.asarray(x["v"], dtype=np.float64))
+    d = np.concatenate(moves)
+    if len(d) == 0 or (d.max(axis=0) - d.min(axis=0)).max() > 1:  # each vertex rounded
+        return None
+    out: FloatArray = d.mean(axis=0)
+    return out
+
+
+def _moved_by(f: _Fit, shift: FloatArray) -> _Fit:
+    """The stroke carried by ``shift`` (exactly: a fit moves with its polyline)."""
+    return _Fit(f.line + shift, f.breaks, f.corners, [c + shift for c in f.ctrls], f.counts)
 
 
 def _vertices(ctrls: list[FloatArray], closed: bool) -> FloatArray:
@@ -229,13 +347,22 @@ def _kept(values: list[FloatArray], glide: list[bool], eps: float) -> list[int]:
     return kept
 
 
-def _refit(f: _Fit, pieces: list[int], closed: bool, tolerance: float) -> _Fit:
-    """The stroke in the given pieces per span, if they fit as they are (a piece halved to
-    fit would add vertices to every frame); else its own fit."""
-    ctrls, counts = fit_stroke(
-        f.line, f.breaks, f.corners, closed=closed, tolerance=tolerance, pieces=pieces
+def _spread(f: _Fit, pieces: list[int]) -> _Fit:
+    """The stroke with at least ``pieces`` in each span: its pieces split in two (the
+    curve unchanged) where it has fewer."""
+    out: list[FloatArray] = []
+    at = 0
+    for k, want in zip(f.counts, pieces, strict=True):
+        out.extend(split_to(f.ctrls[at : at + k], want))
+        at += k
+    return _Fit(
+        f.line, f.breaks, f.corners, out, [max(k, w) for k, w in zip(f.counts, pieces, strict=True)]
     )
-    return _Fit(f.line, f.breaks, f.corners, ctrls, counts) if len(ctrls) == sum(pieces) else f
+
+
+def _number(x: float) -> float:
+    """A whole number as an integer (JSON's shortest), others as they are."""
+    return int(x) if x == int(x) else x
 
 
 def _compact(value: FloatArray) -> list[Any]:
@@ -252,13 +379,11 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
     present = [p for p in per_frame if p is not None]
     fits: list[_Fit] = [p[0] for p in present]
     if len({len(f.counts) for f in fits}) == 1:  # the same spans: the same pieces in each
-        # (so that frames glide), where that many equal pieces fit without halving any
+        # (so that frames glide), the pieces split where a frame has fewer
         most = [int(k) for k in np.max([f.counts for f in fits], axis=0)]
-        fits = [f if f.counts == most else _refit(f, most, p[1], tolerance)
-                for f, p in zip(fits, present, strict=True)]  # fmt: skip
+        fits = [f if f.counts == most else _spread(f, most) for f in fits]
     count = max(len(f.ctrls) for f in fits)
     closed = bool(present[0][1])
-    decimals = 1 if tolerance >= 0.05 else 2  # rounding: at most 0.05 px a coordinate
     made = iter(fits)
     values: list[FloatArray] = []
     keys: list[tuple[Any, ...] | None] = []
@@ -268,7 +393,7 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
             keys.append(None)
             continue
         f = next(made)
-        values.append(np.round(_vertices(split_to(f.ctrls, count), closed), decimals))
+        values.append(np.round(_vertices(split_to(f.ctrls, count), closed)))  # whole units
         keys.append((tuple(f.counts), len(f.ctrls)) if len(f.ctrls) == count else None)
     first = next(k for k, p in enumerate(per_frame) if p is not None)
     for k in range(first):
@@ -280,7 +405,7 @@ def _path(per_frame: list[Any], tolerance: float) -> dict[str, Any]:
         for t in range(len(values))
     ]
     out = []
-    for t in _kept(values, glide, eps=max(tolerance - 0.5 * 10.0**-decimals, 0.0)):
+    for t in _kept(values, glide, eps=max(tolerance - 0.5, 0.0)):
         if glide[t]:
             out.append({"t": t, "s": _shape(values[t], closed),
                         "i": {"x": 1, "y": 1}, "o": {"x": 0, "y": 0}})  # fmt: skip
@@ -309,7 +434,7 @@ def _group(members: list[list[Any]], s: int, tolerance: float, scale: float) -> 
             shown = p
             opacity.append(round(100 * p[3]))
         st: Style = shown[2]
-        widths.append(round(st.width * scale, 3))
+        widths.append(_number(round(st.width * scale, 3)))
         colours.append(_rgba(st.color))
         inks.append(_alpha(st.color) if st.width > 0 else 0)
         fills.append(_rgba(st.fill) if st.fill is not None else None)
@@ -344,7 +469,7 @@ def _position(per_frame: list[Any]) -> dict[str, Any]:
     frame to frame as the path does; a frame without the stroke holds the last."""
     shifts: list[list[float]] = []
     for p in per_frame:
-        here = [round(float(v), 3) for v in p[4]] if p is not None else None
+        here = [_number(round(float(v), 1)) for v in p[4]] if p is not None else None
         shifts.append(here if here is not None else (shifts[-1] if shifts else []))
     start = next(v for v in shifts if v)
     shifts = [v or start for v in shifts]
