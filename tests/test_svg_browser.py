@@ -254,16 +254,20 @@ UNSUPPORTED = (
 )
 
 
-def test_what_is_not_drawn_as_drawn_is_said_in_one_line(tmp_path: Path) -> None:
+def test_what_is_not_drawn_as_drawn_is_said_in_one_line_per_kind(tmp_path: Path) -> None:
     path = write(tmp_path, UNSUPPORTED, "features.svg")
-    (line,) = import_svg(path).warnings
-    assert line.startswith(f"{path}: warning: not as drawn: ")
-    for what in ("1 × text drawn as outlines", "1 × clip paths", "1 × masks", "1 × markers",
-                 "1 × dash arrays in units not read (drawn solid)", "1 × patterns",
-                 "paint-order",
-                 "non-uniform scales of stroke widths (width averaged)"):  # fmt: skip
-        assert what in line, what
-    assert "caps" not in line and "joins" not in line  # drawn as drawn (styles)
+    lines = import_svg(path).warnings
+    assert all(line.startswith(f"{path}: warning: not as drawn: ") for line in lines)
+    kinds = ("1 × text drawn as outlines", "1 × masks", "1 × markers",
+             "1 × dash arrays in units not read (drawn solid)", "1 × patterns",
+             "1 × paint-order",
+             "1 × non-uniform scales of stroke widths (width averaged)")  # fmt: skip
+    assert len(lines) == len(kinds)
+    for what, line in zip(sorted(kinds, key=lambda k: k.split(" × ")[1]), lines, strict=True):
+        assert what in line, (what, line)
+    text = "\n".join(lines)
+    assert "clip" not in text  # applied to the geometry (tests/test_svg_clip.py)
+    assert "caps" not in text and "joins" not in text  # drawn as drawn (styles)
     plain = write(tmp_path, '<path d="M0 0L50 50" stroke="black" fill="none"/>', "plain.svg")
     assert import_svg(plain).warnings == ()
 
@@ -275,7 +279,8 @@ def test_the_import_command_prints_the_warning(tmp_path: Path) -> None:
     done = run_cli("import", str(path), "-o", str(tmp_path / "out.json"))
     assert done.returncode == 0, done.stderr
     warning = [ln for ln in done.stderr.splitlines() if "not as drawn" in ln]
-    assert len(warning) == 1 and "features.svg" in warning[0] and "dash arrays" in warning[0]
+    assert len(warning) == 7 and all("features.svg" in ln for ln in warning)
+    assert sum("dash arrays" in ln for ln in warning) == 1
 
 
 def test_our_own_svg_frame_imports_without_its_paper_as_a_stroke(tmp_path: Path) -> None:

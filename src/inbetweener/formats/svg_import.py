@@ -17,7 +17,7 @@ with the element's fill rule, so an outline inside another cuts a hole where the
 (evenodd, or nonzero with the inner loop drawn the other way). An open subpath that is
 filled becomes a closed fill-only stroke plus the open stroke.
 
-What does not carry over is said, one line per file, in :attr:`SvgImport.warnings` (and by
+What does not carry over is said, one line per kind, in :attr:`SvgImport.warnings` (and by
 the command): images are left out (counted in :attr:`SvgImport.skipped`), text is drawn as
 the outlines of its glyphs in the fonts at hand (skia's; a ``<text>`` holding ``<tspan>`` or
 ``<textPath>`` is left out), and clip paths, masks, markers, patterns, dash arrays in
@@ -87,12 +87,12 @@ class SvgImport:
 
     @property
     def warnings(self) -> tuple[str, ...]:
-        """One line naming the file and what of it is not drawn as a browser draws it (no
-        line when everything is)."""
+        """One line per kind of what is not drawn as a browser draws it, naming the file and
+        how many elements (no line when everything is)."""
         left = [f"{n} {tag} element{'s' if n > 1 else ''} (left out)" for tag, n in
                 sorted(self.skipped.items())]  # fmt: skip
         left += [f"{n} × {what}" for what, n in sorted(self.approximated.items())]
-        return (f"{self.source}: warning: not as drawn: {'; '.join(left)}",) if left else ()
+        return tuple(f"{self.source}: warning: not as drawn: {what}" for what in left)
 
     def layers(self) -> tuple[Layer, ...]:
         """The drawings as the layers of one frame (bottom to top), with their styles and
@@ -173,15 +173,40 @@ def _compound(groups: list[int | None]) -> tuple[int, ...]:
     return tuple(out) if any(c != i for i, c in enumerate(out)) else ()
 
 
-def _names(doc: SvgDocument) -> list[str]:
+def _drawing_of_shapes(doc: SvgDocument) -> tuple[list[str], list[str]]:
+    """Each shape's drawing, and the drawings in the order they paint (bottom to top).
+
+    A shape in an Inkscape layer belongs to that layer's drawing; the shapes outside every
+    layer to one named after the file. Where those come between layers (a card's figures
+    after its layer of paper), each run of them is a drawing of its own (``stem``,
+    ``stem 2``, ...) so that it paints over the layers before it and under those after,
+    as in the file; the drawings are in the order of their first shapes.
+    """
     stem = Path(doc.source).stem or "drawing"
-    names = list(doc.layers)
-    if any(s.layer is None for s in doc.shapes):
+    used = set(doc.layers)
+    runs: list[str] = []
+
+    def fresh() -> str:
         name, n = stem, 2
-        while name in names:
+        while name in used:
             name, n = f"{stem} {n}", n + 1
-        names.insert(0, name)
-    return names
+        used.add(name)
+        return name
+
+    of_shape: list[str] = []
+    previous: str | None = None
+    for shape in doc.shapes:
+        if shape.layer is not None:
+            name = shape.layer
+        elif previous is not None and previous in runs:
+            name = previous
+        else:
+            name = fresh()
+            runs.append(name)
+        of_shape.append(name)
+        previous = name
+    order = list(dict.fromkeys(of_shape))
+    return of_shape, order
 
 
 def import_svg(
@@ -206,8 +231,7 @@ def import_svg(
 
     curve = _check_options(tolerance, method, corner_angle)
     doc = read_svg(path)
-    names = _names(doc)
-    default = names[0] if len(names) > len(doc.layers) else None
+    of_shape, names = _drawing_of_shapes(doc)
     drawings: dict[str, Drawing] = {}
     styles: dict[str, tuple[Style, ...]] = {}
     errors: dict[str, float] = {}
@@ -217,7 +241,7 @@ def import_svg(
         parts: list[_Outline] = []
         groups: list[int | None] = []
         for k, shape in enumerate(doc.shapes):
-            if (shape.layer if shape.layer is not None else default) != name:
+            if of_shape[k] != name:
                 continue
             for o in _outlines(shape, curve, float(tolerance)):
                 parts.append(o)

@@ -39,6 +39,7 @@ from .._types import ComplexArray
 from ..limits import MAX_SVG_LAYERS, MAX_SVG_PATH_TOKENS, MAX_SVG_SHAPES
 from ..style import LINE_CAPS, LINE_JOINS, RGBA, FillRule, LineCap, LineJoin
 from .jsonio import FormatError
+from .svg_clip import CLIP_REGION, Regions, clip_shape, clips_of, mark_clips, skia_rows, step_for
 from .svg_guard import check_structure, describe, href, local_name, parse_xml, read_bytes
 
 __all__ = [
@@ -181,8 +182,6 @@ def _approximations(root: ET.Element) -> dict[str, int]:
     visit(root, False)
     for elem in root.iter():
         props = _props(elem)
-        if _PROPS_URL.match(props.get("clip-path", "")):
-            counts["clip paths (ignored: drawn unclipped)"] += 1
         if _PROPS_URL.match(props.get("mask", "")):
             counts["masks (ignored: drawn unmasked)"] += 1
         if any(_PROPS_URL.match(props.get(k, "")) for k in _MARKERS):
@@ -352,6 +351,7 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
     _check_size(root, source, expand=True)  # and with every <use> drawn
     gradients = _gradient_colours(root)
     approximated = _approximations(root)
+    approximated.update(mark_clips(root))
     nested = _drop_nested_text(root)
     if nested:
         approximated["text with <tspan> or <textPath> (left out)"] = nested
@@ -652,12 +652,17 @@ def _read_shapes(
             f"svgelements cannot read this ({type(exc).__name__}: {msg}); expected valid SVG"
         ) from None
     shapes: list[SvgShape] = []
+    clipped: list[tuple[int, ...]] = []  # each shape's clip numbers
+    regions = Regions()
     skipped: dict[str, int] = {}
     budget = [0]
     stack: list[tuple[Any, str | None]] = [(svg, None)]
     count = texts = 0
     while stack:
         elem, layer = stack.pop()
+        if isinstance(elem, (se.Shape, se.Text)) and elem.values.get(CLIP_REGION) is not None:
+            _read_region(elem, regions, source, budget, gradients)
+            continue
         if isinstance(elem, se.Shape):
             count += 1
             if str(elem.values.get("visibility", "visible")).strip() in ("hidden", "collapse"):
@@ -665,6 +670,7 @@ def _read_shapes(
             shape = _read_shape(elem, layer, source, count, budget, gradients)
             if shape is not None:
                 shapes.append(shape)
+                clipped.append(clips_of(elem.values))
             continue
         if isinstance(elem, se.Text):
             count += 1
@@ -673,6 +679,7 @@ def _read_shapes(
             shape = _text_shape(elem, layer, source, count, gradients, budget)
             if shape is not None:
                 shapes.append(shape)
+                clipped.append(clips_of(elem.values))
                 texts += 1
             continue
         if isinstance(elem, se.Image):
@@ -683,7 +690,54 @@ def _read_shapes(
             stack.extend((child, here) for child in reversed(elem))
     canvas = _canvas(svg, sized, shapes, source)
     approximated = {"text drawn as outlines in the fonts at hand": texts} if texts else {}
+    if any(clipped):
+        shapes, failed = _apply_clips(shapes, clipped, regions, step_for(canvas))
+        if failed:
+            approximated["clip paths skia could not apply (drawn unclipped)"] = failed
     return SvgDocument(source, canvas, tuple(shapes), layer_order, skipped, approximated)
+
+
+def _read_region(
+    elem: Any, regions: Regions, source: str, budget: list[int], gradients: dict[str, RGBA]
+) -> None:
+    """One element of a clip path's copy (see :mod:`inbetweener.formats.svg_clip`)."""
+    import svgelements as se
+
+    number = int(str(elem.values[CLIP_REGION]))
+    rule: FillRule = (
+        "evenodd" if str(elem.values.get("clip-rule", "")).strip() == "evenodd" else "nonzero"
+    )
+    if isinstance(elem, se.Text):
+        text = _text_shape(elem, None, source, 0, gradients, budget)
+        regions.add(number, list(text.subpaths) if text is not None else [], rule)
+        return
+    where = f"{source}: <clipPath> content"
+    try:
+        path = abs(se.Path(elem))
+    except Exception as exc:  # svgelements on hostile input
+        msg = " ".join(str(exc).split())[:120]
+        raise FormatError(
+            f"{where}: cannot read its geometry ({type(exc).__name__}: {msg})"
+        ) from None
+    regions.add(number, _segments(path, where, budget), rule)
+
+
+def _apply_clips(
+    shapes: list[SvgShape], clipped: list[tuple[int, ...]], regions: Regions, step: float
+) -> tuple[list[SvgShape], int]:
+    """The shapes with their clip paths applied; how many could not be."""
+    out: list[SvgShape] = []
+    failed = 0
+    for shape, numbers in zip(shapes, clipped, strict=True):
+        region = regions.region(numbers) if numbers else None
+        if not numbers:
+            out.append(shape)
+        elif region is None:
+            out.append(shape)
+            failed += 1
+        else:
+            out.extend(clip_shape(shape, region, step))
+    return out, failed
 
 
 def _read_shape(
@@ -771,7 +825,7 @@ def _text_shape(
     for glyph, gx in zip(glyphs, xs, strict=True):
         path = font.getPath(glyph)
         if path is not None:
-            out.extend(_glyph_rows(path, x0 + gx, y0))
+            out.extend(skia_rows(path, x0 + gx, y0))
     if not out:
         return None
     a, b, c, d, e, f = (float(v) for v in (m.a, m.b, m.c, m.d, m.e, m.f))
@@ -804,42 +858,6 @@ def _text_shape(
         width=width if stroke is not None and math.isfinite(width) else 0.0,
         fill=fill,
     )
-
-
-def _glyph_rows(path: Any, dx: float, dy: float) -> list[tuple[ComplexArray, bool]]:
-    """A skia path's contours as cubic control rows (quadratics exactly, conics as
-    quadratics), moved by (dx, dy)."""
-    import skia
-
-    verbs = skia.Path.Verb
-    out: list[tuple[ComplexArray, bool]] = []
-    rows: list[tuple[complex, complex, complex, complex]] = []
-
-    def z(p: Any) -> complex:
-        return complex(p.fX + dx, p.fY + dy)
-
-    for verb, pts in skia.Path.Iter(path, False):
-        if verb == verbs.kMove_Verb:
-            if rows:
-                out.append((np.array(rows, dtype=np.complex128), False))
-            rows = []
-        elif verb == verbs.kLine_Verb:
-            p, q = z(pts[0]), z(pts[1])
-            rows.append((p, p + (q - p) / 3, p + 2 * (q - p) / 3, q))
-        elif verb in (verbs.kQuad_Verb, verbs.kConic_Verb):
-            p, k, q = z(pts[0]), z(pts[1]), z(pts[2])
-            rows.append((p, p + 2 * (k - p) / 3, q + 2 * (k - q) / 3, q))
-        elif verb == verbs.kCubic_Verb:
-            rows.append((z(pts[0]), z(pts[1]), z(pts[2]), z(pts[3])))
-        elif verb == verbs.kClose_Verb and rows:
-            first, last = rows[0][0], rows[-1][3]
-            if first != last:
-                rows.append((last, last + (first - last) / 3, last + 2 * (first - last) / 3, first))
-            out.append((np.array(rows, dtype=np.complex128), True))
-            rows = []
-    if rows:
-        out.append((np.array(rows, dtype=np.complex128), False))
-    return out
 
 
 def _canvas(svg: Any, sized: bool, shapes: list[SvgShape], source: str) -> tuple[float, float]:
