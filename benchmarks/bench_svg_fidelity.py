@@ -14,11 +14,15 @@ their samples of 150 and 300), so nothing was tuned on it.
 
 Per file: rsvg-convert draws it at its own size (zoomed down so the larger side is at most
 ``--size`` pixels), on transparent; we import it (tolerance ``--tolerance``) and draw the
-import's layers with :class:`inbetweener.backends.raster.RasterCanvas` at the same size, on
-the import's background colour if it found one. Both are put on white. The ink of a picture
-is its pixels that differ from white by more than ``--threshold`` (of 255) in a channel;
-each ink mask is dilated by a disc of 2 pixels and the score is the IoU (intersection over
-union) of the two dilated masks, 1.0 when neither has ink. A file we refuse scores 0.
+import's layers with :class:`inbetweener.backends.raster.RasterCanvas` at the same size and
+with rsvg's mapping (the same zoom from the top left corner: rsvg rounds its size up and
+does not centre), on the import's background colour if it found one. Both are put on white.
+The ink of a picture is its pixels that differ from white by more than ``--threshold`` (of
+255, default 8: antialiasing and rounding aside, any difference) in a channel; each ink mask
+is dilated by a disc of 2 pixels and the score is the IoU (intersection over union) of the
+two dilated masks, 1.0 when neither has ink. A file we refuse scores 0. The same figures
+with ink at more than 32 off white are printed too: there faint ink (hairlines, the pale
+end of a gradient, which we paint in its mean colour) falls either side of the threshold.
 
 ``--worst N`` writes side-by-side pictures (rsvg left, ours right, the masks' difference
 below) of the N worst files to ``--pictures``.
@@ -47,6 +51,9 @@ from svg_corpus import corpus_files
 __all__ = ["Score", "held_out", "ink", "ink_iou", "score_file"]
 
 WHITE = (1.0, 1.0, 1.0, 1.0)
+# The second, stricter ink threshold reported beside --threshold: faint ink (hairlines, the
+# pale end of a gradient) then counts as paper, and whether it does differs between renderers.
+STRICT = 32
 
 
 @dataclass(frozen=True)
@@ -58,6 +65,7 @@ class Score:
     seconds: float = 0.0
     message: str = ""
     warnings: str = ""
+    strict: float = 0.0  # the IoU with ink at STRICT off white
 
 
 def held_out(root: Path, sample: int, seed: int) -> list[Path]:
@@ -96,35 +104,38 @@ def ink_iou(a: np.ndarray[Any, Any], b: np.ndarray[Any, Any], *, dilate: int = 2
     return 1.0 if union == 0 else int(np.count_nonzero(a & b)) / union
 
 
-def _rsvg(path: str, out: str, size: int) -> np.ndarray[Any, Any]:
+def _rsvg(path: str, out: str, size: int) -> tuple[np.ndarray[Any, Any], float]:
+    """rsvg-convert's picture (zoomed so its larger side is at most ``size``) and the zoom."""
     from PIL import Image
 
-    data = subprocess.run(
-        ["rsvg-convert", "-f", "png", path], capture_output=True, timeout=60, check=True
-    ).stdout
-    Path(out).write_bytes(data)
-    with Image.open(out) as im:
-        w, h = im.size
-    if max(w, h) > size:
-        zoom = size / max(w, h)
+    def draw(*zoom: str) -> np.ndarray[Any, Any]:
         data = subprocess.run(
-            ["rsvg-convert", "-f", "png", "-z", f"{zoom:.6f}", path],
-            capture_output=True,
-            timeout=60,
-            check=True,
+            ["rsvg-convert", "-f", "png", *zoom, path], capture_output=True, timeout=60, check=True
         ).stdout
         Path(out).write_bytes(data)
-    with Image.open(out) as im:
-        return np.asarray(im.convert("RGBA")).copy()
+        with Image.open(out) as im:
+            return np.asarray(im.convert("RGBA")).copy()
+
+    pixels = draw()
+    h, w = pixels.shape[:2]
+    if max(w, h) <= size:
+        return pixels, 1.0
+    zoom = float(f"{size / max(w, h):.6f}")
+    return draw("-z", f"{zoom:.6f}"), zoom
 
 
-def _ours(path: str, size: tuple[int, int], tolerance: float) -> tuple[np.ndarray[Any, Any], str]:
+def _ours(
+    path: str, size: tuple[int, int], zoom: float, tolerance: float
+) -> tuple[np.ndarray[Any, Any], str]:
+    """Our import drawn as rsvg draws the file: ``zoom`` pixels a canvas unit from the top
+    left corner (rsvg rounds its picture's size up, and does not centre the drawing)."""
     from inbetweener import import_svg
     from inbetweener.backends.raster import RasterCanvas
     from inbetweener.frame import Frame
 
     imp = import_svg(path, tolerance=tolerance)
-    canvas = RasterCanvas(imp.canvas, size, background=imp.background or WHITE)
+    scene = (size[0] / zoom, size[1] / zoom)
+    canvas = RasterCanvas(scene, size, background=imp.background or WHITE)
     return canvas.render(Frame(0, imp.layers())).copy(), " ".join(imp.warnings)
 
 
@@ -133,9 +144,9 @@ def render_pair(
 ) -> tuple[np.ndarray[Any, Any], np.ndarray[Any, Any], str]:
     """rsvg-convert's picture and ours, at rsvg's size."""
     with tempfile.TemporaryDirectory() as tmp:
-        theirs = _rsvg(path, os.path.join(tmp, "rsvg.png"), size)
+        theirs, zoom = _rsvg(path, os.path.join(tmp, "rsvg.png"), size)
     h, w = theirs.shape[:2]
-    ours, warnings = _ours(path, (w, h), tolerance)
+    ours, warnings = _ours(path, (w, h), zoom, tolerance)
     return theirs, ours, warnings
 
 
@@ -145,18 +156,20 @@ def score_file(path: str, size: int, tolerance: float, threshold: int) -> Score:
     start = time.perf_counter()
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            theirs = _rsvg(path, os.path.join(tmp, "rsvg.png"), size)
+            theirs, zoom = _rsvg(path, os.path.join(tmp, "rsvg.png"), size)
     except (subprocess.SubprocessError, OSError) as exc:
         return Score(path, "rsvg", float("nan"), message=type(exc).__name__)
     h, w = theirs.shape[:2]
     try:
-        ours, warnings = _ours(path, (w, h), tolerance)
+        ours, warnings = _ours(path, (w, h), zoom, tolerance)
     except FormatError as exc:
         return Score(path, "refused", 0.0, (w, h), time.perf_counter() - start, str(exc)[:200])
     except Exception as exc:  # a crash: counted, and scored 0
         return Score(path, "crash", 0.0, (w, h), time.perf_counter() - start, repr(exc)[:200])
     iou = ink_iou(ink(theirs, threshold), ink(ours, threshold))
-    return Score(path, "ok", iou, (w, h), time.perf_counter() - start, warnings=warnings)
+    strict = ink_iou(ink(theirs, STRICT), ink(ours, STRICT))
+    seconds = time.perf_counter() - start
+    return Score(path, "ok", iou, (w, h), seconds, warnings=warnings, strict=strict)
 
 
 def run(files: list[Path], *, workers: int, limit: float, **options: Any) -> list[Score]:
@@ -217,7 +230,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=19)
     parser.add_argument("--size", type=int, default=512, help="largest side in pixels")
     parser.add_argument("--tolerance", type=float, default=0.5)
-    parser.add_argument("--threshold", type=int, default=32, help="ink: off white by this")
+    parser.add_argument("--threshold", type=int, default=8, help="ink: off white by this")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 2)
     parser.add_argument("--limit", type=float, default=60.0, help="seconds per file")
     parser.add_argument("--worst", type=int, default=0, help="pictures of the N worst files")
@@ -240,7 +253,8 @@ def main(argv: list[str] | None = None) -> int:
     every = [s.iou for s in scored]
     if args.verbose:
         for s in sorted(scored, key=lambda s: s.iou):
-            print(f"{s.iou:.4f} {s.status:8s} {s.path} {s.message[:60]} {s.warnings[-120:]}")
+            head = f"{s.iou:.4f} {s.strict:.4f} {s.status:8s}"
+            print(head, s.path, s.message[:60], s.warnings[-160:])
     print(
         f"{len(files)} files (seed {args.seed}) in {wall:.0f} s, {args.workers} workers, "
         f"{args.size} px, tolerance {args.tolerance:g}, ink threshold {args.threshold}"
@@ -248,7 +262,13 @@ def main(argv: list[str] | None = None) -> int:
     counts = {k: sum(s.status == k for s in scores) for k in ("ok", "refused", "crash", "hang")}
     counts["rsvg failed (not scored)"] = sum(s.status == "rsvg" for s in scores)
     print("  " + ", ".join(f"{k} {v}" for k, v in counts.items()))
-    for name, values in (("imported", ok), ("all scored (refused = 0)", every)):
+    strict_ok = [s.strict for s in scored if s.status == "ok"]
+    rows = (
+        (f"imported, ink off white by > {args.threshold}", ok),
+        (f"all scored (refused = 0), ink > {args.threshold}", every),
+        (f"imported, ink off white by > {STRICT}", strict_ok),
+    )
+    for name, values in rows:
         print(
             f"  {name}: median {_quantile(values, 0.5):.4f}, "
             f"10th percentile {_quantile(values, 0.1):.4f}, "

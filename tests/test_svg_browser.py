@@ -242,7 +242,9 @@ UNSUPPORTED = (
     '<defs><clipPath id="c"><rect width="50" height="50"/></clipPath>'
     '<mask id="m"><rect width="50" height="50" fill="white"/></mask>'
     '<marker id="a"><path d="M0 0L5 5"/></marker>'
-    '<pattern id="p" width="4" height="4"><rect width="2" height="2"/></pattern></defs>'
+    '<pattern id="p" width="4" height="4"><rect width="2" height="2"/></pattern>'
+    '<filter id="f"><feGaussianBlur stdDeviation="2"/></filter></defs>'
+    '<path d="M70 80L90 80" stroke="black" filter="url(#f)"/>'
     '<path d="M0 0L50 50" stroke="black" clip-path="url(#c)"/>'
     '<path d="M0 10L50 60" stroke="black" mask="url(#m)"/>'
     '<path d="M0 20L50 70" stroke="black" marker-end="url(#a)"/>'
@@ -260,7 +262,7 @@ def test_what_is_not_drawn_as_drawn_is_said_in_one_line_per_kind(tmp_path: Path)
     assert all(line.startswith(f"{path}: warning: not as drawn: ") for line in lines)
     kinds = ("1 × text drawn as outlines", "1 × masks", "1 × markers",
              "1 × dash arrays in units not read (drawn solid)", "1 × patterns",
-             "1 × paint-order",
+             "1 × paint-order", "1 × filters (ignored: drawn unfiltered)",
              "1 × non-uniform scales of stroke widths (width averaged)")  # fmt: skip
     assert len(lines) == len(kinds)
     for what, line in zip(sorted(kinds, key=lambda k: k.split(" × ")[1]), lines, strict=True):
@@ -279,7 +281,7 @@ def test_the_import_command_prints_the_warning(tmp_path: Path) -> None:
     done = run_cli("import", str(path), "-o", str(tmp_path / "out.json"))
     assert done.returncode == 0, done.stderr
     warning = [ln for ln in done.stderr.splitlines() if "not as drawn" in ln]
-    assert len(warning) == 7 and all("features.svg" in ln for ln in warning)
+    assert len(warning) == 8 and all("features.svg" in ln for ln in warning)
     assert sum("dash arrays" in ln for ln in warning) == 1
 
 
@@ -361,7 +363,7 @@ def test_text_becomes_the_outlines_of_its_glyphs_with_their_holes(tmp_path: Path
 def test_text_with_tspans_is_left_out_and_said(tmp_path: Path) -> None:
     body = '<text x="5" y="50">a<tspan>b</tspan></text><path d="M0 0L9 9" stroke="black"/>'
     (line,) = import_svg(write(tmp_path, body)).warnings
-    assert "1 × text with <tspan> or <textPath> (left out)" in line
+    assert "1 × text with <tspan> or <textPath> placed by the glyphs before (left out)" in line
 
 
 def test_text_carried_beyond_the_coordinate_limit_is_refused_in_one_line(tmp_path: Path) -> None:

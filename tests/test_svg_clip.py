@@ -240,3 +240,29 @@ def test_text_in_a_clip_path_clips_to_its_glyphs(tmp_path: Path) -> None:
     assert len(shapes) == 1
     ((ctrl, _),) = shapes[0].subpaths
     assert ctrl.real.min() > 10 and ctrl.real.max() < 40  # the letter's bar, not the square
+
+
+def test_inkscape_tspan_lines_are_drawn_where_each_says(tmp_path: Path) -> None:
+    body = (
+        '<text x="10" y="30" style="font-size:20px;font-family:DejaVu Sans;fill:#000">'
+        '<tspan x="10" y="30">I</tspan><tspan x="60" y="80" style="fill:#f00">I</tspan></text>'
+    )
+    imp = import_svg(write(tmp_path, body), tolerance=0.1)
+    (line,) = imp.warnings
+    assert (
+        line
+        == f"{imp.source}: warning: not as drawn: 2 × text drawn as outlines in the fonts at hand"
+    )
+    (styles,) = imp.styles.values()
+    assert {s.fill for s in styles} == {(0.0, 0.0, 0.0, 1.0), (1.0, 0.0, 0.0, 1.0)}
+    (drawing,) = imp.drawings.values()
+    xs, ys = drawing.points[:, 0], drawing.points[:, 1]
+    assert xs.min() == pytest.approx(10, abs=4) and xs.max() == pytest.approx(66, abs=4)
+    assert ys.min() == pytest.approx(30 - 15, abs=3) and ys.max() == pytest.approx(80, abs=1)
+
+
+def test_a_tspan_placed_after_other_glyphs_is_left_out_and_said(tmp_path: Path) -> None:
+    body = '<text x="5" y="50"><tspan x="5" y="50">a</tspan><tspan dx="3">b</tspan></text>'
+    path = write(tmp_path, body + '<path d="M0 0L9 9" stroke="black"/>')
+    (line,) = import_svg(path).warnings
+    assert "1 × text with <tspan> or <textPath> placed by the glyphs before (left out)" in line

@@ -19,11 +19,12 @@ filled becomes a closed fill-only stroke plus the open stroke.
 
 What does not carry over is said, one line per kind, in :attr:`SvgImport.warnings` (and by
 the command): images are left out (counted in :attr:`SvgImport.skipped`), text is drawn as
-the outlines of its glyphs in the fonts at hand (skia's; a ``<text>`` holding ``<tspan>`` or
-``<textPath>`` is left out), and clip paths, masks, markers, patterns, dash arrays in
-units not read (drawn solid), ``paint-order`` and non-uniform scales of a stroke's width
-are approximated or left out (counted in :attr:`SvgImport.approximated`). A gradient paints
-in the mean of its stops.
+the outlines of its glyphs in the fonts at hand (skia's; ``<tspan>`` lines placed by their
+own ``x`` and ``y``; a ``<tspan>`` or ``<textPath>`` placed after other glyphs is left out),
+clip paths are applied to the geometry (:mod:`inbetweener.formats.svg_clip`), and masks,
+filters, markers, patterns, dash arrays in units not read (drawn solid), ``paint-order``
+and non-uniform scales of a stroke's width are approximated or left out (counted in
+:attr:`SvgImport.approximated`). A gradient paints in the mean of its stops.
 Dashes, caps and joins are the strokes' styles (SVG's defaults: butt caps, miter joins).
 """
 

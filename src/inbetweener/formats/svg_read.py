@@ -15,9 +15,10 @@ at most :data:`MAX_SEGMENTS` path segments, and every coordinate a finite number
 Dashes (``stroke-dasharray``, ``stroke-dashoffset``, scaled by the transforms as the width
 is), caps and joins are kept (:attr:`SvgShape.dash`, ``cap``, ``join``; SVG's defaults are
 butt caps and miter joins). What the reader does not draw as a browser would is counted by
-kind in :attr:`SvgDocument.approximated` (clip paths, masks, markers, dash arrays in units
-it cannot read, drawn solid, patterns, ``paint-order``, non-uniform scales of a stroke's
-width, which is their geometric mean), for the import to say so.
+kind in :attr:`SvgDocument.approximated` (masks, filters, markers, dash arrays in units it
+cannot read, drawn solid, patterns, ``paint-order``, non-uniform scales of a stroke's width,
+which is their geometric mean, clip paths it cannot apply), for the import to say so. Clip
+paths are applied to the geometry (:mod:`inbetweener.formats.svg_clip`).
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ from ..style import LINE_CAPS, LINE_JOINS, RGBA, FillRule, LineCap, LineJoin
 from .jsonio import FormatError
 from .svg_clip import CLIP_REGION, Regions, clip_shape, clips_of, mark_clips, skia_rows, step_for
 from .svg_guard import check_structure, describe, href, local_name, parse_xml, read_bytes
+from .svg_text import flatten_text
 
 __all__ = [
     "MAX_COORDINATE",
@@ -55,7 +57,8 @@ MAX_SEGMENTS = 500_000
 MAX_COORDINATE = 1e6
 
 _INKSCAPE_NS = "{http://www.inkscape.org/namespaces/inkscape}"
-# Elements whose content is never drawn as such (we do not clip, mask or fill with patterns).
+# Elements whose content is never drawn as such (clip paths are copied where they clip first,
+# by svg_clip.mark_clips; we do not mask or fill with patterns).
 _NOT_DRAWN = {"clipPath", "mask", "pattern", "marker", "metadata", "title", "desc"}
 _GRADIENTS = {"linearGradient", "radialGradient"}
 _LAYER_ID = "__inbetweener_layer_{}"
@@ -184,6 +187,8 @@ def _approximations(root: ET.Element) -> dict[str, int]:
         props = _props(elem)
         if _PROPS_URL.match(props.get("mask", "")):
             counts["masks (ignored: drawn unmasked)"] += 1
+        if _PROPS_URL.match(props.get("filter", "")):
+            counts["filters (ignored: drawn unfiltered)"] += 1
         if any(_PROPS_URL.match(props.get(k, "")) for k in _MARKERS):
             counts["markers (left out)"] += 1
         if _dashes(props.get("stroke-dasharray", "none")) is None:
@@ -250,18 +255,6 @@ def _line_style(elem: Any, width: float) -> dict[str, Any]:
         out["dash"] = tuple(v * scale for v in dash)
         out["dash_offset"] = offset * scale
     return out
-
-
-def _drop_nested_text(root: ET.Element) -> int:
-    """Remove the ``<text>`` elements that hold elements (``<tspan>``, ``<textPath>``),
-    whose layout we do not follow; how many."""
-    gone = 0
-    for elem in list(root.iter()):
-        for child in list(elem):
-            if local_name(child.tag) == "text" and len(child):
-                elem.remove(child)
-                gone += 1
-    return gone
 
 
 def _length(text: str | None, relative: float, default: float) -> float:
@@ -352,9 +345,11 @@ def read_svg(path: str | os.PathLike[str]) -> SvgDocument:
     gradients = _gradient_colours(root)
     approximated = _approximations(root)
     approximated.update(mark_clips(root))
-    nested = _drop_nested_text(root)
+    nested = flatten_text(root)
     if nested:
-        approximated["text with <tspan> or <textPath> (left out)"] = nested
+        approximated["text with <tspan> or <textPath> placed by the glyphs before (left out)"] = (
+            nested
+        )
     _scale_symbols(root)
     layer_ids, layer_order = _prepare(root)
     try:
@@ -797,9 +792,9 @@ def _text_shape(
     gradients: dict[str, RGBA],
     budget: list[int],
 ) -> SvgShape | None:
-    """A ``<text>`` (without ``<tspan>``) as the outlines of its glyphs, by skia's fonts
-    (the family named, or the nearest one fontconfig finds), placed by ``x``, ``y`` and
-    ``text-anchor`` and carried by the element's transform."""
+    """A ``<text>`` (its ``<tspan>`` lines made texts by svg_text) as the outlines of its
+    glyphs, by skia's fonts (the family named, or the nearest one fontconfig finds), placed
+    by ``x``, ``y`` and ``text-anchor`` and carried by the element's transform."""
     import skia
 
     text = str(elem.text or "")
