@@ -20,7 +20,8 @@ does not centre), on the import's background colour if it found one. Both are pu
 The ink of a picture is its pixels that differ from white by more than ``--threshold`` (of
 255, default 8: antialiasing and rounding aside, any difference) in a channel; each ink mask
 is dilated by a disc of 2 pixels and the score is the IoU (intersection over union) of the
-two dilated masks, 1.0 when neither has ink. A file we refuse scores 0. The same figures
+two dilated masks, 1.0 when neither has ink. A file we refuse scores 0 (1 when it draws
+nothing, we say so, and rsvg draws nothing either). The same figures
 with ink at more than 32 off white are printed too: there faint ink (hairlines, the pale
 end of a gradient, which we paint in its mean colour) falls either side of the threshold.
 
@@ -59,7 +60,9 @@ STRICT = 32
 @dataclass(frozen=True)
 class Score:
     path: str
-    status: str  # "ok", "refused" (FormatError), "rsvg" (rsvg-convert failed), "crash", "hang"
+    # "ok", "refused" (FormatError), "empty" (refused as drawing nothing, and rsvg draws
+    # nothing either: scored 1), "rsvg" (rsvg-convert failed: not scored), "crash", "hang"
+    status: str
     iou: float
     size: tuple[int, int] = (0, 0)
     seconds: float = 0.0
@@ -163,7 +166,10 @@ def score_file(path: str, size: int, tolerance: float, threshold: int) -> Score:
     try:
         ours, warnings = _ours(path, (w, h), zoom, tolerance)
     except FormatError as exc:
-        return Score(path, "refused", 0.0, (w, h), time.perf_counter() - start, str(exc)[:200])
+        seconds = time.perf_counter() - start
+        if "nothing to import" in str(exc) and not ink(theirs, threshold).any():
+            return Score(path, "empty", 1.0, (w, h), seconds, str(exc)[:200], strict=1.0)
+        return Score(path, "refused", 0.0, (w, h), seconds, str(exc)[:200])
     except Exception as exc:  # a crash: counted, and scored 0
         return Score(path, "crash", 0.0, (w, h), time.perf_counter() - start, repr(exc)[:200])
     iou = ink_iou(ink(theirs, threshold), ink(ours, threshold))
@@ -259,7 +265,8 @@ def main(argv: list[str] | None = None) -> int:
         f"{len(files)} files (seed {args.seed}) in {wall:.0f} s, {args.workers} workers, "
         f"{args.size} px, tolerance {args.tolerance:g}, ink threshold {args.threshold}"
     )
-    counts = {k: sum(s.status == k for s in scores) for k in ("ok", "refused", "crash", "hang")}
+    kinds = ("ok", "empty", "refused", "crash", "hang")
+    counts = {k: sum(s.status == k for s in scores) for k in kinds}
     counts["rsvg failed (not scored)"] = sum(s.status == "rsvg" for s in scores)
     print("  " + ", ".join(f"{k} {v}" for k, v in counts.items()))
     strict_ok = [s.strict for s in scored if s.status == "ok"]

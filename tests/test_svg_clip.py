@@ -266,3 +266,17 @@ def test_a_tspan_placed_after_other_glyphs_is_left_out_and_said(tmp_path: Path) 
     path = write(tmp_path, body + '<path d="M0 0L9 9" stroke="black"/>')
     (line,) = import_svg(path).warnings
     assert "1 × text with <tspan> or <textPath> placed by the glyphs before (left out)" in line
+
+
+def test_lines_too_costly_to_clip_are_drawn_unclipped_and_said(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import inbetweener.formats.svg_clip as svg_clip
+
+    body = CIRCLE + '<path d="M0 50 H100" stroke="black" clip-path="url(#c)"/>' * 2
+    path = write(tmp_path, body)
+    assert [near(a, 20 + 50j) and near(b, 80 + 50j) for a, b, _ in ends(path)] == [True] * 2
+    monkeypatch.setattr(svg_clip, "MAX_CLIP_WORK", 1)  # not even one line's worth
+    (line,) = import_svg(path).warnings
+    assert "2 × clip paths too complex to apply (drawn unclipped)" in line
+    assert [(near(a, 50j), near(b, 100 + 50j)) for a, b, _ in ends(path)] == [(True, True)] * 2

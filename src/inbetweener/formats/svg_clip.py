@@ -43,6 +43,7 @@ __all__ = [
     "CLIP_REGION",
     "CLIP_USE",
     "MAX_CLIP_COPIES",
+    "MAX_CLIP_WORK",
     "Regions",
     "clip_shape",
     "clips_of",
@@ -55,6 +56,9 @@ CLIP_REGION = "data-inbetweener-clip-region"
 CLIP_USE = "data-inbetweener-clipped-"
 # At most this many elements of clip-path content are copied beside the elements they clip.
 MAX_CLIP_COPIES = 20_000
+# At most this many (sample, outline edge) pairs are tested for the clipped lines of one file
+# (seconds of numpy); beyond, lines are drawn unclipped and said.
+MAX_CLIP_WORK = 500_000_000
 _URL = re.compile(r"url\(\s*['\"]?#([^)'\"]+)")
 _OUTSIDE = {"clipPath", "mask", "pattern", "marker", "defs", "symbol"}
 _BISECTIONS = 40
@@ -271,6 +275,7 @@ class Regions:
         self._paths: dict[int, list[Any]] = {}
         self._outlines: dict[tuple[int, ...], tuple[Any, _Outline]] = {}
         self.failed = 0
+        self.work = 0  # (sample, edge) pairs tested so far
 
     def add(self, number: int, subpaths: list[_Subpath], rule: FillRule) -> None:
         """One element of clip path ``number``'s content (its geometry only: paint does not
@@ -309,11 +314,23 @@ class Regions:
         return self._outlines[key]
 
 
+def _counts(ctrl: ComplexArray, step: float) -> np.ndarray[Any, Any]:
+    """Samples per segment: one every ``step`` along the control polygon, 8 to 256."""
+    span = np.abs(np.diff(ctrl, axis=1)).sum(axis=1)
+    out: np.ndarray[Any, Any] = np.clip(np.ceil(span / step).astype(np.int64), 8, 256)
+    return out
+
+
+def _line_work(subpaths: tuple[_Subpath, ...], outline: _Outline, step: float) -> int:
+    """The (sample, edge) pairs clipping these lines tests, about (bisections included)."""
+    samples = sum(int(_counts(ctrl, step).sum()) + len(ctrl) for ctrl, _ in subpaths)
+    return 2 * samples * max(len(outline.a), 1)
+
+
 def _clip_line(subpath: _Subpath, outline: _Outline, step: float) -> list[_Subpath]:
     """The pieces of one subpath's line inside the outline (see the module docstring)."""
     ctrl, closed = subpath
-    span = np.abs(np.diff(ctrl, axis=1)).sum(axis=1)
-    counts = np.clip(np.ceil(span / step).astype(np.int64), 8, 256)
+    counts = _counts(ctrl, step)
     seg = np.repeat(np.arange(len(ctrl)), counts + 1)
     t = np.concatenate([np.linspace(0.0, 1.0, c + 1) for c in counts])
     inside = outline.inside(_bezier(ctrl[seg], t))
@@ -365,12 +382,20 @@ def _run(ctrl: ComplexArray, a: tuple[int, float], b: tuple[int, float]) -> list
     return out
 
 
-def clip_shape(shape: Any, region: tuple[Any, _Outline], step: float) -> list[Any]:
+def clip_shape(
+    shape: Any, region: tuple[Any, _Outline], step: float, regions: Regions
+) -> list[Any] | None:
     """What the region leaves of an :class:`~inbetweener.formats.svg_read.SvgShape`: the
     shape itself when it is wholly inside, else a fill-only shape (the fill's intersection)
     and a stroke-only one (the line's pieces inside, sampled every ``step`` units at
-    least), either left out when nothing is left of it."""
+    least), either left out when nothing is left of it. None when clipping its lines would
+    take ``regions`` beyond :data:`MAX_CLIP_WORK`."""
     path, outline = region
+    if shape.stroke is not None and shape.width > 0:
+        work = _line_work(shape.subpaths, outline, step)
+        if regions.work + work > MAX_CLIP_WORK:
+            return None
+        regions.work += work
     whole_fill = whole_line = True
     out: list[Any] = []
     if shape.fill is not None:

@@ -688,7 +688,7 @@ def _read_shapes(
     if any(clipped):
         shapes, failed = _apply_clips(shapes, clipped, regions, step_for(canvas))
         if failed:
-            approximated["clip paths skia could not apply (drawn unclipped)"] = failed
+            approximated["clip paths too complex to apply (drawn unclipped)"] = failed
     return SvgDocument(source, canvas, tuple(shapes), layer_order, skipped, approximated)
 
 
@@ -725,13 +725,10 @@ def _apply_clips(
     failed = 0
     for shape, numbers in zip(shapes, clipped, strict=True):
         region = regions.region(numbers) if numbers else None
-        if not numbers:
-            out.append(shape)
-        elif region is None:
-            out.append(shape)
+        kept = clip_shape(shape, region, step, regions) if region is not None else None
+        if numbers and kept is None:
             failed += 1
-        else:
-            out.extend(clip_shape(shape, region, step))
+        out.extend([shape] if kept is None else kept)
     return out, failed
 
 
