@@ -280,3 +280,15 @@ def test_lines_too_costly_to_clip_are_drawn_unclipped_and_said(
     (line,) = import_svg(path).warnings
     assert "2 × clip paths too complex to apply (drawn unclipped)" in line
     assert [(near(a, 50j), near(b, 100 + 50j)) for a, b, _ in ends(path)] == [(True, True)] * 2
+
+
+def test_a_clipped_element_drawn_by_use_is_drawn_unclipped_and_said(tmp_path: Path) -> None:
+    body = CIRCLE + (
+        '<defs><path id="p" d="M0 50 H100" stroke="black" clip-path="url(#c)"/></defs>'
+        '<use xlink:href="#p"/><use xlink:href="#p" y="20"/>'
+    )
+    path = write(tmp_path, body)
+    (line,) = import_svg(path).warnings
+    assert "1 × clip paths of elements drawn by <use> (ignored: drawn unclipped)" in line
+    assert sorted(a.imag for a, _, _ in ends(path)) == [50, 70]
+    assert all(near(b - a, 100) for a, b, _ in ends(path))

@@ -19,8 +19,9 @@ and each shape marked with one or more numbers (its own clip and its groups') go
 A shape wholly inside its region is kept as it is. As browsers do, a ``clip-path`` naming
 no ``<clipPath>`` (a missing id, another element) clips nothing; a clip path's own content
 is never clipped again (a clip path referring to itself is read once). Clip paths in
-``objectBoundingBox`` units, or beyond :data:`MAX_CLIP_COPIES` copies, are left unapplied
-and counted for the import's warning.
+``objectBoundingBox`` units, of elements that ``<use>`` draws (the region would stay where
+the element is written), beyond :data:`MAX_CLIP_COPIES` copies, or on lines beyond
+:data:`MAX_CLIP_WORK`, are left unapplied and counted for the import's warning.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ import numpy as np
 
 from .._types import ComplexArray
 from ..style import FillRule
-from .svg_guard import local_name
+from .svg_guard import href, local_name
 
 __all__ = [
     "CLIP_REGION",
@@ -84,18 +85,24 @@ def mark_clips(root: ET.Element) -> dict[str, int]:
     left: Counter[str] = Counter()
     todo: list[tuple[ET.Element, ET.Element, ET.Element]] = []
 
-    def visit(elem: ET.Element, hidden: bool) -> None:
+    used = {ref[1:] for e in root.iter() if (ref := href(e)) and ref.startswith("#")}
+
+    def visit(elem: ET.Element, hidden: bool, copied: bool) -> None:
         hidden = hidden or local_name(elem.tag) in _OUTSIDE
+        copied = copied or elem.get("id") in used
         m = _URL.match(_props(elem, "clip-path"))
         clip = clips.get(m.group(1)) if m else None
         parent = parents.get(id(elem))
-        if clip is not None and parent is not None and not hidden:
+        if clip is not None and parent is not None and copied:
+            # its region would stay where the element is written, not go with each copy
+            left["clip paths of elements drawn by <use> (ignored: drawn unclipped)"] += 1
+        elif clip is not None and parent is not None and not hidden:
             todo.append((elem, parent, clip))
         for child in elem:
-            visit(child, hidden)
+            visit(child, hidden, copied)
 
     # check_structure has bounded the depth, so the recursion is bounded too.
-    visit(root, False)
+    visit(root, False, False)
     copies = 0
     for n, (elem, parent, clip) in enumerate(todo):
         size = sum(1 for _ in clip.iter())
