@@ -243,7 +243,10 @@ UNSUPPORTED = (
     '<mask id="m"><rect width="50" height="50" fill="white"/></mask>'
     '<marker id="a"><path d="M0 0L5 5"/></marker>'
     '<pattern id="p" width="4" height="4"><rect width="2" height="2"/></pattern>'
-    '<filter id="f"><feGaussianBlur stdDeviation="2"/></filter></defs>'
+    '<filter id="f"><feGaussianBlur stdDeviation="2"/></filter>'
+    '<linearGradient id="g"><stop offset="0" stop-color="red"/>'
+    '<stop offset="1" stop-color="blue"/></linearGradient></defs>'
+    '<rect x="80" y="80" width="10" height="10" fill="url(#g)"/>'
     '<path d="M70 80L90 80" stroke="black" filter="url(#f)"/>'
     '<path d="M0 0L50 50" stroke="black" clip-path="url(#c)"/>'
     '<path d="M0 10L50 60" stroke="black" mask="url(#m)"/>'
@@ -263,6 +266,7 @@ def test_what_is_not_drawn_as_drawn_is_said_in_one_line_per_kind(tmp_path: Path)
     kinds = ("1 × text drawn as outlines", "1 × masks", "1 × markers",
              "1 × dash arrays in units not read (drawn solid)", "1 × patterns",
              "1 × paint-order", "1 × filters (ignored: drawn unfiltered)",
+             "1 × gradients (painted in the mean colour of their stops)",
              "1 × non-uniform scales of stroke widths (width averaged)")  # fmt: skip
     assert len(lines) == len(kinds)
     for what, line in zip(sorted(kinds, key=lambda k: k.split(" × ")[1]), lines, strict=True):
@@ -281,7 +285,7 @@ def test_the_import_command_prints_the_warning(tmp_path: Path) -> None:
     done = run_cli("import", str(path), "-o", str(tmp_path / "out.json"))
     assert done.returncode == 0, done.stderr
     warning = [ln for ln in done.stderr.splitlines() if "not as drawn" in ln]
-    assert len(warning) == 8 and all("features.svg" in ln for ln in warning)
+    assert len(warning) == 9 and all("features.svg" in ln for ln in warning)
     assert sum("dash arrays" in ln for ln in warning) == 1
 
 

@@ -24,7 +24,7 @@ own ``x`` and ``y``; a ``<tspan>`` or ``<textPath>`` placed after other glyphs i
 clip paths are applied to the geometry (:mod:`inbetweener.formats.svg_clip`), and masks,
 filters, markers, patterns, dash arrays in units not read (drawn solid), ``paint-order``
 and non-uniform scales of a stroke's width are approximated or left out (counted in
-:attr:`SvgImport.approximated`). A gradient paints in the mean of its stops.
+:attr:`SvgImport.approximated`), and so are gradients, painted in the mean of their stops.
 Dashes, caps and joins are the strokes' styles (SVG's defaults: butt caps, miter joins).
 """
 

@@ -16,9 +16,10 @@ Dashes (``stroke-dasharray``, ``stroke-dashoffset``, scaled by the transforms as
 is), caps and joins are kept (:attr:`SvgShape.dash`, ``cap``, ``join``; SVG's defaults are
 butt caps and miter joins). What the reader does not draw as a browser would is counted by
 kind in :attr:`SvgDocument.approximated` (masks, filters, markers, dash arrays in units it
-cannot read, drawn solid, patterns, ``paint-order``, non-uniform scales of a stroke's width,
-which is their geometric mean, clip paths it cannot apply), for the import to say so. Clip
-paths are applied to the geometry (:mod:`inbetweener.formats.svg_clip`).
+cannot read, drawn solid, patterns, gradients, painted in the mean colour of their stops,
+``paint-order``, non-uniform scales of a stroke's width, which is their geometric mean,
+clip paths it cannot apply), for the import to say so. Clip paths are applied to the
+geometry (:mod:`inbetweener.formats.svg_clip`).
 """
 
 from __future__ import annotations
@@ -171,6 +172,7 @@ def _non_uniform(transform: str) -> bool:
 def _approximations(root: ET.Element) -> dict[str, int]:
     """How many elements use each feature that is not drawn as a browser would."""
     patterns = {e.get("id") for e in root.iter() if local_name(e.tag) == "pattern"}
+    gradients = {e.get("id") for e in root.iter() if local_name(e.tag) in _GRADIENTS}
     counts: Counter[str] = Counter()
     stroked: dict[int, bool] = {}
 
@@ -197,6 +199,11 @@ def _approximations(root: ET.Element) -> dict[str, int]:
             m = _PROPS_URL.match(props.get(key, ""))
             if m and m.group(1) in patterns:
                 counts["patterns (painted grey)"] += 1
+        if any(
+            (m := _PROPS_URL.match(props.get(key, ""))) and m.group(1) in gradients
+            for key in ("fill", "stroke")
+        ):
+            counts["gradients (painted in the mean colour of their stops)"] += 1
         if props.get("stroke-linejoin", "miter") in ("miter-clip", "arcs"):
             counts["miter-clip or arcs joins (drawn as miter)"] += 1
         order = props.get("paint-order", "normal").split()
