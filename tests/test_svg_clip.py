@@ -292,3 +292,12 @@ def test_a_clipped_element_drawn_by_use_is_drawn_unclipped_and_said(tmp_path: Pa
     assert "1 × clip paths of elements drawn by <use> (ignored: drawn unclipped)" in line
     assert sorted(a.imag for a, _, _ in ends(path)) == [50, 70]
     assert all(near(b - a, 100) for a, b, _ in ends(path))
+
+
+def test_many_clipped_siblings_each_get_their_region(tmp_path: Path) -> None:
+    clip = '<defs><clipPath id="c"><rect width="50" height="100"/></clipPath></defs>'
+    lines = "".join(
+        f'<path d="M0 {k / 5!r} H100" stroke="black" clip-path="url(#c)"/>' for k in range(500)
+    )
+    got = ends(write(tmp_path, clip + lines))
+    assert len(got) == 500 and all(near(b - a, 50) for a, b, _ in got)

@@ -12,9 +12,9 @@ and each shape marked with one or more numbers (its own clip and its groups') go
   here, only when a file clips), in cubic segments again, with the result's fill rule;
 - a stroke keeps the pieces of its centre line inside the region: each segment is sampled,
   every sample tested against the region's outlines (winding numbers, numpy), and the
-  segment split exactly (de Casteljau) where the line crosses the outline, found by
-  bisection. A stroke's width beyond the outline is not cut, as a browser does: only the
-  line is.
+  segment split (de Casteljau) where the chord between two samples either side crosses
+  the outline (samples a 2000th of the canvas apart). The ink's width is not cut along
+  the outline as a browser cuts it: only its line is.
 
 A shape wholly inside its region is kept as it is. As browsers do, a ``clip-path`` naming
 no ``<clipPath>`` (a missing id, another element) clips nothing; a clip path's own content
@@ -62,7 +62,6 @@ MAX_CLIP_COPIES = 20_000
 MAX_CLIP_WORK = 500_000_000
 _URL = re.compile(r"url\(\s*['\"]?#([^)'\"]+)")
 _OUTSIDE = {"clipPath", "mask", "pattern", "marker", "defs", "symbol"}
-_BISECTIONS = 40
 
 _Subpath = tuple[ComplexArray, bool]
 
@@ -104,6 +103,7 @@ def mark_clips(root: ET.Element) -> dict[str, int]:
     # check_structure has bounded the depth, so the recursion is bounded too.
     visit(root, False, False)
     copies = 0
+    after: dict[int, tuple[ET.Element, dict[int, ET.Element]]] = {}
     for n, (elem, parent, clip) in enumerate(todo):
         size = sum(1 for _ in clip.iter())
         if clip.get("clipPathUnits", "").strip() == "objectBoundingBox":
@@ -131,7 +131,13 @@ def mark_clips(root: ET.Element) -> dict[str, int]:
                     e.set("style", re.sub(r"clip-path\s*:[^;]*;?", "", e.get("style", "")))
             inner.append(piece)
         elem.set(f"{CLIP_USE}{n}", "1")
-        parent.insert(list(parent).index(elem) + 1, outer)
+        after.setdefault(id(parent), (parent, {}))[1][id(elem)] = outer
+    # Each copy right after the element it clips, every parent's children rebuilt once.
+    for parent, outers in after.values():
+        kids = list(parent)
+        parent[:] = [
+            e for kid in kids for e in ((kid, outers[id(kid)]) if id(kid) in outers else (kid,))
+        ]
     return dict(left)
 
 
@@ -329,9 +335,28 @@ def _counts(ctrl: ComplexArray, step: float) -> np.ndarray[Any, Any]:
 
 
 def _line_work(subpaths: tuple[_Subpath, ...], outline: _Outline, step: float) -> int:
-    """The (sample, edge) pairs clipping these lines tests, about (bisections included)."""
+    """The (sample, edge) pairs clipping these lines tests."""
     samples = sum(int(_counts(ctrl, step).sum()) + len(ctrl) for ctrl, _ in subpaths)
-    return 2 * samples * max(len(outline.a), 1)
+    return samples * max(len(outline.a), 1)
+
+
+def _chord_crossings(p: ComplexArray, q: ComplexArray, outline: _Outline) -> np.ndarray[Any, Any]:
+    """For each chord p -> q, the fraction along it where it first crosses an edge of the
+    outline (0.5 where none is found: a chord grazing a corner)."""
+    out = np.full(len(p), 0.5)
+    step = max(1, 2_000_000 // max(len(outline.a), 1))
+    a, e = outline.a[None, :], outline.b[None, :] - outline.a[None, :]
+    for k in range(0, len(p), step):
+        p0, d = p[k : k + step, None], (q - p)[k : k + step, None]
+        den = d.real * e.imag - d.imag * e.real
+        w = a - p0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = (w.real * e.imag - w.imag * e.real) / den
+            u = (w.real * d.imag - w.imag * d.real) / den
+        ok = (den != 0) & (f >= 0) & (f <= 1) & (u >= 0) & (u <= 1)
+        f = np.where(ok, f, np.inf).min(axis=1)
+        out[k : k + step] = np.where(np.isfinite(f), f, 0.5)
+    return out
 
 
 def _clip_line(subpath: _Subpath, outline: _Outline, step: float) -> list[_Subpath]:
@@ -345,18 +370,17 @@ def _clip_line(subpath: _Subpath, outline: _Outline, step: float) -> list[_Subpa
         return [subpath]
     if not inside.any():
         return []
-    # Crossings between consecutive samples of one segment, found by bisection.
+    # Crossings between consecutive samples of one segment: where the chord between them
+    # crosses the outline (samples are a 2000th of the canvas apart: the chord is the curve).
     change = np.flatnonzero((inside[1:] != inside[:-1]) & (seg[1:] == seg[:-1]))
-    lo, hi = t[change].copy(), t[change + 1].copy()
-    rows = ctrl[seg[change]]
+    lo, hi = t[change], t[change + 1]
+    where = _chord_crossings(
+        _bezier(ctrl[seg[change]], lo), _bezier(ctrl[seg[change]], hi), outline
+    )
     start_in = inside[change]
-    for _ in range(_BISECTIONS):
-        mid = (lo + hi) / 2
-        same = outline.inside(_bezier(rows, mid)) == start_in
-        lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
     cuts = [
-        (int(seg[c]), float((a + b) / 2), bool(s))
-        for c, a, b, s in zip(change, lo, hi, start_in, strict=True)
+        (int(seg[c]), float(a + f * (b - a)), bool(s))
+        for c, a, b, f, s in zip(change, lo, hi, where, start_in, strict=True)
     ]
     # Runs inside: from an entry (or the start) to an exit (or the end).
     runs: list[tuple[tuple[int, float], tuple[int, float]]] = []
