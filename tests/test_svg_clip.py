@@ -301,3 +301,18 @@ def test_many_clipped_siblings_each_get_their_region(tmp_path: Path) -> None:
     )
     got = ends(write(tmp_path, clip + lines))
     assert len(got) == 500 and all(near(b - a, 50) for a, b, _ in got)
+
+
+def test_clips_nested_as_deep_as_the_reader_allows_intersect(tmp_path: Path) -> None:
+    from inbetweener.formats.svg_guard import MAX_DEPTH
+
+    clip = '<defs><clipPath id="c"><rect width="50" height="100"/></clipPath></defs>'
+    depth = MAX_DEPTH - 5
+    body = (
+        clip
+        + '<g clip-path="url(#c)">' * depth
+        + '<path d="M0 50 H100" stroke="black" fill="none"/>'
+        + "</g>" * depth
+    )
+    ((a, b, _),) = ends(write(tmp_path, body))
+    assert near(a, 50j) and near(b, 50 + 50j)
