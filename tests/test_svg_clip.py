@@ -5,15 +5,17 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
 from inbetweener import FormatError, import_svg
 from inbetweener.formats.svg_read import read_svg
+from test_fuzz import in_folder, run_cli, svg_element, svg_text
 from test_svg_browser import HEAD, ours, write
 from test_svg_render import reference_raster
 
@@ -316,3 +318,25 @@ def test_clips_nested_as_deep_as_the_reader_allows_intersect(tmp_path: Path) -> 
     )
     ((a, b, _),) = ends(write(tmp_path, body))
     assert near(a, 50j) and near(b, 50 + 50j)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.lists(svg_element, min_size=1, max_size=3),
+    st.lists(svg_element, min_size=1, max_size=3),
+    st.sampled_from(["url(#a)", "url(#b)", "url(#)", "url(#a", "none", "url(#a) extra"]),
+    st.sampled_from(["", "objectBoundingBox", "userSpaceOnUse"]),
+)
+def test_any_small_clipped_document_imports_or_is_refused_in_one_line(
+    inside: list[Any], drawn: list[Any], ref: str, units: str
+) -> None:
+    clip = (
+        "clipPath",
+        {"id": "a", "clip-path": ref, **({"clipPathUnits": units} if units else {})},
+        inside,
+    )
+    marked = [(tag, {**attrs, "clip-path": ref}, kids) for tag, attrs, kids in drawn]
+    root = ("svg", {"xmlns": "http://www.w3.org/2000/svg", "width": "100", "height": "100"},
+            [("defs", {}, [clip]), ("g", {"clip-path": ref, "id": "b"}, marked)])  # fmt: skip
+    with in_folder(svg_text(root), "f.svg"):
+        run_cli(["import", "f.svg", "-o", "f.json"], "f.svg")
