@@ -61,7 +61,8 @@ def loop_smooth(d: Drawing) -> int:
 
     Same bounds, same warp, same samples (the count is checked against smooth()).
     """
-    from inbetweener.core import smooth as sm
+    from inbetweener.core import sampling
+    from inbetweener.core import smooth_analog as sm
     from inbetweener.core.tangents import drawn_segments
 
     seg = drawn_segments(d)
@@ -84,7 +85,7 @@ def loop_smooth(d: Drawing) -> int:
         ]
         k = int(np.argmin(needs))
         rate = np.sqrt((sigma, flat)[k] / (8 * chord_tol))
-        if sm._dist_to_segment(np.array([q]), np.array([p1]), np.array([p2]))[0] <= TOL:
+        if sampling._dist_to_segment(np.array([q]), np.array([p1]), np.array([p2]))[0] <= TOL:
             rate = 0.0
         phi_end = np.interp(t_end, sm._ANALOG_BREAKS, sm._ANALOG_WARPS[k])
         n = max(1, int(np.ceil(rate * phi_end)))

@@ -354,7 +354,7 @@ def test_resampling_all_polylines_at_once_is_each_one_exactly(
 ) -> None:
     """Repeated points (zero steps), one-point polylines and as many outputs as points or
     more (as the blend asks): the batched ``_along`` gives each polyline's numbers bit for bit."""
-    from inbetweener.core.smooth import _along
+    from inbetweener.core.bands import _along
 
     zs = [np.array([complex(x, y) for x, y in pts]) for pts, _ in polylines]
     m = np.array(

@@ -252,7 +252,7 @@ def test_rough_drawings_mended_in_blocks_as_one_by_one(
     """A drawing with many segments to mend (a random walk: nearly collinear and doubled-back
     triples, repeated points) is mended densely in blocks; the result is the one-by-one
     mending's, to rounding, and the paper's mean bit for bit where both parabolas count."""
-    from inbetweener.core import tangents
+    from inbetweener.core import tangent_mend, tangents
 
     rng = np.random.default_rng(22)
     n = 20_000  # more than two blocks
@@ -263,12 +263,12 @@ def test_rough_drawings_mended_in_blocks_as_one_by_one(
     codes[rng.integers(0, n, 200)] = 2
     codes[::5000], codes[4999::5000] = 0, 3
     d = Drawing.from_arrays(pts, codes, closed=(True, False, True, False) if closed else ())
-    few = tangents._FEW
+    few = tangent_mend._FEW
     # The dense path is the one taken: most segments need mending.
     par = tangents._point_parabolas(d)
     assert np.mean(~(par.tame[:-1] & par.tame[1:])) > 2 * few
     dense = tangent_controls(d), closing_controls(d), drawn_segments(d).q
-    monkeypatch.setattr(tangents, "_FEW", 1.0)  # every drawing mended one by one
+    monkeypatch.setattr(tangent_mend, "_FEW", 1.0)  # every drawing mended one by one
     gathered = tangent_controls(d), closing_controls(d), drawn_segments(d).q
     scale = np.abs(pts).max()
     for a, b in zip(dense, gathered, strict=True):
@@ -286,15 +286,15 @@ def test_blocked_controls_are_the_drawn_segments_controls(closed: tuple[bool, ..
     """tangent_controls works block by block (parabolas and mend fused in reused buffers);
     drawn_segments works on whole arrays. They agree bit for bit, across block boundaries,
     at stroke ends and beside closed strokes' wrapped parabolas."""
-    from inbetweener.core import tangents
+    from inbetweener.core import parabolas
 
     rng = np.random.default_rng(2217)
-    n = 2 * tangents._BLOCK + 3  # a point on each side of every block boundary
+    n = 2 * parabolas._BLOCK + 3  # a point on each side of every block boundary
     pts = np.cumsum(rng.normal(0.0, 4.0, (n, 2)), axis=0)
     pts[100:103] = pts[100]  # repeated points
     codes = np.ones(n, dtype=np.int8)
     codes[rng.integers(0, n, 300)] = 2
-    starts = [0, tangents._BLOCK - 2, tangents._BLOCK + 1]  # a short stroke at a boundary
+    starts = [0, parabolas._BLOCK - 2, parabolas._BLOCK + 1]  # a short stroke at a boundary
     ends = [s - 1 for s in starts[1:]] + [n - 1]
     codes[starts], codes[ends] = 0, 3
     d = Drawing.from_arrays(pts, codes, closed=closed)

@@ -412,13 +412,13 @@ CURVES: dict[str, CurveGenerator] = {
         CurveGenerator(
             "analog",
             "the paper's analog circuit response",
-            _S + "rows_analog",
+            "inbetweener.core.smooth_analog:rows_analog",
             "SPEC 3; core/curves.py analog_curve",
         ),
         CurveGenerator(
             "analog_smooth",
             "the analog response with one tangent shared at every smooth point",
-            _S + "rows_analog",
+            "inbetweener.core.smooth_analog:rows_analog",
             "SPEC 3 (beyond the paper); core/joints.py shared_triangles",
             shares_tangents=True,
             fades="a segment between one control triangle and two (drawn both ways, blended)",
@@ -426,7 +426,7 @@ CURVES: dict[str, CurveGenerator] = {
         CurveGenerator(
             "analog_landed",
             "analog_smooth, landing on each point by a parabola instead of the response's hook",
-            _S + "rows_landed",
+            "inbetweener.core.smooth_landed:rows_landed",
             "SPEC 3 (beyond the paper); core/curves.py landed_weights",
             shares_tangents=True,
             front="inbetweener.core.joints:LANDED_FRONT",
@@ -435,20 +435,20 @@ CURVES: dict[str, CurveGenerator] = {
         CurveGenerator(
             "quadratic",
             "the parabola on Q, a quadratic Bezier P1 Q P2",
-            _S + "rows_quadratic",
+            "inbetweener.core.smooth_cubic:rows_quadratic",
             "SPEC 2-3 (beyond the paper)",
         ),
         CurveGenerator(
             "cubic",
             "a cubic Hermite curve on Q, tangent-continuous at smooth points",
-            _S + "rows_cubic",
+            "inbetweener.core.smooth_cubic:rows_cubic",
             "SPEC 3 (beyond the paper)",
             fades="the shared tangent at a hairpin joint, into each segment's own",
         ),
         CurveGenerator(
             "catmull_rom",
             "a uniform Catmull-Rom spline through each smooth run",
-            _S + "rows_catmull_rom",
+            "inbetweener.core.smooth_cubic:rows_catmull_rom",
             "SPEC 3 (beyond the paper)",
         ),
         CurveGenerator(
