@@ -181,3 +181,23 @@ def test_live_draw_gives_the_batched_curves_for_every_kind_and_step(kind: str) -
         np.testing.assert_allclose(
             live.drawing.points, np.c_[batched.real, batched.imag], atol=1e-9, rtol=0
         )
+
+
+def test_one_long_curve_among_many_short_ones_is_drawn_without_padding_them() -> None:
+    """The rows of live drawing (every curve padded to the longest) are made only while the
+    padding stays small: one 20,000-sample curve beside 200 short ones is drawn point by
+    point, to the same picture as evaluate's."""
+    curves: list[dict[str, Any]] = [
+        {"kind": "circle", "samples": 20_000, "transforms": [["move", "k", 0]]}
+    ]
+    curves += [
+        {"kind": "line", "samples": 3, "transforms": [["move", 0, f"k + {i}"]]} for i in range(200)
+    ]
+    fig = figure_from_json({"pots": {"k": {"range": [0, 1]}}, "curves": curves})
+    live = fig.draw({"k": 0.25})
+    assert fig._live.basis is None  # 201 rows of 20,000 would be 67 times the points
+    batched = np.concatenate(fig.evaluate({"k": [0.25]}, frames=1), axis=1)[0]
+    np.testing.assert_allclose(live.drawing.points, np.c_[batched.real, batched.imag], atol=1e-9)
+    short = figure_from_json({"pots": {"k": {"range": [0, 1]}}, "curves": curves[1:]})
+    short.draw({"k": 0.5})
+    assert short._live.basis is not None and short._live.kept is None  # all rows full

@@ -164,10 +164,10 @@ class Live:
     size: int
     shapes: ComplexArr  # every curve's constant shape in its place (zeros for the others)
     owner: IntArr  # each point's curve
-    all_constant: bool  # every curve's shape never changes, and its steps only map
-    # When all_constant: for each curve its shape z, z̄ and 1 as three rows (zeros after a
+    # When every curve's shape never changes and its steps only map (and padding the shorter
+    # ones costs little): for each curve its shape z, z̄ and 1 as three rows (zeros after a
     # shorter shape's end), and where the points are in the rows (None when all are full).
-    basis: ComplexArr
+    basis: ComplexArr | None
     kept: IntArr | None
 
     def points(self, changing: Sequence[float]) -> FloatArr:
@@ -175,7 +175,7 @@ class Live:
         expressions (in the order of ``exprs``)."""
         values = [*changing, *self.constants]
         maps = []
-        if self.all_constant:
+        if self.basis is not None:
             flat: list[complex] = []  # every curve's (a, b, c) in turn (a flat list: faster)
             for lc in self.curves:  # each chain only maps: the points stay as they are
                 pending = _IDENTITY
@@ -264,14 +264,20 @@ class Live:
         shapes.setflags(write=False)
         sizes = np.array([c.stop - c.start for c in curves])
         width = int(sizes.max())
-        basis = np.zeros((len(curves), 3, width), dtype=np.complex128)
-        for i, c in enumerate(curves):
-            if c.shape is not None:
+        basis = kept = None
+        # The rows only when every curve only maps a shape made once, and the padding of the
+        # shorter curves stays small (one long curve among many short ones would make the
+        # rows many times the points).
+        only_maps = all(c.shape is not None and all(s.map for s in c.steps) for c in curves)
+        if only_maps and len(curves) * width <= 2 * start + 4096:
+            basis = np.zeros((len(curves), 3, width), dtype=np.complex128)
+            for i, c in enumerate(curves):
+                assert c.shape is not None  # (only_maps)
                 basis[i, 0, : sizes[i]] = c.shape
                 basis[i, 1, : sizes[i]] = np.conj(c.shape)
                 basis[i, 2, : sizes[i]] = 1.0
-        inside = np.arange(width) < sizes[:, None]
-        kept = None if inside.all() else np.flatnonzero(inside)
+            inside = np.arange(width) < sizes[:, None]
+            kept = None if inside.all() else np.flatnonzero(inside)
         return cls(
             tuple(curves),
             tuple(exprs.values()),
@@ -281,7 +287,6 @@ class Live:
             start,
             shapes,
             owner,
-            all(c.shape is not None and all(s.map for s in c.steps) for c in curves),
             basis,
             kept,
         )
