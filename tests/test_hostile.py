@@ -300,9 +300,9 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(full_disk: Path, out: str) -
     extra = ["--sheet", "contact"] if out == "sheet.png" else []
     extra += ["--frames", "3"] if out in ("x.png", "x.svg") else []
     extra += ["--frames", "1-24"] if out in ("x.gif", "x.hpgl") else []  # written at the end
-    # 40 of the 64 kB taken: a frame of Bézier paths (about 48 kB) must not fit, and a film
+    # 52 of the 64 kB taken: a frame of Bézier paths (about 23 kB) must not fit, and a film
     # fills the disk within its first frames.
-    (full_disk / "filler.json").write_bytes(b" " * 40_000)
+    (full_disk / "filler.json").write_bytes(b" " * 52_000)
     result = cli("render", str(EXAMPLES / "walk.json"), "-o", str(full_disk / out), "-q", "--size",
                  "1280x720", *extra, cwd=full_disk.parent)  # fmt: skip
     refused(result, "No space left on device")
