@@ -241,5 +241,8 @@ def test_dashes_survive_the_scene_file_and_every_writer(tmp_path: Path) -> None:
         if item["ty"] == "st"
     ]  # fmt: skip
     dashed = next(st for st in strokes if "d" in st)
-    assert dashed["lc"] == 3 and [d["v"]["k"] for d in dashed["d"]] == [10, 10, 0]
+    # The shape layer draws in its own units, scaled back to pixels by the layer's scale (%).
+    unit = lottie["layers"][0]["ks"]["s"]["k"][0] / 100
+    assert dashed["lc"] == 3
+    assert [d["v"]["k"] * unit for d in dashed["d"]] == pytest.approx([10, 10, 0])
     assert any(st["lj"] == 3 for st in strokes)
