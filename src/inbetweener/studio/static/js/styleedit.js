@@ -4,28 +4,9 @@
 // keys of a shot that use one style keep one taper, and their inbetweens with them.
 
 import { store } from "./store.js";
-import { $, h } from "./util.js";
+import { $, checkedNumber, h } from "./util.js";
 
 const DEFAULT_WIDTH = 2; // style.py's
-
-/** A number from `input` within lo…hi, or null with the reason shown beside it. */
-function checkedNumber(input, { min, max, what }) {
-  const raw = input.value.trim();
-  const v = Number(raw);
-  let why = "";
-  if (raw === "" || !Number.isFinite(v)) why = `${what}: give a number`;
-  else if (v < min || v > max) why = `${what}: from ${min} to ${max}, not ${raw}`;
-  input.setCustomValidity(why);
-  input.classList.toggle("invalid", Boolean(why));
-  input.title = why;
-  let note = input.nextElementSibling;
-  if (!note || !note.classList.contains("reason")) {
-    note = h("span", { class: "reason", role: "status" });
-    input.after(note);
-  }
-  note.textContent = why;
-  return why ? null : v;
-}
 
 /** Change the edited drawing's style (made, named "ink", if it has none). */
 function setStyle(what, field, value) {

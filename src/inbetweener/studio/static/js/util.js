@@ -100,16 +100,20 @@ export function clone(v) {
 }
 
 /**
- * The whole number typed in `input`, if it lies in [min, max]; otherwise null, with the
- * reason shown beside the field (and the field marked invalid) until it is right. Nothing
- * wraps: 4294967298 or 1e20 frames are refused, not read as 2 or 1661992960.
+ * The number typed in `input`, if it lies in [min, max] (and is whole, with `integer`);
+ * otherwise null, with the reason shown beside the field (and the field marked invalid)
+ * until it is right. Nothing wraps: 4294967298 or 1e20 frames are refused, not read as 2
+ * or 1661992960.
+ * @param {HTMLInputElement} input
+ * @param {{min: number, max: number, what: string, integer?: boolean}} limits
+ * @returns {number | null}
  */
-export function checkedInt(input, { min, max, what }) {
+export function checkedNumber(input, { min, max, what, integer = false }) {
   const raw = input.value.trim();
   const v = Number(raw);
   let why = "";
-  if (raw === "" || !Number.isFinite(v)) why = `${what}: give a whole number`;
-  else if (!Number.isInteger(v)) why = `${what}: a whole number, not ${raw}`;
+  if (raw === "" || !Number.isFinite(v)) why = `${what}: give a ${integer ? "whole " : ""}number`;
+  else if (integer && !Number.isInteger(v)) why = `${what}: a whole number, not ${raw}`;
   else if (v < min || v > max) why = `${what}: from ${min} to ${max}, not ${raw}`;
   input.setCustomValidity(why);
   input.classList.toggle("invalid", Boolean(why));
@@ -121,4 +125,15 @@ export function checkedInt(input, { min, max, what }) {
   }
   note.textContent = why;
   return why ? null : v;
+}
+
+/**
+ * The whole number typed in `input` within [min, max], or null with the reason shown
+ * (see checkedNumber).
+ * @param {HTMLInputElement} input
+ * @param {{min: number, max: number, what: string}} limits
+ * @returns {number | null}
+ */
+export function checkedInt(input, limits) {
+  return checkedNumber(input, { ...limits, integer: true });
 }
