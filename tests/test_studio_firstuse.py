@@ -173,3 +173,35 @@ def test_an_export_says_the_films_length_where_it_is_seen(chromium: Any, tmp_pat
         assert not page.errors
     finally:
         studio.stop()
+
+
+def test_comma_and_full_stop_step_the_frames_in_either_mode(chromium: Any, tmp_path: Path) -> None:
+    """The frame-step pair of keys (, and .) moves one frame back and on, from the edit
+    canvas as from the preview, and the help lists them."""
+    scene = tmp_path / "wave.json"
+    scene.write_text((Path(__file__).parent.parent / "examples" / "wave.json").read_text())
+    studio = Studio(scene, cwd=tmp_path)
+    try:
+        page = open_page(chromium, studio.url)
+        settle(page)
+        page.locator("#canvas").focus()
+        assert page.evaluate("() => window.studio.store.frame") == 0
+        for _ in range(3):
+            page.keyboard.press(".")
+        page.wait_for_function("() => window.studio.store.frame === 3")
+        page.keyboard.press(",")
+        page.wait_for_function("() => window.studio.store.frame === 2")
+        assert page.evaluate("() => window.studio.store.mode") == "preview"
+        page.keyboard.press(",")
+        page.keyboard.press(",")
+        page.wait_for_function("() => window.studio.store.frame === 0")
+        page.keyboard.press(",")  # the play loop is on: back from the first is the last
+        count = page.evaluate("() => window.studio.preview.count")
+        page.wait_for_function(f"() => window.studio.store.frame === {count - 1}")
+        page.click("#help")
+        page.wait_for_selector("#help-dialog[open]")
+        row = page.locator("#help-dialog tr", has_text="Previous / next frame (edit or preview)")
+        assert row.locator("kbd").all_text_contents() == [",", "."]
+        assert not page.errors
+    finally:
+        studio.stop()
