@@ -44,7 +44,7 @@ export function mountKeys() {
     if (e.key === " ") {
       e.preventDefault();
       if (store.mode === "preview") timeline.toggle();
-      else stage.spaceDown = true;
+      else stage.holdPan(true);
       return;
     }
     if (e.key === "Tab") return e.preventDefault(), toggleMode();
@@ -89,6 +89,6 @@ export function mountKeys() {
     if (e.key === "?") return $("#help-dialog").showModal();
   });
   document.addEventListener("keyup", (e) => {
-    if (e.key === " ") stage.spaceDown = false;
+    if (e.key === " ") stage.holdPan(false);
   });
 }

@@ -126,17 +126,15 @@ function onPreview() {
   const empty = emptyKey(err);
   if (empty) say("core", { level: "info", text: `${empty} is empty: pick a switch and click to place its first point, or draw with the Pen (F).` });
   else coreError(err, { align: alignKeys, paths: showPaths });
-  stage.errorPoint = null;
+  let marked = null;
   if (err && err.point !== null && err.loc?.[0] === "layers") {
     const shot = store.doc.layers[err.loc[1]]?.shots?.[err.loc[3]];
     const name = err.loc[4] === "keys" && typeof err.loc[5] === "number" ? shot?.keys?.[err.loc[5]] : shot?.keys?.[0] || shot?.drawing;
-    if (name) stage.errorPoint = { target: name, index: err.point };
+    if (name) marked = { target: name, index: err.point };
   }
+  stage.markError(marked);
   stage.drawNow();
-  if (preview.editStarted) {
-    preview.lastLatency = performance.now() - preview.editStarted;
-    preview.editStarted = 0;
-  }
+  preview.editShown();
   showTarget();
 }
 
@@ -159,10 +157,7 @@ async function boot() {
   $("#mode-preview").onclick = () => store.setMode("preview");
   $("#help").onclick = () => $("#help-dialog").showModal();
   $("#zoom-fit").onclick = () => stage.fit();
-  $("#grid").onchange = (e) => {
-    stage.showGrid = e.target.checked;
-    stage.invalidate();
-  };
+  $("#grid").onchange = (e) => stage.setShown({ grid: e.target.checked });
   $("#onion").onchange = (e) => onion.set({ on: e.target.checked });
   $("#onion-range").onchange = (e) => onion.set({ range: e.target.value });
   $("#onion-opacity").oninput = (e) => onion.set({ opacity: e.target.value });
@@ -189,10 +184,7 @@ async function boot() {
   showOnion();
   store.on("frame", showOnion);
   store.on("doc", (d) => !d?.live && !d?.pointsOnly && showOnion()); // (another file's fixed frames)
-  $("#show-points").onchange = (e) => {
-    stage.showPoints = e.target.checked;
-    stage.invalidate();
-  };
+  $("#show-points").onchange = (e) => stage.setShown({ points: e.target.checked });
   $("#ref-file").onchange = (e) => {
     if (!e.target.files[0]) return;
     loadReference(e.target.files[0]);
@@ -242,11 +234,7 @@ async function boot() {
     stage.invalidate();
   });
   preview.onChange((what) => (what === "more" ? timeline.render() : onPreview()));
-  const draw = stage.drawNow.bind(stage);
-  stage.drawNow = () => {
-    draw();
-    showStatus();
-  };
+  stage.onDrawn(showStatus);
   showSwitches();
   showTool();
   showMode();

@@ -181,6 +181,13 @@ class Preview {
     return this.frames.get(i);
   }
 
+  /** The edit being previewed is on screen: its latency, from the edit to now. */
+  editShown() {
+    if (!this.editStarted) return;
+    this.lastLatency = performance.now() - this.editStarted;
+    this.editStarted = 0;
+  }
+
   /** Frame i, or while it is being recomputed after an edit, its drawing before the edit
    * (for the onion skin, which follows the frame on screen by one request). */
   frameOrBefore(i) {

@@ -51,9 +51,8 @@ class Stage {
     this.last = null; // what the last picture of the editor drew (see dirtyPart)
     this.cull = null; // while painting in part: {screen, world} rectangles
     this.afterDraw = [];
-    // Set from other modules (types only; issue 21: view state should be the stage's own):
-    /** @type {boolean | undefined} keys.js: the space bar is held (drag to pan) */
-    this.spaceDown;
+    this.drawnListeners = []; // called after every picture (see onDrawn)
+    this.spaceDown = false; // the space bar is held: a drag pans (see holdPan)
   }
 
   mount(canvas, tip) {
@@ -113,6 +112,33 @@ class Stage {
     const done = this.afterDraw;
     this.afterDraw = [];
     for (const fn of done) fn();
+    for (const fn of this.drawnListeners) fn();
+  }
+
+  /** Call `fn` after every picture painted (the status bar follows what is drawn).
+   * @param {() => void} fn */
+  onDrawn(fn) {
+    this.drawnListeners.push(fn);
+  }
+
+  /** What the stage shows besides the drawing: the grid, the frames' typed points.
+   * @param {{grid?: boolean, points?: boolean}} show */
+  setShown({ grid = this.showGrid, points = this.showPoints }) {
+    this.showGrid = grid;
+    this.showPoints = points;
+    this.invalidate();
+  }
+
+  /** The space bar went down or up (keys.js): while it is held, a drag pans.
+   * @param {boolean} held */
+  holdPan(held) {
+    this.spaceDown = held;
+  }
+
+  /** The point the core's last error names, marked on the canvas (null: none).
+   * @param {{target: string, index: number} | null} at */
+  markError(at) {
+    this.errorPoint = at;
   }
 
   /** Paint the picture; `part`: only that rectangle of it (see dirtyPart). */
