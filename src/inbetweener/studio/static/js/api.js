@@ -1,5 +1,7 @@
 // Talking to the studio's server: JSON requests, coalesced live requests, the live socket.
 
+import { Emitter } from "./events.js";
+
 export class ApiError extends Error {
   constructor(status, error) {
     super(error?.message || `request failed (${status})`);
@@ -18,23 +20,20 @@ const LAST_PROBE = 4000;
  * asks whether the server is back, after 250 ms, 0.5 s, 1 s, 2 s, then every 4 s. When it
  * answers, "online" is heard and whoever has something to send sends it.
  */
-class Connection {
+class Connection extends Emitter {
   constructor() {
+    super();
     this.online = true;
     this.probes = 0; // probes sent since the page went offline
     this.delay = FIRST_PROBE;
     this.timer = null;
-    this.listeners = { online: [], offline: [] };
-  }
-  on(event, fn) {
-    this.listeners[event].push(fn);
   }
   failed() {
     if (!this.online) return;
     this.online = false;
     this.probes = 0;
     this.delay = FIRST_PROBE;
-    for (const fn of this.listeners.offline) fn();
+    this.emit("offline");
     this._schedule();
   }
   _schedule() {
@@ -47,7 +46,7 @@ class Connection {
       const res = await fetch("/api/ping", { cache: "no-store" });
       if (res.ok) {
         this.online = true;
-        for (const fn of this.listeners.online) fn();
+        this.emit("online");
         return;
       }
     } catch (e) {

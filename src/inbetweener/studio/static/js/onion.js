@@ -4,6 +4,8 @@
 // Fixed onion frames (OpenToonz's fixed onion skin): frames the user marked to be shown
 // always, whichever frame is on screen, beside the range; per scene file, kept with them.
 
+import { Emitter } from "./events.js";
+
 const KEY = "inbetweener-onion";
 export const MAX_RANGE = 6;
 export const MAX_FIXED = 24; // fixed frames per scene
@@ -50,11 +52,11 @@ class Onion {
     this.opacity = prefs.opacity;
     /** @type {Record<string, number[]>} scene file ("" unsaved) -> its fixed frames */
     this.fixedBy = cleanFixed(saved.fixed);
-    this.listeners = [];
+    this.events = new Emitter();
   }
 
   onChange(fn) {
-    this.listeners.push(fn);
+    this.events.on("change", fn);
   }
 
   /** Change some settings (kept within their bounds), remember them, tell the page. */
@@ -66,7 +68,7 @@ class Onion {
   save() {
     const prefs = { on: this.on, range: this.range, opacity: this.opacity, fixed: this.fixedBy };
     sessionStorage.setItem(KEY, JSON.stringify(prefs));
-    for (const fn of this.listeners) fn();
+    this.events.emit("change");
   }
 
   /** The fixed onion frames of the scene `file` (null: not saved yet), in order.

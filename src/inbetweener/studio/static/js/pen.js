@@ -9,6 +9,7 @@
 // line weight, drawn by every renderer and blended between keys like the points.
 
 import { ApiError, post } from "./api.js";
+import { Emitter } from "./events.js";
 import { say } from "./messages.js";
 import { ensureTarget } from "./reader.js";
 import { store } from "./store.js";
@@ -26,11 +27,11 @@ class Pen {
     this.last = null; // the server's answer for the last stroke
     this.lastInk = null; // and its samples, [x, y, pressure]
     this.strokes = 0; // strokes fitted (read by the tests)
-    this.listeners = [];
+    this.events = new Emitter();
   }
 
   onChange(fn) {
-    this.listeners.push(fn);
+    this.events.on("change", fn);
   }
 
   begin(x, y, pressure) {
@@ -81,7 +82,7 @@ class Pen {
     });
     this.last = r;
     this.strokes++;
-    for (const fn of this.listeners) fn(r);
+    this.events.emit("change", r);
     store.emit("sel");
   }
 

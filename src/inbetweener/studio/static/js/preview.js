@@ -3,6 +3,7 @@
 // shot, and the core's located error when it refuses the scene.
 
 import { ApiError, Latest, post, socket } from "./api.js";
+import { Emitter } from "./events.js";
 import { onion } from "./onion.js";
 import { store } from "./store.js";
 
@@ -25,16 +26,16 @@ class Preview {
     this.fetching = false;
     this.lastEdit = 0;
     this.quietTimer = null;
-    this.listeners = [];
+    this.events = new Emitter();
   }
 
   /** @param {(what?: string) => void} fn called with what changed */
   onChange(fn) {
-    this.listeners.push(fn);
+    this.events.on("change", fn);
   }
 
   _emit(what) {
-    for (const fn of this.listeners) fn(what);
+    this.events.emit("change", what);
   }
 
   wanted() {

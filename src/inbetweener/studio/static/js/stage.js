@@ -2,6 +2,7 @@
 // or the preview of a frame; zoom, pan, the grid and a reference image to trace over.
 
 import { smoothed, smoothedNow } from "./curves.js";
+import { Emitter } from "./events.js";
 import { onion } from "./onion.js";
 import * as paint from "./paint.js";
 import { pen } from "./pen.js";
@@ -51,7 +52,7 @@ class Stage {
     this.last = null; // what the last picture of the editor drew (see dirtyPart)
     this.cull = null; // while painting in part: {screen, world} rectangles
     this.afterDraw = [];
-    this.drawnListeners = []; // called after every picture (see onDrawn)
+    this.events = new Emitter(); // "drawn" after every picture (see onDrawn)
     this.spaceDown = false; // the space bar is held: a drag pans (see holdPan)
   }
 
@@ -112,13 +113,13 @@ class Stage {
     const done = this.afterDraw;
     this.afterDraw = [];
     for (const fn of done) fn();
-    for (const fn of this.drawnListeners) fn();
+    this.events.emit("drawn");
   }
 
   /** Call `fn` after every picture painted (the status bar follows what is drawn).
    * @param {() => void} fn */
   onDrawn(fn) {
-    this.drawnListeners.push(fn);
+    this.events.on("drawn", fn);
   }
 
   /** What the stage shows besides the drawing: the grid, the frames' typed points.

@@ -2,12 +2,14 @@
 // history. Every edit goes through `change` (or a gesture: begin, move…, end), so every
 // edit can be undone, and every module hears about it through `on("doc")`.
 
+import { Emitter } from "./events.js";
 import { clone, freshName } from "./util.js";
 
 const MAX_UNDO = 300;
 
-class Store {
+class Store extends Emitter {
   constructor() {
+    super();
     this.doc = null;
     this.version = 0; // increases with every change of the document
     this.path = null; // the scene file, relative to the folder; null: not saved yet
@@ -22,18 +24,8 @@ class Store {
     this.pick = null; // {what: "tip"|"base"|"range", part, first?} while picking points
     this.undoStack = [];
     this.redoStack = [];
-    this.listeners = new Map();
     this._gesture = null;
     this._json = null; // the document as JSON after the last change (null: not known)
-  }
-
-  on(event, fn) {
-    if (!this.listeners.has(event)) this.listeners.set(event, []);
-    this.listeners.get(event).push(fn);
-  }
-
-  emit(event, detail) {
-    for (const fn of this.listeners.get(event) || []) fn(detail);
   }
 
   /** Load a document (from a file, the example, or the journal): history starts anew. */
