@@ -135,6 +135,9 @@ def test_quiet_render_of_one_png_imports_only_what_it_draws_with(tmp_path: Path)
         "inbetweener.cli.scene_commands",
         "inbetweener.cli.drawing_commands",
         "inbetweener.scene.figure_model",  # built only for a scene with figures of its own
+        "pydantic",  # a valid scene is checked against the shipped schema (quick_check)
+        "inbetweener.scene.model",
+        "inbetweener.scene.fields",
         "inbetweener.render.lottie",  # Lottie's writer, and the worker pools
         "inbetweener.render.parallel",
         "inbetweener.core.align",  # only for keys drawn separately

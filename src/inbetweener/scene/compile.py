@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -18,8 +18,10 @@ from ..limits import MAX_SCENE_FRAMES
 from ..records import SHOT_KINDS, resolve
 from .clips import Clip, MotionClip, TurnClip
 from .context import Context, Loc, Parsed
-from .model import CarryModel, LayerModel, SceneModel
 from .timeline import Carry, Scene, SceneLayer
+
+if TYPE_CHECKING:
+    from .model import CarryModel, LayerModel, SceneModel
 
 __all__ = ["SHOT_COMPILERS", "compile_scene"]
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..core.drawing import Drawing
 from ..core.paths import MotionPath
@@ -17,8 +17,9 @@ from ..core.timing import Ease, Linear, ReadPoints, SpacingChart, Timing
 from ..formats.drawing_json import parse_point_rows
 from ..formats.jsonio import FormatError, where
 from ..style import Style, parse_colour
-from .fields import EaseModel, SpacingModel
-from .model import SceneModel, StyleModel
+
+if TYPE_CHECKING:
+    from .model import SceneModel, StyleModel
 
 __all__ = ["Context", "Loc", "Parsed"]
 
@@ -200,9 +201,11 @@ class Context:
             return Linear()
         if spec == "read_points":
             return ReadPoints()
-        if isinstance(spec, EaseModel):
+        # EaseModel or SpacingModel, or the quick check's records of them: told apart by the
+        # field each has alone, as the schema's union tells them apart.
+        if hasattr(spec, "ease"):
             return Ease(spec.ease, spec.family)
-        if isinstance(spec, SpacingModel):
+        if hasattr(spec, "spacing"):
             values = spec.spacing
             if values[0] != 0.0 or values[-1] != 1.0:
                 raise self.fail(

@@ -9,20 +9,28 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any
-
-from pydantic import ValidationError
+from typing import TYPE_CHECKING, Any
 
 from ..formats.jsonio import FormatError, read_json, where
+from ..records import SHOT_KINDS as KINDS
 from .compile import compile_scene
 from .context import Parsed
-from .model import SCENE_FORMAT, SCENE_VERSION, SHOT_KINDS, SceneModel
+from .quick_check import quick_scene
 from .timeline import Scene
 from .upgrade import from_v1_location, is_v1, upgrade_v1
+
+if TYPE_CHECKING:
+    from pydantic import ValidationError
+
+    from .model import SceneModel
 
 __all__ = ["load_scene", "scene_from_json", "validate_scene"]
 
 Loc = list[str | int]
+# As scene/model.py has them (a test ties them): the models are imported only to word an error.
+SCENE_FORMAT = "inbetweener/scene"
+SCENE_VERSION = 2
+SHOT_KINDS = tuple(KINDS)
 
 
 def load_scene(path: str | os.PathLike[str]) -> Scene:
@@ -136,6 +144,13 @@ def validate_scene(doc: Any, *, source: str = "<scene>") -> tuple[SceneModel, di
             f"{source}: version: this inbetweener reads scene versions 1 and {SCENE_VERSION}, "
             f"the file is version {_short(version)}"
         )
+    quick = quick_scene(doc)
+    if quick is not None:
+        return quick, doc, locate
+    from pydantic import ValidationError
+
+    from .model import SceneModel
+
     try:
         model = SceneModel.model_validate(doc)
     except ValidationError as exc:

@@ -22,12 +22,11 @@ from ..frame import Layer
 from ..style import GRID_STYLE, Style
 from .clips import FigureClip, TurnClip
 from .context import Context, Loc
-from .model import AnalogShot, TrackModel, TurnShot
-from .surface_model import EllipsoidModel, ExpressionSurfaceModel, SamplesModel
 
 if TYPE_CHECKING:
     from ..surface import Projected
     from .figure_model import FigureModel
+    from .model import AnalogShot, TrackModel, TurnShot
 
 __all__ = ["compile_analog", "compile_turn", "turned_layer"]
 
@@ -126,13 +125,15 @@ def _surface(ctx: Context, spec: Any, loc: Loc) -> Any:
             return Surface.head()
         if spec == "sphere":
             return Surface.ellipsoid(1.0, 1.0, 1.0)
-        if isinstance(spec, EllipsoidModel):
+        # The models, or the quick check's records of them (scene/quick_check.py): told
+        # apart by the field each has alone, as the schema's union tells them apart.
+        if hasattr(spec, "ellipsoid"):
             return Surface.ellipsoid(*spec.ellipsoid)
-        if isinstance(spec, ExpressionSurfaceModel):
+        if hasattr(spec, "expression"):
             return Surface.expression(
                 spec.expression, extent=spec.extent, where=f"{ctx.where(loc)}.expression"
             )
-        if isinstance(spec, SamplesModel):
+        if hasattr(spec, "samples"):
             return Surface.fit([list(r) for r in spec.samples])
     except InbetweenerError as exc:
         raise ctx.fail(loc, str(exc)) from None

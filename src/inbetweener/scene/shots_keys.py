@@ -9,7 +9,7 @@ that meet halfway are reported by ``inbetweener check``, not in the middle of a 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,7 +20,9 @@ from ..core.timing import TimingError
 from ..style import Style
 from .clips import MotionClip, StillClip, Transition
 from .context import Context, Loc
-from .model import HoldShot, PartModel, Type1Shot, Type2Shot
+
+if TYPE_CHECKING:
+    from .model import HoldShot, PartModel, Type1Shot, Type2Shot
 
 __all__ = ["compile_hold", "compile_type1", "compile_type2"]
 

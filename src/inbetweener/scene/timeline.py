@@ -16,7 +16,7 @@ import math
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,7 +28,9 @@ from ..frame import Frame, Layer
 from ..limits import MAX_SCENE_FRAMES
 from ..style import RGBA, Style, parse_colour
 from .clips import Clip
-from .model import SceneModel
+
+if TYPE_CHECKING:
+    from .model import SceneModel
 
 __all__ = ["Carry", "Scene", "SceneLayer"]
 
