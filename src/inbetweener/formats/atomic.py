@@ -12,7 +12,6 @@ import contextlib
 import errno
 import os
 import re
-import socket
 import stat
 import tempfile
 from collections.abc import Iterator
@@ -34,7 +33,9 @@ _OUTPUT_ERRNOS = {
     errno.ENAMETOOLONG, errno.EISDIR, errno.ENOTDIR,
 }  # fmt: skip
 _NAME_IN_PART = 100  # bytes of the final name kept in a temporary's (names are at most 255)
-_HOST = re.sub(r"[^A-Za-z0-9_]", "_", socket.gethostname())[:40] or "host"
+# The host name as socket.gethostname() gives it, without importing socket (10 ms at start).
+_NODE = os.uname().nodename if hasattr(os, "uname") else os.environ.get("COMPUTERNAME", "")
+_HOST = re.sub(r"[^A-Za-z0-9_]", "_", _NODE)[:40] or "host"
 _PART = re.compile(r"^\.(?P<name>.+)\.(?P<host>[A-Za-z0-9_]+)-(?P<pid>\d+)-[^.]*\.part(\.\w+)?$")
 
 
