@@ -181,6 +181,12 @@ class Preview {
     return this.frames.get(i);
   }
 
+  /** Frames fetched by another module (playback.js) for the current token. */
+  add(frames) {
+    for (const [k, v] of Object.entries(frames)) this.frames.set(+k, v);
+    this._emit("more");
+  }
+
   /** Frame i, or while it is being recomputed after an edit, its drawing before the edit
    * (for the onion skin, which follows the frame on screen by one request). */
   frameOrBefore(i) {

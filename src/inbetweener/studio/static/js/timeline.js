@@ -3,6 +3,7 @@
 
 import { post } from "./api.js";
 import { say } from "./messages.js";
+import { player } from "./playback.js";
 import { preview } from "./preview.js";
 import { stage } from "./stage.js";
 import { store } from "./store.js";
@@ -11,8 +12,8 @@ import { $, h, setChildren, setText } from "./util.js";
 class Timeline {
   constructor() {
     this.playing = false;
-    this.timer = null;
     this.shown = 0; // frames shown while playing (the tests count them)
+    this.player = player; // the clock and the frames fetched ahead (playback.js)
   }
 
   mount() {
@@ -67,31 +68,21 @@ class Timeline {
     this.playing = true;
     this.shown = 0;
     $("#play").textContent = "⏸";
-    const fps = preview.summary?.fps || 12;
-    let last = performance.now();
-    let debt = 0;
-    const tick = (now) => {
-      if (!this.playing) return;
-      debt += (now - last) / 1000;
-      last = now;
-      if (debt >= 1 / fps) {
-        debt = Math.min(debt - 1 / fps, 1 / fps);
-        const n = preview.count;
-        if (store.frame + 1 >= n && !$("#loop").checked) return this.stop();
-        if (preview.frame((store.frame + 1) % n)) {
-          store.setFrame((store.frame + 1) % n);
-          this.shown++;
-          stage.invalidate();
-        } else preview.prefetch();
-      }
-      this.timer = requestAnimationFrame(tick);
-    };
-    this.timer = requestAnimationFrame(tick);
+    // At the scene's own rate, the frames ahead fetched before they are due (playback.js).
+    player.start({
+      loop: () => $("#loop").checked,
+      show: (i) => {
+        store.setFrame(i);
+        this.shown++;
+        stage.invalidate();
+      },
+      end: () => this.stop(),
+    });
   }
 
   stop() {
     this.playing = false;
-    cancelAnimationFrame(this.timer);
+    player.stop();
     $("#play").textContent = "▶︎";
   }
 
