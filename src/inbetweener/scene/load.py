@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 from typing import TYPE_CHECKING, Any
 
 from ..formats.jsonio import FormatError, read_json, where
@@ -144,7 +145,9 @@ def validate_scene(doc: Any, *, source: str = "<scene>") -> tuple[SceneModel, di
             f"{source}: version: this inbetweener reads scene versions 1 and {SCENE_VERSION}, "
             f"the file is version {_short(version)}"
         )
-    quick = quick_scene(doc)
+    # The models, once built in this process (a studio, a notebook), validate a large
+    # document faster than the quick check; before that, building them costs more.
+    quick = None if "inbetweener.scene.model" in sys.modules else quick_scene(doc)
     if quick is not None:
         return quick, doc, locate
     from pydantic import ValidationError
