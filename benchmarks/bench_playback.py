@@ -6,8 +6,9 @@ The real ``inbetweener studio`` in headless chromium (Playwright, as the browser
 page opens the scene (Oba-Q, 48 frames at 12 fps) and the play button is pressed: "at once",
 as soon as the first frame is on screen (the other frames not fetched yet), and "idle", once
 the page has asked the server for nothing for a second. For ``--seconds`` the page records
-when each frame is shown; the figures are the frames shown per second (the scene's rate is
-the goal) and the longest gap between two of them. ``--against OTHER/src`` runs another
+when each frame is shown; the figures are the scene's frames played per second (a frame
+passed over by a late display frame counted: the scene's rate is the goal), the frames
+shown per second, and the longest gap between two of them. ``--against OTHER/src`` runs another
 checkout's studio (an older commit) in the same rounds, alternating, so that a change is
 measured against its baseline in the same minutes of a shared machine.
 """
@@ -52,13 +53,17 @@ def play(b: Any, url: str, *, seconds: float, idle: bool) -> dict[str, float]:
         page.click("#play")
         shown: list[list[float]] = page.evaluate("() => window.__shown")
         fps = float(page.evaluate("() => window.studio.preview.summary.fps"))
+        count = int(page.evaluate("() => window.studio.preview.count"))
     finally:
         page.close()
     times = [t for t, _ in shown]
     gaps = [b - a for a, b in itertools.pairwise(times)] or [float("inf")]
     span = times[-1] - times[0] if len(times) > 1 else float("inf")
+    # The scene's frames advanced, a frame skipped by a late display frame counted too.
+    advanced = sum((b - a) % count for (_, a), (_, b) in itertools.pairwise(shown))
     return {
         "rate": 1000 * (len(times) - 1) / span,
+        "advance": 1000 * advanced / span,
         "worst_gap": max(gaps),
         "median_gap": statistics.median(gaps),
         "fps": fps,
@@ -112,11 +117,13 @@ def main() -> None:
     )
     for (label, when), runs in results.items():
         rates = [r["rate"] for r in runs]
+        advance = [r["advance"] for r in runs]
         gaps = [r["worst_gap"] for r in runs]
         print(
-            f"  {label}, play pressed {when}: {min(rates):.1f}-{max(rates):.1f} frames/s "
-            f"(the scene's rate {runs[0]['fps']:g}); longest gap {min(gaps):.0f}-{max(gaps):.0f} "
-            f"ms; median gap {statistics.median(r['median_gap'] for r in runs):.0f} ms"
+            f"  {label}, play pressed {when}: the scene played at {min(advance):.1f}-"
+            f"{max(advance):.1f} frames/s (its rate {runs[0]['fps']:g}), {min(rates):.1f}-"
+            f"{max(rates):.1f} frames/s shown; longest gap {min(gaps):.0f}-{max(gaps):.0f} ms; "
+            f"median gap {statistics.median(r['median_gap'] for r in runs):.0f} ms"
         )
 
 

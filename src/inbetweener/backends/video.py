@@ -29,12 +29,15 @@ __all__ = ["CODECS", "X264_LINE_ART", "VideoWriter", "even_size"]
 CODECS = {".mp4": ("libx264", "yuv420p"), ".webm": ("libvpx-vp9", "yuv420p")}
 
 # x264 for flat colours and thin lines, measured in benchmarks/bench_mp4.py (RESULTS.md):
-# "superfast" analysis with the macroblock tree and a short lookahead back on (they cost
-# little and halve the file), no adaptive quantisation and no psychovisual tuning (both
-# spend bits on texture a cartoon does not have). At crf 32 an SSIM of about 0.995 against
-# the lossless frames, a smaller file than manim's, in half the CPU time of "veryfast".
-X264_LINE_ART = "mbtree=1:rc-lookahead=10:aq-mode=0:psy=0"
-X264_CRF = 32
+# "ultrafast" analysis (one reference, no sub-pixel refinement, no intra partitions, no
+# deblocking: a flat ground has nothing for them) with what makes such a film small put back
+# on: B-frames, CABAC, the macroblock tree and a short lookahead; no adaptive quantisation
+# and no psychovisual tuning (both spend bits on texture a cartoon does not have). At crf 34
+# an SSIM of about 0.994 against the lossless frames and a film of the size "superfast" made
+# at crf 32 (smaller than manim's), in about a fifth less of x264's CPU time (issue 22).
+X264_PRESET = "ultrafast"
+X264_LINE_ART = "mbtree=1:rc-lookahead=10:aq-mode=0:psy=0:bframes=3:b-adapt=1:cabac=1"
+X264_CRF = 34
 VP9_CRF = 32
 # Rows of background converted on each side of the drawn rows, twice over: wider than the
 # reach of the chroma filter, so converting only those rows gives the very YUV of the whole
@@ -77,7 +80,7 @@ class VideoWriter:
         if codec == "libx264":
             self.stream.options = {
                 "crf": str(X264_CRF if crf is None else crf),
-                "preset": "superfast",
+                "preset": X264_PRESET,
                 "x264-params": X264_LINE_ART,
                 "movflags": "+faststart",
             }
