@@ -8,6 +8,8 @@ render -qh --fps 24`` process (manim's Cairo renderer; it draws and encodes in o
 on the same outlines (benchmarks/blobs.py), the same number of frames. Each repeat runs them
 one after the other; the ratios are of frames per second, best and median, of the same run.
 The films' sizes are compared, and our film's SSIM against our own lossless frames.
+``--against OTHER/src`` also times another checkout's process (an older commit) in the same
+rounds. Our processes run with their bytecode cached, as an installed package has it.
 
 manim lives in a virtual environment of its own (``bash benchmarks/setup_manim.sh``; it
 needs Debian's libcairo2-dev, libpango1.0-dev and pkg-config): ``$MANIM_VENV`` or
@@ -30,7 +32,15 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
 from blobs import H, W, manim_script, scene_doc
-from common import Runs, inbetweener_command, load, report, run_process
+from common import (
+    Runs,
+    bytecode_env,
+    inbetweener_command,
+    load,
+    report,
+    run_process,
+    warm_up,
+)
 from image_measures import ssim
 
 
@@ -51,6 +61,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=240)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument(
+        "--against", type=Path, help="another checkout's src folder, timed in the same rounds"
+    )
     args = parser.parse_args()
     frames, cores = args.frames, os.cpu_count() or 1
     manim = manim_exe()
@@ -61,13 +74,21 @@ def main() -> None:
         scene.write_text(json.dumps(scene_doc(frames)))
         script = tmp / "blobs_scene.py"
         script.write_text(manim_script(frames))
-        one, many, peer = Runs("one"), Runs("many"), Runs("manim")
+        one, many, peer, old = Runs("one"), Runs("many"), Runs("manim"), Runs("old")
         film = tmp / "ours.mp4"
+        old_film = tmp / "old.mp4"
         manim_film = tmp / "media" / "videos" / "blobs_scene" / f"{H}p24" / "blobs.mp4"
+        env = bytecode_env(tmp, None)
+        warm_up(scene, env, tmp)
+        if args.against:
+            warm_up(scene, bytecode_env(tmp, args.against), tmp)
         for _ in range(args.repeat):
             cmd = [*inbetweener_command(), "render", str(scene), "-o", str(film), "-q"]
-            run_process(cmd, one)
-            run_process([*cmd, "--workers", str(cores)], many)
+            run_process(cmd, one, env=env)
+            run_process([*cmd, "--workers", str(cores)], many, env=env)
+            if args.against:
+                cmd_old = [*cmd[:-3], "-o", str(old_film), "-q"]
+                run_process(cmd_old, old, env=bytecode_env(tmp, args.against))
             if manim is not None:
                 shutil.rmtree(tmp / "media", ignore_errors=True)
                 run_process(
@@ -96,6 +117,12 @@ def main() -> None:
             ("SSIM against our lossless frames, min", min(scores),
              f"(mean {np.mean(scores):.4f}, {len(scores)} frames; goal >= 0.99)"),
         ]  # fmt: skip
+        if args.against:
+            rows += [
+                ("the other tree, 1 process: best / median", frames / old.best,
+                 f"frames/s / {frames / old.median:.1f}; this tree {old.best / one.best:.3f}x"),
+                ("the other tree's film size", old_film.stat().st_size / 1024, "KiB"),
+            ]  # fmt: skip
         if manim is None:
             print(
                 "manim is not installed (bash benchmarks/setup_manim.sh, after apt-get install "
@@ -109,7 +136,7 @@ def main() -> None:
                  f"frames/s / {frames / peer.median:.1f}; CPU {peer.best_cpu:.2f} s"),
                 ("manim film size", manim_size / 1024, "KiB"),
                 ("ratio of frames/s, 1 process / manim, best (median)", peer.best / one.best,
-                 f"x ({peer.median / one.median:.2f}x; goal >= 2x)"),
+                 f"x ({peer.median / one.median:.2f}x; goal >= 3x, issue 22)"),
                 (f"ratio of frames/s, --workers {cores} / manim, best (median)",
                  peer.best / many.best, f"x ({peer.median / many.median:.2f}x)"),
                 ("ratio of film sizes, ours / manim's", ours_size / manim_size, "(goal <= 1)"),

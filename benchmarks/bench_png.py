@@ -13,6 +13,9 @@ machine's cores give together: a CPU-bound Python loop run alone and as many at 
 are cores (the throughput of the many over the one is what ``--workers`` can gain at most:
 2 on two idle cores of one's own, less on shared ones). Run it from a virtual environment
 (``python -m venv V && V/bin/pip install -e .``) to time what a user's installation does.
+``--against OTHER/src`` also times another checkout's processes (an older commit) in the same
+rounds. Every process runs with its bytecode cached, as an installed package has it (see
+bench_startup.py).
 """
 
 from __future__ import annotations
@@ -32,13 +35,25 @@ import numpy as np
 from PIL import Image
 
 from blobs import H, W, scene_doc, synfig_doc
-from common import Runs, inbetweener_command, load, report, run_process
+from common import (
+    Runs,
+    bytecode_env,
+    inbetweener_command,
+    load,
+    report,
+    run_process,
+    warm_up,
+)
+
+HERE_SRC = Path(__file__).resolve().parent.parent / "src"
 
 
-def time_ours(scene: Path, out: Path, workers: int, runs: Runs, frames: int) -> None:
+def time_ours(
+    scene: Path, out: Path, workers: int, runs: Runs, frames: int, *, env: dict[str, str]
+) -> None:
     shutil.rmtree(out, ignore_errors=True)
     cmd = [*inbetweener_command(), "render", str(scene), "-o", str(out), "-q"]
-    run_process([*cmd, "--workers", str(workers)], runs)
+    run_process([*cmd, "--workers", str(workers)], runs, env=env)
     assert len(list(out.glob("*.png"))) == frames
 
 
@@ -145,6 +160,9 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=241)
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--breakdown", action="store_true")
+    parser.add_argument(
+        "--against", type=Path, help="another checkout's src folder, timed in the same rounds"
+    )
     args = parser.parse_args()
     frames, cores = args.frames, os.cpu_count() or 1
     exe = shutil.which("synfig")
@@ -157,12 +175,20 @@ def main() -> None:
         if args.breakdown:
             breakdown(scene, frames)
         one, many, syn = Runs("one"), Runs("many"), Runs("synfig")
+        old_one, old_many = Runs("old one"), Runs("old many")
+        env, old_env = bytecode_env(tmp, HERE_SRC), bytecode_env(tmp, args.against)
+        warm_up(scene, env, tmp)
+        if args.against:
+            warm_up(scene, old_env, tmp)
         capacity: list[float] = []
         started = load()
         for _ in range(args.repeat):
             capacity.append(core_throughput(cores))
-            time_ours(scene, tmp / "one", 1, one, frames)
-            time_ours(scene, tmp / "many", cores, many, frames)
+            time_ours(scene, tmp / "one", 1, one, frames, env=env)
+            time_ours(scene, tmp / "many", cores, many, frames, env=env)
+            if args.against:
+                time_ours(scene, tmp / "old1", 1, old_one, frames, env=old_env)
+                time_ours(scene, tmp / "old2", cores, old_many, frames, env=old_env)
             if exe is not None:
                 time_synfig(exe, sif, tmp / "synfig", syn, frames)
         for name in sorted(p.name for p in (tmp / "one").glob("*.png"))[:: max(1, frames // 5)]:
@@ -178,6 +204,13 @@ def main() -> None:
         (f"the machine: {cores} CPU-bound processes at once over one, median (worst)",
          statistics.median(capacity), f"x ({min(capacity):.2f}x; {cores}x on free cores)"),
     ]  # fmt: skip
+    if args.against:
+        rows += [
+            ("the other tree, 1 process: best / median", old_one.best,
+             f"s / {old_one.median:.3f} s; this tree {one.best / old_one.best:.3f} of it"),
+            (f"the other tree, --workers {cores}: best / median", old_many.best,
+             f"s / {old_many.median:.3f} s; this tree {many.best / old_many.best:.3f} of it"),
+        ]  # fmt: skip
     if exe is None:
         print("synfig is not installed (apt-get install -y synfig): no ratio measured")
     else:
@@ -185,9 +218,9 @@ def main() -> None:
             ("synfig CLI: best / median", syn.best, f"s / {syn.median:.3f} s"),
             ("synfig CLI: CPU", syn.best_cpu, "s"),
             ("ratio synfig / 1 process, best (median)", syn.best / one.best,
-             f"x ({syn.median / one.median:.1f}x; goal >= 10x)"),
+             f"x ({syn.median / one.median:.1f}x; goal >= 25x, issue 22)"),
             (f"ratio synfig / --workers {cores}, best (median)", syn.best / many.best,
-             f"x ({syn.median / many.median:.1f}x; goal >= 20x)"),
+             f"x ({syn.median / many.median:.1f}x; goal >= 30x, issue 22)"),
             ("ratio of CPU time, synfig / 1 process", syn.best_cpu / one.best_cpu, "x"),
         ]  # fmt: skip
     report(

@@ -17,6 +17,7 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from collections.abc import Callable, Sequence  # noqa: E402
 from dataclasses import dataclass, field  # noqa: E402
+from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -110,3 +111,22 @@ def load() -> str:
 def inbetweener_command() -> list[str]:
     """How this interpreter starts the command line (a venv's interpreter is a user's)."""
     return [sys.executable, "-m", "inbetweener"]
+
+
+def bytecode_env(tmp: Path, src: Path | None) -> dict[str, str]:
+    """The environment of a child process that runs ``src`` (a checkout's src folder; None:
+    as this one) with its bytecode cached in ``tmp``, as an installed package has it (pip
+    compiles it): a source tree run with ``PYTHONDONTWRITEBYTECODE=1``, as on the shared
+    machine, compiles every module of its own at each start."""
+    env = dict(ORIGINAL_ENV)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = str(tmp / "pycache")
+    if src is not None:
+        env["PYTHONPATH"] = str(src.resolve())
+    return env
+
+
+def warm_up(scene: Path, env: dict[str, str], tmp: Path) -> None:
+    """One frame of ``scene`` rendered with ``env``: its bytecode cached, its files read."""
+    cmd = [*inbetweener_command(), "render", str(scene), "-o", str(tmp / "warm.png")]
+    run_process([*cmd, "--frames", "1-1", "-q"], Runs("warm-up"), env=env)
