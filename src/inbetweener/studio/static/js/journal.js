@@ -19,7 +19,15 @@ export function diff(a, b, path = [], ops = []) {
   if (a === b) return ops;
   if (Array.isArray(a) && Array.isArray(b)) {
     if (a.length === b.length) {
-      for (let i = 0; i < a.length; i++) diff(a[i], b[i], [...path, i], ops);
+      // Most items are the same (a drawing's rows after a nudge): they are compared in place,
+      // and only a changed one is walked into (its path made), so a 20,000-row drawing costs
+      // comparisons, not 20,000 paths and calls.
+      for (let i = 0; i < a.length; i++) {
+        const x = a[i];
+        const y = b[i];
+        if (x === y || (Array.isArray(x) && Array.isArray(y) && sameRow(x, y))) continue;
+        diff(x, y, [...path, i], ops);
+      }
       return ops;
     }
     let p = 0;
@@ -40,6 +48,16 @@ export function diff(a, b, path = [], ops = []) {
   }
   ops.push(["set", path, b]);
   return ops;
+}
+
+/** Two arrays of the same primitives (a drawing's [x, y, kind] rows), compared in place. */
+function sameRow(a, b) {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) {
+    const x = a[i];
+    if (x !== b[i] || (x !== null && typeof x === "object")) return false;
+  }
+  return true;
 }
 
 function same(a, b) {
