@@ -5,9 +5,10 @@ Run:  python benchmarks/bench_startup.py [--repeat 20] [--against OTHER/src]
 ``inbetweener --version`` (goal: at most 150 ms) and ``inbetweener render`` of one 1080p
 frame of the benchmark shot to a PNG file (goal: at most 250 ms, issue 22), against the floors
 measured in the same run: the interpreter starting (``python -c pass``) and importing only the
-libraries a render cannot do without (numpy, pydantic, skia; the scene's model is built by
-pydantic at import). Best and median of the repeats. Run it from a virtual environment
-(``python -m venv V && V/bin/pip install -e .``) to time what a user's installation does.
+libraries a render cannot do without (numpy, skia and click; a valid scene is checked without
+pydantic since issue 22, see scene/quick_check.py). Best and median of the repeats. Run it
+from a virtual environment (``python -m venv V && V/bin/pip install -e .``) to time what a
+user's installation does.
 
 ``--against OTHER/src`` also times the same one-frame render from another checkout's
 ``src`` (an older commit: ``git worktree add OTHER COMMIT``), alternating with this one's, so
@@ -51,8 +52,8 @@ def main() -> None:
         png = tmp / "one.png"
         commands = {
             "python -c pass": [py, "-c", "pass"],
-            "import numpy, pydantic, skia": [py, "-c", "import numpy, pydantic, skia"],
-            "import inbetweener.scene (numpy, pydantic, the model)": [
+            "import numpy, skia, click": [py, "-c", "import numpy, skia, click"],
+            "import inbetweener.scene (numpy, the core, the quick check)": [
                 py, "-c", "import inbetweener.scene"],
             "inbetweener --version": [*inbetweener_command(), "--version"],
             "inbetweener render, 1 frame to PNG, -q": [
@@ -83,7 +84,7 @@ def main() -> None:
         assert png.stat().st_size > 0
     version = runs["inbetweener --version"]
     one = runs["inbetweener render, 1 frame to PNG, -q"]
-    floor = runs["import numpy, pydantic, skia"]
+    floor = runs["import numpy, skia, click"]
     rows = [
         (name, 1e3 * r.best, f"ms best, {1e3 * r.median:.1f} median, CPU {1e3 * r.best_cpu:.0f}")
         for name, r in runs.items()
