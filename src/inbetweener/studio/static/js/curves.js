@@ -58,9 +58,7 @@ export function smoothed(name, obj, method, ready) {
     );
   }
   const body = { points: obj.points, closed: obj.closed || [], method, tolerance: TOLERANCE };
-  lanes
-    .get(name)
-    .run(key, body)
+  track(lanes.get(name).run(key, body))
     .then((answer) => {
       if (answer) {
         lastByName.set(name, answer);
@@ -86,6 +84,20 @@ export function smoothed(name, obj, method, ready) {
 // with, is asked for whole, as before.
 
 const strokeCache = new Map(); // stroke key -> Float32Array (its smoothed polyline)
+const inflight = new Set(); // the curve requests not answered yet
+
+/** Settled when the curve requests asked so far are answered (at once when none is out):
+ * the page asks for the preview after them, so that the server answers the nudged stroke's
+ * curve first, not after validating and compiling the whole document (main.js). */
+export function curvesSettled() {
+  return Promise.allSettled([...inflight]).then(() => undefined);
+}
+
+function track(promise) {
+  inflight.add(promise);
+  promise.finally(() => inflight.delete(promise)).catch(() => {});
+  return promise;
+}
 const MAX_STROKES = 20000;
 const assembled = new Map(); // drawing name -> {keys, answer}: the last drawing put together
 
@@ -193,9 +205,7 @@ function strokewise(name, obj, method, ready) {
     method,
     tolerance: TOLERANCE,
   };
-  lanes
-    .get(lane)
-    .run(missing.map((s) => keys[s]), body)
+  track(lanes.get(lane).run(missing.map((s) => keys[s]), body))
     .then((r) => {
       if (r?.whole) wholeOnly.add(name);
       if (r) ready();

@@ -2,6 +2,7 @@
 // browser tests and the benchmark to read what the page did; nothing is evaluated from it).
 
 import { connection, post } from "./api.js";
+import { curvesSettled } from "./curves.js";
 import { ask } from "./dialog.js";
 import { exporter } from "./exporter.js";
 import { files } from "./files.js";
@@ -224,7 +225,8 @@ async function boot() {
       stage.requestCurves();
       stage.invalidate();
     }
-    preview.update();
+    const edited = performance.now();
+    curvesSettled().then(() => preview.update(edited)); // the stroke's curve answered first
   });
   connection.on("online", () => {
     preview.update();

@@ -56,8 +56,8 @@ class Preview {
 
   /** The document changed: compile it and fetch the frame on screen; the onion skin's
    * frames follow in a second request (their previous drawings are shown meanwhile). */
-  async update() {
-    const started = performance.now();
+  /** @param {number} [started] performance.now() of the edit (default: now) */
+  async update(started = performance.now()) {
     this.lastEdit = started;
     const version = store.version;
     this.ticksFor = this.shotKey();
