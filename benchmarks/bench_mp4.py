@@ -120,7 +120,8 @@ def main() -> None:
         if args.against:
             rows += [
                 ("the other tree, 1 process: best / median", frames / old.best,
-                 f"frames/s / {frames / old.median:.1f}; this tree {old.best / one.best:.3f}x"),
+                 f"frames/s / {frames / old.median:.1f}; CPU {old.best_cpu:.2f} s; this tree "
+                 f"{old.best / one.best:.3f}x (median {old.median / one.median:.3f}x)"),
                 ("the other tree's film size", old_film.stat().st_size / 1024, "KiB"),
             ]  # fmt: skip
         if manim is None:
