@@ -10,7 +10,8 @@ when each frame is shown; the figures are the scene's frames played per second (
 passed over by a late display frame counted: the scene's rate is the goal), the frames
 shown per second, and the longest gap between two of them. ``--against OTHER/src`` runs another
 checkout's studio (an older commit) in the same rounds, alternating, so that a change is
-measured against its baseline in the same minutes of a shared machine.
+measured against its baseline in the same minutes of a shared machine; ``--busy N`` keeps N
+CPU-bound processes running beside it (a machine under load, reproducibly).
 """
 
 from __future__ import annotations
@@ -19,7 +20,9 @@ import argparse
 import itertools
 import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -76,6 +79,9 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=1.5 if QUICK else 4.0)
     parser.add_argument("--rounds", type=int, default=1 if QUICK else 2)
     parser.add_argument("--against", type=Path, help="another checkout's src folder")
+    parser.add_argument(
+        "--busy", type=int, default=0, help="CPU-bound processes kept running beside it (load)"
+    )
     args = parser.parse_args()
     why = browser_missing()
     if why:
@@ -84,10 +90,11 @@ def main() -> None:
     trees = [("this tree", HERE_SRC)]
     if args.against:
         trees.append(("the other tree", args.against.resolve()))
+    spinners = [
+        subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(args.busy)
+    ]
     load0 = os.getloadavg()
     results: dict[tuple[str, str], list[dict[str, float]]] = {}
-    import tempfile
-
     with tempfile.TemporaryDirectory() as tmp, browser() as b:
         folder = Path(tmp)
         path = folder / "obaq.json"
@@ -110,10 +117,13 @@ def main() -> None:
                 finally:
                     studio.stop()
     load1 = os.getloadavg()
+    for spinner in spinners:
+        spinner.kill()
+        spinner.wait()
     print(
         f"## Preview playback of examples/obaq.json, {args.seconds:g} s a run, {args.rounds} "
-        f"rounds (load average {load0[0]:.2f} before, {load1[0]:.2f} after, on "
-        f"{os.cpu_count()} cores)"
+        f"rounds, {args.busy} CPU-bound processes beside it (load average {load0[0]:.2f} "
+        f"before, {load1[0]:.2f} after, on {os.cpu_count()} cores)"
     )
     for (label, when), runs in results.items():
         rates = [r["rate"] for r in runs]
