@@ -193,3 +193,19 @@ def test_the_changed_documents_were_often_vouched_for() -> None:
     if len(VOUCHED) < 50:
         pytest.skip("run with the test above")
     assert 0.1 < sum(VOUCHED) / len(VOUCHED) < 0.95, sum(VOUCHED)
+
+
+def test_threads_checking_at_once_each_count_their_own_rows() -> None:
+    """A studio validates in a thread pool: each document's rows are its own."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    rows = [[float(i), 0.0, "smooth"] for i in range(quick_check.MAX_ROWS // 2 + 1)]
+    rows[0][2], rows[-1][2] = "start", "end"
+    shot = {"kind": "hold", "drawing": "a", "frames": 1}
+    doc = {"version": 2, "drawings": {"a": {"points": rows}},
+           "layers": [{"name": "l", "shots": [shot]}]}  # fmt: skip
+    # Together the four are above the bound; each alone is below it.
+    with ThreadPoolExecutor(4) as pool:
+        made = list(pool.map(lambda _: quick_check.quick_scene(doc), range(8)))
+    assert all(m is not None for m in made)
+    assert all(m == made[0] for m in made)

@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -70,7 +71,7 @@ class _Compiler:
         self.defs: dict[str, Any] = schema.get("$defs", {})
         self.done: dict[str, Check] = {}
         self.classes: dict[str, type[Record]] = {}
-        self.rows = 0  # point rows seen in the document being checked
+        self.seen = threading.local()  # .rows: point rows of the document this thread checks
 
     def ref(self, name: str) -> Check:
         if name not in self.done:
@@ -277,7 +278,7 @@ class _Compiler:
                 return _no
         lo0, hi0, lo1, hi1 = (prefix[i][b] for i in (0, 1) for b in ("minimum", "maximum"))
         kinds = frozenset(prefix[2]["enum"])
-        compiler = self
+        seen = self.seen
 
         def check(v: Any) -> Any:
             if type(v) is not list or len(v) != 3:
@@ -293,8 +294,8 @@ class _Compiler:
                 and k in kinds
             ):
                 raise _No
-            compiler.rows += 1
-            if compiler.rows > MAX_ROWS:
+            seen.rows += 1
+            if seen.rows > MAX_ROWS:
                 raise _No
             return (float(x), float(y), k)
 
@@ -384,28 +385,29 @@ _AFTER: dict[str, Callable[[Any], None]] = {"CarryModel": _carry, "SceneModel": 
 # Checked by the models only: records of these would not be what the compilers expect.
 _MODELS_ONLY = ("FigureModel",)
 
-_compiler: _Compiler | None = None
-_check: Check | None = None
+_built: tuple[_Compiler, Check] | None = None
+_building = threading.Lock()
 
 
 def _scene_check() -> tuple[_Compiler, Check]:
-    global _compiler, _check
-    if _compiler is None or _check is None:
-        schema = json.loads(SCHEMA.read_text(encoding="utf-8"))
-        compiler = _Compiler(schema)
-        for name in _MODELS_ONLY:
-            compiler.done[name] = _no
-        top = {k: v for k, v in schema.items() if k != "$defs"}
-        _check = compiler.node(top, title="SceneModel")
-        _compiler = compiler
-    return _compiler, _check
+    """The schema's checks, compiled at the first call (once, whichever thread calls)."""
+    global _built
+    with _building:
+        if _built is None:
+            schema = json.loads(SCHEMA.read_text(encoding="utf-8"))
+            compiler = _Compiler(schema)
+            for name in _MODELS_ONLY:
+                compiler.done[name] = _no
+            top = {k: v for k, v in schema.items() if k != "$defs"}
+            _built = (compiler, compiler.node(top, title="SceneModel"))
+        return _built
 
 
 def quick_scene(doc: Any) -> Any | None:
     """The records of a version 2 scene document, as the models would make them, or None
     when this check cannot vouch for the document (then ask the models)."""
     compiler, check = _scene_check()
-    compiler.rows = 0
+    compiler.seen.rows = 0
     try:
         out = check(doc)
     except (_No, RecursionError):
