@@ -209,3 +209,16 @@ def test_threads_checking_at_once_each_count_their_own_rows() -> None:
         made = list(pool.map(lambda _: quick_check.quick_scene(doc), range(8)))
     assert all(m is not None for m in made)
     assert all(m == made[0] for m in made)
+
+
+def test_rows_with_a_width_factor_are_checked_as_the_models_check_them() -> None:
+    rows: list[list[Any]] = [[0, 0, "start", 1], [10, 5, "smooth"], [20, 0, "end", 0.5]]
+    shot = {"kind": "hold", "drawing": "a", "frames": 1}
+    doc: dict[str, Any] = {"version": 2, "drawings": {"a": {"points": rows}},
+                           "layers": [{"name": "l", "shots": [shot]}]}  # fmt: skip
+    assert same_as_the_models(doc)
+    for bad in ([0, 0, "start", -1], [0, 0, "start", 101], [0, 0, "start", "1"], [0, 0]):
+        doc["drawings"]["a"]["points"] = [bad, *rows[1:]]
+        assert quick_check.quick_scene(doc) is None
+        with pytest.raises(ValidationError):
+            SceneModel.model_validate(doc)

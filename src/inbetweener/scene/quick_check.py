@@ -131,6 +131,18 @@ class _Compiler:
             return tagged
         if keys != {which}:
             return _no
+        lengths = [_fixed_length(o) for o in s[which]]
+        if None not in lengths and len(set(lengths)) == len(lengths):
+            # Arrays of different fixed lengths (a point row of three or of four): only the
+            # one of the value's length can take it.
+            by_length = dict(zip(lengths, options, strict=True))
+
+            def by_len(v: Any) -> Any:
+                if type(v) is not list or len(v) not in by_length:
+                    raise _No
+                return by_length[len(v)](v)
+
+            return by_len
 
         def one_of(v: Any) -> Any:
             # Exactly one member must take the value: where two would, the models' rules of
@@ -251,7 +263,7 @@ class _Compiler:
             parts = [self.node(p) for p in s["prefixItems"]]
             if "items" in s or lo != len(parts) or hi != len(parts):
                 return _no
-            if len(parts) == 3 and s["prefixItems"][2].get("enum") == [
+            if len(parts) in (3, 4) and s["prefixItems"][2].get("enum") == [
                 "start", "smooth", "corner", "end"
             ]:  # fmt: skip
                 return self.row(s["prefixItems"])
@@ -272,13 +284,24 @@ class _Compiler:
         return many
 
     def row(self, prefix: list[dict[str, Any]]) -> Check:
-        """A point row, [x, y, kind]: the one check made per point, so made quickly."""
-        for p in prefix[:2]:
+        """A point row, [x, y, kind] (or [x, y, kind, width]: its fourth a number checked as
+        the schema says): the one check made per point, so made quickly."""
+        for p in [prefix[0], prefix[1], *prefix[3:]]:
             if set(p) - _IGNORED != {"type", "minimum", "maximum"} or p["type"] != "number":
                 return _no
         lo0, hi0, lo1, hi1 = (prefix[i][b] for i in (0, 1) for b in ("minimum", "maximum"))
         kinds = frozenset(prefix[2]["enum"])
         seen = self.seen
+        if len(prefix) == 4:
+            width = self.number(prefix[3], set(prefix[3]) - _IGNORED)
+            plain = self.row(prefix[:3])
+
+            def wide(v: Any) -> Any:
+                if type(v) is not list or len(v) != 4:
+                    raise _No
+                return (*plain(v[:3]), width(v[3]))
+
+            return wide
 
         def check(v: Any) -> Any:
             if type(v) is not list or len(v) != 3:
@@ -354,6 +377,14 @@ class _Compiler:
             return v
 
         return check
+
+
+def _fixed_length(s: dict[str, Any]) -> int | None:
+    """The length of the arrays a schema node takes, when they all have one (a tuple)."""
+    n = len(s.get("prefixItems", ()))
+    if s.get("type") == "array" and n and s.get("minItems") == n == s.get("maxItems"):
+        return n
+    return None
 
 
 def _boolean(v: Any) -> Any:

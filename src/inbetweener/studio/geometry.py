@@ -22,6 +22,7 @@ import numpy as np
 
 from .._types import FloatArray
 from ..backends.pen import stroke_polylines
+from ..backends.weight import profiled, stroke_weights
 from ..core.drawing import CORNER, END, SMOOTH, START, Drawing, DrawingError
 from ..core.smooth import DEFAULT_METHOD, METHODS, smooth
 from ..errors import InbetweenerError
@@ -82,6 +83,14 @@ def _layer_parts(layer: Layer, tolerance: float) -> tuple[dict[str, Any], FloatA
         "closed": list(layer.drawing.closed),
         "counts": [len(line) for line in lines],
     }
+    d = layer.drawing
+    weights = {
+        str(k): b64(stroke_weights(lines[k], d, k, st))
+        for k, st in enumerate(layer.styles)
+        if profiled(d, st)
+    }
+    if weights:  # a line weight along these strokes: the full width at every sample
+        head["weights"] = weights
     return head, (np.concatenate(lines) if lines else np.zeros((0, 2)))
 
 
@@ -123,9 +132,9 @@ def _rows_kinds(rows: Sequence[Any]) -> tuple[FloatArray, list[int]]:
     xy = np.zeros((len(rows), 2))
     kinds = []
     for i, row in enumerate(rows):
-        if not (isinstance(row, (list, tuple)) and len(row) == 3):
+        if not (isinstance(row, (list, tuple)) and len(row) in (3, 4)):
             raise DrawingError(f"point {i}: expected [x, y, kind], got {str(row)[:40]}")
-        x, y, kind = row
+        x, y, kind = row[:3]  # (a fourth element, the line weight, draws no other curve)
         if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (x, y)):
             raise DrawingError(f"point {i}: coordinates must be numbers")
         if not (abs(x) <= COORD_LIMIT and abs(y) <= COORD_LIMIT):  # (False for NaN too)
