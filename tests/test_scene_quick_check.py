@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from pydantic import BaseModel, ValidationError
 
 from inbetweener.scene import load, quick_check
-from inbetweener.scene.model import SHOT_KINDS, SceneModel
+from inbetweener.scene.model import SceneModel
 from inbetweener.scene.upgrade import is_v1, upgrade_v1
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
@@ -128,7 +128,6 @@ def test_the_constants_the_loader_keeps_are_the_models() -> None:
     from inbetweener.scene import model
 
     assert (load.SCENE_FORMAT, load.SCENE_VERSION) == (model.SCENE_FORMAT, model.SCENE_VERSION)
-    assert load.SHOT_KINDS == SHOT_KINDS
 
 
 json_values = st.recursive(

@@ -214,6 +214,20 @@ def _animation(name: str, description: str, label: str | None = None) -> Writer:
     )
 
 
+def _image(name: str, description: str) -> Writer:
+    return Writer(
+        name,
+        {f".{name}": name},
+        _W + "ImageOptions",
+        _W + "write_image",
+        _W + "image_options",
+        picked_by=(f".{name}",),
+        flags=RASTER_FLAGS,
+        holds="one frame",
+        description=description,
+    )
+
+
 def _plotter(name: str, formats: Mapping[str, str], description: str, label: str) -> Writer:
     return Writer(
         name,
@@ -250,28 +264,8 @@ WRITERS: dict[str, Writer] = {
         _animation("gif", "animated GIF", "Animated GIF"),
         _animation("apng", "animated PNG"),
         _animation("webp", "animated WebP"),
-        Writer(
-            "png",
-            {".png": "png"},
-            _W + "ImageOptions",
-            _W + "write_image",
-            _W + "image_options",
-            picked_by=(".png",),
-            flags=RASTER_FLAGS,
-            holds="one frame",
-            description="one frame, pixels",
-        ),
-        Writer(
-            "svg",
-            {".svg": "svg"},
-            _W + "ImageOptions",
-            _W + "write_image",
-            _W + "image_options",
-            picked_by=(".svg",),
-            flags=RASTER_FLAGS,
-            holds="one frame",
-            description="one frame, vector",
-        ),
+        _image("png", "one frame, pixels"),
+        _image("svg", "one frame, vector"),
         _plotter("hpgl", {".hpgl": "hpgl", ".plt": "hpgl"}, "HPGL", "Plotter, HPGL"),
         _plotter("gcode", {".gcode": "gcode", ".nc": "gcode"}, "G-code", "Plotter, G-code"),
         _plotter("plotter-svg", {".svg": "svg"}, "plotter SVG, mm", "Plotter SVG (mm)"),
@@ -418,13 +412,13 @@ CURVES: dict[str, CurveGenerator] = {
         CurveGenerator(
             "analog",
             "the paper's analog circuit response",
-            _S + "rows_analog",
+            "inbetweener.core.smooth_analog:rows_analog",
             "SPEC 3; core/curves.py analog_curve",
         ),
         CurveGenerator(
             "analog_smooth",
             "the analog response with one tangent shared at every smooth point",
-            _S + "rows_analog",
+            "inbetweener.core.smooth_analog:rows_analog",
             "SPEC 3 (beyond the paper); core/joints.py shared_triangles",
             shares_tangents=True,
             fades="a segment between one control triangle and two (drawn both ways, blended)",
@@ -432,7 +426,7 @@ CURVES: dict[str, CurveGenerator] = {
         CurveGenerator(
             "analog_landed",
             "analog_smooth, landing on each point by a parabola instead of the response's hook",
-            _S + "rows_landed",
+            "inbetweener.core.smooth_landed:rows_landed",
             "SPEC 3 (beyond the paper); core/curves.py landed_weights",
             shares_tangents=True,
             front="inbetweener.core.joints:LANDED_FRONT",
@@ -441,20 +435,20 @@ CURVES: dict[str, CurveGenerator] = {
         CurveGenerator(
             "quadratic",
             "the parabola on Q, a quadratic Bezier P1 Q P2",
-            _S + "rows_quadratic",
+            "inbetweener.core.smooth_cubic:rows_quadratic",
             "SPEC 2-3 (beyond the paper)",
         ),
         CurveGenerator(
             "cubic",
             "a cubic Hermite curve on Q, tangent-continuous at smooth points",
-            _S + "rows_cubic",
+            "inbetweener.core.smooth_cubic:rows_cubic",
             "SPEC 3 (beyond the paper)",
             fades="the shared tangent at a hairpin joint, into each segment's own",
         ),
         CurveGenerator(
             "catmull_rom",
             "a uniform Catmull-Rom spline through each smooth run",
-            _S + "rows_catmull_rom",
+            "inbetweener.core.smooth_cubic:rows_catmull_rom",
             "SPEC 3 (beyond the paper)",
         ),
         CurveGenerator(

@@ -24,8 +24,8 @@ from .clips import FigureClip, TurnClip
 from .context import Context, Loc
 
 if TYPE_CHECKING:
+    from ..analog.model import FigureModel
     from ..surface import Projected
-    from .figure_model import FigureModel
     from .model import AnalogShot, TrackModel, TurnShot
 
 __all__ = ["compile_analog", "compile_turn", "turned_layer"]
@@ -51,7 +51,7 @@ def _tracks(
 
 
 def _figure(ctx: Context, spec: str | FigureModel, loc: Loc) -> Any:
-    from ..analog import builtin, builtin_names, figure_from_json
+    from ..analog import builtin, builtin_names, figure_from_model
 
     if isinstance(spec, str):
         if spec in ctx.model.figures:
@@ -65,7 +65,7 @@ def _figure(ctx: Context, spec: str | FigureModel, loc: Loc) -> Any:
             raise ctx.fail(loc, f"figure {spec!r} does not exist (figures: {', '.join(known)})")
     ctx.use("figures", spec.name)
     try:
-        return figure_from_json(spec.model_dump(mode="json", exclude_none=True), where="figure")
+        return figure_from_model(spec)
     except InbetweenerError as exc:
         raise ctx.fail(loc, str(exc)) from None
 
