@@ -57,8 +57,8 @@ class Preview {
 
   /** The document changed: compile it and fetch the frame on screen; the onion skin's
    * frames follow in a second request (their previous drawings are shown meanwhile). */
-  async update() {
-    const started = performance.now();
+  /** @param {number} [started] performance.now() of the edit (default: now) */
+  async update(started = performance.now()) {
     this.lastEdit = started;
     const version = store.version;
     this.ticksFor = this.shotKey();
@@ -187,6 +187,12 @@ class Preview {
     if (!this.editStarted) return;
     this.lastLatency = performance.now() - this.editStarted;
     this.editStarted = 0;
+  }
+
+  /** Frames fetched by another module (playback.js) for the current token. */
+  add(frames) {
+    for (const [k, v] of Object.entries(frames)) this.frames.set(+k, v);
+    this._emit("more");
   }
 
   /** Frame i, or while it is being recomputed after an edit, its drawing before the edit
