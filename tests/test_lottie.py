@@ -94,13 +94,54 @@ def lottie_web() -> Path:
 
 @pytest.mark.parametrize(("name", "frames"), [("wave", (0, 10, 22)), ("walk", (0, 20))])
 def test_lottie_web_plays_what_we_draw(tmp_path: Path, name: str, frames: tuple[int, ...]) -> None:
+    plays_as_ours(tmp_path, EXAMPLES / f"{name}.json", frames)
+
+
+def test_lottie_web_plays_line_weights_as_ours(tmp_path: Path) -> None:
+    """Issue 20: a stroke's width profile (points' width factors blended between keys,
+    tapered ends) is its outline filled in the Lottie, as our raster draws it."""
+    wave = [(20 + 16 * i, 60 + 25 * np.sin(i / 1.5), "smooth") for i in range(11)]
+    rows = [[x, y, "start" if i == 0 else "end" if i == 10 else k]
+            for i, (x, y, k) in enumerate(wave)]  # fmt: skip
+    loop = [
+        [
+            100 + 40 * np.cos(t),
+            150 + 30 * np.sin(t),
+            "start" if j == 0 else "end" if j == 7 else "smooth",
+        ]
+        for j, t in enumerate(np.linspace(0, 2 * np.pi, 8, endpoint=False))
+    ]
+    doc = {
+        "format": "inbetweener/scene", "version": 2,
+        "canvas": {"width": 240, "height": 200, "fps": 12, "background": "#ffffff"},
+        "styles": {"brush": {"width": 9, "taper_start": 0.25, "taper_end": 0.2,
+                             "color": "#203080"}},
+        "drawings": {
+            "a": {"points": [[*r, 0.5] for r in rows] + [[*r, 1.5] for r in loop],
+                  "closed": [1], "style": "brush"},
+            "b": {"points": [[x, y + 8, k, 1.8] for x, y, k in rows]
+                  + [[x + 20, y, k, 0.6] for x, y, k in loop], "closed": [1], "style": "brush"},
+        },
+        "layers": [{"name": "ink", "shots": [{"kind": "type1", "keys": ["a", "b"], "frames": 5}]}],
+    }  # fmt: skip
+    path = tmp_path / "weight.json"
+    path.write_text(json.dumps(doc))
+    plays_as_ours(tmp_path, path, (0, 2, 4))
+    out = tmp_path / "weight.json.lottie.json"
+    assert out.exists() and '"weight 0"' in out.read_text()
+
+
+def plays_as_ours(tmp_path: Path, scene_path: Path, frames: tuple[int, ...]) -> None:
+    """lottie-web in chromium plays the scene's Lottie within RMS 10 of our frames, on the
+    ink alone."""
     sync_api = pytest.importorskip("playwright.sync_api")
     if not CHROMIUM.exists():
         pytest.skip("Debian's chromium is not installed")
     player = lottie_web()
-    scene = load_scene(EXAMPLES / f"{name}.json")
+    name = scene_path.stem
+    scene = load_scene(scene_path)
     size = (scene.width, scene.height)  # full size: the issue's measure (issue 19)
-    out = tmp_path / f"{name}.json"
+    out = tmp_path / f"{name}.json.lottie.json"
     # The film up to the last frame looked at, at the command's default tolerance (where
     # the issue's target is measured).
     render(scene, out, writer="lottie", options=LottieOptions(size=size, tolerance_px=TOLERANCE_PX),

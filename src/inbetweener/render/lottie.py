@@ -19,13 +19,17 @@ layers, in the same order (Lottie lists the top one first), drawing in units of 
 background. Colours keep their alpha (as the opacity of the stroke or the fill). The
 strokes of a compound fill (:attr:`inbetweener.frame.Layer.compound`) are the paths of one
 group, filled together by its fill rule, so holes stay holes. Caps, joins and dashes are
-the stroke's (its first frame's style).
+the stroke's (its first frame's style). A stroke with a line weight (width factors, tapered
+ends: :mod:`inbetweener.backends.weight`) is inked by its outline filled, a group over the
+stroke's own (Lottie strokes have one width along a path).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
+import math
 import zipfile
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -36,6 +40,7 @@ import numpy as np
 from .._types import BoolArray, FloatArray, IntArray
 from ..backends.bezier import fit_strokes, split_to, stroke_breaks_of
 from ..backends.pen import stroke_polylines
+from ..backends.weight import profiled, stroke_weights, weight_outline
 from ..errors import OptionError
 from ..formats.atomic import atomic_path
 from ..frame import Frame
@@ -104,6 +109,7 @@ def lottie_document(
     layer_names: list[tuple[int, str]] = []
     runs: dict[tuple[int, str], list[range]] = {}  # each layer's compound fills, as first seen
     firsts: dict[tuple[int, str, int], int] = {}  # each stroke's first fit (its job)
+    weighted: dict[tuple[int, str, int], list[Any]] = {}  # line weights' outlines per frame
     jobs: list[tuple[FloatArray, IntArray, BoolArray, bool]] = []  # strokes to fit
     fit_px: list[float] = []  # and their tolerances
     for k, frame in enumerate(frames):
@@ -133,8 +139,20 @@ def lottie_document(
                     firsts.setdefault(key, job)
                 else:
                     job = first
+                style = layer.styles[s]
+                if profiled(layer.drawing, style):
+                    # A line weight along the stroke: its ink is the filled outline of a
+                    # round pen of varying size (backends/weight.py), a group of its own
+                    # over the stroke's, whose ink is then left out (its fill is kept).
+                    widths = stroke_weights(own[s], layer.drawing, s, style) * scale * unit
+                    per = weighted.setdefault(key, [None] * len(frames))
+                    outline = _outline_polygons(
+                        line, widths, tolerance=options.tolerance_px / 3 * unit
+                    )
+                    per[k] = (outline, style, layer.opacity)
+                    style = dataclasses.replace(style, width=0.0)
                 slot = slots.setdefault(key, [None] * len(frames))
-                slot[k] = (job, where.closed, layer.styles[s], layer.opacity, shift)
+                slot[k] = (job, where.closed, style, layer.opacity, shift)
     # Every stroke of every frame fitted together (one batch of fits a step for all).
     fitted = fit_strokes(jobs, tolerance=fit_px)
     fits = [_Fit(j[0], j[1], j[2], *got) for j, got in zip(jobs, fitted, strict=True)]
@@ -165,6 +183,8 @@ def lottie_document(
                                    options.tolerance_px / 3 * unit, scale * unit)  # fmt: skip
                     group = min(group, other, key=_length)
                 groups.append(group)
+                if (li, lname, s) in weighted:
+                    groups.append(_weighted_group(weighted[li, lname, s], s))
         groups = _repeated(groups)
         groups.reverse()  # Lottie draws a list's first item on top
         layers.append(
@@ -514,3 +534,79 @@ def write_lottie(job: Any) -> int:
         else:
             tmp.write_text(text, encoding="utf-8")
     return 0
+
+
+def _outline_polygons(line: FloatArray, widths: FloatArray, *, tolerance: float) -> list[Any]:
+    """The outline of a stroke of varying width along ``line`` (widths in the same units) as
+    polygons within ``tolerance``: the discs (as polygons) and hulls of
+    :func:`..backends.weight.weight_outline`, united by skia's path operations (holes by
+    the even-odd rule)."""
+    import skia
+
+    discs, hulls = weight_outline(line, widths)
+    path = skia.Path()
+    path.setFillType(skia.PathFillType.kWinding)
+    for x, y, r in discs:
+        if r <= 0:
+            continue
+        sides = max(8, math.ceil(math.pi / math.acos(max(-1.0, 1.0 - tolerance / r))))
+        # a polygon whose edges' middles are on the circle, turning as the hulls do
+        a = -np.linspace(0.0, 2 * math.pi, sides, endpoint=False)
+        rr = r / math.cos(math.pi / sides)
+        path.addPoly([skia.Point(float(x + rr * math.cos(t)), float(y + rr * math.sin(t)))
+                      for t in a], True)  # fmt: skip
+    for h in hulls:
+        path.addPoly([skia.Point(float(px), float(py)) for px, py in h], True)
+    union = skia.Simplify(path)
+    if union.getFillType() != skia.PathFillType.kEvenOdd:  # what Simplify gives: holes by
+        union = skia.Simplify(union)  # the even-odd rule, as the Lottie fill is written
+    assert union.getFillType() == skia.PathFillType.kEvenOdd
+    polygons: list[Any] = []
+    current: list[list[int]] = []
+    for verb, points in skia.Path.Iter(union, False):
+        if verb == skia.Path.Verb.kMove_Verb:
+            current = [[round(points[0].x()), round(points[0].y())]]
+        elif verb == skia.Path.Verb.kLine_Verb:
+            q = [round(points[1].x()), round(points[1].y())]
+            if q != current[-1]:
+                current.append(q)
+        elif verb in (skia.Path.Verb.kClose_Verb, skia.Path.Verb.kDone_Verb):
+            if len(current) >= 3:
+                polygons.append(current)
+            current = []
+    if len(current) >= 3:
+        polygons.append(current)
+    return polygons
+
+
+def _weighted_group(per_frame: list[Any], s: int) -> dict[str, Any]:
+    """The ink of stroke ``s`` drawn with a line weight: its outline's polygons at every
+    frame (held from frame to frame, as many paths as the frame with the most), filled by
+    the ink's colour."""
+    times = list(range(len(per_frame)))
+    count = max((len(p[0]) for p in per_frame if p is not None), default=0)
+    items: list[dict[str, Any]] = []
+    for c in range(count):
+        polys = [p[0][c] if p is not None and c < len(p[0]) else None for p in per_frame]
+        # lottie-web keeps a shape's first vertex count: every frame's polygon is given the
+        # most (its last vertex repeated), a frame without it one point repeated
+        most = max(len(q) for q in polys if q is not None)
+        values = []
+        for poly in polys:
+            v = poly + [poly[-1]] * (most - len(poly)) if poly is not None else [[0, 0]] * most
+            zeros = [[0, 0]] * most
+            values.append([{"i": zeros, "o": zeros, "v": v, "c": poly is not None}])
+        items.append({"ty": "sh", "nm": f"weight {s}.{c}", "ks": _hold(times, values, shape=True)})
+    shown = next(p for p in per_frame if p is not None)
+    colours, alphas, opacity = [], [], []
+    for p in per_frame:
+        shown = p if p is not None else shown
+        colours.append(_rgba(shown[1].color))
+        alphas.append(_alpha(shown[1].color))
+        opacity.append(round(100 * p[2]) if p is not None else 0)
+    # the outline's holes (a loop's inside) by the even-odd rule, as skia's union gives them
+    items.append({"ty": "fl", "c": _hold(times, colours), "o": _hold(times, alphas), "r": 2})
+    items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]},
+                  "s": {"a": 0, "k": [100, 100]}, "r": {"a": 0, "k": 0},
+                  "o": _hold(times, opacity)})  # fmt: skip
+    return {"ty": "gr", "nm": f"weight {s}", "it": items}
