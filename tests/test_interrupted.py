@@ -156,6 +156,15 @@ def test_resume_redoes_broken_frames_and_refuses_another_render(tmp_path: Path) 
 CONSOLE_SCRIPT = "import sys\nfrom {module} import {name}\nsys.exit({name}())\n"
 
 
+def _entry_point() -> tuple[str, str]:
+    """The module and function the ``inbetweener`` console script runs (pyproject.toml)."""
+    import tomllib
+
+    project = tomllib.loads((Path(__file__).parent.parent / "pyproject.toml").read_text())
+    module, name = project["project"]["scripts"]["inbetweener"].split(":")
+    return module, name
+
+
 def _catches(pid: int, signum: int) -> bool:
     """Whether process ``pid`` has a handler of its own for ``signum`` (/proc's SigCgt)."""
     try:
@@ -171,11 +180,7 @@ def test_the_console_script_guards_the_import_of_the_command_line() -> None:
     imports the command line, as ``python -m inbetweener`` does: importing it imports
     nothing of ours but itself and the package's lazy name table (so a Ctrl-C cannot land
     in our imports unguarded)."""
-    import tomllib
-
-    project = tomllib.loads((Path(__file__).parent.parent / "pyproject.toml").read_text())
-    entry = project["project"]["scripts"]["inbetweener"]
-    module, name = entry.split(":")
+    module, name = _entry_point()
     probe = (
         f"import sys\nfrom {module} import {name}\n"
         "print(sorted(m for m in sys.modules if m.startswith('inbetweener.')))"
@@ -192,10 +197,7 @@ def test_a_signal_as_soon_as_the_console_script_catches_it_is_one_line(
     """SIGTERM sent the moment the console script's entry point has taken the signals over
     (while the command line is still being imported, or already rendering): exit 143 and
     one line, never a traceback."""
-    project = __import__("tomllib").loads(
-        (Path(__file__).parent.parent / "pyproject.toml").read_text()
-    )
-    module, name = project["project"]["scripts"]["inbetweener"].split(":")
+    module, name = _entry_point()
     script = CONSOLE_SCRIPT.format(module=module, name=name)
     scene = tmp_path / "wave.json"
     scene.write_text((EXAMPLES / "wave.json").read_text())

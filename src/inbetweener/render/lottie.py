@@ -557,10 +557,7 @@ def _outline_polygons(line: FloatArray, widths: FloatArray, *, tolerance: float)
                       for t in a], True)  # fmt: skip
     for h in hulls:
         path.addPoly([skia.Point(float(px), float(py)) for px, py in h], True)
-    union = skia.Simplify(path)
-    if union.getFillType() != skia.PathFillType.kEvenOdd:  # what Simplify gives: holes by
-        union = skia.Simplify(union)  # the even-odd rule, as the Lottie fill is written
-    assert union.getFillType() == skia.PathFillType.kEvenOdd
+    union = skia.Simplify(path)  # non-overlapping contours, holes by the even-odd rule
     polygons: list[Any] = []
     current: list[list[int]] = []
     for verb, points in skia.Path.Iter(union, False):

@@ -51,7 +51,6 @@ class Stage {
     this.drawnPart = 0; // pictures painted only in part (the changed strokes' rectangle)
     this.last = null; // what the last picture of the editor drew (see dirtyPart)
     this.cull = null; // while painting in part: {screen, world} rectangles
-    this.afterDraw = [];
     this.events = new Emitter(); // "drawn" after every picture (see onDrawn)
     this.spaceDown = false; // the space bar is held: a drag pans (see holdPan)
   }
@@ -110,9 +109,6 @@ class Stage {
     else if (this.targetAnswer?.fresh) this.drawnFresh = store.version;
     this.drawn++;
     if (part || same) this.drawnPart++;
-    const done = this.afterDraw;
-    this.afterDraw = [];
-    for (const fn of done) fn();
     this.events.emit("drawn");
   }
 
