@@ -124,6 +124,26 @@ def render_seq(scene: Path, out: Path, *extra: str) -> subprocess.CompletedProce
                *extra)  # fmt: skip
 
 
+@pytest.mark.parametrize(
+    "kept", [1, 10, 30, -1], ids=["1-byte", "header-cut", "after-header", "last-byte-cut"]
+)
+def test_resume_redoes_a_frame_cut_anywhere(tmp_path: Path, kept: int) -> None:
+    """A frame cut short anywhere, even by its last byte only, is drawn again on resuming
+    (the resume reads each frame's two ends, not its pixels); the whole frames are kept."""
+    scene = tmp_path / "wave.json"
+    scene.write_text((EXAMPLES / "wave.json").read_text())
+    out = tmp_path / "seq"
+    assert render_seq(scene, out).returncode == 0
+    third, fifth = out / "frame_00003.png", out / "frame_00005.png"
+    whole = third.read_bytes()
+    third.write_bytes(whole[:kept])
+    kept_stamp = fifth.stat().st_mtime_ns
+    assert render_seq(scene, out).returncode == 0
+    with Image.open(third) as again, Image.open(io.BytesIO(whole)) as first:
+        np.testing.assert_array_equal(np.asarray(again), np.asarray(first))
+    assert fifth.stat().st_mtime_ns == kept_stamp
+
+
 def test_resume_redoes_broken_frames_and_refuses_another_render(tmp_path: Path) -> None:
     scene = tmp_path / "wave.json"
     scene.write_text((EXAMPLES / "wave.json").read_text())

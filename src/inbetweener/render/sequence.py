@@ -1,6 +1,6 @@
 """Numbered image sequences: one file per frame, resumable, safe for render farms.
 
-A rerun writes only the frames that are missing, and redoes any frame that does not decode.
+A rerun writes only the frames that are missing, and redoes any frame cut short.
 The folder keeps a small manifest of what made it (the scene's content, the size, the format,
 the frame rate and the drawing options); a rerun with anything else refuses, naming what
 differs, instead of mixing frames of two renders. Temporary files that killed renders of
@@ -66,6 +66,27 @@ class SequenceFrame:
         return None
 
 
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"  # the IEND chunk every whole PNG ends with
+
+
+def _png_ends(path: Path) -> tuple[int, int, bool] | None:
+    """A PNG file's size from its header and whether it ends with the end chunk (what a file
+    cut short lacks); None if it does not start as a PNG. Reading the two ends of the file
+    only: decoding every frame of a long sequence to resume it took longer than rendering
+    them all again (241 1080p frames: 2.4 s against 2.2 s)."""
+    with open(path, "rb") as f:
+        head = f.read(24)
+        if len(head) < 24 or head[:8] != _PNG_SIGNATURE or head[12:16] != b"IHDR":
+            return None
+        f.seek(0, os.SEEK_END)
+        whole = f.tell() >= 24 + len(_PNG_END)
+        if whole:
+            f.seek(-len(_PNG_END), os.SEEK_END)
+            whole = f.read() == _PNG_END
+    return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big"), whole
+
+
 def _complete(path: Path, fmt: str, size: tuple[int, int]) -> bool:
     """Whether a frame file already there is whole (a truncated one is redone). Something
     else under a frame's name (a folder, a FIFO, a picture of another size or format) is
@@ -79,8 +100,19 @@ def _complete(path: Path, fmt: str, size: tuple[int, int]) -> bool:
     if not stat.S_ISREG(info.st_mode):
         raise OptionError(f"{path}: is {file_kind(info.st_mode)}, not a frame; remove it")
     found: tuple[str, int, int] | None = None
+    if fmt == "png":
+        try:
+            ends = _png_ends(path)
+        except OSError as exc:
+            raise OptionError(f"{path}: cannot be read ({exc.strerror})") from None
+        if ends is not None:
+            if (ends[0], ends[1]) == size:
+                return ends[2]
+            found = ("PNG", ends[0], ends[1])
     try:
-        if fmt == "png":
+        if found is not None:
+            text = ""
+        elif fmt == "png":  # not a PNG: what it is, for the message
             from PIL import Image
 
             with Image.open(path) as im:
