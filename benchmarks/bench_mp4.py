@@ -1,6 +1,6 @@
 """Goal 2 of issue 15: an MP4 film, whole processes, against manim.
 
-Run:  python benchmarks/bench_mp4.py [--frames 240] [--repeat 3]
+Run:  python benchmarks/bench_mp4.py [--frames 240] [--repeat 3] [--bound]
 
 The whole ``inbetweener render SCENE -o FILM.mp4`` process (H.264, 1920x1080 at 24 fps),
 in one process and with ``--workers`` as many as the cores, against the whole ``manim
@@ -14,6 +14,13 @@ rounds. Our processes run with their bytecode cached, as an installed package ha
 manim lives in a virtual environment of its own (``bash benchmarks/setup_manim.sh``; it
 needs Debian's libcairo2-dev, libpango1.0-dev and pkg-config): ``$MANIM_VENV`` or
 benchmarks/.manim-venv. Without it, ours is measured alone and the ratio is skipped.
+
+``--bound`` measures, in every round, what bounds our process on this machine at that
+moment: its start (the same command for one frame), the drawing thread's CPU time a frame
+(the frame drawn, then its YUV rows), x264 alone on the same frames (CPU and wall) and what
+the cores give together (CPU-bound loops alone and at once). No schedule of the two threads
+can beat start + max(drawing, encoding alone, all the CPU time over the cores' throughput):
+that bound, against manim's best, is the largest ratio this machine allowed in that run.
 """
 
 from __future__ import annotations
@@ -35,6 +42,7 @@ from blobs import H, W, manim_script, scene_doc
 from common import (
     Runs,
     bytecode_env,
+    core_throughput,
     inbetweener_command,
     load,
     report,
@@ -57,12 +65,50 @@ def decode(path: Path, every: int) -> list[np.ndarray]:
                 if k % every == 0]  # fmt: skip
 
 
+def stages(scene: Path, frames: int, tmp: Path) -> dict[str, float]:
+    """The per-frame CPU seconds of the drawing thread (``draw``, ``yuv``) and the encoder's
+    CPU and wall seconds on all the frames alone (``encode_cpu``, ``encode_wall``), in this
+    process, with the render command's writer and settings."""
+    import time
+
+    from inbetweener.backends.video import VideoWriter
+    from inbetweener.render import FrameRenderer, RasterOptions
+    from inbetweener.scene import load_scene
+
+    r = FrameRenderer(load_scene(scene), RasterOptions())
+    r.pixels(0)  # first-call costs belong to the start
+    r.expect(range(frames))
+    writer = VideoWriter(tmp / "stages.mp4", size=(W, H), fps=24)
+    draw = yuv = 0.0
+    for j in range(frames):  # timed as the writer runs them: each frame let go after use
+        c0 = time.thread_time()
+        pixels = r.pixels(j)
+        c1 = time.thread_time()
+        writer.yuv(pixels, rows=r.canvas.rows)
+        c2 = time.thread_time()
+        draw, yuv = draw + (c1 - c0), yuv + (c2 - c1)
+    made = [writer.yuv(r.pixels(j), rows=r.canvas.rows) for j in range(frames)]
+    c0, t0 = time.process_time(), time.perf_counter()
+    for frame in made:
+        writer._put(frame)
+    writer.close()
+    return {
+        "draw": draw / frames,
+        "yuv": yuv / frames,
+        "encode_cpu": time.process_time() - c0,
+        "encode_wall": time.perf_counter() - t0,
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=240)
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument(
         "--against", type=Path, help="another checkout's src folder, timed in the same rounds"
+    )
+    parser.add_argument(
+        "--bound", action="store_true", help="measure what bounds our process, every round"
     )
     args = parser.parse_args()
     frames, cores = args.frames, os.cpu_count() or 1
@@ -75,6 +121,7 @@ def main() -> None:
         script = tmp / "blobs_scene.py"
         script.write_text(manim_script(frames))
         one, many, peer, old = Runs("one"), Runs("many"), Runs("manim"), Runs("old")
+        start, bounds, capacity = Runs("start"), [], []
         film = tmp / "ours.mp4"
         old_film = tmp / "old.mp4"
         manim_film = tmp / "media" / "videos" / "blobs_scene" / f"{H}p24" / "blobs.mp4"
@@ -86,6 +133,11 @@ def main() -> None:
             cmd = [*inbetweener_command(), "render", str(scene), "-o", str(film), "-q"]
             run_process(cmd, one, env=env)
             run_process([*cmd, "--workers", str(cores)], many, env=env)
+            if args.bound:
+                one_frame = [*cmd[:-3], "-o", str(tmp / "start.mp4"), "-q", "--frames", "1-1"]
+                run_process(one_frame, start, env=env)
+                capacity.append(core_throughput(cores))
+                bounds.append(stages(scene, frames, tmp))
             if args.against:
                 cmd_old = [*cmd[:-3], "-o", str(old_film), "-q"]
                 run_process(cmd_old, old, env=bytecode_env(tmp, args.against))
@@ -144,11 +196,51 @@ def main() -> None:
                 ("ratio of CPU time, manim / ours (fastest)", peer.best_cpu /
                  (one.best_cpu if best == one.best else many.best_cpu), "x"),
             ]  # fmt: skip
+        if args.bound:
+            rows += bound_rows(bounds, capacity, start, frames, peer if manim else None)
     report(
         f"MP4 H.264 {W}x{H} at 24 fps, 7 closed outlines x 20 points, {frames} frames, whole "
         f"processes, {args.repeat} runs (started at {started}; ended at {load()})",
         rows,
     )
+
+
+def len_cores() -> int:
+    return os.cpu_count() or 1
+
+
+def bound_rows(
+    bounds: list[dict[str, float]],
+    capacity: list[float],
+    start: Runs,
+    frames: int,
+    peer: Runs | None,
+) -> list[tuple[str, float, str]]:
+    """The report's rows of ``--bound``: each stage's best over the rounds, and the bound."""
+    best = {k: min(b[k] for b in bounds) for k in bounds[0]}
+    drawing = frames * (best["draw"] + best["yuv"])
+    cpu = drawing + best["encode_cpu"]
+    gives = max(capacity)
+    floor = start.best + max(drawing, best["encode_wall"], cpu / gives)
+    free = start.best + max(drawing, best["encode_wall"], cpu / len_cores())
+    rows = [
+        ("bound: start (the same command, one frame)", 1e3 * start.best, "ms"),
+        ("bound: drawing thread a frame, CPU (draw + YUV rows)", 1e3 * best["draw"],
+         f"ms + {1e3 * best['yuv']:.2f} ms"),
+        ("bound: x264 alone on the frames, CPU / wall", best["encode_cpu"],
+         f"s / {best['encode_wall']:.2f} s"),
+        ("bound: the cores' throughput together, best", gives,
+         f"x one core's ({min(capacity):.2f}x worst)"),
+        ("bound: the fastest our process could be, cores as they gave", frames / floor,
+         f"frames/s (start + max(drawing, encoding, CPU / cores) = {floor:.2f} s)"),
+        (f"bound: the same on {len_cores()} free cores", frames / free, f"frames/s ({free:.2f} s)"),
+    ]  # fmt: skip
+    if peer is not None:
+        rows += [
+            ("bound: against manim's best in this run, cores as they gave", peer.best / floor, "x"),
+            (f"bound: the same on {len_cores()} free cores", peer.best / free, "x"),
+        ]
+    return rows
 
 
 if __name__ == "__main__":

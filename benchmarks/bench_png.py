@@ -25,7 +25,6 @@ import json
 import os
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -38,6 +37,7 @@ from blobs import H, W, scene_doc, synfig_doc
 from common import (
     Runs,
     bytecode_env,
+    core_throughput,
     inbetweener_command,
     load,
     report,
@@ -63,24 +63,6 @@ def time_synfig(exe: str, sif: Path, out: Path, runs: Runs, frames: int) -> None
     cmd = [exe, str(sif), "-t", "png", "-o", str(out / "f.png"), "-w", str(W), "-h", str(H)]
     run_process([*cmd, "--begin-time", "0", "--end-time", f"{frames - 1}f", "-q"], runs)
     assert len(list(out.glob("*.png"))) == frames
-
-
-SPIN = "s = 0\nfor i in range(4_000_000):\n    s += i"
-
-
-def core_throughput(cores: int) -> float:
-    """How many times one process's throughput ``cores`` CPU-bound processes give at once."""
-    alone = float("inf")
-    for _ in range(2):
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-c", SPIN], check=True)
-        alone = min(alone, time.perf_counter() - t0)
-    t0 = time.perf_counter()
-    procs = [subprocess.Popen([sys.executable, "-c", SPIN]) for _ in range(cores)]
-    for proc in procs:
-        proc.wait()
-    together = time.perf_counter() - t0
-    return cores * alone / together
 
 
 def breakdown(scene_path: Path, frames: int) -> None:

@@ -130,3 +130,21 @@ def warm_up(scene: Path, env: dict[str, str], tmp: Path) -> None:
     """One frame of ``scene`` rendered with ``env``: its bytecode cached, its files read."""
     cmd = [*inbetweener_command(), "render", str(scene), "-o", str(tmp / "warm.png")]
     run_process([*cmd, "--frames", "1-1", "-q"], Runs("warm-up"), env=env)
+
+
+SPIN = "s = 0\nfor i in range(4_000_000):\n    s += i"
+
+
+def core_throughput(cores: int) -> float:
+    """How many times one process's throughput ``cores`` CPU-bound processes give at once."""
+    alone = float("inf")
+    for _ in range(2):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", SPIN], check=True)
+        alone = min(alone, time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    procs = [subprocess.Popen([sys.executable, "-c", SPIN]) for _ in range(cores)]
+    for proc in procs:
+        proc.wait()
+    together = time.perf_counter() - t0
+    return cores * alone / together

@@ -363,3 +363,35 @@ def test_resampling_all_polylines_at_once_is_each_one_exactly(
     got = _along(np.concatenate(zs), np.array([len(z) for z in zs]), m)
     want = np.concatenate([_along_one(z, int(k)) for z, k in zip(zs, m, strict=True)])
     assert got.tobytes() == want.tobytes()
+
+
+@given(
+    st.lists(drawings(max_strokes=3, max_points=7), min_size=1, max_size=5),
+    st.lists(st.sampled_from(METHODS), min_size=1, max_size=3),
+    st.floats(1e-3, 1.0),
+)
+def test_layers_smoothed_together_are_the_layers_smoothed_alone(
+    ds: list[Drawing], methods: list[str], tol: float
+) -> None:
+    """The renderer's one smoothing for many layers (backends.pen.layers_polylines) gives
+    each stroke the samples its own layer's smoothing gives, but for rounding."""
+    from inbetweener.backends.pen import layers_polylines, stroke_polylines
+    from inbetweener.frame import Layer
+    from inbetweener.style import Style
+
+    k = 0
+    layers = []
+    for d in ds:
+        styles = []
+        for _ in d.strokes:
+            styles.append(Style(curve=methods[k % len(methods)]))  # type: ignore[arg-type]
+            k += 1
+        layers.append(Layer(d, tuple(styles)))
+    together = layers_polylines(layers, tolerance=tol)
+    for layer, got in zip(layers, together, strict=True):
+        own = stroke_polylines(layer, tolerance=tol)
+        assert len(got) == len(own)
+        scale = max(1.0, float(np.abs(layer.drawing.points).max()))
+        for a, b in zip(got, own, strict=True):
+            assert a.shape == b.shape
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * scale)

@@ -228,6 +228,25 @@ def test_frames_made_a_batch_at_a_time_are_the_frames_made_one_by_one() -> None:
             np.testing.assert_allclose(a.drawing.points, b.drawing.points, atol=1e-9, rtol=0)
 
 
+@pytest.mark.parametrize("name", ["wave", "glide", "walk", "generators", "obaq"])
+def test_frames_smoothed_a_batch_at_a_time_draw_the_pixels_of_frames_smoothed_alone(
+    name: str,
+) -> None:
+    """The renderer smooths the curves of a batch of frames in one go; each frame's pixels
+    are those its own smoothing draws (the order asked jumps, leaves the plan, comes back)."""
+    from inbetweener.render import FrameRenderer, RasterOptions
+
+    scene = load_scene(EXAMPLES / f"{name}.json")
+    r = FrameRenderer(scene, RasterOptions(size=(320, 240)))
+    n = scene.frame_count
+    order = [*range(n // 3, n), *range(n // 3)]
+    r.expect(order)
+    alone = RasterCanvas((scene.width, scene.height), (320, 240), background=scene.background)
+    for j in [*order[::3], order[1], n // 2]:
+        expected = alone.render(scene.frame(j)).copy()
+        assert np.array_equal(r.pixels(j), expected), f"{name} frame {j}"
+
+
 def test_the_crt_look_draws_over_the_whole_buffer_and_its_files_hold_it(tmp_path: Path) -> None:
     # The glow and the fading trace cover rows the frame did not draw on: the canvas must
     # clear all of it, and its PNG files must hold every row.

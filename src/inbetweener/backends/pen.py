@@ -19,8 +19,10 @@ from typing import Any, Protocol
 import numpy as np
 
 from .._types import FloatArray
-from ..core.smooth import smooth
+from ..core.drawing import Drawing
+from ..core.smooth import Method, smooth
 from ..frame import Frame, Layer
+from ..records import curve_generator
 from ..style import Style
 from .bezier import layer_pieces
 from .weight import profiled, stroke_weights
@@ -35,7 +37,10 @@ __all__ = [
     "TransformPen",
     "draw_frame",
     "draw_layer",
+    "drawing_tolerance",
     "fit_transform",
+    "join_drawings",
+    "layers_polylines",
     "stroke_polylines",
 ]
 
@@ -333,7 +338,67 @@ def stroke_polylines(layer: Layer, *, tolerance: float) -> list[FloatArray]:
     return [by_method[layer.styles[s].curve][s] for s in range(len(d.strokes))]
 
 
-def draw_layer(layer: Layer, pen: Pen, *, tolerance: float, curves: bool = False) -> None:
+# Drawings of at most this many points are smoothed together by :func:`layers_polylines`.
+JOIN_POINTS = 1000
+
+
+def layers_polylines(layers: Sequence[Layer], *, tolerance: float) -> list[list[FloatArray]]:
+    """:func:`stroke_polylines` of every layer (of one frame or of several), made by one
+    smoothing per curve generator for them all: each generator draws each stroke from that
+    stroke's points alone (SPEC section 3), so the strokes of many layers are smoothed as
+    the strokes of one drawing. A small drawing's smoothing is mostly numpy's cost per call:
+    16 frames of the output benchmarks' 140 points take about 2.6 ms at once against 0.7-1.2
+    ms each alone. Equal to the layers smoothed one by one but for rounding: a sample's
+    parameter is reckoned from its place among all the samples (:mod:`..core.sampling`),
+    about 1e-11 pixels on those frames (a test holds it)."""
+    out: list[list[FloatArray]] = [[] for _ in layers]
+    users: dict[Method, list[int]] = {}
+    for i, layer in enumerate(layers):
+        if layer.drawing.closed:  # one flag a stroke
+            for method in sorted({st.curve for st in layer.styles}):
+                users.setdefault(method, []).append(i)
+    smoothed: dict[tuple[int, Method], list[FloatArray]] = {}
+    for method, which in users.items():
+        # A big drawing or straight lines ("polyline") gain nothing by joining: their cost
+        # is their own, and joining them would copy them.
+        alone = curve_generator(method).rows is None
+        for i in which:
+            if alone or len(layers[i].drawing) > JOIN_POINTS:
+                smoothed[i, method] = smooth(layers[i].drawing, method=method, tolerance=tolerance)
+        which = [i for i in which if (i, method) not in smoothed]
+        if not which:
+            continue
+        drawings = [layers[i].drawing for i in which]
+        joined = drawings[0] if len(drawings) == 1 else join_drawings(drawings)
+        lines = smooth(joined, method=method, tolerance=tolerance)
+        k = 0
+        for i, d in zip(which, drawings, strict=True):
+            n = len(d.closed)
+            smoothed[i, method] = lines[k : k + n]
+            k += n
+    for i, layer in enumerate(layers):
+        out[i] = [smoothed[i, st.curve][s] for s, st in enumerate(layer.styles)]
+    return out
+
+
+def join_drawings(drawings: Sequence[Drawing]) -> Drawing:
+    """One drawing of the strokes of ``drawings``, in order (their widths dropped: the
+    curves do not depend on them)."""
+    return Drawing(
+        np.concatenate([d.points for d in drawings]),
+        np.concatenate([d.codes for d in drawings]),
+        tuple(c for d in drawings for c in d.closed),
+    )
+
+
+def draw_layer(
+    layer: Layer,
+    pen: Pen,
+    *,
+    tolerance: float,
+    curves: bool = False,
+    lines: Sequence[FloatArray] | None = None,
+) -> None:
     """Smooth a layer (``tolerance`` in drawing units) and draw it into ``pen`` (fills,
     compound fills with their holes, marks and the layer's opacity included), in drawing
     units. A compound fill is filled first, as one path, then each of its outlines inked.
@@ -344,12 +409,16 @@ def draw_layer(layer: Layer, pen: Pen, *, tolerance: float, curves: bool = False
 
     A stroke with a width profile (width factors on its points, or tapered ends: see
     :mod:`inbetweener.backends.weight`) goes to ``weighted_polyline`` with its width at
-    every sample, in either case."""
+    every sample, in either case.
+
+    ``lines``: the layer's polylines already made at this tolerance (by
+    :func:`layers_polylines`), without ``curves``."""
     d = layer.drawing
     grouped = layer.opacity < 1.0
     if grouped:
         pen.push_group(layer.opacity)
-    lines = stroke_polylines(layer, tolerance=tolerance / 2 if curves else tolerance)
+    if lines is None or curves:
+        lines = stroke_polylines(layer, tolerance=tolerance / 2 if curves else tolerance)
     pieces = layer_pieces(layer, lines, tolerance=tolerance / 2) if curves else []
 
     def ink(s: int) -> None:
@@ -404,13 +473,23 @@ def draw_frame(
     transform: Transform = Transform(),
     min_width: float = 0.0,
     curves: bool = False,
+    lines: Sequence[Sequence[FloatArray]] | None = None,
 ) -> None:
     """Draw every layer of ``frame`` into ``pen`` (in output units) through ``transform``
     (with ``curves``, as Bézier pieces: see :func:`draw_layer`).
 
     ``tolerance`` is the largest distance between a drawn curve and the exact one, in
-    output units (pixels, millimetres): this is the one place it becomes drawing units.
+    output units (pixels, millimetres): this is the one place it becomes drawing units
+    (:func:`drawing_tolerance`). ``lines``: each layer's polylines already made at that
+    tolerance (:func:`layers_polylines`).
     """
     out = TransformPen(pen, transform, min_width=min_width)
-    for layer in frame.layers:
-        draw_layer(layer, out, tolerance=tolerance / transform.scale, curves=curves)
+    tol = drawing_tolerance(tolerance, transform)
+    for k, layer in enumerate(frame.layers):
+        own = None if lines is None else lines[k]
+        draw_layer(layer, out, tolerance=tol, curves=curves, lines=own)
+
+
+def drawing_tolerance(tolerance: float, transform: Transform) -> float:
+    """An output tolerance (pixels, millimetres) in the drawing units ``transform`` maps."""
+    return tolerance / transform.scale

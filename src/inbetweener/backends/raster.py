@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from .._types import FloatArray
 from ..frame import Frame
 from ..style import Style
-from .pen import BasePen, Mark, Transform, draw_frame, fit_transform
+from .pen import BasePen, Mark, Transform, draw_frame, drawing_tolerance, fit_transform
 from .weight import weight_outline
 
 __all__ = ["RasterCanvas", "SkiaPen"]
@@ -270,11 +270,19 @@ class RasterCanvas:
         self._clean = False
         return canvas
 
-    def render(self, frame: Frame) -> NDArray[np.uint8]:
-        """Draw ``frame``; returns the (h, w, 4) RGBA buffer (reused by the next call)."""
+    @property
+    def tolerance(self) -> float:
+        """The curves' tolerance in drawing units (what ``render``'s ``lines`` are made at)."""
+        return drawing_tolerance(self.tolerance_px, self.transform)
+
+    def render(
+        self, frame: Frame, *, lines: Sequence[Sequence[FloatArray]] | None = None
+    ) -> NDArray[np.uint8]:
+        """Draw ``frame``; returns the (h, w, 4) RGBA buffer (reused by the next call).
+        ``lines``: its layers' polylines made already at :attr:`tolerance`."""
         canvas = self.clear()
         pen = SkiaPen(canvas)
-        draw_frame(frame, pen, tolerance=self.tolerance_px, transform=self.transform)
+        draw_frame(frame, pen, tolerance=self.tolerance_px, transform=self.transform, lines=lines)
         self.surface.flushAndSubmit()
         top = min(max(math.floor(pen.top), 0), self.height)
         bottom = max(min(math.ceil(pen.bottom), self.height), top)

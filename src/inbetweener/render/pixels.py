@@ -16,6 +16,9 @@ from .png import PngRows, encode_png, png_from_rows, png_rows
 __all__ = ["FRAME_BATCH", "FrameRenderer", "RasterOptions", "encode_png"]
 
 FRAME_BATCH = 16
+# The most points whose frames are smoothed together (a batch of small frames shares
+# numpy's cost per call; a big drawing is smoothed a frame at a time, as memory wants).
+SMOOTH_BATCH_POINTS = 20_000
 
 
 @dataclass(frozen=True)
@@ -51,6 +54,7 @@ class FrameRenderer:
         self._plan: list[int] = []
         self._place: dict[int, int] = {}
         self._made: dict[int, Any] = {}
+        self._lines: dict[int, list[list[Any]]] = {}
         self.canvas = RasterCanvas(
             (scene.width, scene.height),
             self.size,
@@ -83,7 +87,35 @@ class FrameRenderer:
         if self.crt is not None:
             px: NDArray[np.uint8] = self.crt.pixels(index)
             return px
-        return self.canvas.render(self.frame(index))
+        frame = self.frame(index)
+        return self.canvas.render(frame, lines=self._polylines(index))
+
+    def _polylines(self, index: int) -> list[list[Any]]:
+        """Frame ``index``'s layers' polylines, smoothed with the frames after it in its
+        batch (up to :data:`SMOOTH_BATCH_POINTS` points) in one go
+        (:func:`~inbetweener.backends.pen.layers_polylines`)."""
+        from ..backends.pen import layers_polylines
+
+        lines = self._lines.pop(index, None)
+        if lines is not None:
+            return lines
+        order = list(self._made)
+        group: list[int] = []
+        points = 0
+        for j in order[order.index(index) :]:
+            size = sum(len(layer.drawing) for layer in self._made[j].layers)
+            if group and points + size > SMOOTH_BATCH_POINTS:
+                break
+            group.append(j)
+            points += size
+        layers = [layer for j in group for layer in self._made[j].layers]
+        smoothed = layers_polylines(layers, tolerance=self.canvas.tolerance)
+        self._lines, k = {}, 0
+        for j in group:
+            n = len(self._made[j].layers)
+            self._lines[j] = smoothed[k : k + n]
+            k += n
+        return self._lines.pop(index)
 
     @property
     def drawn_rows(self) -> tuple[int, int] | None:
