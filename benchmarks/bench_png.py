@@ -67,7 +67,6 @@ def time_synfig(exe: str, sif: Path, out: Path, runs: Runs, frames: int) -> None
 
 def breakdown(scene_path: Path, frames: int) -> None:
     """Where one process's time goes, measured stage by stage in this process."""
-    from inbetweener.backends.pen import stroke_polylines
     from inbetweener.formats.atomic import atomic_path
     from inbetweener.render.pixels import FrameRenderer, RasterOptions
     from inbetweener.render.png import png_from_rows, png_rows
@@ -99,10 +98,9 @@ def breakdown(scene_path: Path, frames: int) -> None:
             t0 = time.perf_counter()
             frame = r.frame(j)
             t1 = time.perf_counter()
-            for layer in frame.layers:
-                stroke_polylines(layer, tolerance=r.options.tolerance_px)
+            lines = r.polylines(j)  # smoothed with the frames after it in its batch
             t2 = time.perf_counter()
-            pixels = r.canvas.render(frame)  # smooths again: that is taken off below
+            pixels = r.canvas.render(frame, lines=lines)
             t3 = time.perf_counter()
             rows = png_rows(pixels, rows=r.canvas.rows)
             t4 = time.perf_counter()
@@ -114,7 +112,7 @@ def breakdown(scene_path: Path, frames: int) -> None:
             size += len(data)
             stage["frame"] += t1 - t0
             stage["smooth"] += t2 - t1
-            stage["draw"] += (t3 - t2) - (t2 - t1)
+            stage["draw"] += t3 - t2
             stage["filter"] += t4 - t3
             stage["deflate"] += t5 - t4
             stage["write"] += t6 - t5
@@ -127,7 +125,7 @@ def breakdown(scene_path: Path, frames: int) -> None:
             ("scene loading (JSON, validation, compiling)", 1e3 * t_load, "ms"),
             (f"worker pool start ({os.cpu_count()} processes, fork)", 1e3 * t_pool, "ms"),
             ("per frame: the frame (inbetweens, timeline; batches)", per["frame"], "ms"),
-            ("per frame: smoothing (tangents, analog curves)", per["smooth"], "ms"),
+            ("per frame: smoothing (tangents, analog curves; batches)", per["smooth"], "ms"),
             ("per frame: drawing (skia, rows it drew cleared)", per["draw"], "ms"),
             ("per frame: PNG filter (Up, drawn rows only)", per["filter"], "ms"),
             ("per frame: deflate (ISA-L) and PNG chunks", per["deflate"], "ms"),

@@ -88,9 +88,9 @@ class FrameRenderer:
             px: NDArray[np.uint8] = self.crt.pixels(index)
             return px
         frame = self.frame(index)
-        return self.canvas.render(frame, lines=self._polylines(index))
+        return self.canvas.render(frame, lines=self.polylines(index))
 
-    def _polylines(self, index: int) -> list[list[Any]]:
+    def polylines(self, index: int) -> list[list[Any]]:
         """Frame ``index``'s layers' polylines, smoothed with the frames after it in its
         batch (up to :data:`SMOOTH_BATCH_POINTS` points) in one go
         (:func:`~inbetweener.backends.pen.layers_polylines`)."""
