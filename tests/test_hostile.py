@@ -177,6 +177,25 @@ def test_options_out_of_range_are_refused_naming_the_option(
     only(tmp_path)
 
 
+def test_a_crf_beyond_h264s_range_is_refused_for_mp4_and_taken_for_webm(tmp_path: Path) -> None:
+    """x264 would clamp a constant rate factor above 51 without a word: refused, naming the
+    range; VP9 takes up to 63."""
+    mp4 = cli("render", WAVE, "-o", "x.mp4", "--crf", "52", "--frames", "1-2", cwd=tmp_path)
+    refused(mp4, "--crf", "0 to 51", "52")
+    only(tmp_path)
+    webm = cli("render", WAVE, "-o", "x.webm", "--crf", "63", "--frames", "1-2", cwd=tmp_path)
+    assert webm.returncode == 0, webm.stderr
+    only(tmp_path, "x.webm")
+
+
+def test_the_crf_help_gives_the_encoders_defaults() -> None:
+    from inbetweener.backends.video import VP9_CRF, X264_CRF
+    from inbetweener.records import FLAGS
+
+    text = FLAGS["crf"].help
+    assert f"default {X264_CRF}," in text and f"default {VP9_CRF})" in text
+
+
 def test_plotter_margin_that_leaves_no_paper(tmp_path: Path) -> None:
     result = cli("render", str(EXAMPLES / "wave.json"), "-o", "x.hpgl", "--margin", "105",
                  "--frames", "1", cwd=tmp_path)  # fmt: skip

@@ -108,7 +108,9 @@ FLAGS: dict[str, Flag] = {
         Flag(
             "crf",
             ("--crf",),
-            "Film quality (constant rate factor; lower is better and larger).",
+            "Film quality, the constant rate factor: lower is better and larger (MP4 0-51, "
+            "default 34, tuned for bold line art; hairlines keep more at 26-28; WebM 0-63, "
+            "default 32).",
             "int",
             None,
             (0, 63),
@@ -192,6 +194,7 @@ def _film(name: str, suffix: str, label: str) -> Writer:
         _W + "FilmOptions",
         _W + "write_film",
         _W + "film_options",
+        check=_W + "check_film",
         picked_by=(suffix,),
         flags=(*RASTER_FLAGS, "crf"),
         description=f"film, {'H.264' if name == 'mp4' else 'VP9'}",

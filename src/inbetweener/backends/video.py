@@ -24,17 +24,24 @@ import numpy as np
 from av.video.reformatter import VideoReformatter
 from numpy.typing import NDArray
 
-__all__ = ["CODECS", "X264_LINE_ART", "Codec", "VideoWriter", "even_size"]
+from ..errors import OptionError
+
+__all__ = ["CODECS", "X264_LINE_ART", "Codec", "VideoWriter", "check_crf", "even_size"]
 
 
 class Codec(NamedTuple):
-    """The FFmpeg encoder of a film's suffix, and the pixel format it is given."""
+    """The FFmpeg encoder of a film's suffix, the pixel format it is given, and the largest
+    constant rate factor it takes (x264 would clamp a larger one without a word)."""
 
     name: str
     pix_fmt: str
+    crf_max: int
 
 
-CODECS = {".mp4": Codec("libx264", "yuv420p"), ".webm": Codec("libvpx-vp9", "yuv420p")}
+CODECS = {
+    ".mp4": Codec("libx264", "yuv420p", 51),
+    ".webm": Codec("libvpx-vp9", "yuv420p", 63),
+}
 
 # x264 for flat colours and thin lines, measured in benchmarks/bench_mp4.py (RESULTS.md):
 # "ultrafast" analysis (one reference, no sub-pixel refinement, no intra partitions, no
@@ -51,6 +58,15 @@ VP9_CRF = 32
 # reach of the chroma filter, so converting only those rows gives the very YUV of the whole
 # frame (a test checks).
 _MARGIN = 8
+
+
+def check_crf(suffix: str, crf: int | None) -> None:
+    """Refuse a constant rate factor the film's encoder does not take."""
+    codec = CODECS[suffix.lower()]
+    if crf is not None and not 0 <= crf <= codec.crf_max:
+        raise OptionError(
+            f"--crf: {suffix[1:].upper()} films ({codec.name}) take 0 to {codec.crf_max}, got {crf}"
+        )
 
 
 def even_size(size: tuple[int, int]) -> tuple[int, int]:
@@ -72,6 +88,7 @@ class VideoWriter:
     ) -> None:
         suffix = (suffix or path.suffix).lower()
         codec = CODECS[suffix]
+        check_crf(suffix, crf)
         self.size = even_size(size)
         fmt = "mp4" if suffix == ".mp4" else "webm"
         self.container: Any = av.open(str(path), mode="w", format=fmt)

@@ -227,6 +227,12 @@ def write_animation(job: WriteJob) -> None:
         write_animation(tmp, counted(), fps=job.rate, kind=job.format)
 
 
+def check_film(job: WriteJob) -> None:
+    from ..backends.video import check_crf
+
+    check_crf(f".{job.format}", job.options.crf)
+
+
 def check_animation(job: WriteJob) -> None:
     from ..backends.animated import check_rate
 
