@@ -43,15 +43,19 @@ CODECS = {
     ".webm": Codec("libvpx-vp9", "yuv420p", 63),
 }
 
-# x264 for flat colours and thin lines, measured in benchmarks/bench_mp4.py (RESULTS.md):
+# x264 for flat colours and line art, measured in benchmarks/bench_mp4.py (RESULTS.md):
 # "ultrafast" analysis (one reference, no sub-pixel refinement, no intra partitions, no
 # deblocking: a flat ground has nothing for them) with what makes such a film small put back
 # on: B-frames, CABAC, the macroblock tree and a short lookahead; no adaptive quantisation
 # and no psychovisual tuning (both spend bits on texture a cartoon does not have). At crf 34
 # an SSIM of about 0.994 against the lossless frames and a film of the size "superfast" made
 # at crf 32 (smaller than manim's), in about a fifth less of x264's CPU time (issue 22).
+# Hairlines fade at crf 34 (a turning head's guide lines: SSIM 0.95-0.96 at 640x480); the
+# help of --crf says so. Three B-frames always (b-adapt=0): on the benchmark's frames the
+# same film as the fast adaptive choice, in 4-8% less of x264's CPU time (7 alternating
+# rounds); on the bundled examples films within 6% of its size either way, the same SSIM.
 X264_PRESET = "ultrafast"
-X264_LINE_ART = "mbtree=1:rc-lookahead=10:aq-mode=0:psy=0:bframes=3:b-adapt=1:cabac=1"
+X264_LINE_ART = "mbtree=1:rc-lookahead=10:aq-mode=0:psy=0:bframes=3:b-adapt=0:cabac=1"
 X264_CRF = 34
 VP9_CRF = 32
 # Rows of background converted on each side of the drawn rows, twice over: wider than the
