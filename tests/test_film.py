@@ -56,6 +56,18 @@ def test_a_1080p_film_of_line_art_keeps_an_ssim_above_0_99(tmp_path: Path) -> No
         assert ssim(decoded[k], r.pixels(j)[..., :3]) >= 0.99, j
 
 
+def test_a_small_film_keeps_a_turning_heads_hairlines(tmp_path: Path) -> None:
+    """At 640x480 the default quality steps down (backends.video.x264_crf): the head's thin
+    guide lines stay (at crf 34 the worst of these frames had an SSIM of 0.962)."""
+    scene = load_scene(EXAMPLES / "head_turn.json")
+    out = tmp_path / "head.mp4"
+    render(scene, out, options=FilmOptions(RasterOptions()))
+    decoded = decode(out)
+    r = FrameRenderer(scene, RasterOptions())
+    for j in range(0, scene.frame_count, 4):
+        assert ssim(decoded[j], r.pixels(j)[..., :3]) >= 0.983, j
+
+
 @pytest.mark.parametrize("name", ["wave", "obaq", "head_turn"])
 def test_converting_only_the_drawn_rows_gives_the_whole_pictures_yuv(
     name: str, tmp_path: Path

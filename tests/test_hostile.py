@@ -189,11 +189,19 @@ def test_a_crf_beyond_h264s_range_is_refused_for_mp4_and_taken_for_webm(tmp_path
 
 
 def test_the_crf_help_gives_the_encoders_defaults() -> None:
-    from inbetweener.backends.video import VP9_CRF, X264_CRF
+    from inbetweener.backends.video import VP9_CRF, X264_CRF, X264_CRF_SMALL, x264_crf
     from inbetweener.records import FLAGS
 
     text = FLAGS["crf"].help
-    assert f"default {X264_CRF}," in text and f"default {VP9_CRF})" in text
+    assert f"default {X264_CRF} at 1080 rows, down to {X264_CRF_SMALL} at 480" in text
+    assert f"default {VP9_CRF})" in text
+    assert (x264_crf(2160), x264_crf(1080), x264_crf(720), x264_crf(480), x264_crf(64)) == (
+        X264_CRF,
+        X264_CRF,
+        30,
+        X264_CRF_SMALL,
+        X264_CRF_SMALL,
+    )
 
 
 def test_plotter_margin_that_leaves_no_paper(tmp_path: Path) -> None:

@@ -109,8 +109,8 @@ FLAGS: dict[str, Flag] = {
             "crf",
             ("--crf",),
             "Film quality, the constant rate factor: lower is better and larger (MP4 0-51, "
-            "default 34, tuned for bold line art; hairlines keep more at 26-28; WebM 0-63, "
-            "default 32).",
+            "default 34 at 1080 rows, down to 28 at 480 rows and fewer; hairlines keep more "
+            "a few lower; WebM 0-63, default 32).",
             "int",
             None,
             (0, 63),

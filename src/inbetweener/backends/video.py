@@ -26,7 +26,15 @@ from numpy.typing import NDArray
 
 from ..errors import OptionError
 
-__all__ = ["CODECS", "X264_LINE_ART", "Codec", "VideoWriter", "check_crf", "even_size"]
+__all__ = [
+    "CODECS",
+    "X264_LINE_ART",
+    "Codec",
+    "VideoWriter",
+    "check_crf",
+    "even_size",
+    "x264_crf",
+]
 
 
 class Codec(NamedTuple):
@@ -57,11 +65,25 @@ CODECS = {
 X264_PRESET = "ultrafast"
 X264_LINE_ART = "mbtree=1:rc-lookahead=10:aq-mode=0:psy=0:bframes=3:b-adapt=0:cabac=1"
 X264_CRF = 34
+# Lines keep their width in pixels, so a smaller film is more of its edges: the default
+# steps down to X264_CRF_SMALL at 480 rows (see :func:`x264_crf`).
+X264_CRF_SMALL = 28
 VP9_CRF = 32
 # Rows of background converted on each side of the drawn rows, twice over: wider than the
 # reach of the chroma filter, so converting only those rows gives the very YUV of the whole
 # frame (a test checks).
 _MARGIN = 8
+
+
+def x264_crf(height: int) -> int:
+    """The default constant rate factor of an H.264 film ``height`` rows tall: X264_CRF at
+    1080 rows and more, X264_CRF_SMALL at 480 and fewer, linear between. Measured on the
+    bundled examples (SSIM min against the lossless frames, every 4th frame): at crf 34 the
+    turning head's hairlines gave 0.986 at 1440x1080, 0.982 at 960x720 and 0.962 at 640x480;
+    at this default 0.986, 0.987 (crf 30) and 0.987 (crf 28), walk 0.989-0.990, for films
+    of 100-300 KiB."""
+    share = min(max((height - 480) / 600, 0.0), 1.0)
+    return round(X264_CRF_SMALL + share * (X264_CRF - X264_CRF_SMALL))
 
 
 def check_crf(suffix: str, crf: int | None) -> None:
@@ -108,7 +130,7 @@ class VideoWriter:
         self.stream = stream
         if codec.name == "libx264":
             self.stream.options = {
-                "crf": str(X264_CRF if crf is None else crf),
+                "crf": str(x264_crf(self.size[1]) if crf is None else crf),
                 "preset": X264_PRESET,
                 "x264-params": X264_LINE_ART,
                 "movflags": "+faststart",
