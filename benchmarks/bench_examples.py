@@ -34,7 +34,8 @@ from common import (
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 HERE_SRC = Path(__file__).resolve().parent.parent / "src"
 DEFAULT = ["walk", "wave", "glide", "obaq", "rabbit_car"]
-OUTPUTS = {"PNG sequence": "seq", "MP4": "film.mp4", "rerun into the full sequence": "seq"}
+RERUN = "rerun into the full sequence"  # into the folder the PNG sequence has just filled
+OUTPUTS = {"PNG sequence": "seq", "MP4": "film.mp4", RERUN: "seq"}
 
 
 def main() -> None:
@@ -60,10 +61,10 @@ def main() -> None:
                 for label, env in envs.items():
                     for kind, target in OUTPUTS.items():
                         out = tmp / label.replace(" ", "_") / target
-                        if kind != "rerun into the full sequence" and out.is_dir():
+                        if kind != RERUN and out.is_dir():
                             shutil.rmtree(out)
-                        elif kind != "rerun into the full sequence" and out.exists():
-                            out.unlink()
+                        elif kind != RERUN:
+                            out.unlink(missing_ok=True)
                         out.parent.mkdir(parents=True, exist_ok=True)
                         cmd = [*inbetweener_command(), "render", str(scene), "-o", str(out), "-q"]
                         run_process(cmd, runs[label, kind], env=env)

@@ -332,10 +332,7 @@ class TransformPen(FilterPen):
 def stroke_polylines(layer: Layer, *, tolerance: float) -> list[FloatArray]:
     """The smoothed polyline of every stroke (drawing units), each with its style's curve
     generator; ``tolerance`` is in drawing units."""
-    d = layer.drawing
-    methods = {s.curve for s in layer.styles}
-    by_method = {m: smooth(d, method=m, tolerance=tolerance) for m in methods}
-    return [by_method[layer.styles[s].curve][s] for s in range(len(d.strokes))]
+    return layers_polylines([layer], tolerance=tolerance)[0]
 
 
 # Drawings of at most this many points are smoothed together by :func:`layers_polylines`.
@@ -351,34 +348,31 @@ def layers_polylines(layers: Sequence[Layer], *, tolerance: float) -> list[list[
     ms each alone. Equal to the layers smoothed one by one but for rounding: a sample's
     parameter is reckoned from its place among all the samples (:mod:`..core.sampling`),
     about 1e-11 pixels on those frames (a test holds it)."""
-    out: list[list[FloatArray]] = [[] for _ in layers]
     users: dict[Method, list[int]] = {}
     for i, layer in enumerate(layers):
-        if layer.drawing.closed:  # one flag a stroke
-            for method in sorted({st.curve for st in layer.styles}):
-                users.setdefault(method, []).append(i)
+        for method in {st.curve for st in layer.styles}:
+            users.setdefault(method, []).append(i)
     smoothed: dict[tuple[int, Method], list[FloatArray]] = {}
     for method, which in users.items():
         # A big drawing or straight lines ("polyline") gain nothing by joining: their cost
         # is their own, and joining them would copy them.
         alone = curve_generator(method).rows is None
+        joining = [i for i in which if not alone and len(layers[i].drawing) <= JOIN_POINTS]
         for i in which:
-            if alone or len(layers[i].drawing) > JOIN_POINTS:
+            if i not in joining:
                 smoothed[i, method] = smooth(layers[i].drawing, method=method, tolerance=tolerance)
-        which = [i for i in which if (i, method) not in smoothed]
-        if not which:
+        if not joining:
             continue
-        drawings = [layers[i].drawing for i in which]
+        drawings = [layers[i].drawing for i in joining]
         joined = drawings[0] if len(drawings) == 1 else join_drawings(drawings)
         lines = smooth(joined, method=method, tolerance=tolerance)
         k = 0
-        for i, d in zip(which, drawings, strict=True):
-            n = len(d.closed)
+        for i, d in zip(joining, drawings, strict=True):
+            n = len(d.closed)  # one flag a stroke
             smoothed[i, method] = lines[k : k + n]
             k += n
-    for i, layer in enumerate(layers):
-        out[i] = [smoothed[i, st.curve][s] for s, st in enumerate(layer.styles)]
-    return out
+    return [[smoothed[i, st.curve][s] for s, st in enumerate(layer.styles)]
+            for i, layer in enumerate(layers)]  # fmt: skip
 
 
 def join_drawings(drawings: Sequence[Drawing]) -> Drawing:

@@ -58,10 +58,11 @@ CODECS = {
 # and no psychovisual tuning (both spend bits on texture a cartoon does not have). At crf 34
 # an SSIM of about 0.994 against the lossless frames and a film of the size "superfast" made
 # at crf 32 (smaller than manim's), in about a fifth less of x264's CPU time (issue 22).
-# Hairlines fade at crf 34 (a turning head's guide lines: SSIM 0.95-0.96 at 640x480); the
-# help of --crf says so. Three B-frames always (b-adapt=0): on the benchmark's frames the
-# same film as the fast adaptive choice, in 4-8% less of x264's CPU time (7 alternating
-# rounds); on the bundled examples films within 6% of its size either way, the same SSIM.
+# Hairlines fade at crf 34 in a small film (a turning head's guide lines: SSIM 0.96 at
+# 640x480), so the default steps down with the height (:func:`x264_crf`). Three B-frames
+# always (b-adapt=0): on the benchmark's frames the same film as the fast adaptive choice,
+# in 4-8% less of x264's CPU time (7 alternating rounds); on the bundled examples films
+# within 6% of its size either way, the same SSIM.
 X264_PRESET = "ultrafast"
 X264_LINE_ART = "mbtree=1:rc-lookahead=10:aq-mode=0:psy=0:bframes=3:b-adapt=0:cabac=1"
 X264_CRF = 34

@@ -87,8 +87,7 @@ class FrameRenderer:
         if self.crt is not None:
             px: NDArray[np.uint8] = self.crt.pixels(index)
             return px
-        frame = self.frame(index)
-        return self.canvas.render(frame, lines=self.polylines(index))
+        return self.canvas.render(self.frame(index), lines=self.polylines(index))
 
     def polylines(self, index: int) -> list[list[Any]]:
         """Frame ``index``'s layers' polylines, smoothed with the frames after it in its
@@ -99,6 +98,7 @@ class FrameRenderer:
         lines = self._lines.pop(index, None)
         if lines is not None:
             return lines
+        self.frame(index)  # its batch made
         order = list(self._made)
         group: list[int] = []
         points = 0

@@ -74,7 +74,7 @@ def _png_ends(path: Path) -> tuple[int, int, bool] | None:
     """A PNG file's size from its header and whether it ends with the end chunk (what a file
     cut short lacks); None if it does not start as a PNG. Reading the two ends of the file
     only: decoding every frame of a long sequence to resume it took longer than rendering
-    them all again (241 1080p frames: 2.4 s against 2.2 s)."""
+    them all again (241 1080p frames: 4.8 s to resume, 2.2 s to render)."""
     with open(path, "rb") as f:
         head = f.read(24)
         if len(head) < 24 or head[:8] != _PNG_SIGNATURE or head[12:16] != b"IHDR":
