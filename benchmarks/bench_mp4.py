@@ -66,9 +66,10 @@ def decode(path: Path, every: int) -> list[np.ndarray]:
 
 
 def stages(scene: Path, frames: int, tmp: Path) -> dict[str, float]:
-    """The per-frame CPU seconds of the drawing thread (``draw``, ``yuv``) and the encoder's
-    CPU and wall seconds on all the frames alone (``encode_cpu``, ``encode_wall``), in this
-    process, with the render command's writer and settings."""
+    """The per-frame CPU seconds of the drawing thread (``draw``, ``yuv``; the process's CPU
+    time, as swscale could use threads of its own) and the encoder's CPU and wall seconds on
+    all the frames alone (``encode_cpu``, ``encode_wall``), in this process, with the render
+    command's writer and settings."""
     import time
 
     from inbetweener.backends.video import VideoWriter
@@ -80,17 +81,20 @@ def stages(scene: Path, frames: int, tmp: Path) -> dict[str, float]:
     r.expect(range(frames))
     writer = VideoWriter(tmp / "stages.mp4", size=(W, H), fps=24)
     draw = yuv = 0.0
-    for j in range(frames):  # timed as the writer runs them: each frame let go after use
-        c0 = time.thread_time()
+    in_flight: list[object] = []
+    for j in range(frames):  # timed as the writer runs them, its frames given back
+        c0 = time.process_time()
         pixels = r.pixels(j)
-        c1 = time.thread_time()
-        writer.yuv(pixels, rows=r.canvas.rows)
-        c2 = time.thread_time()
+        c1 = time.process_time()
+        in_flight.append(writer.yuv(pixels, rows=r.canvas.rows))
+        c2 = time.process_time()
         draw, yuv = draw + (c1 - c0), yuv + (c2 - c1)
+        if len(in_flight) > 3:  # the queue's two and the one being encoded
+            writer._spare.put(in_flight.pop(0))
     made = [writer.yuv(r.pixels(j), rows=r.canvas.rows) for j in range(frames)]
     c0, t0 = time.process_time(), time.perf_counter()
     for frame in made:
-        writer._put(frame)
+        writer._put((frame, False))
     writer.close()
     return {
         "draw": draw / frames,

@@ -9,6 +9,8 @@ import av
 import numpy as np
 import pytest
 from av.video.reformatter import VideoReformatter
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from image_measures import ssim
 from inbetweener.backends.video import VideoWriter
@@ -89,6 +91,68 @@ def test_converting_only_the_drawn_rows_gives_the_whole_pictures_yuv(
             assert np.array_equal(ours.to_ndarray(), theirs.to_ndarray()), j
     finally:
         video.abandon()
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    size=st.tuples(st.integers(8, 60), st.integers(8, 90)).map(lambda wh: (2 * wh[0], 2 * wh[1])),
+    bands=st.lists(st.tuples(st.floats(0, 1), st.floats(0, 1)), min_size=1, max_size=6),
+    seed=st.integers(0, 2**16),
+)
+def test_any_band_of_rows_converts_to_the_whole_pictures_yuv(
+    size: tuple[int, int],
+    bands: list[tuple[float, float]],
+    seed: int,
+    tmp_path_factory: pytest.TempPathFactory,
+) -> None:
+    """Bands anywhere (at the top, the bottom, all of the picture, none of it), one after
+    another on the same writer (its converted block grows; frames come back from the
+    encoder and are drawn on again): each frame is the very YUV of the whole picture."""
+    w, h = size
+    rng = np.random.default_rng(seed)
+    background = np.array([250, 240, 200, 255], np.uint8)
+    whole = VideoReformatter()
+    video = VideoWriter(tmp_path_factory.mktemp("band") / "x.mp4", size=size, fps=12)
+    try:
+        for a, b in bands:
+            top, bottom = sorted((round(a * h), round(b * h)))
+            pixels = np.broadcast_to(background, (h, w, 4)).copy()
+            pixels[top:bottom] = rng.integers(0, 256, (bottom - top, w, 4), dtype=np.uint8)
+            ours = video.yuv(pixels, rows=(top, bottom))
+            frame = av.VideoFrame.from_ndarray(pixels, format="rgba")
+            theirs = whole.reformat(frame, format="yuv420p").to_ndarray()
+            if ours.format.name == "yuv420p":
+                assert np.array_equal(ours.to_ndarray(), theirs), (top, bottom)
+                video._spare.put(ours)  # as the encoder gives a frame back
+            else:  # every row drawn on: the picture goes to the encoder as it is
+                assert (top, bottom) == (0, h)
+                assert np.array_equal(ours.to_ndarray(), pixels)
+    finally:
+        video.abandon()
+
+
+def test_frames_given_back_by_the_encoder_are_drawn_on_afresh(tmp_path: Path) -> None:
+    """A lossless film written a band of rows at a time decodes to the very YUV of each
+    whole picture: a yuv420p frame the encoder gave back keeps nothing of its last picture
+    (the turning head's rows move, grow and shrink from frame to frame)."""
+    scene = load_scene(EXAMPLES / "head_turn.json")
+    r = FrameRenderer(scene, RasterOptions(size=(320, 240)))
+    whole = VideoReformatter()
+    expected = []
+    out = tmp_path / "lossless.mp4"
+    with VideoWriter(out, size=r.size, fps=scene.fps, crf=0) as video:
+        for j in range(scene.frame_count):
+            pixels = r.pixels(j)
+            assert r.drawn_rows is not None
+            video.write(pixels, rows=r.drawn_rows)
+            frame = av.VideoFrame.from_ndarray(pixels, format="rgba")
+            expected.append(whole.reformat(frame, format="yuv420p").to_ndarray())
+    assert len(video._marks) < scene.frame_count // 4, "frames were not drawn on again"
+    with av.open(str(out)) as container:
+        decoded = [f.to_ndarray() for f in container.decode(video=0)]
+    assert len(decoded) == len(expected)
+    for j, (ours, theirs) in enumerate(zip(decoded, expected, strict=True)):
+        assert np.array_equal(ours, theirs), j
 
 
 class FullDisk:

@@ -5,8 +5,11 @@ is held, however long the film. The encoder runs on a thread of its own (FFmpeg 
 the interpreter while it encodes), so the next frame is drawn meanwhile.
 
 A frame that says which rows it drew on (``rows``) is converted to YUV on those rows only:
-the rest is the background, converted once. Line art on a flat ground is what x264's
-defaults do not expect, and its settings here are tuned for it (see :data:`X264_LINE_ART`).
+the rest is the background, converted once. Its yuv420p frames go round: once x264 has
+copied one in, it comes back to be drawn on again, only the rows of its last picture made
+background again (the benchmark's 1080p frames: 2.9 to 1.6 ms of CPU each). Line art on a
+flat ground is what x264's defaults do not expect, and its settings here are tuned for it
+(see :data:`X264_LINE_ART`).
 """
 
 from __future__ import annotations
@@ -74,6 +77,7 @@ VP9_CRF = 32
 # reach of the chroma filter, so converting only those rows gives the very YUV of the whole
 # frame (a test checks).
 _MARGIN = 8
+_BLOCK_STEP = 32
 
 
 def x264_crf(height: int) -> int:
@@ -147,6 +151,14 @@ class VideoWriter:
         self.frames = 0
         self._bands = VideoReformatter()
         self._background: tuple[bytes, list[NDArray[np.uint8]]] | None = None
+        self._block_rows = 0
+        self._source: Any = None
+        # yuv420p frames the encoder is done with, for :meth:`yuv` to fill again (a fresh
+        # 3 MB frame is a page fault a page), and the rows each one last drew on.
+        self._spare: queue.SimpleQueue[Any] = queue.SimpleQueue()
+        # x264 copies a picture in before its encode call returns (libvpx is not relied on).
+        self._reuse = codec.name == "libx264"
+        self._marks: dict[int, tuple[bytes, int, int]] = {}
         # Frames waiting for the encoder thread; bounded, so memory stays flat.
         self._queue: queue.Queue[Any] = queue.Queue(maxsize=2)
         self._failed: BaseException | None = None
@@ -169,51 +181,96 @@ class VideoWriter:
             # RGBA goes in as it is: FFmpeg's converter drops alpha faster than a numpy copy.
             fmt = "rgba" if channels == 4 else "rgb24"
             frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(pixels), format=fmt)
+            self._put((frame, False))
         else:
             frame = self.yuv(pixels, rows=rows)
-        self._put(frame)
+            self._put((frame, self._reuse and id(frame) in self._marks))
         self.frames += 1
 
     def yuv(self, pixels: NDArray[np.uint8], *, rows: tuple[int, int]) -> Any:
         """The yuv420p frame of ``pixels`` (of the film's size), converting only the drawn
-        rows (and a margin): the other rows are copied from a background frame converted
-        once. The very frame FFmpeg's converter makes of the whole picture."""
+        rows (and a margin): the other rows are the background's, converted once. The very
+        frame FFmpeg's converter makes of the whole picture."""
         fmt = "rgba" if pixels.shape[2] == 4 else "rgb24"
         h = pixels.shape[0]
         top, bottom = rows
         if top > 0:
-            background = self._background_planes(pixels[0], fmt)
+            key, background = self._background_planes(pixels[0], fmt)
         elif bottom < h:
-            background = self._background_planes(pixels[h - 1], fmt)
+            key, background = self._background_planes(pixels[h - 1], fmt)
         else:  # every row was drawn on
             return av.VideoFrame.from_ndarray(np.ascontiguousarray(pixels), format=fmt)
-        frame = av.VideoFrame(self.size[0], self.size[1], "yuv420p")
-        planes = [_plane_array(p) for p in frame.planes]
-        for out, bg in zip(planes, background, strict=True):
-            out[:] = bg
-        if bottom > top:
-            # Rows [lo, hi) are replaced; they are converted as inner rows of a taller block
-            # (swscale rounds a block's edge rows of chroma differently).
-            lo, hi = max(0, top - _MARGIN) & ~1, min(h, (bottom + _MARGIN + 1) & ~1)
-            clo, chi = max(0, lo - _MARGIN), min(h, hi + _MARGIN)
-            source = av.VideoFrame.from_ndarray(np.ascontiguousarray(pixels[clo:chi]), format=fmt)
-            band = self._bands.reformat(source, format="yuv420p")
-            for k, out in enumerate(planes):
+        # Rows [lo, hi) are replaced; they are converted as inner rows of a taller block
+        # (swscale rounds a block's edge rows of chroma differently).
+        lo, hi = max(0, top - _MARGIN) & ~1, min(h, (bottom + _MARGIN + 1) & ~1)
+        if bottom <= top:
+            lo = hi = 0
+        frame = self._frame_for(key, background, lo, hi)
+        if hi > lo:
+            clo, chi = self._block(lo, hi, h)
+            source = self._source_block(chi - clo, fmt)
+            _packed_array(source.planes[0], pixels.shape[2])[:] = pixels[clo:chi]
+            band = self._bands.reformat(source, format="yuv420p", threads=1)
+            for k, out in enumerate(_planes(frame)):
                 sub = 1 if k == 0 else 2
                 inner = _plane_array(band.planes[k])[(lo - clo) // sub : (hi - clo) // sub]
                 out[lo // sub : hi // sub] = inner
         return frame
 
-    def _background_planes(self, row: NDArray[np.uint8], fmt: str) -> list[NDArray[np.uint8]]:
+    def _block(self, lo: int, hi: int, h: int) -> tuple[int, int]:
+        """The rows converted to give rows [lo, hi): a margin more on each side, in a block
+        whose height changes seldom (swscale sets itself up again, about 1 ms, for every new
+        size), inside the frame and starting on an even row."""
+        need = hi - lo + 2 * _MARGIN
+        if need > self._block_rows:
+            self._block_rows = -(-need // _BLOCK_STEP) * _BLOCK_STEP
+        rows = min(self._block_rows, h)
+        start = min(max(0, lo - _MARGIN), h - rows) & ~1
+        return start, start + rows
+
+    def _source_block(self, rows: int, fmt: str) -> Any:
+        """The frame the drawn rows are copied into for converting, kept while its size
+        and format hold (a fresh one is a page fault a page)."""
+        block = self._source
+        if block is None or block.height != rows or block.format.name != fmt:
+            block = self._source = av.VideoFrame(self.size[0], rows, fmt)
+        return block
+
+    def _frame_for(self, key: bytes, background: list[NDArray[np.uint8]], lo: int, hi: int) -> Any:
+        """A yuv420p frame that is the background outside rows [lo, hi): one the encoder
+        has given back (only the rows its last picture drew on made background again), or
+        a new one."""
+        try:
+            frame = self._spare.get_nowait()
+        except queue.Empty:
+            frame, marks = av.VideoFrame(self.size[0], self.size[1], "yuv420p"), None
+        else:
+            frame.pts = None  # the encoder numbered it: numbered afresh
+            marks = self._marks.get(id(frame))
+        planes = _planes(frame)
+        if marks is None or marks[0] != key:
+            for out, bg in zip(planes, background, strict=True):
+                out[:] = bg
+        else:
+            for k, (out, bg) in enumerate(zip(planes, background, strict=True)):
+                sub = 1 if k == 0 else 2
+                dlo, dhi = marks[1] // sub, marks[2] // sub
+                out[dlo:dhi] = bg[dlo:dhi]
+        self._marks[id(frame)] = (key, lo, hi)
+        return frame
+
+    def _background_planes(
+        self, row: NDArray[np.uint8], fmt: str
+    ) -> tuple[bytes, list[NDArray[np.uint8]]]:
         """The Y, U and V planes of a frame all of background ``row``, made once."""
         key = row.tobytes()
         if self._background is None or self._background[0] != key:
             h = self.size[1]
             whole = np.ascontiguousarray(np.broadcast_to(row, (h, *row.shape)))
             source = av.VideoFrame.from_ndarray(whole, format=fmt)
-            yuv = VideoReformatter().reformat(source, format="yuv420p")
+            yuv = VideoReformatter().reformat(source, format="yuv420p", threads=1)
             self._background = (key, [_plane_array(p).copy() for p in yuv.planes])
-        return self._background[1]
+        return self._background
 
     def _put(self, frame: Any) -> None:
         while True:
@@ -228,10 +285,13 @@ class VideoWriter:
     def _encode(self) -> None:
         """The encoder thread: frames from the queue until None, then the encoder's tail."""
         try:
-            while (frame := self._queue.get()) is not None:
+            while (item := self._queue.get()) is not None:
+                frame, reusable = item
                 if not self._stop:
                     for packet in self.stream.encode(frame):
                         self.container.mux(packet)
+                if reusable:  # x264 has copied it in: it can be drawn on again
+                    self._spare.put(frame)
             if not self._stop:
                 for packet in self.stream.encode():
                     self.container.mux(packet)
@@ -266,6 +326,16 @@ class VideoWriter:
             self.close()
         else:
             self.abandon()
+
+
+def _planes(frame: Any) -> list[NDArray[np.uint8]]:
+    return [_plane_array(p) for p in frame.planes]
+
+
+def _packed_array(plane: Any, channels: int) -> NDArray[np.uint8]:
+    """A writable (height, width, channels) view of a packed RGB(A) frame's plane."""
+    full = np.frombuffer(plane, dtype=np.uint8).reshape(plane.height, plane.line_size)
+    return full[:, : plane.width * channels].reshape(plane.height, plane.width, channels)
 
 
 def _plane_array(plane: Any) -> NDArray[np.uint8]:
