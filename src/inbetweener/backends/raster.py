@@ -26,6 +26,8 @@ def _colour(rgba: tuple[float, float, float, float], alpha: float = 1.0) -> Any:
 
 # Antialiasing touches at most one pixel beyond the geometry; two keep a margin.
 _AA_MARGIN = 2.0
+# The most paints a canvas keeps (a style animated frame by frame makes new ones).
+_PAINTS_KEPT = 256
 _CAPS = {
     "round": skia.Paint.kRound_Cap,
     "butt": skia.Paint.kButt_Cap,
@@ -101,15 +103,48 @@ class SkiaPen(BasePen):
     """Draws strokes (and fills of closed strokes) onto a skia canvas, in pixels.
 
     ``top`` and ``bottom`` bound the rows it may have touched (ink, its round joins and
-    antialiasing included), so a canvas can clear and encode only those rows.
+    antialiasing included), so a canvas can clear and encode only those rows. ``paints``:
+    skia paints made already, by what they paint (a canvas keeps them from frame to frame:
+    making the two paints of a stroke cost as much as a tenth of drawing it).
     """
 
-    def __init__(self, canvas: Any) -> None:
+    def __init__(self, canvas: Any, *, paints: dict[Any, Any] | None = None) -> None:
         self.canvas = canvas
         self.style = Style()
         self._path = skia.Path()
         self.top = math.inf
         self.bottom = -math.inf
+        self._paints = {} if paints is None else paints
+
+    def _fill_paint(self, rgba: tuple[float, float, float, float]) -> Any:
+        paint = self._paints.get(rgba)
+        if paint is None:
+            if len(self._paints) >= _PAINTS_KEPT:  # styles animated frame by frame
+                self._paints.clear()
+            paint = skia.Paint(AntiAlias=True, Style=skia.Paint.kFill_Style, Color4f=_colour(rgba))
+            self._paints[rgba] = paint
+        return paint
+
+    def _ink_paint(self, style: Style) -> Any:
+        paint = self._paints.get(style)
+        if paint is None:
+            if len(self._paints) >= _PAINTS_KEPT:
+                self._paints.clear()
+            paint = skia.Paint(
+                AntiAlias=True,
+                Style=skia.Paint.kStroke_Style,
+                StrokeWidth=style.width,
+                StrokeCap=_CAPS[style.cap],
+                StrokeJoin=_JOINS[style.join],
+                Color4f=_colour(style.color),
+            )
+            if style.join == "miter":
+                paint.setStrokeMiter(4.0)  # SVG's default stroke-miterlimit
+            dash = _dash(style)
+            if dash is not None:
+                paint.setPathEffect(dash)
+            self._paints[style] = paint
+        return paint
 
     def _touch(self, top: float, bottom: float, reach: float) -> None:
         self.top = min(self.top, top - reach - _AA_MARGIN)
@@ -136,10 +171,7 @@ class SkiaPen(BasePen):
         path.setFillType(skia.PathFillType.kWinding)
         bounds = path.getBounds()
         self._touch(bounds.fTop, bounds.fBottom, 0.0)
-        paint = skia.Paint(
-            AntiAlias=True, Style=skia.Paint.kFill_Style, Color4f=_colour(style.color)
-        )
-        self.canvas.drawPath(path, paint)
+        self.canvas.drawPath(path, self._fill_paint(style.color))
 
     def fill_compound(self, lines: Sequence[FloatArray]) -> None:
         if self.style.fill is None or not lines:
@@ -149,10 +181,7 @@ class SkiaPen(BasePen):
         path.setFillType(skia.PathFillType.kEvenOdd if even else skia.PathFillType.kWinding)
         bounds = path.getBounds()
         self._touch(bounds.fTop, bounds.fBottom, 0.0)
-        paint = skia.Paint(
-            AntiAlias=True, Style=skia.Paint.kFill_Style, Color4f=_colour(self.style.fill)
-        )
-        self.canvas.drawPath(path, paint)
+        self.canvas.drawPath(path, self._fill_paint(self.style.fill))
 
     def move_to(self, x: float, y: float) -> None:
         self._path = skia.Path()
@@ -180,27 +209,9 @@ class SkiaPen(BasePen):
         reach = 4.0 if style.join == "miter" else 1.5 if style.cap == "square" else 1.0
         self._touch(bounds.fTop, bounds.fBottom, max(style.width, 0.0) / 2 * reach)
         if closed and style.fill is not None:
-            fill = skia.Paint(
-                AntiAlias=True,
-                Style=skia.Paint.kFill_Style,
-                Color4f=_colour(style.fill),
-            )
-            self.canvas.drawPath(path, fill)
+            self.canvas.drawPath(path, self._fill_paint(style.fill))
         if style.width > 0 and ink:
-            ink_paint = skia.Paint(
-                AntiAlias=True,
-                Style=skia.Paint.kStroke_Style,
-                StrokeWidth=style.width,
-                StrokeCap=_CAPS[style.cap],
-                StrokeJoin=_JOINS[style.join],
-                Color4f=_colour(style.color),
-            )
-            if style.join == "miter":
-                ink_paint.setStrokeMiter(4.0)  # SVG's default stroke-miterlimit
-            dash = _dash(style)
-            if dash is not None:
-                ink_paint.setPathEffect(dash)
-            self.canvas.drawPath(path, ink_paint)
+            self.canvas.drawPath(path, self._ink_paint(style))
 
     def push_clip(self, x0: float, y0: float, x1: float, y1: float) -> None:
         self.canvas.save()
@@ -252,6 +263,7 @@ class RasterCanvas:
         self.tolerance_px = tolerance_px
         self.rows = (0, self.height)
         self._clean = False  # whether the rows outside ``rows`` are the background
+        self._paints: dict[Any, Any] = {}
 
     def invalidate(self) -> None:
         """The buffer was drawn on from outside: the next frame clears all of it."""
@@ -281,7 +293,7 @@ class RasterCanvas:
         """Draw ``frame``; returns the (h, w, 4) RGBA buffer (reused by the next call).
         ``lines``: its layers' polylines made already at :attr:`tolerance`."""
         canvas = self.clear()
-        pen = SkiaPen(canvas)
+        pen = SkiaPen(canvas, paints=self._paints)
         draw_frame(frame, pen, tolerance=self.tolerance_px, transform=self.transform, lines=lines)
         self.surface.flushAndSubmit()
         top = min(max(math.floor(pen.top), 0), self.height)
