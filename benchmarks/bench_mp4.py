@@ -21,6 +21,10 @@ moment: its start (the same command for one frame), the drawing thread's CPU tim
 the cores give together (CPU-bound loops alone and at once). No schedule of the two threads
 can beat start + max(drawing, encoding alone, all the CPU time over the cores' throughput):
 that bound, against manim's best, is the largest ratio this machine allowed in that run.
+The loops share the cores better than x264 and skia do, so it also times the two stages
+at once with nothing to wait for (x264 on frames made before while the frames are drawn
+again): start + that is what our process would take if its threads never waited for each
+other, the cores shared as they really are.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ import os
 import shutil
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 import av
@@ -67,8 +72,9 @@ def decode(path: Path, every: int) -> list[np.ndarray]:
 
 def stages(scene: Path, frames: int, tmp: Path) -> dict[str, float]:
     """The per-frame CPU seconds of the drawing thread (``draw``, ``yuv``; the process's CPU
-    time, as swscale could use threads of its own) and the encoder's CPU and wall seconds on
-    all the frames alone (``encode_cpu``, ``encode_wall``), in this process, with the render
+    time, as swscale could use threads of its own), the encoder's CPU and wall seconds on
+    all the frames alone (``encode_cpu``, ``encode_wall``), and the wall seconds of both at
+    once, neither waiting for the other (``together``), in this process, with the render
     command's writer and settings."""
     import time
 
@@ -96,11 +102,33 @@ def stages(scene: Path, frames: int, tmp: Path) -> dict[str, float]:
     for frame in made:
         writer._put((frame, False))
     writer.close()
+    encode_cpu, encode_wall = time.process_time() - c0, time.perf_counter() - t0
+
+    # Both at once, with nothing to wait for: x264 on the frames made before (fed by a
+    # thread of its own, as the writer's is), while the drawing thread draws them all again.
+    again = VideoWriter(tmp / "together.mp4", size=(W, H), fps=24)
+    drawing = VideoWriter(tmp / "drawing.mp4", size=(W, H), fps=24)
+    r = FrameRenderer(load_scene(scene), RasterOptions())
+    r.pixels(0)
+    r.expect(range(frames))
+    feeder = threading.Thread(target=lambda: [again._put((f, False)) for f in made])
+    t0 = time.perf_counter()
+    feeder.start()
+    in_flight = []
+    for j in range(frames):
+        in_flight.append(drawing.yuv(r.pixels(j), rows=r.canvas.rows))
+        if len(in_flight) > 3:
+            drawing._spare.put(in_flight.pop(0))
+    feeder.join()
+    again.close()
+    together = time.perf_counter() - t0
+    drawing.abandon()
     return {
         "draw": draw / frames,
         "yuv": yuv / frames,
-        "encode_cpu": time.process_time() - c0,
-        "encode_wall": time.perf_counter() - t0,
+        "encode_cpu": encode_cpu,
+        "encode_wall": encode_wall,
+        "together": together,
     }
 
 
@@ -227,6 +255,7 @@ def bound_rows(
     gives = max(capacity)
     floor = start.best + max(drawing, best["encode_wall"], cpu / gives)
     free = start.best + max(drawing, best["encode_wall"], cpu / len_cores())
+    at_once = start.best + best["together"]
     rows = [
         ("bound: start (the same command, one frame)", 1e3 * start.best, "ms"),
         ("bound: drawing thread a frame, CPU (draw + YUV rows)", 1e3 * best["draw"],
@@ -238,11 +267,14 @@ def bound_rows(
         ("bound: the fastest our process could be, cores as they gave", frames / floor,
          f"frames/s (start + max(drawing, encoding, CPU / cores) = {floor:.2f} s)"),
         (f"bound: the same on {len_cores()} free cores", frames / free, f"frames/s ({free:.2f} s)"),
+        ("bound: drawing and x264 at once, neither waiting, wall", best["together"],
+         f"s (start + that: {frames / at_once:.1f} frames/s)"),
     ]  # fmt: skip
     if peer is not None:
         rows += [
             ("bound: against manim's best in this run, cores as they gave", peer.best / floor, "x"),
             (f"bound: the same on {len_cores()} free cores", peer.best / free, "x"),
+            ("bound: drawing and x264 at once, against manim's best", peer.best / at_once, "x"),
         ]
     return rows
 
