@@ -66,7 +66,7 @@ CODECS = {
 # always (b-adapt=0): on the benchmark's frames the same film as the fast adaptive choice,
 # in 4-8% less of x264's CPU time (7 alternating rounds); on the bundled examples films
 # within 6% of its size either way, the same SSIM. A lookahead of 8 frames rather than 10:
-# x264 13-18% less CPU on the benchmark's shot at 120, 240 and 360 frames (films 0.95-0.97
+# x264 12-18% less CPU on the benchmark's shot at 120, 240 and 360 frames (films 0.95-0.97
 # of the size, SSIM within 0.0002), the bundled examples' films within 2% of their size and
 # 0.001 of their SSIM at their own sizes and at 1080 rows (6 alternating rounds, RESULTS.md).
 X264_PRESET = "ultrafast"
