@@ -111,7 +111,12 @@ def stages(scene: Path, frames: int, tmp: Path) -> dict[str, float]:
     r = FrameRenderer(load_scene(scene), RasterOptions())
     r.pixels(0)
     r.expect(range(frames))
-    feeder = threading.Thread(target=lambda: [again._put((f, False)) for f in made])
+
+    def feed() -> None:
+        for frame in made:
+            again._put((frame, False))
+
+    feeder = threading.Thread(target=feed)
     t0 = time.perf_counter()
     feeder.start()
     in_flight = []

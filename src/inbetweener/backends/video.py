@@ -259,7 +259,8 @@ class VideoWriter:
                 sub = 1 if k == 0 else 2
                 dlo, dhi = marks[1] // sub, marks[2] // sub
                 out[dlo:dhi] = bg[dlo:dhi]
-        self._marks[id(frame)] = (key, lo, hi)
+        if self._reuse:  # (frames that are not given back are not kept track of)
+            self._marks[id(frame)] = (key, lo, hi)
         return frame
 
     def _background_planes(
