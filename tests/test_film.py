@@ -98,28 +98,32 @@ def test_converting_only_the_drawn_rows_gives_the_whole_pictures_yuv(
     size=st.tuples(st.integers(8, 60), st.integers(8, 90)).map(lambda wh: (2 * wh[0], 2 * wh[1])),
     bands=st.lists(st.tuples(st.floats(0, 1), st.floats(0, 1)), min_size=1, max_size=6),
     seed=st.integers(0, 2**16),
+    channels=st.sampled_from([3, 4]),
 )
 def test_any_band_of_rows_converts_to_the_whole_pictures_yuv(
     size: tuple[int, int],
     bands: list[tuple[float, float]],
     seed: int,
+    channels: int,
     tmp_path_factory: pytest.TempPathFactory,
 ) -> None:
-    """Bands anywhere (at the top, the bottom, all of the picture, none of it), one after
-    another on the same writer (its converted block grows; frames come back from the
+    """Bands anywhere (at the top, the bottom, all of the picture, none of it), RGB or RGBA,
+    one after another on the same writer (its converted block grows; frames come back from the
     encoder and are drawn on again): each frame is the very YUV of the whole picture."""
     w, h = size
     rng = np.random.default_rng(seed)
-    background = np.array([250, 240, 200, 255], np.uint8)
+    background = np.array([250, 240, 200, 255][:channels], np.uint8)
+    fmt = "rgba" if channels == 4 else "rgb24"
     whole = VideoReformatter()
     video = VideoWriter(tmp_path_factory.mktemp("band") / "x.mp4", size=size, fps=12)
     try:
         for a, b in bands:
             top, bottom = sorted((round(a * h), round(b * h)))
-            pixels = np.broadcast_to(background, (h, w, 4)).copy()
-            pixels[top:bottom] = rng.integers(0, 256, (bottom - top, w, 4), dtype=np.uint8)
+            pixels = np.broadcast_to(background, (h, w, channels)).copy()
+            drawn = rng.integers(0, 256, (bottom - top, w, channels), dtype=np.uint8)
+            pixels[top:bottom] = drawn
             ours = video.yuv(pixels, rows=(top, bottom))
-            frame = av.VideoFrame.from_ndarray(pixels, format="rgba")
+            frame = av.VideoFrame.from_ndarray(pixels, format=fmt)
             theirs = whole.reformat(frame, format="yuv420p").to_ndarray()
             if ours.format.name == "yuv420p":
                 assert np.array_equal(ours.to_ndarray(), theirs), (top, bottom)
