@@ -395,3 +395,25 @@ def test_layers_smoothed_together_are_the_layers_smoothed_alone(
         for a, b in zip(got, own, strict=True):
             assert a.shape == b.shape
             np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * scale)
+
+
+@given(
+    st.lists(drawings(max_strokes=1, max_points=7), min_size=1, max_size=6),
+    st.lists(st.sampled_from(METHODS), min_size=1, max_size=3),
+    st.floats(1e-3, 1.0),
+)
+def test_motion_paths_made_together_are_the_paths_made_alone(
+    ds: list[Drawing], methods: list[str], tol: float
+) -> None:
+    """A scene's motion paths smoothed in one go (core.paths.motion_paths) run where each
+    path smoothed alone runs, but for rounding, so every frame's position is the same."""
+    from inbetweener.core.paths import MotionPath, motion_paths
+
+    chosen = [methods[k % len(methods)] for k in range(len(ds))]
+    together = motion_paths(ds, methods=chosen, tolerance=tol)  # type: ignore[arg-type]
+    for d, method, path in zip(ds, chosen, together, strict=True):
+        alone = MotionPath(d, method=method, tolerance=tol)  # type: ignore[arg-type]
+        scale = max(1.0, float(np.abs(d.points).max()))
+        assert path.line.shape == alone.line.shape
+        np.testing.assert_allclose(path.line, alone.line, rtol=0, atol=1e-9 * scale)
+        np.testing.assert_allclose(path.length, alone.length, rtol=1e-12, atol=1e-9 * scale)

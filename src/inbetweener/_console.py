@@ -9,11 +9,17 @@ in it; what is left unguarded is Python's start-up itself (its ``site`` imports)
 
 from __future__ import annotations
 
+import gc
+import importlib
 import signal
 import sys
 from typing import NoReturn
 
 __all__ = ["main"]
+
+# What a command imports as soon as it runs, imported with the rest of the start-up.
+_RENDERING = ("inbetweener.render", "inbetweener.scene")
+_PRELOAD = {"render": _RENDERING, "demo": _RENDERING}
 
 
 def main() -> None:
@@ -35,15 +41,33 @@ def main() -> None:
 
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, stop)
+    # The start-up's imports with the cyclic collector off: they make hundreds of thousands
+    # of objects that live as long as the process, and the collector went over them again
+    # and again (a one-frame render 284 to 250 ms best, 20 alternating processes). Frozen
+    # after, they are left out of every later collection; it is back on before any work.
+    gc.disable()
     try:
         from .cli import main as command_line
+
+        for name in _PRELOAD.get(sys.argv[1] if len(sys.argv) > 1 else "", ()):
+            importlib.import_module(name)
     except BaseException:
         if stops:
             stopped()
         raise
+    finally:
+        gc.freeze()
+        gc.enable()
     if stops:  # one that Python dropped inside an import
         stopped()
     try:
         command_line()
     except KeyboardInterrupt:  # between the import and the command's own handlers
         stopped()
+    finally:
+        # Python's exit ends with a collection over every object the libraries made at
+        # import (numpy's, skia's, PyAV's: some 20-25 ms here, a tenth of a one-frame
+        # render); frozen, they are skipped. Everything is still closed and freed as
+        # before: files and writers are closed by the commands themselves, not by the
+        # collector.
+        gc.freeze()

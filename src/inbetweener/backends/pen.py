@@ -19,10 +19,8 @@ from typing import Any, Protocol
 import numpy as np
 
 from .._types import FloatArray
-from ..core.drawing import Drawing
-from ..core.smooth import Method, smooth
+from ..core.smooth import Method, smooth_each
 from ..frame import Frame, Layer
-from ..records import curve_generator
 from ..style import Style
 from .bezier import layer_pieces
 from .weight import profiled, stroke_weights
@@ -39,7 +37,6 @@ __all__ = [
     "draw_layer",
     "drawing_tolerance",
     "fit_transform",
-    "join_drawings",
     "layers_polylines",
     "stroke_polylines",
 ]
@@ -335,54 +332,21 @@ def stroke_polylines(layer: Layer, *, tolerance: float) -> list[FloatArray]:
     return layers_polylines([layer], tolerance=tolerance)[0]
 
 
-# Drawings of at most this many points are smoothed together by :func:`layers_polylines`.
-JOIN_POINTS = 1000
-
-
 def layers_polylines(layers: Sequence[Layer], *, tolerance: float) -> list[list[FloatArray]]:
     """:func:`stroke_polylines` of every layer (of one frame or of several), made by one
-    smoothing per curve generator for them all: each generator draws each stroke from that
-    stroke's points alone (SPEC section 3), so the strokes of many layers are smoothed as
-    the strokes of one drawing. A small drawing's smoothing is mostly numpy's cost per call:
-    16 frames of the output benchmarks' 140 points take about 2.6 ms at once against 0.7-1.2
-    ms each alone. Equal to the layers smoothed one by one but for rounding: a sample's
-    parameter is reckoned from its place among all the samples (:mod:`..core.sampling`),
-    about 1e-11 pixels on those frames (a test holds it)."""
+    smoothing per curve generator for them all (:func:`~inbetweener.core.smooth.smooth_each`:
+    the small drawings' strokes smoothed as the strokes of one drawing)."""
     users: dict[Method, list[int]] = {}
     for i, layer in enumerate(layers):
         for method in {st.curve for st in layer.styles}:
             users.setdefault(method, []).append(i)
     smoothed: dict[tuple[int, Method], list[FloatArray]] = {}
     for method, which in users.items():
-        # A big drawing or straight lines ("polyline") gain nothing by joining: their cost
-        # is their own, and joining them would copy them.
-        alone = curve_generator(method).rows is None
-        joining = [i for i in which if not alone and len(layers[i].drawing) <= JOIN_POINTS]
-        for i in which:
-            if i not in joining:
-                smoothed[i, method] = smooth(layers[i].drawing, method=method, tolerance=tolerance)
-        if not joining:
-            continue
-        drawings = [layers[i].drawing for i in joining]
-        joined = drawings[0] if len(drawings) == 1 else join_drawings(drawings)
-        lines = smooth(joined, method=method, tolerance=tolerance)
-        k = 0
-        for i, d in zip(joining, drawings, strict=True):
-            n = len(d.closed)  # one flag a stroke
-            smoothed[i, method] = lines[k : k + n]
-            k += n
+        lines = smooth_each([layers[i].drawing for i in which], method=method, tolerance=tolerance)
+        for i, stroke_lines in zip(which, lines, strict=True):
+            smoothed[i, method] = stroke_lines
     return [[smoothed[i, st.curve][s] for s, st in enumerate(layer.styles)]
             for i, layer in enumerate(layers)]  # fmt: skip
-
-
-def join_drawings(drawings: Sequence[Drawing]) -> Drawing:
-    """One drawing of the strokes of ``drawings``, in order (their widths dropped: the
-    curves do not depend on them)."""
-    return Drawing(
-        np.concatenate([d.points for d in drawings]),
-        np.concatenate([d.codes for d in drawings]),
-        tuple(c for d in drawings for c in d.closed),
-    )
 
 
 def draw_layer(

@@ -8,7 +8,8 @@ frames themselves.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import InitVar, dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -16,28 +17,32 @@ from numpy.typing import ArrayLike
 
 from .._types import FloatArray
 from .drawing import Drawing, DrawingError
-from .smooth import DEFAULT_METHOD, Method, smooth
+from .smooth import DEFAULT_METHOD, Method, smooth, smooth_each
 from .timing import Linear, ReadPoints, Timing, TimingError
 
-__all__ = ["Motion", "MotionPath", "motion", "path_positions"]
+__all__ = ["Motion", "MotionPath", "motion", "motion_paths", "path_positions"]
 
 
 @dataclass(frozen=True)
 class MotionPath:
-    """A one-stroke drawing used as a path, smoothed once (``method``, ``tolerance``)."""
+    """A one-stroke drawing used as a path, smoothed once (``method``, ``tolerance``;
+    ``smoothed``: its polyline made already, as :func:`motion_paths` makes many at once)."""
 
     drawing: Drawing
     method: Method = DEFAULT_METHOD
     tolerance: float = 0.05
+    smoothed: InitVar[FloatArray | None] = None
     _line: FloatArray = field(init=False, repr=False)
     _arc: FloatArray = field(init=False, repr=False)
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, smoothed: FloatArray | None) -> None:
         if len(self.drawing.strokes) != 1:
             raise DrawingError(
                 f"a motion path is one stroke; this drawing has {len(self.drawing.strokes)}"
             )
-        line = smooth(self.drawing, method=self.method, tolerance=self.tolerance)[0]
+        line = smoothed
+        if line is None:
+            line = smooth(self.drawing, method=self.method, tolerance=self.tolerance)[0]
         arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(line, axis=0).T))])
         object.__setattr__(self, "_line", line)
         object.__setattr__(self, "_arc", arc)
@@ -77,6 +82,27 @@ class MotionPath:
         if arc[-1] == 0:
             return np.linspace(0.0, 1.0, len(pts))
         return np.asarray(arc / arc[-1], dtype=np.float64)
+
+
+def motion_paths(
+    drawings: Sequence[Drawing], *, methods: Sequence[Method], tolerance: float = 0.05
+) -> list[MotionPath]:
+    """A :class:`MotionPath` of each one-stroke drawing with its method, the paths of one
+    method smoothed in one go (:func:`~.smooth.smooth_each`: a scene's few-point paths
+    took about 0.8 ms each alone, mostly numpy's cost per call)."""
+    for d in drawings:
+        if len(d.strokes) != 1:
+            raise DrawingError(f"a motion path is one stroke; this drawing has {len(d.strokes)}")
+    lines: list[FloatArray | None] = [None] * len(drawings)
+    for method in dict.fromkeys(methods):
+        which = [i for i, m in enumerate(methods) if m == method]
+        made = smooth_each([drawings[i] for i in which], method=method, tolerance=tolerance)
+        for i, stroke_lines in zip(which, made, strict=True):
+            lines[i] = stroke_lines[0]
+    return [
+        MotionPath(d, method=m, tolerance=tolerance, smoothed=line)
+        for d, m, line in zip(drawings, methods, lines, strict=True)
+    ]
 
 
 def _end_direction(line: FloatArray, end: int, inner: int) -> FloatArray:

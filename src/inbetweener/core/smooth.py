@@ -33,7 +33,7 @@ point. The bands between one control triangle and two are blended in :mod:`.band
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from functools import cache
 from typing import Literal, cast
 
@@ -52,12 +52,15 @@ from .tangents import Segments, Triangles, drawn_segments
 
 __all__ = [
     "DEFAULT_METHOD",
+    "JOIN_POINTS",
     "METHODS",
     "Method",
     "Rows",
     "analog_parameters",
+    "join_drawings",
     "landed_bends",
     "smooth",
+    "smooth_each",
     "smooth_segments",
 ]
 
@@ -72,6 +75,8 @@ DEFAULT_METHOD = cast(Method, DEFAULT_CURVE)
 
 # Coordinates beyond this are brought down by a power of two before smoothing.
 _HUGE = 1e70  # (a fourth power of it stays finite)
+# Drawings of at most this many points are smoothed together by :func:`smooth_each`.
+JOIN_POINTS = 1000
 
 
 def smooth_segments(
@@ -136,3 +141,42 @@ def smooth(
     """
     samples, offsets = smooth_segments(drawing, method=method, tolerance=tolerance)
     return np.split(samples, offsets[1:])
+
+
+def smooth_each(
+    drawings: Sequence[Drawing], *, method: Method = DEFAULT_METHOD, tolerance: float = 0.05
+) -> list[list[FloatArray]]:
+    """:func:`smooth` of every drawing, the small ones (up to :data:`JOIN_POINTS` points) in
+    one go: each generator draws each stroke from that stroke's points alone (SPEC section
+    3), so the strokes of many drawings are smoothed as the strokes of one. A small
+    drawing's smoothing is mostly numpy's cost per call (16 frames of the output
+    benchmarks' 140 points: about 2.6 ms at once against 0.7-1.2 ms each alone). Equal to
+    the drawings smoothed one by one but for rounding: a sample's parameter is reckoned
+    from its place among all the samples (:mod:`.sampling`), about 1e-11 of a pixel on those
+    frames. A big drawing, or straight lines (``"polyline"``), is smoothed alone: it gains
+    nothing, and joining would copy it."""
+    alone = curve_generator(method).rows is None
+    joining = [] if alone else [i for i, d in enumerate(drawings) if len(d) <= JOIN_POINTS]
+    out: list[list[FloatArray] | None] = [None] * len(drawings)
+    if len(joining) > 1:
+        joined = join_drawings([drawings[i] for i in joining])
+        lines = smooth(joined, method=method, tolerance=tolerance)
+        k = 0
+        for i in joining:
+            n = len(drawings[i].closed)  # one flag a stroke
+            out[i] = lines[k : k + n]
+            k += n
+    return [
+        smooth(d, method=method, tolerance=tolerance) if lines is None else lines
+        for d, lines in zip(drawings, out, strict=True)
+    ]
+
+
+def join_drawings(drawings: Sequence[Drawing]) -> Drawing:
+    """One drawing of the strokes of ``drawings``, in order (their widths dropped: the
+    curves do not depend on them)."""
+    return Drawing(
+        np.concatenate([d.points for d in drawings]),
+        np.concatenate([d.codes for d in drawings]),
+        tuple(c for d in drawings for c in d.closed),
+    )

@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from ..core.drawing import Drawing
-from ..core.paths import MotionPath
+from ..core.paths import MotionPath, motion_paths
+from ..core.smooth import Method
 from ..core.timing import Ease, Linear, ReadPoints, SpacingChart, Timing
 from ..formats.drawing_json import parse_point_rows
 from ..formats.jsonio import FormatError, where
@@ -118,6 +119,7 @@ class Context:
             self.drawing_styles[name] = self._stroke_styles(name, d)
             if dm.compound:
                 self.drawing_compound[name] = self._compound(name, d)
+        fresh: dict[str, tuple[Drawing, Method, tuple[Any, Method]]] = {}
         for name, pm in m.paths.items():
             curve = pm.curve or m.curve
             if curve == "polyline":
@@ -131,9 +133,18 @@ class Context:
             d = parse_point_rows(pm.points, [], source=self.source, path=loc, locate=self.where)
             if len(d.strokes) != 1:
                 raise self.fail(loc, f"a motion path is one stroke; this one has {len(d.strokes)}")
-            self.paths[name] = MotionPath(d, method=curve, tolerance=PATH_TOLERANCE)
+            fresh[name] = (d, curve, path_rows)
+        # The new paths smoothed together (a scene's paths are a few points each).
+        made = motion_paths(
+            [d for d, _, _ in fresh.values()],
+            methods=[curve for _, curve, _ in fresh.values()],
+            tolerance=PATH_TOLERANCE,
+        )
+        for (name, (_, _, path_rows)), path in zip(fresh.items(), made, strict=True):
+            self.paths[name] = path
             if parsed is not None:
-                parsed.paths[name] = (path_rows, self.paths[name])
+                parsed.paths[name] = (path_rows, path)
+        self.paths = {name: self.paths[name] for name in m.paths}  # the scene's order
         if parsed is not None:
             parsed.forget_all_but(m.drawings, m.paths)
 
