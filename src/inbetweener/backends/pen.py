@@ -19,7 +19,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from .._types import FloatArray
-from ..core.smooth import Method, smooth_each
+from ..core.smooth import smooth_each
 from ..frame import Frame, Layer
 from ..style import Style
 from .bezier import layer_pieces
@@ -336,15 +336,15 @@ def layers_polylines(layers: Sequence[Layer], *, tolerance: float) -> list[list[
     """:func:`stroke_polylines` of every layer (of one frame or of several), made by one
     smoothing per curve generator for them all (:func:`~inbetweener.core.smooth.smooth_each`:
     the small drawings' strokes smoothed as the strokes of one drawing)."""
-    users: dict[Method, list[int]] = {}
-    for i, layer in enumerate(layers):
-        for method in {st.curve for st in layer.styles}:
-            users.setdefault(method, []).append(i)
-    smoothed: dict[tuple[int, Method], list[FloatArray]] = {}
-    for method, which in users.items():
-        lines = smooth_each([layers[i].drawing for i in which], method=method, tolerance=tolerance)
-        for i, stroke_lines in zip(which, lines, strict=True):
-            smoothed[i, method] = stroke_lines
+    uses = [
+        (i, m)
+        for i, layer in enumerate(layers)
+        for m in dict.fromkeys(st.curve for st in layer.styles)
+    ]
+    lines = smooth_each(
+        [layers[i].drawing for i, _ in uses], methods=[m for _, m in uses], tolerance=tolerance
+    )
+    smoothed = dict(zip(uses, lines, strict=True))
     return [[smoothed[i, st.curve][s] for s, st in enumerate(layer.styles)]
             for i, layer in enumerate(layers)]  # fmt: skip
 

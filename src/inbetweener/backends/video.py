@@ -157,11 +157,12 @@ class VideoWriter:
         self._block_rows = 0
         self._source: Any = None
         # yuv420p frames the encoder is done with, for :meth:`yuv` to fill again (a fresh
-        # 3 MB frame is a page fault a page), and the rows each one last drew on.
+        # 3 MB frame is a page fault a page), and by id each such frame with the background
+        # and the rows it last drew on (held, so that an id is never another frame's).
         self._spare: queue.SimpleQueue[Any] = queue.SimpleQueue()
         # x264 copies a picture in before its encode call returns (libvpx is not relied on).
         self._reuse = codec.name == "libx264"
-        self._marks: dict[int, tuple[bytes, int, int]] = {}
+        self._marks: dict[int, tuple[Any, bytes, int, int]] = {}
         # Frames waiting for the encoder thread; bounded, so memory stays flat.
         self._queue: queue.Queue[Any] = queue.Queue(maxsize=2)
         self._failed: BaseException | None = None
@@ -187,7 +188,7 @@ class VideoWriter:
             self._put((frame, False))
         else:
             frame = self.yuv(pixels, rows=rows)
-            self._put((frame, self._reuse and id(frame) in self._marks))
+            self._put((frame, id(frame) in self._marks))
         self.frames += 1
 
     def yuv(self, pixels: NDArray[np.uint8], *, rows: tuple[int, int]) -> Any:
@@ -249,18 +250,18 @@ class VideoWriter:
             frame, marks = av.VideoFrame(self.size[0], self.size[1], "yuv420p"), None
         else:
             frame.pts = None  # the encoder numbered it: numbered afresh
-            marks = self._marks.get(id(frame))
+            marks = self._marks[id(frame)]
         planes = _planes(frame)
-        if marks is None or marks[0] != key:
+        if marks is None or marks[1] != key:
             for out, bg in zip(planes, background, strict=True):
                 out[:] = bg
         else:
             for k, (out, bg) in enumerate(zip(planes, background, strict=True)):
                 sub = 1 if k == 0 else 2
-                dlo, dhi = marks[1] // sub, marks[2] // sub
+                dlo, dhi = marks[2] // sub, marks[3] // sub
                 out[dlo:dhi] = bg[dlo:dhi]
         if self._reuse:  # (frames that are not given back are not kept track of)
-            self._marks[id(frame)] = (key, lo, hi)
+            self._marks[id(frame)] = (frame, key, lo, hi)
         return frame
 
     def _background_planes(

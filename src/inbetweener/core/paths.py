@@ -87,20 +87,13 @@ class MotionPath:
 def motion_paths(
     drawings: Sequence[Drawing], *, methods: Sequence[Method], tolerance: float = 0.05
 ) -> list[MotionPath]:
-    """A :class:`MotionPath` of each one-stroke drawing with its method, the paths of one
-    method smoothed in one go (:func:`~.smooth.smooth_each`: a scene's few-point paths
-    took about 0.8 ms each alone, mostly numpy's cost per call)."""
-    for d in drawings:
-        if len(d.strokes) != 1:
-            raise DrawingError(f"a motion path is one stroke; this drawing has {len(d.strokes)}")
-    lines: list[FloatArray | None] = [None] * len(drawings)
-    for method in dict.fromkeys(methods):
-        which = [i for i, m in enumerate(methods) if m == method]
-        made = smooth_each([drawings[i] for i in which], method=method, tolerance=tolerance)
-        for i, stroke_lines in zip(which, made, strict=True):
-            lines[i] = stroke_lines[0]
+    """A :class:`MotionPath` of each one-stroke drawing with its method, smoothed in one go
+    (:func:`~.smooth.smooth_each`: a scene's few-point paths took about 0.8 ms each alone,
+    mostly numpy's cost per call)."""
+    lines = smooth_each(drawings, methods=methods, tolerance=tolerance)
     return [
-        MotionPath(d, method=m, tolerance=tolerance, smoothed=line)
+        # A drawing of more strokes or none is refused by the path itself.
+        MotionPath(d, method=m, tolerance=tolerance, smoothed=line[0] if line else None)
         for d, m, line in zip(drawings, methods, lines, strict=True)
     ]
 

@@ -144,31 +144,39 @@ def smooth(
 
 
 def smooth_each(
-    drawings: Sequence[Drawing], *, method: Method = DEFAULT_METHOD, tolerance: float = 0.05
+    drawings: Sequence[Drawing], *, methods: Sequence[Method], tolerance: float = 0.05
 ) -> list[list[FloatArray]]:
-    """:func:`smooth` of every drawing, the small ones (up to :data:`JOIN_POINTS` points) in
-    one go: each generator draws each stroke from that stroke's points alone (SPEC section
-    3), so the strokes of many drawings are smoothed as the strokes of one. A small
-    drawing's smoothing is mostly numpy's cost per call (16 frames of the output
-    benchmarks' 140 points: about 2.6 ms at once against 0.7-1.2 ms each alone). Equal to
-    the drawings smoothed one by one but for rounding: a sample's parameter is reckoned
-    from its place among all the samples (:mod:`.sampling`), about 1e-11 of a pixel on those
-    frames. A big drawing, or straight lines (``"polyline"``), is smoothed alone: it gains
-    nothing, and joining would copy it."""
-    alone = curve_generator(method).rows is None
-    joining = [] if alone else [i for i, d in enumerate(drawings) if len(d) <= JOIN_POINTS]
+    """:func:`smooth` of every drawing with its method, the small ones (up to
+    :data:`JOIN_POINTS` points) of one method in one go: each generator draws each stroke
+    from that stroke's points alone (SPEC section 3), so the strokes of many drawings are
+    smoothed as the strokes of one. A small drawing's smoothing is mostly numpy's cost per
+    call (16 frames of the output benchmarks' 140 points: about 2.6 ms at once against
+    0.7-1.2 ms each alone). Equal to the drawings smoothed one by one but for rounding: a
+    sample's parameter is reckoned from its place among all the samples (:mod:`.sampling`),
+    about 1e-11 of a pixel on those frames. A big drawing, or straight lines
+    (``"polyline"``), is smoothed alone: it gains nothing, and joining would copy it."""
     out: list[list[FloatArray] | None] = [None] * len(drawings)
-    if len(joining) > 1:
-        joined = join_drawings([drawings[i] for i in joining])
-        lines = smooth(joined, method=method, tolerance=tolerance)
+    for method in dict.fromkeys(methods):
+        if curve_generator(method).rows is None:
+            continue
+        joining = [
+            i
+            for i, (d, m) in enumerate(zip(drawings, methods, strict=True))
+            if m == method and len(d) <= JOIN_POINTS
+        ]
+        if len(joining) < 2:
+            continue
+        lines = smooth(
+            join_drawings([drawings[i] for i in joining]), method=method, tolerance=tolerance
+        )
         k = 0
         for i in joining:
             n = len(drawings[i].closed)  # one flag a stroke
             out[i] = lines[k : k + n]
             k += n
     return [
-        smooth(d, method=method, tolerance=tolerance) if lines is None else lines
-        for d, lines in zip(drawings, out, strict=True)
+        smooth(d, method=m, tolerance=tolerance) if lines is None else lines
+        for d, m, lines in zip(drawings, methods, out, strict=True)
     ]
 
 
