@@ -1,10 +1,11 @@
 """The ``inbetweener`` command's entry point (the console script and ``python -m``).
 
 Ctrl-C or SIGTERM while the command line is still being imported: one line and the exit
-code of the signal, never a traceback of the import it landed in (the command line takes
-the signals over when it starts). This module imports nothing of ours, so the console
-script's own ``from inbetweener._console import main`` is over before a signal could land
-in it; what is left unguarded is Python's start-up itself (its ``site`` imports).
+code of the signal once the imports are over, never a traceback of the import it landed in
+(the command line takes the signals over when it starts). This module imports nothing of
+ours, so the console script's own ``from inbetweener._console import main`` is over before
+a signal could land in it; what is left unguarded is Python's start-up itself (its
+``site`` imports).
 """
 
 from __future__ import annotations
@@ -25,10 +26,14 @@ _PRELOAD = {"render": _RENDERING, "demo": _RENDERING}
 def main() -> None:
     """Run the command line with the start-up's signals handled (see the module)."""
     stops: list[int] = []
+    # While the start-up imports run, a stop is only noted, and acted on when they end: an
+    # interrupt raised in the middle of an import can land in one of importlib's callbacks,
+    # where Python prints it as an ignored exception, traceback and all, and drops it.
+    importing = True
 
     def stop(signum: int, frame: object) -> None:
         stops.append(signum)
-        if len(stops) == 1:
+        if len(stops) == 1 and not importing:
             raise KeyboardInterrupt
 
     def stopped() -> NoReturn:
@@ -58,9 +63,10 @@ def main() -> None:
     finally:
         gc.freeze()
         gc.enable()
-    if stops:  # one that Python dropped inside an import
-        stopped()
     try:
+        importing = False  # from here a stop interrupts, until the command line's own
+        if stops:  # handlers take over; one noted during the imports ends it now
+            stopped()
         command_line()
     except KeyboardInterrupt:  # between the import and the command's own handlers
         stopped()
